@@ -1,0 +1,78 @@
+"""The environment the vehicles move in: water and air, currents and wind (world ENU, SI).
+
+Every field is evaluated for all vehicles at once: ``velocity(positions (N, 3), t) -> (N, 3)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Current:
+    """Water current (m/s, world ENU), uniform or varying with depth.
+
+    ``velocity`` is the current at the surface (and everywhere, when no profile is given). With
+    ``depths`` (m, positive down, increasing) and ``velocities`` ((K, 3) m/s), the current is
+    interpolated linearly in depth and held constant beyond the table.
+    The current is irrotational and steady in the hydrodynamics (Fossen 2021, Sec. 10.3); the
+    convective term of a depth-varying current is neglected.
+    """
+
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    depths: list[float] | None = None
+    velocities: list[list[float]] | None = None
+
+    def __post_init__(self):
+        if (self.depths is None) != (self.velocities is None):
+            raise ValueError("current: give both 'depths' and 'velocities', or neither")
+        if self.depths is not None:
+            d = np.asarray(self.depths, float)
+            v = np.asarray(self.velocities, float)
+            if d.ndim != 1 or v.shape != (d.size, 3) or np.any(np.diff(d) <= 0):
+                raise ValueError("current: 'depths' must increase and 'velocities' be (len(depths), 3)")
+            self._table = (d, v)
+        else:
+            self._table = None
+        self._uniform = np.asarray(self.velocity, float)
+
+    def velocity_at(self, positions: np.ndarray, t: float = 0.0) -> np.ndarray:
+        n = positions.shape[0]
+        if self._table is None:
+            return np.broadcast_to(self._uniform, (n, 3))
+        d, v = self._table
+        depth = -positions[:, 2]
+        return np.stack([np.interp(depth, d, v[:, k]) for k in range(3)], axis=1)
+
+
+@dataclass
+class Wind:
+    """Wind (m/s, world ENU): a uniform mean plus an optional gust field ``gust(positions, t)``."""
+
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gust: Callable[[np.ndarray, float], np.ndarray] | None = None
+
+    def velocity_at(self, positions: np.ndarray, t: float = 0.0) -> np.ndarray:
+        base = np.broadcast_to(np.asarray(self.velocity, float), (positions.shape[0], 3))
+        if self.gust is None:
+            return base
+        return base + np.asarray(self.gust(positions, t), float)
+
+
+@dataclass
+class Environment:
+    """Fluids and fields: densities (kg/m^3), gravity (m/s^2), current and wind."""
+
+    water_density: float = 1025.0
+    air_density: float = 1.225
+    gravity: float = 9.81
+    current: Current = field(default_factory=Current)
+    wind: Wind = field(default_factory=Wind)
+
+    def __post_init__(self):
+        for name in ("water_density", "air_density", "gravity"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"environment.{name}: expected a positive number")

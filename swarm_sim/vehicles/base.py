@@ -1,0 +1,188 @@
+"""What every vehicle adapter shares: its spec, its place in the compiled model, its state.
+
+An adapter reads its model's named parameters, maps commands in physical units onto its
+MuJoCo actuators (whose ``ctrlrange`` saturates and whose filter state is the actuator lag), and
+extracts its state. The per-step forces of all vehicles of one family are computed by that
+family's group (:class:`swarm_sim.vehicles.quadrotor.QuadrotorGroup`,
+:class:`swarm_sim.vehicles.marine.MarineGroup`), vectorised over vehicles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from swarm_sim import frames
+
+
+@dataclass
+class VehicleSpec:
+    """One vehicle of a world.
+
+    id: unique name; the MJCF prefix ``<id>/``, the rerun path and the summary key.
+    model: a model folder name (``quadrotor``, ``usv``, ``remus100`` ...).
+    pos: initial position of the body origin (m, world ENU). For a surface vessel ``z = None``
+        places it at its hydrostatic equilibrium height.
+    rpy: initial roll, pitch, yaw (rad, zyx, ENU/FLU).
+    vel_body: initial linear velocity (m/s, body FLU); omega_body: angular velocity (rad/s, body).
+    overrides: named parameters of this instance (see :func:`swarm_sim.models.apply_overrides`).
+    keyframe: name of a model keyframe whose actuator states and controls to start from
+        (e.g. ``hover``).
+    """
+
+    id: str
+    model: str
+    pos: tuple[float, float, float | None] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    vel_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    omega_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    overrides: dict = field(default_factory=dict)
+    keyframe: str | None = None
+
+    def __post_init__(self):
+        if not self.id or "/" in self.id or not self.id.replace("_", "").replace("-", "").isalnum():
+            raise ValueError(f"vehicle id {self.id!r}: use letters, digits, '_' or '-' only")
+
+
+@dataclass
+class VehicleState:
+    """Kinematic state of one vehicle at ``time`` (s).
+
+    position (m, world ENU, body origin); quat [w, x, y, z] and rotation (body FLU -> world);
+    rpy (rad, zyx); vel_world (m/s); vel_body (m/s, FLU); omega_body (rad/s, FLU);
+    omega_world (rad/s); depth (m, positive below the surface); actuators: each actuator's
+    current (lagged) state in its unit, and commands: its current setpoint.
+    """
+
+    time: float
+    position: np.ndarray
+    quat: np.ndarray
+    rotation: np.ndarray
+    rpy: np.ndarray
+    vel_world: np.ndarray
+    vel_body: np.ndarray
+    omega_body: np.ndarray
+    omega_world: np.ndarray
+    depth: float
+    actuators: dict[str, float]
+    commands: dict[str, float]
+
+    @property
+    def speed(self) -> float:
+        return float(np.linalg.norm(self.vel_world))
+
+    def ned(self) -> dict[str, np.ndarray]:
+        """The same state in Fossen's frames: eta = [n, e, d, phi, theta, psi], nu = [u v w p q r]."""
+        R = frames.rotmat_enu_flu_to_ned_frd(self.rotation)
+        rpy = np.array(frames.rotmat_to_euler(R))
+        eta = np.concatenate([frames.enu_to_ned(self.position), rpy])
+        nu = np.concatenate([frames.flu_to_frd(self.vel_body), frames.flu_to_frd(self.omega_body)])
+        return {"eta": eta, "nu": nu}
+
+
+class Vehicle:
+    """Base adapter. Subclasses set ``family`` and implement ``command``."""
+
+    family: str = ""
+    adapter_name: str = ""
+
+    def __init__(self, spec: VehicleSpec, params: dict[str, np.ndarray], texts: dict[str, str],
+                 model: mujoco.MjModel, index: int):
+        self.spec = spec
+        self.id = spec.id
+        self.index = index  # position among the world's vehicles
+        self.params = params
+        self.texts = texts
+        self.model = model
+        prefix = f"{spec.id}/"
+        self.prefix = prefix
+        self.body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix)
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix)
+        if self.body_id < 0 or jid < 0:
+            raise RuntimeError(f"vehicle {spec.id!r}: attachment body or free joint missing")
+        self.qpos_adr = int(model.jnt_qposadr[jid])
+        self.dof_adr = int(model.jnt_dofadr[jid])
+        self.mass = float(model.body_subtreemass[self.body_id])
+        self.actuator_names: list[str] = []
+        self.actuator_ids: list[int] = []
+        for i in range(model.nu):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+            if name and name.startswith(prefix):
+                self.actuator_names.append(name[len(prefix):])
+                self.actuator_ids.append(i)
+        self.actuator_ids_arr = np.array(self.actuator_ids, int)
+        self.act_adr = np.array([model.actuator_actadr[i] for i in self.actuator_ids], int)
+        self.ctrl_range = np.array([model.actuator_ctrlrange[i] for i in self.actuator_ids])
+        self._data: mujoco.MjData | None = None
+
+    # -- wiring -----------------------------------------------------------------------------
+    def bind(self, data: mujoco.MjData) -> None:
+        self._data = data
+
+    @property
+    def data(self) -> mujoco.MjData:
+        if self._data is None:
+            raise RuntimeError(f"vehicle {self.id!r} is not bound to a world")
+        return self._data
+
+    def actuator(self, name: str) -> int:
+        """Index (in the compiled model) of this vehicle's actuator ``name``."""
+        try:
+            return self.actuator_ids[self.actuator_names.index(name)]
+        except ValueError:
+            raise KeyError(f"vehicle {self.id!r} has no actuator {name!r}; "
+                           f"it has {', '.join(self.actuator_names)}") from None
+
+    def site_id(self, name: str) -> int:
+        sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, self.prefix + name)
+        if sid < 0:
+            raise KeyError(f"vehicle {self.id!r} has no site {name!r}")
+        return sid
+
+    def param(self, name: str, default=None) -> np.ndarray:
+        if name in self.params:
+            return self.params[name]
+        if default is not None:
+            return np.atleast_1d(np.asarray(default, float))
+        raise KeyError(f"model {self.spec.model!r} (vehicle {self.id!r}) lacks parameter {name!r}")
+
+    # -- commands ---------------------------------------------------------------------------
+    def set_actuators(self, **values: float) -> None:
+        """Set actuator setpoints by name (their units: rad/s, rad); MuJoCo clamps to ctrlrange."""
+        for name, value in values.items():
+            self.data.ctrl[self.actuator(name)] = float(value)
+
+    def command(self, **kwargs) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    # -- state ------------------------------------------------------------------------------
+    def state(self) -> VehicleState:
+        d = self.data
+        pos = d.qpos[self.qpos_adr:self.qpos_adr + 3].copy()
+        quat = d.qpos[self.qpos_adr + 3:self.qpos_adr + 7].copy()
+        R = frames.quat_to_rotmat(quat)
+        v_w = d.qvel[self.dof_adr:self.dof_adr + 3].copy()
+        w_b = d.qvel[self.dof_adr + 3:self.dof_adr + 6].copy()
+        return VehicleState(
+            time=float(d.time), position=pos, quat=quat, rotation=R,
+            rpy=np.array(frames.rotmat_to_euler(R)), vel_world=v_w, vel_body=R.T @ v_w,
+            omega_body=w_b, omega_world=R @ w_b, depth=float(-pos[2]),
+            actuators={n: float(d.act[a]) for n, a in zip(self.actuator_names, self.act_adr)},
+            commands={n: float(d.ctrl[i]) for n, i in zip(self.actuator_names, self.actuator_ids)},
+        )
+
+    def initial_height(self, world) -> float:
+        """Height of the body origin when ``pos`` gives ``z = None``; families override."""
+        raise ValueError(f"vehicle {self.id!r}: give an initial z; only surface vessels float "
+                         "to an equilibrium height")
+
+
+ADAPTERS: dict[str, type[Vehicle]] = {}
+
+
+def register_adapter(cls: type[Vehicle]) -> type[Vehicle]:
+    """Class decorator: make an adapter available to models by its ``adapter_name``."""
+    ADAPTERS[cls.adapter_name] = cls
+    return cls

@@ -1,0 +1,325 @@
+"""World composition and stepping: any number of vehicles of any types in one MuJoCo model.
+
+``World(vehicles, environment, physics)`` composes the vehicles with dm_control's ``mjcf`` (each
+under its id, ``<id>/...``, with a free joint on its attachment frame), adds the water surface
+(visual only) and an optional seabed, compiles, and completes MuJoCo's dynamics in the passive
+callback: one vectorised pass per vehicle family (:mod:`swarm_sim.vehicles`), then the
+disturbances, then ``mj_factorM`` after the added mass went into ``d.M``.
+
+Example::
+
+    from swarm_sim import World, VehicleSpec
+    world = World([VehicleSpec("auv", "remus100", pos=(0, 0, -20))])
+    world.vehicles["auv"].command(rpm=1500)
+    world.step(5000)                      # 10 s at 2 ms
+    print(world.state("auv").vel_body)    # -> about [1.54, 0, 0]
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import trimesh
+from dm_control import mjcf
+
+from swarm_sim import frames, models, passive
+from swarm_sim.physics.environment import Environment
+from swarm_sim.physics.hydrostatics import HydrostaticTable
+from swarm_sim.vehicles import ADAPTERS, VehicleSpec, VehicleState
+from swarm_sim.vehicles.marine import MarineCraft, MarineGroup
+from swarm_sim.vehicles.quadrotor import Quadrotor, QuadrotorGroup
+
+INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
+               "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+               "rk4": mujoco.mjtIntegrator.mjINT_RK4}
+_DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
+                        mujoco.mjtWarning.mjWARN_BADQVEL)
+
+
+@dataclass
+class PhysicsOptions:
+    """timestep (s) and integrator (``euler``, ``implicitfast``, ``implicit`` or ``rk4``)."""
+
+    timestep: float = 0.002
+    integrator: str = "implicitfast"
+
+    def __post_init__(self):
+        if not 0 < self.timestep <= 0.05:
+            raise ValueError(f"physics.timestep: expected a step in (0, 0.05] s, got {self.timestep}")
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(f"physics.integrator: expected one of {', '.join(INTEGRATORS)}, "
+                             f"got {self.integrator!r}")
+
+
+class SimulationDiverged(RuntimeError):
+    """The physics blew up: names the vehicle and the last good time (s)."""
+
+    def __init__(self, vehicle_id: str | None, time: float, reason: str):
+        self.vehicle_id, self.time, self.reason = vehicle_id, time, reason
+        who = f"vehicle {vehicle_id!r}" if vehicle_id else "the simulation"
+        super().__init__(f"{who} diverged at t = {time:.3f} s: {reason}")
+
+
+@dataclass
+class Seabed:
+    """A flat seabed (collision plane) at ``depth`` m below the surface."""
+
+    depth: float = 100.0
+
+
+@dataclass
+class _Mesh:
+    triangles: np.ndarray = field(repr=False)
+
+
+class World:
+    """A compiled MuJoCo world of vehicles, stepping with swarm-sim's physics."""
+
+    def __init__(self, vehicles: list[VehicleSpec], environment: Environment | None = None,
+                 physics: PhysicsOptions | None = None, seabed: Seabed | None = None):
+        if not vehicles:
+            raise ValueError("a world needs at least one vehicle")
+        ids = [v.id for v in vehicles]
+        dup = {i for i in ids if ids.count(i) > 1}
+        if dup:
+            raise ValueError(f"vehicle ids must be unique; repeated: {', '.join(sorted(dup))}")
+        self.environment = environment or Environment()
+        self.physics_options = physics or PhysicsOptions()
+        self.specs = list(vehicles)
+        self.mjcf_root, vehicle_roots = self._compose(seabed)
+        self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
+                                                    self.mjcf_root.get_assets())
+        self.data = mujoco.MjData(self.model)
+        self.vehicles: dict[str, object] = {}
+        for index, (spec, root) in enumerate(zip(self.specs, vehicle_roots)):
+            texts = models.texts(root)
+            adapter = texts.get("adapter")
+            if adapter not in ADAPTERS:
+                raise ValueError(f"model {spec.model!r}: <custom><text name='adapter'> must be one "
+                                 f"of {', '.join(sorted(ADAPTERS))}, got {adapter!r}")
+            vehicle = ADAPTERS[adapter](spec, models.numerics(root), texts, self.model, index)
+            vehicle.bind(self.data)
+            self.vehicles[spec.id] = vehicle
+        self._vlist = list(self.vehicles.values())
+        self._body_ids = np.array([v.body_id for v in self._vlist], int)
+        self._dof = np.array([np.arange(v.dof_adr, v.dof_adr + 6) for v in self._vlist], int)
+        self.disturbance_body = np.zeros((len(self._vlist), 6))  # N, N m (body FLU)
+        self.disturbance_world = np.zeros((len(self._vlist), 3))  # N (world ENU)
+        self._setup_vehicles(vehicle_roots)
+        passive.register(self.model, self)
+        self._place_vehicles(vehicle_roots)
+        self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
+
+    # -- composition --------------------------------------------------------------------------
+    def _compose(self, seabed: Seabed | None):
+        env, opt = self.environment, self.physics_options
+        root = mjcf.RootElement(model="swarm_world")
+        root.option.timestep = opt.timestep
+        root.option.integrator = opt.integrator
+        root.option.gravity = [0.0, 0.0, -env.gravity]
+        root.option.density = 0.0  # MuJoCo's fluid model stays off: our code applies the fluids
+        root.option.viscosity = 0.0
+        root.visual.headlight.ambient = [0.4, 0.4, 0.4]
+        root.visual.map.zfar = 5000.0
+        root.asset.add("texture", name="sky", type="skybox", builtin="gradient",
+                       rgb1=[0.55, 0.7, 0.9], rgb2=[0.1, 0.15, 0.3], width=256, height=256)
+        root.asset.add("material", name="water", rgba=[0.1, 0.35, 0.6, 0.35])
+        root.asset.add("material", name="seabed", rgba=[0.45, 0.4, 0.3, 1.0])
+        root.worldbody.add("light", name="sun", pos=[0, 0, 100], dir=[0, 0.2, -1],
+                           directional=True)
+        root.worldbody.add("geom", name="water_surface", type="plane", size=[2000, 2000, 1],
+                           material="water", contype=0, conaffinity=0, group=1)
+        if seabed is not None:
+            root.worldbody.add("geom", name="seabed", type="plane", size=[2000, 2000, 1],
+                               pos=[0, 0, -seabed.depth], material="seabed")
+        vehicle_roots = []
+        for spec in self.specs:
+            vroot = models.load_model(spec.model)
+            models.apply_overrides(vroot, spec.overrides, where=f"vehicles.{spec.id}.overrides")
+            models.root_body(vroot)
+            vroot.model = spec.id
+            frame = root.worldbody.attach(vroot)
+            frame.add("freejoint")
+            vehicle_roots.append(vroot)
+        return root, vehicle_roots
+
+    def _site_pose_fn(self, vehicle):
+        d = self.data
+        Rb = d.xmat[vehicle.body_id].reshape(3, 3)
+        pb = d.xpos[vehicle.body_id]
+
+        def site_pose(name):
+            sid = vehicle.site_id(name)
+            return Rb.T @ (d.site_xpos[sid] - pb), Rb.T @ d.site_xmat[sid].reshape(3, 3)
+
+        return site_pose
+
+    def _setup_vehicles(self, vehicle_roots) -> None:
+        mujoco.mj_kinematics(self.model, self.data)  # site poses in each body frame
+        for vehicle, vroot in zip(self._vlist, vehicle_roots):
+            site_pose = self._site_pose_fn(vehicle)
+            if isinstance(vehicle, MarineCraft):
+                table, volume = self._hull_table(vroot, vehicle.id)
+                vehicle.setup(site_pose, table, volume)
+            else:
+                vehicle.setup(site_pose)
+        quads = [v for v in self._vlist if isinstance(v, Quadrotor)]
+        marine = [v for v in self._vlist if isinstance(v, MarineCraft)]
+        self.groups = []
+        self.marine = MarineGroup(marine, self.environment) if marine else None
+        if quads:
+            self.groups.append(QuadrotorGroup(quads, self.environment))
+        if self.marine is not None:
+            self.groups.append(self.marine)
+
+    @staticmethod
+    def _hull_table(vroot, vid):
+        geom = vroot.find("geom", "hull")
+        if geom is None or geom.mesh is None:
+            raise ValueError(f"vehicle {vid!r}: a marine model needs a mesh geom named 'hull'")
+        if geom.pos is not None or geom.quat is not None or geom.mesh.scale is not None:
+            raise ValueError(f"vehicle {vid!r}: the hull geom and mesh must not be moved or scaled")
+        f = geom.mesh.file
+        mesh = trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."),
+                            process=True)
+        table = HydrostaticTable.for_mesh(mesh)
+        return table, table.volume
+
+    def _place_vehicles(self, vehicle_roots) -> None:
+        d = self.data
+        for vehicle, vroot in zip(self._vlist, vehicle_roots):
+            spec = vehicle.spec
+            R = frames.euler_to_rotmat(*spec.rpy)
+            z = spec.pos[2] if spec.pos[2] is not None else vehicle.initial_height(self)
+            d.qpos[vehicle.qpos_adr:vehicle.qpos_adr + 3] = [spec.pos[0], spec.pos[1], z]
+            d.qpos[vehicle.qpos_adr + 3:vehicle.qpos_adr + 7] = frames.rotmat_to_quat(R)
+            d.qvel[vehicle.dof_adr:vehicle.dof_adr + 3] = R @ np.asarray(spec.vel_body, float)
+            d.qvel[vehicle.dof_adr + 3:vehicle.dof_adr + 6] = spec.omega_body
+            if spec.keyframe is not None:
+                key = vroot.find("key", spec.keyframe)
+                if key is None:
+                    raise ValueError(f"vehicles.{spec.id}.keyframe: model {spec.model!r} has no "
+                                     f"keyframe {spec.keyframe!r}")
+                if key.act is not None:
+                    d.act[vehicle.act_adr] = key.act
+                if key.ctrl is not None:
+                    d.ctrl[vehicle.actuator_ids_arr] = key.ctrl
+        self.forward()
+
+    # -- physics --------------------------------------------------------------------------------
+    def passive(self, d: mujoco.MjData) -> None:
+        """The passive-force callback body: all families' forces, disturbances, added mass."""
+        pos = d.xpos[self._body_ids]
+        R = d.xmat[self._body_ids].reshape(-1, 3, 3)
+        vel = d.qvel[self._dof]
+        v_world, omega = vel[:, :3], vel[:, 3:]
+        wrench = self.disturbance_body.copy()
+        t = d.time
+        for group in self.groups:
+            i = group.index
+            wrench[i] += group.wrench(d, t, pos[i], R[i], v_world[i], omega[i])
+        force_world = np.einsum("nij,nj->ni", R, wrench[:, :3]) + self.disturbance_world
+        d.qfrc_passive[self._dof[:, :3]] += force_world
+        d.qfrc_passive[self._dof[:, 3:]] += wrench[:, 3:]
+        if self.marine is not None:
+            mujoco.mj_factorM(self.model, d)
+
+    def forward(self) -> None:
+        """mj_forward with our physics (consistent accelerations and sensors)."""
+        with passive.installed():
+            mujoco.mj_forward(self.model, self.data)
+
+    def step(self, n: int = 1) -> None:
+        """Advance n physics steps; raises :class:`SimulationDiverged` on NaN or a bad state."""
+        m, d = self.model, self.data
+        with passive.installed():
+            for _ in range(n):
+                t = d.time
+                mujoco.mj_step(m, d)
+                self._check(t)
+
+    def _check(self, t_before: float) -> None:
+        d = self.data
+        counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        if any(c > k for c, k in zip(counts, self._warnings)):
+            w = next(w for w, c, k in zip(_DIVERGENCE_WARNINGS, counts, self._warnings) if c > k)
+            dof = int(d.warning[w].lastinfo)
+            self._warnings[:] = counts
+            raise SimulationDiverged(self._vehicle_of_dof(dof), t_before,
+                                     f"MuJoCo {w.name} (dof {dof}); state was reset by MuJoCo")
+        if not np.isfinite(d.qacc[0]) or not np.isfinite(d.qpos[0]):
+            bad = ~np.isfinite(d.qvel[self._dof]).all(1) | ~np.isfinite(d.qacc[self._dof]).all(1)
+            vid = self._vlist[int(np.argmax(bad))].id if bad.any() else None
+            raise SimulationDiverged(vid, t_before, "non-finite state")
+
+    def _vehicle_of_dof(self, dof: int) -> str | None:
+        for v in self._vlist:
+            if v.dof_adr <= dof < v.dof_adr + 6:
+                return v.id
+        return None
+
+    # -- user API -------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    def command(self, vehicle_id: str, **kwargs) -> None:
+        """Forward a command to a vehicle's adapter (see each adapter's ``command``)."""
+        vehicle = self.vehicle(vehicle_id)
+        if "world" in vehicle.command.__code__.co_varnames:
+            kwargs.setdefault("world", self)
+        vehicle.command(**kwargs)
+
+    def vehicle(self, vehicle_id: str):
+        try:
+            return self.vehicles[vehicle_id]
+        except KeyError:
+            raise KeyError(f"no vehicle {vehicle_id!r}; vehicles: {', '.join(self.vehicles)}") \
+                from None
+
+    def state(self, vehicle_id: str) -> VehicleState:
+        return self.vehicle(vehicle_id).state()
+
+    def states(self) -> dict[str, VehicleState]:
+        return {vid: v.state() for vid, v in self.vehicles.items()}
+
+    def set_disturbance(self, vehicle_id: str, force_body=(0, 0, 0), torque_body=(0, 0, 0),
+                        force_world=(0, 0, 0)) -> None:
+        """Constant external wrench until changed: body force and torque (N, N m), world force (N)."""
+        i = self.vehicle(vehicle_id).index
+        self.disturbance_body[i] = np.concatenate([np.asarray(force_body, float),
+                                                   np.asarray(torque_body, float)])
+        self.disturbance_world[i] = np.asarray(force_world, float)
+
+    def hydrostatic_lookup(self, vehicle, h: float, roll: float, pitch: float):
+        """Submerged volume (m^3) and first moment (m^4, body) of a marine vehicle at (h, roll, pitch)."""
+        g = self.marine
+        k = list(g.vehicles).index(vehicle)
+        V, S = g.tables.lookup(g.table_index[k:k + 1], np.array([h]), np.array([roll]),
+                               np.array([pitch]))
+        return float(V[0] * g.volume_scale[k]), S[0] * g.volume_scale[k]
+
+    def mass_matrix(self) -> np.ndarray:
+        """Dense generalised mass matrix (nv x nv) including the added mass (after forward())."""
+        M = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, M, self.data.M)
+        return M
+
+    def kinetic_energy(self) -> dict[str, float]:
+        """1/2 qdot^T (M_RB + M_A) qdot per vehicle (J), the Kirchhoff-conserved energy."""
+        self.forward()
+        Mq = np.zeros(self.model.nv)
+        mujoco.mj_mulM(self.model, self.data, Mq, self.data.qvel)
+        e = 0.5 * self.data.qvel * Mq
+        return {v.id: float(e[v.dof_adr:v.dof_adr + 6].sum()) for v in self._vlist}
+
+    def close(self) -> None:
+        passive.unregister(self.model)
