@@ -54,8 +54,8 @@
   </actuator>
 
   <keyframe>
-    <!-- hover: omega = sqrt(m g / (4 k_f)) = sqrt(1.5 * 9.81 / (4 * 5.84e-6)) = 793.7 rad/s -->
-    <key name="hover" act="793.69 793.69 793.69 793.69" ctrl="793.69 793.69 793.69 793.69"/>
+    <!-- hover: omega = sqrt(m g / (4 k_f)) = sqrt(1.5 * 9.81 / (4 * 5.84e-6)) = 793.677 rad/s -->
+    <key name="hover" act="793.677 793.677 793.677 793.677" ctrl="793.677 793.677 793.677 793.677"/>
   </keyframe>
 
   <custom>

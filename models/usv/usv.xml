@@ -47,9 +47,9 @@
 
   <custom>
     <text name="adapter" data="surface_vessel"/>
-    <!-- hydrodynamic terms scale with the wet fraction min(1, V_sub / wet_volume); here the
-         displacement at the design draft, m/rho = 50/1025 m^3 -->
-    <numeric name="wet_volume" data="0.0487805"/>
+    <!-- hydrodynamic terms are at full strength while V_sub >= wet_volume and fade linearly as
+         the hull leaves the water; here half the design displacement, 0.5 m/rho = 25/1025 m^3 -->
+    <numeric name="wet_volume" data="0.0243902"/>
     <!-- added mass (kg, kg m^2), Otter formulas with m = 50 kg -->
     <numeric name="X_udot" data="-5.0"/>
     <numeric name="Y_vdot" data="-75.0"/>

@@ -40,7 +40,9 @@ class MarineCraft(Vehicle):
         self.C = hd.frd_to_flu_coefficients(self.C_frd) + hd.inertial_coefficients(self.MA)
         self.table = table
         self.volume_scale = float(self.param("displaced_volume", [mesh_volume])[0]) / mesh_volume
-        self.wet_volume = float(self.param("wet_volume", [mesh_volume * self.volume_scale])[0])
+        # hydrodynamics at full strength while V_sub >= wet_volume (default: half the hull's
+        # displaced volume), fading linearly to zero as the hull leaves the water
+        self.wet_volume = float(self.param("wet_volume", [0.5 * mesh_volume * self.volume_scale])[0])
         # fins: <text name="fin.dr" data="rudder"/> maps a coefficient-model fin to an actuator
         self.fin_act = np.full(len(hd.FIN_NAMES), -1, int)
         for k, fin in enumerate(hd.FIN_NAMES):
