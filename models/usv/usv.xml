@@ -47,6 +47,9 @@
 
   <custom>
     <text name="adapter" data="surface_vessel"/>
+    <!-- Fossen's Otter neglects the yaw Munk moment: C_A entries (6,1), (6,2), (1,6), (2,6) are
+         zeroed (otter.py), i.e. the Kirchhoff terms N_uv, X_vr and Y_ur (C_A stays skew) -->
+    <text name="kirchhoff_omit" data="N_uv X_vr Y_ur"/>
     <!-- hydrodynamic terms are at full strength while V_sub >= wet_volume and fade linearly as
          the hull leaves the water; here half the design displacement, 0.5 m/rho = 25/1025 m^3 -->
     <numeric name="wet_volume" data="0.0243902"/>

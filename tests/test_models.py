@@ -1,0 +1,105 @@
+"""Every model folder is complete, compiles, and steps cleanly under random in-range commands."""
+
+import importlib.util
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import trimesh
+
+from swarm_sim import VehicleSpec, World, models
+
+MODELS = models.available_models()
+
+
+def test_the_three_vehicle_types_exist():
+    assert {"quadrotor", "usv", "remus100"} <= set(MODELS)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_folder_layout(name):
+    d = models.model_dirs()[name]
+    for f in (f"{name}.xml", "scene.xml", "README.md"):
+        assert (d / f).is_file(), f"{name}: {f} missing"
+    assert (d / "assets").is_dir() and any((d / "assets").iterdir())
+    text = (d / "README.md").read_text()
+    for word in ("Source", "sign", "unit"):
+        assert word.lower() in text.lower(), f"{name}/README.md says nothing about {word}"
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_scene_compiles_in_plain_mujoco(name):
+    m = mujoco.MjModel.from_xml_path(str(models.model_dirs()[name] / "scene.xml"))
+    d = mujoco.MjData(m)
+    mujoco.mj_step(m, d)
+    assert np.isfinite(d.qpos).all()
+
+
+def spec_for(name):
+    z = {"quadrotor": 20.0, "usv": None, "remus100": -30.0}.get(name, -10.0)
+    key = "hover" if name == "quadrotor" else None
+    return VehicleSpec("v", name, pos=(0.0, 0.0, z), keyframe=key)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_steps_5s_under_random_commands_without_warnings(name):
+    # Menagerie's check, with our physics: random in-range actuator setpoints every 0.1 s
+    world = World([spec_for(name)])
+    v = world.vehicles["v"]
+    rng = np.random.default_rng(7)
+    lo, hi = v.ctrl_range[:, 0], v.ctrl_range[:, 1]
+    if name == "quadrotor":  # stay airborne: around hover
+        lo = np.full(4, 0.8 * v.hover_speed())
+        hi = np.full(4, 1.1 * v.hover_speed())
+    for _ in range(50):
+        world.data.ctrl[v.actuator_ids_arr] = rng.uniform(lo, hi)
+        world.step(50)
+    assert all(world.data.warning[i].number == 0 for i in range(len(world.data.warning)))
+    s = world.state("v")
+    assert np.isfinite(s.position).all() and np.isfinite(s.vel_world).all()
+    assert world.time == pytest.approx(5.0)
+
+
+def load(path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("script,stl,builder", [
+    ("usv/assets/make_hull.py", "usv/assets/usv_hull.stl", "build_hull"),
+    ("remus100/assets/make_hull.py", "remus100/assets/remus100_hull.stl", "build_hull"),
+    ("quadrotor/assets/make_body.py", "quadrotor/assets/quadrotor_body.stl", "build_body"),
+])
+def test_committed_meshes_match_their_generators(script, stl, builder):
+    root = models.MODELS_DIR
+    built = getattr(load(root / script), builder)()
+    stored = trimesh.load(root / stl)
+    assert stored.volume == pytest.approx(built.volume, rel=1e-5)
+    np.testing.assert_allclose(stored.bounds, built.bounds, atol=1e-5)
+
+
+def test_usv_xml_carries_the_derived_numbers():
+    derive = load(models.MODELS_DIR / "usv" / "derive.py").derive()
+    nums = models.numerics(models.load_model("usv"))
+    for key in ("X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot", "X_u", "Y_v", "Z_w",
+                "K_p", "M_q", "N_r", "N_r|r|", "Y_v|v|"):
+        assert nums[key][0] == pytest.approx(derive[key], rel=1e-5), key
+    root = models.load_model("usv")
+    inertial = models.root_body(root).inertial
+    np.testing.assert_allclose(inertial.diaginertia, [derive["Ixx"], derive["Iyy"], derive["Izz"]],
+                               rtol=1e-5)
+    assert inertial.pos[2] == pytest.approx(derive["com_z"], abs=1e-5)
+    assert inertial.pos[0] == pytest.approx(derive["LCF"], abs=1e-5)
+
+
+def test_remus_hull_is_prestero_size_with_its_cb_at_the_origin():
+    # Prestero Table 2.1: L = 1.3327 m, d = 0.191 m; displaced volume 3.15e-2 m^3 (App. A)
+    mesh = trimesh.load(models.MODELS_DIR / "remus100" / "assets" / "remus100_hull.stl")
+    ext = mesh.extents
+    assert ext[0] == pytest.approx(1.3327, abs=1e-3)
+    assert ext[1] == pytest.approx(0.191, rel=0.01)
+    assert mesh.volume == pytest.approx(3.15e-2, rel=0.03)
+    np.testing.assert_allclose(mesh.center_mass, 0, atol=1e-6)
