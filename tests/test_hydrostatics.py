@@ -5,7 +5,11 @@ import pytest
 import trimesh
 
 from swarm_sim.physics.hydrostatics import (
-    HydrostaticTable, StackedTables, submerged_moments, up_axis_in_body)
+    HydrostaticTable,
+    StackedTables,
+    submerged_moments,
+    up_axis_in_body,
+)
 
 
 @pytest.fixture(scope="module")

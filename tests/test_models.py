@@ -1,7 +1,6 @@
 """Every model folder is complete, compiles, and steps cleanly under random in-range commands."""
 
 import importlib.util
-from pathlib import Path
 
 import mujoco
 import numpy as np

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swarm_sim import PhysicsOptions, VehicleSpec, Wind, World, Environment
+from swarm_sim import Environment, PhysicsOptions, VehicleSpec, Wind, World
 
 K_F = 5.84e-6  # N/(rad/s)^2, PX4 Iris
 K_M = 3.504e-7

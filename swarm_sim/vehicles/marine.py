@@ -123,7 +123,7 @@ class SurfaceVessel(MarineCraft):
 
     def initial_height(self, world) -> float:
         """Height of the origin (m) at which buoyancy carries the weight, upright (bisection)."""
-        rho, g = world.environment.water_density, world.environment.gravity
+        rho = world.environment.water_density
         lo, hi = self.table.heave[0], self.table.heave[-1]
 
         def excess(h):

@@ -12,7 +12,6 @@ Run: python models/usv/assets/make_hull.py
 
 from pathlib import Path
 
-import numpy as np
 import trimesh
 from shapely.geometry import Polygon
 

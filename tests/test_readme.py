@@ -1,0 +1,25 @@
+"""The README's Python example runs as printed and does what it says."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_readme_api_example_runs():
+    block = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)[0]
+    scope: dict = {}
+    exec(compile(block, "README.md", "exec"), scope)
+    world = scope["world"]
+    assert abs(world.time - 10.0) < 1e-9
+    assert scope["s"].depth > 25  # the AUV is still down there
+    assert world.state("usv1").vel_world[0] > 1.0  # under way
+
+
+def test_readme_commands_match_ci():
+    text = README.read_text()
+    ci = (README.parent / ".ci" / "run").read_text()
+    test_cmd = 'pip install -e ".[dev]" && python -m pytest -q'
+    assert test_cmd in text and test_cmd in ci
