@@ -189,4 +189,4 @@ def test_open_loop_sway_yaw_instability_growth_rate():
         r.append(world.state("auv").omega_body[2])
     r = np.abs(np.array(r))
     rate = np.polyfit(np.arange(20, 40) * 0.1, np.log(r[20:]), 1)[0]
-    assert rate == pytest.approx(1.02, rel=0.15)
+    assert rate == pytest.approx(1.02, rel=0.05)  # measured 1.027
