@@ -4,3 +4,9 @@ A controller maps (time, own observation, neighbour messages, reference) to a co
 physical units and keeps its own state (DESIGN.md, Controllers). The baselines and the papers'
 controllers land here with the scenario runner.
 """
+
+from controllers import los_pid, quadrotor_cascade  # noqa: E402,F401  (register the baselines)
+from controllers.registry import (CONTROLLERS, Controller, Message, Observation, Target,  # noqa: E402
+                                  make, register)
+
+__all__ = ["CONTROLLERS", "Controller", "Message", "Observation", "Target", "make", "register"]

@@ -80,7 +80,10 @@ class World:
     """A compiled MuJoCo world of vehicles, stepping with swarm-sim's physics."""
 
     def __init__(self, vehicles: list[VehicleSpec], environment: Environment | None = None,
-                 physics: PhysicsOptions | None = None, seabed: Seabed | None = None):
+                 physics: PhysicsOptions | None = None, seabed: Seabed | None = None,
+                 scenery=(), disturbance_fn=None):
+        """scenery: objects with ``add_to(mjcf_root)`` (obstacles); disturbance_fn(t) ->
+        (body wrench (N, 6), world force (N, 3)) for the vehicles in order, evaluated every step."""
         if not vehicles:
             raise ValueError("a world needs at least one vehicle")
         ids = [v.id for v in vehicles]
@@ -90,7 +93,8 @@ class World:
         self.environment = environment or Environment()
         self.physics_options = physics or PhysicsOptions()
         self.specs = list(vehicles)
-        self.mjcf_root, vehicle_roots = self._compose(seabed)
+        self.disturbance_fn = disturbance_fn
+        self.mjcf_root, vehicle_roots = self._compose(seabed, scenery)
         self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
                                                     self.mjcf_root.get_assets())
         self.data = mujoco.MjData(self.model)
@@ -115,7 +119,7 @@ class World:
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
 
     # -- composition --------------------------------------------------------------------------
-    def _compose(self, seabed: Seabed | None):
+    def _compose(self, seabed: Seabed | None, scenery=()):
         env, opt = self.environment, self.physics_options
         root = mjcf.RootElement(model="swarm_world")
         root.option.timestep = opt.timestep
@@ -136,6 +140,8 @@ class World:
         if seabed is not None:
             root.worldbody.add("geom", name="seabed", type="plane", size=[2000, 2000, 1],
                                pos=[0, 0, -seabed.depth], material="seabed")
+        for item in scenery:
+            item.add_to(root)
         vehicle_roots = []
         for spec in self.specs:
             vroot = models.load_model(spec.model)
@@ -219,10 +225,15 @@ class World:
         v_world, omega = vel[:, :3], vel[:, 3:]
         wrench = self.disturbance_body.copy()
         t = d.time
+        extra_world = self.disturbance_world
+        if self.disturbance_fn is not None:
+            body, world_force = self.disturbance_fn(t)
+            wrench += body
+            extra_world = extra_world + world_force
         for group in self.groups:
             i = group.index
             wrench[i] += group.wrench(d, t, pos[i], R[i], v_world[i], omega[i])
-        force_world = np.einsum("nij,nj->ni", R, wrench[:, :3]) + self.disturbance_world
+        force_world = np.einsum("nij,nj->ni", R, wrench[:, :3]) + extra_world
         d.qfrc_passive[self._dof[:, :3]] += force_world
         d.qfrc_passive[self._dof[:, 3:]] += wrench[:, 3:]
         if self.marine is not None:

@@ -1,0 +1,125 @@
+"""LOS guidance + PID speed/heading(/depth) for underactuated marine craft (the baselines).
+
+Guidance (Fossen 2021, Sec. 12.4, lookahead-based LOS for a moving target): with the target
+moving along chi_p = atan2(v_d), the along-track error e_x and cross-track error e_y of the
+target seen from the vehicle give
+
+    psi_d = chi_p + atan2(e_y, Delta)        u_d = |v_d| + k_x e_x   (clipped to [0, u_max])
+
+and a target at rest is approached along the line of sight (psi_d = atan2(e), u_d = k_x |e|),
+held within ``hold_radius``. Control (Fossen 2021, Sec. 15.x, PID with model feedforward):
+
+    X = d_u(u_d) u_d + m_u (k_u (u_d - u) + k_ui int)         (surge force, N)
+    N = m_r (k_psi wrap(psi_d - psi) - k_r r + k_psi_i int)   (yaw moment, N m)
+
+The AUV adds depth: pitch setpoint theta_d = -atan(k_z e_z) clipped (FLU: positive pitch is
+nose down) and a pitch PD, M = m_q (k_theta (theta_d - theta) - k_q q).
+Nominal model numbers are parameters: by default the 50 kg USV's and Prestero's REMUS.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.pid import PID
+from controllers.registry import Controller, Observation, Target, register, wrap
+
+
+class _LOSGuidance(Controller):
+    def reset(self) -> None:
+        p = self.p
+        self.speed_pid = PID(p["k_u"], p["k_ui"], 0.0, i_limit=p["i_limit_u"])
+        self.heading_pid = PID(p["k_psi"], p["k_psi_i"], 0.0, i_limit=p["i_limit_psi"])
+        self.heading_hold = None
+
+    def guidance(self, obs: Observation, target: Target | None) -> tuple[float, float, dict]:
+        """Desired speed (m/s) and heading (rad, ENU) toward the target."""
+        p = self.p
+        if self.heading_hold is None:
+            self.heading_hold = obs.heading
+        if target is None:
+            return 0.0, self.heading_hold, {}
+        e = (target.position - obs.position)[:2]
+        v_d = target.velocity[:2]
+        U_d = float(np.linalg.norm(v_d))
+        if U_d > p["min_path_speed"]:
+            chi = float(np.arctan2(v_d[1], v_d[0]))
+            t_hat = np.array([np.cos(chi), np.sin(chi)])
+            n_hat = np.array([-t_hat[1], t_hat[0]])
+            e_x, e_y = float(e @ t_hat), float(e @ n_hat)
+            psi_d = chi + float(np.arctan2(e_y, p["lookahead"]))
+            u_d = U_d + p["k_x"] * e_x
+        else:
+            dist = float(np.linalg.norm(e))
+            e_x, e_y = dist, 0.0
+            if dist > p["hold_radius"]:
+                psi_d = float(np.arctan2(e[1], e[0]))
+                self.heading_hold = psi_d
+                u_d = p["k_x"] * dist
+            else:
+                psi_d = target.heading if target.heading is not None else self.heading_hold
+                u_d = 0.0
+        u_d = float(np.clip(u_d, 0.0, p["u_max"]))
+        return u_d, psi_d, {"along_track_error": e_x, "cross_track_error": e_y}
+
+    def surge_heading(self, obs: Observation, u_d: float, psi_d: float) -> tuple[float, float]:
+        p = self.p
+        u, r = float(obs.vel_body[0]), float(obs.omega_body[2])
+        ff = p["surge_damping_lin"] * u_d + p["surge_damping_quad"] * u_d * abs(u_d)
+        X = ff + p["surge_mass"] * self.speed_pid(u_d - u, self.dt)
+        e_psi = wrap(psi_d - obs.heading)
+        N = p["yaw_inertia"] * (self.heading_pid(e_psi, self.dt) - p["k_r"] * r)
+        return float(np.clip(X, -p["max_force_x"], p["max_force_x"])), float(N)
+
+
+_COMMON = {
+    "lookahead": 8.0, "k_x": 0.2, "u_max": 2.0, "min_path_speed": 0.05, "hold_radius": 1.0,
+    "k_u": 1.0, "k_ui": 0.1, "i_limit_u": 5.0,
+    "k_psi": 1.5, "k_psi_i": 0.05, "i_limit_psi": 2.0, "k_r": 2.5,
+}
+
+
+@register("usv_los_pid")
+class USVLineOfSightPID(_LOSGuidance):
+    """Surge force + yaw moment for a two-propeller USV (``force_x``, ``torque_z``)."""
+
+    defaults = {**_COMMON,
+                "surge_mass": 55.0,  # m - X_udot (kg), 50 kg USV
+                "surge_damping_lin": 77.55, "surge_damping_quad": 0.0,  # -X_u (N s/m)
+                "yaw_inertia": 33.75,  # I_z - N_rdot (kg m^2)
+                "max_force_x": 240.0, "u_max": 2.5}
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        u_d, psi_d, g = self.guidance(obs, target)
+        X, N = self.surge_heading(obs, u_d, psi_d)
+        self.signals = {**g, "u_d": u_d, "psi_d": psi_d, "force_x": X, "torque_z": N,
+                        "heading_error": wrap(psi_d - obs.heading)}
+        return {"force_x": X, "torque_z": N}
+
+
+@register("auv_los_pid")
+class AUVLineOfSightPID(_LOSGuidance):
+    """Surge force, pitch and yaw moments for a torpedo AUV (``force_x``, ``torque_y``,
+    ``torque_z``), mapped by the vehicle onto propeller and fins."""
+
+    defaults = {**_COMMON,
+                "surge_mass": 31.4,  # m - X_udot (kg), Prestero
+                "surge_damping_lin": 0.0, "surge_damping_quad": 1.62,  # -X_u|u| (kg/m)
+                "yaw_inertia": 8.33, "pitch_inertia": 8.33,  # I - N_rdot, I - M_qdot (kg m^2)
+                "k_psi": 2.4, "k_r": 1.2,
+                "k_z": 0.15, "max_pitch_deg": 20.0, "k_theta": 2.4, "k_q": 1.2,
+                "max_force_x": 4.0, "u_max": 1.6, "lookahead": 10.0}
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        p = self.p
+        u_d, psi_d, g = self.guidance(obs, target)
+        X, N = self.surge_heading(obs, u_d, psi_d)
+        z_d = obs.position[2] if target is None else float(target.position[2])
+        e_z = z_d - float(obs.position[2])
+        theta_max = np.deg2rad(p["max_pitch_deg"])
+        theta_d = float(-np.clip(np.arctan(p["k_z"] * e_z), -theta_max, theta_max))
+        M = p["pitch_inertia"] * (p["k_theta"] * (theta_d - obs.rpy[1]) - p["k_q"] * obs.omega_body[1])
+        self.signals = {**g, "u_d": u_d, "psi_d": psi_d, "depth_error": -e_z, "theta_d": theta_d,
+                        "force_x": X, "torque_y": float(M), "torque_z": N,
+                        "heading_error": wrap(psi_d - obs.heading)}
+        return {"force_x": X, "torque_y": float(M), "torque_z": N}

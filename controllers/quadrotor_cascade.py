@@ -1,0 +1,81 @@
+"""Cascaded PID for a quadrotor: position -> acceleration -> thrust and attitude -> rates -> torques.
+
+Outer loop (Mellinger & Kumar 2011, eq. 6-8, small-angle form): a_cmd = a_ff + K_p e_p + K_d e_v
++ K_i int e_p, horizontal part clipped to the tilt limit; F = m (a_cmd + g e_z); the desired body
+z-axis is F/|F| and the thrust its projection on the current body z-axis. Attitude: P on the zyx
+angle errors gives rate setpoints; rate loop: PD on the body rates, torque = J (k (w_d - w)) +
+w x J w. Output: ``{"thrust": T, "torque": (tx, ty, tz)}`` (N, N m, body FLU), which the vehicle's
+mixer maps onto rotor speeds. Nominal mass and inertia are parameters (the plant's may differ).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.registry import Controller, Observation, Target, register, wrap
+
+
+@register("quadrotor_pid")
+class QuadrotorCascadePID(Controller):
+    defaults = {
+        "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
+        "kp_xy": 1.2, "kd_xy": 1.8, "ki_xy": 0.05, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
+        "max_tilt_deg": 30.0, "max_speed_error": 5.0,
+        "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
+        "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'
+    }
+
+    def reset(self) -> None:
+        self.i_pos = np.zeros(3)
+        self.yaw_hold = None
+
+    def step(self, t, obs: Observation, neighbours, target: Target | None) -> dict:
+        p = self.p
+        m, g = p["mass"], p["gravity"]
+        J = np.asarray(p["inertia"], float)
+        if target is None:
+            target = Target(position=obs.position.copy())
+        e_p = target.position - obs.position
+        e_v = np.clip(target.velocity - obs.velocity, -p["max_speed_error"], p["max_speed_error"])
+        self.i_pos = np.clip(self.i_pos + e_p * self.dt, -5.0, 5.0)
+        kp = np.array([p["kp_xy"], p["kp_xy"], p["kp_z"]])
+        kd = np.array([p["kd_xy"], p["kd_xy"], p["kd_z"]])
+        ki = np.array([p["ki_xy"], p["ki_xy"], p["ki_z"]])
+        a = target.acceleration + kp * e_p + kd * e_v + ki * self.i_pos
+        a_max = g * np.tan(np.deg2rad(p["max_tilt_deg"]))
+        horiz = np.linalg.norm(a[:2])
+        if horiz > a_max:
+            a[:2] *= a_max / horiz
+        F = m * (a + np.array([0.0, 0.0, g]))
+        F[2] = max(F[2], 0.2 * m * g)
+        # desired yaw
+        if self.yaw_hold is None:
+            self.yaw_hold = obs.heading
+        if target.heading is not None:
+            yaw_d = target.heading
+        elif p["yaw_mode"] == "reference" and np.linalg.norm(target.velocity[:2]) > 0.5:
+            yaw_d = float(np.arctan2(target.velocity[1], target.velocity[0]))
+        else:
+            yaw_d = self.yaw_hold
+        # desired roll and pitch from the thrust direction in the yaw-aligned frame:
+        # Rz(-yaw) z_b = [sin(th) cos(ph), -sin(ph), cos(th) cos(ph)]
+        c, s = np.cos(yaw_d), np.sin(yaw_d)
+        f = F / np.linalg.norm(F)
+        fx, fy = c * f[0] + s * f[1], -s * f[0] + c * f[1]
+        roll_d = float(np.arcsin(np.clip(-fy, -1, 1)))
+        pitch_d = float(np.arctan2(fx, f[2]))
+        roll, pitch, yaw = obs.rpy
+        cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+        z_body = np.array([np.cos(yaw) * sp * cr + np.sin(yaw) * sr,
+                           np.sin(yaw) * sp * cr - np.cos(yaw) * sr, cp * cr])
+        thrust = float(F @ z_body)
+        att_err = np.array([roll_d - roll, pitch_d - pitch, wrap(yaw_d - yaw)])
+        rate_d = np.clip(np.asarray(p["k_att"]) * att_err, -np.asarray(p["max_rate"]),
+                         np.asarray(p["max_rate"]))
+        w = obs.omega_body
+        torque = J * (np.asarray(p["k_rate"]) * (rate_d - w)) + np.cross(w, J * w)
+        self.signals = {"pos_error": float(np.linalg.norm(e_p)), "thrust": thrust,
+                        "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
+                        "torque_x": float(torque[0]), "torque_y": float(torque[1]),
+                        "torque_z": float(torque[2])}
+        return {"thrust": max(thrust, 0.0), "torque": tuple(float(x) for x in torque)}

@@ -1,0 +1,58 @@
+"""External disturbance wrenches for all vehicles at once, evaluated inside the physics step.
+
+constant: F; sinusoidal: F sin(2 pi t / period + phase); random: piecewise constant over
+``interval`` s, each interval's sample drawn from a generator seeded by (scenario seed, index of
+the disturbance, index of the interval), so any evaluation order (RK4 sub-steps included) gives
+the same forces. Uniform in [-F, F] per component, or normal with standard deviation F.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class Disturbances:
+    def __init__(self, configs, ids: list[str], seed: int):
+        self.n = len(ids)
+        self.items = []
+        for k, c in enumerate(configs):
+            mask = np.array([c.vehicles == "all" or vid in c.vehicles for vid in ids], float)
+            self.items.append((k, c, mask[:, None], np.array([*c.force, *c.torque], float)))
+        self.seed = seed
+        self._cache: dict = {}
+
+    def __bool__(self) -> bool:
+        return bool(self.items)
+
+    def _random(self, k, c, idx):
+        key = (k, idx)
+        if key not in self._cache:
+            rng = np.random.default_rng([self.seed, k, idx])
+            shape = (self.n, 6)
+            draw = rng.uniform(-1, 1, shape) if c.distribution == "uniform" else rng.normal(0, 1, shape)
+            if len(self._cache) > 4096:
+                self._cache.clear()
+            self._cache[key] = draw
+        return self._cache[key]
+
+    def __call__(self, t: float):
+        """(body wrench (N, 6) in N and N m, world force (N, 3) in N) at time t."""
+        body = np.zeros((self.n, 6))
+        world = np.zeros((self.n, 3))
+        for k, c, mask, amp in self.items:
+            if t < c.start or (c.end is not None and t > c.end):
+                continue
+            if c.type == "constant":
+                w = np.broadcast_to(amp, (self.n, 6))
+            elif c.type == "sinusoidal":
+                w = np.broadcast_to(amp * np.sin(2 * np.pi * t / c.period + np.deg2rad(c.phase_deg)),
+                                    (self.n, 6))
+            else:
+                w = amp * self._random(k, c, int((t - c.start) // c.interval))
+            w = w * mask
+            if c.frame == "world":
+                world += w[:, :3]
+                body[:, 3:] += w[:, 3:]
+            else:
+                body += w
+        return body, world

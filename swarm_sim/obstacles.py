@@ -1,0 +1,175 @@
+"""Obstacles: MuJoCo geoms for collisions and rays, distance functions for clearance metrics,
+and meshes for the recording. Distances are to the obstacle's surface (m, negative inside)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from dm_control import mjcf
+
+
+class Obstacle:
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.name = cfg.name
+        self.detection_radius = cfg.detection_radius
+        self.safety_radius = cfg.safety_radius
+
+    def add_to(self, root) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def distance(self, points: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def mesh(self) -> trimesh.Trimesh:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _geom(self, root, **kw):
+        root.worldbody.add("geom", name=f"obstacle/{self.name}", rgba=[0.55, 0.45, 0.35, 1.0],
+                           contype=1, conaffinity=1, **kw)
+
+
+class Sphere(Obstacle):
+    def add_to(self, root):
+        self._geom(root, type="sphere", pos=self.cfg.pos, size=[self.cfg.radius])
+
+    def distance(self, p):
+        return np.linalg.norm(p - np.asarray(self.cfg.pos), axis=1) - self.cfg.radius
+
+    def mesh(self):
+        m = trimesh.creation.icosphere(3, radius=self.cfg.radius)
+        m.apply_translation(self.cfg.pos)
+        return m
+
+
+class Cylinder(Obstacle):
+    def add_to(self, root):
+        c = self.cfg
+        self._geom(root, type="cylinder", pos=[c.pos[0], c.pos[1], c.pos[2] + c.height / 2],
+                   size=[c.radius, c.height / 2])
+
+    def distance(self, p):
+        c = self.cfg
+        dr = np.linalg.norm(p[:, :2] - np.asarray(c.pos[:2]), axis=1) - c.radius
+        dz = np.maximum(c.pos[2] - p[:, 2], p[:, 2] - (c.pos[2] + c.height))
+        outside = np.hypot(np.maximum(dr, 0), np.maximum(dz, 0))
+        return outside + np.minimum(np.maximum(dr, dz), 0)
+
+    def mesh(self):
+        c = self.cfg
+        m = trimesh.creation.cylinder(radius=c.radius, height=c.height, sections=32)
+        m.apply_translation([c.pos[0], c.pos[1], c.pos[2] + c.height / 2])
+        return m
+
+
+class Box(Obstacle):
+    def add_to(self, root):
+        c = self.cfg
+        self._geom(root, type="box", pos=c.pos, size=np.asarray(c.size) / 2,
+                   euler=[0, 0, np.deg2rad(c.yaw_deg)])
+
+    def distance(self, p):
+        c = self.cfg
+        yaw = np.deg2rad(c.yaw_deg)
+        R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
+        q = np.abs((p - np.asarray(c.pos)) @ R) - np.asarray(c.size) / 2
+        return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
+
+    def mesh(self):
+        c = self.cfg
+        m = trimesh.creation.box(extents=c.size)
+        m.apply_transform(trimesh.transformations.rotation_matrix(np.deg2rad(c.yaw_deg), [0, 0, 1]))
+        m.apply_translation(c.pos)
+        return m
+
+
+class _MeshBased(Obstacle):
+    """Distance by closest point on the mesh surface (trimesh), negative inside."""
+
+    def _world_mesh(self) -> trimesh.Trimesh:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def mesh(self):
+        if not hasattr(self, "_mesh"):
+            self._mesh = self._world_mesh()
+            self._query = trimesh.proximity.ProximityQuery(self._mesh)
+        return self._mesh
+
+    def distance(self, p):
+        self.mesh()
+        _, dist, _ = self._query.on_surface(p)
+        return np.where(self._inside(p), -dist, dist)
+
+    def _inside(self, p):
+        return self._mesh.contains(p) if self._mesh.is_watertight else np.zeros(len(p), bool)
+
+    def add_to(self, root):
+        m = self.mesh()
+        name = f"obstacle_{self.name}"
+        root.asset.add("mesh", name=name, file=mjcf.Asset(contents=m.export(file_type="stl"),
+                                                          extension=".stl"))
+        self._geom(root, type="mesh", mesh=name)
+
+
+class MeshFile(_MeshBased):
+    def __init__(self, cfg, base_dir: Path):
+        super().__init__(cfg)
+        self.path = (base_dir / cfg.file).resolve()
+
+    def _world_mesh(self):
+        m = trimesh.load_mesh(self.path)
+        m.apply_scale(self.cfg.scale)
+        m.apply_translation(self.cfg.pos)
+        return m
+
+
+class Seamount(_MeshBased):
+    """A cosine bump on a flat seabed patch: z = -base_depth + h (1 + cos(pi r / R)) / 2."""
+
+    def height_at(self, x, y):
+        c = self.cfg
+        r = np.hypot(np.asarray(x) - c.center[0], np.asarray(y) - c.center[1])
+        bump = 0.5 * c.height * (1 + np.cos(np.pi * np.minimum(r / c.radius, 1.0)))
+        return -c.base_depth + bump
+
+    def _world_mesh(self):
+        c = self.cfg
+        half = c.extent or 1.5 * c.radius
+        n = c.resolution
+        xs = np.linspace(c.center[0] - half, c.center[0] + half, n)
+        ys = np.linspace(c.center[1] - half, c.center[1] + half, n)
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        top = np.column_stack([X.ravel(), Y.ravel(), self.height_at(X, Y).ravel()])
+        bottom = top.copy()
+        bottom[:, 2] = -c.base_depth - 5.0
+        verts = np.vstack([top, bottom])
+        idx = np.arange(n * n).reshape(n, n)
+        a, b, cc, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+        faces = [np.column_stack([a, b, cc]), np.column_stack([a, cc, d])]
+        off = n * n
+        faces += [np.column_stack([a + off, cc + off, b + off]), np.column_stack([a + off, d + off, cc + off])]
+        # side walls
+        for edge in (idx[0, :], idx[:, -1], idx[-1, ::-1], idx[::-1, 0]):
+            e0, e1 = edge[:-1], edge[1:]
+            faces += [np.column_stack([e0, e0 + off, e1]), np.column_stack([e1, e0 + off, e1 + off])]
+        m = trimesh.Trimesh(verts, np.vstack(faces), process=True)
+        trimesh.repair.fix_normals(m)
+        return m
+
+    def distance(self, p):
+        # above the terrain: distance to the surface; below it: negative vertical depth
+        d = super().distance(p)
+        below = p[:, 2] < self.height_at(p[:, 0], p[:, 1])
+        return np.where(below, -np.abs(d), np.abs(d))
+
+    def _inside(self, p):
+        return np.zeros(len(p), bool)
+
+
+def make_obstacle(cfg, base_dir: Path) -> Obstacle:
+    kinds = {"sphere": Sphere, "cylinder": Cylinder, "box": Box, "seamount": Seamount}
+    if cfg.type == "mesh":
+        return MeshFile(cfg, base_dir)
+    return kinds[cfg.type](cfg)

@@ -1,0 +1,110 @@
+"""Reference trajectories: position, velocity and heading of a path at time t (world ENU, SI)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.registry import Target
+from swarm_sim.expressions import Expression
+
+
+class LinePath:
+    def __init__(self, cfg):
+        h = np.deg2rad(cfg.heading_deg)
+        self.p0 = np.asarray(cfg.start, float)
+        self.v = np.array([cfg.speed * np.cos(h), cfg.speed * np.sin(h), cfg.climb_rate])
+        self.heading = float(h)
+
+    def __call__(self, t: float) -> Target:
+        return Target(self.p0 + self.v * t, self.v.copy(), self.heading)
+
+
+class CirclePath:
+    def __init__(self, cfg):
+        self.c = np.asarray(cfg.center, float)
+        self.r = cfg.radius
+        self.w = (-1 if cfg.clockwise else 1) * cfg.speed / cfg.radius
+        self.a0 = np.deg2rad(cfg.phase_deg)
+
+    def __call__(self, t: float) -> Target:
+        a = self.a0 + self.w * t
+        p = self.c + self.r * np.array([np.cos(a), np.sin(a), 0.0])
+        v = self.r * self.w * np.array([-np.sin(a), np.cos(a), 0.0])
+        acc = -self.r * self.w**2 * np.array([np.cos(a), np.sin(a), 0.0])
+        return Target(p, v, float(np.arctan2(v[1], v[0])), acc)
+
+
+class WaypointPath:
+    """Constant speed along straight legs; holds at the last point unless ``loop``."""
+
+    def __init__(self, cfg):
+        pts = np.asarray(cfg.points, float)
+        if cfg.loop:
+            pts = np.vstack([pts, pts[:1]])
+        self.pts = pts
+        seg = np.diff(pts, axis=0)
+        self.len = np.linalg.norm(seg, axis=1)
+        self.cum = np.concatenate([[0.0], np.cumsum(self.len)])
+        self.speed, self.loop = cfg.speed, cfg.loop
+
+    def __call__(self, t: float) -> Target:
+        s = self.speed * t
+        if self.loop:
+            s = s % self.cum[-1]
+        if s >= self.cum[-1]:
+            d = self.pts[-1] - self.pts[-2]
+            return Target(self.pts[-1].copy(), np.zeros(3), float(np.arctan2(d[1], d[0])))
+        k = int(np.searchsorted(self.cum, s, side="right") - 1)
+        k = min(max(k, 0), len(self.len) - 1)
+        u = (self.pts[k + 1] - self.pts[k]) / max(self.len[k], 1e-12)
+        p = self.pts[k] + u * (s - self.cum[k])
+        return Target(p, u * self.speed, float(np.arctan2(u[1], u[0])))
+
+
+class ExpressionPath:
+    """x(t), y(t), z(t) as safe expressions; velocity by a central difference (1 ms)."""
+
+    def __init__(self, cfg):
+        self.f = [Expression(cfg.x), Expression(cfg.y), Expression(cfg.z)]
+
+    def pos(self, t):
+        return np.array([f(t) for f in self.f])
+
+    def __call__(self, t: float) -> Target:
+        h = 1e-3
+        p = self.pos(t)
+        v = (self.pos(t + h) - self.pos(max(t - h, 0.0))) / (h + min(t, h))
+        heading = float(np.arctan2(v[1], v[0])) if np.linalg.norm(v[:2]) > 1e-6 else None
+        return Target(p, v, heading)
+
+
+PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath,
+         "expression": ExpressionPath}
+
+
+def make_path(cfg):
+    return PATHS[cfg.type](cfg)
+
+
+class Formation:
+    """Slots relative to the leader: slot_i = p_l + R(psi_l) d_i(t) ('leader_heading') or
+    p_l + d_i(t) ('world'), velocity by differentiating the offset in time."""
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.leader = cfg.leader
+        self.offsets = {vid: [Expression(c) for c in off] for vid, off in cfg.offsets.items()}
+
+    def offset(self, vid: str, t: float) -> np.ndarray:
+        return np.array([f(t) for f in self.offsets[vid]])
+
+    def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:
+        d = self.offset(vid, t)
+        h = 1e-3
+        dd = (self.offset(vid, t + h) - d) / h
+        if self.cfg.frame == "leader_heading":
+            c, s = np.cos(leader_heading), np.sin(leader_heading)
+            R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            d, dd = R @ d, R @ dd
+        return Target(np.asarray(leader_pos, float) + d, np.asarray(leader_vel, float) + dd,
+                      None)

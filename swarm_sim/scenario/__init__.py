@@ -1,0 +1,97 @@
+"""Scenario files: YAML validated into :class:`Scenario`, with errors that name the file, the key
+path and what was expected."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+from pydantic import ValidationError
+
+from swarm_sim.scenario.schema import Scenario
+
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
+
+
+class ScenarioError(ValueError):
+    """Invalid scenario input: ``file: key.path: message``."""
+
+    def __init__(self, file: str, path: str, message: str):
+        self.file, self.path, self.message = file, path, message
+        where = f"{file}: {path}" if path else file
+        super().__init__(f"{where}: {message}")
+
+
+def _key_path(loc) -> str:
+    parts = []
+    for p in loc:
+        # pydantic adds the discriminator's tag ('sphere', 'line' ...) into union locations
+        if isinstance(p, str) and parts and p in _UNION_TAGS:
+            continue
+        parts.append(str(p))
+    return ".".join(parts)
+
+
+_UNION_TAGS = {"line", "circle", "waypoints", "expression", "sphere", "cylinder", "box", "mesh",
+               "seamount"}
+
+
+def _describe(err: dict) -> str:
+    kind, msg = err["type"], err["msg"]
+    if kind == "extra_forbidden":
+        return "unknown key"
+    if kind == "missing":
+        return "required key is missing"
+    if kind == "union_tag_invalid":
+        return f"unknown type; {msg.split('expected tags: ')[-1] if 'expected tags' in msg else msg}"
+    value = err.get("input")
+    shown = repr(value) if not isinstance(value, (dict, list)) else type(value).__name__
+    return f"{msg.removeprefix('Value error, ')} (got {shown})"
+
+
+def parse_scenario(data, file: str = "<scenario>") -> Scenario:
+    """Validate a mapping (already parsed YAML) into a Scenario."""
+    if not isinstance(data, dict):
+        raise ScenarioError(file, "", "expected a mapping of scenario keys at the top level")
+    try:
+        scenario = Scenario.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise ScenarioError(file, _key_path(err["loc"]), _describe(err)) from None
+    _check_names(scenario, file)
+    return scenario
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ScenarioError(str(path), "", f"cannot read the file ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark else ""
+        raise ScenarioError(str(path), where, f"not valid YAML: {getattr(exc, 'problem', exc)}") \
+            from None
+    return parse_scenario(data, str(path))
+
+
+def _check_names(scenario: Scenario, file: str) -> None:
+    """Names that the schema alone cannot know: models and controller types."""
+    from controllers import registry
+    from swarm_sim import models
+
+    available = models.available_models()
+    for vid, v in scenario.vehicles.items():
+        if v.model not in available:
+            raise ScenarioError(file, f"vehicles.{vid}.model",
+                                f"unknown model {v.model!r}; expected one of {', '.join(available)}")
+        if v.controller is not None and v.controller.type not in registry.CONTROLLERS:
+            raise ScenarioError(file, f"vehicles.{vid}.controller.type",
+                                f"unknown controller {v.controller.type!r}; expected one of "
+                                f"{', '.join(sorted(registry.CONTROLLERS))}")
+        if "/" in vid or not vid.replace("_", "").replace("-", "").isalnum():
+            raise ScenarioError(file, f"vehicles.{vid}", "a vehicle id uses letters, digits, '_' or '-'")

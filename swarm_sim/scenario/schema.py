@@ -1,0 +1,331 @@
+"""The scenario schema: typed, with defaults; unknown keys are errors.
+
+Units: SI; angles in radians except keys ending in ``_deg``. World frame ENU (z up, water at 0).
+Vehicles are a mapping ``id -> vehicle``; that id is the MJCF prefix, the rerun path and the
+summary key.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from swarm_sim.expressions import Expression, ExpressionError
+
+Vec3 = tuple[float, float, float]
+Scalar = float | str  # a number or a safe expression of t
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _check_expression(value):
+    if isinstance(value, str):
+        try:
+            Expression(value)
+        except ExpressionError as exc:
+            raise ValueError(str(exc)) from None
+    return value
+
+
+class PhysicsConfig(Strict):
+    timestep: float = Field(0.002, gt=0, le=0.05, description="s")
+    integrator: Literal["euler", "implicitfast", "implicit", "rk4"] = "implicitfast"
+
+
+class CurrentConfig(Strict):
+    velocity: Vec3 = (0.0, 0.0, 0.0)
+    depths: list[float] | None = None  # m, positive down, increasing
+    velocities: list[Vec3] | None = None
+
+    @model_validator(mode="after")
+    def _table(self):
+        if (self.depths is None) != (self.velocities is None):
+            raise ValueError("give both 'depths' and 'velocities', or neither")
+        if self.depths is not None:
+            if len(self.depths) != len(self.velocities) or len(self.depths) < 2:
+                raise ValueError("'depths' and 'velocities' need the same length, at least 2")
+            if any(b <= a for a, b in zip(self.depths, self.depths[1:])):
+                raise ValueError("'depths' must increase")
+        return self
+
+
+class WindConfig(Strict):
+    velocity: Vec3 = (0.0, 0.0, 0.0)
+    gust_amplitude: Vec3 = (0.0, 0.0, 0.0)  # m/s, sinusoidal gust on top of the mean
+    gust_period: float = Field(10.0, gt=0)  # s
+
+
+class EnvironmentConfig(Strict):
+    water_density: float = Field(1025.0, gt=0)
+    air_density: float = Field(1.225, gt=0)
+    gravity: float = Field(9.81, gt=0)
+    current: CurrentConfig = CurrentConfig()
+    wind: WindConfig = WindConfig()
+    seabed_depth: float | None = Field(None, gt=0)  # m; a flat seabed plane
+
+
+class InitialState(Strict):
+    pos: tuple[float, float, float | None] = (0.0, 0.0, 0.0)  # z: null floats a surface vessel
+    rpy_deg: Vec3 = (0.0, 0.0, 0.0)
+    vel_body: Vec3 = (0.0, 0.0, 0.0)
+    omega_body: Vec3 = (0.0, 0.0, 0.0)
+
+
+class ControllerConfig(Strict):
+    type: str
+    rate: float = Field(50.0, gt=0, description="Hz")
+    params: dict[str, Any] = {}
+
+
+class SensorConfig(Strict):
+    """True state plus Gaussian noise (standard deviations) and constant biases."""
+
+    position_noise: float = Field(0.0, ge=0)  # m
+    velocity_noise: float = Field(0.0, ge=0)  # m/s
+    attitude_noise_deg: float = Field(0.0, ge=0)
+    rate_noise: float = Field(0.0, ge=0)  # rad/s
+    position_bias: Vec3 = (0.0, 0.0, 0.0)
+    heading_bias_deg: float = 0.0
+
+
+class LineReference(Strict):
+    type: Literal["line"]
+    start: Vec3
+    heading_deg: float = 0.0  # ENU: 0 = east, 90 = north
+    speed: float = Field(..., ge=0)
+    climb_rate: float = 0.0  # m/s
+
+
+class CircleReference(Strict):
+    type: Literal["circle"]
+    center: Vec3
+    radius: float = Field(..., gt=0)
+    speed: float = Field(..., ge=0)
+    phase_deg: float = 0.0  # start angle about the centre
+    clockwise: bool = False
+
+
+class WaypointsReference(Strict):
+    type: Literal["waypoints"]
+    points: list[Vec3] = Field(..., min_length=2)
+    speed: float = Field(..., gt=0)
+    loop: bool = False
+
+
+class ExpressionReference(Strict):
+    type: Literal["expression"]
+    x: Scalar
+    y: Scalar
+    z: Scalar = 0.0
+
+    _x = field_validator("x", "y", "z")(_check_expression)
+
+
+Reference = Annotated[LineReference | CircleReference | WaypointsReference | ExpressionReference,
+                      Field(discriminator="type")]
+
+
+class VehicleConfig(Strict):
+    model: str
+    initial: InitialState = InitialState()
+    keyframe: str | None = None
+    overrides: dict[str, float | list[float]] = {}
+    controller: ControllerConfig | None = None
+    sensors: SensorConfig = SensorConfig()
+    reference: Reference | None = None  # this vehicle's own path (the leader uses the top level)
+    radius: float = Field(1.0, gt=0)  # m: size for separation and clearance metrics
+
+
+class FormationConfig(Strict):
+    leader: str
+    frame: Literal["leader_heading", "world"] = "leader_heading"
+    # where a follower's slot comes from: the leader's state as heard over the comms graph, or
+    # the leader's reference path (a 'virtual leader')
+    source: Literal["state", "reference"] = "state"
+    offsets: dict[str, tuple[Scalar, Scalar, Scalar]]  # m, in the formation frame
+
+    @field_validator("offsets")
+    @classmethod
+    def _offsets(cls, v):
+        for vid, off in v.items():
+            for c in off:
+                try:
+                    _check_expression(c)
+                except ValueError as exc:
+                    raise ValueError(f"offset of {vid!r}: {exc}") from None
+        return v
+
+
+class _ObstacleBase(Strict):
+    name: str
+    detection_radius: float = Field(0.0, ge=0)  # m from the surface: an encounter is logged
+    safety_radius: float = Field(0.0, ge=0)  # m from the surface: a safety event is logged
+
+
+class SphereObstacle(_ObstacleBase):
+    type: Literal["sphere"]
+    pos: Vec3
+    radius: float = Field(..., gt=0)
+
+
+class CylinderObstacle(_ObstacleBase):
+    type: Literal["cylinder"]
+    pos: Vec3  # centre of the base
+    radius: float = Field(..., gt=0)
+    height: float = Field(..., gt=0)  # vertical
+
+
+class BoxObstacle(_ObstacleBase):
+    type: Literal["box"]
+    pos: Vec3  # centre
+    size: Vec3  # full edge lengths, m
+    yaw_deg: float = 0.0
+
+
+class MeshObstacle(_ObstacleBase):
+    type: Literal["mesh"]
+    file: str  # relative to the scenario file
+    pos: Vec3 = (0.0, 0.0, 0.0)
+    scale: float = Field(1.0, gt=0)
+
+
+class SeamountObstacle(_ObstacleBase):
+    """A bump on a flat seabed: h(r) = height (1 + cos(pi r / radius)) / 2 for r < radius."""
+
+    type: Literal["seamount"]
+    center: tuple[float, float]
+    height: float = Field(..., gt=0)  # m above the seabed
+    radius: float = Field(..., gt=0)  # m, base radius
+    base_depth: float = Field(..., gt=0)  # m, seabed depth below the surface
+    extent: float | None = Field(None, gt=0)  # half-width of the modelled seabed patch, m
+    resolution: int = Field(48, ge=8, le=256)
+
+
+Obstacle = Annotated[SphereObstacle | CylinderObstacle | BoxObstacle | MeshObstacle | SeamountObstacle,
+                     Field(discriminator="type")]
+
+
+class CommunicationConfig(Strict):
+    """Who hears whom. Named topologies are symmetric unless ``directed``; ``edges`` are
+    [sender, receiver] pairs."""
+
+    topology: Literal["complete", "star", "chain", "ring", "edges"] = "complete"
+    hub: str | None = None  # star centre (default: the formation leader)
+    order: list[str] | None = None  # chain/ring order (default: vehicles in file order)
+    edges: list[tuple[str, str]] | None = None
+    directed: bool = False  # named topologies: only hub->others / along the order
+    delay: float = Field(0.0, ge=0)  # s
+    loss: float = Field(0.0, ge=0, le=1)  # probability a message is dropped
+
+    @model_validator(mode="after")
+    def _edges(self):
+        if self.topology == "edges" and not self.edges:
+            raise ValueError("topology 'edges' needs a list of [sender, receiver] edges")
+        return self
+
+
+class DisturbanceConfig(Strict):
+    """An external wrench: constant, sinusoidal (amplitude x sin(2 pi t / period + phase)) or
+    random (piecewise constant, resampled every ``interval`` s from the scenario seed, uniform in
+    [-a, a] or normal with standard deviation a)."""
+
+    type: Literal["constant", "sinusoidal", "random"]
+    vehicles: list[str] | Literal["all"] = "all"
+    frame: Literal["body", "world"] = "body"
+    force: Vec3 = (0.0, 0.0, 0.0)  # N (amplitude / scale)
+    torque: Vec3 = (0.0, 0.0, 0.0)  # N m (body frame even when frame = world)
+    period: float = Field(10.0, gt=0)  # s
+    phase_deg: float = 0.0
+    interval: float = Field(1.0, gt=0)  # s
+    distribution: Literal["uniform", "normal"] = "uniform"
+    start: float = Field(0.0, ge=0)
+    end: float | None = None
+
+
+class RecordingConfig(Strict):
+    enabled: bool = True
+    path: str = "recording.rrd"  # relative to the run folder
+    rate: float = Field(20.0, gt=0)  # Hz, samples of poses, signals and metrics
+    chunk_seconds: float = Field(10.0, gt=0)  # sim seconds buffered between flushes
+
+
+class CheckConfig(Strict):
+    """A pass criterion: ``statistic`` of ``metric`` over ``vehicles`` after ``after`` s, compared
+    with ``below`` and/or ``above``."""
+
+    name: str | None = None
+    metric: Literal["formation_error", "tracking_error", "separation", "obstacle_clearance",
+                    "speed", "depth", "altitude"]
+    vehicles: list[str] | Literal["all", "followers", "leader"] = "all"
+    obstacle: str | None = None  # obstacle_clearance: one obstacle (default: all)
+    after: float = Field(0.0, ge=0)
+    statistic: Literal["max", "min", "mean", "rms", "final"] = "max"
+    below: float | None = None
+    above: float | None = None
+
+    @model_validator(mode="after")
+    def _bound(self):
+        if self.below is None and self.above is None:
+            raise ValueError("a check needs 'below' or 'above'")
+        return self
+
+
+class Scenario(Strict):
+    name: str
+    description: str = ""
+    seed: int = 0
+    duration: float = Field(..., gt=0)  # s
+    physics: PhysicsConfig = PhysicsConfig()
+    environment: EnvironmentConfig = EnvironmentConfig()
+    vehicles: dict[str, VehicleConfig] = Field(..., min_length=1)
+    formation: FormationConfig | None = None
+    reference: Reference | None = None  # the leader's path
+    obstacles: list[Obstacle] = []
+    communication: CommunicationConfig = CommunicationConfig()
+    disturbances: list[DisturbanceConfig] = []
+    recording: RecordingConfig = RecordingConfig()
+    checks: list[CheckConfig] = []
+
+    @model_validator(mode="after")
+    def _cross_references(self):
+        ids = set(self.vehicles)
+
+        def known(vid, where):
+            if vid not in ids:
+                raise ValueError(f"{where}: no vehicle {vid!r} (vehicles: {', '.join(self.vehicles)})")
+
+        if self.formation is not None:
+            known(self.formation.leader, "formation.leader")
+            for vid in self.formation.offsets:
+                known(vid, f"formation.offsets.{vid}")
+            if self.formation.leader in self.formation.offsets:
+                raise ValueError("formation.offsets: the leader has no slot")
+            if self.formation.source == "reference" and self.reference is None:
+                raise ValueError("formation.source 'reference' needs a top-level 'reference'")
+        c = self.communication
+        for vid in [c.hub] if c.hub else []:
+            known(vid, "communication.hub")
+        for vid in c.order or []:
+            known(vid, "communication.order")
+        for k, (a, b) in enumerate(c.edges or []):
+            known(a, f"communication.edges.{k}")
+            known(b, f"communication.edges.{k}")
+        for k, dcfg in enumerate(self.disturbances):
+            if dcfg.vehicles != "all":
+                for vid in dcfg.vehicles:
+                    known(vid, f"disturbances.{k}.vehicles")
+        names = [o.name for o in self.obstacles]
+        if len(set(names)) != len(names):
+            raise ValueError("obstacles: names must be unique")
+        for k, chk in enumerate(self.checks):
+            if isinstance(chk.vehicles, list):
+                for vid in chk.vehicles:
+                    known(vid, f"checks.{k}.vehicles")
+            if chk.metric == "formation_error" and self.formation is None:
+                raise ValueError(f"checks.{k}: formation_error needs a 'formation'")
+            if chk.obstacle is not None and chk.obstacle not in names:
+                raise ValueError(f"checks.{k}.obstacle: no obstacle {chk.obstacle!r}")
+        return self

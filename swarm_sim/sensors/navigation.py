@@ -1,0 +1,41 @@
+"""A navigation sensor: true state plus Gaussian noise and constant biases.
+
+Position (m), velocity (m/s), attitude (deg in the config, rad here) and body rates (rad/s) each
+get independent zero-mean Gaussian noise of the configured standard deviation, drawn from the
+run's random generator; position and heading get constant biases.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.registry import Observation
+
+
+class NavigationSensor:
+    def __init__(self, config, rng: np.random.Generator):
+        self.cfg = config
+        self.rng = rng
+        self.bias = np.asarray(config.position_bias, float)
+        self.heading_bias = np.deg2rad(config.heading_bias_deg)
+        self.att_noise = np.deg2rad(config.attitude_noise_deg)
+
+    def observe(self, state) -> Observation:
+        c, rng = self.cfg, self.rng
+        pos = state.position + self.bias
+        vel = state.vel_world.copy()
+        rpy = state.rpy.copy()
+        rpy[2] += self.heading_bias
+        w = state.omega_body.copy()
+        if c.position_noise:
+            pos = pos + rng.normal(0.0, c.position_noise, 3)
+        if c.velocity_noise:
+            vel = vel + rng.normal(0.0, c.velocity_noise, 3)
+        if self.att_noise:
+            rpy = rpy + rng.normal(0.0, self.att_noise, 3)
+        if c.rate_noise:
+            w = w + rng.normal(0.0, c.rate_noise, 3)
+        rpy[2] = np.pi - np.mod(np.pi - rpy[2], 2 * np.pi)
+        vel_body = state.rotation.T @ vel  # the vehicle's own frame: rotation from its AHRS
+        return Observation(t=state.time, position=pos, velocity=vel, rpy=rpy, vel_body=vel_body,
+                           omega_body=w)
