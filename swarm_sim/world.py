@@ -95,6 +95,7 @@ class World:
         self.specs = list(vehicles)
         self.disturbance_fn = disturbance_fn
         self.mjcf_root, vehicle_roots = self._compose(seabed, scenery)
+        self.vehicle_roots = dict(zip((v.id for v in self.specs), vehicle_roots))
         self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
                                                     self.mjcf_root.get_assets())
         self.data = mujoco.MjData(self.model)

@@ -146,6 +146,7 @@ class FormationConfig(Strict):
     # the leader's reference path (a 'virtual leader')
     source: Literal["state", "reference"] = "state"
     offsets: dict[str, tuple[Scalar, Scalar, Scalar]]  # m, in the formation frame
+    tolerance: float = Field(1.0, gt=0)  # m: a follower has converged once it stays this close
 
     @field_validator("offsets")
     @classmethod
