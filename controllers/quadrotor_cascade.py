@@ -19,7 +19,7 @@ from controllers.registry import Controller, Observation, Target, register, wrap
 class QuadrotorCascadePID(Controller):
     defaults = {
         "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
-        "kp_xy": 1.2, "kd_xy": 1.8, "ki_xy": 0.05, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
+        "kp_xy": 2.5, "kd_xy": 3.0, "ki_xy": 0.5, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
         "max_tilt_deg": 30.0, "max_speed_error": 5.0,
         "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
         "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'

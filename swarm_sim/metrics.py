@@ -23,9 +23,12 @@ def convergence_time(t: np.ndarray, err: np.ndarray, tol: float) -> float | None
     return float(t[0] if idx.size == 0 else t[idx[-1] + 1])
 
 
-def statistic(t: np.ndarray, x: np.ndarray, after: float, kind: str) -> float:
-    """max, min, mean, rms or final of x over t >= after (NaN samples ignored)."""
+def statistic(t: np.ndarray, x: np.ndarray, after: float, kind: str,
+              before: float | None = None) -> float:
+    """max, min, mean, rms or final of x over after <= t <= before (NaN samples ignored)."""
     sel = (t >= after - 1e-9) & np.isfinite(x)
+    if before is not None:
+        sel &= t <= before + 1e-9
     if not sel.any():
         return float("nan")
     v = x[sel]

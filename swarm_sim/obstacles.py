@@ -27,7 +27,7 @@ class Obstacle:
         raise NotImplementedError
 
     def _geom(self, root, **kw):
-        root.worldbody.add("geom", name=f"obstacle/{self.name}", rgba=[0.55, 0.45, 0.35, 1.0],
+        root.worldbody.add("geom", name=f"obstacle_{self.name}", rgba=[0.55, 0.45, 0.35, 1.0],
                            contype=1, conaffinity=1, **kw)
 
 
@@ -86,7 +86,11 @@ class Box(Obstacle):
 
 
 class _MeshBased(Obstacle):
-    """Distance by closest point on the mesh surface (trimesh), negative inside."""
+    """Distance to a mesh surface, from a k-d tree (scipy) over points sampled on the surface
+    with spacing ``h`` (at most 200 000 samples): accurate to about h/2; the sign (negative
+    inside) from the nearest sample's face normal."""
+
+    MAX_SAMPLES = 200_000
 
     def _world_mesh(self) -> trimesh.Trimesh:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -94,16 +98,26 @@ class _MeshBased(Obstacle):
     def mesh(self):
         if not hasattr(self, "_mesh"):
             self._mesh = self._world_mesh()
-            self._query = trimesh.proximity.ProximityQuery(self._mesh)
         return self._mesh
 
-    def distance(self, p):
-        self.mesh()
-        _, dist, _ = self._query.on_surface(p)
-        return np.where(self._inside(p), -dist, dist)
+    def _tree(self):
+        if not hasattr(self, "_kd"):
+            from scipy.spatial import cKDTree
 
-    def _inside(self, p):
-        return self._mesh.contains(p) if self._mesh.is_watertight else np.zeros(len(p), bool)
+            m = self.mesh()
+            count = int(min(self.MAX_SAMPLES, max(2000, m.area / 0.25)))  # ~0.5 m spacing
+            pts, faces = trimesh.sample.sample_surface(m, count, seed=0)
+            self._kd = cKDTree(np.vstack([pts, m.vertices]))
+            self._normals = np.vstack([m.face_normals[faces], m.vertex_normals])
+            self._pts = self._kd.data
+            self.sample_spacing = float(np.sqrt(m.area / count))
+        return self._kd
+
+    def distance(self, p):
+        tree = self._tree()
+        dist, idx = tree.query(np.asarray(p, float))
+        side = np.einsum("ni,ni->n", p - self._pts[idx], self._normals[idx])
+        return np.where(side < 0, -dist, dist)
 
     def add_to(self, root):
         m = self.mesh()
@@ -159,13 +173,10 @@ class Seamount(_MeshBased):
         return m
 
     def distance(self, p):
-        # above the terrain: distance to the surface; below it: negative vertical depth
-        d = super().distance(p)
+        # the sign from the terrain height: negative below the seabed surface
+        d = np.abs(super().distance(p))
         below = p[:, 2] < self.height_at(p[:, 0], p[:, 1])
-        return np.where(below, -np.abs(d), np.abs(d))
-
-    def _inside(self, p):
-        return np.zeros(len(p), bool)
+        return np.where(below, -d, d)
 
 
 def make_obstacle(cfg, base_dir: Path) -> Obstacle:

@@ -88,7 +88,9 @@ def make_path(cfg):
 
 class Formation:
     """Slots relative to the leader: slot_i = p_l + R(psi_l) d_i(t) ('leader_heading') or
-    p_l + d_i(t) ('world'), velocity by differentiating the offset in time."""
+    p_l + d_i(t) ('world'), velocity by differentiating the offset in time; or along the
+    leader's path ('path'): the path point d_x metres of arc away (at the path's speed), shifted
+    d_y to its left and d_z up."""
 
     def __init__(self, cfg):
         self.cfg = cfg
@@ -97,6 +99,19 @@ class Formation:
 
     def offset(self, vid: str, t: float) -> np.ndarray:
         return np.array([f(t) for f in self.offsets[vid]])
+
+    def slot_on_path(self, vid: str, t: float, path) -> Target:
+        d = self.offset(vid, t)
+        speed = float(np.linalg.norm(path(t).velocity)) or 1e-9
+        ts = t + d[0] / speed
+        if ts >= 0:
+            p = path(ts)
+        else:  # behind the path's start: extend it straight back along its first direction
+            p0 = path(0.0)
+            p = Target(p0.position + p0.velocity * ts, p0.velocity, p0.heading)
+        heading = p.heading if p.heading is not None else 0.0
+        c, s = np.cos(heading), np.sin(heading)
+        return Target(p.position + np.array([-s * d[1], c * d[1], d[2]]), p.velocity, None)
 
     def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:
         d = self.offset(vid, t)

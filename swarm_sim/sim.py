@@ -119,6 +119,8 @@ class Simulation:
         f = self.formation
         if f is None or vid not in f.offsets:
             return None
+        if f.cfg.frame == "path":
+            return f.slot_on_path(vid, t, self.leader_path)
         if f.cfg.source == "reference":
             lt = self.leader_path(t)
             heading = lt.heading if lt.heading is not None else 0.0
@@ -137,6 +139,8 @@ class Simulation:
         f = self.formation
         if f is None or vid not in f.offsets:
             return None
+        if f.cfg.frame == "path":
+            return f.slot_on_path(vid, t, self.leader_path).position
         if f.cfg.source == "reference":
             lt = self.leader_path(t)
             return f.slot(vid, t, lt.position, lt.velocity, lt.heading or 0.0).position
@@ -356,15 +360,17 @@ class Simulation:
                 x = -ts[f"{vid}/position"][:, 2]
             else:  # altitude
                 x = ts[f"{vid}/position"][:, 2]
-            per[vid] = M.statistic(t, x, c.after, c.statistic)
+            per[vid] = M.statistic(t, x, c.after, c.statistic, c.before)
         passed = bool(per) and all(np.isfinite(v) and (c.below is None or v < c.below)
                                    and (c.above is None or v > c.above) for v in per.values())
         worst = None
         if per:
             worst = max(per, key=per.get) if c.below is not None else min(per, key=per.get)
-        name = c.name or f"{c.statistic} {c.metric} after {c.after:g} s" + \
+        window = f"after {c.after:g} s" + (f" before {c.before:g} s" if c.before else "")
+        name = c.name or f"{c.statistic} {c.metric} {window}" + \
             (f" < {c.below:g}" if c.below is not None else "") + (f" > {c.above:g}" if c.above is not None else "")
         return {"name": name, "metric": c.metric, "statistic": c.statistic, "after": c.after,
+                "before": c.before,
                 "below": c.below, "above": c.above, "values": per,
                 "value": per.get(worst) if worst else None, "worst_vehicle": worst, "passed": passed}
 

@@ -141,7 +141,10 @@ class VehicleConfig(Strict):
 
 class FormationConfig(Strict):
     leader: str
-    frame: Literal["leader_heading", "world"] = "leader_heading"
+    # offsets [x, y, z]: in the leader's heading frame, in the world frame, or along the leader's
+    # reference path (x: arc length along it, negative = behind; y: to its left; needs
+    # source 'reference'), the natural frame of a column
+    frame: Literal["leader_heading", "world", "path"] = "leader_heading"
     # where a follower's slot comes from: the leader's state as heard over the comms graph, or
     # the leader's reference path (a 'virtual leader')
     source: Literal["state", "reference"] = "state"
@@ -254,8 +257,8 @@ class RecordingConfig(Strict):
 
 
 class CheckConfig(Strict):
-    """A pass criterion: ``statistic`` of ``metric`` over ``vehicles`` after ``after`` s, compared
-    with ``below`` and/or ``above``."""
+    """A pass criterion: ``statistic`` of ``metric`` over ``vehicles`` between ``after`` and
+    ``before`` s (default: to the end), compared with ``below`` and/or ``above``."""
 
     name: str | None = None
     metric: Literal["formation_error", "tracking_error", "separation", "obstacle_clearance",
@@ -263,6 +266,7 @@ class CheckConfig(Strict):
     vehicles: list[str] | Literal["all", "followers", "leader"] = "all"
     obstacle: str | None = None  # obstacle_clearance: one obstacle (default: all)
     after: float = Field(0.0, ge=0)
+    before: float | None = Field(None, gt=0)
     statistic: Literal["max", "min", "mean", "rms", "final"] = "max"
     below: float | None = None
     above: float | None = None
@@ -271,6 +275,8 @@ class CheckConfig(Strict):
     def _bound(self):
         if self.below is None and self.above is None:
             raise ValueError("a check needs 'below' or 'above'")
+        if self.before is not None and self.before <= self.after:
+            raise ValueError("'before' must be later than 'after'")
         return self
 
 
@@ -306,6 +312,8 @@ class Scenario(Strict):
                 raise ValueError("formation.offsets: the leader has no slot")
             if self.formation.source == "reference" and self.reference is None:
                 raise ValueError("formation.source 'reference' needs a top-level 'reference'")
+            if self.formation.frame == "path" and self.formation.source != "reference":
+                raise ValueError("formation.frame 'path' needs formation.source 'reference'")
         c = self.communication
         for vid in [c.hub] if c.hub else []:
             known(vid, "communication.hub")
