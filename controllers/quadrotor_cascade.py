@@ -1,7 +1,8 @@
 """Cascaded PID for a quadrotor: position -> acceleration -> thrust and attitude -> rates -> torques.
 
 Outer loop (Mellinger & Kumar 2011, eq. 6-8, small-angle form): a_cmd = a_ff + K_p e_p + K_d e_v
-+ K_i int e_p, horizontal part clipped to the tilt limit; F = m (a_cmd + g e_z); the desired body
++ K_i int e_p (integrated only within ``i_zone`` of the target: anti-windup), horizontal part
+clipped to the tilt limit; F = m (a_cmd + g e_z); the desired body
 z-axis is F/|F| and the thrust its projection on the current body z-axis. Attitude: P on the zyx
 angle errors gives rate setpoints; rate loop: PD on the body rates, torque = J (k (w_d - w)) +
 w x J w. Output: ``{"thrust": T, "torque": (tx, ty, tz)}`` (N, N m, body FLU), which the vehicle's
@@ -21,6 +22,7 @@ class QuadrotorCascadePID(Controller):
         "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
         "kp_xy": 2.5, "kd_xy": 3.0, "ki_xy": 0.5, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
         "max_tilt_deg": 30.0, "max_speed_error": 5.0,
+        "i_zone": 1.0, "i_limit": 4.0,  # integrate position error only within i_zone (m): anti-windup
         "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
         "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'
     }
@@ -37,7 +39,8 @@ class QuadrotorCascadePID(Controller):
             target = Target(position=obs.position.copy())
         e_p = target.position - obs.position
         e_v = np.clip(target.velocity - obs.velocity, -p["max_speed_error"], p["max_speed_error"])
-        self.i_pos = np.clip(self.i_pos + e_p * self.dt, -5.0, 5.0)
+        near = np.abs(e_p) < p["i_zone"]  # conditional integration (anti-windup on large steps)
+        self.i_pos = np.clip(self.i_pos + np.where(near, e_p, 0.0) * self.dt, -p["i_limit"], p["i_limit"])
         kp = np.array([p["kp_xy"], p["kp_xy"], p["kp_z"]])
         kd = np.array([p["kd_xy"], p["kd_xy"], p["kd_z"]])
         ki = np.array([p["ki_xy"], p["ki_xy"], p["ki_z"]])

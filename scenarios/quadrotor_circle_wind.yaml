@@ -4,7 +4,7 @@ description: >
   altitude in a 3 m/s wind with 1.5 m/s sinusoidal gusts; the wingman holds a slot 4 m behind and
   a breathing 3 +- 1 m to the left (an expression of t), from the leader's state over a complete
   graph with 20 ms delay. A mast stands inside the circle; passing it is logged as an encounter.
-  Seen (seed 7): the leader stays within 0.57 m of the circle, the wingman within 1.0 m of its
+  Seen (seed 7): the leader stays within 0.56 m of the circle, the wingman within 1.1 m of its
   slot; the gusts set the residual, as the PID has no wind feedforward.
 seed: 7
 duration: 60.0

@@ -3,6 +3,7 @@ path and what was expected."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import yaml
@@ -57,7 +58,16 @@ def parse_scenario(data, file: str = "<scenario>") -> Scenario:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        raise ScenarioError(file, _key_path(err["loc"]), _describe(err)) from None
+        path = _key_path(err["loc"])
+        if err["type"] == "value_error":
+            # cross-reference checks say where themselves: "formation.leader: no vehicle ..."
+            msg = err["msg"].removeprefix("Value error, ")
+            m = re.match(r"^([\w.\-]+): (.*)$", msg, re.S)
+            if m and ("." in m.group(1) or not path):
+                inner, msg = m.group(1), m.group(2)
+                path = f"{path}.{inner}" if path and not inner.startswith(path) else inner
+            raise ScenarioError(file, path, msg) from None
+        raise ScenarioError(file, path, _describe(err)) from None
     _check_names(scenario, file)
     return scenario
 

@@ -1,0 +1,3 @@
+# expect: line :: not valid YAML
+name: broken
+vehicles: [unclosed

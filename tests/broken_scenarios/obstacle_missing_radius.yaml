@@ -1,0 +1,10 @@
+# expect: obstacles.0.radius :: required key is missing
+name: broken
+duration: 5.0
+vehicles:
+  usv1:
+    model: usv
+    initial: {pos: [0, 0, null]}
+    controller: {type: usv_los_pid, rate: 10}
+obstacles:
+  - {name: rock, type: sphere, pos: [10, 0, -2]}

@@ -1,0 +1,9 @@
+# expect: communication.edges.0 :: no vehicle 'ghost'
+name: broken
+duration: 5.0
+vehicles:
+  usv1:
+    model: usv
+    initial: {pos: [0, 0, null]}
+    controller: {type: usv_los_pid, rate: 10}
+communication: {topology: edges, edges: [[usv1, ghost]]}

@@ -1,0 +1,157 @@
+"""The runner's parts on their own: metrics, comms, paths, formation, sensors, disturbances."""
+
+import numpy as np
+import pytest
+
+from swarm_sim import metrics as M
+from swarm_sim.comms import CommGraph, edges_for
+from swarm_sim.disturbances import Disturbances
+from swarm_sim.references import Formation, make_path
+from swarm_sim.scenario import schema as S
+from controllers.registry import Message
+
+
+def test_convergence_time_and_statistics():
+    t = np.arange(0, 10.01, 0.5)
+    err = np.exp(-t)  # below 0.1 from t = ln 10 = 2.30 s on
+    assert M.convergence_time(t, err, 0.1) == pytest.approx(2.5)  # first sample after 2.30 s
+    bump = err.copy()
+    bump[12] = 0.5  # t = 6.0 s: leaves the band once, settles again at 6.5 s
+    assert M.convergence_time(t, bump, 0.1) == pytest.approx(6.5)
+    assert M.convergence_time(t, np.ones_like(t), 0.1) is None
+    x = np.where(t >= 5, 2.0, 10.0)
+    assert M.statistic(t, x, 5.0, "max") == 2.0 and M.statistic(t, x, 0.0, "max") == 10.0
+    assert M.statistic(t, x, 0.0, "final") == 2.0
+    assert M.statistic(t, np.full_like(t, 3.0), 0, "rms") == pytest.approx(3.0)
+    assert M.statistic(t, x, 2.0, "min", before=4.0) == 10.0
+
+
+def test_chattering_index_is_total_variation_per_second():
+    stats = M.CommandStats()
+    for k in range(11):  # a square wave of amplitude 1 at 1 s steps over 10 s: 10 jumps of 2
+        stats.add(float(k), {"force_x": (-1.0) ** k, "torque": (0.0, 0.0, 2.0)})
+    s = stats.summary()
+    assert s["force_x"]["chattering_per_s"] == pytest.approx(2.0)
+    assert s["force_x"]["effort_mean_square"] == pytest.approx(1.0)
+    assert s["torque_2"]["chattering_per_s"] == 0.0 and s["torque_2"]["effort_mean_square"] == 4.0
+
+
+def test_pairwise_gaps_subtract_both_radii():
+    p = np.array([[[0, 0, 0], [3, 4, 0], [0, 0, 10]]], float)
+    g = M.pairwise_gaps(p, np.array([1.0, 0.5, 0.5]))[0]
+    assert g[0, 1] == pytest.approx(3.5) and g[0, 2] == pytest.approx(8.5)
+    assert np.isinf(g[1, 1])
+
+
+@pytest.mark.parametrize("cfg,edges", [
+    ({"topology": "star", "hub": "a"}, {("a", "b"), ("a", "c"), ("b", "a"), ("c", "a")}),
+    ({"topology": "star", "hub": "a", "directed": True}, {("a", "b"), ("a", "c")}),
+    ({"topology": "chain"}, {("a", "b"), ("b", "c"), ("b", "a"), ("c", "b")}),
+    ({"topology": "ring", "directed": True}, {("a", "b"), ("b", "c"), ("c", "a")}),
+    ({"topology": "complete"}, {(x, y) for x in "abc" for y in "abc" if x != y}),
+    ({"topology": "edges", "edges": [["c", "a"]]}, {("c", "a")}),
+])
+def test_named_topologies(cfg, edges):
+    assert set(edges_for(S.CommunicationConfig(**cfg), ["a", "b", "c"], None)) == edges
+
+
+def msg(sender, t):
+    return Message(sender, t, np.array([t, 0, 0.0]), np.zeros(3), 0.0)
+
+
+def test_delay_and_ordering():
+    g = CommGraph(S.CommunicationConfig(topology="complete", delay=0.5), ["a", "b"], None,
+                  np.random.default_rng(0))
+    g.broadcast(msg("a", 0.0))
+    g.deliver(0.4)
+    assert "a" not in g.inbox["b"]
+    g.deliver(0.5)
+    assert g.inbox["b"]["a"].t_sent == 0.0
+    g.broadcast(msg("a", 1.0))
+    g.broadcast(msg("a", 0.8))  # an older message arriving later does not replace a newer one
+    g.deliver(2.0)
+    assert g.inbox["b"]["a"].t_sent == 1.0
+
+
+def test_loss_rate_is_the_configured_probability():
+    g = CommGraph(S.CommunicationConfig(topology="star", hub="a", directed=True, loss=0.2),
+                  ["a", "b"], None, np.random.default_rng(5))
+    for k in range(5000):
+        g.broadcast(msg("a", k * 0.1))
+    assert g.dropped / g.sent == pytest.approx(0.2, abs=0.02)  # binomial: sd 0.006
+
+
+def test_paths():
+    line = make_path(S.LineReference(type="line", start=(1, 2, -3), heading_deg=90, speed=2.0))
+    tg = line(3.0)
+    np.testing.assert_allclose(tg.position, [1, 8, -3], atol=1e-12)
+    assert tg.heading == pytest.approx(np.pi / 2)
+    circle = make_path(S.CircleReference(type="circle", center=(0, 0, 5), radius=10, speed=2))
+    tg = circle(np.pi * 10 / 2 / 2)  # a quarter turn at 2 m/s
+    np.testing.assert_allclose(tg.position, [0, 10, 5], atol=1e-9)
+    np.testing.assert_allclose(tg.velocity, [-2, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(tg.acceleration, [0, -0.4, 0], atol=1e-9)  # v^2 / r
+    wp = make_path(S.WaypointsReference(type="waypoints", points=[(0, 0, 0), (10, 0, 0), (10, 10, 0)],
+                                        speed=1.0))
+    np.testing.assert_allclose(wp(15.0).position, [10, 5, 0], atol=1e-12)
+    np.testing.assert_allclose(wp(100.0).position, [10, 10, 0])
+    assert np.linalg.norm(wp(100.0).velocity) == 0.0
+    ex = make_path(S.ExpressionReference(type="expression", x="2*t", y="sin(t)", z=-5))
+    tg = ex(1.0)
+    np.testing.assert_allclose(tg.position, [2, np.sin(1), -5])
+    np.testing.assert_allclose(tg.velocity, [2, np.cos(1), 0], atol=1e-6)
+
+
+def test_formation_slots_rotate_with_the_leader():
+    f = Formation(S.FormationConfig(leader="l", offsets={"f": (-10.0, "2 + t", 0.0)}))
+    tg = f.slot("f", 1.0, np.array([5.0, 5, 0]), np.array([0.0, 1, 0]), np.pi / 2)
+    # leader heading north: behind is south, left is west
+    np.testing.assert_allclose(tg.position, [5 - 3, 5 - 10, 0], atol=1e-12)
+    np.testing.assert_allclose(tg.velocity, [-1, 1, 0], atol=1e-6)  # offset grows 1 m/s to the left
+
+
+def test_path_frame_slots_lie_on_the_path():
+    wp = make_path(S.WaypointsReference(type="waypoints", points=[(0, 0, 0), (100, 0, 0)], speed=2.0))
+    f = Formation(S.FormationConfig(leader="l", frame="path", source="reference",
+                                    offsets={"f": (-12.0, 3.0, 0.0)}))
+    np.testing.assert_allclose(f.slot_on_path("f", 10.0, wp).position, [8, 3, 0], atol=1e-12)
+    # behind the start the path extends straight back
+    np.testing.assert_allclose(f.slot_on_path("f", 0.0, wp).position, [-12, 3, 0], atol=1e-12)
+
+
+def test_sensor_noise_and_bias():
+    from swarm_sim.sensors.navigation import NavigationSensor
+
+    class State:
+        time = 0.0
+        position = np.zeros(3)
+        vel_world = np.zeros(3)
+        rpy = np.zeros(3)
+        omega_body = np.zeros(3)
+        rotation = np.eye(3)
+
+    sensor = NavigationSensor(S.SensorConfig(position_noise=0.5, position_bias=(1, 0, 0),
+                                             heading_bias_deg=10), np.random.default_rng(3))
+    obs = [sensor.observe(State()) for _ in range(4000)]
+    p = np.array([o.position for o in obs])
+    np.testing.assert_allclose(p.mean(0), [1, 0, 0], atol=0.05)  # 3 sd of the mean: 0.024
+    np.testing.assert_allclose(p.std(0), 0.5, rtol=0.05)
+    assert obs[0].heading == pytest.approx(np.deg2rad(10))
+
+
+def test_disturbances():
+    cfgs = [S.DisturbanceConfig(type="constant", vehicles=["b"], force=(1, 2, 3)),
+            S.DisturbanceConfig(type="sinusoidal", force=(10, 0, 0), period=4.0, frame="world"),
+            S.DisturbanceConfig(type="random", torque=(0, 0, 1), interval=1.0, start=5.0)]
+    d = Disturbances(cfgs, ["a", "b"], seed=9)
+    body, world = d(1.0)  # sin(2 pi / 4) = 1
+    np.testing.assert_allclose(body[1, :3], [1, 2, 3])
+    np.testing.assert_allclose(body[0], 0)
+    np.testing.assert_allclose(world[:, 0], [10, 10])
+    b1, _ = d(5.2)
+    b2, _ = d(5.9)
+    b3, _ = d(6.1)
+    assert b1[0, 5] == b2[0, 5] != b3[0, 5]  # piecewise constant over 1 s intervals
+    assert np.all(np.abs(b1[:, 5]) <= 1.0)
+    again = Disturbances(cfgs, ["a", "b"], seed=9)
+    assert again(6.1)[0][0, 5] == b3[0, 5]  # stateless per interval: same seed, same forces

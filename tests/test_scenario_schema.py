@@ -1,0 +1,79 @@
+"""Scenario files: broken ones are refused with the file, the key path and what was expected."""
+
+from pathlib import Path
+
+import pytest
+
+from swarm_sim.expressions import Expression, ExpressionError
+from swarm_sim.scenario import ScenarioError, load_scenario, parse_scenario
+from swarm_sim.sim import Simulation
+
+BROKEN = sorted((Path(__file__).parent / "broken_scenarios").glob("*.yaml"))
+SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
+
+
+def expectation(path: Path) -> tuple[str, str]:
+    first = path.read_text().splitlines()[0]
+    key, _, words = first.removeprefix("# expect:").partition("::")
+    return key.strip(), words.strip()
+
+
+@pytest.mark.parametrize("path", BROKEN, ids=[p.stem for p in BROKEN])
+def test_broken_file_names_file_key_and_expectation(path):
+    key, words = expectation(path)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    e = err.value
+    assert e.file == str(path)
+    assert e.path.startswith(key), f"{path.name}: key path {e.path!r}, expected {key!r}"
+    assert words.lower() in e.message.lower(), f"{path.name}: {e.message!r}"
+    assert str(path) in str(e)
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_every_shipped_scenario_validates(path):
+    s = load_scenario(path)
+    assert s.vehicles and s.duration > 0 and s.description
+
+
+def minimal(**extra):
+    data = {"name": "t", "duration": 1.0,
+            "vehicles": {"usv1": {"model": "usv", "initial": {"pos": [0, 0, None]},
+                                  "controller": {"type": "usv_los_pid", "rate": 10}}}}
+    data.update(extra)
+    return data
+
+
+def test_defaults_are_filled_in():
+    s = parse_scenario(minimal())
+    assert s.physics.timestep == 0.002 and s.physics.integrator == "implicitfast"
+    assert s.environment.water_density == 1025.0 and s.seed == 0
+    assert s.recording.rate == 20.0 and s.communication.topology == "complete"
+
+
+@pytest.mark.parametrize("change,path,words", [
+    ({"vehicles": {"usv1": {"model": "usv", "controller": {"type": "usv_los_pid", "rate": 7}}}},
+     "vehicles.usv1.controller.rate", "whole number"),
+    ({"vehicles": {"usv1": {"model": "usv", "controller": {"type": "usv_los_pid",
+                                                           "params": {"k_psii": 1.0}}}}},
+     "vehicles.usv1.controller.params", "unknown parameter"),
+])
+def test_run_time_errors_also_name_the_key(change, path, words):
+    s = parse_scenario(minimal(**change))
+    with pytest.raises(ScenarioError) as err:
+        Simulation(s)
+    assert err.value.path == path and words in err.value.message
+
+
+def test_override_errors_name_the_vehicle_and_key():
+    s = parse_scenario(minimal(vehicles={"usv1": {"model": "usv", "overrides": {"Y_vv": 1.0}}}))
+    with pytest.raises(ScenarioError, match=r"vehicles\.usv1\.overrides\.Y_vv"):
+        Simulation(s)
+
+
+def test_safe_expressions():
+    assert Expression("0.2 + 0.1*cos(t)")(0.0) == pytest.approx(0.3)
+    assert Expression(2.5)(100.0) == 2.5
+    for bad in ['__import__("os")', "open('x')", "(1).__class__", "x + 1", "1/0", "[1, 2]"]:
+        with pytest.raises(ExpressionError):
+            Expression(bad)(0.0)

@@ -1,0 +1,151 @@
+"""Scenario runs end to end: outputs, recordings, determinism, divergence, CLI exit codes."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarm_sim.cli import main
+from swarm_sim.scenario import load_scenario, parse_scenario
+from swarm_sim.sim import Simulation
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+
+
+def strict_json(path: Path) -> dict:
+    def no_nan(x):
+        raise ValueError(f"non-standard JSON constant {x}")
+    return json.loads(path.read_text(), parse_constant=no_nan)
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_every_scenario_runs_a_short_horizon(path, tmp_path):
+    # the CI variant of each scenario: its first 4 s, all outputs written
+    code = main(["run", str(path), "--out", str(tmp_path), "--duration", "4"])
+    assert code in (0, 1)  # ran (checks over a 4 s horizon may not hold yet)
+    s = strict_json(tmp_path / "summary.json")
+    assert s["status"] in ("ok", "checks_failed") and s["sim_time"] == pytest.approx(4.0)
+    assert (tmp_path / "recording.rrd").stat().st_size > 1000
+    ts = np.load(tmp_path / "timeseries.npz")
+    scenario = load_scenario(path)
+    for vid in scenario.vehicles:
+        pos = ts[f"{vid}/position"]
+        assert pos.shape == (ts["t"].size, 3) and np.isfinite(pos).all()
+    assert ts["t"][-1] == pytest.approx(4.0)
+
+
+def test_recording_holds_the_entity_layout(tmp_path):
+    import rerun.chunk as rc
+
+    main(["run", str(ROOT / "scenarios" / "usv_column_obstacles.yaml"), "--out", str(tmp_path),
+          "--duration", "3"])
+    rows, times = {}, {}
+    for chunk in rc.RrdReader(tmp_path / "recording.rrd").stream():
+        e = chunk.entity_path
+        rows[e] = rows.get(e, 0) + chunk.num_rows
+        rb = chunk.to_record_batch()
+        if "sim_time" in rb.schema.names:
+            t = rb.column("sim_time").cast("int64").to_numpy() * 1e-9  # ns durations
+            times[e] = (min(times.get(e, (np.inf,))[0], t.min()), max(times.get(e, (0, -np.inf))[1], t.max()))
+    for vid in ("lead", "usv2", "usv3"):
+        assert rows[f"/world/{vid}"] == 61  # 3 s at 20 Hz, both ends included
+        assert f"/world/{vid}/mesh" in rows and f"/world/trails/{vid}" in rows
+        assert f"/telemetry/{vid}/heading_error" in rows
+        assert times[f"/world/{vid}"] == pytest.approx((0.0, 3.0))
+    for vid in ("usv2", "usv3"):
+        assert rows[f"/world/slots/{vid}"] == 61
+    for name in ("buoy_north", "buoy_south", "pier"):
+        assert f"/world/obstacles/{name}" in rows
+
+
+def test_encounters_are_events_in_summary_and_recording(tmp_path):
+    import rerun.chunk as rc
+
+    data = {"name": "encounter", "duration": 6.0,
+            "vehicles": {"auv": {"model": "remus100", "initial": {"pos": [0, 0, -10],
+                                                                   "vel_body": [1.5, 0, 0]},
+                                 "overrides": {"displaced_volume": 0.029591},
+                                 "controller": {"type": "auv_los_pid", "rate": 10}}},
+            "environment": {"water_density": 1030.0},
+            "reference": {"type": "line", "start": [0, 0, -10], "speed": 1.5},
+            "obstacles": [{"name": "rock", "type": "sphere", "pos": [5, 3, -10], "radius": 1.0,
+                           "detection_radius": 4.0, "safety_radius": 1.0}]}
+    result = Simulation(parse_scenario(data)).run(tmp_path)
+    texts = [e["text"] for e in result.summary["events"]]
+    assert any("detection radius of rock" in t for t in texts), texts
+    logged = [c.entity_path for c in rc.RrdReader(tmp_path / "recording.rrd").stream()]
+    assert "/events/encounters" in logged and "/events/markers" in logged
+    clearance = result.summary["metrics"]["obstacle_clearance"]["rock"]["min"]
+    # passing the rock 3 m abeam on a straight line: 3 - 1 (rock) - 1 (vehicle radius) = 1 m,
+    # less any tracking error of the baseline (a few cm here)
+    assert clearance == pytest.approx(1.0, abs=0.1)
+
+
+def test_same_seed_is_bit_identical_and_seeds_matter():
+    s = load_scenario(ROOT / "scenarios" / "default.yaml")
+
+    def run(seed):
+        r = Simulation(s, seed=seed, duration=3.0).run(None, record=False)
+        return r.timeseries
+
+    a, b, c = run(1), run(1), run(2)
+    for key in a:
+        assert np.array_equal(a[key], b[key], equal_nan=True), key
+    assert not np.array_equal(a["usv1/position"], c["usv1/position"])  # sensor noise differs
+
+
+def test_diverging_run_exits_3_and_keeps_its_outputs(tmp_path):
+    path = tmp_path / "diverge.yaml"
+    path.write_text("""
+name: diverge
+duration: 10.0
+vehicles:
+  calm: {model: usv, initial: {pos: [0, 0, null]}}
+  wild: {model: usv, initial: {pos: [20, 0, null]}}
+disturbances:
+  - {type: constant, vehicles: [wild], force: [1.0e+300, 0, 0], start: 2.0}
+""")
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out)]) == 3
+    s = strict_json(out / "summary.json")
+    assert s["status"] == "diverged"
+    assert "'wild'" in s["message"] and "t = 2.0" in s["message"]
+    ts = np.load(out / "timeseries.npz")
+    assert ts["t"][-1] == pytest.approx(2.0, abs=0.06)  # everything up to the blow-up is kept
+    assert np.isfinite(ts["calm/position"]).all()
+    assert (out / "recording.rrd").stat().st_size > 1000
+
+
+def test_cli_exit_codes(tmp_path, capsys):
+    good = ROOT / "scenarios" / "default.yaml"
+    assert main(["validate", str(good)]) == 0
+    bad = Path(__file__).parent / "broken_scenarios" / "unknown_model.yaml"
+    assert main(["validate", str(bad)]) == 2
+    assert "vehicles.usv1.model" in capsys.readouterr().err
+    assert main(["run", str(bad)]) == 2
+    failing = tmp_path / "fail.yaml"
+    failing.write_text("""
+name: fail
+duration: 1.0
+vehicles:
+  usv1: {model: usv, initial: {pos: [0, 0, null]}}
+checks:
+  - {name: impossible, metric: speed, statistic: max, above: 100.0}
+""")
+    assert main(["run", str(failing), "--out", str(tmp_path / "f"), "--no-record"]) == 1
+    assert not (tmp_path / "f" / "recording.rrd").exists()
+    s = strict_json(tmp_path / "f" / "summary.json")
+    assert s["checks"][0]["passed"] is False and s["status"] == "checks_failed"
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert "usv_los_pid" in out and "remus100" in out and "default.yaml" in out
+
+
+def test_seed_and_duration_overrides(tmp_path):
+    code = main(["run", str(ROOT / "scenarios" / "default.yaml"), "--out", str(tmp_path),
+                 "--duration", "1.5", "--seed", "42", "--no-record"])
+    assert code in (0, 1)
+    s = strict_json(tmp_path / "summary.json")
+    assert s["seed"] == 42 and s["sim_time"] == pytest.approx(1.5)
