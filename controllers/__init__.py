@@ -6,7 +6,6 @@ controllers land here with the scenario runner.
 """
 
 from controllers import los_pid, quadrotor_cascade  # noqa: E402,F401  (register the baselines)
-from controllers.registry import (CONTROLLERS, Controller, Message, Observation, Target,  # noqa: E402
-                                  make, register)
+from controllers.registry import CONTROLLERS, Controller, Message, Observation, Target, make, register  # noqa: E402
 
 __all__ = ["CONTROLLERS", "Controller", "Message", "Observation", "Target", "make", "register"]

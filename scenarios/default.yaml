@@ -46,6 +46,7 @@ formation:
   frame: leader_heading
   source: state
   tolerance: 1.5
+  evaluate_after: 45.0
   offsets:
     usv1: [-10.0, 8.0, 0.0]
     usv2: [-10.0, -8.0, 0.0]

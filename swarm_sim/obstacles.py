@@ -163,7 +163,8 @@ class Seamount(_MeshBased):
         a, b, cc, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
         faces = [np.column_stack([a, b, cc]), np.column_stack([a, cc, d])]
         off = n * n
-        faces += [np.column_stack([a + off, cc + off, b + off]), np.column_stack([a + off, d + off, cc + off])]
+        faces += [np.column_stack([a + off, cc + off, b + off]),
+                  np.column_stack([a + off, d + off, cc + off])]
         # side walls
         for edge in (idx[0, :], idx[:, -1], idx[-1, ::-1], idx[::-1, 0]):
             e0, e1 = edge[:-1], edge[1:]

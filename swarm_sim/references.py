@@ -61,6 +61,17 @@ class WaypointPath:
         return Target(p, u * self.speed, float(np.arctan2(u[1], u[0])))
 
 
+class PointPath:
+    """A fixed target (station keeping)."""
+
+    def __init__(self, cfg):
+        self.p = np.asarray(cfg.position, float)
+        self.heading = None if cfg.heading_deg is None else float(np.deg2rad(cfg.heading_deg))
+
+    def __call__(self, t: float) -> Target:
+        return Target(self.p.copy(), np.zeros(3), self.heading)
+
+
 class ExpressionPath:
     """x(t), y(t), z(t) as safe expressions; velocity by a central difference (1 ms)."""
 
@@ -78,7 +89,7 @@ class ExpressionPath:
         return Target(p, v, heading)
 
 
-PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath,
+PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
          "expression": ExpressionPath}
 
 

@@ -234,7 +234,7 @@ class Simulation:
         states = world.states()
         pos = np.array([states[v].position for v in self.ids])
         slots = {}
-        for i, vid in enumerate(self.ids):
+        for vid in self.ids:
             s = states[vid]
             slot = self.true_slot(vid, t)
             path = self.paths.get(vid)
@@ -258,6 +258,9 @@ class Simulation:
                 if np.isfinite(fe):
                     scalars[f"telemetry/{vid}/formation_error"] = fe
                 scalars[f"telemetry/{vid}/speed"] = float(np.linalg.norm(states[vid].vel_world))
+                v = world.vehicles[vid]
+                for name, j in zip(v.actuator_names, v.actuator_ids):
+                    scalars[f"telemetry/{vid}/actuators/{name}"] = float(world.data.ctrl[j])
             recorder.sample(t, {vid: (states[vid].position, states[vid].quat) for vid in self.ids},
                             slots, scalars)
 
@@ -304,7 +307,10 @@ class Simulation:
         formation = {}
         for vid in followers:
             e = ts[f"{vid}/formation_error"]
+            after = sc.formation.evaluate_after
             formation[vid] = {"final": M.statistic(t, e, 0, "final"), "max": M.statistic(t, e, 0, "max"),
+                              "after": after, "rms_after": M.statistic(t, e, after, "rms"),
+                              "max_after": M.statistic(t, e, after, "max"),
                               "tolerance": sc.formation.tolerance,
                               "convergence_time": M.convergence_time(t, e, sc.formation.tolerance)}
         gaps = ts["separation"]
@@ -353,7 +359,8 @@ class Simulation:
                 x = np.nanmin(ts["separation"][:, i, :], axis=1)
             elif c.metric == "obstacle_clearance":
                 names = [c.obstacle] if c.obstacle else [o.name for o in self.obstacles]
-                x = np.min([ts[f"clearance/{n}"][:, i] for n in names], axis=0) if names else np.full(t.shape, np.inf)
+                x = (np.min([ts[f"clearance/{n}"][:, i] for n in names], axis=0) if names
+                     else np.full(t.shape, np.inf))
             elif c.metric == "speed":
                 x = np.linalg.norm(ts[f"{vid}/vel_world"], axis=1)
             elif c.metric == "depth":
@@ -367,8 +374,9 @@ class Simulation:
         if per:
             worst = max(per, key=per.get) if c.below is not None else min(per, key=per.get)
         window = f"after {c.after:g} s" + (f" before {c.before:g} s" if c.before else "")
-        name = c.name or f"{c.statistic} {c.metric} {window}" + \
-            (f" < {c.below:g}" if c.below is not None else "") + (f" > {c.above:g}" if c.above is not None else "")
+        bounds = (f" < {c.below:g}" if c.below is not None else "") + \
+            (f" > {c.above:g}" if c.above is not None else "")
+        name = c.name or f"{c.statistic} {c.metric} {window}{bounds}"
         return {"name": name, "metric": c.metric, "statistic": c.statistic, "after": c.after,
                 "before": c.before,
                 "below": c.below, "above": c.above, "values": per,
@@ -428,7 +436,7 @@ class _Series:
         for k, v in signals.items():
             col = self.sig[vid].setdefault(k, [np.nan] * (self.n - 1))
             col.append(v)
-        for k, col in self.sig[vid].items():
+        for col in self.sig[vid].values():
             if len(col) < self.n:
                 col.append(np.nan)
 

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
+from controllers.registry import Message
 from swarm_sim import metrics as M
 from swarm_sim.comms import CommGraph, edges_for
 from swarm_sim.disturbances import Disturbances
 from swarm_sim.references import Formation, make_path
 from swarm_sim.scenario import schema as S
-from controllers.registry import Message
 
 
 def test_convergence_time_and_statistics():
@@ -96,6 +96,8 @@ def test_paths():
     np.testing.assert_allclose(wp(15.0).position, [10, 5, 0], atol=1e-12)
     np.testing.assert_allclose(wp(100.0).position, [10, 10, 0])
     assert np.linalg.norm(wp(100.0).velocity) == 0.0
+    hold = make_path(S.PointReference(type="point", position=(3, 4, 0), heading_deg=90))
+    assert np.array_equal(hold(7.0).position, [3, 4, 0]) and hold(7.0).heading == pytest.approx(np.pi / 2)
     ex = make_path(S.ExpressionReference(type="expression", x="2*t", y="sin(t)", z=-5))
     tg = ex(1.0)
     np.testing.assert_allclose(tg.position, [2, np.sin(1), -5])

@@ -81,8 +81,7 @@ def test_quadrotor_pid_flies_a_5m_step():
                       "vehicles": {"q": {"model": "quadrotor", "keyframe": "hover",
                                          "initial": {"pos": [0, 0, 10]},
                                          "controller": {"type": "quadrotor_pid", "rate": 250},
-                                         "reference": {"type": "waypoints", "points": [[5, 0, 12], [5, 0, 12.001]],
-                                                       "speed": 0.001}}}}, 8)
+                                         "reference": {"type": "point", "position": [5, 0, 12]}}}}, 8)
     # a step response: under 5 % overshoot, within 0.15 m of the target after 8 s
     assert ts["q/position"][:, 0].max() < 5.25
     np.testing.assert_allclose(ts["q/position"][-1], [5, 0, 12], atol=0.15)
@@ -93,9 +92,9 @@ def test_usv_baseline_reaches_a_waypoint_and_auv_holds_depth():
                       "vehicles": {
                           "u": {"model": "usv", "initial": {"pos": [0, 0, None]},
                                 "controller": {"type": "usv_los_pid", "rate": 10},
-                                "reference": {"type": "waypoints", "points": [[30, 20, 0], [30, 20.001, 0]],
-                                              "speed": 0.001}},
-                          "a": {"model": "remus100", "initial": {"pos": [0, 50, -20], "vel_body": [1.5, 0, 0]},
+                                "reference": {"type": "point", "position": [30, 20, 0]}},
+                          "a": {"model": "remus100",
+                                "initial": {"pos": [0, 50, -20], "vel_body": [1.5, 0, 0]},
                                 "overrides": {"displaced_volume": 0.029591},
                                 "controller": {"type": "auv_los_pid", "rate": 10},
                                 "reference": {"type": "line", "start": [0, 50, -30], "speed": 1.5}}}}, 60)

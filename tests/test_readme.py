@@ -3,13 +3,12 @@
 import re
 from pathlib import Path
 
-import numpy as np
-
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
 def test_readme_api_example_runs():
-    block = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)[0]
+    block = next(b for b in re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
+                 if "World(" in b)
     scope: dict = {}
     exec(compile(block, "README.md", "exec"), scope)
     world = scope["world"]
@@ -23,3 +22,9 @@ def test_readme_commands_match_ci():
     ci = (README.parent / ".ci" / "run").read_text()
     test_cmd = 'pip install -e ".[dev]" && python -m pytest -q'
     assert test_cmd in text and test_cmd in ci
+
+
+def test_readme_first_command_runs_the_default_scenario():
+    text = README.read_text()
+    assert 'pip install -e ".[dev]" && swarm-sim run scenarios/default.yaml' in text
+    assert (README.parent / "scenarios" / "default.yaml").is_file()

@@ -149,3 +149,28 @@ def test_seed_and_duration_overrides(tmp_path):
     assert code in (0, 1)
     s = strict_json(tmp_path / "summary.json")
     assert s["seed"] == 42 and s["sim_time"] == pytest.approx(1.5)
+
+
+def test_mesh_obstacle_from_a_file(tmp_path):
+    import trimesh
+
+    rock = trimesh.creation.box(extents=[2.0, 2.0, 2.0])
+    rock.export(tmp_path / "rock.stl")
+    (tmp_path / "s.yaml").write_text("""
+name: meshrock
+duration: 1.0
+vehicles:
+  u: {model: usv, initial: {pos: [0, 0, null]}, radius: 1.0}
+obstacles:
+  - {name: rock, type: mesh, file: rock.stl, pos: [10, 0, 0], detection_radius: 9.0}
+""")
+    from swarm_sim.scenario import load_scenario
+
+    sim = Simulation(load_scenario(tmp_path / "s.yaml"), base_dir=tmp_path)
+    r = sim.run(tmp_path / "out")
+    # the rock's face is 9 m from the USV's origin, less its 1 m radius: 8 m (k-d tree samples
+    # of the surface, ~0.1 m apart on this small mesh)
+    assert r.summary["metrics"]["obstacle_clearance"]["rock"]["min"] == pytest.approx(8.0, abs=0.1)
+    assert any("detection radius of rock" in e["text"] for e in r.summary["events"])
+    names = [sim.world.model.geom(i).name for i in range(sim.world.model.ngeom)]
+    assert "obstacle_rock" in names  # a collision geom in the MuJoCo world

@@ -33,7 +33,7 @@ def _key_path(loc) -> str:
     return ".".join(parts)
 
 
-_UNION_TAGS = {"line", "circle", "waypoints", "expression", "sphere", "cylinder", "box", "mesh",
+_UNION_TAGS = {"line", "circle", "waypoints", "point", "expression", "sphere", "cylinder", "box", "mesh",
                "seamount"}
 
 

@@ -115,6 +115,14 @@ class WaypointsReference(Strict):
     loop: bool = False
 
 
+class PointReference(Strict):
+    """Station keeping: a fixed position (and optionally a heading to hold there)."""
+
+    type: Literal["point"]
+    position: Vec3
+    heading_deg: float | None = None
+
+
 class ExpressionReference(Strict):
     type: Literal["expression"]
     x: Scalar
@@ -124,8 +132,8 @@ class ExpressionReference(Strict):
     _x = field_validator("x", "y", "z")(_check_expression)
 
 
-Reference = Annotated[LineReference | CircleReference | WaypointsReference | ExpressionReference,
-                      Field(discriminator="type")]
+Reference = Annotated[LineReference | CircleReference | WaypointsReference | PointReference
+                      | ExpressionReference, Field(discriminator="type")]
 
 
 class VehicleConfig(Strict):
@@ -150,6 +158,7 @@ class FormationConfig(Strict):
     source: Literal["state", "reference"] = "state"
     offsets: dict[str, tuple[Scalar, Scalar, Scalar]]  # m, in the formation frame
     tolerance: float = Field(1.0, gt=0)  # m: a follower has converged once it stays this close
+    evaluate_after: float = Field(0.0, ge=0)  # s: the summary's RMS and max errors start here
 
     @field_validator("offsets")
     @classmethod
