@@ -86,8 +86,6 @@ def flatten_command(command: dict) -> dict[str, float]:
     """{'thrust': 14.7, 'torque': (a, b, c)} -> {'thrust': 14.7, 'torque_0': a, ...}."""
     out = {}
     for k, v in command.items():
-        if k == "world":
-            continue
         if np.ndim(v) == 0:
             out[k] = float(v)
         else:

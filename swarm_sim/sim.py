@@ -111,6 +111,7 @@ class Simulation:
             self.paths[leader] = self.leader_path
         self.formation = Formation(scenario.formation) if scenario.formation else None
         self.radii = np.array([v.radius for v in scenario.vehicles.values()])
+        self.events: list[tuple[float, str]] = []  # (t, text) of encounters, in order
 
     # -- targets --------------------------------------------------------------------------------
     def target_for(self, vid: str, t: float) -> Target | None:
@@ -293,7 +294,7 @@ class Simulation:
                     events.append((f"{key[0]} and {key[1]} within {gaps[i, j]:.2f} m at t = {t:.2f} s",
                                    0.5 * (pos[i] + pos[j]), "WARN"))
                 zones[key] = near
-        self.events = getattr(self, "events", []) + [(t, e[0]) for e in events]
+        self.events += [(t, e[0]) for e in events]
         if recorder is not None:
             for text, p, level in events:
                 recorder.event(t, text, p, level)
@@ -333,7 +334,7 @@ class Simulation:
                         "min_separation": sep, "obstacle_clearance": clearance,
                         "commands": {vid: s.summary() for vid, s in stats.items()},
                         "messages": {"sent": self.comms.sent, "dropped": self.comms.dropped}},
-            "events": [{"t": et, "text": txt} for et, txt in getattr(self, "events", [])],
+            "events": [{"t": et, "text": txt} for et, txt in self.events],
             "checks": checks,
         }
 

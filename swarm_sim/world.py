@@ -107,7 +107,7 @@ class World:
                 raise ValueError(f"model {spec.model!r}: <custom><text name='adapter'> must be one "
                                  f"of {', '.join(sorted(ADAPTERS))}, got {adapter!r}")
             vehicle = ADAPTERS[adapter](spec, models.numerics(root), texts, self.model, index)
-            vehicle.bind(self.data)
+            vehicle.bind(self)
             self.vehicles[spec.id] = vehicle
         self._vlist = list(self.vehicles.values())
         self._body_ids = np.array([v.body_id for v in self._vlist], int)
@@ -285,10 +285,7 @@ class World:
 
     def command(self, vehicle_id: str, **kwargs) -> None:
         """Forward a command to a vehicle's adapter (see each adapter's ``command``)."""
-        vehicle = self.vehicle(vehicle_id)
-        if "world" in vehicle.command.__code__.co_varnames:
-            kwargs.setdefault("world", self)
-        vehicle.command(**kwargs)
+        self.vehicle(vehicle_id).command(**kwargs)
 
     def vehicle(self, vehicle_id: str):
         try:

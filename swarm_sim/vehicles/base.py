@@ -118,8 +118,10 @@ class Vehicle:
         self._data: mujoco.MjData | None = None
 
     # -- wiring -----------------------------------------------------------------------------
-    def bind(self, data: mujoco.MjData) -> None:
-        self._data = data
+    def bind(self, world) -> None:
+        """Attach to the world whose data this vehicle's commands and state use."""
+        self.world = world
+        self._data = world.data
 
     @property
     def data(self) -> mujoco.MjData:

@@ -83,9 +83,10 @@ class MarineCraft(Vehicle):
         k = np.where(thrust >= 0, prop["kT_pos"], prop["kT_neg"])
         return np.sign(thrust) * np.sqrt(np.abs(thrust) / k)
 
-    def relative_surge_speed(self, world) -> float:
+    def relative_surge_speed(self) -> float:
+        """Surge speed through the water (m/s): body-x velocity relative to the current."""
         s = self.state()
-        cur = world.environment.current.velocity_at(s.position[None], s.time)[0]
+        cur = self.world.environment.current.velocity_at(s.position[None], s.time)[0]
         return float((s.rotation.T @ (s.vel_world - cur))[0])
 
 
@@ -150,7 +151,7 @@ class TorpedoAUV(MarineCraft):
     MIN_FIN_SPEED = 0.2  # m/s: below this the fins are treated as if at this speed
 
     def command(self, propeller_speed=None, rpm=None, rudder=None, stern=None,
-                force_x=None, torque_y=None, torque_z=None, world=None) -> None:
+                force_x=None, torque_y=None, torque_z=None) -> None:
         if rpm is not None:
             propeller_speed = float(rpm) * 2 * np.pi / 60
         direct = (propeller_speed, rudder, stern)
@@ -158,9 +159,7 @@ class TorpedoAUV(MarineCraft):
         if any(v is not None for v in direct) and any(v is not None for v in general):
             raise ValueError(f"{self.id}: give actuator commands or generalised forces, not both")
         if any(v is not None for v in general):
-            if world is None:
-                raise ValueError(f"{self.id}: generalised commands need world= for the flow speed")
-            u = max(abs(self.relative_surge_speed(world)), self.MIN_FIN_SPEED)
+            u = max(abs(self.relative_surge_speed()), self.MIN_FIN_SPEED)
             prop = self.props[0]
             if force_x is not None:
                 propeller_speed = float(self.thrust_to_speed(prop, force_x))
