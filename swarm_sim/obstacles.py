@@ -165,12 +165,13 @@ class Seamount(_MeshBased):
         off = n * n
         faces += [np.column_stack([a + off, cc + off, b + off]),
                   np.column_stack([a + off, d + off, cc + off])]
-        # side walls
+        # side walls: the boundary walked clockwise seen from above, faces wound outward
         for edge in (idx[0, :], idx[:, -1], idx[-1, ::-1], idx[::-1, 0]):
             e0, e1 = edge[:-1], edge[1:]
-            faces += [np.column_stack([e0, e0 + off, e1]), np.column_stack([e1, e0 + off, e1 + off])]
+            faces += [np.column_stack([e0, e1, e0 + off]), np.column_stack([e1, e1 + off, e0 + off])]
         m = trimesh.Trimesh(verts, np.vstack(faces), process=True)
-        trimesh.repair.fix_normals(m)
+        if not (m.is_watertight and m.is_winding_consistent and m.volume > 0):
+            raise RuntimeError(f"seamount {self.name!r}: the terrain mesh is not a closed solid")
         return m
 
     def distance(self, p):

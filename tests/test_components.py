@@ -157,3 +157,19 @@ def test_disturbances():
     assert np.all(np.abs(b1[:, 5]) <= 1.0)
     again = Disturbances(cfgs, ["a", "b"], seed=9)
     assert again(6.1)[0][0, 5] == b3[0, 5]  # stateless per interval: same seed, same forces
+
+
+def test_seamount_is_a_closed_solid_with_the_cosine_profile():
+    from swarm_sim.obstacles import make_obstacle
+
+    cfg = S.SeamountObstacle(type="seamount", name="sm", center=(100.0, 50.0), height=90.0,
+                             radius=60.0, base_depth=120.0)
+    sm = make_obstacle(cfg, None)
+    m = sm.mesh()
+    assert m.is_watertight and m.is_winding_consistent and m.volume > 0
+    assert sm.height_at(100.0, 50.0) == pytest.approx(-30.0)  # summit: -120 + 90
+    assert sm.height_at(130.0, 50.0) == pytest.approx(-120 + 45.0)  # half-way: (1 + cos(pi/2))/2
+    assert sm.height_at(300.0, 50.0) == pytest.approx(-120.0)
+    # straight above the summit the clearance is the height difference; below the surface < 0
+    d = sm.distance(np.array([[100.0, 50.0, -10.0], [100.0, 50.0, -40.0]]))
+    assert d[0] == pytest.approx(20.0, abs=0.5) and d[1] < 0
