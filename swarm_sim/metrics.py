@@ -54,32 +54,53 @@ def total_variation_rate(u: np.ndarray, duration: float) -> float:
 
 
 class CommandStats:
-    """Online effort and chattering of one vehicle's command channels (at its control ticks)."""
+    """Online statistics of one vehicle's command channels at its control ticks: over the whole
+    run and over the window t >= ``after`` (the steady phase after a transient)."""
 
-    def __init__(self):
-        self.sum_sq: dict[str, float] = {}
-        self.tv: dict[str, float] = {}
-        self.last: dict[str, float] = {}
-        self.count = 0
-        self.first_t: float | None = None
-        self.last_t: float | None = None
+    def __init__(self, after: float = 0.0):
+        self.after = after
+        self.whole = _Window()
+        self.steady = _Window()
 
     def add(self, t: float, command: dict) -> None:
         flat = flatten_command(command)
-        self.count += 1
-        self.first_t = t if self.first_t is None else self.first_t
-        self.last_t = t
+        self.whole.add(t, flat)
+        if t >= self.after - 1e-9:
+            self.steady.add(t, flat)
+
+    def summary(self) -> dict:
+        out = {}
+        for k, w in self.whole.summary().items():
+            s = self.steady.summary().get(k, {})
+            out[k] = {"effort_mean_square": w["mean_square"], "chattering_per_s": w["tv_per_s"],
+                      "after": self.after, "mean_after": s.get("mean"),
+                      "max_abs_after": s.get("max_abs"), "effort_after": s.get("mean_square"),
+                      "chattering_after_per_s": s.get("tv_per_s")}
+        return out
+
+
+class _Window:
+    def __init__(self):
+        self.n, self.t0, self.t1 = 0, None, None
+        self.sum, self.sum_sq, self.tv, self.max_abs, self.last = {}, {}, {}, {}, {}
+
+    def add(self, t: float, flat: dict) -> None:
+        self.n += 1
+        self.t0 = t if self.t0 is None else self.t0
+        self.t1 = t
         for k, v in flat.items():
+            self.sum[k] = self.sum.get(k, 0.0) + v
             self.sum_sq[k] = self.sum_sq.get(k, 0.0) + v * v
+            self.max_abs[k] = max(self.max_abs.get(k, 0.0), abs(v))
             if k in self.last:
                 self.tv[k] = self.tv.get(k, 0.0) + abs(v - self.last[k])
             self.last[k] = v
 
     def summary(self) -> dict:
-        T = (self.last_t - self.first_t) if self.count > 1 else 0.0
-        return {k: {"effort_mean_square": self.sum_sq[k] / max(self.count, 1),
-                    "chattering_per_s": (self.tv.get(k, 0.0) / T) if T > 0 else 0.0}
-                for k in self.sum_sq}
+        T = (self.t1 - self.t0) if self.n > 1 else 0.0
+        return {k: {"mean": self.sum[k] / self.n, "mean_square": self.sum_sq[k] / self.n,
+                    "max_abs": self.max_abs[k],
+                    "tv_per_s": self.tv.get(k, 0.0) / T if T > 0 else 0.0} for k in self.sum}
 
 
 def flatten_command(command: dict) -> dict[str, float]:

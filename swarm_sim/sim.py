@@ -168,7 +168,8 @@ class Simulation:
             recorder = Recorder(out / sc.recording.path, f"{sc.name}-seed{self.seed}",
                                 sc.recording.chunk_seconds)
             self._log_static(recorder)
-        stats = {vid: M.CommandStats() for vid in self.controllers}
+        after = sc.formation.evaluate_after if sc.formation else 0.0
+        stats = {vid: M.CommandStats(after) for vid in self.controllers}
         signals = {vid: {} for vid in self.ids}
         series = _Series(self.ids)
         zones: dict = {}

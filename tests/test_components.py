@@ -27,12 +27,15 @@ def test_convergence_time_and_statistics():
 
 
 def test_chattering_index_is_total_variation_per_second():
-    stats = M.CommandStats()
-    for k in range(11):  # a square wave of amplitude 1 at 1 s steps over 10 s: 10 jumps of 2
-        stats.add(float(k), {"force_x": (-1.0) ** k, "torque": (0.0, 0.0, 2.0)})
+    stats = M.CommandStats(after=5.0)
+    for k in range(11):  # a square wave of amplitude 1 at 1 s steps until 5 s, then constant 3
+        stats.add(float(k), {"force_x": (-1.0) ** k if k < 5 else 3.0, "torque": (0.0, 0.0, 2.0)})
     s = stats.summary()
-    assert s["force_x"]["chattering_per_s"] == pytest.approx(2.0)
-    assert s["force_x"]["effort_mean_square"] == pytest.approx(1.0)
+    # whole run: jumps of 2 at 1, 2, 3, 4 s and from +1 to 3 at 5 s: 10 over 10 s
+    assert s["force_x"]["chattering_per_s"] == pytest.approx(1.0)
+    assert s["force_x"]["chattering_after_per_s"] == 0.0  # steady after 5 s
+    assert s["force_x"]["mean_after"] == 3.0 and s["force_x"]["max_abs_after"] == 3.0
+    assert s["force_x"]["effort_mean_square"] == pytest.approx((5 * 1.0 + 6 * 9.0) / 11)
     assert s["torque_2"]["chattering_per_s"] == 0.0 and s["torque_2"]["effort_mean_square"] == 4.0
 
 

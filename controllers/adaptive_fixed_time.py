@@ -1,0 +1,137 @@
+"""Adaptive fixed-time backstepping formation control of a USV after seed 000 (UAV-USV formation).
+
+The paper (SEEDS.md 000, seeds/000_*.txt) tracks a virtual leader eta_id = eta_l - J1 rho_i
+(eq. 16), rho_i = [d_i sin(beta_i), d_i cos(beta_i), 0] in the UAV projection's NED heading frame,
+with the error z1 = J1^T (eta_id - eta_i) and
+
+    virtual law (eq. 20):  upsilon_d = P^-1 (-K1 tanh(z1) - K2 |z1|^(beta-1) sgn(z1) + ...)
+    actual law (eq. 30):   tau = P^T z1 + K3 tanh(z2) + K4 |z2|^(beta-1) sgn(z2) + sigma z2
+    adaptive gain:         sigma = l0 + l1 |upsilon| + l2 |upsilon|^2
+    update law:            dl_i/dt = gamma_i |z2|^(2-beta) - kappa_i1 l_i - kappa_i2 l_i^beta
+
+with z2 = upsilon_d - upsilon. **As printed it is ill-posed**: P = diag(1, 0, 0) maps the body
+velocities onto the body-frame position error of an underactuated hull (no sway actuator), so
+P^-1 does not exist (and the sign of P upsilon_d in its eq. 21 is inconsistent with eq. 18).
+
+**The well-posed version implemented here** tracks the *hand position* p_h = p + epsilon
+[cos psi, sin psi], a point epsilon metres ahead of the hull, whose velocity the two inputs do
+control: dp_h/dt = R(psi) [u, v + epsilon r]. With z1 = R^T (p_hd - p_h) (body frame, m),
+
+    dz1/dt = -S(r) z1 + R^T dp_hd/dt - P [u, r] - [0, v],      P = diag(1, epsilon)
+
+so P is invertible and the paper's laws apply unchanged on the 2-vector (u, r):
+
+    P upsilon_d = K1 tanh(z1) + K2 |z1|^(beta-1) sgn(z1) + R^T dp_hd/dt - [0, v]
+    tau = [tau_u, tau_r] = P^T z1 + K3 tanh(z2) + K4 |z2|^(beta-1) sgn(z2) + sigma z2
+
+(-S(r) z1 is skew and drops out of V1 = z1^T z1 / 2; the measured sway v is compensated). The
+desired hand point leads the virtual leader by epsilon along its course, so in steady state the
+hull itself sits on eta_id. The paper's values are defaults (beta = 1.5, gamma_i = 0.1,
+kappa_i1 = kappa_i2 = 0.01); its K1..K4 were lost in extraction, so the defaults here are OWN
+choices for the 50 kg USV (tau_u in N, tau_r in N m), stated in the scenario.
+
+Frames: world ENU, body FLU (the paper uses NED; the virtual leader's rho_i is converted at this
+boundary: NED (x fwd, y right) [d sin b, d cos b] is FLU [d sin b, -d cos b]).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.registry import Controller, Observation, Target, register
+
+
+def sig(x: np.ndarray, power: float) -> np.ndarray:
+    """|x|^power sgn(x), elementwise."""
+    return np.abs(x) ** power * np.sign(x)
+
+
+def virtual_leader(leader_pos, leader_heading, d: float, beta_i: float) -> np.ndarray:
+    """eta_id = eta_l - J1(psi_l) rho_i (eq. 16) in ENU, rho_i = [d sin b, d cos b] (NED, x fwd,
+    y right) = [d sin b, -d cos b] in the leader's FLU heading frame."""
+    c, s = np.cos(leader_heading), np.sin(leader_heading)
+    rho = np.array([d * np.sin(beta_i), -d * np.cos(beta_i)])
+    offset = np.array([c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]])
+    return np.asarray(leader_pos, float)[:2] - offset
+
+
+@register("adaptive_fixed_time")
+class AdaptiveFixedTimeUSV(Controller):
+    """Seed 000: adaptive fixed-time backstepping on the USV's hand position (force_x, torque_z)."""
+
+    defaults = {
+        # the paper's values (Table 2)
+        "beta": 1.5, "gamma": [0.1, 0.1, 0.1], "kappa1": 0.01, "kappa2": 0.01,
+        "l_init": [0.0, 0.0, 0.0],
+        # lost in extraction: OWN choices for the 50 kg USV
+        "K1": [1.0, 1.0],  # m/s: catch-up speed ~ K1 + K2 |z1|^(beta-1) closes ~10 m in 10-20 s,
+        "K2": [0.2, 0.2],  # m^(1 - beta)/s  the formation time the paper reports
+        "K3": [60.0, 15.0],  # N, N m
+        "K4": [250.0, 40.0],  # N (m/s)^(1 - beta), N m (rad/s)^(1 - beta)
+        "epsilon": 3.0,  # m, hand-position lookahead
+        "u_max": 3.0, "u_min": -0.5, "r_max": 0.6,  # limits on the virtual velocities
+        "compensate_sway": True,
+        # optional: compute the virtual leader here (eq. 16) from the leader's message
+        "leader": None, "d": None, "beta_i_deg": None,
+    }
+
+    def reset(self) -> None:
+        self.l = np.array(self.p["l_init"], float)
+
+    def _desired(self, obs: Observation, neighbours, target: Target | None):
+        """Virtual leader position and velocity (ENU, m, m/s), and its course (rad)."""
+        p = self.p
+        if p["leader"] is not None and p["d"] is not None:
+            msg = neighbours.get(p["leader"])
+            if msg is None:
+                return None
+            pos = msg.position + msg.velocity * (obs.t - msg.t_sent)
+            heading = msg.heading
+            if np.linalg.norm(msg.velocity[:2]) > 0.3:
+                heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))
+            eta_id = virtual_leader(pos, heading, p["d"], np.deg2rad(p["beta_i_deg"]))
+            return eta_id, np.asarray(msg.velocity[:2], float)
+        if target is None:
+            return None
+        return target.position[:2].astype(float), target.velocity[:2].astype(float)
+
+    def step(self, t, obs: Observation, neighbours, target) -> dict:
+        p = self.p
+        desired = self._desired(obs, neighbours, target)
+        if desired is None:  # nothing to follow yet: hold still
+            self.signals = {}
+            return {"force_x": 0.0, "torque_z": 0.0}
+        eta_d, v_d = desired
+        beta, eps = p["beta"], p["epsilon"]
+        psi = obs.heading
+        c, s = np.cos(psi), np.sin(psi)
+        RT = np.array([[c, s], [-s, c]])
+        speed_d = float(np.linalg.norm(v_d))
+        chi = float(np.arctan2(v_d[1], v_d[0])) if speed_d > 0.05 else psi
+        p_hd = eta_d + eps * np.array([np.cos(chi), np.sin(chi)])  # hull on eta_d in steady state
+        p_h = obs.position[:2] + eps * np.array([c, s])
+        z1 = RT @ (p_hd - p_h)
+        ff = RT @ v_d  # the desired hand point moves with the virtual leader (straight course)
+        u, v, r = float(obs.vel_body[0]), float(obs.vel_body[1]), float(obs.omega_body[2])
+        K1, K2 = np.asarray(p["K1"], float), np.asarray(p["K2"], float)
+        a = K1 * np.tanh(z1) + K2 * sig(z1, beta - 1) + ff
+        if p["compensate_sway"]:
+            a[1] -= v
+        nu_d = np.array([np.clip(a[0], p["u_min"], p["u_max"]),
+                         np.clip(a[1] / eps, -p["r_max"], p["r_max"])])
+        z2 = nu_d - np.array([u, r])
+        speed = float(np.linalg.norm([u, v, r]))
+        sigma = self.l[0] + self.l[1] * speed + self.l[2] * speed**2
+        K3, K4 = np.asarray(p["K3"], float), np.asarray(p["K4"], float)
+        P = np.array([1.0, eps])
+        tau = P * z1 + K3 * np.tanh(z2) + K4 * sig(z2, beta - 1) + sigma * z2
+        # update laws, forward Euler over the control period; l_i stays >= 0 (l^beta needs it)
+        nz2 = float(np.linalg.norm(z2))
+        gamma = np.asarray(p["gamma"], float)
+        dl = gamma * nz2 ** (2 - beta) - p["kappa1"] * self.l - p["kappa2"] * self.l**beta
+        self.l = np.maximum(self.l + dl * self.dt, 0.0)
+        self.signals = {"z1_x": float(z1[0]), "z1_y": float(z1[1]), "z2_u": float(z2[0]),
+                        "z2_r": float(z2[1]), "u_d": float(nu_d[0]), "r_d": float(nu_d[1]),
+                        "l0": float(self.l[0]), "l1": float(self.l[1]), "l2": float(self.l[2]),
+                        "sigma": float(sigma), "tau_u": float(tau[0]), "tau_r": float(tau[1])}
+        return {"force_x": float(tau[0]), "torque_z": float(tau[1])}
