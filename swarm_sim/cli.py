@@ -6,6 +6,7 @@
     outputs are still written).
 ``swarm-sim validate SCENARIO.yaml``  exit 0, or 2 with the error.
 ``swarm-sim list``  models, controllers and scenarios.
+``swarm-sim compare RUN_DIR ... [--json FILE]``  a table of formation metrics across runs.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
 """
 
@@ -65,6 +66,22 @@ def _cmd_run(args) -> int:
         who = f" ({c['worst_vehicle']})" if c["worst_vehicle"] else ""
         print(f"  [{'PASS' if c['passed'] else 'FAIL'}] {c['name']}: {val}{who}")
     return result.exit_code
+
+
+def _cmd_compare(args) -> int:
+    import json
+
+    from swarm_sim.compare import compare, table
+
+    try:
+        rows = compare(args.runs)
+    except (OSError, KeyError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    print(table(rows))
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=2))
+    return EXIT_OK
 
 
 def _cmd_list(args) -> int:
@@ -133,6 +150,10 @@ def main(argv: list[str] | None = None) -> int:
     val.add_argument("scenario")
     val.set_defaults(fn=_cmd_validate)
     sub.add_parser("list", help="models, controllers, scenarios").set_defaults(fn=_cmd_list)
+    cmp_ = sub.add_parser("compare", help="a table of formation metrics from run folders")
+    cmp_.add_argument("runs", nargs="+", help="run folders holding summary.json")
+    cmp_.add_argument("--json", help="also write the rows to this JSON file")
+    cmp_.set_defaults(fn=_cmd_compare)
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     demo.set_defaults(fn=_cmd_demo)

@@ -329,6 +329,7 @@ class Simulation:
         checks = [self._check(k, c, ts) for k, c in enumerate(sc.checks)]
         return {
             "scenario": sc.name, "source": self.source, "seed": self.seed, "status": status,
+            "controllers": {vid: v.controller.type for vid, v in sc.vehicles.items() if v.controller},
             "message": message, "steps": steps, "sim_time": sim_time, "wall_time": wall,
             "real_time_factor": sim_time / wall if wall > 0 else None,
             "metrics": {"formation_error": formation, "tracking_error": tracking,

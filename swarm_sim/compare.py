@@ -1,0 +1,58 @@
+"""Compare runs: one row per run folder from its summary.json (formation followers only).
+
+Columns: convergence time (s, the slowest follower to its tolerance), RMS and max formation
+error after the scenario's ``evaluate_after`` (m, worst follower), and per command channel of
+the followers, averaged over them: the mean command after the transient, the largest magnitude
+after it, the mean-square effort after it and the chattering index after it (total variation per
+second).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def row(summary: dict) -> dict:
+    fe = summary["metrics"]["formation_error"]
+    followers = list(fe)
+    conv = [fe[v]["convergence_time"] for v in followers]
+    out = {
+        "run": summary["scenario"], "status": summary["status"],
+        "controller": ", ".join(sorted({summary.get("controllers", {}).get(v, "?") for v in followers})),
+        "after_s": fe[followers[0]]["after"] if followers else None,
+        "convergence_time_s": None if any(c is None for c in conv) or not conv else max(conv),
+        "rms_after_m": max(fe[v]["rms_after"] for v in followers) if followers else None,
+        "max_after_m": max(fe[v]["max_after"] for v in followers) if followers else None,
+    }
+    cmds = summary["metrics"]["commands"]
+    channels = sorted({c for v in followers if v in cmds for c in cmds[v]})
+    for c in channels:
+        vals = [cmds[v][c] for v in followers if v in cmds and c in cmds[v]]
+        for key, name in (("mean_after", "mean"), ("max_abs_after", "max_abs"),
+                          ("effort_after", "effort"), ("chattering_after_per_s", "chattering")):
+            xs = [x[key] for x in vals if x.get(key) is not None]
+            out[f"{c}_{name}"] = float(np.mean(xs)) if xs else None
+    return out
+
+
+def table(rows: list[dict]) -> str:
+    """A markdown table of the rows (union of their columns, in first-seen order)."""
+    cols = []
+    for r in rows:
+        cols += [k for k in r if k not in cols]
+
+    def fmt(x):
+        if x is None:
+            return "n/a"
+        return f"{x:.3g}" if isinstance(x, float) else str(x)
+
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(fmt(r.get(c)) for c in cols) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def compare(run_dirs: list[str | Path]) -> list[dict]:
+    return [row(json.loads((Path(d) / "summary.json").read_text())) for d in run_dirs]
