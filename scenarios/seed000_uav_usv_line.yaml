@@ -12,6 +12,11 @@ description: >
   kappa_i1 = kappa_i2 = 0.01; its K1..K4 were lost and are OWN choices (K1 = 1.0 m/s and
   K2 = 0.2, so the catch-up speed closes the 7-12 m initial errors in the paper's 10-20 s;
   K3 = [60 N, 15 N m], K4 = [250, 40]). Ideal sensing and comms, as in the paper.
+  Seen (docs/seed000.md): all four within 1 m from 8.6-13 s on, 0.11 m after 20 s (the paper:
+  near zero within 20 s, holds); surge thrust steady at 116 N = 77.55 N s/m x 1.5 m/s, not the
+  paper's 200 N; surge smooth, but the yaw moment keeps a +-4 N m limit cycle at the 0.1 s
+  sampling (the |z2|^(beta-1) term's unbounded gain at zero), so "no chattering" holds for surge
+  only.
 seed: 0
 duration: 150.0
 environment: {water_density: 1025.0}

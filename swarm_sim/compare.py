@@ -24,8 +24,8 @@ def row(summary: dict) -> dict:
         "controller": ", ".join(sorted({summary.get("controllers", {}).get(v, "?") for v in followers})),
         "after_s": fe[followers[0]]["after"] if followers else None,
         "convergence_time_s": None if any(c is None for c in conv) or not conv else max(conv),
-        "rms_after_m": max(fe[v]["rms_after"] for v in followers) if followers else None,
-        "max_after_m": max(fe[v]["max_after"] for v in followers) if followers else None,
+        "rms_after_m": _worst(fe[v]["rms_after"] for v in followers),
+        "max_after_m": _worst(fe[v]["max_after"] for v in followers),
     }
     cmds = summary["metrics"]["commands"]
     channels = sorted({c for v in followers if v in cmds for c in cmds[v]})
@@ -36,6 +36,12 @@ def row(summary: dict) -> dict:
             xs = [x[key] for x in vals if x.get(key) is not None]
             out[f"{c}_{name}"] = float(np.mean(xs)) if xs else None
     return out
+
+
+def _worst(values):
+    """The largest of the values that exist (None where a window held no samples)."""
+    xs = [x for x in values if x is not None]
+    return max(xs) if xs else None
 
 
 def table(rows: list[dict]) -> str:

@@ -174,3 +174,15 @@ obstacles:
     assert any("detection radius of rock" in e["text"] for e in r.summary["events"])
     names = [sim.world.model.geom(i).name for i in range(sim.world.model.ngeom)]
     assert "obstacle_rock" in names  # a collision geom in the MuJoCo world
+
+
+def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
+    out = tmp_path / "run"
+    main(["run", str(ROOT / "scenarios" / "default.yaml"), "--out", str(out), "--duration", "3",
+          "--no-record"])
+    assert main(["compare", str(out), "--json", str(tmp_path / "c.json")]) == 0
+    text = capsys.readouterr().out
+    assert "| run |" in text and "usv_los_pid" in text
+    rows = json.loads((tmp_path / "c.json").read_text())
+    assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] > 0
+    assert main(["compare", str(tmp_path / "missing")]) == 2
