@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from swarm_sim.cli import main
+from swarm_sim.compare import compare
 from swarm_sim.scenario import load_scenario, parse_scenario
 from swarm_sim.sim import Simulation
 
@@ -184,5 +185,14 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "| run |" in text and "usv_los_pid" in text
     rows = json.loads((tmp_path / "c.json").read_text())
-    assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] > 0
+    # a 3 s run of a scenario whose steady window starts at 45 s has no 'after' statistics
+    assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] is None
+    assert rows[0]["rms_after_m"] is None
+    # a window that holds samples
+    s = load_scenario(ROOT / "scenarios" / "default.yaml")
+    data = s.model_dump()
+    data["formation"]["evaluate_after"] = 1.0
+    Simulation(parse_scenario(data), duration=3.0).run(tmp_path / "w", record=False)
+    row = compare([tmp_path / "w"])[0]
+    assert row["force_x_mean"] > 0 and row["rms_after_m"] > 0
     assert main(["compare", str(tmp_path / "missing")]) == 2
