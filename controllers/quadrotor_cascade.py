@@ -76,7 +76,10 @@ class QuadrotorCascadePID(Controller):
         rate_d = np.clip(np.asarray(p["k_att"]) * att_err, -np.asarray(p["max_rate"]),
                          np.asarray(p["max_rate"]))
         w = obs.omega_body
-        torque = J * (np.asarray(p["k_rate"]) * (rate_d - w)) + np.cross(w, J * w)
+        Jw = J * w
+        gyro = np.array([w[1] * Jw[2] - w[2] * Jw[1], w[2] * Jw[0] - w[0] * Jw[2],
+                         w[0] * Jw[1] - w[1] * Jw[0]])  # w x J w (np.cross is 10x slower here)
+        torque = J * (np.asarray(p["k_rate"]) * (rate_d - w)) + gyro
         self.signals = {"pos_error": float(np.linalg.norm(e_p)), "thrust": thrust,
                         "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
                         "torque_x": float(torque[0]), "torque_y": float(torque[1]),

@@ -40,9 +40,9 @@ class Current:
         self._uniform = np.asarray(self.velocity, float)
 
     def velocity_at(self, positions: np.ndarray, t: float = 0.0) -> np.ndarray:
-        n = positions.shape[0]
+        """(N, 3) m/s; a uniform current comes back as (1, 3), which broadcasts."""
         if self._table is None:
-            return np.broadcast_to(self._uniform, (n, 3))
+            return self._uniform[None, :]
         d, v = self._table
         depth = -positions[:, 2]
         return np.stack([np.interp(depth, d, v[:, k]) for k in range(3)], axis=1)
@@ -56,7 +56,8 @@ class Wind:
     gust: Callable[[np.ndarray, float], np.ndarray] | None = None
 
     def velocity_at(self, positions: np.ndarray, t: float = 0.0) -> np.ndarray:
-        base = np.broadcast_to(np.asarray(self.velocity, float), (positions.shape[0], 3))
+        """(N, 3) m/s, or (1, 3) for a uniform wind, which broadcasts."""
+        base = np.asarray(self.velocity, float)[None, :]
         if self.gust is None:
             return base
         return base + np.asarray(self.gust(positions, t), float)
