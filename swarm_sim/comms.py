@@ -43,9 +43,6 @@ class CommGraph:
         self._count = itertools.count()
         self.sent = self.dropped = 0
 
-    def neighbours_of(self, vid: str) -> list[str]:
-        return [a for a, b in self.edges if b == vid]
-
     def broadcast(self, msg: Message) -> None:
         for receiver in self.receivers[msg.sender]:
             self.sent += 1

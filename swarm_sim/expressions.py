@@ -47,10 +47,6 @@ class Expression:
         if not math.isfinite(value):
             raise ExpressionError(f"{source!r} is not finite at t = 0")
 
-    @property
-    def is_constant(self) -> bool:
-        return self._const is not None
-
     def __call__(self, t: float) -> float:
         if self._const is not None:
             return self._const

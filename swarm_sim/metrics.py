@@ -45,14 +45,6 @@ def pairwise_gaps(positions: np.ndarray, radii: np.ndarray) -> np.ndarray:
     return gap
 
 
-def total_variation_rate(u: np.ndarray, duration: float) -> float:
-    """Chattering index: sum of |u_k+1 - u_k| over the run, per second."""
-    u = np.asarray(u, float)
-    if u.size < 2 or duration <= 0:
-        return 0.0
-    return float(np.abs(np.diff(u)).sum() / duration)
-
-
 class CommandStats:
     """Online statistics of one vehicle's command channels at its control ticks: over the whole
     run and over the window t >= ``after`` (the steady phase after a transient)."""

@@ -18,7 +18,7 @@ Example::
 from __future__ import annotations
 
 import io
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -69,11 +69,6 @@ class Seabed:
     """A flat seabed (collision plane) at ``depth`` m below the surface."""
 
     depth: float = 100.0
-
-
-@dataclass
-class _Mesh:
-    triangles: np.ndarray = field(repr=False)
 
 
 class World:
@@ -319,7 +314,7 @@ class World:
     def mass_matrix(self) -> np.ndarray:
         """Dense generalised mass matrix (nv x nv) including the added mass (after forward())."""
         M = np.zeros((self.model.nv, self.model.nv))
-        mujoco.mj_fullM(self.model, M, self.data.M)
+        mujoco.mj_fullM(self.model, self.data, M)  # MuJoCo 4: (m, d, dst)
         return M
 
     def kinetic_energy(self) -> dict[str, float]:

@@ -183,3 +183,25 @@ def test_state_in_ned_frames():
     np.testing.assert_allclose(ned["eta"][:3], [4, 3, 20])
     assert ned["eta"][5] == pytest.approx(np.pi / 2)  # heading east
     np.testing.assert_allclose(ned["nu"][:3], [1, 0, 0])
+
+
+def test_mass_matrix_holds_the_added_mass():
+    # the dense generalised mass matrix of a level REMUS: surge m - X_udot, sway m - Y_vdot
+    world = World([VehicleSpec("auv", "remus100", pos=(0, 0, -20))],
+                  environment=Environment(water_density=RHO))
+    world.forward()
+    Mf = world.mass_matrix()
+    assert Mf[0, 0] == pytest.approx(M + 0.93, rel=1e-9)
+    assert Mf[1, 1] == pytest.approx(M + 35.5, rel=1e-9)
+
+
+def test_set_actuators_by_name_is_clamped_to_the_range():
+    world = World([VehicleSpec("auv", "remus100", pos=(0, 0, -20))])
+    v = world.vehicles["auv"]
+    v.set_actuators(rudder=1.0, prop=100.0)
+    world.step(2000)
+    a = world.state("auv").actuators
+    assert a["rudder"] == pytest.approx(0.2618, abs=1e-3)  # MuJoCo's ctrlrange: 15 deg
+    assert a["prop"] == pytest.approx(100.0 * (1 - np.exp(-4.0)), rel=1e-3)  # 1 s lag, 4 s
+    with pytest.raises(KeyError, match="no actuator 'flap'"):
+        v.set_actuators(flap=0.1)
