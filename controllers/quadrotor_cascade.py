@@ -5,8 +5,11 @@ Outer loop (Mellinger & Kumar 2011, eq. 6-8, small-angle form): a_cmd = a_ff + K
 clipped to the tilt limit; F = m (a_cmd + g e_z); the desired body
 z-axis is F/|F| and the thrust its projection on the current body z-axis. Attitude: P on the zyx
 angle errors gives rate setpoints; rate loop: PD on the body rates, torque = J (k (w_d - w)) +
-w x J w. Output: ``{"thrust": T, "torque": (tx, ty, tz)}`` (N, N m, body FLU), which the vehicle's
-mixer maps onto rotor speeds. Nominal mass and inertia are parameters (the plant's may differ).
+w x J w. Output: ``{"thrust": T, "torque": (tx, ty, tz)}`` (N, N m, body FLU) for the vehicle's mixer,
+or with ``output: rotor_speeds`` the controller's own mixer (its *nominal* rotor layout, k_f, k_m
+and speed limit: the Iris's by default) inverts [T, tau] = B omega^2 and commands the four rotor
+speeds (rad/s) directly, as a flight controller's motor outputs. Nominal mass, inertia and rotor
+data are parameters (the plant's may differ).
 """
 
 from __future__ import annotations
@@ -25,11 +28,23 @@ class QuadrotorCascadePID(Controller):
         "i_zone": 1.0, "i_limit": 4.0,  # integrate position error only within i_zone (m): anti-windup
         "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
         "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'
+        "output": "wrench",  # 'wrench' (thrust + torques) or 'rotor_speeds'
+        # nominal rotors for output 'rotor_speeds' (PX4 Iris, models/quadrotor/README.md)
+        "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
+        "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
     }
 
     def reset(self) -> None:
         self.i_pos = np.zeros(3)
         self.yaw_hold = None
+        p = self.p
+        if p["output"] not in ("wrench", "rotor_speeds"):
+            raise ValueError(f"{self.vehicle_id}: output must be 'wrench' or 'rotor_speeds'")
+        xy = np.asarray(p["rotor_xy"], float)
+        # rows T, tx, ty, tz per unit omega^2: T = k_f w^2 up, tx = y T, ty = -x T, tz = -s k_m w^2
+        B = np.vstack([np.full(len(xy), p["k_f"]), p["k_f"] * xy[:, 1], -p["k_f"] * xy[:, 0],
+                       -np.asarray(p["rotor_spin"], float) * p["k_m"]])
+        self.mixer = np.linalg.inv(B)
 
     def step(self, t, obs: Observation, neighbours, target: Target | None) -> dict:
         p = self.p
@@ -84,4 +99,9 @@ class QuadrotorCascadePID(Controller):
                         "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
                         "torque_x": float(torque[0]), "torque_y": float(torque[1]),
                         "torque_z": float(torque[2])}
+        if p["output"] == "rotor_speeds":
+            w2 = self.mixer @ np.concatenate([[max(thrust, 0.0)], torque])
+            speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2))
+            self.signals.update({f"rotor_{k}": float(x) for k, x in enumerate(speeds)})
+            return {"rotor_speeds": tuple(float(x) for x in speeds)}
         return {"thrust": max(thrust, 0.0), "torque": tuple(float(x) for x in torque)}

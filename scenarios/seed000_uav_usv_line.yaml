@@ -1,7 +1,7 @@
 name: seed000_uav_usv_line
 description: >
   Seed 000 (one drone leading four boats) in MuJoCo. A 1.5 kg quadrotor flies its own cascaded
-  PID (position and attitude loops, rotor speeds through the mixer) along a straight line at
+  PID (position, attitude and rate loops; rotor-speed outputs from its own mixer) along a line at
   20 m altitude and 1.5 m/s (the 50 kg USVs reach 3 m/s; 1.5 m/s leaves them margin to catch
   up). Four USVs with the full hydrodynamics follow in a line, 10 m apart, each tracking its own
   virtual leader eta_id = eta_l - J1 rho_i (d_i = 10 i m, beta_i = 90 deg: behind the drone's
@@ -28,7 +28,7 @@ vehicles:
     model: quadrotor
     keyframe: hover
     initial: {pos: [0.0, 0.0, 20.0]}
-    controller: {type: quadrotor_pid, rate: 250}
+    controller: {type: quadrotor_pid, rate: 250, params: {output: rotor_speeds}}
     radius: 0.3
   usv1:
     model: usv

@@ -21,7 +21,7 @@ vehicles:
     model: quadrotor
     keyframe: hover
     initial: {pos: [0.0, 0.0, 20.0]}
-    controller: {type: quadrotor_pid, rate: 250}
+    controller: {type: quadrotor_pid, rate: 250, params: {output: rotor_speeds}}
     radius: 0.3
   usv1:
     model: usv

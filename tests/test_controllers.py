@@ -103,3 +103,19 @@ def test_usv_baseline_reaches_a_waypoint_and_auv_holds_depth():
     assert depth[-1] == pytest.approx(30, abs=0.5)
     assert np.max(depth) < 32  # no large overshoot
     assert abs(ts["a/position"][-1][1] - 50) < 1.0  # on the line's track
+
+
+def test_quadrotor_pid_rotor_speed_output_matches_the_vehicle_mixer():
+    # the controller's nominal mixer (Iris) and the vehicle's own mixer agree
+    from swarm_sim import VehicleSpec, World
+
+    c = make("quadrotor_pid", "q", {"output": "rotor_speeds"}, 0.004)
+    cmd = c.step(0.0, obs(pos=(0, 0, 10)), {}, Target(np.array([0.5, -0.3, 10.2])))
+    wrench = make("quadrotor_pid", "q", {}, 0.004).step(
+        0.0, obs(pos=(0, 0, 10)), {}, Target(np.array([0.5, -0.3, 10.2])))
+    quad = World([VehicleSpec("q", "quadrotor", pos=(0, 0, 10))]).vehicles["q"]
+    np.testing.assert_allclose(cmd["rotor_speeds"], quad.mix(wrench["thrust"], wrench["torque"]),
+                               rtol=1e-9)
+    hover = make("quadrotor_pid", "q", {"output": "rotor_speeds"}, 0.004).step(
+        0.0, obs(pos=(0, 0, 10)), {}, Target(np.array([0.0, 0, 10])))
+    np.testing.assert_allclose(hover["rotor_speeds"], quad.hover_speed(), rtol=1e-9)
