@@ -144,6 +144,26 @@ def test_sensor_noise_and_bias():
     assert obs[0].heading == pytest.approx(np.deg2rad(10))
 
 
+def test_sensor_delay_returns_the_measurement_from_delay_seconds_ago():
+    from swarm_sim.sensors.navigation import NavigationSensor
+
+    class State:
+        def __init__(self, t):
+            self.time = t
+            self.position = np.array([t, 0.0, 0.0])  # moving at 1 m/s
+            self.vel_world = np.array([1.0, 0, 0])
+            self.rpy = np.zeros(3)
+            self.omega_body = np.zeros(3)
+            self.rotation = np.eye(3)
+
+    sensor = NavigationSensor(S.SensorConfig(delay=0.3), np.random.default_rng(0))
+    seen = [sensor.observe(State(k * 0.1)) for k in range(20)]
+    assert seen[0].t == 0.0 and seen[2].t == 0.0  # nothing 0.3 s old yet: the oldest
+    for k in range(3, 20):
+        assert seen[k].t == pytest.approx((k - 3) * 0.1)  # exactly 0.3 s (three ticks) late
+        assert seen[k].position[0] == pytest.approx((k - 3) * 0.1)
+
+
 def test_disturbances():
     cfgs = [S.DisturbanceConfig(type="constant", vehicles=["b"], force=(1, 2, 3)),
             S.DisturbanceConfig(type="sinusoidal", force=(10, 0, 0), period=4.0, frame="world"),

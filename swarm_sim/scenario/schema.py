@@ -89,6 +89,7 @@ class SensorConfig(Strict):
     rate_noise: float = Field(0.0, ge=0)  # rad/s
     position_bias: Vec3 = (0.0, 0.0, 0.0)
     heading_bias_deg: float = 0.0
+    delay: float = Field(0.0, ge=0)  # s: the controller sees the measurement taken this long ago
 
 
 class LineReference(Strict):

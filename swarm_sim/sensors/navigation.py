@@ -1,11 +1,16 @@
-"""A navigation sensor: true state plus Gaussian noise and constant biases.
+"""A navigation sensor: true state plus Gaussian noise, constant biases and a delay.
 
 Position (m), velocity (m/s), attitude (deg in the config, rad here) and body rates (rad/s) each
 get independent zero-mean Gaussian noise of the configured standard deviation, drawn from the
-run's random generator; position and heading get constant biases.
+run's random generator; position and heading get constant biases. With ``delay`` > 0 the
+observation returned at time t is the newest one measured at or before t - delay (measurements
+are taken at the vehicle's control ticks, so the delay resolves to that period); until the
+first such measurement exists, the oldest one is returned.
 """
 
 from __future__ import annotations
+
+from collections import deque
 
 import numpy as np
 
@@ -19,8 +24,22 @@ class NavigationSensor:
         self.bias = np.asarray(config.position_bias, float)
         self.heading_bias = np.deg2rad(config.heading_bias_deg)
         self.att_noise = np.deg2rad(config.attitude_noise_deg)
+        self.delay = config.delay
+        self._history: deque = deque()
 
     def observe(self, state) -> Observation:
+        """The observation the controller gets now (delayed by ``delay`` s)."""
+        obs = self.measure(state)
+        if self.delay <= 0:
+            return obs
+        self._history.append(obs)
+        t_wanted = obs.t - self.delay + 1e-9
+        while len(self._history) > 1 and self._history[1].t <= t_wanted:
+            self._history.popleft()
+        return self._history[0]
+
+    def measure(self, state) -> Observation:
+        """One noisy, biased measurement of the true state, taken now."""
         c, rng = self.cfg, self.rng
         pos = state.position + self.bias
         vel = state.vel_world.copy()
