@@ -102,3 +102,22 @@ def test_remus_hull_is_prestero_size_with_its_cb_at_the_origin():
     assert ext[1] == pytest.approx(0.191, rel=0.01)
     assert mesh.volume == pytest.approx(3.15e-2, rel=0.03)
     np.testing.assert_allclose(mesh.center_mass, 0, atol=1e-6)
+
+
+def test_a_model_folder_outside_the_repo_is_found_and_simulates(tmp_path, monkeypatch):
+    # a variant of the USV in its own folder, found through SWARM_SIM_MODELS
+    import shutil
+
+    src = models.MODELS_DIR / "usv"
+    dst = tmp_path / "heavy_usv"
+    shutil.copytree(src / "assets", dst / "assets")
+    xml = (src / "usv.xml").read_text().replace('model="usv"', 'model="heavy_usv"')
+    xml = xml.replace('mass="50"', 'mass="60"')
+    (dst / "heavy_usv.xml").write_text(xml)
+    (dst / "scene.xml").write_text((src / "scene.xml").read_text().replace("usv.xml", "heavy_usv.xml"))
+    (dst / "README.md").write_text("heavy variant: source usv, units SI, sign conventions as usv\n")
+    monkeypatch.setenv("SWARM_SIM_MODELS", str(tmp_path))
+    assert "heavy_usv" in models.available_models()
+    world = World([VehicleSpec("h", "heavy_usv", pos=(0, 0, None))])
+    # 10 kg more than the 50 kg design sinks the wall-sided hull by 10 / (rho A_wp)
+    assert world.state("h").position[2] == pytest.approx(-10.0 / (1025.0 * 0.868), abs=2e-4)
