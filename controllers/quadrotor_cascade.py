@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.registry import Controller, Observation, Target, register, wrap
+from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
 @register("quadrotor_pid")
@@ -41,10 +42,10 @@ class QuadrotorCascadePID(Controller):
         if p["output"] not in ("wrench", "rotor_speeds"):
             raise ValueError(f"{self.vehicle_id}: output must be 'wrench' or 'rotor_speeds'")
         xy = np.asarray(p["rotor_xy"], float)
-        # rows T, tx, ty, tz per unit omega^2: T = k_f w^2 up, tx = y T, ty = -x T, tz = -s k_m w^2
-        B = np.vstack([np.full(len(xy), p["k_f"]), p["k_f"] * xy[:, 1], -p["k_f"] * xy[:, 0],
-                       -np.asarray(p["rotor_spin"], float) * p["k_m"]])
-        self.mixer = np.linalg.inv(B)
+        positions = np.column_stack([xy, np.zeros(len(xy))])
+        axes = np.tile([0.0, 0.0, 1.0], (len(xy), 1))
+        B = rotor_wrench_matrix(positions, axes, p["rotor_spin"], p["k_f"], p["k_m"])
+        self.mixer = np.linalg.inv(B[2:6])  # rows T, tx, ty, tz per unit omega^2
 
     def step(self, t, obs: Observation, neighbours, target: Target | None) -> dict:
         p = self.p

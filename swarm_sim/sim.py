@@ -130,10 +130,7 @@ class Simulation:
         if msg is None:
             return None  # nothing heard from the leader yet: hold
         pos = msg.position + msg.velocity * (t - msg.t_sent)  # dead reckoning over the delay
-        heading = msg.heading
-        if np.linalg.norm(msg.velocity[:2]) > 0.3:  # a moving leader: its course, not its yaw
-            heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))
-        return f.slot(vid, t, pos, msg.velocity, heading)
+        return f.slot(vid, t, pos, msg.velocity, _formation_heading(msg.velocity, msg.heading))
 
     def true_slot(self, vid: str, t: float) -> np.ndarray | None:
         """The slot from the leader's true state (for the metrics, free of sensing and comms)."""
@@ -146,10 +143,7 @@ class Simulation:
             lt = self.leader_path(t)
             return f.slot(vid, t, lt.position, lt.velocity, lt.heading or 0.0).position
         s = self.world.state(f.leader)
-        heading = s.rpy[2]
-        if np.linalg.norm(s.vel_world[:2]) > 0.3:
-            heading = float(np.arctan2(s.vel_world[1], s.vel_world[0]))
-        return f.slot(vid, t, s.position, s.vel_world, heading).position
+        return f.slot(vid, t, s.position, s.vel_world, _formation_heading(s.vel_world, s.rpy[2])).position
 
     # -- the loop -------------------------------------------------------------------------------
     def run(self, out_dir: str | Path | None = None, record: bool = True,
@@ -394,6 +388,13 @@ class Simulation:
             recorder.obstacle(o.name, o.mesh())
 
 
+def _formation_heading(velocity, yaw: float) -> float:
+    """The leader's heading for its formation frame: its course when moving (> 0.3 m/s), else its yaw."""
+    if np.linalg.norm(velocity[:2]) > 0.3:
+        return float(np.arctan2(velocity[1], velocity[0]))
+    return float(yaw)
+
+
 def _vehicle_mesh(world, vid):
     """The vehicle's visual mesh (its hull, or the quadrotor's body) in its body frame."""
     import io
@@ -417,7 +418,6 @@ class _Series:
         self.t: list[float] = []
         self.data: dict[str, list] = {}
         self.sig: dict[str, dict[str, list]] = {vid: {} for vid in ids}
-        self.n = 0
 
     def _put(self, key, value):
         self.data.setdefault(key, []).append(value)
@@ -425,7 +425,7 @@ class _Series:
     def add(self, vid, t, s, ctrl, slot, ferr, track, signals):
         if vid == self.ids[0]:
             self.t.append(t)
-            self.n += 1
+        n = len(self.t)
         self._put(f"{vid}/position", s.position)
         self._put(f"{vid}/quat", s.quat)
         self._put(f"{vid}/vel_world", s.vel_world)
@@ -437,10 +437,10 @@ class _Series:
         self._put(f"{vid}/formation_error", ferr)
         self._put(f"{vid}/tracking_error", track)
         for k, v in signals.items():
-            col = self.sig[vid].setdefault(k, [np.nan] * (self.n - 1))
+            col = self.sig[vid].setdefault(k, [np.nan] * (n - 1))
             col.append(v)
         for col in self.sig[vid].values():
-            if len(col) < self.n:
+            if len(col) < n:
                 col.append(np.nan)
 
     def add_global(self, t, gaps, clearances):
