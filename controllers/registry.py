@@ -26,6 +26,9 @@ class Observation:
     rpy: np.ndarray
     vel_body: np.ndarray
     omega_body: np.ndarray
+    # centres (k, 3) of the occupied cells of the vehicle's own obstacle map near it (world ENU,
+    # m), for vehicles with a sonar and an occupancy grid; None for the others
+    obstacles: np.ndarray | None = None
 
     @property
     def heading(self) -> float:
@@ -34,13 +37,15 @@ class Observation:
 
 @dataclass
 class Message:
-    """What a vehicle broadcasts (its own observation) and a neighbour receives."""
+    """What a vehicle broadcasts (its own observation) and a neighbour receives; a hub adds the
+    references it relays in ``payload`` (``{"references": {vehicle id: Target}}``)."""
 
     sender: str
     t_sent: float
     position: np.ndarray
     velocity: np.ndarray
     heading: float
+    payload: dict = field(default_factory=dict)
 
 
 @dataclass

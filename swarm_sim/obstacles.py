@@ -140,7 +140,23 @@ class MeshFile(_MeshBased):
 
 
 class Seamount(_MeshBased):
-    """A cosine bump on a flat seabed patch: z = -base_depth + h (1 + cos(pi r / R)) / 2."""
+    """A cosine bump on a flat seabed patch: z = -base_depth + h (1 + cos(pi r / R)) / 2.
+
+    In MuJoCo it is a height field (``resolution`` x ``resolution`` samples over the patch), so
+    contacts and sonar rays meet the real terrain; a mesh geom would collide as its convex hull.
+    Distances and the recording use the same surface as a closed triangle mesh."""
+
+    def add_to(self, root):
+        c = self.cfg
+        half = c.extent or 1.5 * c.radius
+        xs = np.linspace(c.center[0] - half, c.center[0] + half, c.resolution)
+        ys = np.linspace(c.center[1] - half, c.center[1] + half, c.resolution)
+        X, Y = np.meshgrid(xs, ys, indexing="xy")  # MuJoCo: rows run along y, columns along x
+        elevation = (self.height_at(X, Y) + c.base_depth) / c.height
+        name = f"obstacle_{self.name}"
+        root.asset.add("hfield", name=name, nrow=c.resolution, ncol=c.resolution,
+                       size=[half, half, c.height, 5.0], elevation=elevation.ravel())
+        self._geom(root, type="hfield", hfield=name, pos=[c.center[0], c.center[1], -c.base_depth])
 
     def height_at(self, x, y):
         c = self.cfg

@@ -1,9 +1,10 @@
 """rerun recordings, written headless in columns (rerun-sdk 0.41).
 
 Entity layout (DESIGN.md): ``world`` (Z-up view), ``world/<id>`` (pose), ``world/<id>/mesh``
-(static), ``world/<id>/trail``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation
-slots), ``events/encounters`` (text) and ``events/markers`` (points), ``telemetry/<id>/<signal>``
-(scalars). Samples are buffered and sent with ``send_columns`` every ``chunk_seconds`` of sim time,
+(static), ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation
+slots), ``world/sonar/<id>`` (each ping's returns and beam origin), ``world/occupancy/<id>`` (the
+occupied grid cells near the vehicle, at each ping), ``events/encounters`` (text) and
+``events/markers`` (points), ``telemetry/<id>/<signal>`` (scalars). Samples are buffered and sent with ``send_columns`` every ``chunk_seconds`` of sim time,
 and the file is flushed each time, so an interrupted run keeps what it had.
 """
 
@@ -78,6 +79,22 @@ class Recorder:
         self.rec.log("events/markers", rr.Points3D([position], radii=[0.8],
                                                    colors=[[255, 60, 60] if level == "WARN"
                                                            else [255, 200, 0]]))
+
+    def sonar(self, t: float, vid: str, origin, hits) -> None:
+        """One ping's return points (k, 3) and the beam origin, logged at once."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        self.rec.log(f"world/sonar/{vid}/hits", rr.Points3D(np.asarray(hits, np.float32).reshape(-1, 3),
+                                                           radii=[0.6], colors=[[60, 230, 255]]))
+        self.rec.log(f"world/sonar/{vid}/origin", rr.Points3D([origin], radii=[0.3]))
+
+    def occupancy(self, t: float, vid: str, centres, size: float) -> None:
+        """Occupied cells (k, 3) near a vehicle, as boxes of edge ``size`` m."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        c = np.asarray(centres, np.float32).reshape(-1, 3)
+        self.rec.log(f"world/occupancy/{vid}", rr.Boxes3D(centers=c, half_sizes=np.full_like(c, size / 2),
+                                                          colors=[[255, 120, 40]]))
 
     def flush(self) -> None:
         rr, rec = self.rr, self.rec

@@ -89,8 +89,48 @@ class ExpressionPath:
         return Target(p, v, heading)
 
 
+class SegmentsPath:
+    """Legs of constant speed V, flight-path angle gamma and turn rate omega (ENU), integrated in
+    closed form: the heading psi(t) = psi_k + omega (t - t_k) and, for omega != 0,
+    x = x_k + V cos(gamma) (sin psi - sin psi_k) / omega, y = y_k - V cos(gamma) (cos psi - cos psi_k)
+    / omega, z = z_k + V sin(gamma) (t - t_k) (a helix; a straight line when omega = 0)."""
+
+    def __init__(self, cfg):
+        self.offset = cfg.time_offset
+        self.legs = []  # (t_start, t_end, p_start, psi_start, segment)
+        t0, p, psi = 0.0, np.asarray(cfg.start, float), float(np.deg2rad(cfg.heading_deg))
+        for seg in cfg.segments:
+            t1 = np.inf if seg.until is None else float(seg.until)
+            self.legs.append((t0, t1, p, psi, seg))
+            if np.isfinite(t1):
+                p, psi = self._at(p, psi, seg, t1 - t0)[:2]
+                t0 = t1
+
+    @staticmethod
+    def _at(p0, psi0, seg, tau):
+        vh, vz, w = seg.speed * np.cos(seg.pitch), seg.speed * np.sin(seg.pitch), seg.yaw_rate
+        psi = psi0 + w * tau
+        if abs(w) > 1e-12:
+            dx = vh * (np.sin(psi) - np.sin(psi0)) / w
+            dy = -vh * (np.cos(psi) - np.cos(psi0)) / w
+        else:
+            dx, dy = vh * np.cos(psi0) * tau, vh * np.sin(psi0) * tau
+        p = p0 + np.array([dx, dy, vz * tau])
+        v = np.array([vh * np.cos(psi), vh * np.sin(psi), vz])
+        a = np.array([-vh * w * np.sin(psi), vh * w * np.cos(psi), 0.0])
+        return p, psi, v, a
+
+    def __call__(self, t: float) -> Target:
+        t = max(0.0, t + self.offset)
+        for t0, t1, p0, psi0, seg in self.legs:
+            if t < t1:
+                break
+        p, psi, v, a = self._at(p0, psi0, seg, t - t0)
+        return Target(p, v, float(np.arctan2(np.sin(psi), np.cos(psi))), a)
+
+
 PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
-         "expression": ExpressionPath}
+         "expression": ExpressionPath, "segments": SegmentsPath}
 
 
 def make_path(cfg):

@@ -24,10 +24,12 @@ from swarm_sim import metrics as M
 from swarm_sim.comms import CommGraph
 from swarm_sim.disturbances import Disturbances
 from swarm_sim.obstacles import make_obstacle
+from swarm_sim.occupancy import OccupancyGrid
 from swarm_sim.physics.environment import Current, Environment, Wind
 from swarm_sim.references import Formation, make_path
 from swarm_sim.scenario import Scenario, ScenarioError
 from swarm_sim.sensors import NavigationSensor
+from swarm_sim.sensors.sonar import Sonar
 from swarm_sim.vehicles.base import VehicleSpec
 from swarm_sim.world import PhysicsOptions, Seabed, SimulationDiverged, World
 
@@ -58,6 +60,7 @@ class Simulation:
         rng = np.random.default_rng(self.seed)
         sensor_rngs = rng.spawn(len(self.ids))
         comms_rng = rng.spawn(1)[0]
+        sonar_rngs = rng.spawn(len(self.ids))
         self.obstacles = [make_obstacle(o, self.base_dir) for o in scenario.obstacles]
         self.disturbances = Disturbances(scenario.disturbances, self.ids, self.seed)
         env = scenario.environment
@@ -103,6 +106,29 @@ class Simulation:
                     raise ScenarioError(source, f"vehicles.{vid}.controller.params", str(exc)) from None
         self.sensors = {vid: NavigationSensor(v.sensors, r)
                         for (vid, v), r in zip(scenario.vehicles.items(), sensor_rngs)}
+        self.sonars, self.grids, self.pings = {}, {}, {}
+        for (vid, v), r in zip(scenario.vehicles.items(), sonar_rngs):
+            if v.sonar is None:
+                continue
+            steps = int(round(1.0 / (v.sonar.rate * dt)))
+            if steps < 1 or abs(steps * dt - 1.0 / v.sonar.rate) > 1e-6 / v.sonar.rate:
+                raise ScenarioError(source, f"vehicles.{vid}.sonar.rate",
+                                    f"{v.sonar.rate} Hz is not a whole number of {dt * 1e3:g} ms physics steps")
+            try:
+                self.sonars[vid] = Sonar(v.sonar, self.world, vid, r)
+            except ValueError as exc:
+                raise ScenarioError(source, f"vehicles.{vid}.sonar.site", str(exc)) from None
+            self.period[f"sonar:{vid}"] = steps
+            if v.occupancy is not None:
+                o = v.occupancy
+                try:
+                    self.grids[vid] = OccupancyGrid(o.bounds, o.resolution, o.hit, o.miss, o.clamp, o.threshold)
+                except ValueError as exc:
+                    raise ScenarioError(source, f"vehicles.{vid}.occupancy", str(exc)) from None
+        self.relayed = {vid: v.reference_via for vid, v in scenario.vehicles.items() if v.reference_via}
+        self.hubs: dict[str, list[str]] = {}
+        for vid, hub in self.relayed.items():
+            self.hubs.setdefault(hub, []).append(vid)
         leader = scenario.formation.leader if scenario.formation else None
         self.comms = CommGraph(scenario.communication, self.ids, leader, comms_rng)
         self.leader_path = make_path(scenario.reference) if scenario.reference else None
@@ -115,6 +141,14 @@ class Simulation:
 
     # -- targets --------------------------------------------------------------------------------
     def target_for(self, vid: str, t: float) -> Target | None:
+        if vid in self.relayed:
+            msg = self.comms.inbox[vid].get(self.relayed[vid])
+            ref = msg.payload.get("references", {}).get(vid) if msg is not None else None
+            if ref is None:
+                return None  # nothing relayed yet: hold
+            dt = t - msg.t_sent  # dead reckoning over the acoustic delay
+            return Target(ref.position + ref.velocity * dt + 0.5 * ref.acceleration * dt * dt,
+                          ref.velocity + ref.acceleration * dt, ref.heading, ref.acceleration)
         if vid in self.paths:
             return self.paths[vid](t)
         f = self.formation
@@ -165,6 +199,7 @@ class Simulation:
         after = sc.formation.evaluate_after if sc.formation else 0.0
         stats = {vid: M.CommandStats(after) for vid in self.controllers}
         signals = {vid: {} for vid in self.ids}
+        sensor_signals = {vid: {} for vid in self.ids}
         series = _Series(self.ids)
         zones: dict = {}
         status, message = "ok", ""
@@ -178,13 +213,25 @@ class Simulation:
         try:
             while True:
                 t = world.time
+                for vid, sonar in self.sonars.items():
+                    if step % self.period[f"sonar:{vid}"] == 0:
+                        self._ping(vid, sonar, t, recorder, sensor_signals)
                 due = [vid for vid in self.ids if step % self.period[vid] == 0]
                 if due:
                     obs = {}
+                    true_pos = {vid: s.position for vid, s in world.states().items()} \
+                        if self.comms.sound_speed else None
                     for vid in due:
                         obs[vid] = self.sensors[vid].observe(world.state(vid))
                         o = obs[vid]
-                        self.comms.broadcast(Message(vid, t, o.position, o.velocity, o.heading))
+                        if vid in self.grids:
+                            o.obstacles = self.grids[vid].occupied_near(
+                                world.state(vid).position, sc.vehicles[vid].occupancy.query_radius)
+                            sensor_signals[vid]["occupied_cells_near"] = float(len(o.obstacles))
+                        payload = {"references": {v: self.paths[v](t) for v in self.hubs[vid]}} \
+                            if vid in self.hubs else {}
+                        self.comms.broadcast(Message(vid, t, o.position, o.velocity, o.heading, payload),
+                                             true_pos)
                     self.comms.deliver(t)
                     for vid in due:
                         ctrl = self.controllers.get(vid)
@@ -195,6 +242,8 @@ class Simulation:
                         world.command(vid, **cmd)
                         stats[vid].add(t, cmd)
                         signals[vid] = dict(ctrl.signals)
+                    for vid in due:
+                        signals[vid].update(sensor_signals[vid])
                 if step % rec_every == 0:
                     self._sample(t, series, signals, recorder, zones)
                 if step >= total:
@@ -223,6 +272,25 @@ class Simulation:
             (out / "summary.json").write_text(json.dumps(_finite(summary), indent=2, default=_json_default))
             np.savez_compressed(out / "timeseries.npz", **ts)
         return RunResult(status, summary, out, ts)
+
+    def _ping(self, vid, sonar, t, recorder, sensor_signals) -> None:
+        """One sonar ping of vehicle vid: into its grid, its signals and the recording."""
+        ping = sonar.ping(t)
+        self.pings[vid] = self.pings.get(vid, 0) + 1
+        hits = ping.hits
+        sig = sensor_signals[vid]
+        sig["sonar_returns"] = float(len(hits))
+        sig["sonar_min_range"] = float(np.nanmin(ping.ranges)) if len(hits) else np.nan
+        grid = self.grids.get(vid)
+        if grid is not None:
+            grid.update(ping)
+            sig["occupied_cells"] = float(len(grid.occupied()))
+        if recorder is not None:
+            recorder.sonar(t, vid, ping.origin, hits)
+            if grid is not None:
+                near = grid.occupied_near(self.world.state(vid).position,
+                                          self.sc.vehicles[vid].occupancy.query_radius)
+                recorder.occupancy(t, vid, near, grid.res)
 
     # -- sampling -------------------------------------------------------------------------------
     def _sample(self, t, series, signals, recorder, zones) -> None:
@@ -329,7 +397,11 @@ class Simulation:
             "metrics": {"formation_error": formation, "tracking_error": tracking,
                         "min_separation": sep, "obstacle_clearance": clearance,
                         "commands": {vid: s.summary() for vid, s in stats.items()},
-                        "messages": {"sent": self.comms.sent, "dropped": self.comms.dropped}},
+                        "messages": {"sent": self.comms.sent, "dropped": self.comms.dropped},
+                        "sonar": {vid: {"pings": self.pings.get(vid, 0),
+                                        "occupied_cells": (len(self.grids[vid].occupied())
+                                                           if vid in self.grids else None)}
+                                  for vid in self.sonars}},
             "events": [{"t": et, "text": txt} for et, txt in self.events],
             "checks": checks,
         }

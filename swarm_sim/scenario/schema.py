@@ -133,8 +133,65 @@ class ExpressionReference(Strict):
     _x = field_validator("x", "y", "z")(_check_expression)
 
 
+class Segment(Strict):
+    """One leg of a kinematic reference, lasting until ``until`` s (null: for ever)."""
+
+    until: float | None = None
+    speed: float = Field(..., ge=0)  # m/s along the path
+    pitch: float = 0.0  # rad, flight-path angle, positive climbs
+    yaw_rate: float = 0.0  # rad/s, ENU (positive turns left, counter-clockwise from above)
+
+
+class SegmentsReference(Strict):
+    """A path given by speed, flight-path angle and turn rate, piecewise constant in time, and
+    integrated in closed form from ``start`` and ``heading_deg`` (a helix per leg)."""
+
+    type: Literal["segments"]
+    start: Vec3
+    heading_deg: float = 0.0  # ENU: 0 = east, 90 = north
+    segments: list[Segment] = Field(..., min_length=1)
+    time_offset: float = 0.0  # s: the path is evaluated at t + time_offset (a later start)
+
+    @model_validator(mode="after")
+    def _order(self):
+        ends = [s.until for s in self.segments]
+        if any(e is None for e in ends[:-1]):
+            raise ValueError("only the last segment may leave 'until' out")
+        given = [e for e in ends if e is not None]
+        if any(b <= a for a, b in zip(given, given[1:])):
+            raise ValueError("segment 'until' times must increase")
+        return self
+
+
 Reference = Annotated[LineReference | CircleReference | WaypointsReference | PointReference
-                      | ExpressionReference, Field(discriminator="type")]
+                      | ExpressionReference | SegmentsReference, Field(discriminator="type")]
+
+
+class SonarConfig(Strict):
+    """A forward-looking multibeam sonar (:mod:`swarm_sim.sensors.sonar`)."""
+
+    site: str = "sonar"  # the model's mount site
+    range: float = Field(150.0, gt=0)  # m
+    rate: float = Field(1.0, gt=0)  # Hz, pings
+    horizontal_fov_deg: float = Field(120.0, gt=0, le=360)
+    vertical_fov_deg: float = Field(20.0, ge=0, le=180)
+    beams_horizontal: int = Field(31, ge=1, le=1024)
+    beams_vertical: int = Field(5, ge=1, le=256)
+    tilt_deg: float = 0.0  # fan centre elevation, positive looks up
+    range_noise: float = Field(0.0, ge=0)  # m, standard deviation
+    dropout: float = Field(0.0, ge=0, lt=1)  # probability a beam returns nothing
+
+
+class OccupancyConfig(Strict):
+    """A vehicle's log-odds occupancy grid built from its sonar (:mod:`swarm_sim.occupancy`)."""
+
+    bounds: tuple[Vec3, Vec3]  # [min corner, max corner], m, world ENU
+    resolution: float = Field(5.0, gt=0)  # m, cell edge
+    hit: float = Field(0.85, gt=0)  # log-odds added at a return
+    miss: float = Field(-0.4, lt=0)  # log-odds added along a beam before its return
+    clamp: tuple[float, float] = (-2.0, 3.5)
+    threshold: float = 0.5  # log-odds above which a cell is occupied
+    query_radius: float = Field(200.0, gt=0)  # m: occupied cells this near reach the controller
 
 
 class VehicleConfig(Strict):
@@ -145,7 +202,20 @@ class VehicleConfig(Strict):
     controller: ControllerConfig | None = None
     sensors: SensorConfig = SensorConfig()
     reference: Reference | None = None  # this vehicle's own path (the leader uses the top level)
+    # the vehicle hears its reference from this vehicle (a hub that computes and relays it over
+    # the comms graph) instead of knowing it: it dead-reckons the newest relayed reference state
+    reference_via: str | None = None
     radius: float = Field(1.0, gt=0)  # m: size for separation and clearance metrics
+    sonar: SonarConfig | None = None
+    occupancy: OccupancyConfig | None = None
+
+    @model_validator(mode="after")
+    def _needs(self):
+        if self.occupancy is not None and self.sonar is None:
+            raise ValueError("'occupancy' is built from a sonar: give 'sonar' too")
+        if self.reference_via is not None and self.reference is None:
+            raise ValueError("'reference_via' relays this vehicle's 'reference': give one")
+        return self
 
 
 class FormationConfig(Strict):
@@ -233,6 +303,9 @@ class CommunicationConfig(Strict):
     directed: bool = False  # named topologies: only hub->others / along the order
     delay: float = Field(0.0, ge=0)  # s
     loss: float = Field(0.0, ge=0, le=1)  # probability a message is dropped
+    # acoustic links: the delay grows by range / sound_speed (m/s, e.g. 1500 in sea water)
+    sound_speed: float | None = Field(None, gt=0)
+    interval: float = Field(0.0, ge=0)  # s: a sender broadcasts at most this often (modem slots)
 
     @model_validator(mode="after")
     def _edges(self):
@@ -332,6 +405,11 @@ class Scenario(Strict):
         for k, (a, b) in enumerate(c.edges or []):
             known(a, f"communication.edges.{k}")
             known(b, f"communication.edges.{k}")
+        for vid, v in self.vehicles.items():
+            if v.reference_via is not None:
+                known(v.reference_via, f"vehicles.{vid}.reference_via")
+                if v.reference_via == vid:
+                    raise ValueError(f"vehicles.{vid}.reference_via: a vehicle cannot relay to itself")
         for k, dcfg in enumerate(self.disturbances):
             if dcfg.vehicles != "all":
                 for vid in dcfg.vehicles:
