@@ -105,6 +105,19 @@ def potential(zeta, a: float, c_o: float, h: float, n: int = 400):
     return out
 
 
+def spherical(u: float, v: float, w: float, theta: float, psi: float):
+    """The velocity in spherical coordinates (eqs. 3-5, as corrected in Remark 2): speed u_l
+    (m/s), the attack and sideslip-like angles theta_a = atan(w / u), psi_a = atan(v / sqrt(u^2 + w^2)),
+    and the velocity's polar angle theta_l (positive climbs, NED) and azimuth psi_l (rad), for
+    FRD body velocities and NED pitch / yaw with roll neglected (5-DOF). Needs u > 0."""
+    ul = float(np.sqrt(u * u + v * v + w * w))
+    th_a = np.arctan(w / u)
+    ps_a = np.arctan(v / np.sqrt(u * u + w * w))
+    th_l = np.arcsin(np.cos(ps_a) * np.sin(theta - th_a))
+    ps_l = psi + np.arctan(np.tan(ps_a) / np.cos(theta - th_a))
+    return ul, th_a, ps_a, th_l, ps_l
+
+
 def _sinc_half(x):
     """sin(x / 2) / (x / 2), 1 at 0."""
     return np.sinc(x / (2 * np.pi))
@@ -173,14 +186,9 @@ class VirtualSchool(Controller):
         vd = ENU_TO_NED @ target.velocity
 
         # -- spherical coordinates of the vehicle's velocity (eqs. 3-6)
-        u_pos = max(u, 1e-3)
-        ul = float(np.sqrt(u * u + v * v + w * w))
-        th_a = np.arctan(w / u_pos)
-        ps_a = np.arctan(v / np.sqrt(u_pos**2 + w * w))
+        ul, th_a, ps_a, th_l, ps_l = spherical(max(u, 1e-3), v, w, theta, psi)
         s = theta - th_a
         D = 1.0 - np.cos(ps_a) ** 2 * np.sin(s) ** 2
-        th_l = np.arcsin(np.cos(ps_a) * np.sin(s))
-        ps_l = psi + np.arctan(np.tan(ps_a) / np.cos(s))
         th_a_dot, ps_a_dot = self._ddt("th_a", th_a), self._ddt("ps_a", ps_a)
         g_th = np.cos(ps_a) * np.cos(s) / np.sqrt(D)
         f_th = -(th_a_dot * np.cos(ps_a) * np.cos(s) + ps_a_dot * np.sin(ps_a) * np.sin(s)) / np.sqrt(D)

@@ -43,7 +43,7 @@ vehicles:
         # ask for angle loops at 75 and 30 /s and a rate loop at 200 /s, which 0.1-s fin servos
         # saturating at 15 deg cannot follow (the fins chatter end to end)
         {k_theta: 100.0, k_psi: 100.0, k_q: 400.0, k_r: 400.0, gamma_q: 200.0, gamma_r: 200.0,
-         k_u: 3.0, epsilon: 5.0, Gamma_ul: 1000.0, Gamma_q: 1000.0, Gamma_r: 1000.0}
+         k_u: 3.0, epsilon: 5.0}
     sensors: &nav {position_noise: 0.2, velocity_noise: 0.02, attitude_noise_deg: 0.2, rate_noise: 0.002}
     sonar: &sonar
       range: 150.0
@@ -104,5 +104,19 @@ disturbances:
 recording: {rate: 2.0, chunk_seconds: 50.0}
 
 checks:
+  # the paper's claims, with bounds from its Figs. 4-7 read as numbers: the obstacle is avoided;
+  # each AUV follows its leader (p_e -> c = 15 m) with bounded errors outside the avoidance and
+  # re-converges after it; the adaptive weights stay bounded (here: below three times their start)
   - {name: "no AUV comes within 10 m of the seamount", metric: obstacle_clearance, obstacle: seamount,
      vehicles: [auv1, auv2, auv3], statistic: min, above: 10.0}
+  - {name: "|p_e - c| < 3 m before the encounters (300-670 s)", metric: signal, signal: distance_error,
+     absolute: true, vehicles: [auv1, auv2, auv3], after: 300.0, before: 670.0, statistic: max, below: 3.0}
+  - {name: "|p_e - c| < 3 m again after the encounters (from 1250 s)", metric: signal,
+     signal: distance_error, absolute: true, vehicles: [auv1, auv2, auv3], after: 1250.0, statistic: max,
+     below: 3.0}
+  - {name: "surge weights bounded", metric: signal, signal: W_ul_norm, vehicles: [auv1, auv2, auv3],
+     statistic: max, below: 30.3}
+  - {name: "pitch weights bounded", metric: signal, signal: W_q_norm, vehicles: [auv1, auv2, auv3],
+     statistic: max, below: 34.1}
+  - {name: "yaw weights bounded", metric: signal, signal: W_r_norm, vehicles: [auv1, auv2, auv3],
+     statistic: max, below: 16.9}

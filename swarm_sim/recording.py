@@ -4,8 +4,9 @@ Entity layout (DESIGN.md): ``world`` (Z-up view), ``world/<id>`` (pose), ``world
 (static), ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation
 slots), ``world/sonar/<id>`` (each ping's returns and beam origin), ``world/occupancy/<id>`` (the
 occupied grid cells near the vehicle, at each ping), ``events/encounters`` (text) and
-``events/markers`` (points), ``telemetry/<id>/<signal>`` (scalars). Samples are buffered and sent with ``send_columns`` every ``chunk_seconds`` of sim time,
-and the file is flushed each time, so an interrupted run keeps what it had.
+``events/markers`` (points), ``telemetry/<id>/<signal>`` (scalars). Samples are buffered and
+sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
+time, so an interrupted run keeps what it had.
 """
 
 from __future__ import annotations

@@ -122,9 +122,8 @@ class SegmentsPath:
 
     def __call__(self, t: float) -> Target:
         t = max(0.0, t + self.offset)
-        for t0, t1, p0, psi0, seg in self.legs:
-            if t < t1:
-                break
+        leg = next((leg for leg in self.legs if t < leg[1]), self.legs[-1])
+        t0, _, p0, psi0, seg = leg
         p, psi, v, a = self._at(p0, psi0, seg, t - t0)
         return Target(p, v, float(np.arctan2(np.sin(psi), np.cos(psi))), a)
 

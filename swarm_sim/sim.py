@@ -112,8 +112,8 @@ class Simulation:
                 continue
             steps = int(round(1.0 / (v.sonar.rate * dt)))
             if steps < 1 or abs(steps * dt - 1.0 / v.sonar.rate) > 1e-6 / v.sonar.rate:
-                raise ScenarioError(source, f"vehicles.{vid}.sonar.rate",
-                                    f"{v.sonar.rate} Hz is not a whole number of {dt * 1e3:g} ms physics steps")
+                raise ScenarioError(source, f"vehicles.{vid}.sonar.rate", f"{v.sonar.rate} Hz is not a "
+                                    f"whole number of {dt * 1e3:g} ms physics steps")
             try:
                 self.sonars[vid] = Sonar(v.sonar, self.world, vid, r)
             except ValueError as exc:
@@ -122,7 +122,8 @@ class Simulation:
             if v.occupancy is not None:
                 o = v.occupancy
                 try:
-                    self.grids[vid] = OccupancyGrid(o.bounds, o.resolution, o.hit, o.miss, o.clamp, o.threshold)
+                    self.grids[vid] = OccupancyGrid(o.bounds, o.resolution, o.hit, o.miss, o.clamp,
+                                                    o.threshold)
                 except ValueError as exc:
                     raise ScenarioError(source, f"vehicles.{vid}.occupancy", str(exc)) from None
         self.relayed = {vid: v.reference_via for vid, v in scenario.vehicles.items() if v.reference_via}
@@ -417,7 +418,7 @@ class Simulation:
             vids = [self.formation.leader] if self.formation else []
         else:
             vids = list(c.vehicles)
-        per = {}
+        per, problems = {}, []
         for vid in vids:
             i = self.ids.index(vid)
             if c.metric == "formation_error":
@@ -434,8 +435,19 @@ class Simulation:
                 x = np.linalg.norm(ts[f"{vid}/vel_world"], axis=1)
             elif c.metric == "depth":
                 x = -ts[f"{vid}/position"][:, 2]
+            elif c.metric == "signal":
+                key = f"{vid}/signal/{c.signal}"
+                if key not in ts:  # the check fails and says why; the run's outputs stay
+                    have = sorted(s.split("/")[-1] for s in ts if s.startswith(f"{vid}/signal/"))
+                    problems.append(f"checks.{k}.signal: {vid} recorded no signal {c.signal!r} "
+                                    f"(it has: {', '.join(have) or 'none'})")
+                    x = np.full(t.shape, np.nan)
+                else:
+                    x = ts[key]
             else:  # altitude
                 x = ts[f"{vid}/position"][:, 2]
+            if c.absolute:
+                x = np.abs(x)
             per[vid] = M.statistic(t, x, c.after, c.statistic, c.before)
         passed = bool(per) and all(np.isfinite(v) and (c.below is None or v < c.below)
                                    and (c.above is None or v > c.above) for v in per.values())
@@ -445,11 +457,13 @@ class Simulation:
         window = f"after {c.after:g} s" + (f" before {c.before:g} s" if c.before else "")
         bounds = (f" < {c.below:g}" if c.below is not None else "") + \
             (f" > {c.above:g}" if c.above is not None else "")
-        name = c.name or f"{c.statistic} {c.metric} {window}{bounds}"
+        what = c.signal if c.metric == "signal" else c.metric
+        name = c.name or f"{c.statistic} {'|' + what + '|' if c.absolute else what} {window}{bounds}"
         return {"name": name, "metric": c.metric, "statistic": c.statistic, "after": c.after,
                 "before": c.before,
                 "below": c.below, "above": c.above, "values": per,
-                "value": per.get(worst) if worst else None, "worst_vehicle": worst, "passed": passed}
+                "value": per.get(worst) if worst else None, "worst_vehicle": worst, "passed": passed,
+                **({"problems": problems} if problems else {})}
 
     def _log_static(self, recorder) -> None:
         for vid, v in self.world.vehicles.items():

@@ -84,6 +84,48 @@ def test_loss_rate_is_the_configured_probability():
     assert g.dropped / g.sent == pytest.approx(0.2, abs=0.02)  # binomial: sd 0.006
 
 
+def test_modem_interval_and_acoustic_travel_time():
+    cfg = S.CommunicationConfig(topology="star", hub="hub", delay=0.2, sound_speed=1500.0, interval=1.0)
+    g = CommGraph(cfg, ["hub", "a", "b"], None, np.random.default_rng(0))
+    pos = {"hub": np.zeros(3), "a": np.array([0.0, 0.0, -300.0]), "b": np.array([1200.0, 0.0, -900.0])}
+    for k in range(20):  # ticks every 0.1 s for 2 s: one message per second gets out
+        g.broadcast(msg("hub", 0.1 * k), pos)
+    assert g.sent == 2 * 2
+    g.deliver(0.2 + 300 / 1500 - 1e-6)
+    assert "hub" not in g.inbox["a"]
+    g.deliver(0.2 + 300 / 1500)  # 0.2 s processing + 0.2 s through 300 m of water
+    assert g.inbox["a"]["hub"].t_sent == 0.0 and "hub" not in g.inbox["b"]
+    g.deliver(0.2 + 1500 / 1500)  # 1500 m away: 1.2 s
+    assert g.inbox["b"]["hub"].t_sent == 0.0
+
+
+def test_segments_path_is_a_helix_in_closed_form():
+    cfg = S.SegmentsReference(type="segments", start=(10.0, 20.0, -200.0), heading_deg=0.0,
+                              segments=[{"until": 100, "speed": 1.5},
+                                        {"until": 500, "speed": 1.5, "pitch": -0.1337, "yaw_rate": 0.005},
+                                        {"speed": 1.0}])
+    path = make_path(cfg)
+    np.testing.assert_allclose(path(100.0).position, [160.0, 20.0, -200.0], atol=1e-9)
+    R = 1.5 * np.cos(0.1337) / 0.005  # turn radius (m), centre to the left of the start of the turn
+    centre = np.array([160.0, 20.0 + R])
+    for t in (150.0, 300.0, 499.0):
+        tg = path(t)
+        assert np.linalg.norm(tg.position[:2] - centre) == pytest.approx(R, rel=1e-12)
+        assert tg.position[2] == pytest.approx(-200.0 - 1.5 * np.sin(0.1337) * (t - 100.0))
+        assert np.linalg.norm(tg.velocity) == pytest.approx(1.5)
+        assert tg.heading == pytest.approx(np.arctan2(np.sin(0.005 * (t - 100)), np.cos(0.005 * (t - 100))))
+        assert np.linalg.norm(tg.acceleration) == pytest.approx((1.5 * np.cos(0.1337)) ** 2 / R)
+        h = 1e-4  # velocity and acceleration are the derivatives of the position
+        np.testing.assert_allclose((path(t + h).position - path(t - h).position) / (2 * h), tg.velocity,
+                                   atol=1e-6)
+    end = path(500.0)
+    later = path(520.0)  # the last leg: straight on at 1 m/s and level
+    assert np.linalg.norm(end.velocity) == pytest.approx(1.0) and end.velocity[2] == 0.0
+    np.testing.assert_allclose(later.position, end.position + 20.0 * end.velocity, atol=1e-9)
+    shifted = make_path(cfg.model_copy(update={"time_offset": 250.0}))
+    np.testing.assert_allclose(shifted(50.0).position, path(300.0).position)
+
+
 def test_paths():
     line = make_path(S.LineReference(type="line", start=(1, 2, -3), heading_deg=90, speed=2.0))
     tg = line(3.0)

@@ -77,3 +77,20 @@ def test_safe_expressions():
     for bad in ['__import__("os")', "open('x')", "(1).__class__", "x + 1", "1/0", "[1, 2]"]:
         with pytest.raises(ExpressionError):
             Expression(bad)(0.0)
+
+
+def test_extends_merges_mappings_and_replaces_the_rest(tmp_path):
+    (tmp_path / "base.yaml").write_text(
+        "name: base\nduration: 100.0\nvehicles:\n  a: {model: usv, initial: {pos: [1, 2, null]},"
+        " radius: 2.0}\nchecks:\n  - {metric: speed, statistic: max, below: 5.0}\n")
+    (tmp_path / "variant.yaml").write_text(
+        "extends: base.yaml\nname: variant\nvehicles:\n  a: {initial: {pos: [5, 6, null]}}\n"
+        "checks:\n  - {metric: speed, statistic: max, below: 3.0}\n")
+    s = load_scenario(tmp_path / "variant.yaml")
+    assert s.name == "variant" and s.duration == 100.0
+    assert s.vehicles["a"].initial.pos == (5, 6, None) and s.vehicles["a"].radius == 2.0
+    assert len(s.checks) == 1 and s.checks[0].below == 3.0  # lists are replaced, not appended
+    (tmp_path / "loop.yaml").write_text("extends: loop2.yaml\n")
+    (tmp_path / "loop2.yaml").write_text("extends: loop.yaml\n")
+    with pytest.raises(ScenarioError, match="extends: .*cycle"):
+        load_scenario(tmp_path / "loop.yaml")

@@ -196,3 +196,38 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     row = compare([tmp_path / "w"])[0]
     assert row["force_x_mean"] > 0 and row["rms_after_m"] > 0
     assert main(["compare", str(tmp_path / "missing")]) == 2
+
+
+def test_hub_relays_references_over_the_acoustic_link(tmp_path):
+    # the AUV does not know its reference: the USV hub sends it once a second through water
+    # (0.3 s processing + range / 1500 m/s); the AUV dead-reckons the newest one it heard
+    data = {
+        "name": "relay", "duration": 3.05, "physics": {"timestep": 0.01},
+        "environment": {"water_density": 1030.0},
+        "vehicles": {
+            "hub": {"model": "usv", "initial": {"pos": [0.0, 0.0, None]}},
+            "auv": {"model": "remus100", "overrides": {"displaced_volume": 0.029591},
+                    "initial": {"pos": [0.0, 0.0, -300.0], "vel_body": [1.5, 0, 0]},
+                    "reference_via": "hub",
+                    "reference": {"type": "segments", "start": [15.0, 0.0, -300.0],
+                                  "segments": [{"speed": 1.5, "yaw_rate": 0.02, "pitch": -0.1}]},
+                    "controller": {"type": "remus_virtual_school", "rate": 20}}},
+        "communication": {"topology": "star", "hub": "hub", "delay": 0.3, "sound_speed": 1500.0,
+                          "interval": 1.0},
+        "recording": {"enabled": False},
+    }
+    sim = Simulation(parse_scenario(data, "relay"), tmp_path)
+    assert sim.target_for("auv", 0.0) is None  # nothing heard yet: the controller holds
+    res = sim.run(tmp_path)
+    assert res.status == "ok"
+    held = res.timeseries["auv/signal/holding"]
+    t = res.timeseries["t"]
+    heard = t[np.isnan(held)][0]
+    assert heard == pytest.approx(0.3 + 300.0 / 1500.0, abs=0.06)  # first relay, at a 20 Hz tick
+    msg = sim.comms.inbox["auv"]["hub"]
+    assert msg.t_sent == pytest.approx(2.0)  # the 3 s message is still in the water at 3.05 s
+    now = sim.world.time
+    truth = sim.paths["auv"](now)
+    relayed = sim.target_for("auv", now)
+    assert np.linalg.norm(relayed.position - truth.position) < 1e-3  # 2nd-order dead reckoning
+    assert sim.comms.sent == 2 * 4  # 4 slots (0, 1, 2, 3 s) each way on the star

@@ -1,5 +1,10 @@
 """Scenario files: YAML validated into :class:`Scenario`, with errors that name the file, the key
-path and what was expected."""
+path and what was expected.
+
+A file may start from another with ``extends: other.yaml`` (relative to itself): its keys are
+merged over the other's, mappings key by key and everything else (lists, numbers, strings)
+replaced whole, so a variant states only what differs (a shorter CI horizon, an ablation).
+"""
 
 from __future__ import annotations
 
@@ -73,7 +78,12 @@ def parse_scenario(data, file: str = "<scenario>") -> Scenario:
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file."""
+    """Read and validate a scenario file (following ``extends``)."""
+    return parse_scenario(read_scenario_data(path), str(path))
+
+
+def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
+    """The file's YAML mapping with its ``extends`` chain merged in (not yet validated)."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -86,7 +96,27 @@ def load_scenario(path: str | Path) -> Scenario:
         where = f"line {mark.line + 1}" if mark else ""
         raise ScenarioError(str(path), where, f"not valid YAML: {getattr(exc, 'problem', exc)}") \
             from None
-    return parse_scenario(data, str(path))
+    if not isinstance(data, dict) or "extends" not in data:
+        return data
+    base = data.pop("extends")
+    if not isinstance(base, str):
+        raise ScenarioError(str(path), "extends", "expected the path of the scenario file to extend")
+    base_path = (path.parent / base).resolve()
+    if base_path in _seen or base_path == path.resolve():
+        raise ScenarioError(str(path), "extends", f"{base} extends itself (a cycle)")
+    if not base_path.exists():
+        raise ScenarioError(str(path), "extends", f"no scenario file {base} next to this one")
+    return merge(read_scenario_data(base_path, _seen + (path.resolve(),)), data)
+
+
+def merge(base, over):
+    """over merged onto base: mappings key by key (recursively), everything else replaced."""
+    if isinstance(base, dict) and isinstance(over, dict):
+        out = dict(base)
+        for k, v in over.items():
+            out[k] = merge(base[k], v) if k in base else v
+        return out
+    return over
 
 
 def _check_names(scenario: Scenario, file: str) -> None:

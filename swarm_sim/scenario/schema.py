@@ -345,9 +345,11 @@ class CheckConfig(Strict):
 
     name: str | None = None
     metric: Literal["formation_error", "tracking_error", "separation", "obstacle_clearance",
-                    "speed", "depth", "altitude"]
+                    "speed", "depth", "altitude", "signal"]
     vehicles: list[str] | Literal["all", "followers", "leader"] = "all"
     obstacle: str | None = None  # obstacle_clearance: one obstacle (default: all)
+    signal: str | None = None  # metric 'signal': a recorded controller or sensor signal's name
+    absolute: bool = False  # take |x| before the statistic (errors of either sign)
     after: float = Field(0.0, ge=0)
     before: float | None = Field(None, gt=0)
     statistic: Literal["max", "min", "mean", "rms", "final"] = "max"
@@ -360,6 +362,8 @@ class CheckConfig(Strict):
             raise ValueError("a check needs 'below' or 'above'")
         if self.before is not None and self.before <= self.after:
             raise ValueError("'before' must be later than 'after'")
+        if (self.metric == "signal") != (self.signal is not None):
+            raise ValueError("metric 'signal' needs 'signal: <name>', and 'signal' needs that metric")
         return self
 
 

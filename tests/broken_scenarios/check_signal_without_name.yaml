@@ -1,0 +1,7 @@
+# expect: checks.0 :: needs 'signal
+name: broken
+duration: 5.0
+vehicles:
+  auv: {model: remus100, initial: {pos: [0, 0, -20]}}
+checks:
+  - {metric: signal, statistic: max, below: 1.0}

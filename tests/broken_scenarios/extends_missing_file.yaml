@@ -1,0 +1,3 @@
+# expect: extends :: no scenario file
+extends: not_here.yaml
+duration: 5.0

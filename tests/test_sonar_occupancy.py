@@ -1,0 +1,161 @@
+"""The forward-looking sonar against known geometry, and the log-odds occupancy grid."""
+
+import numpy as np
+import pytest
+
+from swarm_sim.occupancy import OccupancyGrid
+from swarm_sim.scenario import parse_scenario
+from swarm_sim.sensors.sonar import SonarPing, beam_directions
+from swarm_sim.sim import Simulation
+
+SONAR_X = 0.60  # m: the REMUS model's sonar site ahead of the body origin (models/remus100)
+
+
+def _sim(tmp_path, sonar, obstacles=(), depth=50.0, rpy=(0, 0, 0), seabed=None):
+    data = {"name": "sonar_test", "duration": 1.0, "physics": {"timestep": 0.01},
+            "environment": {"water_density": 1030.0, **({"seabed_depth": seabed} if seabed else {})},
+            "vehicles": {"auv": {"model": "remus100", "overrides": {"displaced_volume": 0.029591},
+                                 "initial": {"pos": [0.0, 0.0, -depth], "rpy_deg": list(rpy)},
+                                 "sonar": sonar}},
+            "obstacles": list(obstacles)}
+    return Simulation(parse_scenario(data, "test"), tmp_path)
+
+
+def test_beam_fan_is_symmetric_and_unit():
+    d = beam_directions(120.0, 20.0, 31, 5, tilt_deg=0.0)
+    assert d.shape == (155, 3)
+    assert np.allclose(np.linalg.norm(d, axis=1), 1.0)
+    assert np.allclose(d[:, 1].sum(), 0.0, atol=1e-12) and np.allclose(d[:, 2].sum(), 0.0, atol=1e-12)
+    az = np.rad2deg(np.arctan2(d[:, 1], d[:, 0]))
+    assert az.min() == pytest.approx(-60.0) and az.max() == pytest.approx(60.0)
+
+
+def test_beams_against_a_wall_return_the_plane_range(tmp_path):
+    # a wall (box face) at x = 40 m: a beam at azimuth a, elevation e from the site at x = 0.6 m
+    # meets it after (40 - 0.6) / (cos a cos e) m
+    wall = {"name": "wall", "type": "box", "pos": [45.0, 0.0, -50.0], "size": [10.0, 400.0, 400.0]}
+    sim = _sim(tmp_path, {"range": 150.0, "horizontal_fov_deg": 90.0, "vertical_fov_deg": 20.0,
+                          "beams_horizontal": 7, "beams_vertical": 3}, [wall])
+    ping = sim.sonars["auv"].ping(0.0)
+    d = ping.directions
+    expected = (40.0 - SONAR_X) / d[:, 0]
+    assert np.allclose(ping.ranges, expected, atol=1e-6)
+    assert np.allclose(ping.hits[:, 0], 40.0, atol=1e-6)
+
+
+def test_seabed_range_when_looking_down_and_nothing_beyond_range(tmp_path):
+    # straight down from 50 m depth onto a seabed at 80 m: 30 m; the water surface above and
+    # the open water ahead return nothing (NaN)
+    sim = _sim(tmp_path, {"range": 100.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0,
+                          "beams_horizontal": 1, "beams_vertical": 1, "tilt_deg": -90.0}, seabed=80.0)
+    assert sim.sonars["auv"].ping(0.0).ranges[0] == pytest.approx(30.0, abs=1e-6)
+    up = _sim(tmp_path, {"range": 100.0, "beams_horizontal": 1, "beams_vertical": 1, "tilt_deg": 90.0,
+                         "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0}, seabed=80.0, depth=20.0)
+    assert np.isnan(up.sonars["auv"].ping(0.0).ranges[0])  # the surface (group 1) is not terrain
+    short = _sim(tmp_path, {"range": 25.0, "beams_horizontal": 1, "beams_vertical": 1,
+                            "tilt_deg": -90.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0},
+                 seabed=80.0)
+    assert np.isnan(short.sonars["auv"].ping(0.0).ranges[0])  # the seabed is 30 m away
+
+
+def test_sonar_turns_with_the_vehicle(tmp_path):
+    # yawed 90 degrees left, the forward beam points north and meets a wall at y = 30 m
+    wall = {"name": "wall", "type": "box", "pos": [0.0, 35.0, -50.0], "size": [400.0, 10.0, 400.0]}
+    sim = _sim(tmp_path, {"range": 150.0, "beams_horizontal": 1, "beams_vertical": 1,
+                          "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0}, [wall], rpy=(0, 0, 90))
+    assert sim.sonars["auv"].ping(0.0).ranges[0] == pytest.approx(30.0 - SONAR_X, abs=1e-6)
+
+
+def test_range_noise_has_the_stated_spread(tmp_path):
+    wall = {"name": "wall", "type": "box", "pos": [45.0, 0.0, -50.0], "size": [10.0, 400.0, 400.0]}
+    sim = _sim(tmp_path, {"range": 150.0, "beams_horizontal": 1, "beams_vertical": 1,
+                          "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0, "range_noise": 0.5}, [wall])
+    r = np.array([sim.sonars["auv"].ping(0.0).ranges[0] for _ in range(2000)])
+    assert r.mean() == pytest.approx(40.0 - SONAR_X, abs=0.05)  # 3 sigma of the mean: 0.034 m
+    assert r.std() == pytest.approx(0.5, rel=0.08)
+
+
+def test_seamount_height_field_is_where_its_formula_says(tmp_path):
+    # a ray straight down over the seamount meets z = -base + h (1 + cos(pi r / R)) / 2
+    mount = {"name": "sm", "type": "seamount", "center": [0.0, 0.0], "height": 60.0, "radius": 50.0,
+             "base_depth": 100.0, "resolution": 201}
+    for x, depth in ((0.0, 30.0), (20.0, 30.0), (35.0, 20.0)):
+        data_depth = depth
+        sim = _sim(tmp_path, {"range": 200.0, "beams_horizontal": 1, "beams_vertical": 1,
+                              "tilt_deg": -90.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0},
+                   [mount], depth=data_depth)
+        sim.world.data.qpos[sim.world.vehicles["auv"].qpos_adr] = x - SONAR_X
+        import mujoco
+
+        mujoco.mj_kinematics(sim.world.model, sim.world.data)
+        z_ground = sim.obstacles[0].height_at(x, 0.0)
+        r = sim.sonars["auv"].ping(0.0).ranges[0]
+        assert -data_depth - r == pytest.approx(z_ground, abs=0.3)  # 0.5 m grid, linear facets
+
+
+# -- the occupancy grid ---------------------------------------------------------------------------
+
+def _ping(ranges, directions, max_range=50.0, origin=(0.5, 0.5, 0.5)):
+    return SonarPing(0.0, np.asarray(origin, float), np.asarray(directions, float),
+                     np.asarray(ranges, float), max_range)
+
+
+def test_one_beam_marks_free_cells_and_the_hit():
+    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    g.update(_ping([30.0], [[1, 0, 0]]))
+    L = g.log_odds[:, 10, 10]
+    assert np.all(L[:29] == pytest.approx(-0.4))  # crossed before the return
+    assert L[30] == pytest.approx(0.85)  # the return at x = 30.5 m
+    assert np.all(L[31:] == 0.0)  # behind the return: unknown
+    assert np.allclose(g.occupied(), [[30.5, 0.5, 0.5]])
+    assert g.probability(np.array([[30.5, 0.5, 0.5]]))[0] == pytest.approx(1 / (1 + np.exp(-0.85)))
+
+
+def test_a_miss_clears_to_the_sonar_range_and_log_odds_clamp():
+    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0, clamp=(-1.0, 2.0))
+    for _ in range(5):
+        g.update(_ping([np.nan], [[1, 0, 0]], max_range=50.0))
+    L = g.log_odds[:, 10, 10]
+    assert np.all(L[:50] == pytest.approx(-1.0)) and np.all(L[51:] == 0.0)
+    for _ in range(5):
+        g.update(_ping([30.0], [[1, 0, 0]]))
+    assert g.log_odds[30, 10, 10] == pytest.approx(2.0)
+
+
+def test_a_cell_hit_and_crossed_in_one_ping_counts_as_hit():
+    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    # beam 0 returns at x = 20.5; beam 1 passes through the same cell and returns farther
+    g.update(_ping([20.0, 40.0], [[1, 0, 0], [1, 0, 0]]))
+    assert g.log_odds[20, 10, 10] == pytest.approx(0.85)
+
+
+def test_evidence_builds_over_pings_and_the_threshold_decides():
+    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0, threshold=1.0)
+    g.update(_ping([30.0], [[1, 0, 0]]))
+    assert len(g.occupied()) == 0  # 0.85 < 1.0: one return is not enough
+    g.update(_ping([30.0], [[1, 0, 0]]))
+    assert len(g.occupied()) == 1
+
+
+def test_occupied_near_selects_by_distance_and_out_of_bounds_is_ignored():
+    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    g.update(_ping([10.0, 60.0, 200.0], [[1, 0, 0], [1, 0, 0], [1, 0, 0]], max_range=300.0))
+    assert len(g.occupied()) == 2  # the return at x = 200 lies outside the grid
+    near = g.occupied_near([0.5, 0.5, 0.5], 20.0)
+    assert np.allclose(near, [[10.5, 0.5, 0.5]])
+
+
+def test_grid_errors_name_the_problem():
+    with pytest.raises(ValueError, match="max must exceed"):
+        OccupancyGrid([(0, 0, 0), (-1, 1, 1)], 1.0)
+    with pytest.raises(ValueError, match="too large"):
+        OccupancyGrid([(0, 0, 0), (1e4, 1e4, 1e3)], 1.0)
+
+
+def test_sonar_rate_and_site_errors_name_the_key(tmp_path):
+    from swarm_sim.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match="vehicles.auv.sonar.rate: 3.0 Hz is not a whole number"):
+        _sim(tmp_path, {"rate": 3.0})
+    with pytest.raises(ScenarioError, match="vehicles.auv.sonar.site: .*no site 'nose'"):
+        _sim(tmp_path, {"site": "nose"})
