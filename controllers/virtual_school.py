@@ -256,7 +256,13 @@ class VirtualSchool(Controller):
         g_q = c["M_uuds"] * uf * uf / (c["I_yy"] - c["M_qdot"])
         g_r = c["N_uudr"] * uf * uf / (c["I_zz"] - c["N_rdot"])
         eps = p["epsilon"]
-        tau_u = (self._ddt("u_R", u_R) - self.W["ul"] @ phi["ul"]
+        # u_R' = (u_ld A_ld)' + k_p p_e', with p_e' = (p_d' - p') . (p_d - p) / p_e from the
+        # velocities (eq. 12), not from differentiated (noisy) positions; 0 while u_R is clipped
+        u_R_raw = uld * A_ld + p["k_p"] * (pe - p["c"])
+        pe_dot = float(dd @ d) / pe
+        u_R_dot = (self._ddt("u_ld_A_ld", uld * A_ld) + p["k_p"] * pe_dot
+                   if p["u_min"] < u_R_raw < p["u_max"] else 0.0)
+        tau_u = (u_R_dot - self.W["ul"] @ phi["ul"]
                  + p["d_uM"] * _eta(p["gamma_u"] * u_le * p["d_uM"], eps)
                  + (p["k_u"] * u_le + lam_ul) / p["gamma_u"]) / g_u
         tau_q = (self._ddt("alpha_q", alpha_q) - self.W["q"] @ phi["q"]

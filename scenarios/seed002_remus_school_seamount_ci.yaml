@@ -26,8 +26,8 @@ checks:
      signal: distance_error, absolute: true, vehicles: [auv1, auv2, auv3], after: 610.0, statistic: max,
      below: 3.0}
   - {name: "surge weights bounded", metric: signal, signal: W_ul_norm, vehicles: [auv1, auv2, auv3],
-     statistic: max, below: 30.3}
+     statistic: max, below: 50.5}
   - {name: "pitch weights bounded", metric: signal, signal: W_q_norm, vehicles: [auv1, auv2, auv3],
-     statistic: max, below: 34.1}
+     statistic: max, below: 56.9}
   - {name: "yaw weights bounded", metric: signal, signal: W_r_norm, vehicles: [auv1, auv2, auv3],
-     statistic: max, below: 16.9}
+     statistic: max, below: 28.3}

@@ -30,6 +30,7 @@ class OccupancyGrid:
         self.hit, self.miss = float(hit), float(miss)
         self.clamp = (float(clamp[0]), float(clamp[1]))
         self.threshold = float(threshold)
+        self._occupied_index = np.zeros(0, np.int64)  # sorted linear indices of occupied cells
         self._occupied: np.ndarray | None = np.zeros((0, 3))
         self.pings = 0
 
@@ -63,6 +64,10 @@ class OccupancyGrid:
         flat = self.log_odds.reshape(-1)
         flat[free] = np.maximum(flat[free] + self.miss, self.clamp[0])
         flat[occ] = np.minimum(flat[occ] + self.hit, self.clamp[1])
+        # only the touched cells can change state: update the occupied index incrementally
+        touched = np.union1d(free, occ)
+        now = touched[flat[touched] > self.threshold]
+        self._occupied_index = np.union1d(np.setdiff1d(self._occupied_index, touched, assume_unique=True), now)
         self._occupied = None
         self.pings += 1
 
@@ -76,7 +81,7 @@ class OccupancyGrid:
     def occupied(self) -> np.ndarray:
         """Centres (k, 3) of all occupied cells."""
         if self._occupied is None:
-            self._occupied = self.centres(np.flatnonzero(self.log_odds.reshape(-1) > self.threshold))
+            self._occupied = self.centres(self._occupied_index)
         return self._occupied
 
     def occupied_near(self, point, radius: float) -> np.ndarray:

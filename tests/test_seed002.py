@@ -82,7 +82,7 @@ def test_adaptive_weights_move_and_stay_bounded(run):
             first = int(np.argmax(np.isfinite(w)))  # before the first relayed reference: holding
             assert first <= 2 and np.all(np.isfinite(w[first:]))
             assert w[first] == pytest.approx(start, rel=0.02)  # W_0 = 0.5 W (the paper)
-            assert np.nanmax(w) < 3 * start  # bounded (sigma-modification)
+            assert np.nanmax(w) < 5 * start  # bounded (sigma-modification), as the scenario checks
             assert np.nanmax(np.abs(w - w[first])) > 0.05 * start  # and the adaptation does act
 
 

@@ -145,6 +145,18 @@ def test_occupied_near_selects_by_distance_and_out_of_bounds_is_ignored():
     assert np.allclose(near, [[10.5, 0.5, 0.5]])
 
 
+def test_incremental_occupied_set_equals_a_full_scan():
+    rng = np.random.default_rng(1)
+    g = OccupancyGrid([(-50, -50, -50), (50, 50, 50)], 2.0, threshold=1.0)
+    for _ in range(40):
+        d = rng.normal(size=(30, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        r = np.where(rng.random(30) < 0.7, rng.uniform(5, 45, 30), np.nan)
+        g.update(_ping(r, d, max_range=45.0, origin=rng.uniform(-5, 5, 3)))
+        full = g.centres(np.flatnonzero(g.log_odds.reshape(-1) > g.threshold))
+        assert np.array_equal(g.occupied(), full)
+
+
 def test_grid_errors_name_the_problem():
     with pytest.raises(ValueError, match="max must exceed"):
         OccupancyGrid([(0, 0, 0), (-1, 1, 1)], 1.0)

@@ -1,0 +1,66 @@
+"""Cost of the sonar and the occupancy grid next to the physics they ride on.
+
+On the seed 002 CI scenario's world (three REMUS, a USV, the seamount height field): the wall
+time of one ping (all beams in one ``mj_multiRay``), of one grid update from it, and of one
+``occupied_near`` query, and these as a share of a simulated second of physics (one ping per
+vehicle per second, one query per control tick), printed as ratios.
+
+Run: python benchmarks/bench_sonar.py [--pings 200]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+from swarm_sim.scenario import load_scenario  # noqa: E402
+from swarm_sim.sim import Simulation  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "scenarios" / "seed002_remus_school_seamount_ci.yaml"
+
+
+def per_call(fn, n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - t0) / n
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--pings", type=int, default=200)
+    args = p.parse_args(argv)
+    sc = load_scenario(SCENARIO)
+    sim = Simulation(sc, SCENARIO.parent, duration=80.0)
+    sim.run(None, record=False)  # 80 s in: auv1 has the seamount in sonar range
+    world = sim.world
+    vid = "auv1"
+    sonar, grid = sim.sonars[vid], sim.grids[vid]
+    ping = sonar.ping(world.time)
+    t_ping = per_call(lambda: sonar.ping(world.time), args.pings)
+    t_update = per_call(lambda: grid.update(ping), args.pings)
+    pos = world.state(vid).position
+    t_query = per_call(lambda: grid.occupied_near(pos, sc.vehicles[vid].occupancy.query_radius),
+                       args.pings)
+    n = int(round(1.0 / world.timestep))
+    t_phys = per_call(lambda: world.step(n), 5)  # one simulated second
+    ctrl_rate = sc.vehicles[vid].controller.rate
+    per_second = len(sim.sonars) * (sc.vehicles[vid].sonar.rate * (t_ping + t_update)
+                                     + ctrl_rate * t_query)
+    print(f"beams per ping            {sonar.beams}")
+    print(f"ping (mj_multiRay)        {t_ping * 1e6:8.1f} us")
+    print(f"grid update               {t_update * 1e6:8.1f} us  ({len(grid.occupied())} occupied cells, "
+          f"{grid.log_odds.size / 1e6:.1f} M cells)")
+    print(f"occupied_near query       {t_query * 1e6:8.1f} us")
+    print(f"physics, 1 s simulated    {t_phys * 1e3:8.1f} ms")
+    print(f"sonar + grid + queries of {len(sim.sonars)} AUVs per simulated second: {per_second * 1e3:.2f} ms "
+          f"= {per_second / t_phys:.3f} x the physics")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,13 @@
+extends: seed002_remus_school_seamount.yaml
+name: seed002_remus_school_seamount_paper_gains
+description: >
+  seed002_remus_school_seamount with every gain as printed in the paper (k_theta = 15000,
+  k_psi = 6000, k_q = 120, k_r = 2000, gamma_q = 60, gamma_r = 10, k_u = 15) instead of the
+  well-posed set, and epsilon = 1. See docs/seed002.md for what is seen: the fins and the
+  propeller chatter end to end at the 20 Hz control rate, the school still avoids the seamount,
+  but the detour is longer and the AUVs have not re-converged by the end.
+vehicles:
+  auv1: &paper {controller: {params: {k_theta: 15000.0, k_psi: 6000.0, k_q: 120.0, k_r: 2000.0,
+                                      gamma_q: 60.0, gamma_r: 10.0, k_u: 15.0, epsilon: 1.0}}}
+  auv2: *paper
+  auv3: *paper
