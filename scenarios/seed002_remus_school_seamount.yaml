@@ -107,10 +107,11 @@ disturbances:
 recording: {rate: 2.0, chunk_seconds: 50.0}
 
 checks:
-  # the paper's claims, with bounds from its Figs. 4-7 read as numbers: the obstacle is avoided;
+  # the paper's claims (its text gives no numbers; the bounds are mine): the obstacle is avoided;
   # each AUV follows its leader (p_e -> c = 15 m) with bounded errors outside the avoidance and
   # re-converges after it; the adaptive weights stay bounded (here: below five times their start,
-  # W_0 = 0.5 W; a first version that also learned while the fins saturated grew |W_q| to 1.4e4)
+  # W_0 = 0.5 W; a first version that also learned while the fins saturated, with the paper's
+  # gains, grew |W_q| past 1e4 within 200 s)
   - {name: "no AUV comes within 10 m of the seamount", metric: obstacle_clearance, obstacle: seamount,
      vehicles: [auv1, auv2, auv3], statistic: min, above: 10.0}
   - {name: "|p_e - c| < 3 m before the encounters (300-670 s)", metric: signal, signal: distance_error,

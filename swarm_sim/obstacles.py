@@ -190,11 +190,44 @@ class Seamount(_MeshBased):
             raise RuntimeError(f"seamount {self.name!r}: the terrain mesh is not a closed solid")
         return m
 
+    def gradient_at(self, x, y):
+        """(dh/dx, dh/dy) of the terrain surface."""
+        c = self.cfg
+        dx, dy = np.asarray(x) - c.center[0], np.asarray(y) - c.center[1]
+        r = np.hypot(dx, dy)
+        inside = r < c.radius
+        dh = np.where(inside, -0.5 * c.height * np.pi / c.radius * np.sin(np.pi * np.minimum(r / c.radius, 1.0)),
+                      0.0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ux, uy = np.where(r > 0, dx / r, 0.0), np.where(r > 0, dy / r, 0.0)
+        return dh * ux, dh * uy
+
+    def _surface_tree(self):
+        """A k-d tree over the exact terrain surface sampled on a regular grid (<= 1 m spacing
+        over the patch, at most 1000 x 1000 samples)."""
+        if not hasattr(self, "_stree"):
+            from scipy.spatial import cKDTree
+
+            c = self.cfg
+            half = c.extent or 1.5 * c.radius
+            n = int(min(1000, np.ceil(2 * half / 1.0) + 1))
+            xs = np.linspace(c.center[0] - half, c.center[0] + half, n)
+            X, Y = np.meshgrid(xs, xs - c.center[0] + c.center[1], indexing="ij")
+            pts = np.column_stack([X.ravel(), Y.ravel(), self.height_at(X, Y).ravel()])
+            self._stree = cKDTree(pts)
+            gx, gy = self.gradient_at(pts[:, 0], pts[:, 1])
+            normal = np.column_stack([-gx, -gy, np.ones_like(gx)])
+            self._snormal = normal / np.linalg.norm(normal, axis=1, keepdims=True)
+        return self._stree
+
     def distance(self, p):
-        # the sign from the terrain height: negative below the seabed surface
-        d = np.abs(super().distance(p))
-        below = p[:, 2] < self.height_at(p[:, 0], p[:, 1])
-        return np.where(below, -d, d)
+        """Signed distance to the terrain surface (negative below it): the offset from the
+        nearest surface sample along that sample's normal, which on a surface this smooth is the
+        perpendicular distance to within spacing^2 x curvature (~0.01 m at 1 m spacing)."""
+        p = np.asarray(p, float)
+        tree = self._surface_tree()
+        _, idx = tree.query(p)
+        return np.einsum("ni,ni->n", p - tree.data[idx], self._snormal[idx])
 
 
 def make_obstacle(cfg, base_dir: Path) -> Obstacle:

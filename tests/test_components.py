@@ -237,4 +237,26 @@ def test_seamount_is_a_closed_solid_with_the_cosine_profile():
     assert sm.height_at(300.0, 50.0) == pytest.approx(-120.0)
     # straight above the summit the clearance is the height difference; below the surface < 0
     d = sm.distance(np.array([[100.0, 50.0, -10.0], [100.0, 50.0, -40.0]]))
-    assert d[0] == pytest.approx(20.0, abs=0.5) and d[1] < 0
+    assert d[0] == pytest.approx(20.0, abs=0.01)
+    assert -10.0 < d[1] < -9.5  # 10 m under a summit of 8 m curvature radius: nearer to its flank
+
+
+def test_seamount_distance_is_the_perpendicular_distance_to_the_cosine_surface():
+    from scipy.optimize import minimize
+
+    from swarm_sim.obstacles import make_obstacle
+
+    cfg = S.SeamountObstacle(type="seamount", name="sm", center=(0.0, 0.0), height=300.0,
+                             radius=250.0, base_depth=600.0, extent=400.0)
+    sm = make_obstacle(cfg, None)
+    rng = np.random.default_rng(3)
+    p = np.column_stack([rng.uniform(-300, 300, 40), rng.uniform(-300, 300, 40), np.zeros(40)])
+    p[:, 2] = sm.height_at(p[:, 0], p[:, 1]) + rng.uniform(-10, 40, 40)
+
+    def exact(q):  # the nearest point of z = h(x, y) by direct minimisation
+        f = lambda xy: np.sum((np.array([xy[0], xy[1], sm.height_at(xy[0], xy[1])]) - q) ** 2)  # noqa: E731
+        r = minimize(f, q[:2], method="Nelder-Mead", options={"xatol": 1e-7, "fatol": 1e-12, "maxiter": 5000})
+        return np.sign(q[2] - sm.height_at(q[0], q[1])) * np.sqrt(r.fun)
+
+    ref = np.array([exact(q) for q in p])
+    assert sm.distance(p) == pytest.approx(ref, abs=0.02)  # on the flank, 45 degrees steep
