@@ -196,8 +196,8 @@ class Seamount(_MeshBased):
         dx, dy = np.asarray(x) - c.center[0], np.asarray(y) - c.center[1]
         r = np.hypot(dx, dy)
         inside = r < c.radius
-        dh = np.where(inside, -0.5 * c.height * np.pi / c.radius * np.sin(np.pi * np.minimum(r / c.radius, 1.0)),
-                      0.0)
+        slope = -0.5 * c.height * np.pi / c.radius * np.sin(np.pi * np.minimum(r / c.radius, 1.0))
+        dh = np.where(inside, slope, 0.0)
         with np.errstate(invalid="ignore", divide="ignore"):
             ux, uy = np.where(r > 0, dx / r, 0.0), np.where(r > 0, dy / r, 0.0)
         return dh * ux, dh * uy

@@ -67,7 +67,8 @@ class OccupancyGrid:
         # only the touched cells can change state: update the occupied index incrementally
         touched = np.union1d(free, occ)
         now = touched[flat[touched] > self.threshold]
-        self._occupied_index = np.union1d(np.setdiff1d(self._occupied_index, touched, assume_unique=True), now)
+        kept = np.setdiff1d(self._occupied_index, touched, assume_unique=True)
+        self._occupied_index = np.union1d(kept, now)
         self._occupied = None
         self.pings += 1
 
