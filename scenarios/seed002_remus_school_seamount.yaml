@@ -41,9 +41,10 @@ vehicles:
       params: &gains
         # well-posed gains (docs/seed002.md): the paper's k_theta, k_psi, k_r and gamma_q, gamma_r
         # ask for angle loops at 75 and 30 /s and a rate loop at 200 /s, which 0.1-s fin servos
-        # saturating at 15 deg cannot follow (the fins chatter end to end)
+        # saturating at 15 deg cannot follow; with its adaptation rates (Gamma 5, 1, 1) the
+        # estimates and the fins limit-cycle (stern saturated 95 % of the time in calm water)
         {k_theta: 100.0, k_psi: 100.0, k_q: 400.0, k_r: 400.0, gamma_q: 200.0, gamma_r: 200.0,
-         k_u: 3.0, epsilon: 5.0}
+         k_u: 3.0, epsilon: 5.0, Gamma_ul: 500.0, Gamma_q: 100.0, Gamma_r: 100.0}
     # INS/DVL navigation: smooth to a few cm; white noise of 0.2 m at 20 Hz (a GPS-like fix) would
     # make the propeller command chatter end to end (docs/seed002.md)
     sensors: &nav {position_noise: 0.05, velocity_noise: 0.01, attitude_noise_deg: 0.1, rate_noise: 0.001}

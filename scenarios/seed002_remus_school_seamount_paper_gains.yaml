@@ -1,13 +1,16 @@
 extends: seed002_remus_school_seamount.yaml
 name: seed002_remus_school_seamount_paper_gains
 description: >
-  seed002_remus_school_seamount with every gain as printed in the paper (k_theta = 15000,
-  k_psi = 6000, k_q = 120, k_r = 2000, gamma_q = 60, gamma_r = 10, k_u = 15) instead of the
-  well-posed set, and epsilon = 1. See docs/seed002.md for what is seen: the fins and the
-  propeller chatter end to end at the 20 Hz control rate, the school still avoids the seamount,
-  but the detour is longer and the AUVs have not re-converged by the end.
+  seed002_remus_school_seamount with every gain and adaptation rate as printed in the paper
+  (k_theta = 15000, k_psi = 6000, k_q = 120, k_r = 2000, gamma_q = 60, gamma_r = 10, k_u = 15,
+  Gamma_ul = 5, Gamma_q = Gamma_r = 1) instead of the well-posed set, and epsilon = 1. Seen: the
+  fins sit at their 15 degree limits 99-100 % of the time; the seamount is still avoided (22.8 m),
+  but the detours grow to 312 m and 211 m sideways, auv1 and auv3 have not re-formed at 1300 s
+  (85 m and 121 m off their slots) and |W_q| grows to 142 (12 times its start). Exits 1: the
+  re-convergence and pitch-weight checks fail (docs/seed002.md).
 vehicles:
   auv1: &paper {controller: {params: {k_theta: 15000.0, k_psi: 6000.0, k_q: 120.0, k_r: 2000.0,
-                                      gamma_q: 60.0, gamma_r: 10.0, k_u: 15.0, epsilon: 1.0}}}
+                                      gamma_q: 60.0, gamma_r: 10.0, k_u: 15.0, epsilon: 1.0,
+                                      Gamma_ul: 5.0, Gamma_q: 1.0, Gamma_r: 1.0}}}
   auv2: *paper
   auv3: *paper
