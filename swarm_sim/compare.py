@@ -1,10 +1,12 @@
-"""Compare runs: one row per run folder from its summary.json (formation followers only).
+"""Compare runs: one row per run folder from its summary.json.
 
-Columns: convergence time (s, the slowest follower to its tolerance), RMS and max formation
-error after the scenario's ``evaluate_after`` (m, worst follower), and per command channel of
-the followers, averaged over them: the mean command after the transient, the largest magnitude
-after it, the mean-square effort after it and the chattering index after it (total variation per
-second).
+Columns: the checks passed, the smallest obstacle clearance (m) and the worst RMS tracking error
+(m, vehicles with their own path); for formations the convergence time (s, the slowest follower
+to its tolerance) and the RMS and max formation error after the scenario's ``evaluate_after``
+(m, worst follower); and per command channel of the followers (or, without a formation, of every
+controlled vehicle), averaged over them: the mean command after the transient, the largest
+magnitude after it, the mean-square effort after it and the chattering index after it (total
+variation per second).
 """
 
 from __future__ import annotations
@@ -19,18 +21,25 @@ def row(summary: dict) -> dict:
     fe = summary["metrics"]["formation_error"]
     followers = list(fe)
     conv = [fe[v]["convergence_time"] for v in followers]
+    controlled = followers or list(summary.get("controllers", {}))
+    checks = summary.get("checks", [])
+    clearance = [c.get("min") for c in summary["metrics"].get("obstacle_clearance", {}).values()]
+    tracking = [x.get("rms") for x in summary["metrics"].get("tracking_error", {}).values()]
     out = {
         "run": summary["scenario"], "status": summary["status"],
-        "controller": ", ".join(sorted({summary.get("controllers", {}).get(v, "?") for v in followers})),
+        "controller": ", ".join(sorted({summary.get("controllers", {}).get(v, "?") for v in controlled})),
+        "checks_passed": f"{sum(c['passed'] for c in checks)}/{len(checks)}",
+        "min_clearance_m": min((c for c in clearance if c is not None), default=None),
+        "tracking_rms_m": _worst(tracking),
         "after_s": fe[followers[0]]["after"] if followers else None,
         "convergence_time_s": None if any(c is None for c in conv) or not conv else max(conv),
         "rms_after_m": _worst(fe[v]["rms_after"] for v in followers),
         "max_after_m": _worst(fe[v]["max_after"] for v in followers),
     }
     cmds = summary["metrics"]["commands"]
-    channels = sorted({c for v in followers if v in cmds for c in cmds[v]})
+    channels = sorted({c for v in controlled if v in cmds for c in cmds[v]})
     for c in channels:
-        vals = [cmds[v][c] for v in followers if v in cmds and c in cmds[v]]
+        vals = [cmds[v][c] for v in controlled if v in cmds and c in cmds[v]]
         for key, name in (("mean_after", "mean"), ("max_abs_after", "max_abs"),
                           ("effort_after", "effort"), ("chattering_after_per_s", "chattering")):
             xs = [x[key] for x in vals if x.get(key) is not None]

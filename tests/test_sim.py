@@ -188,6 +188,9 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     # a 3 s run of a scenario whose steady window starts at 45 s has no 'after' statistics
     assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] is None
     assert rows[0]["rms_after_m"] is None
+    summary = json.loads((out / "summary.json").read_text())
+    passed = sum(c["passed"] for c in summary["checks"])
+    assert rows[0]["checks_passed"] == f"{passed}/{len(summary['checks'])}"
     # a window that holds samples
     s = load_scenario(ROOT / "scenarios" / "default.yaml")
     data = s.model_dump()
