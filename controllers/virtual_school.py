@@ -173,7 +173,7 @@ class VirtualSchool(Controller):
 
     def step(self, t, obs, neighbours, target) -> dict:
         p = self.p
-        if target is None:  # nothing relayed yet: hold the course at the cruise propeller speed
+        if target is None:  # nothing relayed yet: wait, propeller stopped and fins centred
             self.signals = {"holding": 1.0}
             return {"propeller_speed": 0.0, "rudder": 0.0, "stern": 0.0}
         # -- the paper's frames: NED world, FRD body
