@@ -4,7 +4,10 @@ Physics advances at its timestep; each controller runs every ``1/rate`` s (a who
 physics steps) and its command is held in between (zero-order hold). At a control tick, every
 vehicle due observes itself through its sensor and broadcasts that observation over the comms
 graph; due messages are delivered; then each due controller maps (t, observation, neighbour
-messages, target) to a command, which the vehicle adapter saturates and applies. One
+messages, target) to a command, which the vehicle adapter saturates and applies. Sonars ping at
+their own rates before the tick's observations, updating their vehicle's occupancy grid; such a
+vehicle observes the occupied cells near it (``Observation.obstacles``). A hub's broadcast carries
+the references it relays (``reference_via``), which its receivers dead-reckon to now. One
 ``numpy.random.Generator`` from the scenario seed feeds sensors and comms (in a fixed order), so
 the same seed gives bit-identical runs.
 """
