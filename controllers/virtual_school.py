@@ -20,8 +20,9 @@ step 1 from the paper's Lyapunov function (halved), V1 = (p_e - c)^2 / 2 + gamma
 + gamma_psi psi_le^2 / 2 + gamma_OB sum_k f_p(|p - p_k|, a), with the half-angle identities the
 paper uses, so every cross term is cancelled exactly (docs/seed002.md lists each choice). The
 paper works in NED / FRD with the 5-DOF kinematics (roll neglected); the observation is converted
-at the boundary. The inputs are mapped onto the REMUS's real actuators: tau_u is thrust (N, then
-propeller speed from T = k_T n|n|), tau_q and tau_r are the stern-plane and rudder angles (rad),
+at the boundary. The inputs are mapped onto the REMUS's real actuators: tau_u is thrust (N; the
+vehicle turns it into propeller speed through its own propeller map), tau_q and tau_r are the
+stern-plane and rudder angles (rad),
 so g_q = M_u|u|ds u|u| / (I_yy - M_qdot) and g_r = N_u|u|dr u|u| / (I_zz - N_rdot) (Prestero 2001,
 eq. 4.49), saturated at the fins' 15 degrees.
 
@@ -36,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.registry import Controller, register, wrap
-from swarm_sim.frames import ENU_TO_NED
+from swarm_sim.frames import ENU_TO_NED, flu_to_frd, yaw_enu_to_ned
 
 # Prestero (2001), App. B, REMUS 100, about the centre of buoyancy, FRD (SI). The controller's
 # prior model: what a designer would write down from the published table.
@@ -145,15 +146,15 @@ class VirtualSchool(Controller):
         "epsilon": 1.0,  # Proposition 2's epsilon for all three robust terms
         "derivative_filter": 0.2,  # s: first-order filter on numerically differentiated signals
         "u_min": 0.3, "u_max": 2.5,  # m/s: bounds on the speed command u_R (Assumption 1: u > 0)
-        # the REMUS (Prestero 2001 / the model's propeller map)
-        "fin_limit_deg": 15.0, "prop_kT": 1.5644e-4, "prop_speed_max": 261.8,
+        # the REMUS: fin limit and the thrust at 2500 rpm (1.5644e-4 N s^2 x 261.8^2 rad^2/s^2),
+        # the ends of tau_q, tau_r and tau_u (the adaptation stops while an input sits on one)
+        "fin_limit_deg": 15.0, "max_thrust": 10.72,
         "min_fin_speed": 0.5,  # m/s: g_q, g_r use at least this speed
     }
 
     def reset(self) -> None:
         p = self.p
-        self.W_true = basis_weights()
-        self.W0 = {k: p["W0_scale"] * w for k, w in self.W_true.items()}
+        self.W0 = {k: p["W0_scale"] * w for k, w in basis_weights().items()}
         self.W = {k: w.copy() for k, w in self.W0.items()}
         self._prev: dict[str, float] = {}
         self._rate: dict[str, float] = {}
@@ -175,13 +176,13 @@ class VirtualSchool(Controller):
         p = self.p
         if target is None:  # nothing relayed yet: wait, propeller stopped and fins centred
             self.signals = {"holding": 1.0}
-            return {"propeller_speed": 0.0, "rudder": 0.0, "stern": 0.0}
+            return {"force_x": 0.0, "rudder": 0.0, "stern": 0.0}
         # -- the paper's frames: NED world, FRD body
         pos = ENU_TO_NED @ obs.position
         vel = ENU_TO_NED @ obs.velocity
-        u, v, w = obs.vel_body[0], -obs.vel_body[1], -obs.vel_body[2]
-        q, r = -obs.omega_body[1], -obs.omega_body[2]
-        theta, psi = -obs.rpy[1], np.pi / 2 - obs.rpy[2]
+        u, v, w = flu_to_frd(obs.vel_body)
+        _, q, r = flu_to_frd(obs.omega_body)
+        theta, psi = -obs.rpy[1], float(yaw_enu_to_ned(obs.rpy[2]))  # pitch: FLU nose-down positive
         pd = ENU_TO_NED @ target.position
         vd = ENU_TO_NED @ target.velocity
 
@@ -215,7 +216,7 @@ class VirtualSchool(Controller):
         # -- the obstacle potential's gradient B = sum_k f_p'(p_ek) (p - p_k) / p_ek (eq. 21)
         B = np.zeros(3)
         n_cells = 0
-        f_sum = 0.0
+        f_nearest = 0.0
         if obs.obstacles is not None and len(obs.obstacles) and p["gamma_ob"] > 0:
             cells = np.asarray(obs.obstacles) @ ENU_TO_NED.T
             rel = pos - cells
@@ -225,11 +226,12 @@ class VirtualSchool(Controller):
             if n_cells:
                 slope = potential_slope(dist[near], p["a"], p["c_o"], p["h"])
                 B = (slope[:, None] * rel[near] / dist[near, None]).sum(axis=0)
-                f_sum = float(np.sum(potential(dist[near].min(), p["a"], p["c_o"], p["h"])))
+                f_nearest = float(potential(dist[near].min(), p["a"], p["c_o"], p["h"])[0])
         g_ob = p["gamma_ob"]
 
         # -- step 1: virtual controls (eqs. 17, 23, 24, re-derived cross terms)
-        u_R = float(np.clip(uld * A_ld + p["k_p"] * (pe - p["c"]), p["u_min"], p["u_max"]))
+        u_R_free = uld * A_ld + p["k_p"] * (pe - p["c"])
+        u_R = float(np.clip(u_R_free, p["u_min"], p["u_max"]))
         e_l = np.array([np.cos(th_l) * np.cos(ps_l), np.cos(th_l) * np.sin(ps_l), -np.sin(th_l)])
         th_m, ps_m = 0.5 * (th_l + th_b), ps_b - 0.5 * ps_le
         S_th, S_ps = _sinc_half(th_le), _sinc_half(ps_le)
@@ -258,10 +260,9 @@ class VirtualSchool(Controller):
         eps = p["epsilon"]
         # u_R' = (u_ld A_ld)' + k_p p_e', with p_e' = (p_d' - p') . (p_d - p) / p_e from the
         # velocities (eq. 12), not from differentiated (noisy) positions; 0 while u_R is clipped
-        u_R_raw = uld * A_ld + p["k_p"] * (pe - p["c"])
         pe_dot = float(dd @ d) / pe
         u_R_dot = (self._ddt("u_ld_A_ld", uld * A_ld) + p["k_p"] * pe_dot
-                   if p["u_min"] < u_R_raw < p["u_max"] else 0.0)
+                   if p["u_min"] < u_R_free < p["u_max"] else 0.0)
         tau_u = (u_R_dot - self.W["ul"] @ phi["ul"]
                  + p["d_uM"] * _eta(p["gamma_u"] * u_le * p["d_uM"], eps)
                  + (p["k_u"] * u_le + lam_ul) / p["gamma_u"]) / g_u
@@ -278,8 +279,8 @@ class VirtualSchool(Controller):
         stern = float(np.clip(tau_q, -fin, fin))
         rudder = float(np.clip(tau_r, -fin, fin))
         self.fins = np.array([stern, rudder])
-        n = float(np.clip(np.sqrt(max(tau_u, 0.0) / p["prop_kT"]), 0.0, p["prop_speed_max"]))
-        saturated = {"ul": n in (0.0, p["prop_speed_max"]), "q": abs(tau_q) > fin, "r": abs(tau_r) > fin}
+        thrust = float(np.clip(tau_u, 0.0, p["max_thrust"]))
+        saturated = {"ul": thrust != tau_u, "q": abs(tau_q) > fin, "r": abs(tau_r) > fin}
 
         # -- adaptation laws with sigma-modification (eqs. 37-39), explicit Euler at dt; a channel
         # learns only while its actuator is unsaturated and u >= min_fin_speed (own addition:
@@ -296,7 +297,7 @@ class VirtualSchool(Controller):
             "W_ul_norm": float(np.linalg.norm(self.W["ul"])), "W_q_norm": float(np.linalg.norm(self.W["q"])),
             "W_r_norm": float(np.linalg.norm(self.W["r"])),
             "repulsion": float(np.linalg.norm(B)), "obstacle_cells": float(n_cells),
-            "potential_nearest": f_sum, "Lambda_ob": lam_ob,
-            "thrust": float(tau_u), "stern": stern, "rudder": rudder, "propeller_speed": n,
+            "potential_nearest": f_nearest, "Lambda_ob": lam_ob,
+            "tau_u": float(tau_u), "thrust": thrust, "stern": stern, "rudder": rudder,
         }
-        return {"propeller_speed": n, "rudder": rudder, "stern": stern}
+        return {"force_x": thrust, "rudder": rudder, "stern": stern}

@@ -146,12 +146,21 @@ class Seamount(_MeshBased):
     contacts and sonar rays meet the real terrain; a mesh geom would collide as its convex hull.
     Distances and the recording use the same surface as a closed triangle mesh."""
 
+    @property
+    def half_extent(self) -> float:
+        """Half-width (m) of the modelled seabed patch."""
+        return self.cfg.extent or 1.5 * self.cfg.radius
+
+    def _axes(self, n: int):
+        """n sample coordinates across the patch in x and in y (m)."""
+        c, half = self.cfg, self.half_extent
+        return (np.linspace(c.center[0] - half, c.center[0] + half, n),
+                np.linspace(c.center[1] - half, c.center[1] + half, n))
+
     def add_to(self, root):
         c = self.cfg
-        half = c.extent or 1.5 * c.radius
-        xs = np.linspace(c.center[0] - half, c.center[0] + half, c.resolution)
-        ys = np.linspace(c.center[1] - half, c.center[1] + half, c.resolution)
-        X, Y = np.meshgrid(xs, ys, indexing="xy")  # MuJoCo: rows run along y, columns along x
+        half = self.half_extent
+        X, Y = np.meshgrid(*self._axes(c.resolution), indexing="xy")  # MuJoCo: rows along y
         elevation = (self.height_at(X, Y) + c.base_depth) / c.height
         name = f"obstacle_{self.name}"
         root.asset.add("hfield", name=name, nrow=c.resolution, ncol=c.resolution,
@@ -166,11 +175,8 @@ class Seamount(_MeshBased):
 
     def _world_mesh(self):
         c = self.cfg
-        half = c.extent or 1.5 * c.radius
         n = c.resolution
-        xs = np.linspace(c.center[0] - half, c.center[0] + half, n)
-        ys = np.linspace(c.center[1] - half, c.center[1] + half, n)
-        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        X, Y = np.meshgrid(*self._axes(n), indexing="ij")
         top = np.column_stack([X.ravel(), Y.ravel(), self.height_at(X, Y).ravel()])
         bottom = top.copy()
         bottom[:, 2] = -c.base_depth - 5.0
@@ -208,11 +214,8 @@ class Seamount(_MeshBased):
         if not hasattr(self, "_stree"):
             from scipy.spatial import cKDTree
 
-            c = self.cfg
-            half = c.extent or 1.5 * c.radius
-            n = int(min(1000, np.ceil(2 * half / 1.0) + 1))
-            xs = np.linspace(c.center[0] - half, c.center[0] + half, n)
-            X, Y = np.meshgrid(xs, xs - c.center[0] + c.center[1], indexing="ij")
+            n = int(min(1000, np.ceil(2 * self.half_extent / 1.0) + 1))
+            X, Y = np.meshgrid(*self._axes(n), indexing="ij")
             pts = np.column_stack([X.ravel(), Y.ravel(), self.height_at(X, Y).ravel()])
             self._stree = cKDTree(pts)
             gx, gy = self.gradient_at(pts[:, 0], pts[:, 1])

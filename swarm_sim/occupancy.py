@@ -32,7 +32,6 @@ class OccupancyGrid:
         self.threshold = float(threshold)
         self._occupied_index = np.zeros(0, np.int64)  # sorted linear indices of occupied cells
         self._occupied: np.ndarray | None = np.zeros((0, 3))
-        self.pings = 0
 
     # -- geometry -----------------------------------------------------------------------------
     def cell_of(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -70,7 +69,6 @@ class OccupancyGrid:
         kept = np.setdiff1d(self._occupied_index, touched, assume_unique=True)
         self._occupied_index = np.union1d(kept, now)
         self._occupied = None
-        self.pings += 1
 
     # -- queries --------------------------------------------------------------------------------
     def probability(self, points: np.ndarray) -> np.ndarray:

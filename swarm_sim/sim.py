@@ -109,7 +109,7 @@ class Simulation:
                     raise ScenarioError(source, f"vehicles.{vid}.controller.params", str(exc)) from None
         self.sensors = {vid: NavigationSensor(v.sensors, r)
                         for (vid, v), r in zip(scenario.vehicles.items(), sensor_rngs)}
-        self.sonars, self.grids, self.pings = {}, {}, {}
+        self.sonars, self.grids = {}, {}
         for (vid, v), r in zip(scenario.vehicles.items(), sonar_rngs):
             if v.sonar is None:
                 continue
@@ -226,11 +226,11 @@ class Simulation:
                     true_pos = {vid: s.position for vid, s in world.states().items()} \
                         if self.comms.sound_speed else None
                     for vid in due:
-                        obs[vid] = self.sensors[vid].observe(world.state(vid))
-                        o = obs[vid]
+                        state = world.state(vid)
+                        obs[vid] = o = self.sensors[vid].observe(state)
                         if vid in self.grids:
                             o.obstacles = self.grids[vid].occupied_near(
-                                world.state(vid).position, sc.vehicles[vid].occupancy.query_radius)
+                                state.position, sc.vehicles[vid].occupancy.query_radius)
                             sensor_signals[vid]["occupied_cells_near"] = float(len(o.obstacles))
                         payload = {"references": {v: self.paths[v](t) for v in self.hubs[vid]}} \
                             if vid in self.hubs else {}
@@ -280,7 +280,6 @@ class Simulation:
     def _ping(self, vid, sonar, t, recorder, sensor_signals) -> None:
         """One sonar ping of vehicle vid: into its grid, its signals and the recording."""
         ping = sonar.ping(t)
-        self.pings[vid] = self.pings.get(vid, 0) + 1
         hits = ping.hits
         sig = sensor_signals[vid]
         sig["sonar_returns"] = float(len(hits))
@@ -402,10 +401,10 @@ class Simulation:
                         "min_separation": sep, "obstacle_clearance": clearance,
                         "commands": {vid: s.summary() for vid, s in stats.items()},
                         "messages": {"sent": self.comms.sent, "dropped": self.comms.dropped},
-                        "sonar": {vid: {"pings": self.pings.get(vid, 0),
+                        "sonar": {vid: {"pings": sonar.pings,
                                         "occupied_cells": (len(self.grids[vid].occupied())
                                                            if vid in self.grids else None)}
-                                  for vid in self.sonars}},
+                                  for vid, sonar in self.sonars.items()}},
             "events": [{"t": et, "text": txt} for et, txt in self.events],
             "checks": checks,
         }

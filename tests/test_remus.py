@@ -190,3 +190,17 @@ def test_open_loop_sway_yaw_instability_growth_rate():
     r = np.abs(np.array(r))
     rate = np.polyfit(np.arange(20, 40) * 0.1, np.log(r[20:]), 1)[0]
     assert rate == pytest.approx(1.02, rel=0.05)  # measured 1.027
+
+
+def test_thrust_and_fin_angles_mix_per_channel():
+    # a thrust (N) through the propeller map T = k_T n|n| with fin angles given directly
+    world = make(vel_body=(1.5, 0, 0))
+    v = world.vehicles["auv"]
+    world.command("auv", force_x=4.0, rudder=0.1, stern=-0.05)
+    kT = v.props[0]["kT_pos"]
+    assert world.data.ctrl[v.props[0]["ctrl"]] == pytest.approx(np.sqrt(4.0 / kT))
+    assert world.data.ctrl[v.actuator("rudder")] == 0.1 and world.data.ctrl[v.actuator("stern")] == -0.05
+    with pytest.raises(ValueError, match="stern or torque_y, not both"):
+        world.command("auv", stern=0.1, torque_y=1.0)
+    with pytest.raises(ValueError, match="propeller_speed/rpm or force_x"):
+        world.command("auv", rpm=1000.0, force_x=2.0)

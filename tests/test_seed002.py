@@ -12,8 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm_sim.scenario import parse_scenario, read_scenario_data
-from swarm_sim.scenario.__init__ import merge
+from swarm_sim.scenario import merge, parse_scenario, read_scenario_data
 from swarm_sim.sim import Simulation
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"

@@ -76,21 +76,21 @@ def test_range_noise_has_the_stated_spread(tmp_path):
 
 
 def test_seamount_height_field_is_where_its_formula_says(tmp_path):
-    # a ray straight down over the seamount meets z = -base + h (1 + cos(pi r / R)) / 2
+    # a ray straight down over the seamount meets z = -base + h (1 + cos(pi r / R)) / 2, up to the
+    # height field's linear facets: samples 0.75 m apart (201 over 150 m), curvature at most
+    # h / 2 (pi / R)^2 = 0.118 /m, so facets sag at most 0.118 x 0.75^2 / 4 = 0.017 m
+    import mujoco
+
     mount = {"name": "sm", "type": "seamount", "center": [0.0, 0.0], "height": 60.0, "radius": 50.0,
              "base_depth": 100.0, "resolution": 201}
-    for x, depth in ((0.0, 30.0), (20.0, 30.0), (35.0, 20.0)):
-        data_depth = depth
+    for x, depth in ((0.0, 30.0), (20.3, 30.0), (35.1, 20.0), (49.6, 20.0)):
         sim = _sim(tmp_path, {"range": 200.0, "beams_horizontal": 1, "beams_vertical": 1,
                               "tilt_deg": -90.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0},
-                   [mount], depth=data_depth)
-        sim.world.data.qpos[sim.world.vehicles["auv"].qpos_adr] = x - SONAR_X
-        import mujoco
-
+                   [mount], depth=depth)
+        sim.world.data.qpos[sim.world.vehicles["auv"].qpos_adr] = x - SONAR_X  # sonar above x
         mujoco.mj_kinematics(sim.world.model, sim.world.data)
-        z_ground = sim.obstacles[0].height_at(x, 0.0)
         r = sim.sonars["auv"].ping(0.0).ranges[0]
-        assert -data_depth - r == pytest.approx(z_ground, abs=0.3)  # 0.5 m grid, linear facets
+        assert -depth - r == pytest.approx(sim.obstacles[0].height_at(x, 0.0), abs=0.017)
 
 
 # -- the occupancy grid ---------------------------------------------------------------------------

@@ -95,7 +95,9 @@ def test_on_its_slot_it_cruises_with_fins_centred():
     cmd = _step(ctrl)
     assert ctrl.signals["distance_error"] == pytest.approx(0.0)
     assert abs(cmd["rudder"]) < 1e-9 and abs(cmd["stern"]) < 0.05
-    assert cmd["propeller_speed"] > 0
+    # u_le = 0 and no obstacle: the thrust cancels the prior drag estimate, which starts at half
+    # Prestero's (W_0 = 0.5 W): 0.5 |X_u|u|| u^2 = 0.5 x 1.62 x 1.5^2 N
+    assert cmd["force_x"] == pytest.approx(0.5 * 1.62 * 1.5**2, rel=1e-9)
 
 
 @pytest.mark.parametrize("side", [+1, -1])

@@ -16,7 +16,7 @@ from pydantic import ValidationError
 
 from swarm_sim.scenario.schema import Scenario
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "merge", "parse_scenario", "read_scenario_data"]
 
 
 class ScenarioError(ValueError):

@@ -13,6 +13,7 @@ generator.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import mujoco
 import numpy as np
@@ -31,7 +32,7 @@ class SonarPing:
     ranges: np.ndarray
     max_range: float
 
-    @property
+    @cached_property
     def hits(self) -> np.ndarray:
         ok = np.isfinite(self.ranges)
         return self.origin + self.directions[ok] * self.ranges[ok, None]
@@ -67,6 +68,7 @@ class Sonar:
         n = len(self.local)
         self._geomid = np.zeros(n, np.int32)
         self._dist = np.zeros(n)
+        self.pings = 0
 
     @property
     def beams(self) -> int:
@@ -87,4 +89,5 @@ class Sonar:
         if cfg.dropout:
             r[self.rng.random(r.shape) < cfg.dropout] = np.nan
         r = np.where(np.isfinite(r), np.clip(r, 0.0, cfg.range), np.nan)
+        self.pings += 1
         return SonarPing(t, origin, dirs, r, cfg.range)

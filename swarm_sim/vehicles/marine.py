@@ -143,9 +143,10 @@ class SurfaceVessel(MarineCraft):
 class TorpedoAUV(MarineCraft):
     """Propeller + rudder + stern planes: ``command(propeller_speed=n | rpm=..., rudder=dr,
     stern=ds)`` (rad/s or rev/min, rad; Prestero's signs: +dr turns to port, +ds pitches nose
-    down) or ``command(force_x=X, torque_y=M, torque_z=N)`` (N, N m, body FLU): n from the
+    down) and/or ``command(force_x=X, torque_y=M, torque_z=N)`` (N, N m, body FLU): n from the
     propeller's T = k n|n|, fins from the fin lift at the current relative surge speed,
-    M_frd = M_u|u|ds u|u| ds and N_frd = N_u|u|dr u|u| dr (Prestero 2001, eq. 4.49)."""
+    M_frd = M_u|u|ds u|u| ds and N_frd = N_u|u|dr u|u| dr (Prestero 2001, eq. 4.49). Each channel
+    takes one of its two forms (e.g. a thrust with fin angles), not both."""
 
     adapter_name = "torpedo_auv"
     MIN_FIN_SPEED = 0.2  # m/s: below this the fins are treated as if at this speed
@@ -154,11 +155,12 @@ class TorpedoAUV(MarineCraft):
                 force_x=None, torque_y=None, torque_z=None) -> None:
         if rpm is not None:
             propeller_speed = float(rpm) * 2 * np.pi / 60
-        direct = (propeller_speed, rudder, stern)
-        general = (force_x, torque_y, torque_z)
-        if any(v is not None for v in direct) and any(v is not None for v in general):
-            raise ValueError(f"{self.id}: give actuator commands or generalised forces, not both")
-        if any(v is not None for v in general):
+        for direct, general, names in ((propeller_speed, force_x, "propeller_speed/rpm or force_x"),
+                                       (stern, torque_y, "stern or torque_y"),
+                                       (rudder, torque_z, "rudder or torque_z")):
+            if direct is not None and general is not None:
+                raise ValueError(f"{self.id}: give {names}, not both")
+        if any(v is not None for v in (force_x, torque_y, torque_z)):
             u = max(abs(self.relative_surge_speed()), self.MIN_FIN_SPEED)
             prop = self.props[0]
             if force_x is not None:
