@@ -1,11 +1,12 @@
 """Control and guidance laws: pure Python + numpy, never MuJoCo.
 
 A controller maps (time, own observation, neighbour messages, reference) to a command in
-physical units and keeps its own state (DESIGN.md, Controllers). The baselines and the papers'
-controllers land here with the scenario runner.
+physical units and keeps its own state; it imports only :mod:`swarm_sim.api` and pure helpers
+(:mod:`swarm_sim.frames`, :mod:`swarm_sim.physics.aerodynamics`). Importing this package
+registers the built-in laws; ``pyproject.toml`` declares them as ``swarm_sim.controllers`` entry
+points too, the way any other package adds its own.
 """
 
-from controllers import adaptive_fixed_time, los_pid, quadrotor_cascade, virtual_school  # noqa: E402,F401  (register)
-from controllers.registry import CONTROLLERS, Controller, Message, Observation, Target, make, register  # noqa: E402
+from controllers import adaptive_fixed_time, los_pid, quadrotor_cascade, virtual_school  # noqa: F401  (register)
 
-__all__ = ["CONTROLLERS", "Controller", "Message", "Observation", "Target", "make", "register"]
+__all__ = ["adaptive_fixed_time", "los_pid", "quadrotor_cascade", "virtual_school"]

@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers.registry import Controller, Observation, Target, register
+from swarm_sim.api import Controller, Number, Observation, Target, register
 
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:
@@ -59,6 +59,11 @@ def virtual_leader(leader_pos, leader_heading, d: float, beta_i: float) -> np.nd
 class AdaptiveFixedTimeUSV(Controller):
     """Seed 000: adaptive fixed-time backstepping on the USV's hand position (force_x, torque_z)."""
 
+    outputs = ("force_x", "torque_z")
+    param_types = {"leader": str | None, "d": Number | None, "beta_i_deg": Number | None}
+    bounds = {"beta": (1.0, 2.0), "gamma": (0.0, None), "kappa1": (0.0, None), "kappa2": (0.0, None),
+              "K1": (0.0, None), "K2": (0.0, None), "K3": (0.0, None), "K4": (0.0, None),
+              "epsilon": (1e-6, None), "r_max": (0.0, None), "d": (0.0, None)}
     defaults = {
         # the paper's values (Table 2)
         "beta": 1.5, "gamma": [0.1, 0.1, 0.1], "kappa1": 0.01, "kappa2": 0.01,

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.pid import PID
-from controllers.registry import Controller, Observation, Target, register, wrap
+from swarm_sim.api import Controller, Observation, Target, register, wrap
 
 
 class _LOSGuidance(Controller):
@@ -77,12 +77,18 @@ _COMMON = {
     "k_u": 1.0, "k_ui": 0.1, "i_limit_u": 5.0,
     "k_psi": 1.5, "k_psi_i": 0.05, "i_limit_psi": 2.0, "k_r": 2.5,
 }
+_BOUNDS = {name: (0.0, None) for name in (
+    "lookahead", "k_x", "u_max", "min_path_speed", "hold_radius", "k_u", "k_ui", "i_limit_u", "k_psi",
+    "k_psi_i", "i_limit_psi", "k_r", "surge_mass", "surge_damping_lin", "surge_damping_quad",
+    "yaw_inertia", "max_force_x")}
 
 
 @register("usv_los_pid")
 class USVLineOfSightPID(_LOSGuidance):
     """Surge force + yaw moment for a two-propeller USV (``force_x``, ``torque_z``)."""
 
+    outputs = ("force_x", "torque_z")
+    bounds = _BOUNDS
     defaults = {**_COMMON,
                 "surge_mass": 55.0,  # m - X_udot (kg), 50 kg USV
                 "surge_damping_lin": 77.55, "surge_damping_quad": 0.0,  # -X_u (N s/m)
@@ -102,6 +108,9 @@ class AUVLineOfSightPID(_LOSGuidance):
     """Surge force, pitch and yaw moments for a torpedo AUV (``force_x``, ``torque_y``,
     ``torque_z``), mapped by the vehicle onto propeller and fins."""
 
+    outputs = ("force_x", "torque_y", "torque_z")
+    bounds = {**_BOUNDS, "pitch_inertia": (0.0, None), "k_z": (0.0, None),
+              "max_pitch_deg": (0.0, 90.0), "k_theta": (0.0, None), "k_q": (0.0, None)}
     defaults = {**_COMMON,
                 "surge_mass": 31.4,  # m - X_udot (kg), Prestero
                 "surge_damping_lin": 0.0, "surge_damping_quad": 1.62,  # -X_u|u| (kg/m)

@@ -14,14 +14,24 @@ data are parameters (the plant's may differ).
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
-from controllers.registry import Controller, Observation, Target, register, wrap
+from swarm_sim.api import Controller, ParameterError, Observation, Target, register, wrap
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
 @register("quadrotor_pid")
 class QuadrotorCascadePID(Controller):
+    """Cascaded position/attitude/rate PID: thrust + body torques, or rotor speeds (rad/s)."""
+
+    param_types = {"yaw_mode": Literal["reference", "fixed"], "output": Literal["wrench", "rotor_speeds"]}
+    bounds = {"mass": (1e-6, None), "inertia": (1e-9, None), "gravity": (0.0, None),
+              "max_tilt_deg": (0.0, 89.0), "max_speed_error": (0.0, None), "i_zone": (0.0, None),
+              "i_limit": (0.0, None), "k_att": (0.0, None), "k_rate": (0.0, None), "max_rate": (0.0, None),
+              "rotor_spin": (-1, 1), "k_f": (1e-12, None), "k_m": (0.0, None), "omega_max": (1e-6, None),
+              **{k: (0.0, None) for k in ("kp_xy", "kd_xy", "ki_xy", "kp_z", "kd_z", "ki_z")}}
     defaults = {
         "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
         "kp_xy": 2.5, "kd_xy": 3.0, "ki_xy": 0.5, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
@@ -35,12 +45,20 @@ class QuadrotorCascadePID(Controller):
         "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
     }
 
+    @classmethod
+    def command_keywords(cls, params: dict) -> set[str]:
+        return {"rotor_speeds"} if params["output"] == "rotor_speeds" else {"thrust", "torque"}
+
+    @classmethod
+    def validate_params(cls, p: dict) -> dict:
+        if len(p["rotor_spin"]) != len(p["rotor_xy"]):
+            raise ParameterError("rotor_spin", f"one spin per rotor of rotor_xy ({len(p['rotor_xy'])})")
+        return p
+
     def reset(self) -> None:
         self.i_pos = np.zeros(3)
         self.yaw_hold = None
         p = self.p
-        if p["output"] not in ("wrench", "rotor_speeds"):
-            raise ValueError(f"{self.vehicle_id}: output must be 'wrench' or 'rotor_speeds'")
         xy = np.asarray(p["rotor_xy"], float)
         positions = np.column_stack([xy, np.zeros(len(xy))])
         axes = np.tile([0.0, 0.0, 1.0], (len(xy), 1))

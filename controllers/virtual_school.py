@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers.registry import Controller, register, wrap
+from swarm_sim.api import Controller, register, wrap
 from swarm_sim.frames import ENU_TO_NED, flu_to_frd, yaw_enu_to_ned
 
 # Prestero (2001), App. B, REMUS 100, about the centre of buoyancy, FRD (SI). The controller's
@@ -134,6 +134,10 @@ class VirtualSchool(Controller):
     """Propeller speed, rudder and stern plane for a REMUS following its virtual leader (the
     target) with the obstacle potential over ``obs.obstacles`` (occupied grid cells)."""
 
+    outputs = ("force_x", "rudder", "stern")
+    bounds = {"derivative_filter": (0.0, None), "u_min": (0.0, None), "u_max": (0.0, None),
+              "fin_limit_deg": (0.0, 90.0), "max_thrust": (0.0, None), "min_fin_speed": (1e-3, None),
+              "epsilon": (1e-9, None), "h": (0.0, 1.0), "a": (1e-9, None)}
     defaults = {
         # the paper's design parameters (Sec. 5)
         "c": 15.0, "k_p": 1.0, "k_u": 15.0, "k_theta": 15000.0, "k_psi": 6000.0, "k_q": 120.0,

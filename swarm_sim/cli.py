@@ -1,66 +1,111 @@
 """Command line.
 
-``swarm-sim run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--no-record]``
-    writes DIR/summary.json, DIR/recording.rrd and DIR/timeseries.npz. Exit 0: ran and every
-    check passed; 1: a check failed; 2: invalid input; 3: the simulation diverged (its partial
-    outputs are still written).
-``swarm-sim validate SCENARIO.yaml``  exit 0, or 2 with the error.
-``swarm-sim list``  models, controllers and scenarios.
-``swarm-sim compare RUN_DIR ... [--json FILE]``  a table of formation metrics across runs.
+``swarm-sim run SCENARIO [--out DIR] [--duration S] [--seed N] [--no-record]``
+    SCENARIO is a path or a shipped scenario's name (``default``). Writes DIR/summary.json,
+    DIR/timeseries.npz, DIR/resolved.yaml and DIR/recording.rrd, however the run ends.
+``swarm-sim validate SCENARIO``  every check ``run`` makes, world compiled, nothing stepped.
+``swarm-sim list``  models, controllers and shipped scenarios.
+``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE]``  a table of metrics across runs.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
+
+Exit codes: 0 ran and every check passed; 1 a check failed; 2 invalid input (the message names
+the file, the key path and what was expected); 3 the simulation diverged; 4 an error that is not
+the user's (a bug: the traceback is in DIR/error.log); 130 interrupted (SIGINT or SIGTERM).
+In every case but 2, the outputs up to the end are written.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from pathlib import Path
 
-EXIT_OK, EXIT_CHECKS, EXIT_INPUT, EXIT_DIVERGED = 0, 1, 2, 3
-SCENARIOS_DIR = Path(__file__).resolve().parents[1] / "scenarios"
+EXIT_OK, EXIT_CHECKS, EXIT_INPUT, EXIT_DIVERGED, EXIT_ERROR, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
 
-def _load(path):
-    from swarm_sim.scenario import ScenarioError, load_scenario
+def _prepare(args):
+    """(plan, None) or (None, error text) for the scenario named on the command line."""
+    from swarm_sim.runtime import prepare
+    from swarm_sim.scenario import ScenarioError
 
     try:
-        return load_scenario(path), None
+        return prepare(args.scenario, seed=getattr(args, "seed", None),
+                       duration=getattr(args, "duration", None)), None
     except ScenarioError as exc:
         return None, str(exc)
 
 
 def _cmd_validate(args) -> int:
-    scenario, err = _load(args.scenario)
+    from swarm_sim.runtime import validate
+    from swarm_sim.scenario import ScenarioError
+
+    plan, err = None, None
+    try:
+        plan = validate(args.scenario, seed=args.seed, duration=args.duration)
+    except ScenarioError as exc:
+        err = str(exc)
     if err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_INPUT
-    print(f"{args.scenario}: valid ({scenario.name}: {len(scenario.vehicles)} vehicles, "
-          f"{scenario.duration:g} s)")
+    sc = plan.scenario
+    print(f"{args.scenario}: valid ({sc.name}: {len(sc.vehicles)} vehicles, {plan.duration:g} s)")
     return EXIT_OK
 
 
-def _cmd_run(args) -> int:
-    from swarm_sim.scenario import ScenarioError
-    from swarm_sim.sim import Simulation
+class _StopOnSignal:
+    """While active, SIGINT and SIGTERM ask the runner to stop at its next instant."""
 
-    scenario, err = _load(args.scenario)
+    def __init__(self, runner):
+        self.runner = runner
+
+    def __enter__(self):
+        def handler(signum, frame):
+            self.runner.request_stop(f"stopped by {signal.Signals(signum).name}")
+
+        self.old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def __exit__(self, *exc):
+        for s, h in self.old.items():
+            signal.signal(s, h)
+
+
+def _cmd_run(args) -> int:
+    from swarm_sim.runtime import Runner, execute
+    from swarm_sim.scenario import ScenarioError
+
+    plan, err = _prepare(args)
     if err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_INPUT
-    out = Path(args.out) if args.out else Path("runs") / scenario.name
-    try:
-        sim = Simulation(scenario, base_dir=Path(args.scenario).parent, seed=args.seed,
-                         duration=args.duration, source=str(args.scenario))
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
-    result = sim.run(out, record=not args.no_record, progress=True)
+    out = Path(args.out) if args.out else Path("runs") / plan.scenario.name
+    runner = Runner(plan)
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(plan.duration, 3), unit="sim s", leave=False)
+    with _StopOnSignal(runner):
+        try:
+            result = execute(plan, out, record=not args.no_record,
+                             progress=(lambda dt: bar.update(round(dt, 6))) if bar else None,
+                             runner=runner)
+        except ScenarioError as exc:  # found while compiling the world
+            print(f"error: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+        finally:
+            if bar is not None:
+                bar.close()
     s = result.summary
-    print(f"{scenario.name}: {s['status']} after {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s "
-          f"wall ({s['real_time_factor']:.1f}x real time) -> {out}")
+    rtf = f"{s['real_time_factor']:.1f}x real time" if s["real_time_factor"] else "no wall time"
+    print(f"{plan.scenario.name}: {s['status']} after {s['sim_time']:.1f} s sim in {s['wall_time']:.1f} s "
+          f"wall ({rtf}) -> {out}")
     if s["message"]:
         print(f"  {s['message']}")
+    if result.traceback:
+        print(f"  the traceback is in {out / 'error.log'}; please report it", file=sys.stderr)
     for c in s["checks"]:
         val = "n/a" if c["value"] is None else f"{c['value']:.3g}"
         who = f" ({c['worst_vehicle']})" if c["worst_vehicle"] else ""
@@ -71,35 +116,41 @@ def _cmd_run(args) -> int:
 def _cmd_compare(args) -> int:
     import json
 
-    from swarm_sim.compare import compare, table
+    from swarm_sim.evaluation.compare import compare, table
 
     try:
         rows = compare(args.runs)
     except (OSError, KeyError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
-    print(table(rows))
+    text = table(rows)
+    print(text)
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=2))
+    if args.markdown:
+        Path(args.markdown).write_text(text + "\n")
     return EXIT_OK
 
 
 def _cmd_list(args) -> int:
-    from controllers import CONTROLLERS
-    from swarm_sim import models
+    from swarm_sim import models, plugins
+    from swarm_sim.scenario import ScenarioError, load_scenario
+    from swarm_sim.scenarios import shipped
 
     print("models:")
     for name in models.available_models():
         texts = models.texts(models.load_model(name))
         print(f"  {name:12s} ({texts.get('adapter', '?')})")
     print("controllers:")
-    for name, cls in sorted(CONTROLLERS.items()):
+    for name, cls in sorted(plugins.available().items()):
         doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
         print(f"  {name:16s} {doc}")
     print("scenarios:")
-    for path in sorted(SCENARIOS_DIR.glob("*.yaml")):
-        scenario, err = _load(path)
-        print(f"  {path.name:32s} {'INVALID: ' + err if err else scenario.name}")
+    for name, path in shipped().items():
+        try:
+            print(f"  {name:44s} {load_scenario(path).description.strip().splitlines()[0][:60]}")
+        except (ScenarioError, IndexError) as exc:
+            print(f"  {name:44s} {'INVALID: ' + str(exc) if isinstance(exc, ScenarioError) else ''}")
     return EXIT_OK
 
 
@@ -140,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
                                      "heterogeneous robot swarms")
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scenario headless")
-    run.add_argument("scenario")
+    run.add_argument("scenario", help="a scenario file, or a shipped scenario's name (swarm-sim list)")
     run.add_argument("--out", help="run folder (default runs/<scenario name>)")
     run.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     run.add_argument("--seed", type=int, help="override the scenario's seed")
@@ -148,18 +199,22 @@ def main(argv: list[str] | None = None) -> int:
     run.set_defaults(fn=_cmd_run)
     val = sub.add_parser("validate", help="check a scenario file")
     val.add_argument("scenario")
+    val.add_argument("--duration", type=float, help="check with this duration (s)")
+    val.add_argument("--seed", type=int, help="check with this seed")
     val.set_defaults(fn=_cmd_validate)
     sub.add_parser("list", help="models, controllers, scenarios").set_defaults(fn=_cmd_list)
     cmp_ = sub.add_parser("compare", help="a table of formation metrics from run folders")
     cmp_.add_argument("runs", nargs="+", help="run folders holding summary.json")
     cmp_.add_argument("--json", help="also write the rows to this JSON file")
+    cmp_.add_argument("--markdown", help="also write the table to this markdown file")
     cmp_.set_defaults(fn=_cmd_compare)
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     demo.set_defaults(fn=_cmd_demo)
     args = parser.parse_args(argv)
-    if getattr(args, "duration", None) is not None and args.duration <= 0:
-        parser.error("--duration must be positive")
+    d = getattr(args, "duration", None)
+    if d is not None and not (d > 0 and d < float("inf")):
+        parser.error("--duration must be a positive number of seconds")
     return args.fn(args)
 
 

@@ -14,7 +14,7 @@ import itertools
 
 import numpy as np
 
-from controllers.registry import Message
+from swarm_sim.api import Message
 
 
 def edges_for(config, ids: list[str], leader: str | None) -> list[tuple[str, str]]:

@@ -15,8 +15,9 @@ import numpy as np
 
 
 class OccupancyGrid:
-    def __init__(self, bounds, resolution: float, hit: float = 0.85, miss: float = -0.4,
-                 clamp=(-2.0, 3.5), threshold: float = 0.5):
+    def __init__(self, bounds, resolution: float, hit: float, miss: float, clamp, threshold: float):
+        """bounds ((3,), (3,)) m, resolution m, log-odds hit/miss/clamp/threshold; the defaults
+        are those of the scenario schema's ``OccupancyConfig``."""
         lo, hi = (np.asarray(b, float) for b in bounds)
         if np.any(hi <= lo):
             raise ValueError("occupancy bounds: every max must exceed its min")
@@ -32,6 +33,11 @@ class OccupancyGrid:
         self.threshold = float(threshold)
         self._occupied_index = np.zeros(0, np.int64)  # sorted linear indices of occupied cells
         self._occupied: np.ndarray | None = np.zeros((0, 3))
+
+    @classmethod
+    def from_config(cls, o) -> OccupancyGrid:
+        """The grid of a scenario's ``occupancy`` (an ``OccupancyConfig``)."""
+        return cls(o.bounds, o.resolution, o.hit, o.miss, o.clamp, o.threshold)
 
     # -- geometry -----------------------------------------------------------------------------
     def cell_of(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers.registry import Target
+from swarm_sim.api import Target
 from swarm_sim.expressions import Expression
 
 

@@ -28,6 +28,7 @@ from dm_control import mjcf
 from swarm_sim import frames, models, passive
 from swarm_sim.physics.environment import Environment
 from swarm_sim.physics.hydrostatics import HydrostaticTable
+from swarm_sim.scenario.schema import PhysicsConfig  # the one source of the defaults
 from swarm_sim.vehicles import ADAPTERS, VehicleSpec, VehicleState
 from swarm_sim.vehicles.marine import MarineCraft, MarineGroup
 from swarm_sim.vehicles.quadrotor import Quadrotor, QuadrotorGroup
@@ -44,8 +45,8 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
 class PhysicsOptions:
     """timestep (s) and integrator (``euler``, ``implicitfast``, ``implicit`` or ``rk4``)."""
 
-    timestep: float = 0.002
-    integrator: str = "implicitfast"
+    timestep: float = PhysicsConfig().timestep
+    integrator: str = PhysicsConfig().integrator
 
     def __post_init__(self):
         if not 0 < self.timestep <= 0.05:

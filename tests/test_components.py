@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controllers.registry import Message
+from swarm_sim.api import Message
 from swarm_sim import metrics as M
 from swarm_sim.comms import CommGraph, edges_for
 from swarm_sim.disturbances import Disturbances

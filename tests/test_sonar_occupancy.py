@@ -101,7 +101,7 @@ def _ping(ranges, directions, max_range=50.0, origin=(0.5, 0.5, 0.5)):
 
 
 def test_one_beam_marks_free_cells_and_the_hit():
-    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    g = _grid([(0, -10, -10), (100, 10, 10)], 1.0)
     g.update(_ping([30.0], [[1, 0, 0]]))
     L = g.log_odds[:, 10, 10]
     assert np.all(L[:29] == pytest.approx(-0.4))  # crossed before the return
@@ -112,7 +112,7 @@ def test_one_beam_marks_free_cells_and_the_hit():
 
 
 def test_a_miss_clears_to_the_sonar_range_and_log_odds_clamp():
-    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0, clamp=(-1.0, 2.0))
+    g = _grid([(0, -10, -10), (100, 10, 10)], 1.0, clamp=(-1.0, 2.0))
     for _ in range(5):
         g.update(_ping([np.nan], [[1, 0, 0]], max_range=50.0))
     L = g.log_odds[:, 10, 10]
@@ -123,14 +123,14 @@ def test_a_miss_clears_to_the_sonar_range_and_log_odds_clamp():
 
 
 def test_a_cell_hit_and_crossed_in_one_ping_counts_as_hit():
-    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    g = _grid([(0, -10, -10), (100, 10, 10)], 1.0)
     # beam 0 returns at x = 20.5; beam 1 passes through the same cell and returns farther
     g.update(_ping([20.0, 40.0], [[1, 0, 0], [1, 0, 0]]))
     assert g.log_odds[20, 10, 10] == pytest.approx(0.85)
 
 
 def test_evidence_builds_over_pings_and_the_threshold_decides():
-    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0, threshold=1.0)
+    g = _grid([(0, -10, -10), (100, 10, 10)], 1.0, threshold=1.0)
     g.update(_ping([30.0], [[1, 0, 0]]))
     assert len(g.occupied()) == 0  # 0.85 < 1.0: one return is not enough
     g.update(_ping([30.0], [[1, 0, 0]]))
@@ -138,7 +138,7 @@ def test_evidence_builds_over_pings_and_the_threshold_decides():
 
 
 def test_occupied_near_selects_by_distance_and_out_of_bounds_is_ignored():
-    g = OccupancyGrid([(0, -10, -10), (100, 10, 10)], 1.0)
+    g = _grid([(0, -10, -10), (100, 10, 10)], 1.0)
     g.update(_ping([10.0, 60.0, 200.0], [[1, 0, 0], [1, 0, 0], [1, 0, 0]], max_range=300.0))
     assert len(g.occupied()) == 2  # the return at x = 200 lies outside the grid
     near = g.occupied_near([0.5, 0.5, 0.5], 20.0)
@@ -147,7 +147,7 @@ def test_occupied_near_selects_by_distance_and_out_of_bounds_is_ignored():
 
 def test_incremental_occupied_set_equals_a_full_scan():
     rng = np.random.default_rng(1)
-    g = OccupancyGrid([(-50, -50, -50), (50, 50, 50)], 2.0, threshold=1.0)
+    g = _grid([(-50, -50, -50), (50, 50, 50)], 2.0, threshold=1.0)
     for _ in range(40):
         d = rng.normal(size=(30, 3))
         d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -159,9 +159,9 @@ def test_incremental_occupied_set_equals_a_full_scan():
 
 def test_grid_errors_name_the_problem():
     with pytest.raises(ValueError, match="max must exceed"):
-        OccupancyGrid([(0, 0, 0), (-1, 1, 1)], 1.0)
+        _grid([(0, 0, 0), (-1, 1, 1)], 1.0)
     with pytest.raises(ValueError, match="too large"):
-        OccupancyGrid([(0, 0, 0), (1e4, 1e4, 1e3)], 1.0)
+        _grid([(0, 0, 0), (1e4, 1e4, 1e3)], 1.0)
 
 
 def test_sonar_rate_and_site_errors_name_the_key(tmp_path):

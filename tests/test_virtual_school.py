@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controllers.registry import Observation, Target
+from swarm_sim.api import Observation, Target
 from controllers.virtual_school import (
     PRESTERO,
     VirtualSchool,

@@ -1,6 +1,10 @@
 """Scenario files: YAML validated into :class:`Scenario`, with errors that name the file, the key
 path and what was expected.
 
+A scenario is named by its path, or by the name of a shipped scenario (``default``). YAML
+mappings with a key written twice, and numbers that are not finite (``.nan``, ``.inf``), are
+errors that name the key (and both lines).
+
 A file may start from another with ``extends: other.yaml`` (relative to itself): its keys are
 merged over the other's, mappings key by key and everything else (lists, numbers, strings)
 replaced whole, so a variant states only what differs (a shorter CI horizon, an ablation).
@@ -8,6 +12,7 @@ replaced whole, so a variant states only what differs (a shorter CI horizon, an 
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -16,7 +21,8 @@ from pydantic import ValidationError
 
 from swarm_sim.scenario.schema import Scenario
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "merge", "parse_scenario", "read_scenario_data"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "merge", "parse_scenario", "read_scenario_data",
+           "resolve_scenario_path"]
 
 
 class ScenarioError(ValueError):
@@ -73,13 +79,68 @@ def parse_scenario(data, file: str = "<scenario>") -> Scenario:
                 path = f"{path}.{inner}" if path and not inner.startswith(path) else inner
             raise ScenarioError(file, path, msg) from None
         raise ScenarioError(file, path, _describe(err)) from None
-    _check_names(scenario, file)
     return scenario
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file (following ``extends``)."""
+    """Read and validate a scenario file (following ``extends``), or a shipped one by name."""
+    path = resolve_scenario_path(path)
     return parse_scenario(read_scenario_data(path), str(path))
+
+
+def resolve_scenario_path(name: str | Path) -> Path:
+    """A scenario file's path: the path itself if it exists, else the shipped scenario of that
+    name (with or without ``.yaml``)."""
+    from swarm_sim.scenarios import shipped
+
+    path = Path(name)
+    if path.exists():
+        return path
+    found = shipped().get(path.name.removesuffix(".yaml")) if path.parent == Path(".") else None
+    if found is not None:
+        return found
+    raise ScenarioError(str(name), "", "no such file, and no shipped scenario of that name "
+                        f"(shipped: {', '.join(shipped())})")
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a mapping key written twice (YAML would keep the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":  # '<<: *anchor' may be overridden
+                continue
+            key = self.construct_object(key_node, deep=True)
+            try:
+                line = seen.get(key)
+            except TypeError:  # an unhashable key: let the base class say so
+                continue
+            if line is not None:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} is given twice (lines {line} and "
+                    f"{key_node.start_mark.line + 1})", key_node.start_mark)
+            seen[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep)
+
+
+
+
+def _non_finite(data, path=()) -> str | None:
+    """The key path of the first number that is not finite, or None."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return ".".join(map(str, path)) or "<top>"
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, list):
+        items = enumerate(data)
+    else:
+        return None
+    for k, v in items:
+        found = _non_finite(v, path + (k,))
+        if found:
+            return found
+    return None
 
 
 def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
@@ -90,12 +151,15 @@ def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
     except OSError as exc:
         raise ScenarioError(str(path), "", f"cannot read the file ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark else ""
         raise ScenarioError(str(path), where, f"not valid YAML: {getattr(exc, 'problem', exc)}") \
             from None
+    bad = _non_finite(data)
+    if bad:
+        raise ScenarioError(str(path), bad, "expected a finite number, got NaN or infinity")
     if not isinstance(data, dict) or "extends" not in data:
         return data
     base = data.pop("extends")
@@ -117,21 +181,3 @@ def merge(base, over):
             out[k] = merge(base[k], v) if k in base else v
         return out
     return over
-
-
-def _check_names(scenario: Scenario, file: str) -> None:
-    """Names that the schema alone cannot know: models and controller types."""
-    from controllers import registry
-    from swarm_sim import models
-
-    available = models.available_models()
-    for vid, v in scenario.vehicles.items():
-        if v.model not in available:
-            raise ScenarioError(file, f"vehicles.{vid}.model",
-                                f"unknown model {v.model!r}; expected one of {', '.join(available)}")
-        if v.controller is not None and v.controller.type not in registry.CONTROLLERS:
-            raise ScenarioError(file, f"vehicles.{vid}.controller.type",
-                                f"unknown controller {v.controller.type!r}; expected one of "
-                                f"{', '.join(sorted(registry.CONTROLLERS))}")
-        if "/" in vid or not vid.replace("_", "").replace("-", "").isalnum():
-            raise ScenarioError(file, f"vehicles.{vid}", "a vehicle id uses letters, digits, '_' or '-'")

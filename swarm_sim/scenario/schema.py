@@ -18,7 +18,7 @@ Scalar = float | str  # a number or a safe expression of t
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 def _check_expression(value):
@@ -344,8 +344,7 @@ class CheckConfig(Strict):
     ``before`` s (default: to the end), compared with ``below`` and/or ``above``."""
 
     name: str | None = None
-    metric: Literal["formation_error", "tracking_error", "separation", "obstacle_clearance",
-                    "speed", "depth", "altitude", "signal"]
+    metric: str  # a registered check metric (swarm_sim.evaluation.checks)
     vehicles: list[str] | Literal["all", "followers", "leader"] = "all"
     obstacle: str | None = None  # obstacle_clearance: one obstacle (default: all)
     signal: str | None = None  # metric 'signal': a recorded controller or sensor signal's name
@@ -355,6 +354,15 @@ class CheckConfig(Strict):
     statistic: Literal["max", "min", "mean", "rms", "final"] = "max"
     below: float | None = None
     above: float | None = None
+
+    @field_validator("metric")
+    @classmethod
+    def _metric(cls, v):
+        from swarm_sim.evaluation.checks import CHECK_METRICS
+
+        if v not in CHECK_METRICS:
+            raise ValueError(f"unknown check metric {v!r}; expected one of {', '.join(CHECK_METRICS)}")
+        return v
 
     @model_validator(mode="after")
     def _bound(self):
@@ -382,6 +390,16 @@ class Scenario(Strict):
     disturbances: list[DisturbanceConfig] = []
     recording: RecordingConfig = RecordingConfig()
     checks: list[CheckConfig] = []
+    # modules that register further controllers: dotted names, or .py files next to the scenario
+    controller_modules: list[str] = []
+
+    @field_validator("vehicles")
+    @classmethod
+    def _ids(cls, v):
+        for vid in v:
+            if not vid or not vid.replace("_", "").replace("-", "").isalnum():
+                raise ValueError(f"vehicles.{vid}: a vehicle id uses letters, digits, '_' or '-'")
+        return v
 
     @model_validator(mode="after")
     def _cross_references(self):

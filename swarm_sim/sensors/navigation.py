@@ -14,7 +14,7 @@ from collections import deque
 
 import numpy as np
 
-from controllers.registry import Observation
+from swarm_sim.api import Observation
 
 
 class NavigationSensor:

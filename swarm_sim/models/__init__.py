@@ -1,6 +1,7 @@
-"""Vehicle model registry: the folders of ``models/`` and the named parameters in their MJCF.
+"""Vehicle model registry: the model folders shipped in this package (and those on
+``SWARM_SIM_MODELS``) and the named parameters in their MJCF.
 
-A model folder ``models/<name>/`` holds ``<name>.xml`` (the vehicle, no free joint), ``scene.xml``,
+A model folder ``<name>/`` holds ``<name>.xml`` (the vehicle, no free joint), ``scene.xml``,
 ``assets/`` and ``README.md``. Its physical parameters are MJCF ``<custom><numeric>`` fields read
 by name; ``<custom><text name="adapter">`` names the Python adapter that drives it.
 
@@ -11,12 +12,13 @@ family gives a heterogeneous fleet and a Monte Carlo study can perturb coefficie
 from __future__ import annotations
 
 import os
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 from dm_control import mjcf
 
-MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
+MODELS_DIR = Path(str(resources.files(__name__)))  # the shipped model folders (package data)
 
 
 def model_dirs() -> dict[str, Path]:

@@ -1,0 +1,204 @@
+"""What a controller sees and returns: the only part of swarm-sim a controller imports.
+
+A controller is a plain class: ``reset()``, and ``step(t, obs, neighbours, target) -> command``,
+where the command is a dict of the vehicle adapter's keyword arguments in physical units
+(``{"thrust": 14.7, "torque": (0, 0, 0)}``, ``{"force_x": 60.0, "torque_z": 2.0}`` ...). It keeps
+its own state and exposes the signals worth plotting in ``self.signals`` (name -> float).
+Controllers work in the world ENU / body FLU frames of the observations unless their paper says
+otherwise, converting with :mod:`swarm_sim.frames` at their boundary. Nothing here imports MuJoCo.
+
+Parameters are typed by their defaults (a float default takes a finite number, a list default a
+list of the same length and element types, a bool a bool, a string a string); ``param_types``
+gives the type where a default cannot (``None``, a fixed set of strings), ``bounds`` the allowed
+closed ranges. A scenario's ``controller.params`` are checked against them when the run is built,
+so a wrong type, an unknown name or a value out of range is an input error, not a crash mid-run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Annotated, Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, create_model
+
+__all__ = ["CONTROLLERS", "Controller", "Message", "Number", "Observation", "ParameterError", "Target",
+           "register", "wrap"]
+
+
+@dataclass
+class Observation:
+    """What a vehicle's sensors report at time t (s): ENU position (m), world velocity (m/s),
+    zyx roll/pitch/yaw (rad), body FLU velocity (m/s) and rates (rad/s)."""
+
+    t: float
+    position: np.ndarray
+    velocity: np.ndarray
+    rpy: np.ndarray
+    vel_body: np.ndarray
+    omega_body: np.ndarray
+    # centres (k, 3) of the occupied cells of the vehicle's own obstacle map near it (world ENU,
+    # m), for vehicles with a sonar and an occupancy grid; None for the others
+    obstacles: np.ndarray | None = None
+
+    @property
+    def heading(self) -> float:
+        return float(self.rpy[2])
+
+
+@dataclass
+class Message:
+    """What a vehicle broadcasts (its own observation) and a neighbour receives; a hub adds the
+    references it relays in ``payload`` (``{"references": {vehicle id: Target}}``)."""
+
+    sender: str
+    t_sent: float
+    position: np.ndarray
+    velocity: np.ndarray
+    heading: float
+    payload: dict = field(default_factory=dict)
+
+
+@dataclass
+class Target:
+    """Where a vehicle should be: position (m), velocity (m/s), optional heading (rad, ENU)."""
+
+    position: np.ndarray
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    heading: float | None = None
+    acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+class ParameterError(ValueError):
+    """A controller parameter that does not fit its declaration; ``name`` is the parameter."""
+
+    def __init__(self, name: str, message: str):
+        self.name, self.message = name, message
+        super().__init__(f"{name}: {message}" if name else message)
+
+
+Number = Annotated[float, Strict()]  # a parameter type: int or float, never a bool or a string
+
+
+def _type_of(default: Any):
+    """The parameter type a default implies (fixed-length tuples for lists)."""
+    if isinstance(default, bool):
+        return Annotated[bool, Strict()]
+    if isinstance(default, int):
+        return Annotated[int, Strict()]
+    if isinstance(default, float):
+        return Number
+    if isinstance(default, str):
+        return Annotated[str, Strict()]
+    if isinstance(default, (list, tuple)) and default:
+        return tuple[tuple(_type_of(x) for x in default)]
+    raise TypeError(f"cannot infer a parameter type from the default {default!r}; "
+                    "declare it in param_types")
+
+
+class Controller:
+    """Base class: typed parameters by name with defaults, a fixed control period ``dt`` (s).
+
+    Subclasses set ``defaults`` (name -> value), optionally ``param_types`` (name -> type, for
+    defaults of None or a fixed set of strings via ``typing.Literal``) and ``bounds``
+    (name -> (low, high), either None; checked on every element of a list), and ``outputs``: the
+    command keywords ``step`` returns (override :meth:`command_keywords` if they depend on the
+    parameters)."""
+
+    defaults: ClassVar[dict] = {}
+    param_types: ClassVar[dict] = {}
+    bounds: ClassVar[dict] = {}
+    outputs: ClassVar[tuple[str, ...]] = ()
+    type_name: ClassVar[str] = ""
+
+    def __init__(self, vehicle_id: str, params: dict | None = None, dt: float = 0.02):
+        self.vehicle_id = vehicle_id
+        self.p = self.check_params(params or {})
+        self.dt = float(dt)
+        self.signals: dict[str, float] = {}
+        self.reset()
+
+    # -- parameters ----------------------------------------------------------------------------
+    @classmethod
+    def params_model(cls) -> type[BaseModel]:
+        """The pydantic model of this controller's parameters (built once per class)."""
+        if cls.__dict__.get("_params_model") is None:
+            fields = {}
+            for name, default in cls.defaults.items():
+                typ = cls.param_types.get(name) or _type_of(default)
+                fields[name] = (typ, Field(default))
+            cls._params_model = create_model(
+                f"{cls.__name__}Params", __config__=ConfigDict(extra="forbid", allow_inf_nan=False,
+                                                                 validate_default=True),
+                **fields)
+        return cls._params_model
+
+    @classmethod
+    def check_params(cls, params: dict) -> dict:
+        """The full parameter set (defaults filled in), or :class:`ParameterError`."""
+        unknown = sorted(set(params) - set(cls.defaults))
+        if unknown:
+            raise ParameterError(unknown[0], f"unknown parameter of {cls.type_name or cls.__name__}; "
+                                 f"known: {', '.join(sorted(cls.defaults))}")
+        try:
+            values = cls.params_model().model_validate(params).model_dump()
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            loc = [str(p) for p in err["loc"]]
+            default = cls.defaults.get(loc[0])
+            if err["type"] in ("missing", "too_long") and len(loc) > 1:
+                raise ParameterError(loc[0], f"expected {len(default)} values like the default "
+                                     f"{default!r}") from None
+            got = err.get("input")
+            shown = repr(got) if not isinstance(got, (dict, list)) else type(got).__name__
+            raise ParameterError(".".join(loc), f"{err['msg']} (got {shown}; default "
+                                 f"{default!r})") from None
+        for name, (lo, hi) in cls.bounds.items():
+            x = values[name]
+            if x is None:
+                continue
+            flat = np.ravel(np.asarray(x, float))
+            if (lo is not None and np.any(flat < lo)) or (hi is not None and np.any(flat > hi)):
+                rng = f"[{'-inf' if lo is None else f'{lo:g}'}, {'inf' if hi is None else f'{hi:g}'}]"
+                raise ParameterError(name, f"{x!r} is outside the allowed range {rng}")
+        return cls.validate_params(values)
+
+    @classmethod
+    def validate_params(cls, p: dict) -> dict:
+        """Cross-parameter checks of a subclass (raise :class:`ParameterError`); returns p."""
+        return p
+
+    @classmethod
+    def command_keywords(cls, params: dict) -> set[str]:
+        """The command keywords ``step`` returns with these (checked) parameters."""
+        return set(cls.outputs)
+
+    # -- the law -------------------------------------------------------------------------------
+    def reset(self) -> None:  # pragma: no cover - subclasses keep state
+        pass
+
+    def step(self, t: float, obs: Observation, neighbours: dict[str, Message],
+             target: Target | None) -> dict:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+CONTROLLERS: dict[str, type[Controller]] = {}
+
+
+def register(name: str):
+    """Class decorator: make a controller available to scenarios as ``controller.type: name``."""
+
+    def deco(cls):
+        if not (isinstance(cls, type) and issubclass(cls, Controller)):
+            raise TypeError(f"register({name!r}): {cls!r} is not a Controller subclass")
+        cls.type_name = name
+        cls._params_model = None
+        CONTROLLERS[name] = cls
+        return cls
+
+    return deco
+
+
+def wrap(a: float) -> float:
+    """Angle wrapped to (-pi, pi]."""
+    return float(np.pi - np.mod(np.pi - a, 2 * np.pi))

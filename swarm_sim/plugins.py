@@ -1,0 +1,82 @@
+"""Finding controllers: the built-in ones, installed packages' and a scenario's own modules.
+
+A package makes its controllers available by declaring an entry point in the group
+``swarm_sim.controllers`` (``my_law = "my_package.my_law"``: a module whose ``@register``
+decorators run on import, or ``"my_package.my_law:MyLaw"``: a :class:`swarm_sim.api.Controller`
+subclass, registered under the entry point's name if it did not register itself). A scenario can
+name further modules with ``controller_modules:`` (dotted module names, or ``.py`` files relative
+to the scenario file). swarm-sim's own controllers are declared the same way.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import sys
+from importlib.metadata import entry_points
+from pathlib import Path
+
+from swarm_sim.api import CONTROLLERS, Controller
+
+ENTRY_POINT_GROUP = "swarm_sim.controllers"
+_BUILTIN = "controllers"  # this repository's package, also declared as entry points
+_failures: dict[str, str] = {}  # entry point -> why it did not load
+_loaded = False
+
+
+def _load_entry_points() -> None:
+    global _loaded
+    if _loaded:
+        return
+    _loaded = True
+    importlib.import_module(_BUILTIN)
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            obj = ep.load()
+        except Exception as exc:  # a broken third-party package must not hide the others
+            _failures[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
+            continue
+        if isinstance(obj, type) and issubclass(obj, Controller) and obj not in CONTROLLERS.values():
+            from swarm_sim.api import register
+
+            register(ep.name)(obj)
+
+
+def available() -> dict[str, type[Controller]]:
+    """Every controller found so far (built-in, entry points, imported modules), by name."""
+    _load_entry_points()
+    return dict(CONTROLLERS)
+
+
+def controller_class(name: str) -> type[Controller]:
+    """The controller registered as ``name``; ``KeyError`` with the known names otherwise."""
+    found = available()
+    if name not in found:
+        broken = "".join(f"; entry point {k} failed to load ({why})" for k, why in _failures.items())
+        raise KeyError(f"unknown controller {name!r}; expected one of {', '.join(sorted(found))}{broken}")
+    return found[name]
+
+
+def import_module(spec: str, base_dir: Path) -> None:
+    """Import a controller module named in a scenario: a dotted name, or a ``.py`` file relative
+    to ``base_dir``. Raises ``ImportError`` with the reason."""
+    if spec.endswith(".py"):
+        path = (base_dir / spec).resolve()
+        if not path.is_file():
+            raise ImportError(f"no file {spec} next to the scenario")
+        name = f"swarm_sim_user_{path.stem}_{abs(hash(str(path))):x}"
+        if name in sys.modules:
+            return
+        module_spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(module_spec)
+        sys.modules[name] = module
+        try:
+            module_spec.loader.exec_module(module)
+        except Exception as exc:
+            del sys.modules[name]
+            raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc
+        return
+    try:
+        importlib.import_module(spec)
+    except Exception as exc:
+        raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc

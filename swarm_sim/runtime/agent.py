@@ -1,0 +1,69 @@
+"""One vehicle of a run: its adapter, navigation sensor, sonar and occupancy grid, controller and
+target source, and what it reports (its signals).
+
+At a control tick the agent observes itself (the sensor's noisy, delayed view of the true state,
+plus the occupied cells near it if it maps with a sonar), broadcasts that observation (a hub adds
+the references it relays), and, once the due messages are delivered, asks its controller for a
+command, which the adapter saturates and applies (held until the next tick).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarm_sim.api import Controller, Message, Observation
+
+
+class Agent:
+    def __init__(self, vehicle_id: str, vehicle, sensor, controller: Controller | None, target,
+                 sonar=None, grid=None, query_radius: float | None = None, relays: dict | None = None):
+        """target: a target source ``(t, inbox) -> Target | None`` or None; relays: vehicle id ->
+        path for the references this vehicle computes and sends (a hub)."""
+        self.id = vehicle_id
+        self.vehicle = vehicle
+        self.sensor = sensor
+        self.controller = controller
+        self.target = target
+        self.sonar = sonar
+        self.grid = grid
+        self.query_radius = query_radius
+        self.relays = relays or {}
+        self.sensor_signals: dict[str, float] = {}
+        self.signals: dict[str, float] = {}  # the controller's and sensors' newest values
+
+    def ping(self, t: float):
+        """One sonar ping into the grid; returns the :class:`SonarPing`."""
+        ping = self.sonar.ping(t)
+        sig = self.sensor_signals
+        sig["sonar_returns"] = float(len(ping.hits))
+        sig["sonar_min_range"] = float(np.nanmin(ping.ranges)) if len(ping.hits) else np.nan
+        if self.grid is not None:
+            self.grid.update(ping)
+            sig["occupied_cells"] = float(len(self.grid.occupied()))
+        return ping
+
+    def cells_near(self, position) -> np.ndarray:
+        """Occupied cell centres (k, 3) of the grid within the query radius of position."""
+        return self.grid.occupied_near(position, self.query_radius)
+
+    def observe(self, state) -> Observation:
+        obs = self.sensor.observe(state)
+        if self.grid is not None:
+            obs.obstacles = self.cells_near(state.position)
+            self.sensor_signals["occupied_cells_near"] = float(len(obs.obstacles))
+        return obs
+
+    def message(self, t: float, obs: Observation) -> Message:
+        payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
+        return Message(self.id, t, obs.position, obs.velocity, obs.heading, payload)
+
+    def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
+        """The controller's command (applied by the adapter), or None without a controller."""
+        command = None
+        if self.controller is not None:
+            target = self.target(t, inbox) if self.target is not None else None
+            command = self.controller.step(t, obs, dict(inbox), target)
+            self.vehicle.command(**command)
+            self.signals = dict(self.controller.signals)
+        self.signals.update(self.sensor_signals)
+        return command

@@ -1,0 +1,254 @@
+"""Building a run from a scenario: every input check happens here, once.
+
+:func:`plan` turns a validated :class:`~swarm_sim.scenario.Scenario` into a :class:`Plan`: the
+controller classes with their checked parameters, each periodic task in whole physics steps,
+the obstacles, the paths and the formation. :func:`instantiate` makes the runtime objects of one
+episode from a plan and a seed (the compiled world, the agents, the comms graph); a plan can be
+instantiated any number of times. ``swarm-sim validate`` does both without stepping, so a file it
+accepts is a file ``run`` accepts. Every problem is a :class:`ScenarioError` naming the file and
+the key path.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from swarm_sim import models, plugins
+from swarm_sim.api import Controller, ParameterError
+from swarm_sim.comms import CommGraph
+from swarm_sim.disturbances import Disturbances
+from swarm_sim.obstacles import make_obstacle
+from swarm_sim.occupancy import OccupancyGrid
+from swarm_sim.physics.environment import Current, Environment, Wind
+from swarm_sim.references import Formation, make_path
+from swarm_sim.runtime.agent import Agent
+from swarm_sim.runtime.schedule import Schedule, Task, whole_steps
+from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
+from swarm_sim.scenario import Scenario, ScenarioError
+from swarm_sim.sensors import NavigationSensor
+from swarm_sim.sensors.sonar import Sonar
+from swarm_sim.vehicles import ADAPTERS
+from swarm_sim.world import PhysicsOptions, Seabed, World
+
+UNCONTROLLED_RATE = 10.0  # Hz: vehicles without a controller still observe and broadcast
+
+
+@dataclass
+class VehiclePlan:
+    """One vehicle's checked configuration: its adapter, controller class and parameters."""
+
+    id: str
+    adapter: str
+    controller: type[Controller] | None
+    params: dict
+    control_every: int  # physics steps
+    sonar_every: int | None
+
+
+@dataclass
+class Plan:
+    scenario: Scenario
+    source: str  # the scenario file (for messages and the summary)
+    base_dir: Path  # files named in the scenario are relative to it
+    seed: int
+    duration: float  # s
+    vehicles: dict[str, VehiclePlan]
+    schedule: Schedule
+    sample_every: int  # physics steps
+    obstacles: list = field(default_factory=list)
+    leader_path: object = None
+    paths: dict = field(default_factory=dict)  # vehicle id -> its own path (tracking)
+    formation: Formation | None = None
+    resolved: dict | None = None  # the scenario data after extends and overrides (resolved.yaml)
+
+    @property
+    def ids(self) -> list[str]:
+        return list(self.vehicles)
+
+    @property
+    def total_steps(self) -> int:
+        return int(round(self.duration / self.scenario.physics.timestep))
+
+    @property
+    def followers(self) -> list[str]:
+        return list(self.formation.offsets) if self.formation else []
+
+
+def _adapter_keywords(adapter: str) -> set[str]:
+    """The command keywords an adapter's ``command`` takes (its signature is the spec)."""
+    params = inspect.signature(ADAPTERS[adapter].command).parameters
+    return {n for n, p in params.items() if n != "self" and p.kind is p.POSITIONAL_OR_KEYWORD}
+
+
+def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
+    where = f"vehicles.{vid}"
+    available = models.available_models()
+    if v.model not in available:
+        raise ScenarioError(source, f"{where}.model",
+                            f"unknown model {v.model!r}; expected one of {', '.join(available)}")
+    adapter = models.texts(models.load_model(v.model)).get("adapter")
+    if adapter not in ADAPTERS:
+        raise ScenarioError(source, f"{where}.model", f"model {v.model!r} names adapter {adapter!r}; "
+                            f"expected one of {', '.join(sorted(ADAPTERS))}")
+    if v.initial.pos[2] is None and adapter != "surface_vessel":
+        raise ScenarioError(source, f"{where}.initial.pos", "z may be null only for a surface vessel "
+                            "(it floats to its equilibrium); give a height in m")
+    cls, params = None, {}
+    rate = UNCONTROLLED_RATE
+    if v.controller is not None:
+        try:
+            cls = plugins.controller_class(v.controller.type)
+        except KeyError as exc:
+            raise ScenarioError(source, f"{where}.controller.type", exc.args[0]) from None
+        try:
+            params = cls.check_params(dict(v.controller.params))
+        except ParameterError as exc:
+            path = f"{where}.controller.params" + (f".{exc.name}" if exc.name else "")
+            raise ScenarioError(source, path, exc.message) from None
+        missing = cls.command_keywords(params) - _adapter_keywords(adapter)
+        if missing:
+            raise ScenarioError(source, f"{where}.controller.type",
+                                f"{v.controller.type} outputs {', '.join(sorted(missing))}, which a "
+                                f"{adapter} ({v.model}) does not take; it takes "
+                                f"{', '.join(sorted(_adapter_keywords(adapter)))}")
+        rate = v.controller.rate
+    every = whole_steps(rate, dt)
+    if every is None:
+        raise ScenarioError(source, f"{where}.controller.rate",
+                            f"{rate:g} Hz is not a whole number of {dt * 1e3:g} ms physics steps")
+    sonar_every = None
+    if v.sonar is not None:
+        sonar_every = whole_steps(v.sonar.rate, dt)
+        if sonar_every is None:
+            raise ScenarioError(source, f"{where}.sonar.rate", f"{v.sonar.rate:g} Hz is not a whole "
+                                f"number of {dt * 1e3:g} ms physics steps")
+        root = models.load_model(v.model)
+        if root.find("site", v.sonar.site) is None:
+            sites = [s.name for s in root.find_all("site")]
+            raise ScenarioError(source, f"{where}.sonar.site", f"model {v.model!r} has no site "
+                                f"{v.sonar.site!r} to mount a sonar on; it has {', '.join(sites)}")
+    if v.occupancy is not None:
+        try:
+            _grid(v.occupancy)
+        except ValueError as exc:
+            raise ScenarioError(source, f"{where}.occupancy", str(exc)) from None
+    return VehiclePlan(vid, adapter, cls, params, every, sonar_every)
+
+
+def _grid(o) -> OccupancyGrid:
+    return OccupancyGrid.from_config(o)
+
+
+def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = ".",
+         seed: int | None = None, duration: float | None = None) -> Plan:
+    """Check everything about a scenario that does not need the compiled world."""
+    base_dir = Path(base_dir)
+    for k, module in enumerate(scenario.controller_modules):
+        try:
+            plugins.import_module(module, base_dir)
+        except ImportError as exc:
+            raise ScenarioError(source, f"controller_modules.{k}", f"cannot import: {exc}") from None
+    dt = scenario.physics.timestep
+    vehicles = {vid: _vehicle_plan(vid, v, dt, source) for vid, v in scenario.vehicles.items()}
+    sample_every = whole_steps(scenario.recording.rate, dt)
+    if sample_every is None:
+        raise ScenarioError(source, "recording.rate", f"{scenario.recording.rate:g} Hz is not a whole "
+                            f"number of {dt * 1e3:g} ms physics steps")
+    obstacles = []
+    for k, o in enumerate(scenario.obstacles):
+        try:
+            obstacles.append(make_obstacle(o, base_dir))
+        except (OSError, ValueError) as exc:
+            raise ScenarioError(source, f"obstacles.{k}", str(exc)) from None
+    tasks = [Task("sonar", vid, p.sonar_every) for vid, p in vehicles.items() if p.sonar_every]
+    tasks += [Task("control", vid, p.control_every) for vid, p in vehicles.items()]
+    tasks.append(Task("sample", None, sample_every))
+    leader_path = make_path(scenario.reference) if scenario.reference else None
+    paths = {vid: make_path(v.reference) for vid, v in scenario.vehicles.items() if v.reference}
+    formation = Formation(scenario.formation) if scenario.formation else None
+    if formation and leader_path is not None and formation.leader not in paths:
+        paths[formation.leader] = leader_path
+    seed = scenario.seed if seed is None else int(seed)
+    duration = scenario.duration if duration is None else float(duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise ScenarioError(source, "duration", f"expected a positive, finite duration in s, got {duration}")
+    return Plan(scenario, source, base_dir, seed, duration, vehicles, Schedule(tasks), sample_every,
+                obstacles, leader_path, paths, formation)
+
+
+def _environment(env) -> Environment:
+    wind_gust = None
+    if any(env.wind.gust_amplitude):
+        amp, period = np.asarray(env.wind.gust_amplitude), env.wind.gust_period
+
+        def wind_gust(pos, t, amp=amp, period=period):
+            return np.broadcast_to(amp * np.sin(2 * np.pi * t / period), pos.shape)
+
+    return Environment(
+        water_density=env.water_density, air_density=env.air_density, gravity=env.gravity,
+        current=Current(velocity=env.current.velocity, depths=env.current.depths,
+                        velocities=env.current.velocities),
+        wind=Wind(velocity=env.wind.velocity, gust=wind_gust))
+
+
+def _world(p: Plan) -> World:
+    from swarm_sim.vehicles.base import VehicleSpec
+
+    sc = p.scenario
+    specs = [VehicleSpec(vid, v.model, pos=v.initial.pos, rpy=tuple(np.deg2rad(v.initial.rpy_deg)),
+                         vel_body=v.initial.vel_body, omega_body=v.initial.omega_body,
+                         overrides=dict(v.overrides), keyframe=v.keyframe)
+             for vid, v in sc.vehicles.items()]
+    disturbances = Disturbances(sc.disturbances, p.ids, p.seed)
+    seabed = Seabed(sc.environment.seabed_depth) if sc.environment.seabed_depth else None
+    try:
+        return World(specs, _environment(sc.environment),
+                     PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
+                     scenery=p.obstacles, disturbance_fn=disturbances if disturbances else None)
+    except (KeyError, ValueError) as exc:  # overrides, keyframes: the message names the key path
+        msg = exc.args[0] if exc.args else str(exc)
+        raise ScenarioError(p.source, "", str(msg)) from None
+
+
+def instantiate(p: Plan, seed: int):
+    """(world, agents, comms) of one episode. One generator from the seed, split in a fixed
+    order (sensors, comms, sonars), so the same seed gives bit-identical runs."""
+    sc = p.scenario
+    world = _world(p)
+    rng = np.random.default_rng(seed)
+    sensor_rngs = rng.spawn(len(p.ids))
+    comms_rng = rng.spawn(1)[0]
+    sonar_rngs = rng.spawn(len(p.ids))
+    hubs: dict[str, dict] = {}
+    for vid, v in sc.vehicles.items():
+        if v.reference_via:
+            hubs.setdefault(v.reference_via, {})[vid] = p.paths[vid]
+    agents = {}
+    for (vid, v), sensor_rng, sonar_rng in zip(sc.vehicles.items(), sensor_rngs, sonar_rngs):
+        vp = p.vehicles[vid]
+        dt = vp.control_every * world.timestep
+        controller = vp.controller(vid, vp.params, dt) if vp.controller else None
+        sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
+        grid = _grid(v.occupancy) if v.occupancy else None
+        agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
+                            controller, target_source(p, vid), sonar, grid,
+                            v.occupancy.query_radius if v.occupancy else None, hubs.get(vid))
+    leader = sc.formation.leader if sc.formation else None
+    comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
+    return world, agents, comms
+
+
+def target_source(p: Plan, vid: str):
+    """The vehicle's target source: relayed, its own path, its formation slot, or None."""
+    v = p.scenario.vehicles[vid]
+    if v.reference_via:
+        return RelayedPath(vid, v.reference_via)
+    if vid in p.paths:
+        return OwnPath(p.paths[vid])
+    if p.formation is not None and vid in p.formation.offsets:
+        return FormationSlot(p.formation, vid, p.leader_path)
+    return None

@@ -1,0 +1,124 @@
+"""Running a scenario end to end: resolve it, build it, run it with the standard observers,
+write its run folder. The CLI, the tests and the benchmarks all go through here.
+
+The run folder holds ``summary.json`` (with provenance), ``timeseries.npz``, ``resolved.yaml``
+(the scenario after ``extends:`` and command-line overrides, file paths made absolute: run it
+with the same seed to reproduce the run bit for bit), the rerun recording, and ``error.log``
+with the traceback if the run ended on an error that is not the user's. These are written
+however the run ends.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from swarm_sim.evaluation.summary import build_summary, finite, json_default
+from swarm_sim.runtime.build import Plan, plan
+from swarm_sim.runtime.loop import Runner, RunResult
+from swarm_sim.runtime.observers import CommandStatistics, Encounters, Recording, TimeSeries
+from swarm_sim.scenario import ScenarioError, parse_scenario, read_scenario_data, resolve_scenario_path
+
+
+@dataclass
+class Resolved:
+    """A scenario file read with its ``extends`` chain and overrides applied, not yet built."""
+
+    source: str
+    base_dir: Path
+    data: dict
+
+
+def resolve(scenario: str | Path, seed: int | None = None, duration: float | None = None) -> Resolved:
+    """Read a scenario (a path, or the name of a shipped scenario) and apply the overrides."""
+    path = resolve_scenario_path(scenario)
+    data = read_scenario_data(path)
+    if isinstance(data, dict):
+        if seed is not None:
+            data["seed"] = int(seed)
+        if duration is not None:
+            data["duration"] = float(duration)
+    return Resolved(str(path), path.parent, data)
+
+
+def prepare(scenario: str | Path | Resolved, seed: int | None = None,
+            duration: float | None = None) -> Plan:
+    """The checked :class:`Plan` of a scenario file; raises ``ScenarioError`` on bad input."""
+    r = scenario if isinstance(scenario, Resolved) else resolve(scenario, seed, duration)
+    p = plan(parse_scenario(r.data, r.source), r.source, r.base_dir)
+    p.resolved = _absolute_paths(r.data, r.base_dir)
+    return p
+
+
+def validate(scenario: str | Path | Resolved, seed: int | None = None,
+             duration: float | None = None) -> Plan:
+    """Everything ``run`` checks, including building the world, without stepping."""
+    p = prepare(scenario, seed, duration)
+    runner = Runner(p)
+    runner.reset()
+    runner.world.close()
+    return p
+
+
+def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, progress=None,
+            runner: Runner | None = None) -> RunResult:
+    """Run a plan from a fresh episode to its end (or its stop) and write the run folder if
+    ``out_dir`` is given. ``runner``: a Runner of this plan to use (e.g. one a signal handler
+    can stop); it is reset with its seed if it has been reset before, else with the plan's."""
+    out = Path(out_dir) if out_dir is not None else None
+    created = out is not None and not out.exists()
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+    series, stats = TimeSeries(), CommandStatistics()
+    observers = [series, Encounters(), stats]
+    sc = p.scenario
+    if record and sc.recording.enabled and out is not None:
+        observers.append(Recording(out / sc.recording.path, f"{sc.name}-seed{p.seed}",
+                                   sc.recording.chunk_seconds))
+    runner = runner or Runner(p)
+    runner.observers += observers
+    try:
+        runner.reset(p.seed if runner.world is None else runner.seed)
+    except ScenarioError:
+        if created and not any(out.iterdir()):
+            out.rmdir()
+        raise
+    status, message, tb, wall = runner.run(progress)
+    ts = series.arrays()
+    summary = build_summary(runner, ts, stats.summary(), status, message, wall)
+    result = RunResult(summary["status"], summary, ts, tb)
+    result.runner = runner
+    if out is not None:
+        write_outputs(out, result, getattr(p, "resolved", None))
+    return result
+
+
+def write_outputs(out: Path, result: RunResult, resolved: dict | None) -> None:
+    (out / "summary.json").write_text(json.dumps(finite(result.summary), indent=2, default=json_default))
+    np.savez_compressed(out / "timeseries.npz", **result.timeseries)
+    if resolved is not None:
+        (out / "resolved.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
+    if result.traceback:
+        (out / "error.log").write_text(result.traceback)
+
+
+def _absolute_paths(data: dict, base_dir: Path) -> dict:
+    """The scenario data with the files it names (mesh obstacles, controller module files)
+    made absolute, so it runs from any folder."""
+    data = json.loads(json.dumps(data, default=str))  # a deep copy of plain YAML data
+
+    def absolute(f):
+        return str((base_dir / f).resolve()) if isinstance(f, str) and not Path(f).is_absolute() else f
+
+    for o in data.get("obstacles") or []:
+        if isinstance(o, dict) and "file" in o:
+            o["file"] = absolute(o["file"])
+    mods = data.get("controller_modules")
+    if isinstance(mods, list):
+        data["controller_modules"] = [absolute(m) if isinstance(m, str) and m.endswith(".py") else m
+                                      for m in mods]
+    return data

@@ -1,0 +1,202 @@
+"""The step-wise runner, in the shape of dm_control's ``Environment``: ``reset(seed)``,
+``step()``, ``run()``.
+
+One :meth:`Runner.step` is one scheduled instant: sonars due ping (into their grids), vehicles
+due observe themselves and broadcast, due messages are delivered, due controllers command their
+vehicles (held until their next tick: zero-order hold), a sample is taken if due; then the world
+advances to the next instant at which anything is due. Observers (time series, encounters,
+command statistics, the rerun recording) hang on the hooks ``start``, ``ping``, ``command``,
+``sample``, ``event`` and ``finish``; the runner knows nothing of files or YAML.
+
+:meth:`Runner.run` turns every way a run can end into a status, and the outputs so far are kept:
+``ok``, ``diverged`` (the message names the vehicle and the last good time), ``interrupted``
+(:meth:`request_stop`, e.g. from a signal handler, honoured at the next instant) and ``error``
+(an exception that is not the user's: the traceback is kept in :attr:`RunResult.traceback`).
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from swarm_sim.evaluation import metrics as M
+from swarm_sim.runtime.build import Plan, instantiate
+from swarm_sim.runtime.targets import FormationSlot
+from swarm_sim.world import SimulationDiverged
+
+
+@dataclass
+class Snapshot:
+    """What the observers see at a sample instant t (s): true states, slots (m) and errors (m),
+    surface gaps between vehicles (N, N) and clearances to each obstacle (N,)."""
+
+    t: float
+    states: dict
+    positions: np.ndarray
+    slots: dict[str, np.ndarray]
+    formation_error: dict[str, float]
+    tracking_error: dict[str, float]
+    gaps: np.ndarray
+    clearance: dict[str, np.ndarray]
+
+
+@dataclass
+class RunResult:
+    status: str  # ok, checks_failed, diverged, interrupted, error
+    summary: dict
+    timeseries: dict = field(repr=False, default_factory=dict)
+    traceback: str | None = None
+
+    EXIT_CODES = {"ok": 0, "checks_failed": 1, "diverged": 3, "error": 4, "interrupted": 130}
+
+    @property
+    def exit_code(self) -> int:
+        return self.EXIT_CODES[self.status]
+
+
+class Runner:
+    def __init__(self, plan: Plan, observers=()):
+        self.plan = plan
+        self.observers = list(observers)
+        self.world = None
+        self.agents: dict = {}
+        self.comms = None
+        self.events: list[tuple[float, str]] = []
+        self._stop: str | None = None
+        self._step = 0
+        self._finished = False
+
+    # -- episode --------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None) -> None:
+        """Build a fresh episode (world, agents, comms) with this seed (default: the plan's)."""
+        if self.world is not None:
+            self.world.close()
+        self.seed = self.plan.seed if seed is None else int(seed)
+        self.world, self.agents, self.comms = instantiate(self.plan, self.seed)
+        self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
+        self.events = []
+        self._step, self._finished = 0, False  # a stop requested meanwhile still holds
+        for o in self.observers:
+            o.start(self)
+
+    @property
+    def time(self) -> float:
+        return self.world.time
+
+    @property
+    def done(self) -> bool:
+        """Whether the last instant (t = duration) has been handled."""
+        return self._finished
+
+    def request_stop(self, reason: str = "interrupted") -> None:
+        """Stop at the next instant (safe to call from a signal handler)."""
+        self._stop = reason
+
+    def step(self) -> None:
+        """Handle the instant due now, then advance the world to the next one; at the last
+        instant (t = duration) only handle it and set :attr:`done`."""
+        if self._finished:
+            raise RuntimeError("the run is over: reset() starts a new episode")
+        p, world, step = self.plan, self.world, self._step
+        t = world.time
+        for task in p.schedule.due(step, "sonar"):
+            agent = self.agents[task.vehicle]
+            ping = agent.ping(t)
+            for o in self.observers:
+                o.ping(self, agent, t, ping)
+        due = [self.agents[task.vehicle] for task in p.schedule.due(step, "control")]
+        if due:
+            self._control(t, due)
+        if step % p.sample_every == 0:
+            self._sample(t)
+        if step >= p.total_steps:
+            self._finished = True
+            return
+        nxt = p.schedule.next_step(step, p.total_steps)
+        world.step(nxt - step)
+        self._step = nxt
+
+    def _control(self, t: float, due: list) -> None:
+        world, comms = self.world, self.comms
+        true_pos = ({vid: s.position for vid, s in world.states().items()}
+                    if comms.sound_speed else None)
+        obs = {}
+        for agent in due:
+            obs[agent.id] = o = agent.observe(world.state(agent.id))
+            comms.broadcast(agent.message(t, o), true_pos)
+        comms.deliver(t)
+        for agent in due:
+            command = agent.act(t, obs[agent.id], comms.inbox[agent.id])
+            if command is not None:
+                for o in self.observers:
+                    o.command(self, agent.id, t, command)
+
+    # -- samples and events ---------------------------------------------------------------------
+    def snapshot(self, t: float) -> Snapshot:
+        p, world = self.plan, self.world
+        states = world.states()
+        pos = np.array([states[v].position for v in p.ids])
+        slots, ferr, track = {}, {}, {}
+        for vid, agent in self.agents.items():
+            s = states[vid]
+            if isinstance(agent.target, FormationSlot):
+                slot = agent.target.true_slot(t, states[p.formation.leader])
+                slots[vid] = slot
+                d = slot - s.position
+                if agent.vehicle.adapter_name == "surface_vessel":
+                    d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
+                ferr[vid] = float(np.linalg.norm(d))
+            if vid in p.paths:
+                track[vid] = float(np.linalg.norm(p.paths[vid](t).position - s.position))
+        gaps = M.pairwise_gaps(pos[None], self.radii)[0]
+        clearance = {o.name: o.distance(pos) - self.radii for o in p.obstacles}
+        return Snapshot(t, states, pos, slots, ferr, track, gaps, clearance)
+
+    def _sample(self, t: float) -> None:
+        snap = self.snapshot(t)
+        for o in self.observers:
+            o.sample(self, snap)
+
+    def emit_event(self, t: float, text: str, position, level: str = "INFO") -> None:
+        """An event (an encounter, a divergence): kept for the summary, sent to the observers."""
+        self.events.append((t, text))
+        for o in self.observers:
+            o.event(self, t, text, position, level)
+
+    # -- the whole run --------------------------------------------------------------------------
+    def run(self, progress=None) -> tuple[str, str, str | None, float]:
+        """Step to the end (reset first if needed); returns (status, message, traceback, wall s).
+        ``progress(sim_seconds)`` is called as the run advances. Observers are finished in every
+        case, so what was computed is kept."""
+        if self.world is None:
+            self.reset()
+        status, message, tb = "ok", "", None
+        wall0 = time.perf_counter()
+        try:
+            while not self._finished:
+                if self._stop is not None:
+                    status, message = "interrupted", f"{self._stop} at t = {self.time:.3f} s"
+                    break
+                before = self.time
+                self.step()
+                if progress is not None:
+                    progress(self.time - before)
+        except SimulationDiverged as exc:
+            status, message = "diverged", str(exc)
+            self.emit_event(self.time, message, np.zeros(3), "ERROR")
+        except KeyboardInterrupt:
+            status, message = "interrupted", f"interrupted at t = {self.time:.3f} s"
+        except Exception as exc:  # not the user's: report it, keep the outputs
+            status, message = "error", f"{type(exc).__name__}: {exc} (at t = {self.time:.3f} s)"
+            tb = traceback.format_exc()
+        wall = time.perf_counter() - wall0
+        for o in self.observers:
+            o.finish(self, status, message)
+        return status, message, tb, wall
+
+    @property
+    def steps_done(self) -> int:
+        return self._step

@@ -1,0 +1,193 @@
+"""Observers of a run: hooks the runner calls, each with one concern.
+
+- :class:`TimeSeries`: the sampled arrays (the keys of ``timeseries.npz``).
+- :class:`Encounters`: vehicles entering an obstacle's detection or safety radius, or coming
+  within :data:`NEAR_VEHICLE_GAP` of each other, as events.
+- :class:`CommandStatistics`: per controlled vehicle, online statistics of its commands.
+- :class:`Recording`: the rerun recording (``swarm_sim.recording``).
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from swarm_sim.evaluation.metrics import CommandStats
+
+NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
+
+
+class Observer:
+    """No-op hooks; subclasses override what they need."""
+
+    def start(self, runner) -> None: ...
+
+    def ping(self, runner, agent, t: float, ping) -> None: ...
+
+    def command(self, runner, vehicle_id: str, t: float, command: dict) -> None: ...
+
+    def sample(self, runner, snap) -> None: ...
+
+    def event(self, runner, t: float, text: str, position, level: str) -> None: ...
+
+    def finish(self, runner, status: str, message: str) -> None: ...
+
+
+class TimeSeries(Observer):
+    """Samples at the recording rate, as arrays by :meth:`arrays` (see the README's Outputs)."""
+
+    def start(self, runner) -> None:
+        self.ids = runner.plan.ids
+        self.t: list[float] = []
+        self.data: dict[str, list] = {}
+        self.sig: dict[str, dict[str, list]] = {vid: {} for vid in self.ids}
+
+    def _put(self, key, value):
+        self.data.setdefault(key, []).append(value)
+
+    def sample(self, runner, snap) -> None:
+        self.t.append(snap.t)
+        n = len(self.t)
+        ctrl = runner.world.data.ctrl
+        nan3 = np.full(3, np.nan)
+        for vid in self.ids:
+            s = snap.states[vid]
+            self._put(f"{vid}/position", s.position)
+            self._put(f"{vid}/quat", s.quat)
+            self._put(f"{vid}/vel_world", s.vel_world)
+            self._put(f"{vid}/vel_body", s.vel_body)
+            self._put(f"{vid}/omega_body", s.omega_body)
+            self._put(f"{vid}/rpy", s.rpy)
+            self._put(f"{vid}/ctrl", ctrl[runner.agents[vid].vehicle.actuator_ids_arr].copy())
+            self._put(f"{vid}/slot", snap.slots.get(vid, nan3))
+            self._put(f"{vid}/formation_error", snap.formation_error.get(vid, np.nan))
+            self._put(f"{vid}/tracking_error", snap.tracking_error.get(vid, np.nan))
+            sig = self.sig[vid]
+            for k, v in runner.agents[vid].signals.items():
+                sig.setdefault(k, [np.nan] * (n - 1)).append(v)
+            for col in sig.values():
+                if len(col) < n:
+                    col.append(np.nan)
+        self._put("separation", snap.gaps)
+        for name, d in snap.clearance.items():
+            self._put(f"clearance/{name}", d)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {"t": np.asarray(self.t, float)}
+        for k, v in self.data.items():
+            out[k] = np.asarray(v, float)
+        for vid, sigs in self.sig.items():
+            for k, col in sigs.items():
+                out[f"{vid}/signal/{k}"] = np.asarray(col, float)
+        n = len(self.ids)
+        out.setdefault("separation", np.zeros((0, n, n)))
+        return out
+
+
+class Encounters(Observer):
+    """Zone crossings become events (``runner.emit_event``), once per entry into a zone."""
+
+    def start(self, runner) -> None:
+        self.zones: dict = {}
+
+    def sample(self, runner, snap) -> None:
+        ids, pos, t = runner.plan.ids, snap.positions, snap.t
+        found = []
+        for o in runner.plan.obstacles:
+            d = snap.clearance[o.name]
+            for i, vid in enumerate(ids):
+                zone = 2 if d[i] < o.safety_radius else 1 if d[i] < o.detection_radius else 0
+                key = (vid, o.name)
+                if zone > self.zones.get(key, 0):
+                    what = "safety" if zone == 2 else "detection"
+                    found.append((f"{vid} inside the {what} radius of {o.name} "
+                                  f"(clearance {d[i]:.2f} m) at t = {t:.2f} s", pos[i],
+                                  "WARN" if zone == 2 else "INFO"))
+                self.zones[key] = zone
+        gaps = snap.gaps
+        for i in range(len(ids)):
+            for j in range(i + 1, len(ids)):
+                key = (ids[i], ids[j])
+                near = gaps[i, j] < NEAR_VEHICLE_GAP
+                if near and not self.zones.get(key, False):
+                    found.append((f"{key[0]} and {key[1]} within {gaps[i, j]:.2f} m at t = {t:.2f} s",
+                                  0.5 * (pos[i] + pos[j]), "WARN"))
+                self.zones[key] = near
+        for text, p, level in found:
+            runner.emit_event(t, text, p, level)
+
+
+class CommandStatistics(Observer):
+    """Effort and chattering of each controlled vehicle's commands (whole run and steady window)."""
+
+    def start(self, runner) -> None:
+        sc = runner.plan.scenario
+        after = sc.formation.evaluate_after if sc.formation else 0.0
+        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controller}
+
+    def command(self, runner, vehicle_id, t, command) -> None:
+        self.stats[vehicle_id].add(t, command)
+
+    def summary(self) -> dict:
+        return {vid: s.summary() for vid, s in self.stats.items()}
+
+
+class Recording(Observer):
+    """The rerun recording: static meshes, poses, slots, telemetry, sonar, occupancy, events."""
+
+    def __init__(self, path, recording_id: str, chunk_seconds: float):
+        self.path, self.recording_id, self.chunk_seconds = path, recording_id, chunk_seconds
+        self.recorder = None
+
+    def start(self, runner) -> None:
+        from swarm_sim.recording import Recorder
+
+        self.recorder = rec = Recorder(self.path, self.recording_id, self.chunk_seconds)
+        for vid, v in runner.world.vehicles.items():
+            mesh = _vehicle_mesh(runner.world, vid)
+            if mesh is not None:
+                rec.vehicle_mesh(vid, mesh, v.adapter_name)
+        for o in runner.plan.obstacles:
+            rec.obstacle(o.name, o.mesh())
+
+    def ping(self, runner, agent, t, ping) -> None:
+        self.recorder.sonar(t, agent.id, ping.origin, ping.hits)
+        if agent.grid is not None:
+            near = agent.cells_near(runner.world.state(agent.id).position)
+            self.recorder.occupancy(t, agent.id, near, agent.grid.res)
+
+    def sample(self, runner, snap) -> None:
+        ctrl = runner.world.data.ctrl
+        scalars = {}
+        for vid, agent in runner.agents.items():
+            for k, val in agent.signals.items():
+                scalars[f"telemetry/{vid}/{k}"] = val
+            if vid in snap.formation_error:
+                scalars[f"telemetry/{vid}/formation_error"] = snap.formation_error[vid]
+            scalars[f"telemetry/{vid}/speed"] = float(np.linalg.norm(snap.states[vid].vel_world))
+            v = agent.vehicle
+            for name, j in zip(v.actuator_names, v.actuator_ids):
+                scalars[f"telemetry/{vid}/actuators/{name}"] = float(ctrl[j])
+        poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
+        self.recorder.sample(snap.t, poses, snap.slots, scalars)
+
+    def event(self, runner, t, text, position, level) -> None:
+        self.recorder.event(t, text, position, level)
+
+    def finish(self, runner, status, message) -> None:
+        if self.recorder is not None:
+            self.recorder.close()
+
+
+def _vehicle_mesh(world, vid):
+    """The vehicle's visual mesh (its hull, or the quadrotor's body) in its body frame."""
+    import trimesh
+
+    root = world.vehicle_roots[vid]
+    for geom_name in ("hull", "body"):
+        g = root.find("geom", geom_name)
+        if g is not None and g.mesh is not None:
+            f = g.mesh.file
+            return trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."))
+    return None

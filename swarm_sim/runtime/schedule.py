@@ -1,0 +1,46 @@
+"""Periodic tasks on the physics clock: control ticks, sonar pings, samples.
+
+Every task runs every ``every`` physics steps (a rate must be a whole number of steps, checked
+when the run is built); between the steps at which any task is due, the world advances in one
+``World.step(k)`` call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+def whole_steps(rate_hz: float, dt: float) -> int | None:
+    """The number of physics steps of dt (s) in one period of rate_hz, or None if not whole."""
+    period = 1.0 / rate_hz
+    steps = int(round(period / dt))
+    if steps < 1 or abs(steps * dt - period) > 1e-6 * period:
+        return None
+    return steps
+
+
+@dataclass(frozen=True)
+class Task:
+    """A periodic task: ``kind`` (control, sonar, sample), the vehicle it belongs to (or None),
+    its period in physics steps."""
+
+    kind: str
+    vehicle: str | None
+    every: int
+
+    def due(self, step: int) -> bool:
+        return step % self.every == 0
+
+
+class Schedule:
+    def __init__(self, tasks: list[Task]):
+        self.tasks = list(tasks)
+        self.periods = sorted({t.every for t in self.tasks})
+
+    def due(self, step: int, kind: str) -> list[Task]:
+        """The tasks of this kind due at this step, in the order they were given."""
+        return [t for t in self.tasks if t.kind == kind and step % t.every == 0]
+
+    def next_step(self, step: int, total: int) -> int:
+        """The next step after ``step`` at which a task is due, at most ``total``."""
+        return min([total] + [(step // p + 1) * p for p in self.periods])

@@ -1,0 +1,81 @@
+"""Where each vehicle should be: one target source per vehicle, chosen when the run is built.
+
+- :class:`OwnPath`: the vehicle knows its path (its own ``reference``, or the formation leader's).
+- :class:`RelayedPath`: a hub computes the vehicle's path and sends it over the comms graph; the
+  vehicle dead-reckons the newest relayed state over the delay (second order).
+- :class:`FormationSlot`: a follower's slot, from the leader's state as heard over the comms
+  graph (dead-reckoned over the delay), from the leader's reference (a virtual leader), or along
+  the leader's path. :meth:`FormationSlot.true_slot` gives the slot from the leader's true state,
+  for the metrics (free of sensing and comms).
+
+Each source is called as ``source(t, inbox) -> Target | None`` (None: nothing heard yet, hold).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarm_sim.api import Message, Target
+from swarm_sim.references import Formation
+
+MOVING_SPEED = 0.3  # m/s: above this the leader's formation frame follows its course, else its yaw
+
+
+def formation_heading(velocity, yaw: float) -> float:
+    """The leader's heading for its formation frame: its course when moving, else its yaw (rad)."""
+    if np.linalg.norm(velocity[:2]) > MOVING_SPEED:
+        return float(np.arctan2(velocity[1], velocity[0]))
+    return float(yaw)
+
+
+class OwnPath:
+    def __init__(self, path):
+        self.path = path
+
+    def __call__(self, t: float, inbox: dict[str, Message]) -> Target:
+        return self.path(t)
+
+
+class RelayedPath:
+    def __init__(self, vehicle_id: str, hub: str):
+        self.vehicle_id, self.hub = vehicle_id, hub
+
+    def __call__(self, t: float, inbox: dict[str, Message]) -> Target | None:
+        msg = inbox.get(self.hub)
+        ref = msg.payload.get("references", {}).get(self.vehicle_id) if msg is not None else None
+        if ref is None:
+            return None
+        dt = t - msg.t_sent
+        return Target(ref.position + ref.velocity * dt + 0.5 * ref.acceleration * dt * dt,
+                      ref.velocity + ref.acceleration * dt, ref.heading, ref.acceleration)
+
+
+class FormationSlot:
+    def __init__(self, formation: Formation, vehicle_id: str, leader_path):
+        self.f, self.vehicle_id, self.leader_path = formation, vehicle_id, leader_path
+        self.mode = "path" if formation.cfg.frame == "path" else formation.cfg.source
+
+    def _from_reference(self, t: float) -> Target:
+        if self.mode == "path":
+            return self.f.slot_on_path(self.vehicle_id, t, self.leader_path)
+        lt = self.leader_path(t)
+        heading = lt.heading if lt.heading is not None else 0.0
+        return self.f.slot(self.vehicle_id, t, lt.position, lt.velocity, heading)
+
+    def __call__(self, t: float, inbox: dict[str, Message]) -> Target | None:
+        if self.mode != "state":
+            return self._from_reference(t)
+        msg = inbox.get(self.f.leader)
+        if msg is None:
+            return None
+        pos = msg.position + msg.velocity * (t - msg.t_sent)
+        return self.f.slot(self.vehicle_id, t, pos, msg.velocity,
+                           formation_heading(msg.velocity, msg.heading))
+
+    def true_slot(self, t: float, leader_state) -> np.ndarray:
+        """The slot position (m) from the leader's true state at t."""
+        if self.mode != "state":
+            return self._from_reference(t).position
+        s = leader_state
+        return self.f.slot(self.vehicle_id, t, s.position, s.vel_world,
+                           formation_heading(s.vel_world, s.rpy[2])).position
