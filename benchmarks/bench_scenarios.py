@@ -13,14 +13,11 @@ import argparse
 import os
 import tempfile
 import time
-from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "disable")
 
-from swarm_sim.scenario import load_scenario  # noqa: E402
-from swarm_sim.sim import Simulation  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
+from swarm_sim.runtime import Runner, execute, prepare  # noqa: E402
+from swarm_sim.scenarios import shipped  # noqa: E402
 
 
 def wall(fn, *args, **kwargs) -> float:
@@ -32,20 +29,21 @@ def wall(fn, *args, **kwargs) -> float:
 
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    shipped = sorted(str(s) for s in (ROOT / "scenarios").glob("*.yaml"))
-    p.add_argument("scenarios", nargs="*", default=shipped)
+    p.add_argument("scenarios", nargs="*", default=list(shipped()),
+                   help="scenario files or shipped names (default: every shipped scenario)")
     p.add_argument("--duration", type=float, default=30.0)
     args = p.parse_args(argv)
     print(f"{'scenario':40s} {'vehicles':>8} {'recorded':>9} {'no record':>10} {'physics only':>13}")
     for path in args.scenarios:
-        sc = load_scenario(path)
+        sc = prepare(path).scenario
         T = min(args.duration, sc.duration)
-        base = Path(path).parent
+        plan = prepare(path, duration=T)
         with tempfile.TemporaryDirectory() as tmp:
-            rec = wall(Simulation(sc, base, duration=T).run, tmp, record=True)
-        norec = wall(Simulation(sc, base, duration=T).run, None, record=False)
-        world = Simulation(sc, base, duration=T).world
-        phys = wall(world.step, int(round(T / world.timestep)))
+            rec = wall(execute, plan, tmp, record=True)
+        norec = wall(execute, plan, None, record=False)
+        runner = Runner(plan)
+        runner.reset()
+        phys = wall(runner.world.step, plan.total_steps)
         print(f"{sc.name:40s} {len(sc.vehicles):>8} {T / rec:>8.1f}x {T / norec:>9.1f}x "
               f"{T / phys:>12.1f}x")
 

@@ -13,15 +13,12 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "disable")
 
-from swarm_sim.scenario import load_scenario  # noqa: E402
-from swarm_sim.sim import Simulation  # noqa: E402
+from swarm_sim.runtime import execute, prepare  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIO = ROOT / "scenarios" / "seed002_remus_school_seamount_ci.yaml"
+SCENARIO = "seed002_remus_school_seamount_ci"
 
 
 def per_call(fn, n: int) -> float:
@@ -35,12 +32,13 @@ def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--pings", type=int, default=200)
     args = p.parse_args(argv)
-    sc = load_scenario(SCENARIO)
-    sim = Simulation(sc, SCENARIO.parent, duration=80.0)
-    sim.run(None, record=False)  # 80 s in: auv1 has the seamount in sonar range
-    world = sim.world
+    plan = prepare(SCENARIO, duration=80.0)
+    sc = plan.scenario
+    runner = execute(plan, record=False).runner  # 80 s in: auv1 has the seamount in sonar range
+    world = runner.world
     vid = "auv1"
-    sonar, grid = sim.sonars[vid], sim.grids[vid]
+    sonars = [a.sonar for a in runner.agents.values() if a.sonar is not None]
+    sonar, grid = runner.agents[vid].sonar, runner.agents[vid].grid
     ping = sonar.ping(world.time)
     t_ping = per_call(lambda: sonar.ping(world.time), args.pings)
     t_update = per_call(lambda: grid.update(ping), args.pings)
@@ -50,7 +48,7 @@ def main(argv=None) -> None:
     n = int(round(1.0 / world.timestep))
     t_phys = per_call(lambda: world.step(n), 5)  # one simulated second
     ctrl_rate = sc.vehicles[vid].controller.rate
-    per_second = len(sim.sonars) * (sc.vehicles[vid].sonar.rate * (t_ping + t_update)
+    per_second = len(sonars) * (sc.vehicles[vid].sonar.rate * (t_ping + t_update)
                                      + ctrl_rate * t_query)
     print(f"beams per ping            {sonar.beams}")
     print(f"ping (mj_multiRay)        {t_ping * 1e6:8.1f} us")
@@ -58,7 +56,7 @@ def main(argv=None) -> None:
           f"{grid.log_odds.size / 1e6:.1f} M cells)")
     print(f"occupied_near query       {t_query * 1e6:8.1f} us")
     print(f"physics, 1 s simulated    {t_phys * 1e3:8.1f} ms")
-    print(f"sonar + grid + queries of {len(sim.sonars)} AUVs per simulated second: {per_second * 1e3:.2f} ms "
+    print(f"sonar + grid + queries of {len(sonars)} AUVs per simulated second: {per_second * 1e3:.2f} ms "
           f"= {per_second / t_phys:.3f} x the physics")
 
 

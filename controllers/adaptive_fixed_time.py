@@ -1,6 +1,6 @@
 """Adaptive fixed-time backstepping formation control of a USV after seed 000 (UAV-USV formation).
 
-The paper (SEEDS.md 000, seeds/000_*.txt) tracks a virtual leader eta_id = eta_l - J1 rho_i
+The paper (seed 000, docs/papers.md) tracks a virtual leader eta_id = eta_l - J1 rho_i
 (eq. 16), rho_i = [d_i sin(beta_i), d_i cos(beta_i), 0] in the UAV projection's NED heading frame,
 with the error z1 = J1^T (eta_id - eta_i) and
 

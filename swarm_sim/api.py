@@ -22,6 +22,8 @@ from typing import Annotated, Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, create_model
 
+from swarm_sim.frames import wrap_angle
+
 __all__ = ["CONTROLLERS", "Controller", "Message", "Number", "Observation", "ParameterError", "Target",
            "register", "wrap"]
 
@@ -200,5 +202,5 @@ def register(name: str):
 
 
 def wrap(a: float) -> float:
-    """Angle wrapped to (-pi, pi]."""
-    return float(np.pi - np.mod(np.pi - a, 2 * np.pi))
+    """Angle wrapped to (-pi, pi] (rad), as a float."""
+    return float(wrap_angle(a))

@@ -95,6 +95,14 @@ def _cmd_run(args) -> int:
         except ScenarioError as exc:  # found while compiling the world
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_INPUT
+        except Exception as exc:  # a bug before the first step: say so, keep the traceback
+            import traceback
+
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "error.log").write_text(traceback.format_exc())
+            print(f"error: {type(exc).__name__}: {exc} while starting the run; the traceback is in "
+                  f"{out / 'error.log'}; please report it", file=sys.stderr)
+            return EXIT_ERROR
         finally:
             if bar is not None:
                 bar.close()

@@ -1,6 +1,6 @@
 """rerun recordings, written headless in columns (rerun-sdk 0.41).
 
-Entity layout (DESIGN.md): ``world`` (Z-up view), ``world/<id>`` (pose), ``world/<id>/mesh``
+Entity layout (docs/physics-in-mujoco.md): ``world`` (Z-up view), ``world/<id>`` (pose), ``world/<id>/mesh``
 (static), ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation
 slots), ``world/sonar/<id>`` (each ping's returns and beam origin), ``world/occupancy/<id>`` (the
 occupied grid cells near the vehicle, at each ping), ``events/encounters`` (text) and

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from swarm_sim.evaluation import metrics as M
 from swarm_sim.api import Message
-from swarm_sim import metrics as M
 from swarm_sim.comms import CommGraph, edges_for
 from swarm_sim.disturbances import Disturbances
 from swarm_sim.references import Formation, make_path

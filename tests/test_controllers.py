@@ -5,7 +5,12 @@ import sys
 import numpy as np
 import pytest
 
-from controllers import CONTROLLERS, Observation, Target, make
+from swarm_sim.api import Observation, Target
+from swarm_sim.plugins import available, controller_class
+
+
+def make(name, vehicle_id, params, dt):
+    return controller_class(name)(vehicle_id, params, dt)
 
 G = 9.81
 
@@ -27,7 +32,7 @@ def test_controllers_do_not_load_mujoco():
 
 
 def test_registry_names():
-    assert {"quadrotor_pid", "usv_los_pid", "auv_los_pid"} <= set(CONTROLLERS)
+    assert {"quadrotor_pid", "usv_los_pid", "auv_los_pid"} <= set(available())
     with pytest.raises(ValueError, match="unknown parameter"):
         make("usv_los_pid", "x", {"kp": 1.0}, 0.1)
 
@@ -70,10 +75,9 @@ def test_auv_depth_sign():
 
 
 def closed_loop(data, duration):
-    from swarm_sim.scenario import parse_scenario
-    from swarm_sim.sim import Simulation
+    from swarm_sim.runtime import execute, prepare
 
-    return Simulation(parse_scenario(data), duration=duration).run(None, record=False).timeseries
+    return execute(prepare(data, duration=duration), record=False).timeseries
 
 
 def test_quadrotor_pid_flies_a_5m_step():

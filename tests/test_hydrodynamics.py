@@ -5,7 +5,7 @@ import pytest
 
 from swarm_sim.physics import hydrodynamics as hd
 
-# Prestero (2001) App. B added mass (VEHICLES.md 1.2)
+# Prestero (2001) App. B added mass (Prestero 2001, App. B)
 PRESTERO_MA = {"X_udot": -0.93, "Y_vdot": -35.5, "Z_wdot": -35.5, "K_pdot": -0.0704,
                "M_qdot": -4.88, "N_rdot": -4.88, "Y_rdot": 1.93, "N_vdot": 1.93,
                "Z_qdot": -1.93, "M_wdot": -1.93}
@@ -22,7 +22,7 @@ def coefficient_of(f, force, a, b):
 
 
 @pytest.mark.parametrize("name,value", [
-    # Prestero App. B added-mass cross terms (VEHICLES.md 1.2); M_rp and N_pq in his table used
+    # Prestero App. B added-mass cross terms (Prestero 2001, App. B); M_rp and N_pq in his table used
     # the Ch. 4 K_pdot = -0.0141 (N_rdot - K_pdot = 4.8659, printed 4.86), so they are checked against that
     ("X_wq", -35.5), ("X_qq", -1.93), ("X_vr", 35.5), ("X_rr", -1.93), ("Y_wp", 35.5),
     ("Y_pq", 1.93), ("Z_vp", -35.5), ("Z_rp", 1.93), ("M_vp", -1.93), ("N_wp", -1.93),

@@ -1,4 +1,4 @@
-"""Quadrotor physics against the rotor model's closed forms (VEHICLES.md 4.1, 'simple checks')."""
+"""Quadrotor physics against the rotor model's closed forms (docs/references.md, quadrotor checks)."""
 
 import numpy as np
 import pytest
@@ -24,7 +24,7 @@ def set_rotors(world, w):
 def test_hover_speed_formula():
     q = make().vehicles["uav"]
     assert q.hover_speed(G) == pytest.approx(np.sqrt(MASS * G / (4 * K_F)), rel=1e-12)
-    assert q.hover_speed(G) == pytest.approx(793.68, abs=0.01)  # VEHICLES.md: 793.7 rad/s
+    assert q.hover_speed(G) == pytest.approx(793.68, abs=0.01)  # sqrt(m g / (4 k_f)) = 793.7 rad/s
 
 
 @pytest.mark.parametrize("integrator", ["implicitfast", "euler", "rk4"])

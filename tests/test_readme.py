@@ -20,11 +20,13 @@ def test_readme_api_example_runs():
 def test_readme_commands_match_ci():
     text = README.read_text()
     ci = (README.parent / ".ci" / "run").read_text()
-    test_cmd = 'pip install -e ".[dev]" && python -m pytest -q'
+    test_cmd = 'pip install -c constraints.txt -e ".[dev]" && python -m pytest -q'
     assert test_cmd in text and test_cmd in ci
 
 
 def test_readme_first_command_runs_the_default_scenario():
     text = README.read_text()
-    assert 'pip install -e ".[dev]" && swarm-sim run scenarios/default.yaml' in text
-    assert (README.parent / "scenarios" / "default.yaml").is_file()
+    assert 'pip install -c constraints.txt -e ".[dev]" && swarm-sim run default' in text
+    from swarm_sim.scenarios import shipped
+
+    assert "default" in shipped()

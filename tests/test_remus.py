@@ -8,11 +8,11 @@ from swarm_sim import Environment, PhysicsOptions, VehicleSpec, World, frames
 RHO = 1030.0  # Prestero's seawater
 M = 30.479  # kg, W/g = 299/9.81
 ZG = 0.0196  # m, CG below CB
-NEUTRAL = {"displaced_volume": M / RHO}  # B = W, as some of Prestero's runs (VEHICLES.md 1.1)
+NEUTRAL = {"displaced_volume": M / RHO}  # B = W, as some of Prestero's runs (Prestero 2001)
 
 
 def prestero_mass_matrix_flu(cross_terms=True, zg=ZG):
-    """M_RB + M_A about the CB from Prestero's eq. 6.8 (VEHICLES.md 1.2), FRD -> FLU."""
+    """M_RB + M_A about the CB from Prestero's eq. 6.8 (Prestero 2001, App. B), FRD -> FLU."""
     Mm = np.diag([M + 0.93, M + 35.5, M + 35.5, 0.177 + 0.0704, 3.45 + 4.88, 3.45 + 4.88])
     Mm[0, 4] = Mm[4, 0] = M * zg
     Mm[1, 3] = Mm[3, 1] = -M * zg
@@ -83,7 +83,7 @@ def test_decoupled_angular_acceleration(axis, inertia):
 
 
 def test_sway_with_added_mass_above_body_mass_is_stable():
-    # DESIGN.md: an explicit -M_A a_prev force diverges for Y_vdot = 35.5 > m = 30.5 kg. Here a
+    # docs/physics-in-mujoco.md: an explicit -M_A a_prev force diverges for Y_vdot = 35.5 > m = 30.5 kg. Here a
     # sway force step gives the smooth first-order approach to v = sqrt(F / |Y_v|v||).
     world = make(overrides={"com": [0, 0, 0], "Y_rdot": 0, "N_vdot": 0, "N_uv": 0, "N_v|v|": 0})
     world.set_disturbance("auv", force_body=(0, 20.0, 0))
@@ -98,7 +98,7 @@ def test_sway_with_added_mass_above_body_mass_is_stable():
 
 def fin_hold(world, steps, dt_ctrl=0.1, **cmd):
     """Hold pitch and heading at zero with a PD on the fins (a test-local stabiliser: Prestero's
-    vehicle is open-loop unstable in sway-yaw and heave-pitch, VEHICLES.md 1.2)."""
+    vehicle is open-loop unstable in sway-yaw and heave-pitch, Prestero 2001)."""
     n = int(round(dt_ctrl / world.timestep))
     for _ in range(steps):
         s = world.state("auv")
@@ -178,7 +178,7 @@ def test_fin_saturation_15_degrees():
 
 def test_open_loop_sway_yaw_instability_growth_rate():
     # Prestero's model is open-loop unstable in sway-yaw at 1.54 m/s; the planar linearisation
-    # has eigenvalue +1.02 /s (VEHICLES.md 1.2, ERRATA). A small yaw-rate seed grows at about
+    # has eigenvalue +1.02 /s (Prestero's App. B set linearised at 1.54 m/s). A small yaw-rate seed grows at about
     # that rate until nonlinear terms take over.
     world = make(vel_body=(1.5436, 0, 0), omega_body=(0, 0, 1e-6),
                  overrides={"com": [0, 0, 0]})

@@ -5,11 +5,12 @@ from pathlib import Path
 import pytest
 
 from swarm_sim.expressions import Expression, ExpressionError
+from swarm_sim.runtime import validate
 from swarm_sim.scenario import ScenarioError, load_scenario, parse_scenario
-from swarm_sim.sim import Simulation
+from swarm_sim.scenarios import shipped
 
 BROKEN = sorted((Path(__file__).parent / "broken_scenarios").glob("*.yaml"))
-SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.yaml"))
+SCENARIOS = list(shipped().values())
 
 
 def expectation(path: Path) -> tuple[str, str]:
@@ -20,9 +21,10 @@ def expectation(path: Path) -> tuple[str, str]:
 
 @pytest.mark.parametrize("path", BROKEN, ids=[p.stem for p in BROKEN])
 def test_broken_file_names_file_key_and_expectation(path):
+    # validate is every check run makes (world compiled), so each broken file fails there
     key, words = expectation(path)
     with pytest.raises(ScenarioError) as err:
-        load_scenario(path)
+        validate(path)
     e = err.value
     assert e.file == str(path)
     assert e.path.startswith(key), f"{path.name}: key path {e.path!r}, expected {key!r}"
@@ -32,7 +34,7 @@ def test_broken_file_names_file_key_and_expectation(path):
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_every_shipped_scenario_validates(path):
-    s = load_scenario(path)
+    s = validate(path).scenario  # the whole build, world compiled
     assert s.vehicles and s.duration > 0 and s.description
 
 
@@ -59,16 +61,14 @@ def test_defaults_are_filled_in():
      "vehicles.usv1.controller.params", "unknown parameter"),
 ])
 def test_run_time_errors_also_name_the_key(change, path, words):
-    s = parse_scenario(minimal(**change))
     with pytest.raises(ScenarioError) as err:
-        Simulation(s)
-    assert err.value.path == path and words in err.value.message
+        validate(minimal(**change))
+    assert err.value.path.startswith(path) and words in err.value.message
 
 
 def test_override_errors_name_the_vehicle_and_key():
-    s = parse_scenario(minimal(vehicles={"usv1": {"model": "usv", "overrides": {"Y_vv": 1.0}}}))
     with pytest.raises(ScenarioError, match=r"vehicles\.usv1\.overrides\.Y_vv"):
-        Simulation(s)
+        validate(minimal(vehicles={"usv1": {"model": "usv", "overrides": {"Y_vv": 1.0}}}))
 
 
 def test_safe_expressions():

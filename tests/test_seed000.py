@@ -1,28 +1,25 @@
 """Seed 000 (one drone leading four USVs, adaptive fixed-time formation control) in MuJoCo.
 
-The paper's claims (SEEDS.md 000) checked on a 40 s CI horizon of
-scenarios/seed000_uav_usv_line.yaml: formation errors below 1 m within 20 s and staying there;
+The paper's claims (seed 000, docs/papers.md) checked on a 40 s CI horizon of
+the shipped seed000_uav_usv_line scenario: formation errors below 1 m within 20 s and staying there;
 smooth control after the transient; surge thrust inside the actuator limits. Where the claim
 does not hold in this physics the test pins what does (see docs/seed000.md).
 """
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from controllers.adaptive_fixed_time import virtual_leader
-from swarm_sim.scenario import load_scenario
-from swarm_sim.sim import Simulation
+from swarm_sim.runtime import execute, prepare
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "seed000_uav_usv_line.yaml"
 FOLLOWERS = ["usv1", "usv2", "usv3", "usv4"]
 MAX_SURGE_FORCE = 2 * 0.01108 * 103.93**2  # both Otter propellers at full speed: 239.4 N
 
 
 @pytest.fixture(scope="module")
 def run():
-    return Simulation(load_scenario(SCENARIO), duration=40.0).run(None, record=False)
+    return execute(prepare("seed000_uav_usv_line", duration=40.0), record=False)
 
 
 def test_formation_forms_within_20_s_and_stays(run):
@@ -76,7 +73,7 @@ def test_virtual_leader_is_eq_16_and_matches_the_scenario_slots():
     np.testing.assert_allclose(virtual_leader([0, 0, 20], np.pi / 2, 10.0, np.pi / 2), [0, -10],
                                atol=1e-12)
     np.testing.assert_allclose(virtual_leader([0, 0, 20], 0.0, 5.0, 0.0), [0, 5], atol=1e-12)
-    s = load_scenario(SCENARIO)
+    s = prepare("seed000_uav_usv_line").scenario
     for k, vid in enumerate(FOLLOWERS, start=1):
         params = s.vehicles[vid].controller.params
         assert params["d"] == 10.0 * k and params["beta_i_deg"] == 90.0

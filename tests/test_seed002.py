@@ -1,22 +1,21 @@
 """Seed 002 (a REMUS virtual school that sees a seamount with its sonar and goes around it).
 
-The paper's claims (SEEDS.md 002) on scenarios/seed002_remus_school_seamount_ci.yaml, the CI
+The paper's claims on the shipped seed002_remus_school_seamount_ci scenario, the CI
 variant (640 s from the full run's t = 640 s, both encounters): the obstacle is avoided, each
 AUV follows its leader with bounded errors outside the avoidance and re-converges after it, the
 adaptive weights stay bounded; and the same run without the avoidance term hits the seamount.
 Numbers and the full run: docs/seed002.md.
 """
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from swarm_sim.scenario import merge, parse_scenario, read_scenario_data
-from swarm_sim.sim import Simulation
+from swarm_sim.runtime import execute, prepare
+from swarm_sim.scenario import merge, read_scenario_data
+from swarm_sim.scenarios import SCENARIOS_DIR
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-CI = SCENARIOS / "seed002_remus_school_seamount_ci.yaml"
+CI = SCENARIOS_DIR / "seed002_remus_school_seamount_ci.yaml"
 AUVS = ["auv1", "auv2", "auv3"]
 C = 15.0  # m: the paper's c, the distance kept behind the virtual leader
 
@@ -24,15 +23,15 @@ C = 15.0  # m: the paper's c, the distance kept behind the virtual leader
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("seed002")
-    sim = Simulation(parse_scenario(read_scenario_data(CI), str(CI)), SCENARIOS)
-    return sim.run(out), sim
+    res = execute(prepare(CI), out)
+    return res, res.runner
 
 
 @pytest.fixture(scope="module")
 def ablation():
     data = merge(read_scenario_data(CI), {"vehicles": {v: {"controller": {"params": {"gamma_ob": 0.0}}}
                                                       for v in AUVS}})
-    return Simulation(parse_scenario(data, str(CI)), SCENARIOS).run(None, record=False)
+    return execute(prepare(data), record=False)
 
 
 def test_the_run_passes_its_checks(run):
@@ -54,10 +53,10 @@ def test_the_avoidance_is_a_real_detour_seen_by_the_sonar(run):
         rep = ts[f"{vid}/signal/repulsion"]
         assert np.nanmax(rep) > 1.0  # occupied cells inside the potential's 200 m
         assert np.nanmax(np.abs(ts[f"{vid}/signal/distance_error"])) > 20.0  # pushed off its slot
-        assert len(sim.grids[vid].occupied()) > 100  # the grid mapped the seamount's face
+        assert len(sim.agents[vid].grid.occupied()) > 100  # the grid mapped the seamount's face
     # every occupied cell lies on the terrain: within a cell diagonal of the seamount surface
-    cells = np.vstack([sim.grids[v].occupied() for v in AUVS])
-    d = np.abs(sim.obstacles[0].distance(cells))
+    cells = np.vstack([sim.agents[v].grid.occupied() for v in AUVS])
+    d = np.abs(sim.plan.obstacles[0].distance(cells))
     assert np.max(d) < np.sqrt(3) * 5.0
 
 

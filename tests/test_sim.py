@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from swarm_sim.cli import main
-from swarm_sim.compare import compare
-from swarm_sim.scenario import load_scenario, parse_scenario
-from swarm_sim.sim import Simulation
+from swarm_sim.evaluation.compare import compare
+from swarm_sim.runtime import Runner, execute, prepare
+from swarm_sim.scenario import load_scenario
+from swarm_sim.scenarios import SCENARIOS_DIR, shipped
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+SCENARIOS = list(shipped().values())
 
 
 def strict_json(path: Path) -> dict:
@@ -40,7 +40,7 @@ def test_every_scenario_runs_a_short_horizon(path, tmp_path):
 def test_recording_holds_the_entity_layout(tmp_path):
     import rerun.chunk as rc
 
-    main(["run", str(ROOT / "scenarios" / "usv_column_obstacles.yaml"), "--out", str(tmp_path),
+    main(["run", str(SCENARIOS_DIR / "usv_column_obstacles.yaml"), "--out", str(tmp_path),
           "--duration", "3"])
     rows, times = {}, {}
     for chunk in rc.RrdReader(tmp_path / "recording.rrd").stream():
@@ -73,7 +73,7 @@ def test_encounters_are_events_in_summary_and_recording(tmp_path):
             "reference": {"type": "line", "start": [0, 0, -10], "speed": 1.5},
             "obstacles": [{"name": "rock", "type": "sphere", "pos": [5, 3, -10], "radius": 1.0,
                            "detection_radius": 4.0, "safety_radius": 1.0}]}
-    result = Simulation(parse_scenario(data)).run(tmp_path)
+    result = execute(prepare(data), tmp_path)
     texts = [e["text"] for e in result.summary["events"]]
     assert any("detection radius of rock" in t for t in texts), texts
     logged = [c.entity_path for c in rc.RrdReader(tmp_path / "recording.rrd").stream()]
@@ -85,11 +85,12 @@ def test_encounters_are_events_in_summary_and_recording(tmp_path):
 
 
 def test_same_seed_is_bit_identical_and_seeds_matter():
-    s = load_scenario(ROOT / "scenarios" / "default.yaml")
+    plan = prepare("default", duration=3.0)
+    runner = Runner(plan)
 
-    def run(seed):
-        r = Simulation(s, seed=seed, duration=3.0).run(None, record=False)
-        return r.timeseries
+    def run(seed):  # one runner, reset with each seed (a fresh episode each time)
+        runner.reset(seed)
+        return execute(plan, record=False, runner=runner).timeseries
 
     a, b, c = run(1), run(1), run(2)
     for key in a:
@@ -120,7 +121,7 @@ disturbances:
 
 
 def test_cli_exit_codes(tmp_path, capsys):
-    good = ROOT / "scenarios" / "default.yaml"
+    good = SCENARIOS_DIR / "default.yaml"
     assert main(["validate", str(good)]) == 0
     bad = Path(__file__).parent / "broken_scenarios" / "unknown_model.yaml"
     assert main(["validate", str(bad)]) == 2
@@ -141,11 +142,11 @@ checks:
     assert s["checks"][0]["passed"] is False and s["status"] == "checks_failed"
     assert main(["list"]) == 0
     out = capsys.readouterr().out
-    assert "usv_los_pid" in out and "remus100" in out and "default.yaml" in out
+    assert "usv_los_pid" in out and "remus100" in out and "default " in out
 
 
 def test_seed_and_duration_overrides(tmp_path):
-    code = main(["run", str(ROOT / "scenarios" / "default.yaml"), "--out", str(tmp_path),
+    code = main(["run", str(SCENARIOS_DIR / "default.yaml"), "--out", str(tmp_path),
                  "--duration", "1.5", "--seed", "42", "--no-record"])
     assert code in (0, 1)
     s = strict_json(tmp_path / "summary.json")
@@ -165,21 +166,19 @@ vehicles:
 obstacles:
   - {name: rock, type: mesh, file: rock.stl, pos: [10, 0, 0], detection_radius: 9.0}
 """)
-    from swarm_sim.scenario import load_scenario
-
-    sim = Simulation(load_scenario(tmp_path / "s.yaml"), base_dir=tmp_path)
-    r = sim.run(tmp_path / "out")
+    r = execute(prepare(tmp_path / "s.yaml"), tmp_path / "out")
     # the rock's face is 9 m from the USV's origin, less its 1 m radius: 8 m (k-d tree samples
     # of the surface, ~0.1 m apart on this small mesh)
     assert r.summary["metrics"]["obstacle_clearance"]["rock"]["min"] == pytest.approx(8.0, abs=0.1)
     assert any("detection radius of rock" in e["text"] for e in r.summary["events"])
-    names = [sim.world.model.geom(i).name for i in range(sim.world.model.ngeom)]
+    model = r.runner.world.model
+    names = [model.geom(i).name for i in range(model.ngeom)]
     assert "obstacle_rock" in names  # a collision geom in the MuJoCo world
 
 
 def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     out = tmp_path / "run"
-    main(["run", str(ROOT / "scenarios" / "default.yaml"), "--out", str(out), "--duration", "3",
+    main(["run", str(SCENARIOS_DIR / "default.yaml"), "--out", str(out), "--duration", "3",
           "--no-record"])
     assert main(["compare", str(out), "--json", str(tmp_path / "c.json")]) == 0
     text = capsys.readouterr().out
@@ -192,10 +191,9 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     passed = sum(c["passed"] for c in summary["checks"])
     assert rows[0]["checks_passed"] == f"{passed}/{len(summary['checks'])}"
     # a window that holds samples
-    s = load_scenario(ROOT / "scenarios" / "default.yaml")
-    data = s.model_dump()
+    data = load_scenario("default").model_dump()
     data["formation"]["evaluate_after"] = 1.0
-    Simulation(parse_scenario(data), duration=3.0).run(tmp_path / "w", record=False)
+    execute(prepare(data, duration=3.0), tmp_path / "w", record=False)
     row = compare([tmp_path / "w"])[0]
     assert row["force_x_mean"] > 0 and row["rms_after_m"] > 0
     assert main(["compare", str(tmp_path / "missing")]) == 2
@@ -219,18 +217,21 @@ def test_hub_relays_references_over_the_acoustic_link(tmp_path):
                           "interval": 1.0},
         "recording": {"enabled": False},
     }
-    sim = Simulation(parse_scenario(data, "relay"), tmp_path)
-    assert sim.target_for("auv", 0.0) is None  # nothing heard yet: the controller holds
-    res = sim.run(tmp_path)
+    plan = prepare(data)
+    runner = Runner(plan)
+    runner.reset()
+    auv = runner.agents["auv"]
+    assert auv.target(0.0, runner.comms.inbox["auv"]) is None  # nothing heard yet: hold
+    res = execute(plan, tmp_path, runner=runner)
     assert res.status == "ok"
     held = res.timeseries["auv/signal/holding"]
     t = res.timeseries["t"]
     heard = t[np.isnan(held)][0]
     assert heard == pytest.approx(0.3 + 300.0 / 1500.0, abs=0.06)  # first relay, at a 20 Hz tick
-    msg = sim.comms.inbox["auv"]["hub"]
+    msg = runner.comms.inbox["auv"]["hub"]
     assert msg.t_sent == pytest.approx(2.0)  # the 3 s message is still in the water at 3.05 s
-    now = sim.world.time
-    truth = sim.paths["auv"](now)
-    relayed = sim.target_for("auv", now)
+    now = runner.time
+    truth = plan.paths["auv"](now)
+    relayed = auv.target(now, runner.comms.inbox["auv"])
     assert np.linalg.norm(relayed.position - truth.position) < 1e-3  # 2nd-order dead reckoning
-    assert sim.comms.sent == 2 * 4  # 4 slots (0, 1, 2, 3 s) each way on the star
+    assert runner.comms.sent == 2 * 4  # 4 slots (0, 1, 2, 3 s) each way on the star

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from swarm_sim.occupancy import OccupancyGrid
-from swarm_sim.scenario import parse_scenario
+from swarm_sim.runtime import Runner, prepare
+from swarm_sim.scenario.schema import OccupancyConfig
 from swarm_sim.sensors.sonar import SonarPing, beam_directions
-from swarm_sim.sim import Simulation
 
-SONAR_X = 0.60  # m: the REMUS model's sonar site ahead of the body origin (models/remus100)
+SONAR_X = 0.60  # m: the REMUS model's sonar site ahead of the body origin (swarm_sim/models/remus100)
 
 
 def _sim(tmp_path, sonar, obstacles=(), depth=50.0, rpy=(0, 0, 0), seabed=None):
@@ -18,7 +18,14 @@ def _sim(tmp_path, sonar, obstacles=(), depth=50.0, rpy=(0, 0, 0), seabed=None):
                                  "initial": {"pos": [0.0, 0.0, -depth], "rpy_deg": list(rpy)},
                                  "sonar": sonar}},
             "obstacles": list(obstacles)}
-    return Simulation(parse_scenario(data, "test"), tmp_path)
+    runner = Runner(prepare(data))
+    runner.reset()
+    return runner
+
+
+def _grid(bounds, resolution, **kw):
+    """A grid with the scenario schema's defaults for what is not given."""
+    return OccupancyGrid.from_config(OccupancyConfig(bounds=bounds, resolution=resolution, **kw))
 
 
 def test_beam_fan_is_symmetric_and_unit():
@@ -36,7 +43,7 @@ def test_beams_against_a_wall_return_the_plane_range(tmp_path):
     wall = {"name": "wall", "type": "box", "pos": [45.0, 0.0, -50.0], "size": [10.0, 400.0, 400.0]}
     sim = _sim(tmp_path, {"range": 150.0, "horizontal_fov_deg": 90.0, "vertical_fov_deg": 20.0,
                           "beams_horizontal": 7, "beams_vertical": 3}, [wall])
-    ping = sim.sonars["auv"].ping(0.0)
+    ping = sim.agents["auv"].sonar.ping(0.0)
     d = ping.directions
     expected = (40.0 - SONAR_X) / d[:, 0]
     assert np.allclose(ping.ranges, expected, atol=1e-6)
@@ -48,7 +55,7 @@ def test_seabed_range_when_looking_down_and_nothing_beyond_range(tmp_path):
     # the open water ahead return nothing (NaN)
     sim = _sim(tmp_path, {"range": 100.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0,
                           "beams_horizontal": 1, "beams_vertical": 1, "tilt_deg": -90.0}, seabed=80.0)
-    assert sim.sonars["auv"].ping(0.0).ranges[0] == pytest.approx(30.0, abs=1e-6)
+    assert sim.agents["auv"].sonar.ping(0.0).ranges[0] == pytest.approx(30.0, abs=1e-6)
     up = _sim(tmp_path, {"range": 100.0, "beams_horizontal": 1, "beams_vertical": 1, "tilt_deg": 90.0,
                          "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0}, seabed=80.0, depth=20.0)
     assert np.isnan(up.sonars["auv"].ping(0.0).ranges[0])  # the surface (group 1) is not terrain
@@ -63,14 +70,14 @@ def test_sonar_turns_with_the_vehicle(tmp_path):
     wall = {"name": "wall", "type": "box", "pos": [0.0, 35.0, -50.0], "size": [400.0, 10.0, 400.0]}
     sim = _sim(tmp_path, {"range": 150.0, "beams_horizontal": 1, "beams_vertical": 1,
                           "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0}, [wall], rpy=(0, 0, 90))
-    assert sim.sonars["auv"].ping(0.0).ranges[0] == pytest.approx(30.0 - SONAR_X, abs=1e-6)
+    assert sim.agents["auv"].sonar.ping(0.0).ranges[0] == pytest.approx(30.0 - SONAR_X, abs=1e-6)
 
 
 def test_range_noise_has_the_stated_spread(tmp_path):
     wall = {"name": "wall", "type": "box", "pos": [45.0, 0.0, -50.0], "size": [10.0, 400.0, 400.0]}
     sim = _sim(tmp_path, {"range": 150.0, "beams_horizontal": 1, "beams_vertical": 1,
                           "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0, "range_noise": 0.5}, [wall])
-    r = np.array([sim.sonars["auv"].ping(0.0).ranges[0] for _ in range(2000)])
+    r = np.array([sim.agents["auv"].sonar.ping(0.0).ranges[0] for _ in range(2000)])
     assert r.mean() == pytest.approx(40.0 - SONAR_X, abs=0.05)  # 3 sigma of the mean: 0.034 m
     assert r.std() == pytest.approx(0.5, rel=0.08)
 
@@ -89,8 +96,8 @@ def test_seamount_height_field_is_where_its_formula_says(tmp_path):
                    [mount], depth=depth)
         sim.world.data.qpos[sim.world.vehicles["auv"].qpos_adr] = x - SONAR_X  # sonar above x
         mujoco.mj_kinematics(sim.world.model, sim.world.data)
-        r = sim.sonars["auv"].ping(0.0).ranges[0]
-        assert -depth - r == pytest.approx(sim.obstacles[0].height_at(x, 0.0), abs=0.017)
+        r = sim.agents["auv"].sonar.ping(0.0).ranges[0]
+        assert -depth - r == pytest.approx(sim.plan.obstacles[0].height_at(x, 0.0), abs=0.017)
 
 
 # -- the occupancy grid ---------------------------------------------------------------------------
@@ -167,7 +174,7 @@ def test_grid_errors_name_the_problem():
 def test_sonar_rate_and_site_errors_name_the_key(tmp_path):
     from swarm_sim.scenario import ScenarioError
 
-    with pytest.raises(ScenarioError, match="vehicles.auv.sonar.rate: 3.0 Hz is not a whole number"):
+    with pytest.raises(ScenarioError, match="vehicles.auv.sonar.rate: 3 Hz is not a whole number"):
         _sim(tmp_path, {"rate": 3.0})
     with pytest.raises(ScenarioError, match="vehicles.auv.sonar.site: .*no site 'nose'"):
         _sim(tmp_path, {"site": "nose"})

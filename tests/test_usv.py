@@ -1,16 +1,16 @@
 """Catamaran USV: floating, righting and speed against hydrostatic and thrust-balance formulas."""
 
 import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
 
 from swarm_sim import VehicleSpec, World
+from swarm_sim.models import MODELS_DIR
 from swarm_sim.physics.hydrostatics import submerged_moments, up_axis_in_body
 
-MODEL = Path(__file__).resolve().parents[1] / "models" / "usv"
+MODEL = MODELS_DIR / "usv"
 RHO, G, MASS = 1025.0, 9.81, 50.0
 COM = np.array([-0.12166, 0.0, 0.14380])  # usv.xml inertial pos
 

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from swarm_sim.api import Observation, Target
 from controllers.virtual_school import (
     PRESTERO,
     VirtualSchool,
@@ -14,6 +13,7 @@ from controllers.virtual_school import (
     potential_slope,
     spherical,
 )
+from swarm_sim.api import Observation, Target
 
 
 def test_bump_is_one_then_decays_smoothly_to_zero():

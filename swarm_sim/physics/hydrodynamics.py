@@ -4,7 +4,7 @@ Fossen's model (Fossen 2021, eq. 6.1 with the relative velocity of Sec. 10.3):
 
     M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r = tau_hydro,       nu_r = nu - nu_current.
 
-How the pieces enter the MuJoCo step (DESIGN.md):
+How the pieces enter the MuJoCo step (docs/physics-in-mujoco.md):
 
 * ``M_A nu_r_dot`` is implicit: M_A goes into the free joint's block of the mass matrix
   (:func:`added_mass_generalized`). The free joint's linear velocity is in world coordinates,
@@ -212,5 +212,5 @@ def added_mass_generalized(MA: np.ndarray, R: np.ndarray) -> np.ndarray:
 
 
 def added_mass_flu(MA_frd: np.ndarray) -> np.ndarray:
-    """M_A in FLU from the published FRD matrix: T M_A T (DESIGN.md, frames)."""
+    """M_A in FLU from the published FRD matrix: T M_A T (docs/conventions.md)."""
     return matrix_frd_to_flu(MA_frd)

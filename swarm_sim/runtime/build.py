@@ -84,13 +84,31 @@ def _adapter_keywords(adapter: str) -> set[str]:
     return {n for n, p in params.items() if n != "self" and p.kind is p.POSITIONAL_OR_KEYWORD}
 
 
+def _keyed_error(source: str, exc: Exception) -> ScenarioError:
+    """A model-level error whose message starts with its key path (``vehicles.x.y: ...``)."""
+    msg = str(exc.args[0] if exc.args else exc)
+    path, sep, rest = msg.partition(": ")
+    if sep and path.startswith("vehicles.") and " " not in path:
+        return ScenarioError(source, path, rest)
+    return ScenarioError(source, "", msg)
+
+
 def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
     where = f"vehicles.{vid}"
     available = models.available_models()
     if v.model not in available:
         raise ScenarioError(source, f"{where}.model",
                             f"unknown model {v.model!r}; expected one of {', '.join(available)}")
-    adapter = models.texts(models.load_model(v.model)).get("adapter")
+    root = models.load_model(v.model)
+    try:
+        models.apply_overrides(root, dict(v.overrides), where=f"{where}.overrides")
+    except (KeyError, ValueError) as exc:
+        raise _keyed_error(source, exc) from None
+    if v.keyframe is not None and root.find("key", v.keyframe) is None:
+        keys = [k.name for k in root.find_all("key")]
+        raise ScenarioError(source, f"{where}.keyframe", f"model {v.model!r} has no keyframe "
+                            f"{v.keyframe!r}; it has {', '.join(keys) or 'none'}")
+    adapter = models.texts(root).get("adapter")
     if adapter not in ADAPTERS:
         raise ScenarioError(source, f"{where}.model", f"model {v.model!r} names adapter {adapter!r}; "
                             f"expected one of {', '.join(sorted(ADAPTERS))}")
@@ -126,7 +144,6 @@ def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
         if sonar_every is None:
             raise ScenarioError(source, f"{where}.sonar.rate", f"{v.sonar.rate:g} Hz is not a whole "
                                 f"number of {dt * 1e3:g} ms physics steps")
-        root = models.load_model(v.model)
         if root.find("site", v.sonar.site) is None:
             sites = [s.name for s in root.find_all("site")]
             raise ScenarioError(source, f"{where}.sonar.site", f"model {v.model!r} has no site "
@@ -209,9 +226,8 @@ def _world(p: Plan) -> World:
         return World(specs, _environment(sc.environment),
                      PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
                      scenery=p.obstacles, disturbance_fn=disturbances if disturbances else None)
-    except (KeyError, ValueError) as exc:  # overrides, keyframes: the message names the key path
-        msg = exc.args[0] if exc.args else str(exc)
-        raise ScenarioError(p.source, "", str(msg)) from None
+    except (KeyError, ValueError) as exc:  # model-level checks: the message names the key path
+        raise _keyed_error(p.source, exc) from None
 
 
 def instantiate(p: Plan, seed: int):

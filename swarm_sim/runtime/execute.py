@@ -33,19 +33,24 @@ class Resolved:
     data: dict
 
 
-def resolve(scenario: str | Path, seed: int | None = None, duration: float | None = None) -> Resolved:
-    """Read a scenario (a path, or the name of a shipped scenario) and apply the overrides."""
-    path = resolve_scenario_path(scenario)
-    data = read_scenario_data(path)
+def resolve(scenario: str | Path | dict, seed: int | None = None,
+            duration: float | None = None) -> Resolved:
+    """Read a scenario (a path, the name of a shipped scenario, or a mapping of scenario keys
+    whose files are relative to the working folder) and apply the overrides."""
+    if isinstance(scenario, dict):
+        path, data = Path("<scenario>"), json.loads(json.dumps(scenario))
+    else:
+        path = resolve_scenario_path(scenario)
+        data = read_scenario_data(path)
     if isinstance(data, dict):
         if seed is not None:
             data["seed"] = int(seed)
         if duration is not None:
             data["duration"] = float(duration)
-    return Resolved(str(path), path.parent, data)
+    return Resolved(str(path), path.parent if path.exists() else Path("."), data)
 
 
-def prepare(scenario: str | Path | Resolved, seed: int | None = None,
+def prepare(scenario: str | Path | dict | Resolved, seed: int | None = None,
             duration: float | None = None) -> Plan:
     """The checked :class:`Plan` of a scenario file; raises ``ScenarioError`` on bad input."""
     r = scenario if isinstance(scenario, Resolved) else resolve(scenario, seed, duration)
@@ -54,7 +59,7 @@ def prepare(scenario: str | Path | Resolved, seed: int | None = None,
     return p
 
 
-def validate(scenario: str | Path | Resolved, seed: int | None = None,
+def validate(scenario: str | Path | dict | Resolved, seed: int | None = None,
              duration: float | None = None) -> Plan:
     """Everything ``run`` checks, including building the world, without stepping."""
     p = prepare(scenario, seed, duration)
@@ -80,14 +85,18 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
         observers.append(Recording(out / sc.recording.path, f"{sc.name}-seed{p.seed}",
                                    sc.recording.chunk_seconds))
     runner = runner or Runner(p)
-    runner.observers += observers
+    own = list(runner.observers)
+    runner.observers = own + observers
     try:
-        runner.reset(p.seed if runner.world is None else runner.seed)
-    except ScenarioError:
-        if created and not any(out.iterdir()):
-            out.rmdir()
-        raise
-    status, message, tb, wall = runner.run(progress)
+        try:
+            runner.reset(p.seed if runner.world is None else runner.seed)
+        except ScenarioError:
+            if created and not any(out.iterdir()):
+                out.rmdir()
+            raise
+        status, message, tb, wall = runner.run(progress)
+    finally:
+        runner.observers = own
     ts = series.arrays()
     summary = build_summary(runner, ts, stats.summary(), status, message, wall)
     result = RunResult(summary["status"], summary, ts, tb)

@@ -4,6 +4,5 @@ duration: 5.0
 vehicles:
   usv1:
     model: usv
-    initial: {pos: [0, 0, null]}
     controller: {type: usv_los_pid, rate: 10}
     initial: {pos: [0, 0, null], rpy_deg: [0, 0]}

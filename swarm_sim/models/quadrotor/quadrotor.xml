@@ -1,4 +1,4 @@
-<!-- 1.5 kg quadrotor of the Iris class (PX4 Gazebo Iris, VEHICLES.md Sec. 4.1).
+<!-- 1.5 kg quadrotor of the Iris class (PX4 Gazebo Iris; docs/references.md).
      Body frame FLU, origin at the CG. Rotor forces, yaw torques and drag are applied by the
      engine from the rotor speeds (the actuators' filtered states). Derivations in README.md. -->
 <mujoco model="quadrotor">

@@ -45,7 +45,7 @@
     <!-- propeller speed (rad/s): +-1525 rpm, first-order lag T_n = 1.0 s (Fossen's remus100.py) -->
     <general name="prop" site="prop" dyntype="filterexact" dynprm="1.0" gainprm="0" biasprm="0 0 0"
              ctrllimited="true" ctrlrange="-159.7 159.7"/>
-    <!-- fins (rad): saturation 15 deg (issue spec; Fossen 15 deg, Prestero 13.6 deg), servo lag 0.1 s -->
+    <!-- fins (rad): saturation 15 deg (seed 002's limit; Fossen 15 deg, Prestero 13.6 deg), servo lag 0.1 s -->
     <general name="rudder" site="rudder" dyntype="filterexact" dynprm="0.1" gainprm="0" biasprm="0 0 0"
              ctrllimited="true" ctrlrange="-0.2618 0.2618"/>
     <general name="stern" site="stern" dyntype="filterexact" dynprm="0.1" gainprm="0" biasprm="0 0 0"

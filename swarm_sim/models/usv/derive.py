@@ -1,4 +1,4 @@
-"""Derive the USV's parameters from Fossen's Otter formulas (VEHICLES.md Sec. 3.1) and the hull mesh.
+"""Derive the USV's parameters from Fossen's Otter formulas (Fossen PVS `otter.py`; docs/references.md) and the hull mesh.
 
 Prints every number that usv.xml carries, so the README's derivation can be re-run and a test
 can check that the XML still matches it. Run: python models/usv/derive.py
@@ -14,7 +14,7 @@ import make_hull as hull  # noqa: E402
 
 G = 9.81
 RHO = hull.DESIGN_DENSITY
-M = hull.DESIGN_MASS  # kg (VEHICLES.md 3.1: the seed's 50 kg vessel)
+M = hull.DESIGN_MASS  # kg (seed 000's 50 kg vessel)
 BEAM = 2 * (hull.PONTOON_Y + hull.PONTOON_BEAM / 2)  # overall beam (m)
 KG = 0.20  # CG height above the keel (m), OWN choice (batteries and electronics low in the hulls)
 

@@ -1,4 +1,4 @@
-<!-- Catamaran USV, Otter-like (Fossen), scaled to 50 kg (VEHICLES.md Sec. 3.1).
+<!-- Catamaran USV, Otter-like (Fossen), scaled to 50 kg (Fossen PVS `otter.py`; docs/references.md).
      Body frame FLU, origin amidships on the centreline at the design waterline.
      Buoyancy and its centre come from the submerged part of the hull mesh. Coefficients are in
      SNAME/FRD axes (SI); derivations in README.md and derive.py. -->

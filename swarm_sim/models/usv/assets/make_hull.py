@@ -1,7 +1,7 @@
 """Generate the catamaran USV hull mesh (two wall-sided pontoons) as usv_hull.stl.
 
 Otter-like (Fossen's Otter: L = 2.0 m, B = 1.08 m, pontoon beam 0.25 m at y = +-0.395 m),
-scaled to a 50 kg vessel (VEHICLES.md Sec. 3.1). Each pontoon is its waterplane outline (square
+scaled to a 50 kg vessel (Fossen PVS `otter.py`; docs/references.md). Each pontoon is its waterplane outline (square
 transom, parallel middle body, a bow taper) extruded vertically, so the hull is wall-sided and
 its hydrostatics have closed forms to test against.
 
