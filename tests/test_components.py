@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from swarm_sim.evaluation import metrics as M
 from swarm_sim.api import Message
 from swarm_sim.comms import CommGraph, edges_for
 from swarm_sim.disturbances import Disturbances
+from swarm_sim.evaluation import metrics as M
 from swarm_sim.references import Formation, make_path
 from swarm_sim.scenario import schema as S
 

@@ -83,7 +83,8 @@ def test_decoupled_angular_acceleration(axis, inertia):
 
 
 def test_sway_with_added_mass_above_body_mass_is_stable():
-    # docs/physics-in-mujoco.md: an explicit -M_A a_prev force diverges for Y_vdot = 35.5 > m = 30.5 kg. Here a
+    # docs/physics-in-mujoco.md: an explicit -M_A a_prev force diverges for Y_vdot = 35.5 > m =
+    # 30.5 kg. Here a
     # sway force step gives the smooth first-order approach to v = sqrt(F / |Y_v|v||).
     world = make(overrides={"com": [0, 0, 0], "Y_rdot": 0, "N_vdot": 0, "N_uv": 0, "N_v|v|": 0})
     world.set_disturbance("auv", force_body=(0, 20.0, 0))
@@ -178,7 +179,8 @@ def test_fin_saturation_15_degrees():
 
 def test_open_loop_sway_yaw_instability_growth_rate():
     # Prestero's model is open-loop unstable in sway-yaw at 1.54 m/s; the planar linearisation
-    # has eigenvalue +1.02 /s (Prestero's App. B set linearised at 1.54 m/s). A small yaw-rate seed grows at about
+    # has eigenvalue +1.02 /s (Prestero's App. B set linearised at 1.54 m/s). A small yaw-rate
+    # seed grows at about
     # that rate until nonlinear terms take over.
     world = make(vel_body=(1.5436, 0, 0), omega_body=(0, 0, 1e-6),
                  overrides={"com": [0, 0, 0]})

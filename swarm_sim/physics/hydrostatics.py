@@ -16,8 +16,8 @@ quadrilateral remains) and the quadratic integrands are integrated exactly with 
 rule. Everything is vectorised over planes and triangles.
 
 Per physics step the values come from :class:`HydrostaticTable`, precomputed with the exact
-integrator over (h, roll, pitch) and interpolated trilinearly (docs/physics-in-mujoco.md; trimesh costs 1-2 ms a
-call, far too slow per step). Tables are cached on disk by mesh hash.
+integrator over (h, roll, pitch) and interpolated trilinearly (docs/physics-in-mujoco.md;
+trimesh costs 1-2 ms a call, far too slow per step). Tables are cached on disk by mesh hash.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Derive the USV's parameters from Fossen's Otter formulas (Fossen PVS `otter.py`; docs/references.md) and the hull mesh.
+"""Derive the USV's parameters from Fossen's Otter formulas (Fossen PVS `otter.py`,
+docs/references.md) and the hull mesh.
 
 Prints every number that usv.xml carries, so the README's derivation can be re-run and a test
 can check that the XML still matches it. Run: python models/usv/derive.py

@@ -1,9 +1,9 @@
 """Generate the catamaran USV hull mesh (two wall-sided pontoons) as usv_hull.stl.
 
 Otter-like (Fossen's Otter: L = 2.0 m, B = 1.08 m, pontoon beam 0.25 m at y = +-0.395 m),
-scaled to a 50 kg vessel (Fossen PVS `otter.py`; docs/references.md). Each pontoon is its waterplane outline (square
-transom, parallel middle body, a bow taper) extruded vertically, so the hull is wall-sided and
-its hydrostatics have closed forms to test against.
+scaled to a 50 kg vessel (Fossen PVS `otter.py`; docs/references.md). Each pontoon is its
+waterplane outline (square transom, parallel middle body, a bow taper) extruded vertically, so
+the hull is wall-sided and its hydrostatics have closed forms to test against.
 
 Body frame FLU, origin amidships on the centreline at the design waterline (the keel sits at
 z = -DESIGN_DRAFT, the draft of DESIGN_MASS in water of DESIGN_DENSITY).
