@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import Controller, Number, Observation, Target, register
+from swarm_sim.api import Controller, Number, ParameterError, Observation, Target, register
 
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:
@@ -79,6 +79,15 @@ class AdaptiveFixedTimeUSV(Controller):
         # optional: compute the virtual leader here (eq. 16) from the leader's message
         "leader": None, "d": None, "beta_i_deg": None,
     }
+
+    @classmethod
+    def validate_params(cls, p: dict) -> dict:
+        given = [k for k in ("leader", "d", "beta_i_deg") if p[k] is not None]
+        if given and len(given) < 3:
+            missing = next(k for k in ("leader", "d", "beta_i_deg") if p[k] is None)
+            raise ParameterError(missing, "computing the virtual leader on board needs all of "
+                                 "leader, d and beta_i_deg")
+        return p
 
     def reset(self) -> None:
         self.l = np.array(self.p["l_init"], float)

@@ -93,6 +93,13 @@ vehicles:
     assert ts["t"][-1] == pytest.approx(1.0, abs=0.06)  # the samples up to the failing tick
     assert (out / "recording.rrd").stat().st_size > 1000
     assert "error.log" in capsys.readouterr().err
+    # failing at the very first tick, before any sample: still a summary and empty series
+    text = (tmp_path / "s.yaml").read_text().replace("rate: 10}", "rate: 10, params: {after: -1.0}}")
+    (tmp_path / "s.yaml").write_text(text)
+    assert main(["run", str(tmp_path / "s.yaml"), "--out", str(out), "--no-record"]) == 4
+    assert _summary(out)["status"] == "error"
+    ts = np.load(out / "timeseries.npz")
+    assert ts["t"].shape == (0,) and ts["usv1/position"].shape == (0, 3)
 
 
 def test_resolved_yaml_reproduces_the_run_bit_for_bit(tmp_path):
@@ -139,3 +146,13 @@ def test_validate_accepts_exactly_what_run_builds(tmp_path):
     assert main(["validate", str(tmp_path / "bad.yaml")]) == 2
     assert main(["run", str(tmp_path / "bad.yaml"), "--out", str(tmp_path / "r")]) == 2
     assert not (tmp_path / "r").exists()  # nothing half-written for a refused input
+
+
+def test_mutated_scenarios_are_refused_cleanly_or_run():
+    # 40 random mutations of the shipped scenarios (tests/mutations.py; the note on the runtime
+    # work reports 200 and more): never a traceback, never valid-then-refused
+    from tests.mutations import run
+
+    counts, failures = run(40, seed=11, duration=1.0)
+    assert not failures, failures
+    assert counts["rejected"] >= 10 and sum(counts.values()) == 40  # the mutations do bite

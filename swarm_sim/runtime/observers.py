@@ -40,11 +40,20 @@ class TimeSeries(Observer):
     def start(self, runner) -> None:
         self.ids = runner.plan.ids
         self.t: list[float] = []
-        self.data: dict[str, list] = {}
         self.sig: dict[str, dict[str, list]] = {vid: {} for vid in self.ids}
+        # every key with its sample shape, so a run stopped before its first sample still has them
+        n = len(self.ids)
+        self.shapes = {"separation": (n, n), **{f"clearance/{o.name}": (n,) for o in runner.plan.obstacles}}
+        for vid, agent in runner.agents.items():
+            for key, shape in (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)),
+                               ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
+                               ("ctrl", (len(agent.vehicle.actuator_ids),)), ("slot", (3,)),
+                               ("formation_error", ()), ("tracking_error", ())):
+                self.shapes[f"{vid}/{key}"] = shape
+        self.data: dict[str, list] = {k: [] for k in self.shapes}
 
     def _put(self, key, value):
-        self.data.setdefault(key, []).append(value)
+        self.data[key].append(value)
 
     def sample(self, runner, snap) -> None:
         self.t.append(snap.t)
@@ -76,12 +85,10 @@ class TimeSeries(Observer):
     def arrays(self) -> dict[str, np.ndarray]:
         out = {"t": np.asarray(self.t, float)}
         for k, v in self.data.items():
-            out[k] = np.asarray(v, float)
+            out[k] = np.asarray(v, float).reshape((len(v),) + self.shapes[k])
         for vid, sigs in self.sig.items():
             for k, col in sigs.items():
                 out[f"{vid}/signal/{k}"] = np.asarray(col, float)
-        n = len(self.ids)
-        out.setdefault("separation", np.zeros((0, n, n)))
         return out
 
 

@@ -78,6 +78,10 @@ def parse_scenario(data, file: str = "<scenario>") -> Scenario:
                 inner, msg = m.group(1), m.group(2)
                 path = f"{path}.{inner}" if path and not inner.startswith(path) else inner
             raise ScenarioError(file, path, msg) from None
+        if err["type"] in ("missing", "too_long") and isinstance(err["loc"][-1], int):
+            # a fixed-length list (a vector) with too few or too many values
+            raise ScenarioError(file, _key_path(err["loc"][:-1]), "wrong number of values "
+                                f"({'too few' if err['type'] == 'missing' else 'too many'})") from None
         raise ScenarioError(file, path, _describe(err)) from None
     return scenario
 

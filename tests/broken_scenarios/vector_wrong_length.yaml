@@ -1,4 +1,4 @@
-# expect: vehicles.usv1.initial.rpy_deg :: 
+# expect: vehicles.usv1.initial.rpy_deg :: wrong number of values (too few)
 name: broken
 duration: 5.0
 vehicles:
