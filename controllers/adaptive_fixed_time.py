@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import Controller, Number, ParameterError, Observation, Target, register
+from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
 
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:

@@ -151,8 +151,8 @@ def _cmd_list(args) -> int:
         print(f"  {name:12s} ({texts.get('adapter', '?')})")
     print("controllers:")
     for name, cls in sorted(plugins.available().items()):
-        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
-        print(f"  {name:16s} {doc}")
+        first = (cls.__doc__ or "").strip().split("\n\n")[0]
+        print(f"  {name:22s} {' '.join(first.split())}")
     print("scenarios:")
     for name, path in shipped().items():
         try:

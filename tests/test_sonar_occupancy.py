@@ -58,11 +58,11 @@ def test_seabed_range_when_looking_down_and_nothing_beyond_range(tmp_path):
     assert sim.agents["auv"].sonar.ping(0.0).ranges[0] == pytest.approx(30.0, abs=1e-6)
     up = _sim(tmp_path, {"range": 100.0, "beams_horizontal": 1, "beams_vertical": 1, "tilt_deg": 90.0,
                          "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0}, seabed=80.0, depth=20.0)
-    assert np.isnan(up.sonars["auv"].ping(0.0).ranges[0])  # the surface (group 1) is not terrain
+    assert np.isnan(up.agents["auv"].sonar.ping(0.0).ranges[0])  # the surface (group 1) is not terrain
     short = _sim(tmp_path, {"range": 25.0, "beams_horizontal": 1, "beams_vertical": 1,
                             "tilt_deg": -90.0, "horizontal_fov_deg": 1.0, "vertical_fov_deg": 0.0},
                  seabed=80.0)
-    assert np.isnan(short.sonars["auv"].ping(0.0).ranges[0])  # the seabed is 30 m away
+    assert np.isnan(short.agents["auv"].sonar.ping(0.0).ranges[0])  # the seabed is 30 m away
 
 
 def test_sonar_turns_with_the_vehicle(tmp_path):

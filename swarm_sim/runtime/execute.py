@@ -99,8 +99,7 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
         runner.observers = own
     ts = series.arrays()
     summary = build_summary(runner, ts, stats.summary(), status, message, wall)
-    result = RunResult(summary["status"], summary, ts, tb)
-    result.runner = runner
+    result = RunResult(summary["status"], summary, ts, tb, out, runner)
     if out is not None:
         write_outputs(out, result, getattr(p, "resolved", None))
     return result

@@ -49,6 +49,8 @@ class RunResult:
     summary: dict
     timeseries: dict = field(repr=False, default_factory=dict)
     traceback: str | None = None
+    out_dir: object = None  # the run folder, if one was written
+    runner: object = field(repr=False, default=None)  # the Runner, to inspect the final state
 
     EXIT_CODES = {"ok": 0, "checks_failed": 1, "diverged": 3, "error": 4, "interrupted": 130}
 

@@ -1,11 +1,10 @@
 name: quadrotor_circle_wind
 description: >
   Two 1.5 kg quadrotors with the cascaded PID: the leader flies a 15 m circle at 3 m/s and 10 m
-  altitude in a 3 m/s wind with 1.5 m/s sinusoidal gusts; the wingman holds a slot 4 m behind and
-  a breathing 3 +- 1 m to the left (an expression of t), from the leader's state over a complete
-  graph with 20 ms delay. A mast stands inside the circle; passing it is logged as an encounter.
-  Seen (seed 7): the leader stays within 0.56 m of the circle, the wingman within 1.1 m of its
-  slot; the gusts set the residual, as the PID has no wind feedforward.
+  altitude in a 3 m/s wind with 1.5 m/s sinusoidal gusts; the wingman holds a slot 4 m behind
+  and a breathing 3 +- 1 m to the left (an expression of t), from the leader's state over a
+  complete graph with 20 ms delay. A mast stands inside the circle; passing it is logged as an
+  encounter.
 seed: 7
 duration: 60.0
 environment:

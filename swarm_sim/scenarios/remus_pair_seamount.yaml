@@ -5,9 +5,6 @@ description: >
   depth); the follower keeps a slot 12 m behind and 8 m to starboard, with its offset slowly
   breathing, heard over an acoustic link with 0.5 s delay and 5 % loss. The baseline does not
   avoid obstacles: the path passes the seamount's flank, and the run logs the encounter.
-  Seen: on straight legs the follower holds its slot within 3 m; at each waypoint the leader's
-  heading jumps, the heading-frame slot swings 8 m sideways and the follower's error peaks near
-  11 m before it re-forms (the baseline has no turn anticipation).
 seed: 3
 duration: 200.0
 environment:

@@ -1,22 +1,18 @@
 name: seed000_uav_usv_line
 description: >
   Seed 000 (one drone leading four boats) in MuJoCo. A 1.5 kg quadrotor flies its own cascaded
-  PID (position, attitude and rate loops; rotor-speed outputs from its own mixer) along a line at
-  20 m altitude and 1.5 m/s (the 50 kg USVs reach 3 m/s; 1.5 m/s leaves them margin to catch
+  PID (position, attitude and rate loops; rotor-speed outputs from its own mixer) along a line
+  at 20 m altitude and 1.5 m/s (the 50 kg USVs reach 3 m/s; 1.5 m/s leaves them margin to catch
   up). Four USVs with the full hydrodynamics follow in a line, 10 m apart, each tracking its own
   virtual leader eta_id = eta_l - J1 rho_i (d_i = 10 i m, beta_i = 90 deg: behind the drone's
   projection) with the adaptive fixed-time backstepping law at 0.1 s sampling. The printed law
   inverts a singular P = diag(1, 0, 0); implemented is its nearest well-posed version, the same
   laws on the hull's hand position (3 m ahead), where P = diag(1, 3) is invertible
-  (controllers/adaptive_fixed_time.py). The paper's beta = 1.5, gamma_i = 0.1,
-  kappa_i1 = kappa_i2 = 0.01; its K1..K4 were lost and are OWN choices (K1 = 1.0 m/s and
-  K2 = 0.2, so the catch-up speed closes the 7-12 m initial errors in the paper's 10-20 s;
-  K3 = [60 N, 15 N m], K4 = [250, 40]). Ideal sensing and comms, as in the paper.
-  Seen (docs/seed000.md): all four within 1 m from 8.6-13 s on, 0.11 m after 20 s (the paper:
-  near zero within 20 s, holds); surge thrust steady at 116 N = 77.55 N s/m x 1.5 m/s, not the
-  paper's 200 N; surge smooth, but the yaw moment keeps a +-4 N m limit cycle at the 0.1 s
-  sampling (the |z2|^(beta-1) term's unbounded gain at zero), so "no chattering" holds for surge
-  only.
+  (controllers/adaptive_fixed_time.py). The paper's beta = 1.5, gamma_i = 0.1, kappa_i1 =
+  kappa_i2 = 0.01; its K1..K4 were lost and are OWN choices (K1 = 1.0 m/s and K2 = 0.2, so the
+  catch-up speed closes the 7-12 m initial errors in the paper's 10-20 s; K3 = [60 N, 15 N m],
+  K4 = [250, 40]). Ideal sensing and comms, as in the paper. Results and the paper's claims:
+  docs/seed000.md.
 seed: 0
 duration: 150.0
 environment: {water_density: 1025.0}

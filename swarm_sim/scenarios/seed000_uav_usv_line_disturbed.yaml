@@ -2,13 +2,11 @@ name: seed000_uav_usv_line_disturbed
 description: >
   Seed 000 in MuJoCo, variant: the paper's adaptive fixed-time controller (well-posed
   hand-position version, see seed000_uav_usv_line.yaml and controllers/adaptive_fixed_time.py).
-  Disturbed: a 0.2/0.1 m/s current, wave-like sinusoidal hull forces (surge 20 N, sway 30 N, yaw 8
-  N m, period 5 s), random normal forces (10 N, resampled every 2 s), 3 m/s wind with 1.5 m/s
+  Disturbed: a 0.2/0.1 m/s current, wave-like sinusoidal hull forces (surge 20 N, sway 30 N, yaw
+  8 N m, period 5 s), random normal forces (10 N, resampled every 2 s), 3 m/s wind with 1.5 m/s
   gusts on the drone, GPS-like sensor noise, a star link with 0.1 s delay and 2 % loss, and a
-  curved leader path (a 200 m radius arc). Seen: the paper's robustness claim does not hold: RMS
-  1.64 m and max 4.07 m after 20 s (the baseline 2.07 / 4.38 m); the slot 40 m behind swings with
-  the gust-driven course of the drone, and sensor noise through the |z2|^(beta-1) term makes
-  778 N/s of surge chattering with commands beyond the propellers' 239 N (docs/seed000.md).
+  curved leader path (a 200 m radius arc). It exercises the paper's robustness claim; results:
+  docs/seed000.md.
 seed: 0
 duration: 150.0
 environment:

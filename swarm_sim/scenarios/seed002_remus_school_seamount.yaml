@@ -9,11 +9,7 @@ description: >
   that stands across leader 1's and leader 3's paths. The paper's random disturbances act on
   every AUV with the scenario seed. Frames: the paper's NED coordinates (x north, y east, depth)
   are converted to ENU (x east, y north, z up); docs/seed002.md lists every choice and the
-  results. Seen (seed 2): auv1 and auv3 detour over and around the seamount, 33.2 m and 44.0 m
-  off it at the closest (auv1 up to 111 m above its leader's path); |p_e - c| stays within
-  1.3 m before the encounters, reaches 103 m during them and is back within 0.9 m after 1250 s;
-  the adaptive weights stay within 13 % of their start; the fins sit at their limits about 28 %
-  of the time against the paper's disturbances. Exits 0.
+  results. Results and the paper's claims: docs/seed002.md.
 seed: 2
 duration: 1300.0
 physics: {timestep: 0.01}

@@ -3,11 +3,8 @@ name: seed002_remus_school_seamount_paper_gains
 description: >
   seed002_remus_school_seamount with every gain and adaptation rate as printed in the paper
   (k_theta = 15000, k_psi = 6000, k_q = 120, k_r = 2000, gamma_q = 60, gamma_r = 10, k_u = 15,
-  Gamma_ul = 5, Gamma_q = Gamma_r = 1) instead of the well-posed set, and epsilon = 1. Seen: the
-  fins sit at their 15 degree limits 99-100 % of the time; the seamount is still avoided (24.4 m),
-  but the detours grow to 312 m and 212 m sideways, auv1 and auv3 have not re-formed at 1300 s
-  (78 m and 130 m off their slots) and |W_q| grows to 122 (11 times its start). Exits 1: the
-  re-convergence and pitch-weight checks fail (docs/seed002.md).
+  Gamma_ul = 5, Gamma_q = Gamma_r = 1) instead of the well-posed set, and epsilon = 1. Results:
+  docs/seed002.md.
 vehicles:
   auv1: &paper {controller: {params: {k_theta: 15000.0, k_psi: 6000.0, k_q: 120.0, k_r: 2000.0,
                                       gamma_q: 60.0, gamma_r: 10.0, k_u: 15.0, epsilon: 1.0,

@@ -4,9 +4,7 @@ description: >
   between two buoys and past a pier, with wave-like sinusoidal surge/sway/yaw forces and random
   gusts on every hull, and a 0.2 m/s cross current. The followers steer for slots on the
   reference path itself (formation frame 'path': 12 and 24 m of arc behind the virtual leader),
-  each with the LOS + PID baseline. Seen: LOS cuts each 45-degree corner by up to 4 m; the
-  followers stay within 4.0 m of their slots once formed (seed 11); every hull is logged passing the buoys'
-  and the pier's detection radius.
+  each with the LOS + PID baseline.
 seed: 11
 duration: 120.0
 environment:

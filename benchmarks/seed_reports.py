@@ -1,0 +1,223 @@
+"""The results tables of docs/seed000.md and docs/seed002.md, generated from real runs.
+
+Runs every scenario of a seed's study for its whole duration (two at a time, no recording) into
+``runs/<scenario name>/``, or reuses those folders with ``--reuse``, computes the tables from
+their ``summary.json`` and ``timeseries.npz``, and writes them into the doc between its
+``<!-- BEGIN generated: ... -->`` and ``<!-- END generated: ... -->`` markers. After a physics
+change, run it again instead of editing numbers by hand.
+
+    python benchmarks/seed_reports.py seed000 seed002 [--runs runs] [--reuse]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+STUDIES = {
+    "seed000": ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
+                "seed000_uav_usv_line_disturbed", "seed000_uav_usv_line_disturbed_baseline"],
+    "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
+                "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
+}
+AUVS = ["auv1", "auv2", "auv3"]
+
+
+def run_one(name: str, runs: str) -> str:
+    from swarm_sim.runtime import execute, prepare
+
+    out = Path(runs) / name
+    execute(prepare(name), out, record=False)
+    return name
+
+
+def load(runs: Path, name: str) -> tuple[dict, dict]:
+    d = runs / name
+    return json.loads((d / "summary.json").read_text()), dict(np.load(d / "timeseries.npz"))
+
+
+def fmt(x, spec=".3g", unit=""):
+    return "n/a" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:{spec}}{unit}"
+
+
+def checks_passed(summary: dict) -> str:
+    c = summary["checks"]
+    return f"{sum(x['passed'] for x in c)}/{len(c)}"
+
+
+# -- seed 000 ------------------------------------------------------------------------------------
+def seed000_table(runs: Path) -> str:
+    from swarm_sim.evaluation.compare import row
+
+    lines = ["| run | controller | checks | convergence to 1 m | RMS after 20 s | max after 20 s | "
+             "surge force (mean / max) | surge chattering | yaw moment (mean / max) | yaw chattering |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name in STUDIES["seed000"]:
+        summary, _ = load(runs, name)
+        r = row(summary)
+        case = "disturbed" if "disturbed" in name else "ideal"
+        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        lines.append(
+            f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
+            f"{fmt(r['rms_after_m'], '.3g', ' m')} | {fmt(r['max_after_m'], '.3g', ' m')} | "
+            f"{fmt(r['force_x_mean'], '.0f')} / {fmt(r['force_x_max_abs'], '.0f')} N | "
+            f"{fmt(r['force_x_chattering'], '.2g')} N/s | {fmt(r['torque_z_mean'], '.2g')} / "
+            f"{fmt(r['torque_z_max_abs'], '.2g')} N m | {fmt(r['torque_z_chattering'], '.2g')} N m/s |")
+    return "\n".join(lines)
+
+
+# -- seed 002 ------------------------------------------------------------------------------------
+def _window(t, mask):
+    return (float(t[mask][0]), float(t[mask][-1])) if mask.any() else None
+
+
+def _max_in(t, x, lo, hi):
+    sel = (t >= lo) & (t <= hi) & np.isfinite(x)
+    return float(np.max(np.abs(x[sel]))) if sel.any() else None
+
+
+def seed002_vehicles(runs: Path) -> str:
+    """Per-AUV figures of the full run."""
+    from swarm_sim.runtime import prepare
+
+    name = STUDIES["seed002"][0]
+    summary, ts = load(runs, name)
+    plan = prepare(name)
+    t = ts["t"]
+    ids = plan.ids
+    limit = np.deg2rad(plan.scenario.vehicles["auv1"].controller.params.get("fin_limit_deg", 15.0))
+    rows = {k: [] for k in ("potential", "before", "during", "after", "clearance", "departure", "depth",
+                            "weights", "saturated", "fin_rms", "chattering")}
+    for vid in AUVS:
+        def sig(s, vid=vid):
+            return ts[f"{vid}/signal/{s}"]
+
+        e = sig("distance_error")
+        active = np.nan_to_num(sig("obstacle_cells")) > 0
+        win = _window(t, active)
+        rows["potential"].append(f"{win[0]:.0f}-{win[1]:.0f} s" if win else "never")
+        rows["before"].append(fmt(_max_in(t, e, 300, 670), ".2f", " m"))
+        rows["during"].append(fmt(_max_in(t, e, *win), ".1f", " m") if win else "n/a")
+        rows["after"].append(fmt(_max_in(t, e, 1250, t[-1]), ".2f", " m"))
+        d = ts["clearance/seamount"][:, ids.index(vid)]
+        k = int(np.nanargmin(d))
+        rows["clearance"].append(f"{d[k]:.1f} m ({t[k]:.0f} s)")
+        pos = ts[f"{vid}/position"]
+        ref = np.array([plan.paths[vid](ti).position for ti in t])
+        vel = np.array([plan.paths[vid](ti).velocity for ti in t])
+        if win:
+            sel = (t >= win[0]) & (t <= win[1])
+            along = vel[sel, :2] / np.linalg.norm(vel[sel, :2], axis=1, keepdims=True)
+            rel = pos[sel] - ref[sel]
+            side = np.abs(rel[:, 0] * along[:, 1] - rel[:, 1] * along[:, 0])
+            rows["departure"].append(f"{rel[:, 2].max():.0f} m / {side.max():.0f} m")
+        else:
+            rows["departure"].append("n/a")
+        rows["depth"].append(f"{-pos[:, 2].max():.0f}-{-pos[:, 2].min():.0f} m")
+        change = []
+        for w in ("W_ul_norm", "W_q_norm", "W_r_norm"):
+            x = sig(w)
+            x0 = x[np.isfinite(x)][0]
+            change.append(f"{100 * np.nanmax(np.abs(x - x0)) / x0:.2g}")
+        rows["weights"].append(", ".join(change) + " %")
+        late = t > 100.0
+        sat = [100 * np.mean(np.abs(sig(f)[late]) >= 0.999 * limit) for f in ("rudder", "stern")]
+        rows["saturated"].append(f"{sat[0]:.0f}, {sat[1]:.0f} %")
+        rms = [np.rad2deg(np.sqrt(np.nanmean(sig(f) ** 2))) for f in ("rudder", "stern")]
+        rows["fin_rms"].append(f"{rms[0]:.1f}, {rms[1]:.1f} degrees")
+        cmd = summary["metrics"]["commands"][vid]
+        rows["chattering"].append(", ".join(f"{cmd[c]['chattering_per_s']:.3g}"
+                                            for c in ("force_x", "rudder", "stern")))
+    labels = {"potential": "potential active (occupied cells within the query radius)",
+              "before": "max abs(p_e - c), 300-670 s (before)",
+              "during": "max abs(p_e - c) while the potential is active",
+              "after": "max abs(p_e - c) from 1250 s (after)",
+              "clearance": "minimum clearance to the seamount (time)",
+              "departure": "largest departure from its leader's path while avoiding: above / sideways",
+              "depth": "depth range",
+              "weights": "largest change of the norms of W_ul, W_q, W_r from their start",
+              "saturated": "fins at their limit (rudder, stern; t > 100 s)",
+              "fin_rms": "fin RMS (rudder, stern)",
+              "chattering": "command chattering: thrust (N/s), rudder, stern (rad/s)"}
+    lines = ["| | " + " | ".join(AUVS) + " |", "|---|" + "---|" * len(AUVS)]
+    lines += [f"| {labels[k]} | " + " | ".join(v) + " |" for k, v in rows.items()]
+    m = summary["metrics"]["messages"]
+    lines.append("")
+    lines.append(f"Messages: {m['sent']} sent, {m['dropped']} lost ({100 * m['dropped'] / m['sent']:.1f} %); "
+                 f"checks passed: {checks_passed(summary)}; status `{summary['status']}`; "
+                 f"{summary['real_time_factor']:.1f}x real time without recording.")
+    return "\n".join(lines)
+
+
+def seed002_variants(runs: Path) -> str:
+    """One row per variant: checks, clearances, time on the terrain, largest pitch weights."""
+    lines = ["| run | checks | min clearance auv1 / auv2 / auv3 | time with clearance < 0 (s) | "
+             "largest abs(p_e - c) over the run | largest abs(W_q) / its start |",
+             "|---|---|---|---|---|---|"]
+    for name in STUDIES["seed002"]:
+        summary, ts = load(runs, name)
+        t = ts["t"]
+        dt = float(np.median(np.diff(t)))
+        ids = [k.split("/")[0] for k in ts if k.endswith("/position")]
+        d = ts["clearance/seamount"]
+        clear = [float(np.nanmin(d[:, ids.index(v)])) for v in AUVS]
+        ground = [float(np.sum(d[:, ids.index(v)] < 0) * dt) for v in AUVS]
+        err = [float(np.nanmax(np.abs(ts[f"{v}/signal/distance_error"]))) for v in AUVS]
+        wq = []
+        for v in AUVS:
+            x = ts[f"{v}/signal/W_q_norm"]
+            wq.append(float(np.nanmax(x) / x[np.isfinite(x)][0]))
+        label = name.removeprefix("seed002_remus_school_seamount").lstrip("_") or "full"
+        lines.append(f"| {label} | {checks_passed(summary)} | "
+                     + " / ".join(f"{c:.1f}" for c in clear) + " m | "
+                     + " / ".join(f"{g:.0f}" for g in ground) + " | "
+                     + " / ".join(f"{e:.1f}" for e in err) + " m | "
+                     + " / ".join(f"{w:.2f}" for w in wq) + " |")
+    return "\n".join(lines)
+
+
+TABLES = {"seed000": {"seed000-results": seed000_table},
+          "seed002": {"seed002-vehicles": seed002_vehicles, "seed002-variants": seed002_variants}}
+
+
+def write_tables(doc: Path, tables: dict[str, str], command: str) -> None:
+    text = doc.read_text()
+    for key, table in tables.items():
+        pattern = re.compile(rf"(<!-- BEGIN generated: {key} -->\n).*?(<!-- END generated: {key} -->)", re.S)
+        if not pattern.search(text):
+            raise SystemExit(f"{doc}: no markers for {key}")
+        body = f"<!-- {command}; do not edit by hand -->\n{table}\n"
+        text = pattern.sub(lambda m, body=body: m.group(1) + body + m.group(2), text)
+    doc.write_text(text)
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("studies", nargs="+", choices=sorted(STUDIES))
+    p.add_argument("--runs", default="runs", help="folder of the run folders")
+    p.add_argument("--reuse", action="store_true", help="use existing run folders")
+    args = p.parse_args(argv)
+    runs = Path(args.runs)
+    todo = [n for s in args.studies for n in STUDIES[s]
+            if not (args.reuse and (runs / n / "summary.json").exists())]
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for name in pool.map(run_one, todo, [str(runs)] * len(todo)):
+            print(f"ran {name}")
+    for study in args.studies:
+        tables = {key: fn(runs) for key, fn in TABLES[study].items()}
+        write_tables(DOCS / f"{study}.md", tables, f"generated by python benchmarks/seed_reports.py {study}")
+        for key, table in tables.items():
+            print(f"\n{key}\n{table}")
+
+
+if __name__ == "__main__":
+    main()
