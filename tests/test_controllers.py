@@ -31,6 +31,21 @@ def test_controllers_do_not_load_mujoco():
     assert out.stdout.strip() == "False"
 
 
+def test_controllers_import_only_the_api_and_pure_helpers():
+    # controllers/ may use swarm_sim.api and the pure-numpy helpers, nothing of the engine
+    import ast
+    from pathlib import Path
+
+    allowed = {"swarm_sim.api", "swarm_sim.frames", "swarm_sim.physics.aerodynamics"}
+    for path in sorted((Path(__file__).resolve().parents[1] / "controllers").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else \
+                [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            for name in names:
+                if name.startswith(("swarm_sim", "mujoco", "dm_control")):
+                    assert name in allowed, f"{path.name} imports {name}"
+
+
 def test_registry_names():
     assert {"quadrotor_pid", "usv_los_pid", "auv_los_pid"} <= set(available())
     with pytest.raises(ValueError, match="unknown parameter"):

@@ -30,3 +30,13 @@ def test_readme_first_command_runs_the_default_scenario():
     from swarm_sim.scenarios import shipped
 
     assert "default" in shipped()
+
+
+def test_readme_runtime_example_runs():
+    block = next(b for b in re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
+                 if "Runner(plan)" in b)
+    scope: dict = {}
+    exec(compile(block, "README.md", "exec"), scope)
+    runner = scope["runner"]
+    assert runner.done and abs(runner.time - 5.0) < 1e-9 and runner.seed == 7
+    assert abs(scope["result"].timeseries["t"][-1] - 5.0) < 1e-9

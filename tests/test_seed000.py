@@ -13,6 +13,8 @@ import pytest
 from controllers.adaptive_fixed_time import virtual_leader
 from swarm_sim.runtime import execute, prepare
 
+pytestmark = pytest.mark.slow  # a long reproduction: run by the README command too
+
 FOLLOWERS = ["usv1", "usv2", "usv3", "usv4"]
 MAX_SURGE_FORCE = 2 * 0.01108 * 103.93**2  # both Otter propellers at full speed: 239.4 N
 

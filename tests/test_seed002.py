@@ -15,6 +15,8 @@ from swarm_sim.runtime import execute, prepare
 from swarm_sim.scenario import merge, read_scenario_data
 from swarm_sim.scenarios import SCENARIOS_DIR
 
+pytestmark = pytest.mark.slow  # a long reproduction: run by the README command too
+
 CI = SCENARIOS_DIR / "seed002_remus_school_seamount_ci.yaml"
 AUVS = ["auv1", "auv2", "auv3"]
 C = 15.0  # m: the paper's c, the distance kept behind the virtual leader
