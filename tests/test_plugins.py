@@ -66,7 +66,7 @@ def test_an_installed_package_adds_a_controller_by_entry_point(package, tmp_path
     u = ts["usv1/vel_body"][:, 0]
     # a P speed hold against linear damping settles at u = k u_d / (k + |X_u|): 80 / 157.55 x 1.2
     # = 0.609 m/s (X_u = -77.55 N s/m from the USV model, quadratic surge damping zero)
-    assert u[-1] == pytest.approx(80.0 * 1.2 / (80.0 + 77.55), rel=0.03)
+    assert u[-1] == pytest.approx(80.0 * 1.2 / (80.0 + 77.55), rel=1e-3)  # measured: 3e-5 off
     bad = {**SCENARIO, "vehicles": {"usv1": {**SCENARIO["vehicles"]["usv1"], "controller": {
         "type": "speed_hold", "rate": 10, "params": {"gain": -1.0}}}}}
     (tmp_path / "bad.json").write_text(json.dumps(bad))
