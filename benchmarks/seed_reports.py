@@ -70,7 +70,7 @@ def seed000_table(runs: Path) -> str:
             f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
             f"{fmt(r['rms_after_m'], '.3g', ' m')} | {fmt(r['max_after_m'], '.3g', ' m')} | "
             f"{fmt(r['force_x_mean'], '.0f')} / {fmt(r['force_x_max_abs'], '.0f')} N | "
-            f"{fmt(r['force_x_chattering'], '.2g')} N/s | {fmt(r['torque_z_mean'], '.2g')} / "
+            f"{fmt(r['force_x_chattering'], '.3g')} N/s | {fmt(r['torque_z_mean'], '.2g')} / "
             f"{fmt(r['torque_z_max_abs'], '.2g')} N m | {fmt(r['torque_z_chattering'], '.2g')} N m/s |")
     return "\n".join(lines)
 
@@ -161,8 +161,8 @@ def seed002_vehicles(runs: Path) -> str:
 def seed002_variants(runs: Path) -> str:
     """One row per variant: checks, clearances, time on the terrain, largest pitch weights."""
     lines = ["| run | checks | min clearance auv1 / auv2 / auv3 | time with clearance < 0 (s) | "
-             "largest abs(p_e - c) over the run | largest abs(W_q) / its start |",
-             "|---|---|---|---|---|---|"]
+             "largest abs(p_e - c) over the run | abs(p_e - c) at the end | largest abs(W_q) / its start |",
+             "|---|---|---|---|---|---|---|"]
     for name in STUDIES["seed002"]:
         summary, ts = load(runs, name)
         t = ts["t"]
@@ -172,6 +172,7 @@ def seed002_variants(runs: Path) -> str:
         clear = [float(np.nanmin(d[:, ids.index(v)])) for v in AUVS]
         ground = [float(np.sum(d[:, ids.index(v)] < 0) * dt) for v in AUVS]
         err = [float(np.nanmax(np.abs(ts[f"{v}/signal/distance_error"]))) for v in AUVS]
+        end = [float(abs(ts[f"{v}/signal/distance_error"][-1])) for v in AUVS]
         wq = []
         for v in AUVS:
             x = ts[f"{v}/signal/W_q_norm"]
@@ -181,6 +182,7 @@ def seed002_variants(runs: Path) -> str:
                      + " / ".join(f"{c:.1f}" for c in clear) + " m | "
                      + " / ".join(f"{g:.0f}" for g in ground) + " | "
                      + " / ".join(f"{e:.1f}" for e in err) + " m | "
+                     + " / ".join(f"{e:.1f}" for e in end) + " m | "
                      + " / ".join(f"{w:.2f}" for w in wq) + " |")
     return "\n".join(lines)
 
