@@ -97,9 +97,14 @@ def test_a_built_wheel_runs_the_default_scenario_from_another_folder(tmp_path):
     # the wheel `pip install .` would install: models and scenarios must be inside it
     from pathlib import Path
 
+    import shutil
+
     root = Path(__file__).resolve().parents[1]
+    src = tmp_path / "src"  # a copy, so the in-tree build leaves nothing in the checkout
+    shutil.copytree(root, src, ignore=shutil.ignore_patterns(".git", "build", "runs", "*.egg-info",
+                                                             "__pycache__", ".*_cache"))
     built = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps",
-                            "-w", str(tmp_path / "wheel"), str(root)], capture_output=True, text=True,
+                            "-w", str(tmp_path / "wheel"), str(src)], capture_output=True, text=True,
                            timeout=600)
     assert built.returncode == 0, built.stderr
     wheel = next((tmp_path / "wheel").glob("swarm_sim-*.whl"))

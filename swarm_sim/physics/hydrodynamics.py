@@ -18,7 +18,8 @@ How the pieces enter the MuJoCo step (docs/physics-in-mujoco.md):
 
 Per step all of these are one polynomial: at build time the named FRD coefficients are turned
 into FLU ones (:func:`frd_to_flu_coefficients`) and the Kirchhoff and frame terms, both bilinear
-in nu_r, are compiled into coefficients of the same monomials (:func:`inertial_coefficients`), so
+in nu_r, are compiled into coefficients of the same monomials (:func:`kirchhoff_coefficients`,
+:func:`frame_coefficients`), so
 the step evaluates ``C phi(nu_r, fins)`` for all vehicles with one gather and one einsum.
 
 Added-mass names follow the literature's signs: ``Y_vdot = -35.5`` kg means M_A[1, 1] = +35.5.
@@ -151,16 +152,9 @@ def polynomial_wrench(C: np.ndarray, nu: np.ndarray, fins: np.ndarray) -> np.nda
     return np.einsum("nik,nk->ni", C, monomials(nu, fins))
 
 
-def inertial_coefficients(MA: np.ndarray) -> np.ndarray:
-    """The Kirchhoff term and the frame term of one M_A (6x6) as bilinear coefficients (6, K).
-
-    Both are homogeneous quadratic in nu_r, so polarisation gives their coefficients exactly:
-    f(e_i + e_j) - f(e_i) - f(e_j) for i < j, f(e_i) for i = j.
-    """
-    def f(nu):
-        nu = nu[None]
-        return (kirchhoff_wrench(MA[None], nu) + frame_term(MA[None], nu[:, :3], nu[:, 3:]))[0]
-
+def _bilinear_coefficients(f) -> np.ndarray:
+    """Coefficients (6, K) of a wrench f(nu) (6,) homogeneous quadratic in nu, by polarisation:
+    f(e_i + e_j) - f(e_i) - f(e_j) for i < j, f(e_i) for i = j (exact)."""
     C = np.zeros((6, len(BASIS)))
     e = np.eye(6)
     for i, a in enumerate(VELOCITIES):
@@ -168,6 +162,23 @@ def inertial_coefficients(MA: np.ndarray) -> np.ndarray:
             val = f(e[i]) if i == j else f(e[i] + e[j]) - f(e[i]) - f(e[j])
             C[:, BASIS_INDEX[a + b]] = val
     return C
+
+
+def kirchhoff_coefficients(MA: np.ndarray) -> np.ndarray:
+    """The Kirchhoff/Munk term -C_A(nu_r) nu_r of one M_A (6x6) as coefficients (6, K)."""
+    return _bilinear_coefficients(lambda nu: kirchhoff_wrench(MA[None], nu[None])[0])
+
+
+def frame_coefficients(MA: np.ndarray) -> np.ndarray:
+    """The frame term M_A [omega x v_r; 0] of one M_A as coefficients (6, K). It is kinematics
+    (MuJoCo integrates the world-frame linear velocity), not hydrodynamics, so a model that omits
+    Kirchhoff terms keeps all of it."""
+    return _bilinear_coefficients(lambda nu: frame_term(MA[None], nu[None, :3], nu[None, 3:])[0])
+
+
+def inertial_coefficients(MA: np.ndarray) -> np.ndarray:
+    """The Kirchhoff term and the frame term of one M_A together (6, K)."""
+    return kirchhoff_coefficients(MA) + frame_coefficients(MA)
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -36,16 +36,17 @@ class MarineCraft(Vehicle):
         self.MA_frd = hd.added_mass_matrix(mass_names)
         self.MA = hd.added_mass_flu(self.MA_frd)
         self.C_frd = hd.coefficient_matrix(coeff_names)
-        # the whole per-step polynomial in FLU: named terms plus Kirchhoff and frame terms, less
-        # any Kirchhoff terms the model omits (<text name="kirchhoff_omit" data="N_uv ..."/>)
-        inertial = hd.inertial_coefficients(self.MA)
+        # the whole per-step polynomial in FLU: named terms plus the Kirchhoff terms, less those the
+        # model omits (<text name="kirchhoff_omit" data="N_uv ..."/>), plus the whole frame term
+        # (kinematics of MuJoCo's world-frame velocity: never omitted)
+        kirchhoff = hd.kirchhoff_coefficients(self.MA)
         for name in self.texts.get("kirchhoff_omit", "").split():
             ij = hd.coefficient_name_to_index(name)
             if ij is None:
                 raise ValueError(f"model {self.spec.model!r}: kirchhoff_omit entry {name!r} is not "
                                  "a coefficient name such as 'N_uv'")
-            inertial[ij] = 0.0
-        self.C = hd.frd_to_flu_coefficients(self.C_frd) + inertial
+            kirchhoff[ij] = 0.0
+        self.C = hd.frd_to_flu_coefficients(self.C_frd) + kirchhoff + hd.frame_coefficients(self.MA)
         self.table = table
         self.volume_scale = float(self.param("displaced_volume", [mesh_volume])[0]) / mesh_volume
         # hydrodynamics at full strength while V_sub >= wet_volume (default: half the hull's
