@@ -174,8 +174,9 @@ class World:
         marine = [v for v in self._vlist if isinstance(v, MarineCraft)]
         self.groups = []
         self.marine = MarineGroup(marine, self.environment) if marine else None
+        self.quadrotors = QuadrotorGroup(quads, self.environment) if quads else None
         if quads:
-            self.groups.append(QuadrotorGroup(quads, self.environment))
+            self.groups.append(self.quadrotors)
         if self.marine is not None:
             self.groups.append(self.marine)
 
@@ -311,6 +312,21 @@ class World:
         V, S = g.tables.lookup(g.table_index[k:k + 1], np.array([h]), np.array([roll]),
                                np.array([pitch]))
         return float(V[0] * g.volume_scale[k]), S[0] * g.volume_scale[k]
+
+    def new_impacts(self) -> list[tuple[str, float, np.ndarray]]:
+        """(vehicle id, time s, world velocity m/s) of aerial vehicles that reached the water
+        since the last call; such a vehicle has ditched (see :mod:`swarm_sim.vehicles.quadrotor`)."""
+        if self.quadrotors is None:
+            return []
+        group = self.quadrotors
+        return [(group.vehicles[i].id, t, v) for i, t, v in group.new_impacts()]
+
+    def crashed(self) -> np.ndarray:
+        """Per vehicle in world order: whether it has ditched (aerial vehicles in the water)."""
+        out = np.zeros(len(self._vlist), bool)
+        if self.quadrotors is not None:
+            out[self.quadrotors.index] = self.quadrotors.crashed
+        return out
 
     def mass_matrix(self) -> np.ndarray:
         """Dense generalised mass matrix (nv x nv) including the added mass (after forward())."""

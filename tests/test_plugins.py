@@ -95,9 +95,8 @@ def test_a_scenario_names_its_own_controller_module(package, tmp_path):
 @pytest.mark.slow
 def test_a_built_wheel_runs_the_default_scenario_from_another_folder(tmp_path):
     # the wheel `pip install .` would install: models and scenarios must be inside it
-    from pathlib import Path
-
     import shutil
+    from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
     src = tmp_path / "src"  # a copy, so the in-tree build leaves nothing in the checkout

@@ -81,6 +81,12 @@ def _altitude(ctx, vid, c):
     return ctx.ts[f"{vid}/position"][:, 2], None
 
 
+@check_metric("crashed")
+def _crashed(ctx, vid, c):
+    """1 from the sample at which the vehicle has ditched (an aerial vehicle in the water), else 0."""
+    return ctx.ts[f"{vid}/crashed"], None
+
+
 @check_metric("signal")
 def _signal(ctx, vid, c):
     key = f"{vid}/signal/{c.signal}"

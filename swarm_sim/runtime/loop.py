@@ -80,6 +80,7 @@ class Runner:
         self.world, self.agents, self.comms = instantiate(self.plan, self.seed)
         self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
         self.events = []
+        self.crashes: dict[str, dict] = {}  # vehicle id -> impact time (s), speed (m/s)
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         for o in self.observers:
             o.start(self)
@@ -118,8 +119,21 @@ class Runner:
             self._finished = True
             return
         nxt = p.schedule.next_step(step, p.total_steps)
-        world.step(nxt - step)
+        try:
+            world.step(nxt - step)
+        finally:  # impacts up to a divergence are reported too
+            self._report_impacts()
         self._step = nxt
+
+    def _report_impacts(self) -> None:
+        """Aerial vehicles that reached the water: an event at the impact time, kept for the
+        summary; the vehicle has ditched (rotors off, floating) and the run goes on."""
+        for vid, t, v in self.world.new_impacts():
+            speed = float(np.linalg.norm(v))
+            self.crashes[vid] = {"time": t, "speed": speed, "velocity": v.tolist()}
+            pos = self.world.state(vid).position
+            self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
+                            "rotors off", pos, "WARN")
 
     def _control(self, t: float, due: list) -> None:
         world, comms = self.world, self.comms

@@ -48,7 +48,7 @@ class TimeSeries(Observer):
             for key, shape in (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)),
                                ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
                                ("ctrl", (len(agent.vehicle.actuator_ids),)), ("slot", (3,)),
-                               ("formation_error", ()), ("tracking_error", ())):
+                               ("formation_error", ()), ("tracking_error", ()), ("crashed", ())):
                 self.shapes[f"{vid}/{key}"] = shape
         self.data: dict[str, list] = {k: [] for k in self.shapes}
 
@@ -60,7 +60,8 @@ class TimeSeries(Observer):
         n = len(self.t)
         ctrl = runner.world.data.ctrl
         nan3 = np.full(3, np.nan)
-        for vid in self.ids:
+        crashed = runner.world.crashed()
+        for i, vid in enumerate(self.ids):
             s = snap.states[vid]
             self._put(f"{vid}/position", s.position)
             self._put(f"{vid}/quat", s.quat)
@@ -72,6 +73,7 @@ class TimeSeries(Observer):
             self._put(f"{vid}/slot", snap.slots.get(vid, nan3))
             self._put(f"{vid}/formation_error", snap.formation_error.get(vid, np.nan))
             self._put(f"{vid}/tracking_error", snap.tracking_error.get(vid, np.nan))
+            self._put(f"{vid}/crashed", float(crashed[i]))
             sig = self.sig[vid]
             for k, v in runner.agents[vid].signals.items():
                 sig.setdefault(k, [np.nan] * (n - 1)).append(v)

@@ -8,6 +8,12 @@ Commands, at either level:
 
 The rotor speed setpoints go through MuJoCo's first-order filter (the motor lag); forces come
 from the filtered speeds in :class:`QuadrotorGroup`.
+
+A quadrotor whose origin reaches the water (z < 0) has ditched: from that physics step on its
+rotors are off whatever it is commanded, and the wreck floats with buoyancy rho g V f (f: the
+submerged fraction of a ``wreck_height`` slab of volume ``wreck_volume``), quadratic water drag
+-1/2 rho_w CdA |v| v and linear damping (the model's ``water_damping`` parameters). The impact
+time and velocity are kept (:meth:`QuadrotorGroup.new_impacts`).
 """
 
 from __future__ import annotations
@@ -82,14 +88,58 @@ class QuadrotorGroup:
         self.c_rotor = np.array([float(v.param("rotor_drag", 0.0)[0]) for v in vehicles])
         self.drag_area = np.stack([v.param("drag_area", [0, 0, 0]) for v in vehicles])
         self.angular_drag = np.stack([v.param("angular_drag", [0, 0, 0]) for v in vehicles])
+        # ditching: the wreck's buoyancy, drag and damping, and the impacts so far
+        self.rotor_ctrl = np.stack([v.rotor_ctrl for v in vehicles])
+        self.wreck_volume = np.array([float(v.param("wreck_volume", 0.0)[0]) for v in vehicles])
+        self.wreck_height = np.array([float(v.param("wreck_height", 0.1)[0]) for v in vehicles])
+        self.water_damping = np.array([float(v.param("water_damping", 0.0)[0]) for v in vehicles])
+        self.water_angular = np.array([float(v.param("water_angular_damping", 0.0)[0]) for v in vehicles])
+        self.mass = np.array([v.mass for v in vehicles])
+        self.inertia = np.stack([v.model.body_inertia[v.body_id] for v in vehicles])
+        self.dt = float(vehicles[0].model.opt.timestep)
+        self.crashed = np.zeros(len(vehicles), bool)
+        self.impact_time = np.full(len(vehicles), np.nan)  # s
+        self.impact_velocity = np.zeros((len(vehicles), 3))  # m/s, world
+        self._reported = np.zeros(len(vehicles), bool)
 
     def wrench(self, d, t, pos, R, v_world, omega_body) -> np.ndarray:
         """Body-frame wrench (n, 6) about each body origin (N, N m)."""
+        new = (pos[:, 2] < 0.0) & ~self.crashed
+        if new.any():
+            self.crashed |= new
+            self.impact_time[new] = t
+            self.impact_velocity[new] = v_world[new]
         omega = d.act[self.rotor_act]
+        if self.crashed.any():
+            d.ctrl[self.rotor_ctrl[self.crashed]] = 0.0  # rotors off, whatever is commanded
+            omega = np.where(self.crashed[:, None], 0.0, omega)
         wind = self.env.wind.velocity_at(pos, t)
         v_rel = np.einsum("nji,nj->ni", R, v_world - wind)
         w = aerodynamics.rotor_wrench(self.B, omega)
         w += aerodynamics.airframe_drag(v_rel, omega_body, omega.sum(1), self.rotor_axis,
                                         self.c_rotor, self.drag_area, self.angular_drag,
                                         self.env.air_density)
+        if self.crashed.any():
+            w += self._wreck(pos, R, v_world, omega_body) * self.crashed[:, None]
         return w
+
+    def _wreck(self, pos, R, v_world, omega_body) -> np.ndarray:
+        """Buoyancy, water drag and damping (body wrench, n x 6) of ditched vehicles. Each drag
+        force is capped at m |v| / dt per axis, so an explicit step cannot reverse the motion."""
+        rho, g = self.env.water_density, self.env.gravity
+        h = self.wreck_height
+        f = np.clip((0.5 * h - pos[:, 2]) / h, 0.0, 1.0)  # submerged fraction of the slab
+        up_body = R[:, 2, :]  # world z in body coordinates
+        v = np.einsum("nji,nj->ni", R, v_world)  # body velocity (still water)
+        drag = -(0.5 * rho * self.drag_area * np.abs(v) + self.water_damping[:, None]) * v
+        drag = np.sign(drag) * np.minimum(np.abs(drag), self.mass[:, None] * np.abs(v) / self.dt)
+        tau = -self.water_angular[:, None] * omega_body
+        tau = np.sign(tau) * np.minimum(np.abs(tau), self.inertia * np.abs(omega_body) / self.dt)
+        force = (rho * g * self.wreck_volume * f)[:, None] * up_body + f[:, None] * drag
+        return np.concatenate([force, f[:, None] * tau], axis=1)
+
+    def new_impacts(self) -> list[tuple[int, float, np.ndarray]]:
+        """(vehicle index in the group, time s, world velocity m/s) of impacts not yet reported."""
+        fresh = np.nonzero(self.crashed & ~self._reported)[0]
+        self._reported[fresh] = True
+        return [(int(i), float(self.impact_time[i]), self.impact_velocity[i].copy()) for i in fresh]

@@ -72,5 +72,13 @@
     <numeric name="drag_area" data="0.025 0.025 0.05"/>
     <!-- rotational drag (N m s/rad) per body axis, OWN small value -->
     <numeric name="angular_drag" data="0.001 0.001 0.002"/>
+    <!-- after ditching (its origin reaches the water, z = 0) the rotors stop and the wreck floats:
+         buoyancy rho g V f with f the submerged fraction of a wreck_height (m) slab, OWN values
+         (2.5 l: 25 N against its 14.7 N weight, so it floats awash); water drag
+         -1/2 rho_w CdA |v| v with the drag areas above, plus linear damping (N s/m, N m s/rad) -->
+    <numeric name="wreck_volume" data="0.0025"/>
+    <numeric name="wreck_height" data="0.1"/>
+    <numeric name="water_damping" data="40.0"/>
+    <numeric name="water_angular_damping" data="0.5"/>
   </custom>
 </mujoco>
