@@ -54,8 +54,6 @@ class Plan:
     scenario: Scenario
     source: str  # the scenario file (for messages and the summary)
     base_dir: Path  # files named in the scenario are relative to it
-    seed: int
-    duration: float  # s
     vehicles: dict[str, VehiclePlan]
     schedule: Schedule
     sample_every: int  # physics steps
@@ -68,6 +66,15 @@ class Plan:
     @property
     def ids(self) -> list[str]:
         return list(self.vehicles)
+
+    @property
+    def seed(self) -> int:
+        return self.scenario.seed
+
+    @property
+    def duration(self) -> float:
+        """s"""
+        return self.scenario.duration
 
     @property
     def total_steps(self) -> int:
@@ -160,9 +167,9 @@ def _grid(o) -> OccupancyGrid:
     return OccupancyGrid.from_config(o)
 
 
-def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = ".",
-         seed: int | None = None, duration: float | None = None) -> Plan:
-    """Check everything about a scenario that does not need the compiled world."""
+def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = ".") -> Plan:
+    """Check everything about a scenario that does not need the compiled world (overrides of
+    seed and duration are applied to the scenario data before: :func:`..execute.resolve`)."""
     base_dir = Path(base_dir)
     for k, module in enumerate(scenario.controller_modules):
         try:
@@ -189,12 +196,8 @@ def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = 
     formation = Formation(scenario.formation) if scenario.formation else None
     if formation and leader_path is not None and formation.leader not in paths:
         paths[formation.leader] = leader_path
-    seed = scenario.seed if seed is None else int(seed)
-    duration = scenario.duration if duration is None else float(duration)
-    if not (np.isfinite(duration) and duration > 0):
-        raise ScenarioError(source, "duration", f"expected a positive, finite duration in s, got {duration}")
-    return Plan(scenario, source, base_dir, seed, duration, vehicles, Schedule(tasks), sample_every,
-                obstacles, leader_path, paths, formation)
+    return Plan(scenario, source, base_dir, vehicles, Schedule(tasks), sample_every, obstacles,
+                leader_path, paths, formation)
 
 
 def _environment(env) -> Environment:
