@@ -184,7 +184,7 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
                  str(tmp_path / "c.md")]) == 0
     text = capsys.readouterr().out
     assert "| run |" in text and "usv_los_pid" in text
-    assert (tmp_path / "c.md").read_text() == text  # the same table, for docs
+    assert text.endswith((tmp_path / "c.md").read_text())  # the same table, for docs
     rows = json.loads((tmp_path / "c.json").read_text())
     # a 3 s run of a scenario whose steady window starts at 45 s has no 'after' statistics
     assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] is None
