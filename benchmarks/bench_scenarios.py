@@ -27,6 +27,21 @@ def wall(fn, *args, **kwargs) -> float:
     return time.perf_counter() - t0
 
 
+def measure(scenario: str, duration: float) -> dict:
+    """Real-time factors of one scenario over min(duration, its own) simulated seconds."""
+    sc = prepare(scenario).scenario
+    T = min(duration, sc.duration)
+    plan = prepare(scenario, duration=T)
+    with tempfile.TemporaryDirectory() as tmp:
+        rec = wall(execute, plan, tmp, record=True)
+    norec = wall(execute, plan, None, record=False)
+    runner = Runner(plan)
+    runner.reset()
+    phys = wall(runner.world.step, plan.total_steps)
+    return {"scenario": sc.name, "vehicles": len(sc.vehicles), "sim_s": T, "recorded": T / rec,
+            "no_record": T / norec, "physics_only": T / phys}
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("scenarios", nargs="*", default=list(shipped()),
@@ -35,17 +50,9 @@ def main(argv=None) -> None:
     args = p.parse_args(argv)
     print(f"{'scenario':40s} {'vehicles':>8} {'recorded':>9} {'no record':>10} {'physics only':>13}")
     for path in args.scenarios:
-        sc = prepare(path).scenario
-        T = min(args.duration, sc.duration)
-        plan = prepare(path, duration=T)
-        with tempfile.TemporaryDirectory() as tmp:
-            rec = wall(execute, plan, tmp, record=True)
-        norec = wall(execute, plan, None, record=False)
-        runner = Runner(plan)
-        runner.reset()
-        phys = wall(runner.world.step, plan.total_steps)
-        print(f"{sc.name:40s} {len(sc.vehicles):>8} {T / rec:>8.1f}x {T / norec:>9.1f}x "
-              f"{T / phys:>12.1f}x")
+        r = measure(path, args.duration)
+        print(f"{r['scenario']:40s} {r['vehicles']:>8} {r['recorded']:>8.1f}x {r['no_record']:>9.1f}x "
+              f"{r['physics_only']:>12.1f}x")
 
 
 if __name__ == "__main__":
