@@ -67,6 +67,8 @@ class Runner:
         self.agents: dict = {}
         self.comms = None
         self.events: list[tuple[float, str]] = []
+        self.crashes: dict[str, dict] = {}  # vehicle id -> impact time (s), speed (m/s)
+        self.seed = plan.seed
         self._stop: str | None = None
         self._step = 0
         self._finished = False
@@ -79,8 +81,7 @@ class Runner:
         self.seed = self.plan.seed if seed is None else int(seed)
         self.world, self.agents, self.comms = instantiate(self.plan, self.seed)
         self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
-        self.events = []
-        self.crashes: dict[str, dict] = {}  # vehicle id -> impact time (s), speed (m/s)
+        self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         for o in self.observers:
             o.start(self)
