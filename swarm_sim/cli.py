@@ -22,7 +22,8 @@ import sys
 import time
 from pathlib import Path
 
-EXIT_OK, EXIT_CHECKS, EXIT_INPUT, EXIT_DIVERGED, EXIT_ERROR, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+# the other codes are the run's status (swarm_sim.runtime.RunResult.EXIT_CODES)
+EXIT_OK, EXIT_INPUT, EXIT_ERROR = 0, 2, 4
 
 
 def _prepare(args):

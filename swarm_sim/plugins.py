@@ -16,7 +16,7 @@ import sys
 from importlib.metadata import entry_points
 from pathlib import Path
 
-from swarm_sim.api import CONTROLLERS, Controller
+from swarm_sim.api import CONTROLLERS, Controller, register
 
 ENTRY_POINT_GROUP = "swarm_sim.controllers"
 _BUILTIN = "controllers"  # this repository's package, also declared as entry points
@@ -37,8 +37,6 @@ def _load_entry_points() -> None:
             _failures[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
             continue
         if isinstance(obj, type) and issubclass(obj, Controller) and obj not in CONTROLLERS.values():
-            from swarm_sim.api import register
-
             register(ep.name)(obj)
 
 

@@ -30,7 +30,7 @@ def test_a_drone_with_its_rotors_cut_falls_ditches_and_floats(integrator):
     _, t, v = impacts[0]
     t_ref, speed_ref = falling_impact(20.0)  # 2.159 s, 16.38 m/s
     assert t == pytest.approx(t_ref, abs=2 * world.timestep)  # detected within a step or two
-    assert np.linalg.norm(v) == pytest.approx(speed_ref, rel=5e-3)
+    assert np.linalg.norm(v) == pytest.approx(speed_ref, rel=1e-3)  # measured: 1e-4 (implicitfast), 2.4e-4 (rk4)
     assert world.new_impacts() == []  # reported once
     # commanded to hover afterwards: the rotors stay off
     world.command("uav", rotor_speeds=[900.0] * 4)
@@ -61,8 +61,8 @@ def test_a_ditched_drone_is_reported_and_the_run_goes_on(tmp_path):
     assert s["vehicle_status"] == {"uav": "crashed", "usv": "ok"}
     crash = s["metrics"]["crashes"]["uav"]
     t_ref, speed_ref = falling_impact(10.0)
-    assert crash["time"] == pytest.approx(t_ref, abs=0.005)
-    assert crash["speed"] == pytest.approx(speed_ref, rel=5e-3)
+    assert crash["time"] == pytest.approx(t_ref, abs=0.004)  # two 2 ms steps
+    assert crash["speed"] == pytest.approx(speed_ref, rel=1e-3)  # measured: 1e-4 (implicitfast), 2.4e-4 (rk4)
     assert any("uav hit the water" in e["text"] for e in s["events"])
     assert [c["passed"] for c in s["checks"]] == [False, True]
     ts = result.timeseries

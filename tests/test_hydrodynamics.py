@@ -69,7 +69,7 @@ def test_compiled_polynomial_equals_direct_terms():
     named = {"X_u|u|": -1.62, "Y_v|v|": -1310, "N_uv": 10.57, "Y_ur": 6.15, "Y_u|u|dr": 9.64,
              "M_u|u|ds": -6.15, "Y_|v|r": -0.845, "X_uuu": -5.87, "Z_rp": 0.3}
     C_frd = hd.coefficient_matrix(named)
-    C = hd.frd_to_flu_coefficients(C_frd) + hd.inertial_coefficients(MA)
+    C = hd.frd_to_flu_coefficients(C_frd) + hd.kirchhoff_coefficients(MA) + hd.frame_coefficients(MA)
     rng = np.random.default_rng(3)
     nu = rng.normal(size=(20, 6))
     fins = rng.uniform(-0.2, 0.2, size=(20, 2))

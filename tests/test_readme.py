@@ -6,11 +6,17 @@ from pathlib import Path
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_readme_api_example_runs():
+def run_block(marker: str) -> dict:
+    """Execute the README's python block that contains ``marker``; returns its variables."""
     block = next(b for b in re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
-                 if "World(" in b)
+                 if marker in b)
     scope: dict = {}
     exec(compile(block, "README.md", "exec"), scope)
+    return scope
+
+
+def test_readme_api_example_runs():
+    scope = run_block("World(")
     world = scope["world"]
     assert abs(world.time - 10.0) < 1e-9
     assert scope["s"].depth > 25  # the AUV is still down there
@@ -33,10 +39,7 @@ def test_readme_first_command_runs_the_default_scenario():
 
 
 def test_readme_runtime_example_runs():
-    block = next(b for b in re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
-                 if "Runner(plan)" in b)
-    scope: dict = {}
-    exec(compile(block, "README.md", "exec"), scope)
+    scope = run_block("Runner(plan)")
     runner = scope["runner"]
     assert runner.done and abs(runner.time - 5.0) < 1e-9 and runner.seed == 7
     assert abs(scope["result"].timeseries["t"][-1] - 5.0) < 1e-9

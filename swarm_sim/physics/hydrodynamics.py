@@ -176,11 +176,6 @@ def frame_coefficients(MA: np.ndarray) -> np.ndarray:
     return _bilinear_coefficients(lambda nu: frame_term(MA[None], nu[None, :3], nu[None, 3:])[0])
 
 
-def inertial_coefficients(MA: np.ndarray) -> np.ndarray:
-    """The Kirchhoff term and the frame term of one M_A together (6, K)."""
-    return kirchhoff_coefficients(MA) + frame_coefficients(MA)
-
-
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise cross product of (N, 3) arrays (np.cross costs ~10x more for small N)."""
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))

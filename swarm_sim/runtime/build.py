@@ -157,14 +157,10 @@ def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
                                 f"{v.sonar.site!r} to mount a sonar on; it has {', '.join(sites)}")
     if v.occupancy is not None:
         try:
-            _grid(v.occupancy)
+            OccupancyGrid.from_config(v.occupancy)
         except ValueError as exc:
             raise ScenarioError(source, f"{where}.occupancy", str(exc)) from None
     return VehiclePlan(vid, adapter, cls, params, every, sonar_every)
-
-
-def _grid(o) -> OccupancyGrid:
-    return OccupancyGrid.from_config(o)
 
 
 def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = ".") -> Plan:
@@ -252,7 +248,7 @@ def instantiate(p: Plan, seed: int):
         dt = vp.control_every * world.timestep
         controller = vp.controller(vid, vp.params, dt) if vp.controller else None
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
-        grid = _grid(v.occupancy) if v.occupancy else None
+        grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
                             v.occupancy.query_radius if v.occupancy else None, hubs.get(vid))

@@ -78,18 +78,19 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     created = out is not None and not out.exists()
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+    runner = runner or Runner(p)
+    seed = p.seed if runner.world is None else runner.seed
     series, stats = TimeSeries(), CommandStatistics()
     observers = [series, Encounters(), stats]
     sc = p.scenario
     if record and sc.recording.enabled and out is not None:
-        observers.append(Recording(out / sc.recording.path, f"{sc.name}-seed{p.seed}",
+        observers.append(Recording(out / sc.recording.path, f"{sc.name}-seed{seed}",
                                    sc.recording.chunk_seconds))
-    runner = runner or Runner(p)
     own = list(runner.observers)
     runner.observers = own + observers
     try:
         try:
-            runner.reset(p.seed if runner.world is None else runner.seed)
+            runner.reset(seed)
         except ScenarioError:
             if created and not any(out.iterdir()):
                 out.rmdir()
@@ -101,7 +102,7 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     summary = build_summary(runner, ts, stats.summary(), status, message, wall)
     result = RunResult(summary["status"], summary, ts, tb, out, runner)
     if out is not None:
-        write_outputs(out, result, getattr(p, "resolved", None))
+        write_outputs(out, result, p.resolved)
     return result
 
 
