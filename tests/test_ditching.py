@@ -30,7 +30,7 @@ def test_a_drone_with_its_rotors_cut_falls_ditches_and_floats(integrator):
     _, t, v = impacts[0]
     t_ref, speed_ref = falling_impact(20.0)  # 2.159 s, 16.38 m/s
     assert t == pytest.approx(t_ref, abs=2 * world.timestep)  # detected within a step or two
-    assert np.linalg.norm(v) == pytest.approx(speed_ref, rel=1e-3)  # measured: 1e-4 (implicitfast), 2.4e-4 (rk4)
+    assert np.linalg.norm(v) == pytest.approx(speed_ref, rel=1e-3)  # measured: 1e-4, 2.4e-4 (rk4)
     assert world.new_impacts() == []  # reported once
     # commanded to hover afterwards: the rotors stay off
     world.command("uav", rotor_speeds=[900.0] * 4)
