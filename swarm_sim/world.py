@@ -77,9 +77,9 @@ class World:
 
     def __init__(self, vehicles: list[VehicleSpec], environment: Environment | None = None,
                  physics: PhysicsOptions | None = None, seabed: Seabed | None = None,
-                 scenery=(), disturbance_fn=None):
-        """scenery: objects with ``add_to(mjcf_root)`` (obstacles); disturbance_fn(t) ->
-        (body wrench (N, 6), world force (N, 3)) for the vehicles in order, evaluated every step."""
+                 scenery=(), disturbances=None):
+        """scenery: objects with ``add_to(mjcf_root)`` (obstacles); disturbances: a
+        :class:`swarm_sim.disturbances.Disturbances` for the vehicles in order (every step)."""
         if not vehicles:
             raise ValueError("a world needs at least one vehicle")
         ids = [v.id for v in vehicles]
@@ -89,7 +89,7 @@ class World:
         self.environment = environment or Environment()
         self.physics_options = physics or PhysicsOptions()
         self.specs = list(vehicles)
-        self.disturbance_fn = disturbance_fn
+        self.disturbance_fn = disturbances if disturbances else None
         self.mjcf_root, vehicle_roots = self._compose(seabed, scenery)
         self.vehicle_roots = dict(zip((v.id for v in self.specs), vehicle_roots))
         self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),

@@ -5,7 +5,6 @@ Every field is evaluated for all vehicles at once: ``velocity(positions (N, 3), 
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,17 +49,23 @@ class Current:
 
 @dataclass
 class Wind:
-    """Wind (m/s, world ENU): a uniform mean plus an optional gust field ``gust(positions, t)``."""
+    """Wind (m/s, world ENU), uniform in space: the mean ``velocity`` plus a sinusoidal gust
+    ``gust_amplitude sin(2 pi t / gust_period)`` (m/s, s)."""
 
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    gust: Callable[[np.ndarray, float], np.ndarray] | None = None
+    gust_amplitude: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gust_period: float = 10.0
+
+    def __post_init__(self):
+        if not self.gust_period > 0:
+            raise ValueError("wind.gust_period: expected a positive period (s)")
 
     def velocity_at(self, positions: np.ndarray, t: float = 0.0) -> np.ndarray:
-        """(N, 3) m/s, or (1, 3) for a uniform wind, which broadcasts."""
+        """(1, 3) m/s, which broadcasts over vehicles."""
         base = np.asarray(self.velocity, float)[None, :]
-        if self.gust is None:
+        if not any(self.gust_amplitude):
             return base
-        return base + np.asarray(self.gust(positions, t), float)
+        return base + np.asarray(self.gust_amplitude, float) * np.sin(2 * np.pi * t / self.gust_period)
 
 
 @dataclass

@@ -197,18 +197,12 @@ def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = 
 
 
 def _environment(env) -> Environment:
-    wind_gust = None
-    if any(env.wind.gust_amplitude):
-        amp, period = np.asarray(env.wind.gust_amplitude), env.wind.gust_period
-
-        def wind_gust(pos, t, amp=amp, period=period):
-            return np.broadcast_to(amp * np.sin(2 * np.pi * t / period), pos.shape)
-
     return Environment(
         water_density=env.water_density, air_density=env.air_density, gravity=env.gravity,
         current=Current(velocity=env.current.velocity, depths=env.current.depths,
                         velocities=env.current.velocities),
-        wind=Wind(velocity=env.wind.velocity, gust=wind_gust))
+        wind=Wind(velocity=env.wind.velocity, gust_amplitude=env.wind.gust_amplitude,
+                  gust_period=env.wind.gust_period))
 
 
 def _world(p: Plan) -> World:
@@ -224,7 +218,7 @@ def _world(p: Plan) -> World:
     try:
         return World(specs, _environment(sc.environment),
                      PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
-                     scenery=p.obstacles, disturbance_fn=disturbances if disturbances else None)
+                     scenery=p.obstacles, disturbances=disturbances)
     except (KeyError, ValueError) as exc:  # model-level checks: the message names the key path
         raise _keyed_error(p.source, exc) from None
 
