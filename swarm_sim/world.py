@@ -26,6 +26,8 @@ import trimesh
 from dm_control import mjcf
 
 from swarm_sim import frames, models, passive
+from swarm_sim.native import step as native_step
+from swarm_sim.native.block import NativeBlock
 from swarm_sim.physics.environment import Environment
 from swarm_sim.physics.hydrostatics import HydrostaticTable
 from swarm_sim.scenario.schema import PhysicsConfig  # the one source of the defaults
@@ -37,6 +39,7 @@ INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                "rk4": mujoco.mjtIntegrator.mjINT_RK4}
+_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
                         mujoco.mjtWarning.mjWARN_BADQVEL)
 
@@ -77,9 +80,11 @@ class World:
 
     def __init__(self, vehicles: list[VehicleSpec], environment: Environment | None = None,
                  physics: PhysicsOptions | None = None, seabed: Seabed | None = None,
-                 scenery=(), disturbances=None):
+                 scenery=(), disturbances=None, native: bool = True):
         """scenery: objects with ``add_to(mjcf_root)`` (obstacles); disturbances: a
-        :class:`swarm_sim.disturbances.Disturbances` for the vehicles in order (every step)."""
+        :class:`swarm_sim.disturbances.Disturbances` for the vehicles in order (every step).
+        native: the compiled passive step (default); False runs the numpy reference
+        (:meth:`passive`), the oracle the native step is tested against (slow)."""
         if not vehicles:
             raise ValueError("a world needs at least one vehicle")
         ids = [v.id for v in vehicles]
@@ -111,7 +116,11 @@ class World:
         self.disturbance_body = np.zeros((len(self._vlist), 6))  # N, N m (body FLU)
         self.disturbance_world = np.zeros((len(self._vlist), 3))  # N (world ENU)
         self._setup_vehicles(vehicle_roots)
-        passive.register(self.model, self)
+        self.native = NativeBlock(self) if native else None
+        if self.native is None:
+            passive.register(self.model, self)
+        else:
+            self.native.attach()
         self._place_vehicles(vehicle_roots)
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
 
@@ -124,6 +133,7 @@ class World:
         root.option.gravity = [0.0, 0.0, -env.gravity]
         root.option.density = 0.0  # MuJoCo's fluid model stays off: our code applies the fluids
         root.option.viscosity = 0.0
+        root.size.nuserdata = native_step.USERDATA_SLOTS  # where the native step finds the world
         root.visual.headlight.ambient = [0.4, 0.4, 0.4]
         root.visual.map.zfar = 5000.0
         root.asset.add("texture", name="sky", type="skybox", builtin="gradient",
@@ -237,19 +247,72 @@ class World:
         if self.marine is not None:
             mujoco.mj_factorM(self.model, d)
 
+    def _callback(self):
+        return passive.installed() if self.native is None else native_step.installed()
+
     def forward(self) -> None:
         """mj_forward with our physics (consistent accelerations and sensors)."""
-        with passive.installed():
+        if self.native is not None:
+            self.native.attach()
+            self.native.prepare(self.data.time, self.data.time)
+        with self._callback():
             mujoco.mj_forward(self.model, self.data)
 
     def step(self, n: int = 1) -> None:
-        """Advance n physics steps; raises :class:`SimulationDiverged` on NaN or a bad state."""
+        """Advance n physics steps (one ``mj_step(m, d, nstep=n)`` call with the native step);
+        raises :class:`SimulationDiverged` naming the vehicle and the last good time."""
         m, d = self.model, self.data
-        with passive.installed():
+        if self.native is None:
+            with passive.installed():
+                for _ in range(n):
+                    t = d.time
+                    mujoco.mj_step(m, d)
+                    self._check(t)
+            return
+        native = self.native
+        native.attach()
+        native.prepare(d.time, d.time + n * m.opt.timestep)
+        saved = self._save()
+        with native_step.installed():
+            mujoco.mj_step(m, d, n)
+        if native.status():
+            raise RuntimeError("native step: a random disturbance fell outside its prepared window")
+        if self._diverged():
+            self._replay(saved, n)
+
+    # -- divergence ---------------------------------------------------------------------------
+    def _save(self):
+        """What a replay needs: the integration state and the ditching state."""
+        state = np.empty(mujoco.mj_stateSize(self.model, _STATE))
+        mujoco.mj_getState(self.model, self.data, state, _STATE)
+        q = self.quadrotors
+        group = (q.crashed.copy(), q.impact_time.copy(), q.impact_velocity.copy()) if q else None
+        return state, group
+
+    def _diverged(self) -> bool:
+        d = self.data
+        counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        return (any(c > k for c, k in zip(counts, self._warnings))
+                or not np.isfinite(d.qacc).all() or not np.isfinite(d.qpos).all())
+
+    def _replay(self, saved, n: int) -> None:
+        """A block of steps went bad: step it again one by one from its start to name the step
+        and the vehicle (deterministic, so the same step fails)."""
+        m, d = self.model, self.data
+        state, group = saved
+        self._warnings[:] = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        mujoco.mj_setState(m, d, state, _STATE)
+        if group is not None:
+            q = self.quadrotors
+            q.crashed[:], q.impact_time[:], q.impact_velocity[:] = group
+        self.native.attach()
+        with native_step.installed():
             for _ in range(n):
                 t = d.time
                 mujoco.mj_step(m, d)
                 self._check(t)
+        raise SimulationDiverged(None, float(d.time), "non-finite state after a block of steps "
+                                 "that did not diverge when stepped again")
 
     def _check(self, t_before: float) -> None:
         d = self.data
@@ -343,4 +406,7 @@ class World:
         return {v.id: float(e[v.dof_adr:v.dof_adr + 6].sum()) for v in self._vlist}
 
     def close(self) -> None:
-        passive.unregister(self.model)
+        if self.native is None:
+            passive.unregister(self.model)
+        else:
+            self.native.detach()

@@ -97,30 +97,31 @@ class QuadrotorGroup:
         self.mass = np.array([v.mass for v in vehicles])
         self.inertia = np.stack([v.model.body_inertia[v.body_id] for v in vehicles])
         self.dt = float(vehicles[0].model.opt.timestep)
-        self.crashed = np.zeros(len(vehicles), bool)
+        self.crashed = np.zeros(len(vehicles), np.uint8)  # 1 once ditched (written natively too)
         self.impact_time = np.full(len(vehicles), np.nan)  # s
         self.impact_velocity = np.zeros((len(vehicles), 3))  # m/s, world
         self._reported = np.zeros(len(vehicles), bool)
 
     def wrench(self, d, t, pos, R, v_world, omega_body) -> np.ndarray:
         """Body-frame wrench (n, 6) about each body origin (N, N m)."""
-        new = (pos[:, 2] < 0.0) & ~self.crashed
+        new = (pos[:, 2] < 0.0) & (self.crashed == 0)
         if new.any():
-            self.crashed |= new
+            self.crashed[new] = 1
             self.impact_time[new] = t
             self.impact_velocity[new] = v_world[new]
         omega = d.act[self.rotor_act]
-        if self.crashed.any():
-            d.ctrl[self.rotor_ctrl[self.crashed]] = 0.0  # rotors off, whatever is commanded
-            omega = np.where(self.crashed[:, None], 0.0, omega)
+        crashed = self.crashed.astype(bool)
+        if crashed.any():
+            d.ctrl[self.rotor_ctrl[crashed]] = 0.0  # rotors off, whatever is commanded
+            omega = np.where(crashed[:, None], 0.0, omega)
         wind = self.env.wind.velocity_at(pos, t)
         v_rel = np.einsum("nji,nj->ni", R, v_world - wind)
         w = aerodynamics.rotor_wrench(self.B, omega)
         w += aerodynamics.airframe_drag(v_rel, omega_body, omega.sum(1), self.rotor_axis,
                                         self.c_rotor, self.drag_area, self.angular_drag,
                                         self.env.air_density)
-        if self.crashed.any():
-            w += self._wreck(pos, R, v_world, omega_body) * self.crashed[:, None]
+        if crashed.any():
+            w += self._wreck(pos, R, v_world, omega_body) * crashed[:, None]
         return w
 
     def _wreck(self, pos, R, v_world, omega_body) -> np.ndarray:
@@ -140,6 +141,6 @@ class QuadrotorGroup:
 
     def new_impacts(self) -> list[tuple[int, float, np.ndarray]]:
         """(vehicle index in the group, time s, world velocity m/s) of impacts not yet reported."""
-        fresh = np.nonzero(self.crashed & ~self._reported)[0]
+        fresh = np.nonzero((self.crashed != 0) & ~self._reported)[0]
         self._reported[fresh] = True
         return [(int(i), float(self.impact_time[i]), self.impact_velocity[i].copy()) for i in fresh]

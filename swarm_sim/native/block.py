@@ -1,0 +1,189 @@
+"""One world's parameter block for the compiled passive step (:mod:`swarm_sim.native.step`).
+
+The block is an int64 array: counts, then the address of every array the step reads or writes,
+in the order of :data:`swarm_sim.native.step.ARRAYS`. The arrays are the world's own (MuJoCo's
+data, the vehicle groups' coefficients) or copies made here in the dtype the step expects; the
+block keeps a reference to each, so none is freed while the world lives.
+
+Random disturbances are drawn in Python (:class:`swarm_sim.disturbances.Disturbances`, the same
+draws as ever) into a window of intervals that :meth:`NativeBlock.prepare` keeps ahead of the
+physics before each block of steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarm_sim.native import kernels as K
+from swarm_sim.native import step as S
+from swarm_sim.physics import hydrodynamics as hd
+from swarm_sim.physics import hydrostatics as hs
+from swarm_sim.vehicles.marine import _TRIL
+
+_DRAW_WINDOW = 64  # intervals of random draws prepared at a time (grown when a block needs more)
+
+
+def _f(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _i(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
+class NativeBlock:
+    def __init__(self, world):
+        m, d = world.model, world.data
+        self.world = world
+        self.header = np.zeros(S.HEADER + len(S.ARRAYS), np.int64)
+        self.arrays: dict[str, np.ndarray] = {}
+        env, vlist = world.environment, world._vlist
+        n = len(vlist)
+        h = self.header
+        h[S.H_DATA], h[S.H_FACTOR] = d._address, S._factor_m_address()
+        h[S.H_NBODY], h[S.H_NV], h[S.H_NA], h[S.H_NU], h[S.H_NM] = m.nbody, m.nv, m.na, m.nu, d.M.size
+        h[S.H_N] = n
+        for name in ("xpos", "xmat", "qvel", "act", "ctrl", "M"):
+            self._set(name, getattr(d, name), copy=False)
+        self._set("qfrc", d.qfrc_passive, copy=False)
+        self._set("body", _i(world._body_ids))
+        self._set("dof", _i([v.dof_adr for v in vlist]))
+        self._set("wrench", np.zeros((n, 6)))
+        self._set("world_force", np.zeros((n, 3)))
+        self._set("disturbance_body", world.disturbance_body, copy=False)
+        self._set("disturbance_world", world.disturbance_world, copy=False)
+        wind_amp = np.asarray(env.wind.gust_amplitude, float)
+        self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
+                                 env.wind.gust_period, m.opt.timestep]))
+        self._set("status", np.zeros(1, np.int64))
+        self._set("wind_velocity", _f(env.wind.velocity))
+        self._set("gust_amplitude", _f(wind_amp))
+        self._marine(world.marine, env.current)
+        self._quadrotors(world.quadrotors)
+        self._disturbances(world.disturbance_fn, n)
+        missing = [a for a in S.ARRAYS if a not in self.arrays]
+        if missing:  # a family absent from this world: empty arrays keep every address valid
+            for name in missing:
+                self._set(name, np.zeros(1))
+
+    def _set(self, name: str, array: np.ndarray, copy: bool = True) -> None:
+        if not copy and not array.flags.c_contiguous:
+            raise RuntimeError(f"native step: array {name!r} must be contiguous")
+        if array.dtype not in (np.float64, np.int64, np.uint8):
+            raise RuntimeError(f"native step: array {name!r} has dtype {array.dtype}")
+        self.arrays[name] = array
+        self.header[getattr(S.S, name)] = array.ctypes.data
+
+    def _marine(self, g, current) -> None:
+        if g is None:
+            return
+        h = self.header
+        h[S.H_NMAR], h[S.H_NPROP] = len(g.vehicles), g.prop_act.size
+        self._set("m_index", _i(g.index))
+        self._set("m_body", _i([v.body_id for v in g.vehicles]))
+        self._set("m_dof", _i([v.dof_adr for v in g.vehicles]))
+        self._set("m_C", _f(g.C))
+        self._set("triples", _i(hd._TRIPLES))
+        self._set("m_MA", _f(g.MA))
+        self._set("m_volume_scale", _f(g.volume_scale))
+        self._set("m_wet_volume", _f(g.wet_volume))
+        self._set("m_fin_act", _i(g.fin_act))
+        self._set("m_M_addr", _i(g.M_addr))
+        self._set("tril", _i(_TRIL))
+        for name, value in (("p_vehicle", g.prop_vehicle), ("p_act", g.prop_act)):
+            self._set(name, _i(value if value.size else [0]))
+        for name, value in (("p_pos", g.prop_pos), ("p_unit", g.prop_unit),
+                            ("p_torque_unit", g.prop_torque_unit), ("p_kpos", g.prop_kpos),
+                            ("p_kneg", g.prop_kneg), ("p_kq", g.prop_kq)):
+            self._set(name, _f(value if value.size else [0.0]))
+        tables = g.tables
+        H, nz, nr, npch = tables.shape
+        h[S.H_NZ], h[S.H_NR], h[S.H_NP], h[S.H_NROWS] = nz, nr, npch, tables.flat.shape[0]
+        self._set("t_flat", _f(tables.flat))
+        self._set("t_shape", _i([nz, nr, npch]))
+        base0, h0, inv_dh = g._lookup_constants
+        self._set("m_base0", _i(base0))
+        self._set("m_h0", _f(h0))
+        self._set("m_inv_dh", _f(inv_dh))
+        self._set("roll_grid", _f(hs.ROLL_GRID))
+        self._set("pitch_grid", _f(hs.PITCH_GRID))
+        self._set("current_uniform", _f(current.velocity))
+        if current.depths is not None:
+            h[S.H_NDEPTH] = len(current.depths)
+            self._set("current_depths", _f(current.depths))
+            self._set("current_velocities", _f(current.velocities))
+
+    def _quadrotors(self, g) -> None:
+        if g is None:
+            return
+        self.header[S.H_NQUAD] = len(g.vehicles)
+        self._set("q_index", _i(g.index))
+        self._set("q_body", _i([v.body_id for v in g.vehicles]))
+        self._set("q_dof", _i([v.dof_adr for v in g.vehicles]))
+        for name in ("rotor_act", "rotor_ctrl"):
+            self._set(f"q_{name}", _i(getattr(g, name)))
+        for name in ("B", "rotor_axis", "c_rotor", "drag_area", "angular_drag", "wreck_volume",
+                     "wreck_height", "water_damping", "mass", "inertia"):
+            self._set(f"q_{name}", _f(getattr(g, name)))
+        self._set("q_water_angular", _f(g.water_angular))
+        # the group's own state arrays: the step writes impacts where Python reads them
+        self._set("q_crashed", g.crashed, copy=False)
+        self._set("q_impact_time", g.impact_time, copy=False)
+        self._set("q_impact_velocity", g.impact_velocity, copy=False)
+
+    def _disturbances(self, dist, n: int) -> None:
+        self.disturbances = dist
+        if not dist:
+            return
+        items = dist.items
+        self.header[S.H_NDIST] = len(items)
+        kinds = {"constant": K.CONSTANT, "sinusoidal": K.SINUSOIDAL, "random": K.RANDOM}
+        self._set("d_kind", _i([kinds[c.type] for _, c, _, _ in items]))
+        self._set("d_frame", _i([K.WORLD if c.frame == "world" else K.BODY for _, c, _, _ in items]))
+        self._set("d_start", _f([c.start for _, c, _, _ in items]))
+        self._set("d_end", _f([np.inf if c.end is None else c.end for _, c, _, _ in items]))
+        self._set("d_period", _f([c.period for _, c, _, _ in items]))
+        self._set("d_phase", _f([np.deg2rad(c.phase_deg) for _, c, _, _ in items]))
+        self._set("d_interval", _f([c.interval for _, c, _, _ in items]))
+        self._set("d_amplitude", _f([amp for _, _, _, amp in items]))
+        self._set("d_mask", _f([mask[:, 0] for _, _, mask, _ in items]))
+        self._set("d_draw_base", np.full(len(items), -1 << 40, np.int64))
+        self._allocate_draws(_DRAW_WINDOW, n)
+
+    def _allocate_draws(self, window: int, n: int) -> None:
+        self.header[S.H_NDRAW] = window
+        self._set("d_draws", np.zeros((len(self.disturbances.items), window, n, 6)))
+        self.arrays["d_draw_base"][:] = -1 << 40  # nothing prepared
+
+    def prepare(self, t0: float, t1: float) -> None:
+        """Make the random draws of every interval in [t0, t1] (s) available to the step."""
+        dist = self.disturbances
+        if not dist:
+            return
+        base, draws = self.arrays["d_draw_base"], self.arrays["d_draws"]
+        for k, c, _, _ in dist.items:
+            if c.type != "random" or t1 < c.start or (c.end is not None and t0 > c.end):
+                continue
+            lo = int((max(t0, c.start) - c.start) // c.interval)
+            hi = int((t1 - c.start) // c.interval)
+            window = draws.shape[1]
+            if base[k] <= lo and hi < base[k] + window:
+                continue
+            if hi - lo + 1 > window:
+                self._allocate_draws(max(hi - lo + 1, 2 * window), draws.shape[2])
+                base, draws = self.arrays["d_draw_base"], self.arrays["d_draws"]
+                return self.prepare(t0, t1)
+            base[k] = lo
+            for j in range(window):
+                draws[k, j] = dist._random(k, c, lo + j)
+
+    def attach(self) -> None:
+        """(Re)write the marker and the block's address into ``d.userdata``."""
+        ud = self.world.data.userdata.view(np.int64)
+        ud[0], ud[1] = S.MAGIC, self.header.ctypes.data
+
+    def detach(self) -> None:
+        self.world.data.userdata[:] = 0.0
+
+    def status(self) -> int:
+        return int(self.arrays["status"][0])

@@ -1,0 +1,298 @@
+"""The per-step physics in compiled code (numba, cached on disk): what MuJoCo's passive callback
+evaluates for every vehicle, every physics step and every RK4 stage.
+
+Each kernel takes plain arrays and mirrors, term by term, the numpy reference it replaces (kept
+as the test oracle, ``tests/test_native.py``):
+
+* :func:`marine_wrench`: :meth:`swarm_sim.vehicles.marine.MarineGroup.wrench`: relative velocity
+  to the current, the coefficient polynomial (Fossen 2021 eq. 6.1 with Prestero's monomials,
+  Kirchhoff and frame terms folded in), buoyancy from the hull table (trilinear), propellers
+  T = k n|n| and Q = k_Q n|n|, and the added mass T^T M_A T into the sparse mass matrix ``d.M``;
+* :func:`quadrotor_wrench`: :meth:`swarm_sim.vehicles.quadrotor.QuadrotorGroup.wrench`: rotor
+  wrench B omega^2, rotor and airframe drag in the relative wind, ditching and the wreck's
+  buoyancy and water drag;
+* :func:`disturbance_wrench`: :class:`swarm_sim.disturbances.Disturbances` (constant, sinusoidal,
+  piecewise-constant random draws prepared by Python before each block of steps).
+
+Units: SI throughout; wrenches are (N, N m) in body FLU about the body origin, except the
+world-frame disturbance force.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Disturbance kinds and frames (codes shared with swarm_sim.native.step)
+CONSTANT, SINUSOIDAL, RANDOM = 0, 1, 2
+BODY, WORLD = 0, 1
+
+
+@njit(cache=True)
+def _interp_index(x, grid):
+    """np.interp(x, grid, arange(len(grid))): the fractional index of x in an increasing grid."""
+    n = grid.shape[0]
+    if x <= grid[0]:
+        return 0.0
+    if x >= grid[n - 1]:
+        return float(n - 1)
+    j = np.searchsorted(grid, x, side="right") - 1
+    return (1.0 / (grid[j + 1] - grid[j])) * (x - grid[j]) + j
+
+
+@njit(cache=True)
+def hydrostatic_lookup(flat, shape, base0, h0, inv_dh, roll_grid, pitch_grid, h, roll, pitch, out):
+    """Trilinear (V, S) of one hull table at (h m, roll, pitch rad) into out (4,):
+    :meth:`swarm_sim.physics.hydrostatics.StackedTables.lookup_prepared` for one vehicle."""
+    nz, nr, npch = shape[0], shape[1], shape[2]
+    F0 = min(max((h - h0) * inv_dh, 0.0), nz - 1.0)
+    F1 = min(max(_interp_index(roll, roll_grid), 0.0), nr - 1.0)
+    F2 = min(max(_interp_index(pitch, pitch_grid), 0.0), npch - 1.0)
+    i0, i1, i2 = min(int(F0), nz - 2), min(int(F1), nr - 2), min(int(F2), npch - 2)
+    W0, W1, W2 = F0 - i0, F1 - i1, F2 - i2
+    base = base0 + i0 * nr * npch + i1 * npch + i2
+    out[:] = 0.0
+    for a in range(2):
+        wa = W0 if a else 1.0 - W0
+        for b in range(2):
+            wb = W1 if b else 1.0 - W1
+            for c in range(2):
+                w = wa * wb * (W2 if c else 1.0 - W2)
+                row = base + a * nr * npch + b * npch + c
+                for col in range(4):
+                    out[col] += w * flat[row, col]
+
+
+@njit(cache=True)
+def _current_at(depth, uniform, depths, velocities, out):
+    """Current (m/s, world) at a depth (m): uniform, or interpolated in a depth table."""
+    if depths.shape[0] == 0:
+        out[:] = uniform
+    else:
+        for k in range(3):
+            out[k] = np.interp(depth, depths, velocities[:, k])
+
+
+@njit(cache=True)
+def _polynomial(C, triples, nu, fins, out):
+    """out (6,) = C (6, K) phi(nu, fins) with phi_k = z[t0] z[t1] z[t2] (Prestero 2001, eq. 4.49)."""
+    z = np.empty(15)
+    z[0] = 1.0
+    for k in range(6):
+        z[1 + k] = nu[k]
+        z[7 + k] = abs(nu[k])
+    z[13], z[14] = fins[0], fins[1]
+    out[:] = 0.0
+    for k in range(triples.shape[1]):
+        phi = z[triples[0, k]] * z[triples[1, k]] * z[triples[2, k]]
+        for i in range(6):
+            out[i] += C[i, k] * phi
+
+
+@njit(cache=True)
+def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
+                  C, triples, MA, volume_scale, wet_volume, fin_act, M_addr, tril,
+                  prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
+                  prop_kpos, prop_kneg, prop_kq,
+                  flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid,
+                  rho, g, current_uniform, current_depths, current_velocities):
+    """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
+    (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards)."""
+    n = body.shape[0]
+    R = np.empty((3, 3))
+    nu = np.empty(6)
+    cur = np.empty(3)
+    fins = np.empty(2)
+    vs = np.empty(4)
+    tau = np.empty(6)
+    props = np.zeros((n, 6))
+    for p in range(prop_vehicle.shape[0]):
+        i = prop_vehicle[p]
+        b = body[i]
+        s = xpos[b, 2]
+        for k in range(3):
+            s += xmat[b, 6 + k] * prop_pos[p, k]
+        if s >= 0.0:  # the propeller is out of the water
+            continue
+        rev = act[prop_act[p]]
+        nn = rev * abs(rev)
+        thrust = (prop_kpos[p] if rev >= 0 else prop_kneg[p]) * nn
+        torque = prop_kq[p] * nn
+        for k in range(6):
+            props[i, k] += thrust * prop_unit[p, k] + torque * prop_torque_unit[p, k]
+    for i in range(n):
+        b, a = body[i], dof[i]
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = xmat[b, 3 * r + c]
+        _current_at(-xpos[b, 2], current_uniform, current_depths, current_velocities, cur)
+        for c in range(3):
+            nu[c] = (R[0, c] * (qvel[a] - cur[0]) + R[1, c] * (qvel[a + 1] - cur[1])
+                     + R[2, c] * (qvel[a + 2] - cur[2]))
+            nu[3 + c] = qvel[a + 3 + c]
+        up0, up1, up2 = R[2, 0], R[2, 1], R[2, 2]  # world up-axis in body coordinates
+        roll = math.atan2(up1, up2)
+        pitch = math.asin(min(max(-up0, -1.0), 1.0))
+        hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid, pitch_grid,
+                           xpos[b, 2], roll, pitch, vs)
+        V = vs[0] * volume_scale[i]
+        Sx, Sy, Sz = vs[1] * volume_scale[i], vs[2] * volume_scale[i], vs[3] * volume_scale[i]
+        wet = min(max(V / wet_volume[i], 0.0), 1.0)
+        for k in range(2):
+            fins[k] = act[fin_act[i, k]] if fin_act[i, k] >= 0 else 0.0
+        _polynomial(C[i], triples, nu, fins, tau)
+        rg = rho * g
+        w = wrench[world_index[i]]
+        w[0] += wet * tau[0] + rg * V * up0 + props[i, 0]
+        w[1] += wet * tau[1] + rg * V * up1 + props[i, 1]
+        w[2] += wet * tau[2] + rg * V * up2 + props[i, 2]
+        w[3] += wet * tau[3] + rg * (Sy * up2 - Sz * up1) + props[i, 3]
+        w[4] += wet * tau[4] + rg * (Sz * up0 - Sx * up2) + props[i, 4]
+        w[5] += wet * tau[5] + rg * (Sx * up1 - Sy * up0) + props[i, 5]
+        _add_mass(M, M_addr[i], tril, MA[i], wet, R)
+
+
+@njit(cache=True)
+def _add_mass(M, addr, tril, MA, wet, R):
+    """M[addr] += lower triangle of T^T (wet M_A) T, T = blockdiag(R^T, I): the free joint's
+    velocity is [v_world; omega_body] (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`)."""
+    G = np.empty((6, 6))
+    for r in range(6):
+        for c in range(6):
+            acc = 0.0
+            if r < 3 and c < 3:
+                for k in range(3):
+                    for m in range(3):
+                        acc += R[r, k] * MA[k, m] * R[c, m]
+            elif r < 3:
+                for k in range(3):
+                    acc += R[r, k] * MA[k, c]
+            elif c < 3:
+                for m in range(3):
+                    acc += MA[r, m] * R[c, m]
+            else:
+                acc = MA[r, c]
+            G[r, c] = wet * acc
+    for k in range(tril.shape[0]):
+        M[addr[k]] += G[tril[k, 0], tril[k, 1]]
+
+
+@njit(cache=True)
+def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, body, dof,
+                     B, rotor_act, rotor_ctrl, rotor_axis, c_rotor, drag_area, angular_drag,
+                     wreck_volume, wreck_height, water_damping, water_angular, mass, inertia,
+                     crashed, impact_time, impact_velocity,
+                     air_density, rho, g, wind_velocity, gust_amplitude, gust_period):
+    """Adds each quadrotor's body wrench to ``wrench[world_index[j]]``; a vehicle whose origin
+    reaches z < 0 is marked crashed (impact time and velocity kept) and its rotors forced off."""
+    gust = math.sin(2 * np.pi * t / gust_period)
+    wind = np.empty(3)
+    for k in range(3):
+        wind[k] = wind_velocity[k] + gust_amplitude[k] * gust
+    R = np.empty((3, 3))
+    v = np.empty(3)
+    vb = np.empty(3)
+    om = np.empty(4)
+    for j in range(body.shape[0]):
+        b, a = body[j], dof[j]
+        if xpos[b, 2] < 0.0 and not crashed[j]:
+            crashed[j] = True
+            impact_time[j] = t
+            for k in range(3):
+                impact_velocity[j, k] = qvel[a + k]
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = xmat[b, 3 * r + c]
+        total = 0.0
+        for k in range(4):
+            if crashed[j]:
+                ctrl[rotor_ctrl[j, k]] = 0.0
+                om[k] = 0.0
+            else:
+                om[k] = act[rotor_act[j, k]]
+            total += om[k]
+        for c in range(3):
+            v[c] = (R[0, c] * (qvel[a] - wind[0]) + R[1, c] * (qvel[a + 1] - wind[1])
+                    + R[2, c] * (qvel[a + 2] - wind[2]))
+        along = v[0] * rotor_axis[j, 0] + v[1] * rotor_axis[j, 1] + v[2] * rotor_axis[j, 2]
+        w = wrench[world_index[j]]
+        for i in range(6):
+            acc = 0.0
+            for k in range(4):
+                acc += B[j, i, k] * (om[k] * om[k])
+            w[i] += acc
+        for c in range(3):
+            w[c] += (-(c_rotor[j] * total) * (v[c] - along * rotor_axis[j, c])
+                     - 0.5 * air_density * drag_area[j, c] * abs(v[c]) * v[c])
+            w[3 + c] += -angular_drag[j, c] * qvel[a + 3 + c]
+        if crashed[j]:
+            _wreck(w, j, xpos[b, 2], R, qvel[a:a + 6], dt, wreck_volume, wreck_height,
+                   water_damping, water_angular, drag_area, mass, inertia, rho, g, vb)
+
+
+@njit(cache=True)
+def _wreck(w, j, z, R, vel, dt, wreck_volume, wreck_height, water_damping, water_angular,
+           drag_area, mass, inertia, rho, g, vb):
+    """Buoyancy rho g V f, water drag and damping of a ditched vehicle (each capped at
+    m |v| / dt so an explicit step cannot reverse the motion)."""
+    h = wreck_height[j]
+    f = min(max((0.5 * h - z) / h, 0.0), 1.0)  # submerged fraction of the slab
+    for c in range(3):
+        vb[c] = R[0, c] * vel[0] + R[1, c] * vel[1] + R[2, c] * vel[2]
+    for c in range(3):
+        drag = -(0.5 * rho * drag_area[j, c] * abs(vb[c]) + water_damping[j]) * vb[c]
+        cap = mass[j] * abs(vb[c]) / dt
+        drag = math.copysign(min(abs(drag), cap), drag) if drag != 0.0 else 0.0
+        w[c] += rho * g * wreck_volume[j] * f * R[2, c] + f * drag
+        om = vel[3 + c]
+        tq = -water_angular[j] * om
+        cap = inertia[j, c] * abs(om) / dt
+        tq = math.copysign(min(abs(tq), cap), tq) if tq != 0.0 else 0.0
+        w[3 + c] += f * tq
+
+
+@njit(cache=True)
+def disturbance_wrench(t, wrench, world_force, kind, frame, start, end, period, phase,
+                       interval, amplitude, mask, draw_base, draws, status):
+    """Adds the disturbances active at t to the body wrench (N, 6) and world force (N, 3):
+    amplitude, amplitude sin(2 pi t / period + phase), or amplitude times the draw of the
+    current interval. A draw outside the prepared window sets status[0] = 1 (a bug)."""
+    n = wrench.shape[0]
+    for k in range(kind.shape[0]):
+        if t < start[k] or t > end[k]:
+            continue
+        if kind[k] == CONSTANT:
+            scale = 1.0
+        elif kind[k] == SINUSOIDAL:
+            scale = math.sin(2 * np.pi * t / period[k] + phase[k])
+        else:
+            idx = int((t - start[k]) // interval[k]) - draw_base[k]
+            if idx < 0 or idx >= draws.shape[1]:
+                status[0] = 1
+                continue
+        for i in range(n):
+            if mask[k, i] == 0.0:
+                continue
+            for c in range(6):
+                if kind[k] == RANDOM:
+                    val = amplitude[k, c] * draws[k, idx, i, c]
+                else:
+                    val = amplitude[k, c] * scale
+                if frame[k] == WORLD and c < 3:
+                    world_force[i, c] += val
+                else:
+                    wrench[i, c] += val
+
+
+@njit(cache=True)
+def apply_wrench(wrench, world_force, xmat, body, dof, qfrc):
+    """qfrc_passive += [R f_body + f_world; tau_body] per vehicle (free joint: world-frame force,
+    body-frame torque)."""
+    for i in range(body.shape[0]):
+        b, a = body[i], dof[i]
+        for r in range(3):
+            qfrc[a + r] += (xmat[b, 3 * r] * wrench[i, 0] + xmat[b, 3 * r + 1] * wrench[i, 1]
+                            + xmat[b, 3 * r + 2] * wrench[i, 2] + world_force[i, r])
+            qfrc[a + 3 + r] += wrench[i, 3 + r]
