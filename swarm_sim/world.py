@@ -272,12 +272,12 @@ class World:
         native = self.native
         native.attach()
         native.prepare(d.time, d.time + n * m.opt.timestep)
-        saved = self._save()
+        saved, t0 = self._save(), d.time
         with native_step.installed():
             mujoco.mj_step(m, d, n)
         if native.status():
             raise RuntimeError("native step: a random disturbance fell outside its prepared window")
-        if self._diverged():
+        if self._diverged(t0, n):
             self._replay(saved, n)
 
     # -- divergence ---------------------------------------------------------------------------
@@ -289,10 +289,10 @@ class World:
         group = (q.crashed.copy(), q.impact_time.copy(), q.impact_velocity.copy()) if q else None
         return state, group
 
-    def _diverged(self) -> bool:
+    def _diverged(self, t_before: float, n: int) -> bool:
         d = self.data
         counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
-        return (any(c > k for c, k in zip(counts, self._warnings))
+        return (self._reset_by_mujoco(t_before, n) or any(c > k for c, k in zip(counts, self._warnings))
                 or not np.isfinite(d.qacc).all() or not np.isfinite(d.qpos).all())
 
     def _replay(self, saved, n: int) -> None:
@@ -314,11 +314,18 @@ class World:
         raise SimulationDiverged(None, float(d.time), "non-finite state after a block of steps "
                                  "that did not diverge when stepped again")
 
+    def _reset_by_mujoco(self, t_before: float, n: int) -> bool:
+        """MuJoCo resets the data when an acceleration goes bad (and zeroes its warning counters
+        before counting that warning): then the clock did not advance by n steps."""
+        return self.data.time < t_before + (n - 0.5) * self.model.opt.timestep
+
     def _check(self, t_before: float) -> None:
         d = self.data
         counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
-        if any(c > k for c, k in zip(counts, self._warnings)):
-            w = next(w for w, c, k in zip(_DIVERGENCE_WARNINGS, counts, self._warnings) if c > k)
+        reset = self._reset_by_mujoco(t_before, 1)
+        if reset or any(c > k for c, k in zip(counts, self._warnings)):
+            w = next((w for w, c, k in zip(_DIVERGENCE_WARNINGS, counts, self._warnings)
+                      if c > k or (reset and c > 0)), _DIVERGENCE_WARNINGS[0])
             dof = int(d.warning[w].lastinfo)
             self._warnings[:] = counts
             raise SimulationDiverged(self._vehicle_of_dof(dof), t_before,

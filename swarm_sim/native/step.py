@@ -24,7 +24,6 @@ import os
 from collections import namedtuple
 
 import mujoco
-import numpy as np
 from llvmlite import ir
 from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
@@ -32,7 +31,6 @@ from numba.extending import intrinsic
 from swarm_sim.native import kernels as K
 from swarm_sim.native.layout import layout
 from swarm_sim.physics import hydrodynamics as hd
-from swarm_sim.physics import hydrostatics as hs
 
 MAGIC = 0x53574152_4D53494D  # "SWARMSIM": marks a model's userdata as ours
 USERDATA_SLOTS = 2  # <size nuserdata>: [marker, address of the parameter block]
