@@ -75,6 +75,24 @@ class Seabed:
     depth: float = 100.0
 
 
+def _transmit_through(vroot, joint) -> None:
+    """Give the vehicle's force-free actuators the free joint as transmission.
+
+    The vehicles' actuators are first-order filters (``act`` is the lagged propeller speed or
+    fin angle; the forces are ours), with zero gain and bias, so their transmission carries no
+    force. A site transmission still costs O(nu nv) per step in MuJoCo's position stage (the
+    actuator moment is a site Jacobian: 100 vehicles with 3 such actuators took 308 us per bare
+    step against 107 us with joint transmissions); a joint transmission costs a fixed gear.
+    """
+    for actuator in vroot.find_all("actuator"):
+        gain, bias = actuator.gainprm, actuator.biasprm
+        if actuator.site is None or (gain is not None and np.any(gain)) \
+                or (bias is not None and np.any(bias)):
+            continue
+        actuator.site = None
+        actuator.joint = joint
+
+
 class World:
     """A compiled MuJoCo world of vehicles, stepping with swarm-sim's physics."""
 
@@ -100,6 +118,7 @@ class World:
         self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
                                                     self.mjcf_root.get_assets())
         self.data = mujoco.MjData(self.model)
+        self._check_force_free_actuators()
         self.vehicles: dict[str, object] = {}
         for index, (spec, root) in enumerate(zip(self.specs, vehicle_roots)):
             texts = models.texts(root)
@@ -156,9 +175,23 @@ class World:
             models.root_body(vroot)
             vroot.model = spec.id
             frame = root.worldbody.attach(vroot)
-            frame.add("freejoint")
+            _transmit_through(vroot, frame.add("freejoint"))
             vehicle_roots.append(vroot)
         return root, vehicle_roots
+
+    def _check_force_free_actuators(self) -> None:
+        """Actuators moved onto a free joint (:func:`_transmit_through`) must carry no force:
+        a gain or bias from a default class would otherwise push the vehicle's origin."""
+        m = self.model
+        joint = m.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT
+        on_free = joint & (m.jnt_type[np.where(joint, m.actuator_trnid[:, 0], 0)]
+                           == mujoco.mjtJoint.mjJNT_FREE)
+        forced = on_free & (np.abs(m.actuator_gainprm).sum(1) + np.abs(m.actuator_biasprm).sum(1) > 0)
+        if forced.any():
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, int(np.argmax(forced)))
+            raise ValueError(f"actuator {name!r}: a site actuator without gain/bias in its own "
+                             "element inherits a non-zero gain or bias from a default class; set "
+                             "gainprm and biasprm on the element")
 
     def _site_pose_fn(self, vehicle):
         d = self.data
