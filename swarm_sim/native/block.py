@@ -56,6 +56,8 @@ class NativeBlock:
         self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
                                  env.wind.gust_period, m.opt.timestep]))
         self._set("status", np.zeros(1, np.int64))
+        h[S.H_NSCRATCH] = 128 + 6 * n
+        self._set("scratch", np.zeros(h[S.H_NSCRATCH]))
         self._set("wind_velocity", _f(env.wind.velocity))
         self._set("gust_amplitude", _f(wind_amp))
         self._marine(world.marine, env.current)
@@ -82,8 +84,11 @@ class NativeBlock:
         self._set("m_index", _i(g.index))
         self._set("m_body", _i([v.body_id for v in g.vehicles]))
         self._set("m_dof", _i([v.dof_adr for v in g.vehicles]))
-        self._set("m_C", _f(g.C))
-        self._set("triples", _i(hd._TRIPLES))
+        start, row, factors, value = K.sparse_coefficients(g.C, hd._TRIPLES)
+        h[S.H_NTERMS] = value.size
+        self._set("c_start", start)
+        for name, a in (("c_row", row), ("c_factors", factors), ("c_value", value)):
+            self._set(name, a if a.size else np.zeros(3, a.dtype))
         self._set("m_MA", _f(g.MA))
         self._set("m_volume_scale", _f(g.volume_scale))
         self._set("m_wet_volume", _f(g.wet_volume))
@@ -98,7 +103,7 @@ class NativeBlock:
             self._set(name, _f(value if value.size else [0.0]))
         tables = g.tables
         H, nz, nr, npch = tables.shape
-        h[S.H_NZ], h[S.H_NR], h[S.H_NP], h[S.H_NROWS] = nz, nr, npch, tables.flat.shape[0]
+        h[S.H_NR], h[S.H_NP], h[S.H_NROWS] = nr, npch, tables.flat.shape[0]
         self._set("t_flat", _f(tables.flat))
         self._set("t_shape", _i([nz, nr, npch]))
         base0, h0, inv_dh = g._lookup_constants

@@ -75,39 +75,53 @@ def _current_at(depth, uniform, depths, velocities, out):
             out[k] = np.interp(depth, depths, velocities[:, k])
 
 
+def sparse_coefficients(C: np.ndarray, triples: np.ndarray):
+    """The non-zero terms of C (N, 6, K) as flat arrays (start (N+1,), row, z factors (3, T),
+    value), in C's order of monomials so the sums run as in the dense product."""
+    start, rows, factors, values = [0], [], [], []
+    for Ci in C:
+        for k in range(C.shape[2]):
+            for i in range(6):
+                if Ci[i, k] != 0.0:
+                    rows.append(i)
+                    factors.append(triples[:, k])
+                    values.append(Ci[i, k])
+        start.append(len(values))
+    factors = np.array(factors, np.int64).reshape(-1, 3).T
+    return (np.array(start, np.int64), np.array(rows, np.int64), np.ascontiguousarray(factors),
+            np.array(values, np.float64))
+
+
 @njit(cache=True)
-def _polynomial(C, triples, nu, fins, out):
-    """out (6,) = C (6, K) phi(nu, fins) with phi_k = z[t0] z[t1] z[t2] (Prestero 2001, eq. 4.49)."""
-    z = np.empty(15)
+def _polynomial(start, stop, rows, factors, values, nu, fins, z, out):
+    """out (6,) = C phi(nu, fins), phi_k = z[f0] z[f1] z[f2] with z = [1, nu, |nu|, fins]
+    (Prestero 2001, eq. 4.49), over the non-zero terms start..stop of one vehicle."""
     z[0] = 1.0
     for k in range(6):
         z[1 + k] = nu[k]
         z[7 + k] = abs(nu[k])
     z[13], z[14] = fins[0], fins[1]
     out[:] = 0.0
-    for k in range(triples.shape[1]):
-        phi = z[triples[0, k]] * z[triples[1, k]] * z[triples[2, k]]
-        for i in range(6):
-            out[i] += C[i, k] * phi
+    for j in range(start, stop):
+        out[rows[j]] += values[j] * (z[factors[0, j]] * z[factors[1, j]] * z[factors[2, j]])
 
 
 @njit(cache=True)
 def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
-                  C, triples, MA, volume_scale, wet_volume, fin_act, M_addr, tril,
+                  c_start, c_row, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr, tril,
                   prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
                   prop_kpos, prop_kneg, prop_kq,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid,
-                  rho, g, current_uniform, current_depths, current_velocities):
+                  rho, g, current_uniform, current_depths, current_velocities, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
-    (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards)."""
+    (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
+    scratch: at least 128 + 6 N floats."""
     n = body.shape[0]
-    R = np.empty((3, 3))
-    nu = np.empty(6)
-    cur = np.empty(3)
-    fins = np.empty(2)
-    vs = np.empty(4)
-    tau = np.empty(6)
-    props = np.zeros((n, 6))
+    R = scratch[0:9].reshape((3, 3))
+    nu, cur, fins, vs, tau = scratch[9:15], scratch[15:18], scratch[18:20], scratch[20:24], scratch[24:30]
+    z, G = scratch[30:45], scratch[45:81].reshape((6, 6))
+    props = scratch[128:128 + 6 * n].reshape((n, 6))
+    props[:] = 0.0
     for p in range(prop_vehicle.shape[0]):
         i = prop_vehicle[p]
         b = body[i]
@@ -142,7 +156,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         wet = min(max(V / wet_volume[i], 0.0), 1.0)
         for k in range(2):
             fins[k] = act[fin_act[i, k]] if fin_act[i, k] >= 0 else 0.0
-        _polynomial(C[i], triples, nu, fins, tau)
+        _polynomial(c_start[i], c_start[i + 1], c_row, c_factors, c_value, nu, fins, z, tau)
         rg = rho * g
         w = wrench[world_index[i]]
         w[0] += wet * tau[0] + rg * V * up0 + props[i, 0]
@@ -151,32 +165,27 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         w[3] += wet * tau[3] + rg * (Sy * up2 - Sz * up1) + props[i, 3]
         w[4] += wet * tau[4] + rg * (Sz * up0 - Sx * up2) + props[i, 4]
         w[5] += wet * tau[5] + rg * (Sx * up1 - Sy * up0) + props[i, 5]
-        _add_mass(M, M_addr[i], tril, MA[i], wet, R)
+        _add_mass(M, M_addr[i], tril, MA[i], wet, R, G)
 
 
 @njit(cache=True)
-def _add_mass(M, addr, tril, MA, wet, R):
-    """M[addr] += lower triangle of T^T (wet M_A) T, T = blockdiag(R^T, I): the free joint's
-    velocity is [v_world; omega_body] (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`)."""
-    G = np.empty((6, 6))
+def _add_mass(M, addr, tril, MA, wet, R, TA):
+    """M[addr] += lower triangle of T (wet M_A) T^T, T = blockdiag(R, I): the free joint's
+    velocity is [v_world; omega_body] (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`).
+    TA (6, 6) is scratch for T M_A."""
     for r in range(6):
         for c in range(6):
-            acc = 0.0
-            if r < 3 and c < 3:
-                for k in range(3):
-                    for m in range(3):
-                        acc += R[r, k] * MA[k, m] * R[c, m]
-            elif r < 3:
-                for k in range(3):
-                    acc += R[r, k] * MA[k, c]
-            elif c < 3:
-                for m in range(3):
-                    acc += MA[r, m] * R[c, m]
+            if r < 3:
+                TA[r, c] = R[r, 0] * MA[0, c] + R[r, 1] * MA[1, c] + R[r, 2] * MA[2, c]
             else:
-                acc = MA[r, c]
-            G[r, c] = wet * acc
+                TA[r, c] = MA[r, c]
     for k in range(tril.shape[0]):
-        M[addr[k]] += G[tril[k, 0], tril[k, 1]]
+        r, c = tril[k, 0], tril[k, 1]
+        if c < 3:
+            g = TA[r, 0] * R[c, 0] + TA[r, 1] * R[c, 1] + TA[r, 2] * R[c, 2]
+        else:
+            g = TA[r, c]
+        M[addr[k]] += wet * g
 
 
 @njit(cache=True)
@@ -184,17 +193,15 @@ def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, bo
                      B, rotor_act, rotor_ctrl, rotor_axis, c_rotor, drag_area, angular_drag,
                      wreck_volume, wreck_height, water_damping, water_angular, mass, inertia,
                      crashed, impact_time, impact_velocity,
-                     air_density, rho, g, wind_velocity, gust_amplitude, gust_period):
+                     air_density, rho, g, wind_velocity, gust_amplitude, gust_period, scratch):
     """Adds each quadrotor's body wrench to ``wrench[world_index[j]]``; a vehicle whose origin
-    reaches z < 0 is marked crashed (impact time and velocity kept) and its rotors forced off."""
+    reaches z < 0 is marked crashed (impact time and velocity kept) and its rotors forced off.
+    scratch: at least 32 floats."""
     gust = math.sin(2 * np.pi * t / gust_period)
-    wind = np.empty(3)
+    wind, v, vb, om = scratch[0:3], scratch[3:6], scratch[6:9], scratch[9:13]
+    R = scratch[16:25].reshape((3, 3))
     for k in range(3):
         wind[k] = wind_velocity[k] + gust_amplitude[k] * gust
-    R = np.empty((3, 3))
-    v = np.empty(3)
-    vb = np.empty(3)
-    om = np.empty(4)
     for j in range(body.shape[0]):
         b, a = body[j], dof[j]
         if xpos[b, 2] < 0.0 and not crashed[j]:

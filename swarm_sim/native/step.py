@@ -30,21 +30,20 @@ from numba.extending import intrinsic
 
 from swarm_sim.native import kernels as K
 from swarm_sim.native.layout import layout
-from swarm_sim.physics import hydrodynamics as hd
 
 MAGIC = 0x53574152_4D53494D  # "SWARMSIM": marks a model's userdata as ours
 USERDATA_SLOTS = 2  # <size nuserdata>: [marker, address of the parameter block]
 
 # header of the parameter block: counts, then one address per array (ARRAYS, in order)
 (H_DATA, H_FACTOR, H_NBODY, H_NV, H_NA, H_NU, H_NM, H_N, H_NMAR, H_NPROP, H_NQUAD, H_NDIST,
- H_NDRAW, H_NDEPTH, H_NZ, H_NR, H_NP, H_NROWS, HEADER) = range(19)
+ H_NDRAW, H_NDEPTH, H_NR, H_NP, H_NROWS, H_NTERMS, H_NSCRATCH, HEADER) = range(20)
 ARRAYS = (
     # MuJoCo's data
     "xpos", "xmat", "qvel", "act", "ctrl", "M", "qfrc",
     # every vehicle
     "body", "dof", "wrench", "world_force", "disturbance_body", "disturbance_world",
     # marine
-    "m_index", "m_body", "m_dof", "m_C", "triples", "m_MA", "m_volume_scale", "m_wet_volume",
+    "m_index", "m_body", "m_dof", "c_start", "c_row", "c_factors", "c_value", "m_MA", "m_volume_scale", "m_wet_volume",
     "m_fin_act", "m_M_addr", "tril", "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
     "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
@@ -56,8 +55,9 @@ ARRAYS = (
     # disturbances
     "d_kind", "d_frame", "d_start", "d_end", "d_period", "d_phase", "d_interval", "d_amplitude",
     "d_mask", "d_draw_base", "d_draws",
-    # scalars (water density, gravity, air density, gust period, timestep) and the status word
-    "scalars", "status",
+    # scalars (water density, gravity, air density, gust period, timestep), the status word and
+    # scratch space (no allocation in the step)
+    "scalars", "status", "scratch",
 )
 S = namedtuple("Slots", ARRAYS)(*range(HEADER, HEADER + len(ARRAYS)))  # header index of each
 
@@ -121,6 +121,7 @@ def run(block_address, m, d, t):
     qfrc = carray(_f64(h[S.qfrc]), nv)
     scalars = carray(_f64(h[S.scalars]), 5)
     status = carray(_i64(h[S.status]), 1)
+    scratch = carray(_f64(h[S.scratch]), h[H_NSCRATCH])
     body = carray(_i64(h[S.body]), n)
     dof = carray(_i64(h[S.dof]), n)
     wrench = carray(_f64(h[S.wrench]), (n, 6))
@@ -153,15 +154,15 @@ def run(block_address, m, d, t):
             carray(_f64(h[S.q_impact_time]), nq),
             carray(_f64(h[S.q_impact_velocity]), (nq, 3)),
             scalars[2], scalars[0], scalars[1], carray(_f64(h[S.wind_velocity]), 3),
-            carray(_f64(h[S.gust_amplitude]), 3), scalars[3])
+            carray(_f64(h[S.gust_amplitude]), 3), scalars[3], scratch)
     if nm:
         nr, npch = h[H_NR], h[H_NP]
         K.marine_wrench(
             t, xpos, xmat, qvel, act, carray(_f64(h[S.M]), h[H_NM]), wrench,
             carray(_i64(h[S.m_index]), nm), carray(_i64(h[S.m_body]), nm),
             carray(_i64(h[S.m_dof]), nm),
-            carray(_f64(h[S.m_C]), (nm, 6, len(hd.BASIS))),
-            carray(_i64(h[S.triples]), (3, len(hd.BASIS))),
+            carray(_i64(h[S.c_start]), nm + 1), carray(_i64(h[S.c_row]), h[H_NTERMS]),
+            carray(_i64(h[S.c_factors]), (3, h[H_NTERMS])), carray(_f64(h[S.c_value]), h[H_NTERMS]),
             carray(_f64(h[S.m_MA]), (nm, 6, 6)), carray(_f64(h[S.m_volume_scale]), nm),
             carray(_f64(h[S.m_wet_volume]), nm), carray(_i64(h[S.m_fin_act]), (nm, 2)),
             carray(_i64(h[S.m_M_addr]), (nm, 21)), carray(_i64(h[S.tril]), (21, 2)),
@@ -175,7 +176,7 @@ def run(block_address, m, d, t):
             carray(_f64(h[S.pitch_grid]), npch), scalars[0], scalars[1],
             carray(_f64(h[S.current_uniform]), 3),
             carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
-            carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)))
+            carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)), scratch)
     K.apply_wrench(wrench, world_force, xmat, body, dof, qfrc)
     if nm:
         _call_mj(h[H_FACTOR], m, d)
