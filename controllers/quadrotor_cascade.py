@@ -14,6 +14,7 @@ data are parameters (the plant's may differ).
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -56,71 +57,76 @@ class QuadrotorCascadePID(Controller):
         return p
 
     def reset(self) -> None:
-        self.i_pos = np.zeros(3)
-        self.yaw_hold = None
         p = self.p
+        self.i_pos = [0.0, 0.0, 0.0]
+        self.yaw_hold = None
+        self.kp = (p["kp_xy"], p["kp_xy"], p["kp_z"])
+        self.kd = (p["kd_xy"], p["kd_xy"], p["kd_z"])
+        self.ki = (p["ki_xy"], p["ki_xy"], p["ki_z"])
+        self.a_max = p["gravity"] * math.tan(math.radians(p["max_tilt_deg"]))
         xy = np.asarray(p["rotor_xy"], float)
         positions = np.column_stack([xy, np.zeros(len(xy))])
         axes = np.tile([0.0, 0.0, 1.0], (len(xy), 1))
         B = rotor_wrench_matrix(positions, axes, p["rotor_spin"], p["k_f"], p["k_m"])
         self.mixer = np.linalg.inv(B[2:6])  # rows T, tx, ty, tz per unit omega^2
 
+    # Scalar arithmetic on 3-vectors: at 250 Hz numpy's per-call cost on arrays of three would
+    # be most of the run's time.
     def step(self, t, obs: Observation, neighbours, target: Target | None) -> dict:
         p = self.p
-        m, g = p["mass"], p["gravity"]
-        J = np.asarray(p["inertia"], float)
+        m, g, dt = p["mass"], p["gravity"], self.dt
         if target is None:
             target = Target(position=obs.position.copy())
-        e_p = target.position - obs.position
-        e_v = np.clip(target.velocity - obs.velocity, -p["max_speed_error"], p["max_speed_error"])
-        near = np.abs(e_p) < p["i_zone"]  # conditional integration (anti-windup on large steps)
-        self.i_pos = np.clip(self.i_pos + np.where(near, e_p, 0.0) * self.dt, -p["i_limit"], p["i_limit"])
-        kp = np.array([p["kp_xy"], p["kp_xy"], p["kp_z"]])
-        kd = np.array([p["kd_xy"], p["kd_xy"], p["kd_z"]])
-        ki = np.array([p["ki_xy"], p["ki_xy"], p["ki_z"]])
-        a = target.acceleration + kp * e_p + kd * e_v + ki * self.i_pos
-        a_max = g * np.tan(np.deg2rad(p["max_tilt_deg"]))
-        horiz = np.linalg.norm(a[:2])
-        if horiz > a_max:
-            a[:2] *= a_max / horiz
-        F = m * (a + np.array([0.0, 0.0, g]))
-        F[2] = max(F[2], 0.2 * m * g)
+        pos, vel = obs.position.tolist(), obs.velocity.tolist()
+        tp, tv, ta = (target.position.tolist(), target.velocity.tolist(),
+                      target.acceleration.tolist())
+        lim, zone, i_lim = p["max_speed_error"], p["i_zone"], p["i_limit"]
+        e_p = [tp[k] - pos[k] for k in range(3)]
+        e_v = [min(max(tv[k] - vel[k], -lim), lim) for k in range(3)]
+        # conditional integration (anti-windup on large steps)
+        self.i_pos = [min(max(i + (e if abs(e) < zone else 0.0) * dt, -i_lim), i_lim)
+                      for i, e in zip(self.i_pos, e_p)]
+        a = [ta[k] + self.kp[k] * e_p[k] + self.kd[k] * e_v[k] + self.ki[k] * self.i_pos[k]
+             for k in range(3)]
+        horiz = math.sqrt(a[0] * a[0] + a[1] * a[1])
+        if horiz > self.a_max:
+            a[0], a[1] = a[0] * (self.a_max / horiz), a[1] * (self.a_max / horiz)
+        F = [m * a[0], m * a[1], max(m * (a[2] + g), 0.2 * m * g)]
         # desired yaw
         if self.yaw_hold is None:
             self.yaw_hold = obs.heading
         if target.heading is not None:
             yaw_d = target.heading
-        elif p["yaw_mode"] == "reference" and np.linalg.norm(target.velocity[:2]) > 0.5:
-            yaw_d = float(np.arctan2(target.velocity[1], target.velocity[0]))
+        elif p["yaw_mode"] == "reference" and math.sqrt(tv[0] * tv[0] + tv[1] * tv[1]) > 0.5:
+            yaw_d = math.atan2(tv[1], tv[0])
         else:
             yaw_d = self.yaw_hold
         # desired roll and pitch from the thrust direction in the yaw-aligned frame:
         # Rz(-yaw) z_b = [sin(th) cos(ph), -sin(ph), cos(th) cos(ph)]
-        c, s = np.cos(yaw_d), np.sin(yaw_d)
-        f = F / np.linalg.norm(F)
+        c, s = math.cos(yaw_d), math.sin(yaw_d)
+        norm = math.sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2])
+        f = [F[0] / norm, F[1] / norm, F[2] / norm]
         fx, fy = c * f[0] + s * f[1], -s * f[0] + c * f[1]
-        roll_d = float(np.arcsin(np.clip(-fy, -1, 1)))
-        pitch_d = float(np.arctan2(fx, f[2]))
-        roll, pitch, yaw = obs.rpy
-        cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
-        z_body = np.array([np.cos(yaw) * sp * cr + np.sin(yaw) * sr,
-                           np.sin(yaw) * sp * cr - np.cos(yaw) * sr, cp * cr])
-        thrust = float(F @ z_body)
-        att_err = np.array([roll_d - roll, pitch_d - pitch, wrap(yaw_d - yaw)])
-        rate_d = np.clip(np.asarray(p["k_att"]) * att_err, -np.asarray(p["max_rate"]),
-                         np.asarray(p["max_rate"]))
-        w = obs.omega_body
-        Jw = J * w
-        gyro = np.array([w[1] * Jw[2] - w[2] * Jw[1], w[2] * Jw[0] - w[0] * Jw[2],
-                         w[0] * Jw[1] - w[1] * Jw[0]])  # w x J w (np.cross is 10x slower here)
-        torque = J * (np.asarray(p["k_rate"]) * (rate_d - w)) + gyro
-        self.signals = {"pos_error": float(np.linalg.norm(e_p)), "thrust": thrust,
+        roll_d = math.asin(min(max(-fy, -1.0), 1.0))
+        pitch_d = math.atan2(fx, f[2])
+        roll, pitch, yaw = obs.rpy.tolist()
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        z_body = (math.cos(yaw) * sp * cr + math.sin(yaw) * sr,
+                  math.sin(yaw) * sp * cr - math.cos(yaw) * sr, cp * cr)
+        thrust = F[0] * z_body[0] + F[1] * z_body[1] + F[2] * z_body[2]
+        att_err = (roll_d - roll, pitch_d - pitch, wrap(yaw_d - yaw))
+        rate_d = [min(max(k * e, -r), r) for k, e, r in zip(p["k_att"], att_err, p["max_rate"])]
+        J, w = p["inertia"], obs.omega_body.tolist()
+        Jw = [J[k] * w[k] for k in range(3)]
+        gyro = (w[1] * Jw[2] - w[2] * Jw[1], w[2] * Jw[0] - w[0] * Jw[2],
+                w[0] * Jw[1] - w[1] * Jw[0])  # w x J w
+        torque = tuple(J[k] * (p["k_rate"][k] * (rate_d[k] - w[k])) + gyro[k] for k in range(3))
+        self.signals = {"pos_error": math.sqrt(sum(e * e for e in e_p)), "thrust": thrust,
                         "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
-                        "torque_x": float(torque[0]), "torque_y": float(torque[1]),
-                        "torque_z": float(torque[2])}
+                        "torque_x": torque[0], "torque_y": torque[1], "torque_z": torque[2]}
         if p["output"] == "rotor_speeds":
-            w2 = self.mixer @ np.concatenate([[max(thrust, 0.0)], torque])
-            speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2))
-            self.signals.update({f"rotor_{k}": float(x) for k, x in enumerate(speeds)})
-            return {"rotor_speeds": tuple(float(x) for x in speeds)}
-        return {"thrust": max(thrust, 0.0), "torque": tuple(float(x) for x in torque)}
+            w2 = self.mixer @ np.array([max(thrust, 0.0), *torque])
+            speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2)).tolist()
+            self.signals.update({f"rotor_{k}": x for k, x in enumerate(speeds)})
+            return {"rotor_speeds": tuple(speeds)}
+        return {"thrust": max(thrust, 0.0), "torque": torque}

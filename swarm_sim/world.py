@@ -18,6 +18,7 @@ Example::
 from __future__ import annotations
 
 import io
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -26,6 +27,7 @@ import trimesh
 from dm_control import mjcf
 
 from swarm_sim import frames, models, passive
+from swarm_sim.native import kinematics
 from swarm_sim.native import step as native_step
 from swarm_sim.native.block import NativeBlock
 from swarm_sim.physics.environment import Environment
@@ -132,6 +134,8 @@ class World:
         self._vlist = list(self.vehicles.values())
         self._body_ids = np.array([v.body_id for v in self._vlist], int)
         self._dof = np.array([np.arange(v.dof_adr, v.dof_adr + 6) for v in self._vlist], int)
+        self._qpos_adr = np.array([v.qpos_adr for v in self._vlist], np.int64)
+        self._dof_adr = np.array([v.dof_adr for v in self._vlist], np.int64)
         self.disturbance_body = np.zeros((len(self._vlist), 6))  # N, N m (body FLU)
         self.disturbance_world = np.zeros((len(self._vlist), 3))  # N (world ENU)
         self._setup_vehicles(vehicle_roots)
@@ -142,6 +146,7 @@ class World:
             self.native.attach()
         self._place_vehicles(vehicle_roots)
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
+        self._saved_state = np.empty(mujoco.mj_stateSize(self.model, _STATE))  # block start
 
     # -- composition --------------------------------------------------------------------------
     def _compose(self, seabed: Seabed | None, scenery=()):
@@ -280,16 +285,16 @@ class World:
         if self.marine is not None:
             mujoco.mj_factorM(self.model, d)
 
-    def _callback(self):
-        return passive.installed() if self.native is None else native_step.installed()
-
     def forward(self) -> None:
         """mj_forward with our physics (consistent accelerations and sensors)."""
-        if self.native is not None:
-            self.native.attach()
-            self.native.prepare(self.data.time, self.data.time)
-        with self._callback():
-            mujoco.mj_forward(self.model, self.data)
+        if self.native is None:
+            with passive.installed():
+                mujoco.mj_forward(self.model, self.data)
+            return
+        self.native.attach()
+        self.native.prepare(self.data.time, self.data.time)
+        native_step.install()
+        mujoco.mj_forward(self.model, self.data)
 
     def step(self, n: int = 1) -> None:
         """Advance n physics steps (one ``mj_step(m, d, nstep=n)`` call with the native step);
@@ -303,47 +308,41 @@ class World:
                     self._check(t)
             return
         native = self.native
-        native.attach()
-        native.prepare(d.time, d.time + n * m.opt.timestep)
-        saved, t0 = self._save(), d.time
-        with native_step.installed():
-            mujoco.mj_step(m, d, n)
-        if native.status():
+        if native.disturbances:
+            native.prepare(d.time, d.time + n * m.opt.timestep)
+        t0 = d.time
+        mujoco.mj_getState(m, d, self._saved_state, _STATE)
+        saved_group = self.quadrotors.save() if self.quadrotors is not None else None
+        native_step.install()
+        mujoco.mj_step(m, d, n)
+        if native.status[0]:
             raise RuntimeError("native step: a random disturbance fell outside its prepared window")
         if self._diverged(t0, n):
-            self._replay(saved, n)
+            self._replay(saved_group, n)
 
     # -- divergence ---------------------------------------------------------------------------
-    def _save(self):
-        """What a replay needs: the integration state and the ditching state."""
-        state = np.empty(mujoco.mj_stateSize(self.model, _STATE))
-        mujoco.mj_getState(self.model, self.data, state, _STATE)
-        q = self.quadrotors
-        group = (q.crashed.copy(), q.impact_time.copy(), q.impact_velocity.copy()) if q else None
-        return state, group
-
     def _diverged(self, t_before: float, n: int) -> bool:
+        """Whether a block of n steps went bad: MuJoCo reset the data (its checks of positions,
+        velocities and accelerations do that), counted a divergence warning, or left a
+        non-finite state."""
         d = self.data
-        counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
-        return (self._reset_by_mujoco(t_before, n) or any(c > k for c, k in zip(counts, self._warnings))
-                or not np.isfinite(d.qacc).all() or not np.isfinite(d.qpos).all())
+        return (self._reset_by_mujoco(t_before, n)
+                or any(d.warning[w].number > k for w, k in zip(_DIVERGENCE_WARNINGS, self._warnings))
+                or not math.isfinite(d.qpos[0]) or not math.isfinite(d.qacc[0]))
 
-    def _replay(self, saved, n: int) -> None:
+    def _replay(self, saved_group, n: int) -> None:
         """A block of steps went bad: step it again one by one from its start to name the step
         and the vehicle (deterministic, so the same step fails)."""
         m, d = self.model, self.data
-        state, group = saved
         self._warnings[:] = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
-        mujoco.mj_setState(m, d, state, _STATE)
-        if group is not None:
-            q = self.quadrotors
-            q.crashed[:], q.impact_time[:], q.impact_velocity[:] = group
+        mujoco.mj_setState(m, d, self._saved_state, _STATE)
+        if saved_group is not None:
+            self.quadrotors.restore(saved_group)
         self.native.attach()
-        with native_step.installed():
-            for _ in range(n):
-                t = d.time
-                mujoco.mj_step(m, d)
-                self._check(t)
+        for _ in range(n):
+            t = d.time
+            mujoco.mj_step(m, d)
+            self._check(t)
         raise SimulationDiverged(None, float(d.time), "non-finite state after a block of steps "
                                  "that did not diverge when stepped again")
 
@@ -398,7 +397,10 @@ class World:
         return self.vehicle(vehicle_id).state()
 
     def states(self) -> dict[str, VehicleState]:
-        return {vid: v.state() for vid, v in self.vehicles.items()}
+        """Every vehicle's state, computed in one compiled pass."""
+        out = kinematics.allocate(len(self._vlist))
+        kinematics.states(self.data.qpos, self.data.qvel, self._qpos_adr, self._dof_adr, out)
+        return {v.id: v.state_from(row) for v, row in zip(self._vlist, out)}
 
     def set_disturbance(self, vehicle_id: str, force_body=(0, 0, 0), torque_body=(0, 0, 0),
                         force_world=(0, 0, 0)) -> None:

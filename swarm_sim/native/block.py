@@ -190,5 +190,7 @@ class NativeBlock:
     def detach(self) -> None:
         self.world.data.userdata[:] = 0.0
 
-    def status(self) -> int:
-        return int(self.arrays["status"][0])
+    @property
+    def status(self) -> np.ndarray:
+        """[0]: 0, or 1 if a random draw was missing (a bug)."""
+        return self.arrays["status"]

@@ -213,16 +213,20 @@ def _factor_m_address() -> int:
 
 
 
+def install() -> None:
+    """Make the compiled callback MuJoCo's ``mjcb_passive`` (if another is set, it is replaced).
+
+    It stays installed: it leaves every model that is not a swarm-sim world alone, and models
+    compile with it installed (it is not Python). The numpy reference path installs its own
+    dispatcher only while it steps and restores this one after.
+    """
+    fn = callback().ctypes
+    if mujoco.get_mjcb_passive() is not fn:
+        mujoco.set_mjcb_passive(fn)
+
+
 @contextlib.contextmanager
 def installed():
-    """Install the compiled callback for the duration of a block (re-entrant)."""
-    fn = callback()
-    previous = mujoco.get_mjcb_passive()
-    if previous is fn.ctypes or previous == fn.address:
-        yield
-        return
-    mujoco.set_mjcb_passive(fn.ctypes)
-    try:
-        yield
-    finally:
-        mujoco.set_mjcb_passive(previous)
+    """:func:`install` for a block (kept installed after it)."""
+    install()
+    yield

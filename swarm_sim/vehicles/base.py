@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from swarm_sim import frames
+from swarm_sim.native import kinematics
 
 
 @dataclass
@@ -104,6 +105,8 @@ class Vehicle:
             raise RuntimeError(f"vehicle {spec.id!r}: attachment body or free joint missing")
         self.qpos_adr = int(model.jnt_qposadr[jid])
         self.dof_adr = int(model.jnt_dofadr[jid])
+        self._qpos_adr = np.array([self.qpos_adr], np.int64)
+        self._dof_adr = np.array([self.dof_adr], np.int64)
         self.mass = float(model.body_subtreemass[self.body_id])
         self.actuator_names: list[str] = []
         self.actuator_ids: list[int] = []
@@ -161,18 +164,22 @@ class Vehicle:
 
     # -- state ------------------------------------------------------------------------------
     def state(self) -> VehicleState:
+        out = kinematics.allocate(1)
         d = self.data
-        pos = d.qpos[self.qpos_adr:self.qpos_adr + 3].copy()
-        quat = d.qpos[self.qpos_adr + 3:self.qpos_adr + 7].copy()
-        R = frames.quat_to_rotmat(quat)
-        v_w = d.qvel[self.dof_adr:self.dof_adr + 3].copy()
-        w_b = d.qvel[self.dof_adr + 3:self.dof_adr + 6].copy()
+        kinematics.states(d.qpos, d.qvel, self._qpos_adr, self._dof_adr, out)
+        return self.state_from(out[0])
+
+    def state_from(self, row: np.ndarray) -> VehicleState:
+        """The state of one row of :func:`swarm_sim.native.kinematics.states` (views into it)."""
+        d, K = self.data, kinematics
         return VehicleState(
-            time=float(d.time), position=pos, quat=quat, rotation=R,
-            rpy=np.array(frames.rotmat_to_euler(R)), vel_world=v_w, vel_body=R.T @ v_w,
-            omega_body=w_b, omega_world=R @ w_b, depth=float(-pos[2]),
-            actuators={n: float(d.act[a]) for n, a in zip(self.actuator_names, self.act_adr)},
-            commands={n: float(d.ctrl[i]) for n, i in zip(self.actuator_names, self.actuator_ids)},
+            time=float(d.time), position=row[K.POS:K.POS + 3], quat=row[K.QUAT:K.QUAT + 4],
+            rotation=row[K.ROT:K.ROT + 9].reshape(3, 3), rpy=row[K.RPY:K.RPY + 3],
+            vel_world=row[K.V_WORLD:K.V_WORLD + 3], vel_body=row[K.V_BODY:K.V_BODY + 3],
+            omega_body=row[K.W_BODY:K.W_BODY + 3], omega_world=row[K.W_WORLD:K.W_WORLD + 3],
+            depth=float(-row[K.POS + 2]),
+            actuators=dict(zip(self.actuator_names, d.act[self.act_adr].tolist())),
+            commands=dict(zip(self.actuator_names, d.ctrl[self.actuator_ids_arr].tolist())),
         )
 
     def initial_height(self, world) -> float:

@@ -139,6 +139,13 @@ class QuadrotorGroup:
         force = (rho * g * self.wreck_volume * f)[:, None] * up_body + f[:, None] * drag
         return np.concatenate([force, f[:, None] * tau], axis=1)
 
+    def save(self):
+        """The ditching state (to replay a block of steps)."""
+        return self.crashed.copy(), self.impact_time.copy(), self.impact_velocity.copy()
+
+    def restore(self, saved) -> None:
+        self.crashed[:], self.impact_time[:], self.impact_velocity[:] = saved
+
     def new_impacts(self) -> list[tuple[int, float, np.ndarray]]:
         """(vehicle index in the group, time s, world velocity m/s) of impacts not yet reported."""
         fresh = np.nonzero((self.crashed != 0) & ~self._reported)[0]
