@@ -125,8 +125,8 @@ class QuadrotorCascadePID(Controller):
                         "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
                         "torque_x": torque[0], "torque_y": torque[1], "torque_z": torque[2]}
         if p["output"] == "rotor_speeds":
-            w2 = self.mixer @ np.array([max(thrust, 0.0), *torque])
-            speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2)).tolist()
+            w2 = (self.mixer @ np.array([max(thrust, 0.0), *torque])).tolist()
+            speeds = [math.sqrt(min(max(x, 0.0), p["omega_max"] ** 2)) for x in w2]
             self.signals.update({f"rotor_{k}": x for k, x in enumerate(speeds)})
             return {"rotor_speeds": tuple(speeds)}
         return {"thrust": max(thrust, 0.0), "torque": torque}

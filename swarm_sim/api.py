@@ -16,6 +16,8 @@ so a wrong type, an unknown name or a value out of range is an input error, not 
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from typing import Annotated, Any, ClassVar
 
@@ -202,5 +204,6 @@ def register(name: str):
 
 
 def wrap(a: float) -> float:
-    """Angle wrapped to (-pi, pi] (rad), as a float."""
-    return float(wrap_angle(a))
+    """Angle wrapped to (-pi, pi] (rad), as a float (:func:`swarm_sim.frames.wrap_angle` for one
+    angle, in Python's float arithmetic: its modulo has numpy's sign convention)."""
+    return math.pi - (math.pi - float(a)) % (2 * math.pi)

@@ -323,12 +323,11 @@ class World:
     # -- divergence ---------------------------------------------------------------------------
     def _diverged(self, t_before: float, n: int) -> bool:
         """Whether a block of n steps went bad: MuJoCo reset the data (its checks of positions,
-        velocities and accelerations do that), counted a divergence warning, or left a
+        velocities and accelerations warn and reset, so the clock fell behind) or left a
         non-finite state."""
         d = self.data
-        return (self._reset_by_mujoco(t_before, n)
-                or any(d.warning[w].number > k for w, k in zip(_DIVERGENCE_WARNINGS, self._warnings))
-                or not math.isfinite(d.qpos[0]) or not math.isfinite(d.qacc[0]))
+        return (self._reset_by_mujoco(t_before, n) or not math.isfinite(d.qpos[0])
+                or not math.isfinite(d.qacc[0]))
 
     def _replay(self, saved_group, n: int) -> None:
         """A block of steps went bad: step it again one by one from its start to name the step
@@ -421,7 +420,7 @@ class World:
     def new_impacts(self) -> list[tuple[str, float, np.ndarray]]:
         """(vehicle id, time s, world velocity m/s) of aerial vehicles that reached the water
         since the last call; such a vehicle has ditched (see :mod:`swarm_sim.vehicles.quadrotor`)."""
-        if self.quadrotors is None:
+        if self.quadrotors is None or not self.quadrotors.crashed.any():
             return []
         group = self.quadrotors
         return [(group.vehicles[i].id, t, v) for i, t, v in group.new_impacts()]

@@ -99,7 +99,7 @@ def flatten_command(command: dict) -> dict[str, float]:
     """{'thrust': 14.7, 'torque': (a, b, c)} -> {'thrust': 14.7, 'torque_0': a, ...}."""
     out = {}
     for k, v in command.items():
-        if np.ndim(v) == 0:
+        if isinstance(v, (float, int)) or np.ndim(v) == 0:
             out[k] = float(v)
         else:
             for i, x in enumerate(np.ravel(v)):
