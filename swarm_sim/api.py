@@ -17,14 +17,11 @@ so a wrong type, an unknown name or a value out of range is an input error, not 
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
 from typing import Annotated, Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, create_model
-
-from swarm_sim.frames import wrap_angle
 
 __all__ = ["CONTROLLERS", "Controller", "Message", "Number", "Observation", "ParameterError", "Target",
            "register", "wrap"]

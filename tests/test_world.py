@@ -156,14 +156,19 @@ def test_same_inputs_give_bit_identical_results():
     assert np.array_equal(run(), run())
 
 
-def test_callback_is_installed_only_while_stepping():
+def test_compiled_callback_stays_installed_and_the_python_one_only_while_stepping():
+    from swarm_sim.native import step as native_step
+
     world = World([VehicleSpec("usv", "usv", pos=(0, 0, None))])
     world.step(10)
-    assert mujoco.get_mjcb_passive() is None
-    # compiling another model must still work (it fails while a Python callback is installed)
+    assert mujoco.get_mjcb_passive() is native_step.callback().ctypes
+    # compiling another model works with it installed (it fails while a Python callback is)
     m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><freejoint/>"
                                        "<geom size='0.1'/></body></worldbody></mujoco>")
     assert m.nbody == 2
+    reference = World([VehicleSpec("usv", "usv", pos=(0, 0, None))], native=False)
+    reference.step(10)  # the numpy reference installs its dispatcher for the block only
+    assert mujoco.get_mjcb_passive() is native_step.callback().ctypes
 
 
 def test_two_worlds_step_independently():

@@ -80,13 +80,16 @@ class _Window:
         self.n += 1
         self.t0 = t if self.t0 is None else self.t0
         self.t1 = t
+        s, sq, mx, tv, last = self.sum, self.sum_sq, self.max_abs, self.tv, self.last
         for k, v in flat.items():
-            self.sum[k] = self.sum.get(k, 0.0) + v
-            self.sum_sq[k] = self.sum_sq.get(k, 0.0) + v * v
-            self.max_abs[k] = max(self.max_abs.get(k, 0.0), abs(v))
-            if k in self.last:
-                self.tv[k] = self.tv.get(k, 0.0) + abs(v - self.last[k])
-            self.last[k] = v
+            if k in last:
+                s[k] += v
+                sq[k] += v * v
+                mx[k] = max(mx[k], abs(v))
+                tv[k] += abs(v - last[k])
+            else:  # a channel's first value
+                s[k], sq[k], mx[k], tv[k] = 0.0 + v, 0.0 + v * v, max(0.0, abs(v)), 0.0
+            last[k] = v
 
     def summary(self) -> dict:
         T = (self.t1 - self.t0) if self.n > 1 else 0.0
@@ -101,6 +104,9 @@ def flatten_command(command: dict) -> dict[str, float]:
     for k, v in command.items():
         if isinstance(v, (float, int)) or np.ndim(v) == 0:
             out[k] = float(v)
+        elif isinstance(v, tuple):
+            for i, x in enumerate(v):
+                out[f"{k}_{i}"] = float(x)
         else:
             for i, x in enumerate(np.ravel(v)):
                 out[f"{k}_{i}"] = float(x)

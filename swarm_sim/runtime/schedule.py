@@ -36,10 +36,13 @@ class Schedule:
     def __init__(self, tasks: list[Task]):
         self.tasks = list(tasks)
         self.periods = sorted({t.every for t in self.tasks})
+        self._by_kind: dict[str, list[Task]] = {}
+        for t in self.tasks:
+            self._by_kind.setdefault(t.kind, []).append(t)
 
     def due(self, step: int, kind: str) -> list[Task]:
         """The tasks of this kind due at this step, in the order they were given."""
-        return [t for t in self.tasks if t.kind == kind and step % t.every == 0]
+        return [t for t in self._by_kind.get(kind, ()) if step % t.every == 0]
 
     def next_step(self, step: int, total: int) -> int:
         """The next step after ``step`` at which a task is due, at most ``total``."""

@@ -53,8 +53,8 @@ class VehicleState:
 
     position (m, world ENU, body origin); quat [w, x, y, z] and rotation (body FLU -> world);
     rpy (rad, zyx); vel_world (m/s); vel_body (m/s, FLU); omega_body (rad/s, FLU);
-    omega_world (rad/s); depth (m, positive below the surface); actuators: each actuator's
-    current (lagged) state in its unit, and commands: its current setpoint.
+    omega_world (rad/s); depth (m, positive below the surface); ``actuators``: each actuator's
+    current (lagged) state in its unit, and ``commands``: its current setpoint (dicts by name).
     """
 
     time: float
@@ -67,8 +67,17 @@ class VehicleState:
     omega_body: np.ndarray
     omega_world: np.ndarray
     depth: float
-    actuators: dict[str, float]
-    commands: dict[str, float]
+    actuator_names: list[str]
+    actuator_states: np.ndarray  # lagged actuator states, in the actuators' order
+    actuator_commands: np.ndarray  # their setpoints
+
+    @property
+    def actuators(self) -> dict[str, float]:
+        return dict(zip(self.actuator_names, self.actuator_states.tolist()))
+
+    @property
+    def commands(self) -> dict[str, float]:
+        return dict(zip(self.actuator_names, self.actuator_commands.tolist()))
 
     @property
     def speed(self) -> float:
@@ -177,10 +186,8 @@ class Vehicle:
             rotation=row[K.ROT:K.ROT + 9].reshape(3, 3), rpy=row[K.RPY:K.RPY + 3],
             vel_world=row[K.V_WORLD:K.V_WORLD + 3], vel_body=row[K.V_BODY:K.V_BODY + 3],
             omega_body=row[K.W_BODY:K.W_BODY + 3], omega_world=row[K.W_WORLD:K.W_WORLD + 3],
-            depth=float(-row[K.POS + 2]),
-            actuators=dict(zip(self.actuator_names, d.act[self.act_adr].tolist())),
-            commands=dict(zip(self.actuator_names, d.ctrl[self.actuator_ids_arr].tolist())),
-        )
+            depth=float(-row[K.POS + 2]), actuator_names=self.actuator_names,
+            actuator_states=d.act[self.act_adr], actuator_commands=d.ctrl[self.actuator_ids_arr])
 
     def initial_height(self, world) -> float:
         """Height of the body origin when ``pos`` gives ``z = None``; families override."""
