@@ -44,7 +44,8 @@ ARRAYS = (
     "body", "dof", "wrench", "world_force", "disturbance_body", "disturbance_world",
     # marine
     "m_index", "m_body", "m_dof", "c_start", "c_row", "c_factors", "c_value", "m_MA",
-    "m_volume_scale", "m_wet_volume", "m_fin_act", "m_M_addr", "tril", "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
+    "m_volume_scale", "m_wet_volume", "m_fin_act", "m_M_addr", "tril",
+    "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
     "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
     # quadrotors
