@@ -9,6 +9,12 @@ import numpy as np
 import trimesh
 from dm_control import mjcf
 
+# Height-field terrain sits in geom group 4: sonar rays against it are cast by
+# swarm_sim.sensors.hfield_ray (MuJoCo's own ray test costs O(n^2) in the samples), those against
+# group 0 (the seabed plane, the other obstacles) by mj_multiRay. Viewers show groups 0-2 by
+# default: enable group 4 to see the terrain.
+HFIELD_GROUP = 4
+
 
 class Obstacle:
     def __init__(self, cfg):
@@ -165,7 +171,8 @@ class Seamount(_MeshBased):
         name = f"obstacle_{self.name}"
         root.asset.add("hfield", name=name, nrow=c.resolution, ncol=c.resolution,
                        size=[half, half, c.height, 5.0], elevation=elevation.ravel())
-        self._geom(root, type="hfield", hfield=name, pos=[c.center[0], c.center[1], -c.base_depth])
+        self._geom(root, type="hfield", hfield=name, pos=[c.center[0], c.center[1], -c.base_depth],
+                   group=HFIELD_GROUP)
 
     def height_at(self, x, y):
         c = self.cfg

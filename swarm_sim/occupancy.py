@@ -11,7 +11,56 @@ centres within a radius, which is what a controller's obstacle potential sums ov
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _cell(x, y, z, lo, res, shape):
+    """Linear index (C order) of the cell holding (x, y, z), or -1 outside the bounds."""
+    i = int(math.floor((x - lo[0]) / res))
+    j = int(math.floor((y - lo[1]) / res))
+    k = int(math.floor((z - lo[2]) / res))
+    if i < 0 or j < 0 or k < 0 or i >= shape[0] or j >= shape[1] or k >= shape[2]:
+        return -1
+    return (i * shape[1] + j) * shape[2] + k
+
+
+@njit(cache=True)
+def _integrate(origin, directions, reach, hits, step, samples, lo, res, shape, flat, stamp,
+               miss, hit, low, high):
+    """One ping into the log-odds (float32, flat): every cell holding a return gets ``hit``,
+    every other cell a beam sample crosses before ``reach`` gets ``miss``, once per ping
+    (``stamp`` is zero outside this call). Returns the touched cells."""
+    touched = np.empty(hits.shape[0] + directions.shape[0] * samples, np.int64)
+    n = 0
+    for h in range(hits.shape[0]):
+        c = _cell(hits[h, 0], hits[h, 1], hits[h, 2], lo, res, shape)
+        if c >= 0 and stamp[c] == 0:
+            stamp[c] = 2
+            touched[n] = c
+            n += 1
+    for b in range(directions.shape[0]):
+        for k in range(samples):
+            s = k * step
+            if not s < reach[b]:
+                break
+            c = _cell(origin[0] + directions[b, 0] * s, origin[1] + directions[b, 1] * s,
+                      origin[2] + directions[b, 2] * s, lo, res, shape)
+            if c >= 0 and stamp[c] == 0:
+                stamp[c] = 1
+                touched[n] = c
+                n += 1
+    for q in range(n):
+        c = touched[q]
+        if stamp[c] == 2:
+            flat[c] = min(flat[c] + hit, high)
+        else:
+            flat[c] = max(flat[c] + miss, low)
+        stamp[c] = 0
+    return touched[:n]
 
 
 class OccupancyGrid:
@@ -28,6 +77,8 @@ class OccupancyGrid:
             raise ValueError(f"occupancy grid of {cells} cells is too large; coarsen the resolution")
         self.hi = self.lo + self.res * np.asarray(self.shape)
         self.log_odds = np.zeros(self.shape, np.float32)
+        self._stamp = np.zeros(cells, np.uint8)  # per-ping marks, zero between pings
+        self._shape = np.array(self.shape, np.int64)
         self.hit, self.miss = float(hit), float(miss)
         self.clamp = (float(clamp[0]), float(clamp[1]))
         self.threshold = float(threshold)
@@ -55,22 +106,15 @@ class OccupancyGrid:
     def update(self, ping) -> None:
         """Integrate one :class:`swarm_sim.sensors.sonar.SonarPing`."""
         r = ping.ranges
-        hit = np.isfinite(r)
-        reach = np.where(hit, np.maximum(r - 0.5 * self.res, 0.0), ping.max_range)
-        step = 0.5 * self.res
+        reach = np.where(np.isfinite(r), np.maximum(r - 0.5 * self.res, 0.0), ping.max_range)
+        step = 0.5 * self.res  # samples along every beam, half a cell apart
         n = int(np.ceil(ping.max_range / step)) + 1
-        s = np.arange(n) * step  # samples along every beam
-        along = s[None, :] < reach[:, None]
-        pts = ping.origin + ping.directions[:, None, :] * s[None, :, None]
-        free_lin, free_in = self.cell_of(pts[along])
-        occ_lin, occ_in = self.cell_of(ping.hits)
-        occ = np.unique(occ_lin[occ_in])
-        free = np.setdiff1d(np.unique(free_lin[free_in]), occ, assume_unique=True)
         flat = self.log_odds.reshape(-1)
-        flat[free] = np.maximum(flat[free] + self.miss, self.clamp[0])
-        flat[occ] = np.minimum(flat[occ] + self.hit, self.clamp[1])
+        f32 = np.float32
+        touched = _integrate(ping.origin, ping.directions, reach, ping.hits, step, n, self.lo,
+                             self.res, self._shape, flat, self._stamp, f32(self.miss),
+                             f32(self.hit), f32(self.clamp[0]), f32(self.clamp[1]))
         # only the touched cells can change state: update the occupied index incrementally
-        touched = np.union1d(free, occ)
         now = touched[flat[touched] > self.threshold]
         kept = np.setdiff1d(self._occupied_index, touched, assume_unique=True)
         self._occupied_index = np.union1d(kept, now)

@@ -178,3 +178,66 @@ def test_sonar_rate_and_site_errors_name_the_key(tmp_path):
         _sim(tmp_path, {"rate": 3.0})
     with pytest.raises(ScenarioError, match="vehicles.auv.sonar.site: .*no site 'nose'"):
         _sim(tmp_path, {"site": "nose"})
+
+
+def test_height_field_rays_equal_mujocos_own_ray_test():
+    """Reference: mujoco.mj_rayHfield on the seed 002 seamount (81 x 81 samples), 4000 rays from
+    all around, many grazing the terrain or entering through the field's side walls."""
+    import mujoco
+
+    from swarm_sim.sensors import hfield_ray
+
+    runner = Runner(prepare("seed002_remus_school_seamount_ci"))
+    runner.reset()
+    m, d = runner.world.model, runner.world.data
+    g = int(np.nonzero(m.geom_type == mujoco.mjtGeom.mjGEOM_HFIELD)[0][0])
+    h = m.geom_dataid[g]
+    data = m.hfield_data[m.hfield_adr[h]:m.hfield_adr[h] + m.hfield_nrow[h] * m.hfield_ncol[h]]
+    rng = np.random.default_rng(5)
+    centre, out, hits = d.geom_xpos[g], np.empty(1), 0
+    for k in range(4000):
+        origin = centre + rng.uniform([-500, -500, -50], [500, 500, 450])
+        aim = centre + rng.uniform([-400, -400, 0], [400, 400, 300]) if k % 2 else origin + rng.normal(size=3)
+        v = (aim - origin) / np.linalg.norm(aim - origin)
+        expected = mujoco.mj_rayHfield(m, d, g, origin, v, None)
+        hfield_ray.cast(origin, v[None], d.geom_xpos[g], d.geom_xmat[g], data.astype(float),
+                        int(m.hfield_nrow[h]), int(m.hfield_ncol[h]), m.hfield_size[h], 1e9, out)
+        assert (out[0] < 0) == (expected < 0), (k, out[0], expected)
+        if expected >= 0:
+            hits += 1
+            assert out[0] == pytest.approx(expected, abs=1e-9)
+    assert hits > 1000
+
+
+def _update_reference(grid, ping):
+    """The grid update written with numpy set operations (the first implementation): the
+    oracle for the compiled one."""
+    r = ping.ranges
+    reach = np.where(np.isfinite(r), np.maximum(r - 0.5 * grid.res, 0.0), ping.max_range)
+    step = 0.5 * grid.res
+    s = np.arange(int(np.ceil(ping.max_range / step)) + 1) * step
+    pts = ping.origin + ping.directions[:, None, :] * s[None, :, None]
+    free_lin, free_in = grid.cell_of(pts[s[None, :] < reach[:, None]])
+    occ_lin, occ_in = grid.cell_of(ping.hits)
+    occ = np.unique(occ_lin[occ_in])
+    free = np.setdiff1d(np.unique(free_lin[free_in]), occ, assume_unique=True)
+    flat = grid.log_odds.reshape(-1)
+    flat[free] = np.maximum(flat[free] + grid.miss, grid.clamp[0])
+    flat[occ] = np.minimum(flat[occ] + grid.hit, grid.clamp[1])
+
+
+def test_compiled_grid_update_equals_the_numpy_formulation():
+    rng = np.random.default_rng(2)
+    a = _grid([[0, 0, 0], [40, 30, 20]], 1.0)
+    b = _grid([[0, 0, 0], [40, 30, 20]], 1.0)
+    dirs = beam_directions(120.0, 30.0, 21, 5)
+    for _ in range(30):
+        origin = rng.uniform([5, 5, 5], [35, 25, 15])
+        ranges = np.where(rng.random(len(dirs)) < 0.3, np.nan, rng.uniform(0.5, 25.0, len(dirs)))
+        R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        ping = SonarPing(0.0, origin, dirs @ R.T, ranges, 25.0)
+        a.update(ping)
+        _update_reference(b, ping)
+        assert np.array_equal(a.log_odds, b.log_odds)
+    full = np.nonzero(a.log_odds.reshape(-1) > a.threshold)[0]
+    assert np.array_equal(a._occupied_index, full) and full.size > 0

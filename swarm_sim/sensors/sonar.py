@@ -18,6 +18,9 @@ from functools import cached_property
 import mujoco
 import numpy as np
 
+from swarm_sim.obstacles import HFIELD_GROUP
+from swarm_sim.sensors import hfield_ray
+
 TERRAIN_GROUPS = np.array([1, 0, 0, 0, 0, 0], np.uint8)  # geom group 0: seabed and obstacles
 
 
@@ -68,6 +71,15 @@ class Sonar:
         n = len(self.local)
         self._geomid = np.zeros(n, np.int32)
         self._dist = np.zeros(n)
+        self._hdist = np.zeros(n)
+        m = self.model
+        self.hfields = []  # (geom id, heights as float64, nrow, ncol, size) of group-4 terrain
+        for g in np.nonzero((m.geom_type == mujoco.mjtGeom.mjGEOM_HFIELD)
+                            & (m.geom_group == HFIELD_GROUP))[0]:
+            h = m.geom_dataid[g]
+            nrow, ncol = int(m.hfield_nrow[h]), int(m.hfield_ncol[h])
+            data = m.hfield_data[m.hfield_adr[h]:m.hfield_adr[h] + nrow * ncol].astype(np.float64)
+            self.hfields.append((int(g), data, nrow, ncol, m.hfield_size[h].copy()))
         self.pings = 0
 
     @property
@@ -84,6 +96,11 @@ class Sonar:
                            self._geomid, self._dist, None, len(dirs), cfg.range)
         r = self._dist.copy()
         r[(self._geomid < 0) | (r < 0) | (r > cfg.range)] = np.nan
+        for g, data, nrow, ncol, size in self.hfields:
+            hfield_ray.cast(origin, dirs, d.geom_xpos[g], d.geom_xmat[g], data, nrow, ncol, size,
+                            cfg.range, self._hdist)
+            hit = self._hdist >= 0
+            r[hit] = np.fmin(r[hit], self._hdist[hit])
         if cfg.range_noise:
             r = r + self.rng.normal(0.0, cfg.range_noise, r.shape)
         if cfg.dropout:
