@@ -31,6 +31,14 @@ def _i(a) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.int64)
 
 
+def _deep_values(table) -> np.ndarray:
+    """(V, S) at the table's lowest height if equal (to 1e-12) at every attitude, else NaN."""
+    slab = table.values[0].reshape(-1, 4)
+    if np.allclose(slab, slab[0], rtol=1e-12, atol=1e-15):
+        return slab[0]
+    return np.full(4, np.nan)
+
+
 class NativeBlock:
     def __init__(self, world):
         m, d = world.model, world.data
@@ -110,6 +118,7 @@ class NativeBlock:
         self._set("m_base0", _i(base0))
         self._set("m_h0", _f(h0))
         self._set("m_inv_dh", _f(inv_dh))
+        self._set("m_deep", _f([_deep_values(v.table) for v in g.vehicles]))
         self._set("roll_grid", _f(hs.ROLL_GRID))
         self._set("pitch_grid", _f(hs.PITCH_GRID))
         self._set("current_uniform", _f(current.velocity))

@@ -30,7 +30,7 @@ CONSTANT, SINUSOIDAL, RANDOM = 0, 1, 2
 BODY, WORLD = 0, 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _interp_index(x, grid):
     """np.interp(x, grid, arange(len(grid))): the fractional index of x in an increasing grid."""
     n = grid.shape[0]
@@ -42,7 +42,7 @@ def _interp_index(x, grid):
     return (1.0 / (grid[j + 1] - grid[j])) * (x - grid[j]) + j
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hydrostatic_lookup(flat, shape, base0, h0, inv_dh, roll_grid, pitch_grid, h, roll, pitch, out):
     """Trilinear (V, S) of one hull table at (h m, roll, pitch rad) into out (4,):
     :meth:`swarm_sim.physics.hydrostatics.StackedTables.lookup_prepared` for one vehicle."""
@@ -65,7 +65,7 @@ def hydrostatic_lookup(flat, shape, base0, h0, inv_dh, roll_grid, pitch_grid, h,
                     out[col] += w * flat[row, col]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _current_at(depth, uniform, depths, velocities, out):
     """Current (m/s, world) at a depth (m): uniform, or interpolated in a depth table."""
     if depths.shape[0] == 0:
@@ -92,7 +92,7 @@ def sparse_coefficients(C: np.ndarray, triples: np.ndarray):
             np.array(values, np.float64))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _polynomial(start, stop, rows, factors, values, nu, fins, z, out):
     """out (6,) = C phi(nu, fins), phi_k = z[f0] z[f1] z[f2] with z = [1, nu, |nu|, fins]
     (Prestero 2001, eq. 4.49), over the non-zero terms start..stop of one vehicle."""
@@ -106,15 +106,17 @@ def _polynomial(start, stop, rows, factors, values, nu, fins, z, out):
         out[rows[j]] += values[j] * (z[factors[0, j]] * z[factors[1, j]] * z[factors[2, j]])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                   c_start, c_row, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr, tril,
                   prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
                   prop_kpos, prop_kneg, prop_kq,
-                  flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid,
+                  flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
                   rho, g, current_uniform, current_depths, current_velocities, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
     (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
+    deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
+    holds those values at every attitude), NaN where the table does not.
     scratch: at least 128 + 6 N floats."""
     n = body.shape[0]
     R = scratch[0:9].reshape((3, 3))
@@ -149,8 +151,11 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         up0, up1, up2 = R[2, 0], R[2, 1], R[2, 2]  # world up-axis in body coordinates
         roll = math.atan2(up1, up2)
         pitch = math.asin(min(max(-up0, -1.0), 1.0))
-        hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid, pitch_grid,
-                           xpos[b, 2], roll, pitch, vs)
+        if xpos[b, 2] <= h0[i] and deep[i, 0] == deep[i, 0]:
+            vs[:] = deep[i]  # below the table: the hull is wet whatever its attitude
+        else:
+            hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid,
+                               pitch_grid, xpos[b, 2], roll, pitch, vs)
         V = vs[0] * volume_scale[i]
         Sx, Sy, Sz = vs[1] * volume_scale[i], vs[2] * volume_scale[i], vs[3] * volume_scale[i]
         wet = min(max(V / wet_volume[i], 0.0), 1.0)
@@ -168,7 +173,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         _add_mass(M, M_addr[i], tril, MA[i], wet, R, G)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add_mass(M, addr, tril, MA, wet, R, TA):
     """M[addr] += lower triangle of T (wet M_A) T^T, T = blockdiag(R, I): the free joint's
     velocity is [v_world; omega_body] (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`).
@@ -188,7 +193,7 @@ def _add_mass(M, addr, tril, MA, wet, R, TA):
         M[addr[k]] += wet * g
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, body, dof,
                      B, rotor_act, rotor_ctrl, rotor_axis, c_rotor, drag_area, angular_drag,
                      wreck_volume, wreck_height, water_damping, water_angular, mass, inertia,
@@ -239,7 +244,7 @@ def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, bo
                    water_damping, water_angular, drag_area, mass, inertia, rho, g, vb)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _wreck(w, j, z, R, vel, dt, wreck_volume, wreck_height, water_damping, water_angular,
            drag_area, mass, inertia, rho, g, vb):
     """Buoyancy rho g V f, water drag and damping of a ditched vehicle (each capped at
@@ -260,7 +265,7 @@ def _wreck(w, j, z, R, vel, dt, wreck_volume, wreck_height, water_damping, water
         w[3 + c] += f * tq
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def disturbance_wrench(t, wrench, world_force, kind, frame, start, end, period, phase,
                        interval, amplitude, mask, draw_base, draws, status):
     """Adds the disturbances active at t to the body wrench (N, 6) and world force (N, 3):
@@ -293,7 +298,7 @@ def disturbance_wrench(t, wrench, world_force, kind, frame, start, end, period, 
                     wrench[i, c] += val
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def apply_wrench(wrench, world_force, xmat, body, dof, qfrc):
     """qfrc_passive += [R f_body + f_world; tau_body] per vehicle (free joint: world-frame force,
     body-frame torque)."""

@@ -46,7 +46,7 @@ ARRAYS = (
     "m_index", "m_body", "m_dof", "c_start", "c_row", "c_factors", "c_value", "m_MA",
     "m_volume_scale", "m_wet_volume", "m_fin_act", "m_M_addr", "tril",
     "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
-    "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh",
+    "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh", "m_deep",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
     # quadrotors
     "q_index", "q_body", "q_dof", "q_B", "q_rotor_act", "q_rotor_ctrl", "q_rotor_axis",
@@ -174,7 +174,8 @@ def run(block_address, m, d, t):
             carray(_f64(h[S.t_flat]), (h[H_NROWS], 4)), carray(_i64(h[S.t_shape]), 3),
             carray(_i64(h[S.m_base0]), nm), carray(_f64(h[S.m_h0]), nm),
             carray(_f64(h[S.m_inv_dh]), nm), carray(_f64(h[S.roll_grid]), nr),
-            carray(_f64(h[S.pitch_grid]), npch), scalars[0], scalars[1],
+            carray(_f64(h[S.pitch_grid]), npch), carray(_f64(h[S.m_deep]), (nm, 4)),
+            scalars[0], scalars[1],
             carray(_f64(h[S.current_uniform]), 3),
             carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
             carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)), scratch)
