@@ -18,7 +18,6 @@ from swarm_sim.native import kernels as K
 from swarm_sim.native import step as S
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics import hydrostatics as hs
-from swarm_sim.vehicles.marine import _TRIL
 
 _DRAW_WINDOW = 64  # intervals of random draws prepared at a time (grown when a block needs more)
 
@@ -92,17 +91,16 @@ class NativeBlock:
         self._set("m_index", _i(g.index))
         self._set("m_body", _i([v.body_id for v in g.vehicles]))
         self._set("m_dof", _i([v.dof_adr for v in g.vehicles]))
-        start, row, factors, value = K.sparse_coefficients(g.C, hd._TRIPLES)
+        start, factors, value = K.sparse_coefficients(g.C, hd._TRIPLES)
         h[S.H_NTERMS] = value.size
         self._set("c_start", start)
-        for name, a in (("c_row", row), ("c_factors", factors), ("c_value", value)):
+        for name, a in (("c_factors", factors), ("c_value", value)):
             self._set(name, a if a.size else np.zeros(3, a.dtype))
         self._set("m_MA", _f(g.MA))
         self._set("m_volume_scale", _f(g.volume_scale))
         self._set("m_wet_volume", _f(g.wet_volume))
         self._set("m_fin_act", _i(g.fin_act))
         self._set("m_M_addr", _i(g.M_addr))
-        self._set("tril", _i(_TRIL))
         for name, value in (("p_vehicle", g.prop_vehicle), ("p_act", g.prop_act)):
             self._set(name, _i(value if value.size else [0]))
         for name, value in (("p_pos", g.prop_pos), ("p_unit", g.prop_unit),

@@ -76,39 +76,39 @@ def _current_at(depth, uniform, depths, velocities, out):
 
 
 def sparse_coefficients(C: np.ndarray, triples: np.ndarray):
-    """The non-zero terms of C (N, 6, K) as flat arrays (start (N+1,), row, z factors (3, T),
-    value), in C's order of monomials so the sums run as in the dense product."""
-    start, rows, factors, values = [0], [], [], []
+    """The non-zero terms of C (N, 6, K) grouped by vehicle and row: start (6 N + 1,) into the
+    z factors (3, T) and values (T,), each row's terms in C's order of monomials, so every row
+    sums as in the dense product."""
+    start, factors, values = [0], [], []
     for Ci in C:
-        for k in range(C.shape[2]):
-            for i in range(6):
-                if Ci[i, k] != 0.0:
-                    rows.append(i)
-                    factors.append(triples[:, k])
-                    values.append(Ci[i, k])
-        start.append(len(values))
+        for i in range(6):
+            for k in np.nonzero(Ci[i])[0]:
+                factors.append(triples[:, k])
+                values.append(Ci[i, k])
+            start.append(len(values))
     factors = np.array(factors, np.int64).reshape(-1, 3).T
-    return (np.array(start, np.int64), np.array(rows, np.int64), np.ascontiguousarray(factors),
-            np.array(values, np.float64))
+    return np.array(start, np.int64), np.ascontiguousarray(factors), np.array(values, np.float64)
 
 
 @njit(cache=True, error_model="numpy")
-def _polynomial(start, stop, rows, factors, values, nu, fins, z, out):
+def _polynomial(start, vehicle, factors, values, nu, fins, z, out):
     """out (6,) = C phi(nu, fins), phi_k = z[f0] z[f1] z[f2] with z = [1, nu, |nu|, fins]
-    (Prestero 2001, eq. 4.49), over the non-zero terms start..stop of one vehicle."""
+    (Prestero 2001, eq. 4.49), over the non-zero terms of one vehicle (rows 6 i .. 6 i + 5)."""
     z[0] = 1.0
     for k in range(6):
         z[1 + k] = nu[k]
         z[7 + k] = abs(nu[k])
     z[13], z[14] = fins[0], fins[1]
-    out[:] = 0.0
-    for j in range(start, stop):
-        out[rows[j]] += values[j] * (z[factors[0, j]] * z[factors[1, j]] * z[factors[2, j]])
+    for i in range(6):
+        acc = 0.0
+        for j in range(start[6 * vehicle + i], start[6 * vehicle + i + 1]):
+            acc += values[j] * (z[factors[0, j]] * z[factors[1, j]] * z[factors[2, j]])
+        out[i] = acc
 
 
 @njit(cache=True, error_model="numpy")
 def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
-                  c_start, c_row, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr, tril,
+                  c_start, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr,
                   prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
                   prop_kpos, prop_kneg, prop_kq,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
@@ -161,7 +161,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         wet = min(max(V / wet_volume[i], 0.0), 1.0)
         for k in range(2):
             fins[k] = act[fin_act[i, k]] if fin_act[i, k] >= 0 else 0.0
-        _polynomial(c_start[i], c_start[i + 1], c_row, c_factors, c_value, nu, fins, z, tau)
+        _polynomial(c_start, i, c_factors, c_value, nu, fins, z, tau)
         rg = rho * g
         w = wrench[world_index[i]]
         w[0] += wet * tau[0] + rg * V * up0 + props[i, 0]
@@ -170,27 +170,29 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         w[3] += wet * tau[3] + rg * (Sy * up2 - Sz * up1) + props[i, 3]
         w[4] += wet * tau[4] + rg * (Sz * up0 - Sx * up2) + props[i, 4]
         w[5] += wet * tau[5] + rg * (Sx * up1 - Sy * up0) + props[i, 5]
-        _add_mass(M, M_addr[i], tril, MA[i], wet, R, G)
+        _add_mass(M, M_addr[i], MA[i], wet, R, G)
 
 
 @njit(cache=True, error_model="numpy")
-def _add_mass(M, addr, tril, MA, wet, R, TA):
+def _add_mass(M, addr, MA, wet, R, RA):
     """M[addr] += lower triangle of T (wet M_A) T^T, T = blockdiag(R, I): the free joint's
-    velocity is [v_world; omega_body] (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`).
-    TA (6, 6) is scratch for T M_A."""
+    velocity is [v_world; omega_body], so the blocks are R A11 R^T, A21 R^T and A22
+    (:func:`swarm_sim.physics.hydrodynamics.added_mass_generalized`). ``addr`` lists the 21
+    entries row by row ((0,0), (1,0), (1,1), (2,0) ...); RA (3, 3) is scratch for R A11."""
+    for r in range(3):
+        for c in range(3):
+            RA[r, c] = R[r, 0] * MA[0, c] + R[r, 1] * MA[1, c] + R[r, 2] * MA[2, c]
+    k = 0
     for r in range(6):
-        for c in range(6):
-            if r < 3:
-                TA[r, c] = R[r, 0] * MA[0, c] + R[r, 1] * MA[1, c] + R[r, 2] * MA[2, c]
+        for c in range(r + 1):
+            if r < 3:  # R A11 R^T
+                g = RA[r, 0] * R[c, 0] + RA[r, 1] * R[c, 1] + RA[r, 2] * R[c, 2]
+            elif c < 3:  # A21 R^T
+                g = MA[r, 0] * R[c, 0] + MA[r, 1] * R[c, 1] + MA[r, 2] * R[c, 2]
             else:
-                TA[r, c] = MA[r, c]
-    for k in range(tril.shape[0]):
-        r, c = tril[k, 0], tril[k, 1]
-        if c < 3:
-            g = TA[r, 0] * R[c, 0] + TA[r, 1] * R[c, 1] + TA[r, 2] * R[c, 2]
-        else:
-            g = TA[r, c]
-        M[addr[k]] += wet * g
+                g = MA[r, c]
+            M[addr[k]] += wet * g
+            k += 1
 
 
 @njit(cache=True, error_model="numpy")
