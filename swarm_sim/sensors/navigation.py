@@ -14,7 +14,7 @@ from collections import deque
 
 import numpy as np
 
-from swarm_sim.api import Observation
+from swarm_sim.api import Observation, wrap
 
 
 class NavigationSensor:
@@ -54,7 +54,7 @@ class NavigationSensor:
             rpy = rpy + rng.normal(0.0, self.att_noise, 3)
         if c.rate_noise:
             w = w + rng.normal(0.0, c.rate_noise, 3)
-        rpy[2] = np.pi - np.mod(np.pi - rpy[2], 2 * np.pi)
+        rpy[2] = wrap(rpy[2])
         vel_body = state.rotation.T @ vel  # the vehicle's own frame: rotation from its AHRS
         return Observation(t=state.time, position=pos, velocity=vel, rpy=rpy, vel_body=vel_body,
                            omega_body=w)
