@@ -19,7 +19,7 @@ Nominal model numbers are parameters: by default the 50 kg USV's and Prestero's 
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
 from controllers.pid import PID
 from swarm_sim.api import Controller, Observation, Target, register, wrap
@@ -32,6 +32,7 @@ class _LOSGuidance(Controller):
         self.heading_pid = PID(p["k_psi"], p["k_psi_i"], 0.0, i_limit=p["i_limit_psi"])
         self.heading_hold = None
 
+    # Scalar arithmetic on 2-vectors: numpy's per-call cost on arrays of two would dominate.
     def guidance(self, obs: Observation, target: Target | None) -> tuple[float, float, dict]:
         """Desired speed (m/s) and heading (rad, ENU) toward the target."""
         p = self.p
@@ -39,27 +40,27 @@ class _LOSGuidance(Controller):
             self.heading_hold = obs.heading
         if target is None:
             return 0.0, self.heading_hold, {}
-        e = (target.position - obs.position)[:2]
-        v_d = target.velocity[:2]
-        U_d = float(np.linalg.norm(v_d))
+        ex = float(target.position[0] - obs.position[0])
+        ey = float(target.position[1] - obs.position[1])
+        vx, vy = float(target.velocity[0]), float(target.velocity[1])
+        U_d = math.sqrt(vx * vx + vy * vy)
         if U_d > p["min_path_speed"]:
-            chi = float(np.arctan2(v_d[1], v_d[0]))
-            t_hat = np.array([np.cos(chi), np.sin(chi)])
-            n_hat = np.array([-t_hat[1], t_hat[0]])
-            e_x, e_y = float(e @ t_hat), float(e @ n_hat)
-            psi_d = chi + float(np.arctan2(e_y, p["lookahead"]))
+            chi = math.atan2(vy, vx)
+            tx, ty = math.cos(chi), math.sin(chi)  # path tangent; normal (-ty, tx)
+            e_x, e_y = ex * tx + ey * ty, -ex * ty + ey * tx
+            psi_d = chi + math.atan2(e_y, p["lookahead"])
             u_d = U_d + p["k_x"] * e_x
         else:
-            dist = float(np.linalg.norm(e))
+            dist = math.sqrt(ex * ex + ey * ey)
             e_x, e_y = dist, 0.0
             if dist > p["hold_radius"]:
-                psi_d = float(np.arctan2(e[1], e[0]))
+                psi_d = math.atan2(ey, ex)
                 self.heading_hold = psi_d
                 u_d = p["k_x"] * dist
             else:
                 psi_d = target.heading if target.heading is not None else self.heading_hold
                 u_d = 0.0
-        u_d = float(np.clip(u_d, 0.0, p["u_max"]))
+        u_d = min(max(u_d, 0.0), p["u_max"])
         return u_d, psi_d, {"along_track_error": e_x, "cross_track_error": e_y}
 
     def surge_heading(self, obs: Observation, u_d: float, psi_d: float) -> tuple[float, float]:
@@ -69,7 +70,7 @@ class _LOSGuidance(Controller):
         X = ff + p["surge_mass"] * self.speed_pid(u_d - u, self.dt)
         e_psi = wrap(psi_d - obs.heading)
         N = p["yaw_inertia"] * (self.heading_pid(e_psi, self.dt) - p["k_r"] * r)
-        return float(np.clip(X, -p["max_force_x"], p["max_force_x"])), float(N)
+        return min(max(X, -p["max_force_x"]), p["max_force_x"]), N
 
 
 _COMMON = {
@@ -123,12 +124,13 @@ class AUVLineOfSightPID(_LOSGuidance):
         p = self.p
         u_d, psi_d, g = self.guidance(obs, target)
         X, N = self.surge_heading(obs, u_d, psi_d)
-        z_d = obs.position[2] if target is None else float(target.position[2])
-        e_z = z_d - float(obs.position[2])
-        theta_max = np.deg2rad(p["max_pitch_deg"])
-        theta_d = float(-np.clip(np.arctan(p["k_z"] * e_z), -theta_max, theta_max))
-        M = p["pitch_inertia"] * (p["k_theta"] * (theta_d - obs.rpy[1]) - p["k_q"] * obs.omega_body[1])
+        z = float(obs.position[2])
+        e_z = (z if target is None else float(target.position[2])) - z
+        theta_max = math.radians(p["max_pitch_deg"])
+        theta_d = -min(max(math.atan(p["k_z"] * e_z), -theta_max), theta_max)
+        M = p["pitch_inertia"] * (p["k_theta"] * (theta_d - float(obs.rpy[1]))
+                                  - p["k_q"] * float(obs.omega_body[1]))
         self.signals = {**g, "u_d": u_d, "psi_d": psi_d, "depth_error": -e_z, "theta_d": theta_d,
-                        "force_x": X, "torque_y": float(M), "torque_z": N,
+                        "force_x": X, "torque_y": M, "torque_z": N,
                         "heading_error": wrap(psi_d - obs.heading)}
-        return {"force_x": X, "torque_y": float(M), "torque_z": N}
+        return {"force_x": X, "torque_y": M, "torque_z": N}

@@ -99,6 +99,8 @@ class Encounters(Observer):
 
     def start(self, runner) -> None:
         self.zones: dict = {}
+        n = len(runner.plan.ids)
+        self.near = np.zeros((n, n), bool)  # vehicle pairs within NEAR_VEHICLE_GAP
 
     def sample(self, runner, snap) -> None:
         ids, pos, t = runner.plan.ids, snap.positions, snap.t
@@ -114,15 +116,11 @@ class Encounters(Observer):
                                   f"(clearance {d[i]:.2f} m) at t = {t:.2f} s", pos[i],
                                   "WARN" if zone == 2 else "INFO"))
                 self.zones[key] = zone
-        gaps = snap.gaps
-        for i in range(len(ids)):
-            for j in range(i + 1, len(ids)):
-                key = (ids[i], ids[j])
-                near = gaps[i, j] < NEAR_VEHICLE_GAP
-                if near and not self.zones.get(key, False):
-                    found.append((f"{key[0]} and {key[1]} within {gaps[i, j]:.2f} m at t = {t:.2f} s",
-                                  0.5 * (pos[i] + pos[j]), "WARN"))
-                self.zones[key] = near
+        near = np.triu(snap.gaps < NEAR_VEHICLE_GAP, 1)  # pairs i < j, as a matrix
+        for i, j in zip(*np.nonzero(near & ~self.near)):  # pairs that just came near
+            found.append((f"{ids[i]} and {ids[j]} within {snap.gaps[i, j]:.2f} m at t = {t:.2f} s",
+                          0.5 * (pos[i] + pos[j]), "WARN"))
+        self.near = near
         for text, p, level in found:
             runner.emit_event(t, text, p, level)
 

@@ -13,6 +13,8 @@ and M_A (times the wet fraction w) goes into the mass matrix. See
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 
 from swarm_sim.physics import hydrodynamics as hd
@@ -113,14 +115,23 @@ class SurfaceVessel(MarineCraft):
         for prop, ni in zip(self.props, n):
             self.data.ctrl[prop["ctrl"]] = ni
 
-    def allocate(self, force_x: float, torque_z: float) -> np.ndarray:
-        """Propeller speeds (rad/s) for a surge force and yaw moment, each within its range."""
+    @cached_property
+    def _allocation(self):
+        """A^+ of [1 1; -y_l -y_r] (least-squares thrusts), the thrust coefficients and the
+        speed ranges of the propellers."""
         A = np.array([[p["axis"][0] for p in self.props],
                       [p["pos"][0] * p["axis"][1] - p["pos"][1] * p["axis"][0] for p in self.props]])
-        thrust = np.linalg.lstsq(A, np.array([force_x, torque_z]), rcond=None)[0]
-        n = np.array([self.thrust_to_speed(p, t) for p, t in zip(self.props, thrust)])
-        lo = self.model.actuator_ctrlrange[[p["ctrl"] for p in self.props], 0]
-        hi = self.model.actuator_ctrlrange[[p["ctrl"] for p in self.props], 1]
+        ctrl = [p["ctrl"] for p in self.props]
+        lo, hi = self.model.actuator_ctrlrange[ctrl, 0], self.model.actuator_ctrlrange[ctrl, 1]
+        return (np.linalg.pinv(A), np.array([p["kT_pos"] for p in self.props]),
+                np.array([p["kT_neg"] for p in self.props]), lo, hi)
+
+    def allocate(self, force_x: float, torque_z: float) -> np.ndarray:
+        """Propeller speeds (rad/s) for a surge force and yaw moment, each within its range:
+        the least-squares thrusts A^+ [X; N], then T -> n per propeller."""
+        pinv, k_pos, k_neg, lo, hi = self._allocation
+        thrust = pinv @ np.array([force_x, torque_z])
+        n = np.sign(thrust) * np.sqrt(np.abs(thrust) / np.where(thrust >= 0, k_pos, k_neg))
         return np.clip(n, lo, hi)
 
     def initial_height(self, world) -> float:
