@@ -150,7 +150,8 @@ class Seamount(_MeshBased):
 
     In MuJoCo it is a height field (``resolution`` x ``resolution`` samples over the patch), so
     contacts and sonar rays meet the real terrain; a mesh geom would collide as its convex hull.
-    Distances and the recording use the same surface as a closed triangle mesh."""
+    Distances are to the exact surface (the bump and the flat seabed around it); the recording
+    shows the height field's surface as a closed triangle mesh."""
 
     @property
     def half_extent(self) -> float:
@@ -203,41 +204,38 @@ class Seamount(_MeshBased):
             raise RuntimeError(f"seamount {self.name!r}: the terrain mesh is not a closed solid")
         return m
 
-    def gradient_at(self, x, y):
-        """(dh/dx, dh/dy) of the terrain surface."""
-        c = self.cfg
-        dx, dy = np.asarray(x) - c.center[0], np.asarray(y) - c.center[1]
-        r = np.hypot(dx, dy)
-        inside = r < c.radius
-        slope = -0.5 * c.height * np.pi / c.radius * np.sin(np.pi * np.minimum(r / c.radius, 1.0))
-        dh = np.where(inside, slope, 0.0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            ux, uy = np.where(r > 0, dx / r, 0.0), np.where(r > 0, dy / r, 0.0)
-        return dh * ux, dh * uy
-
-    def _surface_tree(self):
-        """A k-d tree over the exact terrain surface sampled on a regular grid (<= 1 m spacing
-        over the patch, at most 1000 x 1000 samples)."""
-        if not hasattr(self, "_stree"):
-            from scipy.spatial import cKDTree
-
-            n = int(min(1000, np.ceil(2 * self.half_extent / 1.0) + 1))
-            X, Y = np.meshgrid(*self._axes(n), indexing="ij")
-            pts = np.column_stack([X.ravel(), Y.ravel(), self.height_at(X, Y).ravel()])
-            self._stree = cKDTree(pts)
-            gx, gy = self.gradient_at(pts[:, 0], pts[:, 1])
-            normal = np.column_stack([-gx, -gy, np.ones_like(gx)])
-            self._snormal = normal / np.linalg.norm(normal, axis=1, keepdims=True)
-        return self._stree
-
     def distance(self, p):
-        """Signed distance to the terrain surface (negative below it): the offset from the
-        nearest surface sample along that sample's normal, which on a surface this smooth is the
-        perpendicular distance to within spacing^2 x curvature (~0.01 m at 1 m spacing)."""
-        p = np.asarray(p, float)
-        tree = self._surface_tree()
-        _, idx = tree.query(p)
-        return np.einsum("ni,ni->n", p - tree.data[idx], self._snormal[idx])
+        """Signed distance (m, negative below) to the terrain: the cosine bump and the flat
+        seabed around it. The surface is one of revolution, so its nearest point to p lies in
+        the meridian plane through p: the distance is min over r' of |(r - r', z - f(r'))|,
+        over the flat part (r' >= radius, in closed form) and over the bump's profile as a polyline
+        of radius / 4000 segments (the two at its nearest vertex; an error under the segments'
+        sagitta, spacing^2 x curvature / 8, below 0.01 mm here)."""
+        c = self.cfg
+        p = np.atleast_2d(np.asarray(p, float))
+        r = np.hypot(p[:, 0] - c.center[0], p[:, 1] - c.center[1])
+        z = p[:, 2]
+        z0 = -c.base_depth
+        flat = np.hypot(np.maximum(c.radius - r, 0.0), z - z0)  # nearest point of the seabed
+        rs, zs = self._meridian()
+        k = ((r[:, None] - rs[None, :]) ** 2 + (z[:, None] - zs[None, :]) ** 2).argmin(1)
+        bump = np.full(len(p), np.inf)
+        for a in (np.maximum(k - 1, 0), k):  # the two profile segments at the nearest sample
+            b = np.minimum(a + 1, len(rs) - 1)
+            dr, dz = rs[b] - rs[a], zs[b] - zs[a]
+            s = np.clip(((r - rs[a]) * dr + (z - zs[a]) * dz) / np.maximum(dr * dr + dz * dz, 1e-300),
+                        0.0, 1.0)
+            bump = np.minimum(bump, np.hypot(r - rs[a] - s * dr, z - zs[a] - s * dz))
+        sign = np.where(z >= self.height_at(p[:, 0], p[:, 1]), 1.0, -1.0)
+        return sign * np.minimum(flat, bump)
+
+    def _meridian(self):
+        """The bump's profile (r', f(r')) sampled every radius / 4000 (m)."""
+        if not hasattr(self, "_profile"):
+            c = self.cfg
+            rs = np.linspace(0.0, c.radius, 4001)
+            self._profile = (rs, -c.base_depth + 0.5 * c.height * (1 + np.cos(np.pi * rs / c.radius)))
+        return self._profile
 
 
 def make_obstacle(cfg, base_dir: Path) -> Obstacle:

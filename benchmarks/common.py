@@ -1,0 +1,57 @@
+"""What the benchmarks share: the floor model, per-step timing, callback control.
+
+The floor of a world is MuJoCo's own cost for the same bodies and collision geoms: the world's
+compiled XML without its actuators and keyframes, stepped by bare ``mj_step`` with no passive
+callback. Everything the sandbox adds (the actuator filters, the fluid and rotor forces, the
+added mass and its re-factorisation) is measured against it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import re
+import time
+
+import mujoco
+import numpy as np
+
+
+def floor_model(world) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The world's bodies, joints and geoms without actuators, keyframes or our forces, in the
+    world's current pose and velocities."""
+    xml = world.mjcf_root.to_xml_string()
+    xml = re.sub(r"<actuator>.*?</actuator>", "", xml, flags=re.S)
+    xml = re.sub(r"<keyframe>.*?</keyframe>", "", xml, flags=re.S)
+    m = mujoco.MjModel.from_xml_string(xml, world.mjcf_root.get_assets())
+    d = mujoco.MjData(m)
+    d.qpos[:], d.qvel[:] = world.data.qpos, world.data.qvel
+    return m, d
+
+
+@contextlib.contextmanager
+def no_callback():
+    """No passive callback for the block (the native one is restored after)."""
+    previous = mujoco.get_mjcb_passive()
+    mujoco.set_mjcb_passive(None)
+    try:
+        yield
+    finally:
+        mujoco.set_mjcb_passive(previous)
+
+
+def per_step(step, steps: int, repeats: int = 3) -> float:
+    """Best wall time (s) per step of ``step(k)`` advancing k steps, over several repeats."""
+    step(min(10, steps))  # warm up
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        step(steps)
+        best = min(best, time.perf_counter() - t0)
+    return best / steps
+
+
+def wall(fn, *args, **kwargs) -> float:
+    """Wall time (s) of one call."""
+    t0 = time.perf_counter()
+    fn(*args, **kwargs)
+    return time.perf_counter() - t0
