@@ -34,6 +34,8 @@ start at W_a0 = 0.5 W_a as in the paper.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from swarm_sim.api import Controller, register, wrap
@@ -71,12 +73,12 @@ def basis(u, v, w, q, r, theta, ds, dr, theta_a, psi_a) -> dict[str, np.ndarray]
     velocity direction as in eq. 3 (f_ul = f_u cos th_a cos ps_a + f_v sin ps_a + f_w sin th_a cos ps_a),
     and the pitch and yaw terms; each with a constant (bias) term. FRD, SI; ds, dr the fin angles."""
     uu = u * abs(u)
-    fu = np.array([uu, w * q, q * q, v * r, r * r, np.sin(theta), 1.0])
+    fu = np.array([uu, w * q, q * q, v * r, r * r, math.sin(theta), 1.0])
     fv = np.array([v * abs(v), r * abs(r), u * v, u * r, uu * dr, 1.0])
-    fw = np.array([w * abs(w), q * abs(q), u * w, u * q, np.cos(theta), uu * ds, 1.0])
-    ca, sa = np.cos(psi_a), np.sin(psi_a)
-    ul = np.concatenate([fu * np.cos(theta_a) * ca, fv * sa, fw * np.sin(theta_a) * ca])
-    fq = np.array([w * abs(w), q * abs(q), u * w, u * q, np.sin(theta), np.cos(theta), 1.0])
+    fw = np.array([w * abs(w), q * abs(q), u * w, u * q, math.cos(theta), uu * ds, 1.0])
+    ca, sa = math.cos(psi_a), math.sin(psi_a)
+    ul = np.concatenate([fu * math.cos(theta_a) * ca, fv * sa, fw * math.sin(theta_a) * ca])
+    fq = np.array([w * abs(w), q * abs(q), u * w, u * q, math.sin(theta), math.cos(theta), 1.0])
     fr = np.array([v * abs(v), r * abs(r), u * v, u * r, 1.0])
     return {"ul": ul, "q": fq, "r": fr}
 
@@ -111,22 +113,22 @@ def spherical(u: float, v: float, w: float, theta: float, psi: float):
     (m/s), the attack and sideslip-like angles theta_a = atan(w / u), psi_a = atan(v / sqrt(u^2 + w^2)),
     and the velocity's polar angle theta_l (positive climbs, NED) and azimuth psi_l (rad), for
     FRD body velocities and NED pitch / yaw with roll neglected (5-DOF). Needs u > 0."""
-    ul = float(np.sqrt(u * u + v * v + w * w))
-    th_a = np.arctan(w / u)
-    ps_a = np.arctan(v / np.sqrt(u * u + w * w))
-    th_l = np.arcsin(np.cos(ps_a) * np.sin(theta - th_a))
-    ps_l = psi + np.arctan(np.tan(ps_a) / np.cos(theta - th_a))
+    ul = float(math.sqrt(u * u + v * v + w * w))
+    th_a = math.atan(w / u)
+    ps_a = math.atan(v / math.sqrt(u * u + w * w))
+    th_l = math.asin(math.cos(ps_a) * math.sin(theta - th_a))
+    ps_l = psi + math.atan(math.tan(ps_a) / math.cos(theta - th_a))
     return ul, th_a, ps_a, th_l, ps_l
 
 
 def _sinc_half(x):
     """sin(x / 2) / (x / 2), 1 at 0."""
-    return np.sinc(x / (2 * np.pi))
+    return math.sin(x / 2) / (x / 2) if x != 0.0 else 1.0
 
 
 def _eta(xi, eps: float, kappa: float = 0.2785):
     """eta(xi) = tanh(kappa xi / eps), |xi| - xi eta(xi) <= eps (Proposition 2, Remark 7)."""
-    return np.tanh(kappa * xi / eps)
+    return math.tanh(kappa * xi / eps)
 
 
 @register("remus_virtual_school")
@@ -193,27 +195,27 @@ class VirtualSchool(Controller):
         # -- spherical coordinates of the vehicle's velocity (eqs. 3-6)
         ul, th_a, ps_a, th_l, ps_l = spherical(max(u, 1e-3), v, w, theta, psi)
         s = theta - th_a
-        D = 1.0 - np.cos(ps_a) ** 2 * np.sin(s) ** 2
+        D = 1.0 - math.cos(ps_a) ** 2 * math.sin(s) ** 2
         th_a_dot, ps_a_dot = self._ddt("th_a", th_a), self._ddt("ps_a", ps_a)
-        g_th = np.cos(ps_a) * np.cos(s) / np.sqrt(D)
-        f_th = -(th_a_dot * np.cos(ps_a) * np.cos(s) + ps_a_dot * np.sin(ps_a) * np.sin(s)) / np.sqrt(D)
-        g_ps = 1.0 / np.cos(theta)
-        f_ps = (ps_a_dot * np.cos(s) + (q - th_a_dot) * np.sin(ps_a) * np.cos(ps_a) * np.sin(s)) / D
+        g_th = math.cos(ps_a) * math.cos(s) / math.sqrt(D)
+        f_th = -(th_a_dot * math.cos(ps_a) * math.cos(s) + ps_a_dot * math.sin(ps_a) * math.sin(s)) / math.sqrt(D)
+        g_ps = 1.0 / math.cos(theta)
+        f_ps = (ps_a_dot * math.cos(s) + (q - th_a_dot) * math.sin(ps_a) * math.cos(ps_a) * math.sin(s)) / D
 
         # -- the line of sight to the virtual leader (eqs. 11-14)
         d = pd - pos
         dd = vd - vel
         pe = max(float(np.linalg.norm(d)), 1e-6)
-        hor = max(float(np.hypot(d[0], d[1])), 1e-6)
-        th_b = np.arctan2(-d[2], hor)
-        ps_b = np.arctan2(d[1], d[0])
+        hor = max(float(math.hypot(d[0], d[1])), 1e-6)
+        th_b = math.atan2(-d[2], hor)
+        ps_b = math.atan2(d[1], d[0])
         hor_dot = (d[0] * dd[0] + d[1] * dd[1]) / hor
         th_b_dot = (-dd[2] * hor + d[2] * hor_dot) / (hor * hor + d[2] ** 2)
         ps_b_dot = (d[0] * dd[1] - d[1] * dd[0]) / (hor * hor)
         uld = float(np.linalg.norm(vd))
-        th_ld = np.arcsin(np.clip(-vd[2] / uld, -1, 1)) if uld > 1e-9 else 0.0
-        ps_ld = np.arctan2(vd[1], vd[0])
-        A_ld = np.cos(th_ld) * np.cos(th_b) * np.cos(ps_ld - ps_b) + np.sin(th_ld) * np.sin(th_b)
+        th_ld = math.asin(min(max(-vd[2] / uld, -1.0), 1.0)) if uld > 1e-9 else 0.0
+        ps_ld = math.atan2(vd[1], vd[0])
+        A_ld = math.cos(th_ld) * math.cos(th_b) * math.cos(ps_ld - ps_b) + math.sin(th_ld) * math.sin(th_b)
         th_le = th_b - th_l
         ps_le = wrap(ps_b - ps_l)
 
@@ -235,17 +237,17 @@ class VirtualSchool(Controller):
 
         # -- step 1: virtual controls (eqs. 17, 23, 24, re-derived cross terms)
         u_R_free = uld * A_ld + p["k_p"] * (pe - p["c"])
-        u_R = float(np.clip(u_R_free, p["u_min"], p["u_max"]))
-        e_l = np.array([np.cos(th_l) * np.cos(ps_l), np.cos(th_l) * np.sin(ps_l), -np.sin(th_l)])
+        u_R = min(max(u_R_free, p["u_min"]), p["u_max"])
+        e_l = np.array([math.cos(th_l) * math.cos(ps_l), math.cos(th_l) * math.sin(ps_l), -math.sin(th_l)])
         th_m, ps_m = 0.5 * (th_l + th_b), ps_b - 0.5 * ps_le
         S_th, S_ps = _sinc_half(th_le), _sinc_half(ps_le)
-        lam_th = ((pe - p["c"]) * ul * S_th * np.sin(th_le / 2)
-                  + g_ob * u_R * S_th * B @ np.array([np.sin(th_m) * np.cos(ps_b),
-                                                      np.sin(th_m) * np.sin(ps_b), np.cos(th_m)]))
-        lam_ps = ((pe - p["c"]) * ul * np.cos(th_l) * np.cos(th_b) * S_ps * np.sin(ps_le / 2)
-                  + g_ob * u_R * np.cos(th_l) * S_ps * B @ np.array([np.sin(ps_m), -np.cos(ps_m), 0.0]))
+        lam_th = ((pe - p["c"]) * ul * S_th * math.sin(th_le / 2)
+                  + g_ob * u_R * S_th * B @ np.array([math.sin(th_m) * math.cos(ps_b),
+                                                      math.sin(th_m) * math.sin(ps_b), math.cos(th_m)]))
+        lam_ps = ((pe - p["c"]) * ul * math.cos(th_l) * math.cos(th_b) * S_ps * math.sin(ps_le / 2)
+                  + g_ob * u_R * math.cos(th_l) * S_ps * B @ np.array([math.sin(ps_m), -math.cos(ps_m), 0.0]))
         lam_ul = (pe - p["c"]) - g_ob * float(B @ e_l)
-        e_b = np.array([np.cos(th_b) * np.cos(ps_b), np.cos(th_b) * np.sin(ps_b), -np.sin(th_b)])
+        e_b = np.array([math.cos(th_b) * math.cos(ps_b), math.cos(th_b) * math.sin(ps_b), -math.sin(th_b)])
         lam_ob = g_ob * u_R * float(B @ e_b)
         alpha_q = (th_b_dot - f_th + (lam_th + p["k_theta"] * th_le) / p["gamma_theta"]) / g_th
         alpha_r = (ps_b_dot - f_ps + (lam_ps + p["k_psi"] * ps_le) / p["gamma_psi"]) / g_ps
@@ -257,7 +259,7 @@ class VirtualSchool(Controller):
         ds_prev, dr_prev = self.fins
         phi = basis(u, v, w, q, r, theta, ds_prev, dr_prev, th_a, ps_a)
         c = PRESTERO
-        g_u = np.cos(th_a) * np.cos(ps_a) / (c["m"] - c["X_udot"])
+        g_u = math.cos(th_a) * math.cos(ps_a) / (c["m"] - c["X_udot"])
         uf = max(abs(u), p["min_fin_speed"])
         g_q = c["M_uuds"] * uf * uf / (c["I_yy"] - c["M_qdot"])
         g_r = c["N_uudr"] * uf * uf / (c["I_zz"] - c["N_rdot"])
@@ -279,11 +281,11 @@ class VirtualSchool(Controller):
 
         # -- onto the REMUS's actuators; the propeller only pushes (Assumption 1: u > 0 keeps the
         # fins effective, and a reversing torpedo AUV cannot steer)
-        fin = np.deg2rad(p["fin_limit_deg"])
-        stern = float(np.clip(tau_q, -fin, fin))
-        rudder = float(np.clip(tau_r, -fin, fin))
+        fin = math.radians(p["fin_limit_deg"])
+        stern = min(max(float(tau_q), -fin), fin)
+        rudder = min(max(float(tau_r), -fin), fin)
         self.fins = np.array([stern, rudder])
-        thrust = float(np.clip(tau_u, 0.0, p["max_thrust"]))
+        thrust = min(max(float(tau_u), 0.0), p["max_thrust"])
         saturated = {"ul": thrust != tau_u, "q": abs(tau_q) > fin, "r": abs(tau_r) > fin}
 
         # -- adaptation laws with sigma-modification (eqs. 37-39), explicit Euler at dt; a channel
