@@ -198,7 +198,8 @@ class VirtualSchool(Controller):
         D = 1.0 - math.cos(ps_a) ** 2 * math.sin(s) ** 2
         th_a_dot, ps_a_dot = self._ddt("th_a", th_a), self._ddt("ps_a", ps_a)
         g_th = math.cos(ps_a) * math.cos(s) / math.sqrt(D)
-        f_th = -(th_a_dot * math.cos(ps_a) * math.cos(s) + ps_a_dot * math.sin(ps_a) * math.sin(s)) / math.sqrt(D)
+        f_th = -(th_a_dot * math.cos(ps_a) * math.cos(s)
+                 + ps_a_dot * math.sin(ps_a) * math.sin(s)) / math.sqrt(D)
         g_ps = 1.0 / math.cos(theta)
         f_ps = (ps_a_dot * math.cos(s) + (q - th_a_dot) * math.sin(ps_a) * math.cos(ps_a) * math.sin(s)) / D
 
