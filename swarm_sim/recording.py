@@ -11,6 +11,7 @@ time, so an interrupted run keeps what it had.
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 from pathlib import Path
 
@@ -66,10 +67,11 @@ class Recorder:
             self._trail[vid].append(p)
         for vid, p in slots.items():
             self._slots[vid].append((t, p))
+        values, times = self._scalars, self._scalar_t
         for key, v in scalars.items():
-            if v is not None and np.isfinite(v):
-                self._scalars[key].append(float(v))
-                self._scalar_t[key].append(t)
+            if v is not None and math.isfinite(v):
+                values[key].append(float(v))
+                times[key].append(t)
         if t - self._last_flush >= self.chunk_seconds:
             self.flush()
 
