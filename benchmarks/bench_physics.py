@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "disable")
@@ -29,7 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
-from common import floor_model, no_callback, per_step  # noqa: E402
+from common import floor_model, interleaved, no_callback  # noqa: E402
 
 from swarm_sim import VehicleSpec, World  # noqa: E402
 
@@ -54,25 +53,32 @@ def _commanded(world: World) -> World:
     return world
 
 
-def measure(n: int, steps: int = 2000, repeats: int = 3) -> dict:
-    """Per-step wall times (us) of floor, bare and sandbox for n vehicles, and their ratios."""
+def measure(n: int, steps: int = 2000, repeats: int = 7) -> dict:
+    """Per-step wall times (us) of floor, bare and sandbox for n vehicles (medians, measured in
+    turns), and their ratios."""
     world = _commanded(World(fleet(n)))
     m = world.model
     floor_m, floor_d = floor_model(world)
     bare = mujoco.MjData(m)
     bare.qpos[:], bare.qvel[:], bare.act[:], bare.ctrl[:] = (world.data.qpos, world.data.qvel,
                                                            world.data.act, world.data.ctrl)
-    with no_callback():
-        t_floor = per_step(lambda k: mujoco.mj_step(floor_m, floor_d, k), steps, repeats)
-        t_bare = per_step(lambda k: mujoco.mj_step(m, bare, k), steps, repeats)
-    t_sim = per_step(world.step, steps, repeats)
+
+    def without_callback(model, data):
+        def step(k):
+            with no_callback():
+                mujoco.mj_step(model, data, k)
+        return step
+
+    t = interleaved({"floor": without_callback(floor_m, floor_d), "bare": without_callback(m, bare),
+                     "sim": world.step}, steps, repeats)
+    t_floor, t_bare, t_sim = t["floor"], t["bare"], t["sim"]
     return {"n": n, "floor_us": t_floor * 1e6, "bare_us": t_bare * 1e6, "sim_us": t_sim * 1e6,
             "ratio_floor": t_sim / t_floor, "ratio_bare": t_sim / t_bare,
             "per_vehicle_us": (t_sim - t_bare) * 1e6 / n, "rtf": world.timestep / t_sim}
 
 
-def pvs_remus_per_second(src: str, seconds: float = 20.0) -> float | None:
-    """Wall time (s) per simulated second of PythonVehicleSimulator's REMUS at 20 ms, or None."""
+def pvs_remus_stepper(src: str):
+    """step(k): k of PythonVehicleSimulator's 20 ms REMUS steps, or None without the package."""
     if not src or not Path(src).is_dir():
         return None
     sys.path.insert(0, str(Path(src).resolve()))
@@ -80,26 +86,34 @@ def pvs_remus_per_second(src: str, seconds: float = 20.0) -> float | None:
     from python_vehicle_simulator.vehicles import remus100
 
     vehicle = remus100("depthHeadingAutopilot", 30, 50, 1525, 0.5, 170)
-    dt, n = 0.02, int(seconds / 0.02)
+    dt = 0.02
     eta, nu, u_actual = np.zeros(6), vehicle.nu.copy(), vehicle.u_actual.copy()
     u_control = np.array([0.0, 0.0, 1525.0])
-    best = np.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(n):
+    state = [eta, nu, u_actual]
+
+    def step(k):  # k Euler steps of 20 ms
+        eta, nu, u_actual = state
+        for _ in range(k):
             nu, u_actual = vehicle.dynamics(eta, nu, u_actual, u_control, dt)
             eta = attitudeEuler(eta, nu, dt)
-        best = min(best, time.perf_counter() - t0)
-    return best / seconds
+        state[:] = eta, nu, u_actual
+
+    return step
 
 
-def one_remus(pvs: str | None) -> dict:
-    """One REMUS under way: sandbox wall time per simulated second (2 ms) against PVS (20 ms)."""
+def one_remus(pvs: str | None, repeats: int = 7) -> dict:
+    """One REMUS under way: sandbox wall time per simulated second (2 ms) against PVS (20 ms),
+    measured in turns."""
     world = _commanded(World([VehicleSpec("auv1", "remus100", pos=(0, 0, -20), vel_body=(1.5, 0, 0))]))
     steps = int(round(1.0 / world.timestep))
-    ours = per_step(world.step, steps, 5) * steps
-    theirs = pvs_remus_per_second(pvs) if pvs else None
-    return {"ours_s": ours, "pvs_s": theirs, "ratio": None if theirs is None else ours / theirs}
+    steppers = {"ours": world.step}
+    theirs = pvs_remus_stepper(pvs) if pvs else None
+    if theirs is not None:
+        steppers["pvs"] = lambda k: theirs(k // 10)  # one 20 ms step per ten of ours
+    t = interleaved(steppers, steps, repeats)
+    ours = t["ours"] * steps
+    pvs_s = t["pvs"] * steps if theirs is not None else None
+    return {"ours_s": ours, "pvs_s": pvs_s, "ratio": None if pvs_s is None else ours / pvs_s}
 
 
 def main(argv=None) -> None:

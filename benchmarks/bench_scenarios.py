@@ -34,7 +34,8 @@ def measure(scenario: str, duration: float | None = None) -> dict:
     """Real-time factors of one scenario and its recorded run against the floor."""
     sc = prepare(scenario).scenario
     T = sc.duration if duration is None else min(duration, sc.duration)
-    execute(prepare(scenario, duration=min(1.0, T)), record=False)  # warm up
+    with tempfile.TemporaryDirectory() as tmp:  # warm up, recorder included
+        execute(prepare(scenario, duration=min(1.0, T)), tmp, record=True)
     plan = prepare(scenario, duration=T)
     with tempfile.TemporaryDirectory() as tmp:
         recorded = wall(execute, plan, tmp, record=True)

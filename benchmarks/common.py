@@ -50,6 +50,21 @@ def per_step(step, steps: int, repeats: int = 3) -> float:
     return best / steps
 
 
+def interleaved(steppers: dict, steps: int, repeats: int = 7) -> dict[str, float]:
+    """Median wall time (s) per step of each ``step(k)`` in ``steppers``, measured in turns (all
+    of them once per repeat), so a change in the machine's load hits every one alike. Ratios of
+    the medians are what the benchmarks print."""
+    for step in steppers.values():
+        step(min(10, steps))  # warm up
+    times = {name: [] for name in steppers}
+    for _ in range(repeats):
+        for name, step in steppers.items():
+            t0 = time.perf_counter()
+            step(steps)
+            times[name].append((time.perf_counter() - t0) / steps)
+    return {name: float(np.median(v)) for name, v in times.items()}
+
+
 def wall(fn, *args, **kwargs) -> float:
     """Wall time (s) of one call."""
     t0 = time.perf_counter()
