@@ -3,8 +3,9 @@
 ``World(vehicles, environment, physics)`` composes the vehicles with dm_control's ``mjcf`` (each
 under its id, ``<id>/...``, with a free joint on its attachment frame), adds the water surface
 (visual only) and an optional seabed, compiles, and completes MuJoCo's dynamics in the passive
-callback: one vectorised pass per vehicle family (:mod:`swarm_sim.vehicles`), then the
-disturbances, then ``mj_factorM`` after the added mass went into ``d.M``.
+callback: the compiled step of :mod:`swarm_sim.native` (disturbances, each vehicle family's
+forces, the added mass into ``d.M``, then ``mj_factorM``), or with ``native=False`` the numpy
+reference, one vectorised pass per family (:mod:`swarm_sim.vehicles`), that it is tested against.
 
 Example::
 
