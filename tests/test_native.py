@@ -83,3 +83,15 @@ def test_a_copied_mjdata_gets_no_forces_and_other_models_compile_and_step():
     assert d.qvel[2] == pytest.approx(-9.81 * 10 * m.opt.timestep)  # free fall, untouched
     world.forward()
     assert np.abs(world.data.qfrc_passive).max() > 1.0  # the world's own data still gets its forces
+
+
+def test_data_outliving_its_world_gets_no_forces():
+    import gc
+
+    world = World([VehicleSpec("auv", "remus100", pos=(0, 0, -10), vel_body=(1.5, 0, 0))])
+    m, d = world.model, world.data
+    del world
+    gc.collect()  # the world and its parameter block are gone; the MjData is not
+    native_step.install()
+    mujoco.mj_step(m, d, 10)  # would read freed arrays if the block's address were still there
+    assert not d.qfrc_passive.any() and not d.userdata.any()

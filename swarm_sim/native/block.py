@@ -42,6 +42,7 @@ class NativeBlock:
     def __init__(self, world):
         m, d = world.model, world.data
         self.world = world
+        self.data = d  # kept alive with the block, so __del__ can always clear its userdata
         self.header = np.zeros(S.HEADER + len(S.ARRAYS), np.int64)
         self.arrays: dict[str, np.ndarray] = {}
         env, vlist = world.environment, world._vlist
@@ -191,11 +192,16 @@ class NativeBlock:
 
     def attach(self) -> None:
         """(Re)write the marker and the block's address into ``d.userdata``."""
-        ud = self.world.data.userdata.view(np.int64)
+        ud = self.data.userdata.view(np.int64)
         ud[0], ud[1] = S.MAGIC, self.header.ctypes.data
 
     def detach(self) -> None:
-        self.world.data.userdata[:] = 0.0
+        """Clear ``d.userdata``: stepping this MjData later (the world gone) adds no forces
+        instead of reading freed arrays."""
+        self.data.userdata[:] = 0.0
+
+    def __del__(self):
+        self.detach()
 
     @property
     def status(self) -> np.ndarray:
