@@ -7,7 +7,10 @@ when the run is built); between the steps at which any task is due, the world ad
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+_MAX_CYCLE = 100_000  # steps: longer cycles of task periods are not memoised
 
 
 def whole_steps(rate_hz: float, dt: float) -> int | None:
@@ -39,11 +42,27 @@ class Schedule:
         self._by_kind: dict[str, list[Task]] = {}
         for t in self.tasks:
             self._by_kind.setdefault(t.kind, []).append(t)
+        # what is due and the gap to the next instant repeat with the periods' least common
+        # multiple: kept per residue (unless that cycle is too long to be worth it)
+        self._cycle = math.lcm(*self.periods) if self.periods else 1
+        self._memo: dict[int, tuple[dict[str, list[Task]], int]] = {}
+
+    def _pattern(self, step: int) -> tuple[dict[str, list[Task]], int]:
+        r = step % self._cycle
+        hit = self._memo.get(r)
+        if hit is None:
+            due = {kind: [t for t in tasks if step % t.every == 0]
+                   for kind, tasks in self._by_kind.items()}
+            gap = min((step // p + 1) * p for p in self.periods) - step if self.periods else 1
+            hit = (due, gap)
+            if self._cycle <= _MAX_CYCLE:
+                self._memo[r] = hit
+        return hit
 
     def due(self, step: int, kind: str) -> list[Task]:
         """The tasks of this kind due at this step, in the order they were given."""
-        return [t for t in self._by_kind.get(kind, ()) if step % t.every == 0]
+        return self._pattern(step)[0].get(kind, [])
 
     def next_step(self, step: int, total: int) -> int:
         """The next step after ``step`` at which a task is due, at most ``total``."""
-        return min([total] + [(step // p + 1) * p for p in self.periods])
+        return min(total, step + self._pattern(step)[1])
