@@ -95,3 +95,27 @@ def test_data_outliving_its_world_gets_no_forces():
     native_step.install()
     mujoco.mj_step(m, d, 10)  # would read freed arrays if the block's address were still there
     assert not d.qfrc_passive.any() and not d.userdata.any()
+
+
+def test_struct_offsets_read_back_what_the_bindings_wrote():
+    """The probed offsets of d->time, d->userdata and m->nuserdata, read with ctypes."""
+    import ctypes
+
+    from swarm_sim.native.layout import layout
+
+    world = World([VehicleSpec("usv", "usv", pos=(0, 0, None))])
+    m, d, where = world.model, world.data, layout()
+    d.time = 12.375
+    assert ctypes.c_double.from_address(d._address + where.data_time).value == 12.375
+    assert ctypes.c_uint64.from_address(d._address + where.data_userdata).value == d.userdata.ctypes.data
+    assert ctypes.c_int64.from_address(m._address + where.model_nuserdata).value == m.nuserdata == 2
+
+
+def test_vehicle_actuators_transmit_through_the_free_joint_without_force():
+    world = golden_world("euler")
+    m = world.model
+    assert (m.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT).all()
+    assert (m.jnt_type[m.actuator_trnid[:, 0]] == mujoco.mjtJoint.mjJNT_FREE).all()
+    assert not m.actuator_gainprm.any() and not m.actuator_biasprm.any()
+    world.step(500)
+    assert not world.data.qfrc_actuator.any()  # the filters carry no force; ours do
