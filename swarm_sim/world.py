@@ -148,6 +148,7 @@ class World:
         self._place_vehicles(vehicle_roots)
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
         self._saved_state = np.empty(mujoco.mj_stateSize(self.model, _STATE))  # block start
+        self._dt = float(self.model.opt.timestep)  # fixed for the world's life
 
     # -- composition --------------------------------------------------------------------------
     def _compose(self, seabed: Seabed | None, scenery=()):
@@ -309,27 +310,22 @@ class World:
                     self._check(t)
             return
         native = self.native
-        if native.disturbances:
-            native.prepare(d.time, d.time + n * m.opt.timestep)
         t0 = d.time
+        if native.disturbances:
+            native.prepare(t0, t0 + n * self._dt)
         mujoco.mj_getState(m, d, self._saved_state, _STATE)
         saved_group = self.quadrotors.save() if self.quadrotors is not None else None
         native_step.install()
         mujoco.mj_step(m, d, n)
         if native.status[0]:
             raise RuntimeError("native step: a random disturbance fell outside its prepared window")
-        if self._diverged(t0, n):
+        # a bad block: MuJoCo's checks of positions, velocities and accelerations warn and reset
+        # the data (so the clock fell behind), or the state is not finite
+        if (d.time < t0 + (n - 0.5) * self._dt or not math.isfinite(d.qpos[0])
+                or not math.isfinite(d.qacc[0])):
             self._replay(saved_group, n)
 
     # -- divergence ---------------------------------------------------------------------------
-    def _diverged(self, t_before: float, n: int) -> bool:
-        """Whether a block of n steps went bad: MuJoCo reset the data (its checks of positions,
-        velocities and accelerations warn and reset, so the clock fell behind) or left a
-        non-finite state."""
-        d = self.data
-        return (self._reset_by_mujoco(t_before, n) or not math.isfinite(d.qpos[0])
-                or not math.isfinite(d.qacc[0]))
-
     def _replay(self, saved_group, n: int) -> None:
         """A block of steps went bad: step it again one by one from its start to name the step
         and the vehicle (deterministic, so the same step fails)."""
@@ -349,7 +345,7 @@ class World:
     def _reset_by_mujoco(self, t_before: float, n: int) -> bool:
         """MuJoCo resets the data when an acceleration goes bad (and zeroes its warning counters
         before counting that warning): then the clock did not advance by n steps."""
-        return self.data.time < t_before + (n - 0.5) * self.model.opt.timestep
+        return self.data.time < t_before + (n - 0.5) * self._dt
 
     def _check(self, t_before: float) -> None:
         d = self.data
