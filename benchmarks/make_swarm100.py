@@ -24,7 +24,8 @@ description: >
   drones fly a wedge behind it, 48 USVs follow in a 6 x 8 grid on the surface and 48 REMUS in a
   staggered 6 x 8 grid at 15 m depth; every follower steers for its slot from the leader's state
   as heard over a directed star link (50 ms delay, 2 % loss). Cascaded PID on the drones, LOS
-  guidance + PID on the vessels. The speed benchmark's large scenario (4 ms physics steps).
+  guidance + PID on the vessels. The speed benchmark's large scenario, at 4 ms physics steps (a
+  USV and a REMUS turning for 20 s end within 6 mm of where 2 ms steps put them).
 seed: 3
 duration: 60.0
 physics: {timestep: 0.004, integrator: implicitfast}
