@@ -62,7 +62,9 @@ def test_a_signal_stops_the_run_and_keeps_every_output(tmp_path, sig):
     assert s["status"] == "interrupted" and signal.Signals(sig).name in s["message"]
     assert 1.0 < s["sim_time"] < 600.0
     ts = np.load(out / "timeseries.npz")
-    assert ts["t"][-1] == pytest.approx(s["sim_time"], abs=0.05)  # sampled up to the stop
+    # sampled up to the stop: the stop is honoured at the next instant (a control tick), at most
+    # one sample period (1 / 20 Hz) after the last sample
+    assert 0.0 <= s["sim_time"] - ts["t"][-1] <= 0.05 + 1e-9
     assert np.isfinite(ts["uav/position"]).all()
     rerun = shutil.which("rerun")
     if rerun:
