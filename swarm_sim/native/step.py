@@ -107,80 +107,91 @@ def _load_f64(address):
 
 
 @njit(cache=True)
+def _disturbances(h, t, n, wrench, world_force, status):
+    nd = h[H_NDIST]
+    K.disturbance_wrench(
+        t, wrench, world_force, carray(_i64(h[S.d_kind]), nd),
+        carray(_i64(h[S.d_frame]), nd), carray(_f64(h[S.d_start]), nd),
+        carray(_f64(h[S.d_end]), nd), carray(_f64(h[S.d_period]), nd),
+        carray(_f64(h[S.d_phase]), nd), carray(_f64(h[S.d_interval]), nd),
+        carray(_f64(h[S.d_amplitude]), (nd, 6)), carray(_f64(h[S.d_mask]), (nd, n)),
+        carray(_i64(h[S.d_draw_base]), nd),
+        carray(_f64(h[S.d_draws]), (nd, h[H_NDRAW], n, 6)), status)
+
+
+@njit(cache=True)
+def _quadrotors(h, t, xpos, xmat, qvel, act, ctrl, wrench, scalars, scratch):
+    nq = h[H_NQUAD]
+    K.quadrotor_wrench(
+        t, scalars[4], xpos, xmat, qvel, act, ctrl, wrench,
+        carray(_i64(h[S.q_index]), nq), carray(_i64(h[S.q_body]), nq),
+        carray(_i64(h[S.q_dof]), nq), carray(_f64(h[S.q_B]), (nq, 6, 4)),
+        carray(_i64(h[S.q_rotor_act]), (nq, 4)), carray(_i64(h[S.q_rotor_ctrl]), (nq, 4)),
+        carray(_f64(h[S.q_rotor_axis]), (nq, 3)), carray(_f64(h[S.q_c_rotor]), nq),
+        carray(_f64(h[S.q_drag_area]), (nq, 3)), carray(_f64(h[S.q_angular_drag]), (nq, 3)),
+        carray(_f64(h[S.q_wreck_volume]), nq), carray(_f64(h[S.q_wreck_height]), nq),
+        carray(_f64(h[S.q_water_damping]), nq), carray(_f64(h[S.q_water_angular]), nq),
+        carray(_f64(h[S.q_mass]), nq), carray(_f64(h[S.q_inertia]), (nq, 3)),
+        carray(_u8(h[S.q_crashed]), nq), carray(_f64(h[S.q_impact_time]), nq),
+        carray(_f64(h[S.q_impact_velocity]), (nq, 3)),
+        scalars[2], scalars[0], scalars[1], carray(_f64(h[S.wind_velocity]), 3),
+        carray(_f64(h[S.gust_amplitude]), 3), scalars[3], scratch)
+
+
+@njit(cache=True)
+def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch):
+    nm, npr, nr, npch = h[H_NMAR], h[H_NPROP], h[H_NR], h[H_NP]
+    K.marine_wrench(
+        t, xpos, xmat, qvel, act, carray(_f64(h[S.M]), h[H_NM]), wrench,
+        carray(_i64(h[S.m_index]), nm), carray(_i64(h[S.m_body]), nm),
+        carray(_i64(h[S.m_dof]), nm),
+        carray(_i64(h[S.c_start]), 6 * nm + 1), carray(_i64(h[S.c_factors]), (3, h[H_NTERMS])),
+        carray(_f64(h[S.c_value]), h[H_NTERMS]),
+        carray(_f64(h[S.m_MA]), (nm, 6, 6)), carray(_f64(h[S.m_volume_scale]), nm),
+        carray(_f64(h[S.m_wet_volume]), nm), carray(_i64(h[S.m_fin_act]), (nm, 2)),
+        carray(_i64(h[S.m_M_addr]), (nm, 21)),
+        carray(_i64(h[S.p_vehicle]), npr), carray(_i64(h[S.p_act]), npr),
+        carray(_f64(h[S.p_pos]), (npr, 3)), carray(_f64(h[S.p_unit]), (npr, 6)),
+        carray(_f64(h[S.p_torque_unit]), (npr, 6)), carray(_f64(h[S.p_kpos]), npr),
+        carray(_f64(h[S.p_kneg]), npr), carray(_f64(h[S.p_kq]), npr),
+        carray(_f64(h[S.t_flat]), (h[H_NROWS], 4)), carray(_i64(h[S.t_shape]), 3),
+        carray(_i64(h[S.m_base0]), nm), carray(_f64(h[S.m_h0]), nm),
+        carray(_f64(h[S.m_inv_dh]), nm), carray(_f64(h[S.roll_grid]), nr),
+        carray(_f64(h[S.pitch_grid]), npch), carray(_f64(h[S.m_deep]), (nm, 4)),
+        scalars[0], scalars[1], carray(_f64(h[S.current_uniform]), 3),
+        carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
+        carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)), scratch)
+
+
+@njit(cache=True)
 def run(block_address, m, d, t):
-    """The whole passive step of one world at stage time t (s)."""
+    """The whole passive step of one world at stage time t (s): the wrenches start from the
+    constant disturbances, each family adds its own (views of the block's arrays are made in
+    the helpers above), then qfrc_passive and, after the added mass, mj_factorM."""
     h = carray(_i64(block_address), HEADER + len(ARRAYS))
     if h[H_DATA] != d:
         return
     nb, nv, n = h[H_NBODY], h[H_NV], h[H_N]
-    nm, npr, nq, nd = h[H_NMAR], h[H_NPROP], h[H_NQUAD], h[H_NDIST]
     xpos = carray(_f64(h[S.xpos]), (nb, 3))
     xmat = carray(_f64(h[S.xmat]), (nb, 9))
     qvel = carray(_f64(h[S.qvel]), nv)
     act = carray(_f64(h[S.act]), h[H_NA])
-    ctrl = carray(_f64(h[S.ctrl]), h[H_NU])
-    qfrc = carray(_f64(h[S.qfrc]), nv)
     scalars = carray(_f64(h[S.scalars]), 5)
-    status = carray(_i64(h[S.status]), 1)
     scratch = carray(_f64(h[S.scratch]), h[H_NSCRATCH])
-    body = carray(_i64(h[S.body]), n)
-    dof = carray(_i64(h[S.dof]), n)
     wrench = carray(_f64(h[S.wrench]), (n, 6))
     world_force = carray(_f64(h[S.world_force]), (n, 3))
     wrench[:] = carray(_f64(h[S.disturbance_body]), (n, 6))
     world_force[:] = carray(_f64(h[S.disturbance_world]), (n, 3))
-    if nd:
-        K.disturbance_wrench(
-            t, wrench, world_force, carray(_i64(h[S.d_kind]), nd),
-            carray(_i64(h[S.d_frame]), nd), carray(_f64(h[S.d_start]), nd),
-            carray(_f64(h[S.d_end]), nd), carray(_f64(h[S.d_period]), nd),
-            carray(_f64(h[S.d_phase]), nd), carray(_f64(h[S.d_interval]), nd),
-            carray(_f64(h[S.d_amplitude]), (nd, 6)), carray(_f64(h[S.d_mask]), (nd, n)),
-            carray(_i64(h[S.d_draw_base]), nd),
-            carray(_f64(h[S.d_draws]), (nd, h[H_NDRAW], n, 6)), status)
-    if nq:
-        K.quadrotor_wrench(
-            t, scalars[4], xpos, xmat, qvel, act, ctrl, wrench,
-            carray(_i64(h[S.q_index]), nq), carray(_i64(h[S.q_body]), nq),
-            carray(_i64(h[S.q_dof]), nq), carray(_f64(h[S.q_B]), (nq, 6, 4)),
-            carray(_i64(h[S.q_rotor_act]), (nq, 4)),
-            carray(_i64(h[S.q_rotor_ctrl]), (nq, 4)),
-            carray(_f64(h[S.q_rotor_axis]), (nq, 3)), carray(_f64(h[S.q_c_rotor]), nq),
-            carray(_f64(h[S.q_drag_area]), (nq, 3)),
-            carray(_f64(h[S.q_angular_drag]), (nq, 3)),
-            carray(_f64(h[S.q_wreck_volume]), nq), carray(_f64(h[S.q_wreck_height]), nq),
-            carray(_f64(h[S.q_water_damping]), nq),
-            carray(_f64(h[S.q_water_angular]), nq), carray(_f64(h[S.q_mass]), nq),
-            carray(_f64(h[S.q_inertia]), (nq, 3)), carray(_u8(h[S.q_crashed]), nq),
-            carray(_f64(h[S.q_impact_time]), nq),
-            carray(_f64(h[S.q_impact_velocity]), (nq, 3)),
-            scalars[2], scalars[0], scalars[1], carray(_f64(h[S.wind_velocity]), 3),
-            carray(_f64(h[S.gust_amplitude]), 3), scalars[3], scratch)
-    if nm:
-        nr, npch = h[H_NR], h[H_NP]
-        K.marine_wrench(
-            t, xpos, xmat, qvel, act, carray(_f64(h[S.M]), h[H_NM]), wrench,
-            carray(_i64(h[S.m_index]), nm), carray(_i64(h[S.m_body]), nm),
-            carray(_i64(h[S.m_dof]), nm),
-            carray(_i64(h[S.c_start]), 6 * nm + 1), carray(_i64(h[S.c_factors]), (3, h[H_NTERMS])),
-            carray(_f64(h[S.c_value]), h[H_NTERMS]),
-            carray(_f64(h[S.m_MA]), (nm, 6, 6)), carray(_f64(h[S.m_volume_scale]), nm),
-            carray(_f64(h[S.m_wet_volume]), nm), carray(_i64(h[S.m_fin_act]), (nm, 2)),
-            carray(_i64(h[S.m_M_addr]), (nm, 21)),
-            carray(_i64(h[S.p_vehicle]), npr), carray(_i64(h[S.p_act]), npr),
-            carray(_f64(h[S.p_pos]), (npr, 3)), carray(_f64(h[S.p_unit]), (npr, 6)),
-            carray(_f64(h[S.p_torque_unit]), (npr, 6)), carray(_f64(h[S.p_kpos]), npr),
-            carray(_f64(h[S.p_kneg]), npr), carray(_f64(h[S.p_kq]), npr),
-            carray(_f64(h[S.t_flat]), (h[H_NROWS], 4)), carray(_i64(h[S.t_shape]), 3),
-            carray(_i64(h[S.m_base0]), nm), carray(_f64(h[S.m_h0]), nm),
-            carray(_f64(h[S.m_inv_dh]), nm), carray(_f64(h[S.roll_grid]), nr),
-            carray(_f64(h[S.pitch_grid]), npch), carray(_f64(h[S.m_deep]), (nm, 4)),
-            scalars[0], scalars[1],
-            carray(_f64(h[S.current_uniform]), 3),
-            carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
-            carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)), scratch)
-    K.apply_wrench(wrench, world_force, xmat, body, dof, qfrc)
-    if nm:
+    if h[H_NDIST]:
+        _disturbances(h, t, n, wrench, world_force, carray(_i64(h[S.status]), 1))
+    if h[H_NQUAD]:
+        _quadrotors(h, t, xpos, xmat, qvel, act, carray(_f64(h[S.ctrl]), h[H_NU]), wrench,
+                    scalars, scratch)
+    if h[H_NMAR]:
+        _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch)
+    K.apply_wrench(wrench, world_force, xmat, carray(_i64(h[S.body]), n),
+                   carray(_i64(h[S.dof]), n), carray(_f64(h[S.qfrc]), nv))
+    if h[H_NMAR]:
         _call_mj(h[H_FACTOR], m, d)
 
 
