@@ -82,6 +82,9 @@ def _cmd_run(args) -> int:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_INPUT
     out = Path(args.out) if args.out else Path("runs") / plan.scenario.name
+    from swarm_sim.native import step as native_step
+
+    native_step.load()  # a first run compiles it: say so rather than sit silent
     runner = Runner(plan)
     bar = None
     if sys.stderr.isatty():

@@ -195,6 +195,24 @@ def run(block_address, m, d, t):
         _call_mj(h[H_FACTOR], m, d)
 
 
+def load(notice_after: float = 2.0, stream=None) -> None:
+    """Load (or, on a cold numba cache, compile) the native step now; if that takes longer than
+    ``notice_after`` s, say so on ``stream`` (stderr) so a first run's pause is explained."""
+    import sys
+    import threading
+
+    stream = stream or sys.stderr
+    timer = threading.Timer(notice_after, lambda: print(
+        "compiling swarm-sim's native physics step (once per machine, about 15 s) ...",
+        file=stream, flush=True))
+    timer.daemon = True
+    timer.start()
+    try:
+        callback()
+    finally:
+        timer.cancel()
+
+
 @functools.cache
 def callback():
     """The process's compiled ``mjcb_passive`` (made once: it bakes in the struct offsets)."""
