@@ -105,7 +105,9 @@ class World:
         """scenery: objects with ``add_to(mjcf_root)`` (obstacles); disturbances: a
         :class:`swarm_sim.disturbances.Disturbances` for the vehicles in order (every step).
         native: the compiled passive step (default); False runs the numpy reference
-        (:meth:`passive`), the oracle the native step is tested against (slow)."""
+        (:meth:`passive`), the oracle the native step is tested against (slow). The environment
+        and the vehicles' parameters are read here: the native step keeps its own copy, so
+        changing them later has no effect (disturbances set with :meth:`set_disturbance` do)."""
         if not vehicles:
             raise ValueError("a world needs at least one vehicle")
         ids = [v.id for v in vehicles]

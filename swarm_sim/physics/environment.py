@@ -70,7 +70,8 @@ class Wind:
 
 @dataclass
 class Environment:
-    """Fluids and fields: densities (kg/m^3), gravity (m/s^2), current and wind."""
+    """Fluids and fields: densities (kg/m^3), gravity (m/s^2), current and wind. A world reads
+    them when it is built (its native step keeps a copy)."""
 
     water_density: float = 1025.0
     air_density: float = 1.225
