@@ -11,7 +11,8 @@ One REMUS: wall time per simulated second of the sandbox (2 ms steps) and of
 PythonVehicleSimulator's ``remus100`` (its own 20 ms Euler step: ``dynamics`` and
 ``attitudeEuler``, the loop of its ``simulate`` without the growing log). That package is not on
 PyPI: give its ``src`` folder with ``--pvs DIR`` (or ``PYTHON_VEHICLE_SIMULATOR=DIR``); it is
-imported from there, never copied into this repository.
+imported from there, never copied into this repository (it imports matplotlib, which swarm-sim
+does not need: install it for this comparison).
 
 Run: python benchmarks/bench_physics.py [--sizes 1 5 20 100] [--pvs DIR]
 """
