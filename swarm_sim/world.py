@@ -117,7 +117,7 @@ class World:
         self.environment = environment or Environment()
         self.physics_options = physics or PhysicsOptions()
         self.specs = list(vehicles)
-        self.disturbance_fn = disturbances if disturbances else None
+        self.disturbances = disturbances if disturbances else None
         self.mjcf_root, vehicle_roots = self._compose(seabed, scenery)
         self.vehicle_roots = dict(zip((v.id for v in self.specs), vehicle_roots))
         self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
@@ -276,8 +276,8 @@ class World:
         wrench = self.disturbance_body.copy()
         t = d.time
         extra_world = self.disturbance_world
-        if self.disturbance_fn is not None:
-            body, world_force = self.disturbance_fn(t)
+        if self.disturbances is not None:
+            body, world_force = self.disturbances(t)
             wrench += body
             extra_world = extra_world + world_force
         for group in self.groups:
@@ -323,7 +323,7 @@ class World:
             raise RuntimeError("native step: a random disturbance fell outside its prepared window")
         # a bad block: MuJoCo's checks of positions, velocities and accelerations warn and reset
         # the data (so the clock fell behind), or the state is not finite
-        if (d.time < t0 + (n - 0.5) * self._dt or not math.isfinite(d.qpos[0])
+        if (self._reset_by_mujoco(t0, n) or not math.isfinite(d.qpos[0])
                 or not math.isfinite(d.qacc[0])):
             self._replay(saved_group, n)
 

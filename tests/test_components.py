@@ -237,7 +237,7 @@ def test_seamount_is_a_closed_solid_with_the_cosine_profile():
     assert sm.height_at(300.0, 50.0) == pytest.approx(-120.0)
     # straight above the summit the clearance is the height difference; below the surface < 0
     d = sm.distance(np.array([[100.0, 50.0, -10.0], [100.0, 50.0, -40.0]]))
-    assert d[0] == pytest.approx(20.0, abs=0.01)
+    assert d[0] == pytest.approx(20.0, abs=1e-6)  # straight above the summit: exact
     assert -10.0 < d[1] < -9.5  # 10 m under a summit of 8 m curvature radius: nearer to its flank
 
 
@@ -259,4 +259,5 @@ def test_seamount_distance_is_the_perpendicular_distance_to_the_cosine_surface()
         return np.sign(q[2] - sm.height_at(q[0], q[1])) * np.sqrt(r.fun)
 
     ref = np.array([exact(q) for q in p])
-    assert sm.distance(p) == pytest.approx(ref, abs=0.02)  # on the flank, 45 degrees steep
+    # on the flank, 45 degrees steep; the profile's polyline sagitta bounds the error at ~1e-5 m
+    assert sm.distance(p) == pytest.approx(ref, abs=1e-4)

@@ -82,3 +82,13 @@ def test_J2_maps_body_rates_to_euler_rates():
     R1, R2 = frames.euler_to_rotmat(*rpy), frames.euler_to_rotmat(*rpy2)
     W = R1.T @ (R2 - R1) / dt  # skew(omega_body)
     np.testing.assert_allclose([W[2, 1], W[0, 2], W[1, 0]], w, atol=1e-5)
+
+
+def test_api_wrap_equals_the_vectorised_wrap_angle():
+    """swarm_sim.api.wrap (Python floats, for controllers) against frames.wrap_angle (numpy)."""
+    from swarm_sim.api import wrap
+    from swarm_sim.frames import wrap_angle
+
+    a = np.concatenate([np.random.default_rng(0).uniform(-50, 50, 2000),
+                        [-np.pi, np.pi, 0.0, 3 * np.pi, -3 * np.pi, 2 * np.pi]])
+    assert [wrap(x) for x in a] == wrap_angle(a).tolist()

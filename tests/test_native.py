@@ -35,7 +35,7 @@ def _forces(world, qpos, qvel, act, t):
 def test_forces_and_mass_matrix_equal_the_numpy_reference_on_random_states():
     native = golden_world("euler")
     reference = World(native.specs, native.environment, native.physics_options,
-                      disturbances=native.disturbance_fn, native=False)
+                      disturbances=native.disturbances, native=False)
     rng = np.random.default_rng(3)
     base_q, base_v, base_a = native.data.qpos.copy(), native.data.qvel.copy(), native.data.act.copy()
     for trial in range(20):

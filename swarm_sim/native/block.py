@@ -52,14 +52,14 @@ class NativeBlock:
         h[S.H_NBODY], h[S.H_NV], h[S.H_NA], h[S.H_NU], h[S.H_NM] = m.nbody, m.nv, m.na, m.nu, d.M.size
         h[S.H_N] = n
         for name in ("xpos", "xmat", "qvel", "act", "ctrl", "M"):
-            self._set(name, getattr(d, name), copy=False)
-        self._set("qfrc", d.qfrc_passive, copy=False)
+            self._set(name, getattr(d, name))
+        self._set("qfrc", d.qfrc_passive)
         self._set("body", _i(world._body_ids))
         self._set("dof", _i([v.dof_adr for v in vlist]))
         self._set("wrench", np.zeros((n, 6)))
         self._set("world_force", np.zeros((n, 3)))
-        self._set("disturbance_body", world.disturbance_body, copy=False)
-        self._set("disturbance_world", world.disturbance_world, copy=False)
+        self._set("disturbance_body", world.disturbance_body)
+        self._set("disturbance_world", world.disturbance_world)
         wind_amp = np.asarray(env.wind.gust_amplitude, float)
         self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
                                  env.wind.gust_period, m.opt.timestep]))
@@ -70,14 +70,15 @@ class NativeBlock:
         self._set("gust_amplitude", _f(wind_amp))
         self._marine(world.marine, env.current)
         self._quadrotors(world.quadrotors)
-        self._disturbances(world.disturbance_fn, n)
+        self._disturbances(world.disturbances, n)
         missing = [a for a in S.ARRAYS if a not in self.arrays]
         if missing:  # a family absent from this world: empty arrays keep every address valid
             for name in missing:
                 self._set(name, np.zeros(1))
 
-    def _set(self, name: str, array: np.ndarray, copy: bool = True) -> None:
-        if not copy and not array.flags.c_contiguous:
+    def _set(self, name: str, array: np.ndarray) -> None:
+        """Point the block at ``array`` (kept alive here); the step reads it as C-contiguous."""
+        if not array.flags.c_contiguous:
             raise RuntimeError(f"native step: array {name!r} must be contiguous")
         if array.dtype not in (np.float64, np.int64, np.uint8):
             raise RuntimeError(f"native step: array {name!r} has dtype {array.dtype}")
@@ -140,9 +141,9 @@ class NativeBlock:
             self._set(f"q_{name}", _f(getattr(g, name)))
         self._set("q_water_angular", _f(g.water_angular))
         # the group's own state arrays: the step writes impacts where Python reads them
-        self._set("q_crashed", g.crashed, copy=False)
-        self._set("q_impact_time", g.impact_time, copy=False)
-        self._set("q_impact_velocity", g.impact_velocity, copy=False)
+        self._set("q_crashed", g.crashed)
+        self._set("q_impact_time", g.impact_time)
+        self._set("q_impact_velocity", g.impact_velocity)
 
     def _disturbances(self, dist, n: int) -> None:
         self.disturbances = dist
