@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-_COLORS = {"quadrotor": [230, 80, 60], "surface_vessel": [240, 240, 235], "torpedo_auv": [250, 190, 30]}
+_COLORS = {"quadrotor": [230, 80, 60], "surface_vessel": [240, 240, 235],
+           "fully_actuated_vessel": [200, 60, 50], "torpedo_auv": [250, 190, 30]}
 
 
 class Recorder:

@@ -36,7 +36,7 @@ def test_scene_compiles_in_plain_mujoco(name):
 
 
 def spec_for(name):
-    z = {"quadrotor": 20.0, "usv": None, "remus100": -30.0}.get(name, -10.0)
+    z = {"quadrotor": 20.0, "usv": None, "cybership2": None, "remus100": -30.0}.get(name, -10.0)
     key = "hover" if name == "quadrotor" else None
     return VehicleSpec("v", name, pos=(0.0, 0.0, z), keyframe=key)
 
@@ -69,6 +69,7 @@ def load(path):
 
 @pytest.mark.parametrize("script,stl,builder", [
     ("usv/assets/make_hull.py", "usv/assets/usv_hull.stl", "build_hull"),
+    ("cybership2/assets/make_hull.py", "cybership2/assets/cybership2_hull.stl", "build_hull"),
     ("remus100/assets/make_hull.py", "remus100/assets/remus100_hull.stl", "build_hull"),
     ("quadrotor/assets/make_body.py", "quadrotor/assets/quadrotor_body.stl", "build_body"),
 ])
@@ -92,6 +93,23 @@ def test_usv_xml_carries_the_derived_numbers():
                                rtol=1e-5)
     assert inertial.pos[2] == pytest.approx(derive["com_z"], abs=1e-5)
     assert inertial.pos[0] == pytest.approx(derive["LCF"], abs=1e-5)
+
+
+def test_cybership2_xml_carries_the_derived_numbers():
+    derive = load(models.MODELS_DIR / "cybership2" / "derive.py")
+    D = derive.derive()
+    nums = models.numerics(models.load_model("cybership2"))
+    for key in list(derive.CS2) + ["Z_wdot", "K_pdot", "M_qdot", "Z_w", "K_p", "M_q", "wet_volume"]:
+        assert nums[key][0] == pytest.approx(D[key], rel=1e-5), key
+    for name in ("prop_port", "prop_stbd"):
+        assert nums[f"{name}.kT_pos"][0] == pytest.approx(D["main.kT_pos"], rel=1e-5)
+        assert nums[f"{name}.kT_neg"][0] == pytest.approx(D["main.kT_neg"], rel=1e-5)
+    for name in ("bow_thruster", "stern_thruster"):
+        assert nums[f"{name}.kT_pos"][0] == pytest.approx(D["tunnel.kT"], rel=1e-5)
+    inertial = models.root_body(models.load_model("cybership2")).inertial
+    np.testing.assert_allclose(inertial.diaginertia, [D["Ixx"], D["Iyy"], D["Izz"]], rtol=1e-5)
+    np.testing.assert_allclose(inertial.pos, [D["com_x"], 0.0, D["com_z"]], atol=1e-6)
+    assert inertial.mass == pytest.approx(D["mass"])
 
 
 def test_remus_hull_is_prestero_size_with_its_cb_at_the_origin():

@@ -134,3 +134,26 @@ def test_remus_steady_turn_matches_the_planar_model():
     assert sim[2] == pytest.approx(ref[2], rel=3e-3)
     assert sim[0] == pytest.approx(ref[0], rel=3e-3)
     assert sim[1] == pytest.approx(ref[1], rel=3e-3)
+
+
+@pytest.mark.parametrize("n_port,n_stbd,n_bow", [(200.0, 120.0, 0.0), (150.0, 150.0, 150.0),
+                                                 (180.0, 100.0, -120.0)])
+def test_cybership2_steady_turn_matches_the_planar_model(n_port, n_stbd, n_bow):
+    # main propellers at y = +-0.08 m (FLU; port is +y), tunnel thrusters at x = 0.50 m (bow)
+    # and -0.40 m (stern) pushing to port. In FRD: X = T_p + T_s, Y = -(T_bow + T_stern),
+    # N = -(0.08 (T_s - T_p) + 0.50 T_bow - 0.40 T_stern); port faster turns to starboard
+    T = 60.0
+    p = planar_model("cybership2")
+    k_main, k_tunnel = p["nums"]["prop_port.kT_pos"], p["nums"]["bow_thruster.kT_pos"]
+    Tp, Ts, Tb = k_main * n_port**2, k_main * n_stbd**2, k_tunnel * n_bow * abs(n_bow)
+    tau = np.array([Tp + Ts, -Tb, -(0.08 * (Ts - Tp) + 0.50 * Tb)])
+    ref = integrate_planar(p, lambda nu: tau, 0.0, [0, 0, 0], T)
+    world = World([VehicleSpec("cs2", "cybership2", pos=(0, 0, None))],
+                  Environment(water_density=1025.0), PhysicsOptions(timestep=0.005))
+    world.command("cs2", thruster_speeds=[n_port, n_stbd, n_bow, 0.0])
+    world.step(int(round(T / world.timestep)))
+    s = world.state("cs2")
+    sim = frd(s)
+    assert np.abs(s.rpy[:2]).max() < np.deg2rad(0.5)  # measured: under 0.04 degrees
+    # measured: within 2e-4 (relative) of the reference in u, v and r
+    np.testing.assert_allclose(sim, ref, rtol=1e-3, atol=1e-5)

@@ -119,7 +119,7 @@ def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
     if adapter not in ADAPTERS:
         raise ScenarioError(source, f"{where}.model", f"model {v.model!r} names adapter {adapter!r}; "
                             f"expected one of {', '.join(sorted(ADAPTERS))}")
-    if v.initial.pos[2] is None and adapter != "surface_vessel":
+    if v.initial.pos[2] is None and not ADAPTERS[adapter].floats:
         raise ScenarioError(source, f"{where}.initial.pos", "z may be null only for a surface vessel "
                             "(it floats to its equilibrium); give a height in m")
     cls, params = None, {}

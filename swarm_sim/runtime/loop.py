@@ -163,7 +163,7 @@ class Runner:
                 slot = agent.target.true_slot(t, states[p.formation.leader])
                 slots[vid] = slot
                 d = slot - s.position
-                if agent.vehicle.adapter_name == "surface_vessel":
+                if agent.vehicle.floats:
                     d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
                 ferr[vid] = float(np.linalg.norm(d))
             if vid in p.paths:

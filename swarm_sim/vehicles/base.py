@@ -97,6 +97,7 @@ class Vehicle:
 
     family: str = ""
     adapter_name: str = ""
+    floats = False  # surface craft: z = None starts them at their equilibrium height
 
     def __init__(self, spec: VehicleSpec, params: dict[str, np.ndarray], texts: dict[str, str],
                  model: mujoco.MjModel, index: int):

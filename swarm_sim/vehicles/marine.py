@@ -93,46 +93,43 @@ class MarineCraft(Vehicle):
         return float((s.rotation.T @ (s.vel_world - cur))[0])
 
 
-@register_adapter
-class SurfaceVessel(MarineCraft):
-    """Two-propeller catamaran: ``command(propeller_speeds=[n_left, n_right])`` (rad/s) or
-    ``command(force_x=X, torque_z=N)`` (N, N m, body FLU) by thrust allocation
-    [1 1; -y_l -y_r] [T_l; T_r] = [X; N] (Fossen 2021, Sec. 11.2), then T -> n per propeller."""
+class SurfaceCraft(MarineCraft):
+    """A vessel on the surface: it floats to its equilibrium height and maps a planar wrench
+    onto its propellers and thrusters by least squares, B T = tau (Fossen 2021, Sec. 11.2),
+    with B's rows the ``ALLOCATED`` components of the wrench each unit thrust gives."""
 
-    adapter_name = "surface_vessel"
-
-    def command(self, propeller_speeds=None, force_x=None, torque_z=0.0) -> None:
-        if propeller_speeds is not None:
-            if force_x is not None:
-                raise ValueError(f"{self.id}: give propeller_speeds or force_x + torque_z")
-            n = np.asarray(propeller_speeds, float)
-            if n.shape != (len(self.props),):
-                raise ValueError(f"{self.id}: propeller_speeds needs {len(self.props)} values")
-        elif force_x is not None:
-            n = self.allocate(float(force_x), float(torque_z))
-        else:
-            raise ValueError(f"{self.id}: command needs propeller_speeds or force_x (+ torque_z)")
-        for prop, ni in zip(self.props, n):
-            self.data.ctrl[prop["ctrl"]] = ni
+    floats = True
+    ALLOCATED: tuple[str, ...] = ()  # of "X", "Y", "N" (body FLU force x, y; moment z)
 
     @cached_property
     def _allocation(self):
-        """A^+ of [1 1; -y_l -y_r] (least-squares thrusts), the thrust coefficients and the
-        speed ranges of the propellers."""
-        A = np.array([[p["axis"][0] for p in self.props],
-                      [p["pos"][0] * p["axis"][1] - p["pos"][1] * p["axis"][0] for p in self.props]])
+        """B^+ (least-squares thrusts), the thrust coefficients and the speed ranges."""
+        rows = {"X": lambda p: p["axis"][0], "Y": lambda p: p["axis"][1],
+                "N": lambda p: p["pos"][0] * p["axis"][1] - p["pos"][1] * p["axis"][0]}
+        B = np.array([[rows[c](p) for p in self.props] for c in self.ALLOCATED])
         ctrl = [p["ctrl"] for p in self.props]
         lo, hi = self.model.actuator_ctrlrange[ctrl, 0], self.model.actuator_ctrlrange[ctrl, 1]
-        return (np.linalg.pinv(A), np.array([p["kT_pos"] for p in self.props]),
+        return (np.linalg.pinv(B), np.array([p["kT_pos"] for p in self.props]),
                 np.array([p["kT_neg"] for p in self.props]), lo, hi)
 
-    def allocate(self, force_x: float, torque_z: float) -> np.ndarray:
-        """Propeller speeds (rad/s) for a surge force and yaw moment, each within its range:
-        the least-squares thrusts A^+ [X; N], then T -> n per propeller."""
+    def allocate(self, *wrench: float) -> np.ndarray:
+        """Propeller speeds (rad/s) for the ``ALLOCATED`` wrench components (N, N m), each within
+        its range: the least-squares thrusts B^+ tau, then T -> n per propeller."""
         pinv, k_pos, k_neg, lo, hi = self._allocation
-        thrust = pinv @ np.array([force_x, torque_z])
+        thrust = pinv @ np.array(wrench, float)
         n = np.sign(thrust) * np.sqrt(np.abs(thrust) / np.where(thrust >= 0, k_pos, k_neg))
         return np.clip(n, lo, hi)
+
+    def _set_speeds(self, n) -> None:
+        for prop, ni in zip(self.props, n):
+            self.data.ctrl[prop["ctrl"]] = ni
+
+    def _check_speeds(self, speeds, name: str) -> np.ndarray:
+        n = np.asarray(speeds, float)
+        if n.shape != (len(self.props),):
+            names = ", ".join(p["name"] for p in self.props)
+            raise ValueError(f"{self.id}: {name} needs {len(self.props)} values ({names})")
+        return n
 
     def initial_height(self, world) -> float:
         """Height of the origin (m) at which buoyancy carries the weight, upright (bisection)."""
@@ -149,6 +146,50 @@ class SurfaceVessel(MarineCraft):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
         return 0.5 * (lo + hi)
+
+
+@register_adapter
+class SurfaceVessel(SurfaceCraft):
+    """Two-propeller catamaran: ``command(propeller_speeds=[n_left, n_right])`` (rad/s) or
+    ``command(force_x=X, torque_z=N)`` (N, N m, body FLU) by thrust allocation
+    [1 1; -y_l -y_r] [T_l; T_r] = [X; N] (Fossen 2021, Sec. 11.2), then T -> n per propeller."""
+
+    adapter_name = "surface_vessel"
+    ALLOCATED = ("X", "N")
+
+    def command(self, propeller_speeds=None, force_x=None, torque_z=0.0) -> None:
+        if propeller_speeds is not None:
+            if force_x is not None:
+                raise ValueError(f"{self.id}: give propeller_speeds or force_x + torque_z")
+            n = self._check_speeds(propeller_speeds, "propeller_speeds")
+        elif force_x is not None:
+            n = self.allocate(float(force_x), float(torque_z))
+        else:
+            raise ValueError(f"{self.id}: command needs propeller_speeds or force_x (+ torque_z)")
+        self._set_speeds(n)
+
+
+@register_adapter
+class FullyActuatedVessel(SurfaceCraft):
+    """A vessel with propellers and tunnel thrusters that push in any planar direction:
+    ``command(thruster_speeds=[...])`` (rad/s, in the model's actuator order) or
+    ``command(force_x=X, force_y=Y, torque_z=N)`` (N, N m, body FLU) by least-squares allocation
+    over all of them (B rows X, Y, N), then T -> n per thruster."""
+
+    adapter_name = "fully_actuated_vessel"
+    ALLOCATED = ("X", "Y", "N")
+
+    def command(self, thruster_speeds=None, force_x=None, force_y=0.0, torque_z=0.0) -> None:
+        if thruster_speeds is not None:
+            if force_x is not None:
+                raise ValueError(f"{self.id}: give thruster_speeds or force_x, force_y, torque_z")
+            n = self._check_speeds(thruster_speeds, "thruster_speeds")
+        elif force_x is not None:
+            n = self.allocate(float(force_x), float(force_y), float(torque_z))
+        else:
+            raise ValueError(f"{self.id}: command needs thruster_speeds or force_x (+ force_y, "
+                             "torque_z)")
+        self._set_speeds(n)
 
 
 @register_adapter
