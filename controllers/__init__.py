@@ -2,11 +2,17 @@
 
 A controller maps (time, own observation, neighbour messages, reference) to a command in
 physical units and keeps its own state; it imports only :mod:`swarm_sim.api` and pure helpers
-(:mod:`swarm_sim.frames`, :mod:`swarm_sim.physics.aerodynamics`). Importing this package
-registers the built-in laws; ``pyproject.toml`` declares them as ``swarm_sim.controllers`` entry
-points too, the way any other package adds its own.
+(:mod:`swarm_sim.frames`, :mod:`swarm_sim.physics.aerodynamics`, :mod:`swarm_sim.expressions`).
+Importing this package registers the built-in laws; ``pyproject.toml`` declares them as
+``swarm_sim.controllers`` entry points too, the way any other package adds its own.
 """
 
-from controllers import adaptive_fixed_time, los_pid, quadrotor_cascade, virtual_school  # noqa: F401  (register)
+from controllers import (  # noqa: F401  (register)
+    adaptive_fixed_time,
+    ado_fismc,
+    los_pid,
+    quadrotor_cascade,
+    virtual_school,
+)
 
-__all__ = ["adaptive_fixed_time", "los_pid", "quadrotor_cascade", "virtual_school"]
+__all__ = ["adaptive_fixed_time", "ado_fismc", "los_pid", "quadrotor_cascade", "virtual_school"]

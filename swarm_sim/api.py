@@ -41,6 +41,10 @@ class Observation:
     # centres (k, 3) of the occupied cells of the vehicle's own obstacle map near it (world ENU,
     # m), for vehicles with a sonar and an occupancy grid; None for the others
     obstacles: np.ndarray | None = None
+    # what the vehicle's thrust allocation realised of the last command, in the command's
+    # keywords and units (N, N m; steady-state thrust, before the thrusters' lag), for vehicles
+    # whose allocation reports it: a controller's anti-windup and disturbance observer need it
+    achieved: dict | None = None
 
     @property
     def heading(self) -> float:
@@ -50,7 +54,8 @@ class Observation:
 @dataclass
 class Message:
     """What a vehicle broadcasts (its own observation) and a neighbour receives; a hub adds the
-    references it relays in ``payload`` (``{"references": {vehicle id: Target}}``)."""
+    references it relays in ``payload`` (``{"references": {vehicle id: Target}}``) and the
+    controller what its :meth:`Controller.broadcast` returns (e.g. an observer's estimate)."""
 
     sender: str
     t_sent: float
@@ -181,6 +186,11 @@ class Controller:
     def step(self, t: float, obs: Observation, neighbours: dict[str, Message],
              target: Target | None) -> dict:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def broadcast(self, t: float) -> dict:
+        """What this controller adds to its vehicle's message at time t (s), e.g. an observer's
+        state for its neighbours (``Message.payload``); called before :meth:`step` at a tick."""
+        return {}
 
 
 CONTROLLERS: dict[str, type[Controller]] = {}

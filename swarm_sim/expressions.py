@@ -2,13 +2,20 @@
 
 Names: ``t`` (s), ``pi``, ``e``. Functions: sin, cos, tan, asin, acos, atan, atan2, sinh, cosh,
 tanh, exp, log, sqrt, abs, min, max, floor, ceil, sign, clip(x, lo, hi).
+
+simpleeval parses and checks the expression; the arithmetic of numbers, names and calls of the
+functions above is then turned into nested Python closures (no ``eval``, no code objects), about
+ten times faster per call than walking the tree each time (controllers evaluate offsets at every
+observer sub-step); anything else is evaluated by simpleeval itself.
 """
 
 from __future__ import annotations
 
+import ast
 import math
+import operator
 
-from simpleeval import SimpleEval
+from simpleeval import SimpleEval, safe_power
 
 FUNCTIONS = {
     "sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
@@ -25,6 +32,42 @@ class ExpressionError(ValueError):
     pass
 
 
+_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+           ast.Div: operator.truediv, ast.Mod: operator.mod, ast.FloorDiv: operator.floordiv,
+           ast.Pow: safe_power}
+_UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
+
+
+def _closure(node):
+    """A function of t for an arithmetic tree of the whitelisted nodes, or None if the tree has
+    anything else (then simpleeval evaluates it)."""
+    if isinstance(node, (ast.Expression, ast.Expr)):
+        return _closure(node.body if isinstance(node, ast.Expression) else node.value)
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        value = node.value
+        return lambda t: value
+    if isinstance(node, ast.Name):
+        if node.id == "t":
+            return lambda t: t
+        if node.id in CONSTANTS:
+            value = CONSTANTS[node.id]
+            return lambda t: value
+        return None
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+        op, a, b = _BINARY[type(node.op)], _closure(node.left), _closure(node.right)
+        return None if a is None or b is None else (lambda t: op(a(t), b(t)))
+    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+        op, a = _UNARY[type(node.op)], _closure(node.operand)
+        return None if a is None else (lambda t: op(a(t)))
+    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            and node.func.id in FUNCTIONS and not node.keywords):
+        fn, args = FUNCTIONS[node.func.id], [_closure(a) for a in node.args]
+        if any(a is None for a in args):
+            return None
+        return lambda t: fn(*(a(t) for a in args))
+    return None
+
+
 class Expression:
     """A scalar function of time parsed once; a plain number is a constant expression."""
 
@@ -39,6 +82,7 @@ class Expression:
         self._eval = SimpleEval(functions=FUNCTIONS, names={**CONSTANTS, "t": 0.0})
         try:
             self._parsed = self._eval.parse(source)
+            self._fast = _closure(self._parsed)
             value = self(0.0)
         except ExpressionError:
             raise
@@ -50,9 +94,12 @@ class Expression:
     def __call__(self, t: float) -> float:
         if self._const is not None:
             return self._const
-        self._eval.names["t"] = float(t)
         try:
-            value = self._eval.eval(self.source, previously_parsed=self._parsed)
+            if self._fast is not None:
+                value = self._fast(float(t))
+            else:
+                self._eval.names["t"] = float(t)
+                value = self._eval.eval(self.source, previously_parsed=self._parsed)
         except Exception as exc:
             raise ExpressionError(f"cannot evaluate {self.source!r} at t = {t}: {exc}") from None
         if isinstance(value, bool) or not isinstance(value, (int, float)):

@@ -128,8 +128,33 @@ class SegmentsPath:
         return Target(p, v, float(np.arctan2(np.sin(psi), np.cos(psi))), a)
 
 
+class LinearSystemPath:
+    """kappa(t) = expm(A t) kappa(0), kappa = [x, y, psi]: position [x, y, z], velocity and
+    acceleration from A kappa and A^2 kappa, heading psi (wrapped to (-pi, pi])."""
+
+    def __init__(self, cfg):
+        from scipy.linalg import expm
+
+        self.A = np.asarray(cfg.A, float)
+        self.k0 = np.asarray(cfg.initial, float)
+        self.z = float(cfg.z)
+        self._expm = expm
+
+    def state(self, t: float) -> np.ndarray:
+        """kappa(t) (m, m, rad; the heading unwrapped)."""
+        return self._expm(self.A * t) @ self.k0
+
+    def __call__(self, t: float) -> Target:
+        k = self.state(t)
+        dk = self.A @ k
+        ddk = self.A @ dk
+        psi = float(np.arctan2(np.sin(k[2]), np.cos(k[2])))
+        return Target(np.array([k[0], k[1], self.z]), np.array([dk[0], dk[1], 0.0]), psi,
+                      np.array([ddk[0], ddk[1], 0.0]))
+
+
 PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
-         "expression": ExpressionPath, "segments": SegmentsPath}
+         "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath}
 
 
 def make_path(cfg):
@@ -164,12 +189,16 @@ class Formation:
         return Target(p.position + np.array([-s * d[1], c * d[1], d[2]]), p.velocity, None)
 
     def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:
+        """The slot's position and velocity; in the 'world' frame it keeps the leader's heading
+        (every follower heads as the leader does), in the leader's heading frame none."""
         d = self.offset(vid, t)
         h = 1e-3
         dd = (self.offset(vid, t + h) - d) / h
+        heading = leader_heading
         if self.cfg.frame == "leader_heading":
-            c, s = np.cos(leader_heading), np.sin(leader_heading)
+            c, s = np.cos(leader_heading or 0.0), np.sin(leader_heading or 0.0)
             R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
             d, dd = R @ d, R @ dd
+            heading = None
         return Target(np.asarray(leader_pos, float) + d, np.asarray(leader_vel, float) + dd,
-                      None)
+                      heading)

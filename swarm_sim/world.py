@@ -431,6 +431,23 @@ class World:
             out[self.quadrotors.index] = self.quadrotors.crashed
         return out
 
+    def vehicle_contacts(self) -> np.ndarray:
+        """Per vehicle in world order: how many of MuJoCo's current contacts touch another
+        vehicle (hull against hull; the contacts of the last step)."""
+        if not hasattr(self, "_geom_vehicle"):
+            owner = np.full(self.model.nbody, -1, int)
+            for v in self._vlist:
+                owner[v.body_id] = v.index
+            self._geom_vehicle = owner[self.model.body_rootid[self.model.geom_bodyid]]
+        out = np.zeros(len(self._vlist), int)
+        n = self.data.ncon
+        if n:
+            g = self._geom_vehicle[self.data.contact.geom[:n]]
+            pair = (g[:, 0] >= 0) & (g[:, 1] >= 0) & (g[:, 0] != g[:, 1])
+            np.add.at(out, g[pair, 0], 1)
+            np.add.at(out, g[pair, 1], 1)
+        return out
+
     def mass_matrix(self) -> np.ndarray:
         """Dense generalised mass matrix (nv x nv) including the added mass (after forward())."""
         M = np.zeros((self.model.nv, self.model.nv))

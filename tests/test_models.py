@@ -99,7 +99,8 @@ def test_cybership2_xml_carries_the_derived_numbers():
     derive = load(models.MODELS_DIR / "cybership2" / "derive.py")
     D = derive.derive()
     nums = models.numerics(models.load_model("cybership2"))
-    for key in list(derive.CS2) + ["Z_wdot", "K_pdot", "M_qdot", "Z_w", "K_p", "M_q", "wet_volume"]:
+    for key in list(derive.CS2) + ["Z_wdot", "K_pdot", "M_qdot", "Z_w", "K_p", "M_q", "wet_volume",
+                                   "damping_depth"]:
         assert nums[key][0] == pytest.approx(D[key], rel=1e-5), key
     for name in ("prop_port", "prop_stbd"):
         assert nums[f"{name}.kT_pos"][0] == pytest.approx(D["main.kT_pos"], rel=1e-5)

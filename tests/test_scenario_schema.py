@@ -79,6 +79,23 @@ def test_safe_expressions():
             Expression(bad)(0.0)
 
 
+def test_compiled_expressions_equal_simpleeval():
+    # the closures built from simpleeval's tree give simpleeval's own values (the reference)
+    from simpleeval import SimpleEval
+
+    from swarm_sim.expressions import CONSTANTS, FUNCTIONS
+    for src in ["0.2 + 0.1*cos(t)", "-1.0 + 0.5*cos(0.1*t)", "clip(2**t, 0, 5) - abs(-t) % 3 // 1",
+                "atan2(t, 2) + e*pi", "sign(t - 1) * sqrt(t + 1)", "max(t, 1) if t > 1 else 0"]:
+        x, ref = Expression(src), SimpleEval(functions=FUNCTIONS, names=dict(CONSTANTS))
+        for t in (0.0, 0.7, 3.3):
+            ref.names["t"] = t
+            assert x(t) == ref.eval(src), src
+    assert Expression("0.2 + 0.1*cos(t)")._fast is not None  # arithmetic: compiled
+    assert Expression("max(t, 1) if t > 1 else 0")._fast is None  # the rest: simpleeval
+    with pytest.raises(ExpressionError, match="at t = 1"):
+        Expression("1/(t - 1)")(1.0)
+
+
 def test_extends_merges_mappings_and_replaces_the_rest(tmp_path):
     (tmp_path / "base.yaml").write_text(
         "name: base\nduration: 100.0\nvehicles:\n  a: {model: usv, initial: {pos: [1, 2, null]},"

@@ -46,6 +46,18 @@ def _formation(ctx, vid, c):
     return ctx.ts[f"{vid}/formation_error"], None
 
 
+@check_metric("heading_error")
+def _heading(ctx, vid, c):
+    """rad, the vehicle's yaw less its slot's heading (formations in the world frame)."""
+    return ctx.ts[f"{vid}/heading_error"], None
+
+
+@check_metric("hull_contacts")
+def _contacts(ctx, vid, c):
+    """MuJoCo contacts of the vehicle's geoms with another vehicle's at each sample."""
+    return ctx.ts[f"{vid}/contacts"], None
+
+
 @check_metric("tracking_error")
 def _tracking(ctx, vid, c):
     return ctx.ts[f"{vid}/tracking_error"], None
@@ -99,7 +111,7 @@ def _signal(ctx, vid, c):
 
 def _vehicles(ctx, c) -> list[str]:
     if c.vehicles == "all":
-        return ctx.followers if c.metric == "formation_error" else ctx.ids
+        return ctx.followers if c.metric in ("formation_error", "heading_error") else ctx.ids
     if c.vehicles == "followers":
         return ctx.followers
     if c.vehicles == "leader":

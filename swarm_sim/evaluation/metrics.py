@@ -17,7 +17,7 @@ def convergence_time(t: np.ndarray, err: np.ndarray, tol: float) -> float | None
     """First time (s) after which ``err`` stays <= tol to the end; None if it never settles."""
     err = np.asarray(err, float)
     bad = ~(err <= tol)  # NaN counts as not converged
-    if bad[-1]:
+    if bad.size == 0 or bad[-1]:
         return None
     idx = np.nonzero(bad)[0]
     return float(t[0] if idx.size == 0 else t[idx[-1] + 1])

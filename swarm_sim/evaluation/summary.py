@@ -33,6 +33,10 @@ def formation_metrics(ts: dict, formation_cfg, followers: list[str]) -> dict:
                     "max_after": M.statistic(t, e, after, "max"),
                     "tolerance": formation_cfg.tolerance,
                     "convergence_time": M.convergence_time(t, e, formation_cfg.tolerance)}
+        h = np.abs(ts.get(f"{vid}/heading_error", np.full(t.shape, np.nan)))
+        if np.isfinite(h).any():
+            out[vid].update(heading_rms_after=M.statistic(t, h, after, "rms"),
+                            heading_max_after=M.statistic(t, h, after, "max"))
     return out
 
 
@@ -76,6 +80,8 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
                                      "final": M.statistic(t, ts[f"{vid}/tracking_error"], 0, "final")}
                                for vid in p.paths},
             "min_separation": {"min": float(np.nanmin(gaps)) if gaps.size else None},
+            # samples at which a vehicle's hull touched another's (MuJoCo contacts)
+            "hull_contacts": {vid: int(np.count_nonzero(ts[f"{vid}/contacts"] > 0)) for vid in p.ids},
             "obstacle_clearance": clearance_metrics(ts, obstacles, p.ids),
             "commands": command_stats,
             "messages": {"sent": runner.comms.sent, "dropped": runner.comms.dropped},

@@ -48,6 +48,8 @@ class Agent:
 
     def observe(self, state) -> Observation:
         obs = self.sensor.observe(state)
+        if self.vehicle.achieved is not None:
+            obs.achieved = dict(self.vehicle.achieved)
         if self.grid is not None:
             obs.obstacles = self.cells_near(state.position)
             self.sensor_signals["occupied_cells_near"] = float(len(obs.obstacles))
@@ -55,6 +57,8 @@ class Agent:
 
     def message(self, t: float, obs: Observation) -> Message:
         payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
+        if self.controller is not None:
+            payload.update(self.controller.broadcast(t))
         return Message(self.id, t, obs.position, obs.velocity, obs.heading, payload)
 
     def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:

@@ -61,6 +61,7 @@ class Plan:
     leader_path: object = None
     paths: dict = field(default_factory=dict)  # vehicle id -> its own path (tracking)
     formation: Formation | None = None
+    slots: dict = field(default_factory=dict)  # follower id -> its FormationSlot (the metrics)
     resolved: dict | None = None  # the scenario data after extends and overrides (resolved.yaml)
 
     @property
@@ -190,10 +191,12 @@ def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = 
     leader_path = make_path(scenario.reference) if scenario.reference else None
     paths = {vid: make_path(v.reference) for vid, v in scenario.vehicles.items() if v.reference}
     formation = Formation(scenario.formation) if scenario.formation else None
-    if formation and leader_path is not None and formation.leader not in paths:
+    if formation and formation.leader and leader_path is not None and formation.leader not in paths:
         paths[formation.leader] = leader_path
+    slots = {vid: FormationSlot(formation, vid, leader_path) for vid in formation.offsets} \
+        if formation else {}
     return Plan(scenario, source, base_dir, vehicles, Schedule(tasks), sample_every, obstacles,
-                leader_path, paths, formation)
+                leader_path, paths, formation, slots)
 
 
 def _environment(env) -> Environment:

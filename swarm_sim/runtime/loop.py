@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarm_sim.api import wrap
 from swarm_sim.evaluation import metrics as M
 from swarm_sim.runtime.build import Plan, instantiate
-from swarm_sim.runtime.targets import FormationSlot
 from swarm_sim.world import SimulationDiverged
 
 
@@ -38,9 +38,11 @@ class Snapshot:
     positions: np.ndarray
     slots: dict[str, np.ndarray]
     formation_error: dict[str, float]
+    heading_error: dict[str, float]  # rad, to the slot's heading where it has one
     tracking_error: dict[str, float]
     gaps: np.ndarray
     clearance: dict[str, np.ndarray]
+    contacts: np.ndarray  # per vehicle: contacts with other vehicles' hulls
 
 
 @dataclass
@@ -156,21 +158,24 @@ class Runner:
         p, world = self.plan, self.world
         states = world.states()
         pos = np.array([states[v].position for v in p.ids])
-        slots, ferr, track = {}, {}, {}
-        for vid, agent in self.agents.items():
+        slots, ferr, herr, track = {}, {}, {}, {}
+        leader = states[p.formation.leader] if p.formation and p.formation.leader else None
+        for vid, source in p.slots.items():
             s = states[vid]
-            if isinstance(agent.target, FormationSlot):
-                slot = agent.target.true_slot(t, states[p.formation.leader])
-                slots[vid] = slot
-                d = slot - s.position
-                if agent.vehicle.floats:
-                    d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
-                ferr[vid] = float(np.linalg.norm(d))
-            if vid in p.paths:
-                track[vid] = float(np.linalg.norm(p.paths[vid](t).position - s.position))
+            slot = source.true_slot(t, leader)
+            slots[vid] = slot.position
+            d = slot.position - s.position
+            if self.agents[vid].vehicle.floats:
+                d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
+            ferr[vid] = float(np.linalg.norm(d))
+            if slot.heading is not None:
+                herr[vid] = wrap(float(s.rpy[2]) - slot.heading)
+        for vid in p.paths:
+            track[vid] = float(np.linalg.norm(p.paths[vid](t).position - states[vid].position))
         gaps = M.pairwise_gaps(pos[None], self.radii)[0]
         clearance = {o.name: o.distance(pos) - self.radii for o in p.obstacles}
-        return Snapshot(t, states, pos, slots, ferr, track, gaps, clearance)
+        return Snapshot(t, states, pos, slots, ferr, herr, track, gaps, clearance,
+                        world.vehicle_contacts())
 
     def _sample(self, t: float) -> None:
         snap = self.snapshot(t)

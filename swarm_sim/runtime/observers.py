@@ -48,7 +48,8 @@ class TimeSeries(Observer):
             for key, shape in (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)),
                                ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
                                ("ctrl", (len(agent.vehicle.actuator_ids),)), ("slot", (3,)),
-                               ("formation_error", ()), ("tracking_error", ()), ("crashed", ())):
+                               ("formation_error", ()), ("heading_error", ()),
+                               ("tracking_error", ()), ("crashed", ()), ("contacts", ())):
                 self.shapes[f"{vid}/{key}"] = shape
         self.data: dict[str, list] = {k: [] for k in self.shapes}
 
@@ -72,8 +73,10 @@ class TimeSeries(Observer):
             self._put(f"{vid}/ctrl", ctrl[runner.agents[vid].vehicle.actuator_ids_arr].copy())
             self._put(f"{vid}/slot", snap.slots.get(vid, nan3))
             self._put(f"{vid}/formation_error", snap.formation_error.get(vid, np.nan))
+            self._put(f"{vid}/heading_error", snap.heading_error.get(vid, np.nan))
             self._put(f"{vid}/tracking_error", snap.tracking_error.get(vid, np.nan))
             self._put(f"{vid}/crashed", float(crashed[i]))
+            self._put(f"{vid}/contacts", float(snap.contacts[i]))
             sig = self.sig[vid]
             for k, v in runner.agents[vid].signals.items():
                 sig.setdefault(k, [np.nan] * (n - 1)).append(v)

@@ -59,8 +59,7 @@ class FormationSlot:
         if self.mode == "path":
             return self.f.slot_on_path(self.vehicle_id, t, self.leader_path)
         lt = self.leader_path(t)
-        heading = lt.heading if lt.heading is not None else 0.0
-        return self.f.slot(self.vehicle_id, t, lt.position, lt.velocity, heading)
+        return self.f.slot(self.vehicle_id, t, lt.position, lt.velocity, lt.heading)
 
     def __call__(self, t: float, inbox: dict[str, Message]) -> Target | None:
         if self.mode != "state":
@@ -72,10 +71,11 @@ class FormationSlot:
         return self.f.slot(self.vehicle_id, t, pos, msg.velocity,
                            formation_heading(msg.velocity, msg.heading))
 
-    def true_slot(self, t: float, leader_state) -> np.ndarray:
-        """The slot position (m) from the leader's true state at t."""
+    def true_slot(self, t: float, leader_state) -> Target:
+        """The slot (m, m/s; heading rad or None) from the leader's true state at t (None for a
+        virtual leader, whose reference is its true state)."""
         if self.mode != "state":
-            return self._from_reference(t).position
+            return self._from_reference(t)
         s = leader_state
         return self.f.slot(self.vehicle_id, t, s.position, s.vel_world,
-                           formation_heading(s.vel_world, s.rpy[2])).position
+                           formation_heading(s.vel_world, s.rpy[2]))

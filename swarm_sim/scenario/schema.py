@@ -163,8 +163,19 @@ class SegmentsReference(Strict):
         return self
 
 
+class LinearSystemReference(Strict):
+    """A virtual leader kappa = [x, y, psi] (m, m, rad, ENU) with d kappa/dt = A kappa from
+    ``initial`` (e.g. seed 001's A = [[0, 1, 0], [-1, 0, 0], [1, 0, 0]]: a circle), at height z."""
+
+    type: Literal["linear_system"]
+    A: tuple[Vec3, Vec3, Vec3]
+    initial: Vec3
+    z: float = 0.0  # m
+
+
 Reference = Annotated[LineReference | CircleReference | WaypointsReference | PointReference
-                      | ExpressionReference | SegmentsReference, Field(discriminator="type")]
+                      | ExpressionReference | SegmentsReference | LinearSystemReference,
+                      Field(discriminator="type")]
 
 
 class SonarConfig(Strict):
@@ -219,7 +230,8 @@ class VehicleConfig(Strict):
 
 
 class FormationConfig(Strict):
-    leader: str
+    # the leading vehicle; null: a virtual leader, the top-level reference (source 'reference')
+    leader: str | None = None
     # offsets [x, y, z]: in the leader's heading frame, in the world frame, or along the leader's
     # reference path (x: arc length along it, negative = behind; y: to its left; needs
     # source 'reference'), the natural frame of a column
@@ -410,7 +422,11 @@ class Scenario(Strict):
                 raise ValueError(f"{where}: no vehicle {vid!r} (vehicles: {', '.join(self.vehicles)})")
 
         if self.formation is not None:
-            known(self.formation.leader, "formation.leader")
+            if self.formation.leader is None and self.formation.source != "reference":
+                raise ValueError("formation.leader: a formation without a leading vehicle follows a "
+                                 "virtual leader, the top-level 'reference': set source 'reference'")
+            if self.formation.leader is not None:
+                known(self.formation.leader, "formation.leader")
             for vid in self.formation.offsets:
                 known(vid, f"formation.offsets.{vid}")
             if self.formation.leader in self.formation.offsets:

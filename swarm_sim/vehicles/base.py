@@ -98,6 +98,9 @@ class Vehicle:
     family: str = ""
     adapter_name: str = ""
     floats = False  # surface craft: z = None starts them at their equilibrium height
+    # what the allocation realised of the last wrench command (keyword -> N or N m), if the
+    # adapter reports it
+    achieved: dict | None = None
 
     def __init__(self, spec: VehicleSpec, params: dict[str, np.ndarray], texts: dict[str, str],
                  model: mujoco.MjModel, index: int):

@@ -38,6 +38,11 @@ class MarineCraft(Vehicle):
         self.MA_frd = hd.added_mass_matrix(mass_names)
         self.MA = hd.added_mass_flu(self.MA_frd)
         self.C_frd = hd.coefficient_matrix(coeff_names)
+        # <numeric name="damping_depth">: the named surge and sway forces act this far below the
+        # origin (m, FRD z), so they also give K = -z Y and M = z X (r x F)
+        z_c = float(self.param("damping_depth", [0.0])[0])
+        self.C_frd[3] -= z_c * self.C_frd[1]
+        self.C_frd[4] += z_c * self.C_frd[0]
         # the whole per-step polynomial in FLU: named terms plus the Kirchhoff terms, less those the
         # model omits (<text name="kirchhoff_omit" data="N_uv ..."/>), plus the whole frame term
         # (kinematics of MuJoCo's world-frame velocity: never omitted)
@@ -100,24 +105,44 @@ class SurfaceCraft(MarineCraft):
 
     floats = True
     ALLOCATED: tuple[str, ...] = ()  # of "X", "Y", "N" (body FLU force x, y; moment z)
+    COMMAND_KEYS: tuple[str, ...] = ()  # the command keywords of the same components
 
     @cached_property
     def _allocation(self):
-        """B^+ (least-squares thrusts), the thrust coefficients and the speed ranges."""
+        """B (rows ``ALLOCATED``, one column per thruster), thrust coefficients, speed ranges and
+        the thrust range of each thruster (N)."""
         rows = {"X": lambda p: p["axis"][0], "Y": lambda p: p["axis"][1],
                 "N": lambda p: p["pos"][0] * p["axis"][1] - p["pos"][1] * p["axis"][0]}
         B = np.array([[rows[c](p) for p in self.props] for c in self.ALLOCATED])
         ctrl = [p["ctrl"] for p in self.props]
         lo, hi = self.model.actuator_ctrlrange[ctrl, 0], self.model.actuator_ctrlrange[ctrl, 1]
-        return (np.linalg.pinv(B), np.array([p["kT_pos"] for p in self.props]),
-                np.array([p["kT_neg"] for p in self.props]), lo, hi)
+        k_pos = np.array([p["kT_pos"] for p in self.props])
+        k_neg = np.array([p["kT_neg"] for p in self.props])
+        t_lo = np.where(lo < 0, -k_neg * lo * lo, k_pos * lo * lo)
+        t_hi = np.where(hi > 0, k_pos * hi * hi, -k_neg * hi * hi)
+        return B, k_pos, k_neg, lo, hi, t_lo, t_hi
 
     def allocate(self, *wrench: float) -> np.ndarray:
-        """Propeller speeds (rad/s) for the ``ALLOCATED`` wrench components (N, N m), each within
-        its range: the least-squares thrusts B^+ tau, then T -> n per propeller."""
-        pinv, k_pos, k_neg, lo, hi = self._allocation
-        thrust = pinv @ np.array(wrench, float)
-        n = np.sign(thrust) * np.sqrt(np.abs(thrust) / np.where(thrust >= 0, k_pos, k_neg))
+        """Propeller speeds (rad/s) for the ``ALLOCATED`` wrench components (N, N m): least-squares
+        thrusts within each thruster's range, re-solving for the others while any saturates
+        (a thruster at its limit is fixed there and the rest take up what it could not give;
+        Fossen 2021, Sec. 11.2.3), then T -> n. Sets :attr:`achieved`, the wrench they give."""
+        B, k_pos, k_neg, lo, hi, t_lo, t_hi = self._allocation
+        tau = np.array(wrench, float)
+        T = np.zeros(B.shape[1])
+        free = np.ones(B.shape[1], bool)
+        for _ in range(B.shape[1]):
+            T[free] = np.linalg.pinv(B[:, free]) @ (tau - B[:, ~free] @ T[~free])
+            over = free & ((T < t_lo) | (T > t_hi))
+            if not over.any():
+                break
+            T = np.clip(T, t_lo, t_hi)
+            free &= ~over
+            if not free.any():
+                break
+        T = np.clip(T, t_lo, t_hi)
+        self.achieved = dict(zip(self.COMMAND_KEYS, (B @ T).tolist()))
+        n = np.sign(T) * np.sqrt(np.abs(T) / np.where(T >= 0, k_pos, k_neg))
         return np.clip(n, lo, hi)
 
     def _set_speeds(self, n) -> None:
@@ -156,12 +181,14 @@ class SurfaceVessel(SurfaceCraft):
 
     adapter_name = "surface_vessel"
     ALLOCATED = ("X", "N")
+    COMMAND_KEYS = ("force_x", "torque_z")
 
     def command(self, propeller_speeds=None, force_x=None, torque_z=0.0) -> None:
         if propeller_speeds is not None:
             if force_x is not None:
                 raise ValueError(f"{self.id}: give propeller_speeds or force_x + torque_z")
             n = self._check_speeds(propeller_speeds, "propeller_speeds")
+            self.achieved = None
         elif force_x is not None:
             n = self.allocate(float(force_x), float(torque_z))
         else:
@@ -178,12 +205,14 @@ class FullyActuatedVessel(SurfaceCraft):
 
     adapter_name = "fully_actuated_vessel"
     ALLOCATED = ("X", "Y", "N")
+    COMMAND_KEYS = ("force_x", "force_y", "torque_z")
 
     def command(self, thruster_speeds=None, force_x=None, force_y=0.0, torque_z=0.0) -> None:
         if thruster_speeds is not None:
             if force_x is not None:
                 raise ValueError(f"{self.id}: give thruster_speeds or force_x, force_y, torque_z")
             n = self._check_speeds(thruster_speeds, "thruster_speeds")
+            self.achieved = None
         elif force_x is not None:
             n = self.allocate(float(force_x), float(force_y), float(torque_z))
         else:

@@ -38,8 +38,8 @@
       <site name="prop_port" pos="-0.48 0.08 -0.05"/>
       <site name="prop_stbd" pos="-0.48 -0.08 -0.05"/>
       <!-- tunnel thrusters: the site x-axis (thrust direction) points to port -->
-      <site name="bow_thruster" pos="0.50 0 -0.04" quat="0.70710678 0 0 0.70710678"/>
-      <site name="stern_thruster" pos="-0.40 0 -0.04" quat="0.70710678 0 0 0.70710678"/>
+      <site name="bow_thruster" pos="0.50 0 -0.0361" quat="0.70710678 0 0 0.70710678"/>
+      <site name="stern_thruster" pos="-0.40 0 -0.0361" quat="0.70710678 0 0 0.70710678"/>
       <site name="imu" pos="0 0 0.177777"/>
     </body>
   </worldbody>
@@ -87,6 +87,9 @@
     <numeric name="Z_w" data="-235.364"/>
     <numeric name="K_p" data="-0.87979"/>
     <numeric name="M_q" data="-25.8312"/>
+    <!-- the named surge and sway forces act at mid-draft (FRD z, m below the origin), the centre
+         of the hull's frontal and lateral area: they also give roll and pitch moments -->
+    <numeric name="damping_depth" data="0.0361116"/>
     <!-- thrusters: T = kT n|n| (N/(rad/s)^2) -->
     <numeric name="prop_port.kT_pos" data="3.41957e-05"/>
     <numeric name="prop_port.kT_neg" data="2.05174e-05"/>

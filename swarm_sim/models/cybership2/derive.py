@@ -95,7 +95,7 @@ def derive() -> dict[str, float]:
     w3, w4, w5 = (np.sqrt(hs["G33"] / M33), np.sqrt(hs["G44"] / M44), np.sqrt(hs["G55"] / M55))
     out = {"waterplane_area": A, "LCF": xc, "I_T": I_T, "I_L": I_L, **hs, "KG": KG,
            "mass": M, "com_x": X_G, "com_z": KG - hs["draft"], **rb,
-           **CS2, "Z_wdot": Zwd, "K_pdot": Kpd, "M_qdot": Mqd,
+           **CS2, "damping_depth": hs["draft"] / 2, "Z_wdot": Zwd, "K_pdot": Kpd, "M_qdot": Mqd,
            "Z_w": -2 * 0.3 * w3 * M33, "K_p": -2 * 0.2 * w4 * M44, "M_q": -2 * 0.4 * w5 * M55,
            "main.kT_pos": MAIN_THRUST / N_MAX**2, "main.kT_neg": MAIN_REVERSE / N_MAX**2,
            "tunnel.kT": TUNNEL_THRUST / N_MAX**2,
