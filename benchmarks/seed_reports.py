@@ -1,4 +1,4 @@
-"""The results tables of docs/seed000.md and docs/seed002.md, generated from real runs.
+"""The results tables of docs/seed000.md, docs/seed001.md and docs/seed002.md, from real runs.
 
 Runs every scenario of a seed's study for its whole duration (two at a time, no recording) into
 ``runs/<scenario name>/``, or reuses those folders with ``--reuse``, computes the tables from
@@ -6,7 +6,7 @@ their ``summary.json`` and ``timeseries.npz``, and writes them into the doc betw
 ``<!-- BEGIN generated: ... -->`` and ``<!-- END generated: ... -->`` markers. After a physics
 change, run it again instead of editing numbers by hand.
 
-    python benchmarks/seed_reports.py seed000 seed002 [--runs runs] [--reuse]
+    python benchmarks/seed_reports.py seed000 seed001 seed002 [--runs runs] [--reuse]
 """
 
 from __future__ import annotations
@@ -26,6 +26,8 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 STUDIES = {
     "seed000": ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
                 "seed000_uav_usv_line_disturbed", "seed000_uav_usv_line_disturbed_baseline"],
+    "seed001": ["seed001_cs2_formation", "seed001_cs2_formation_smc",
+                "seed001_cs2_formation_scaled", "seed001_cs2_formation_scaled_smc"],
     "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
                 "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
 }
@@ -72,6 +74,40 @@ def seed000_table(runs: Path) -> str:
             f"{fmt(r['force_x_mean'], '.0f')} / {fmt(r['force_x_max_abs'], '.0f')} N | "
             f"{fmt(r['force_x_chattering'], '.3g')} N/s | {fmt(r['torque_z_mean'], '.2g')} / "
             f"{fmt(r['torque_z_max_abs'], '.2g')} N m | {fmt(r['torque_z_chattering'], '.2g')} N m/s |")
+    return "\n".join(lines)
+
+
+# -- seed 001 ------------------------------------------------------------------------------------
+VESSELS = ["cs1", "cs2", "cs3", "cs4"]
+
+
+def seed001_table(runs: Path) -> str:
+    """The comparison: ``swarm-sim compare`` rows (with the settling time of the coupling gains
+    s_i) and the largest heel of the four vessels."""
+    from swarm_sim.evaluation.compare import row
+
+    lines = ["| case | controller | checks | convergence to 5 cm | position RMS / max after | "
+             "heading RMS / max after | samples with hull contact | s_i settling (2 %) | "
+             "effort X / Y / N (mean square) | chattering X / Y / N | largest heel |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name in STUDIES["seed001"]:
+        summary, ts = load(runs, name)
+        r = row(summary, ("s",))
+        case = ("scaled" if "scaled" in name else "paper") + f" (after {r['after_s']:.0f} s)"
+        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        heel = max(float(np.nanmax(np.abs(ts[f"{v}/rpy"][:, 0]))) for v in VESSELS)
+        lines.append(
+            f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
+            f"{fmt(r['rms_after_m'], '.2g')} / {fmt(r['max_after_m'], '.2g', ' m')} | "
+            f"{fmt(r['heading_rms_after_rad'], '.2g')} / {fmt(r['heading_max_after_rad'], '.2g', ' rad')} | "
+            f"{r['hull_contact_samples']} | {fmt(r['s_settling_s'], '.1f', ' s')} | "
+            f"{fmt(r['force_x_effort'], '.3g')} N² / {fmt(r['force_y_effort'], '.3g')} N² / "
+            f"{fmt(r['torque_z_effort'], '.3g')} N² m² | "
+            f"{fmt(r['force_x_chattering'], '.3g')} N/s / {fmt(r['force_y_chattering'], '.3g')} N/s / "
+            f"{fmt(r['torque_z_chattering'], '.3g')} N m/s | {np.rad2deg(heel):.0f}° |")
+    lines.append("")
+    lines.append("Effort and chattering are averaged over the four vessels, from `evaluate_after` on; "
+                 "RMS and max are the worst vessel's.")
     return "\n".join(lines)
 
 
@@ -188,6 +224,7 @@ def seed002_variants(runs: Path) -> str:
 
 
 TABLES = {"seed000": {"seed000-results": seed000_table},
+          "seed001": {"seed001-results": seed001_table},
           "seed002": {"seed002-vehicles": seed002_vehicles, "seed002-variants": seed002_variants}}
 
 

@@ -5,7 +5,8 @@
     DIR/timeseries.npz, DIR/resolved.yaml and DIR/recording.rrd, however the run ends.
 ``swarm-sim validate SCENARIO``  every check ``run`` makes, world compiled, nothing stepped.
 ``swarm-sim list``  models, controllers and shipped scenarios.
-``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE]``  a table of metrics across runs.
+``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE] [--settling SIGNAL]``  a table of
+metrics across runs.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
 
 Exit codes: 0 ran and every check passed; 1 a check failed; 2 invalid input (the message names
@@ -131,7 +132,7 @@ def _cmd_compare(args) -> int:
     from swarm_sim.evaluation.compare import compare, table
 
     try:
-        rows = compare(args.runs)
+        rows = compare(args.runs, tuple(args.settling))
     except (OSError, KeyError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -219,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
     cmp_.add_argument("runs", nargs="+", help="run folders holding summary.json")
     cmp_.add_argument("--json", help="also write the rows to this JSON file")
     cmp_.add_argument("--markdown", help="also write the table to this markdown file")
+    cmp_.add_argument("--settling", action="append", default=[], metavar="SIGNAL",
+                      help="add the 2%% settling time of this controller signal (repeatable)")
     cmp_.set_defaults(fn=_cmd_compare)
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")

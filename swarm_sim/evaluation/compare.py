@@ -2,8 +2,10 @@
 
 Columns: the checks passed, the smallest obstacle clearance (m) and the worst RMS tracking error
 (m, vehicles with their own path); for formations the convergence time (s, the slowest follower
-to its tolerance) and the RMS and max formation error after the scenario's ``evaluate_after``
-(m, worst follower); and per command channel of the followers (or, without a formation, of every
+to its tolerance), the RMS and max formation error after the scenario's ``evaluate_after``
+(m, worst follower), the same of the heading error (rad) where the slots have a heading, and the
+samples with hull contacts (all vehicles); the 2 % settling time of any named controller signal
+(s, the slowest follower; ``settling``); and per command channel of the followers (or, without a formation, of every
 controlled vehicle), averaged over them: the mean command after the transient, the largest
 magnitude after it, the mean-square effort after it and the chattering index after it (total
 variation per second).
@@ -17,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 
-def row(summary: dict) -> dict:
+def row(summary: dict, settling: tuple[str, ...] = ()) -> dict:
     fe = summary["metrics"]["formation_error"]
     followers = list(fe)
     conv = [fe[v]["convergence_time"] for v in followers]
@@ -36,6 +38,16 @@ def row(summary: dict) -> dict:
         "rms_after_m": _worst(fe[v]["rms_after"] for v in followers),
         "max_after_m": _worst(fe[v]["max_after"] for v in followers),
     }
+    if any("heading_rms_after" in fe[v] for v in followers):
+        out["heading_rms_after_rad"] = _worst(fe[v].get("heading_rms_after") for v in followers)
+        out["heading_max_after_rad"] = _worst(fe[v].get("heading_max_after") for v in followers)
+    contacts = summary["metrics"].get("hull_contacts")
+    if contacts is not None:
+        out["hull_contact_samples"] = sum(contacts.values())
+    signals = summary["metrics"].get("signals", {})
+    for name in settling:
+        times = [signals.get(v, {}).get(name, {}).get("settling_time") for v in controlled]
+        out[f"{name}_settling_s"] = _worst(times)
     cmds = summary["metrics"]["commands"]
     channels = sorted({c for v in controlled if v in cmds for c in cmds[v]})
     for c in channels:
@@ -69,5 +81,5 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def compare(run_dirs: list[str | Path]) -> list[dict]:
-    return [row(json.loads((Path(d) / "summary.json").read_text())) for d in run_dirs]
+def compare(run_dirs: list[str | Path], settling: tuple[str, ...] = ()) -> list[dict]:
+    return [row(json.loads((Path(d) / "summary.json").read_text()), settling) for d in run_dirs]

@@ -36,6 +36,18 @@ def statistic(t: np.ndarray, x: np.ndarray, after: float, kind: str,
                   "rms": lambda a: np.sqrt(np.mean(a * a)), "final": lambda a: a[-1]}[kind](v))
 
 
+def settling_time(t: np.ndarray, x: np.ndarray, band: float = 0.02) -> float | None:
+    """First time (s) after which x stays within ``band`` of its whole change |x_end - x_0| of
+    its final value (the 2 % settling time of control texts); None without finite samples."""
+    sel = np.isfinite(x)
+    if not sel.any():
+        return None
+    t, x = t[sel], x[sel]
+    tol = band * abs(x[-1] - x[0])
+    out = np.nonzero(np.abs(x - x[-1]) > tol)[0]
+    return float(t[0] if out.size == 0 else t[min(out[-1] + 1, len(t) - 1)])
+
+
 def pairwise_gaps(positions: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Surface gaps (T, N, N) between all vehicles (inf on the diagonal)."""
     d = np.linalg.norm(positions[:, :, None, :] - positions[:, None, :, :], axis=-1)

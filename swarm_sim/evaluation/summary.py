@@ -40,6 +40,20 @@ def formation_metrics(ts: dict, formation_cfg, followers: list[str]) -> dict:
     return out
 
 
+def signal_metrics(ts: dict, ids: list[str]) -> dict:
+    t, out = ts["t"], {}
+    for vid in ids:
+        prefix = f"{vid}/signal/"
+        for key in (k for k in ts if k.startswith(prefix)):
+            x = ts[key]
+            finite = x[np.isfinite(x)]
+            out.setdefault(vid, {})[key[len(prefix):]] = {
+                "initial": float(finite[0]) if finite.size else None,
+                "final": float(finite[-1]) if finite.size else None,
+                "settling_time": M.settling_time(t, x)}
+    return out
+
+
 def clearance_metrics(ts: dict, obstacles: list[str], ids: list[str]) -> dict:
     out = {}
     for name in obstacles:
@@ -80,6 +94,8 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
                                      "final": M.statistic(t, ts[f"{vid}/tracking_error"], 0, "final")}
                                for vid in p.paths},
             "min_separation": {"min": float(np.nanmin(gaps)) if gaps.size else None},
+            # every recorded signal: its first and last value and its 2 % settling time (s)
+            "signals": signal_metrics(ts, p.ids),
             # samples at which a vehicle's hull touched another's (MuJoCo contacts)
             "hull_contacts": {vid: int(np.count_nonzero(ts[f"{vid}/contacts"] > 0)) for vid in p.ids},
             "obstacle_clearance": clearance_metrics(ts, obstacles, p.ids),

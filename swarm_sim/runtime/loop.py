@@ -170,7 +170,7 @@ class Runner:
             ferr[vid] = float(np.linalg.norm(d))
             if slot.heading is not None:
                 herr[vid] = wrap(float(s.rpy[2]) - slot.heading)
-        for vid in p.paths:
+        for vid in (v for v in p.paths if v not in p.slots):  # a follower's error is its slot's
             track[vid] = float(np.linalg.norm(p.paths[vid](t).position - states[vid].position))
         gaps = M.pairwise_gaps(pos[None], self.radii)[0]
         clearance = {o.name: o.distance(pos) - self.radii for o in p.obstacles}

@@ -1,17 +1,18 @@
 extends: seed001_cs2_formation.yaml
 name: seed001_cs2_formation_scaled
 description: >
-  Seed 001 scaled so real hulls can keep the formation: lengths and times x5 (dynamically
-  similar: the same speeds, a fifth of the accelerations and turn rates). The leader
+  Seed 001 scaled so real hulls can keep the formation: lengths x5 and times x10 (half the
+  speeds, a twentieth of the accelerations, a tenth of the turn rates). The leader
   kappa_0' = A_s kappa_0 with A_s = [[0, 0.1, 0], [-0.1, 0, 0], [0.02, 0, 0]] from
-  kappa_0(0) = [0.5, 5, 0.1] is the paper's leader at x5 scale (a 5 m circle at 0.2 rad/s, the
-  heading swinging between 0.1 and 2.1 rad as before); the offsets are 5 d_i(t / 5) (a 2 m
-  square: two parallel 1.255 x 0.29 m hulls need 1.29 m between centres at the worst bearing),
-  the initial yaw rates 0.2 rad/s. Each vessel starts off its slot by the paper's printed
-  initial error eta_i(0) - kappa_0(0) - d_i(0), unscaled (scaled, it would send vessel 1 across
-  vessel 3's path: the printed start has 1 left of 3 and its slot right of 3's). Graph, controllers,
-  disturbances and thrusters as in seed001_cs2_formation. Results and the claims:
-  docs/seed001.md.
+  kappa_0(0) = [0.5, 5, 0.1] is the paper's leader at that scale (a 5 m circle at 0.1 rad/s,
+  0.5 m/s, the heading swinging between 0.1 and 2.1 rad as before); the offsets are
+  5 d_i(t / 10) (a 2 m square: two parallel 1.255 x 0.29 m hulls need 1.29 m between centres at
+  the worst bearing), the initial yaw rates 0.1 rad/s. Each vessel starts off its slot by the
+  paper's printed initial error eta_i(0) - kappa_0(0) - d_i(0), unscaled (scaled, it would send
+  vessel 1 across vessel 3's path: the printed start has 1 left of 3 and its slot right of 3's).
+  At the paper's own speeds (x5 in time) the thrusters saturate and the hulls heel 20-40
+  degrees (docs/seed001.md). Graph, controllers, disturbances and thrusters as in
+  seed001_cs2_formation. Results and the claims: docs/seed001.md.
 duration: 200.0
 
 reference: &leader {type: linear_system, A: [[0, 0.1, 0], [-0.1, 0, 0], [0.02, 0, 0]], initial: [0.5, 5.0, 0.1]}
