@@ -5,10 +5,10 @@ Columns: the checks passed, the smallest obstacle clearance (m) and the worst RM
 to its tolerance), the RMS and max formation error after the scenario's ``evaluate_after``
 (m, worst follower), the same of the heading error (rad) where the slots have a heading, and the
 samples with hull contacts (all vehicles); the 2 % settling time of any named controller signal
-(s, the slowest follower; ``settling``); and per command channel of the followers (or, without a formation, of every
-controlled vehicle), averaged over them: the mean command after the transient, the largest
-magnitude after it, the mean-square effort after it and the chattering index after it (total
-variation per second).
+(s, the slowest follower; ``settling``); and per command channel of the followers (or, without
+a formation, of every controlled vehicle), averaged over them: the mean command after the
+transient, the largest magnitude after it, the mean-square effort after it and the chattering
+index after it (total variation per second).
 """
 
 from __future__ import annotations
