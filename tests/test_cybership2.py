@@ -124,6 +124,27 @@ def test_allocation_gives_the_wrench_asked_for():
     np.testing.assert_allclose(v.allocate(100.0, 0.0, 0.0)[:2], derive.N_MAX)  # saturates
 
 
+def test_a_saturated_thruster_is_held_and_the_others_take_up_the_rest():
+    # a sideways push with a yaw moment: plain least squares would ask 0.62 N of the 0.5 N bow
+    # thruster; it is held at its limit and the stern thruster and main propellers make up the
+    # sway force and the yaw moment as far as they can. achieved = B T exactly
+    world = vessel()
+    v = world.vehicles["cs2"]
+    n = v.allocate(0.0, 0.9, 0.2)
+    k = np.where(n >= 0, [p["kT_pos"] for p in v.props], [p["kT_neg"] for p in v.props])
+    T = k * n * np.abs(n)
+    assert n[2] == pytest.approx(derive.N_MAX)  # the bow thruster at its limit
+    X, Y = T[0] + T[1], T[2] + T[3]
+    N = -0.08 * T[0] + 0.08 * T[1] + 0.50 * T[2] - 0.40 * T[3]
+    got = v.achieved
+    np.testing.assert_allclose([got["force_x"], got["force_y"], got["torque_z"]], [X, Y, N],
+                               rtol=1e-9, atol=1e-12)
+    assert Y == pytest.approx(0.9, rel=1e-9)  # sway still met: the stern thruster took more
+    plain = np.linalg.pinv(np.array([[1, 1, 0, 0], [0, 0, 1, 1], [-0.08, 0.08, 0.5, -0.4]])) \
+        @ [0.0, 0.9, 0.2]
+    assert plain[2] > 0.5  # what plain least squares would have asked of the bow thruster
+
+
 def test_heave_period_from_waterplane_stiffness():
     # T = 2 pi sqrt((m - Z_wdot) / (rho g A_wp)), lengthened by 1/sqrt(1 - zeta^2), zeta = 0.3
     world = World([VehicleSpec("cs2", "cybership2", pos=(0, 0, 0.01))])

@@ -125,14 +125,14 @@ class SurfaceCraft(MarineCraft):
     def allocate(self, *wrench: float) -> np.ndarray:
         """Propeller speeds (rad/s) for the ``ALLOCATED`` wrench components (N, N m): least-squares
         thrusts within each thruster's range, re-solving for the others while any saturates
-        (a thruster at its limit is fixed there and the rest take up what it could not give;
-        Fossen 2021, Sec. 11.2.3), then T -> n. Sets :attr:`achieved`, the wrench they give."""
+        (a thruster at its limit is fixed there and the rest take up what it could not give),
+        then T -> n. Sets :attr:`achieved`, the wrench they give."""
         B, k_pos, k_neg, lo, hi, t_lo, t_hi = self._allocation
         tau = np.array(wrench, float)
         T = np.zeros(B.shape[1])
         free = np.ones(B.shape[1], bool)
         for _ in range(B.shape[1]):
-            T[free] = np.linalg.pinv(B[:, free]) @ (tau - B[:, ~free] @ T[~free])
+            T[free] = self._pinv(B, free) @ (tau - B[:, ~free] @ T[~free])
             over = free & ((T < t_lo) | (T > t_hi))
             if not over.any():
                 break
@@ -144,6 +144,14 @@ class SurfaceCraft(MarineCraft):
         self.achieved = dict(zip(self.COMMAND_KEYS, (B @ T).tolist()))
         n = np.sign(T) * np.sqrt(np.abs(T) / np.where(T >= 0, k_pos, k_neg))
         return np.clip(n, lo, hi)
+
+    def _pinv(self, B: np.ndarray, free: np.ndarray) -> np.ndarray:
+        """B^+ of the free thrusters' columns, cached per set of free thrusters."""
+        cache = self.__dict__.setdefault("_pinv_cache", {})
+        key = free.tobytes()
+        if key not in cache:
+            cache[key] = np.linalg.pinv(B[:, free])
+        return cache[key]
 
     def _set_speeds(self, n) -> None:
         for prop, ni in zip(self.props, n):
