@@ -28,7 +28,7 @@ STUDIES = {
                 "seed000_uav_usv_line_disturbed", "seed000_uav_usv_line_disturbed_baseline"],
     "seed001": ["seed001_cs2_formation", "seed001_cs2_formation_smc",
                 "seed001_cs2_formation_scaled", "seed001_cs2_formation_scaled_smc",
-                "seed001_cs2_formation_scaled_paper_speed"],
+                "seed001_cs2_formation_scaled_no_ado", "seed001_cs2_formation_scaled_paper_speed"],
     "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
                 "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
 }
@@ -94,8 +94,9 @@ def seed001_table(runs: Path) -> str:
     for name in STUDIES["seed001"]:
         summary, ts = load(runs, name)
         r = row(summary, ("s",))
-        case = ("scaled, paper's speeds" if "paper_speed" in name else "scaled" if "scaled" in name
-                else "paper") + f" (after {r['after_s']:.0f} s)"
+        case = ("scaled, paper's speeds" if "paper_speed" in name else "scaled, no ADO"
+                if "no_ado" in name else "scaled" if "scaled" in name else "paper")
+        case += f" (after {r['after_s']:.0f} s)"
         conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
         heel = max(float(np.nanmax(np.abs(ts[f"{v}/rpy"][:, 0]))) for v in VESSELS)
         lines.append(

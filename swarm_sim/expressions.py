@@ -4,9 +4,10 @@ Names: ``t`` (s), ``pi``, ``e``. Functions: sin, cos, tan, asin, acos, atan, ata
 tanh, exp, log, sqrt, abs, min, max, floor, ceil, sign, clip(x, lo, hi).
 
 simpleeval parses and checks the expression; the arithmetic of numbers, names and calls of the
-functions above is then turned into nested Python closures (no ``eval``, no code objects), about
-ten times faster per call than walking the tree each time (controllers evaluate offsets at every
-observer sub-step); anything else is evaluated by simpleeval itself.
+functions above is then turned into nested Python closures (no ``eval``, no code objects), two to
+three times faster per call than walking the tree each time (``benchmarks/bench_expressions.py``;
+controllers evaluate offsets at every observer sub-step); anything else is evaluated by
+simpleeval itself.
 """
 
 from __future__ import annotations
