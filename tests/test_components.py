@@ -24,6 +24,19 @@ def test_convergence_time_and_statistics():
     assert M.statistic(t, x, 0.0, "final") == 2.0
     assert M.statistic(t, np.full_like(t, 3.0), 0, "rms") == pytest.approx(3.0)
     assert M.statistic(t, x, 2.0, "min", before=4.0) == 10.0
+    assert M.convergence_time(t[:0], err[:0], 0.1) is None  # a run stopped before its first sample
+
+
+def test_settling_time_is_the_two_percent_band_of_the_whole_change():
+    # x = 1 + 0.1 (1 - exp(-t)): within 2 % of the 0.1 change of its final value once
+    # exp(-t) - exp(-T) <= 0.02 (1 - exp(-T)), t = 3.91 s for T = 20 s
+    t = np.arange(0, 20.001, 0.05)
+    x = 1 + 0.1 * (1 - np.exp(-t))
+    T = t[-1]
+    t_s = -np.log(0.02 * (1 - np.exp(-T)) + np.exp(-T))
+    assert M.settling_time(t, x) == pytest.approx(t_s, abs=0.05)
+    assert M.settling_time(t, np.full_like(t, 2.0)) == 0.0  # no change: settled from the start
+    assert M.settling_time(t, np.full_like(t, np.nan)) is None
 
 
 def test_chattering_index_is_total_variation_per_second():
@@ -155,6 +168,28 @@ def test_formation_slots_rotate_with_the_leader():
     # leader heading north: behind is south, left is west
     np.testing.assert_allclose(tg.position, [5 - 3, 5 - 10, 0], atol=1e-12)
     np.testing.assert_allclose(tg.velocity, [-1, 1, 0], atol=1e-6)  # offset grows 1 m/s to the left
+
+
+def test_world_frame_slots_carry_the_leaders_heading():
+    f = Formation(S.FormationConfig(leader="l", frame="world", offsets={"f": (1.0, "0.1*t", 0.0)}))
+    tg = f.slot("f", 2.0, np.array([5.0, 5, 0]), np.array([0.0, 1, 0]), 0.7)
+    np.testing.assert_allclose(tg.position, [6, 5.2, 0], atol=1e-12)  # not rotated
+    assert tg.heading == 0.7
+
+
+def test_linear_system_reference_is_expm_in_closed_form():
+    # kappa' = A kappa with A a rotation generator: x, y on a circle, psi = psi_0 + int x dt
+    cfg = S.LinearSystemReference(type="linear_system", A=((0, 1, 0), (-1, 0, 0), (1, 0, 0)),
+                                  initial=(0.0, 2.0, 0.5), z=-1.0)
+    path = make_path(cfg)
+    for t in (0.0, 0.8, 4.0):
+        tg = path(t)
+        x, y = 2 * np.sin(t), 2 * np.cos(t)
+        np.testing.assert_allclose(tg.position, [x, y, -1.0], atol=1e-12)
+        np.testing.assert_allclose(tg.velocity, [y, -x, 0.0], atol=1e-12)
+        np.testing.assert_allclose(tg.acceleration, [-x, -y, 0.0], atol=1e-12)
+        psi = 0.5 + 2 * (1 - np.cos(t))
+        assert tg.heading == pytest.approx(np.arctan2(np.sin(psi), np.cos(psi)), abs=1e-12)
 
 
 def test_path_frame_slots_lie_on_the_path():

@@ -139,6 +139,53 @@ def test_stepping_the_runner_is_the_same_run(tmp_path):
         assert np.array_equal(whole[key], stepped[key], equal_nan=True), key
 
 
+GOSSIP_LAW = '''
+from swarm_sim.api import Controller, register
+
+
+@register("gossip")
+class Gossip(Controller):
+    """Sends its tick count; records what the neighbours' messages carried and when."""
+
+    outputs = ("force_x", "torque_z")
+
+    def reset(self):
+        self.ticks = 0
+
+    def broadcast(self, t):
+        return {"ticks": self.ticks, "sent_at": t}
+
+    def step(self, t, obs, neighbours, target):
+        self.ticks += 1
+        msg = neighbours.get("a")
+        self.signals = {"heard_ticks": msg.payload["ticks"] if msg else -1.0,
+                        "heard_age": t - msg.payload["sent_at"] if msg else -1.0}
+        return {"force_x": 0.0, "torque_z": 0.0}
+'''
+
+
+def test_controller_broadcasts_travel_as_messages_with_the_links_delay(tmp_path):
+    (tmp_path / "gossip.py").write_text(GOSSIP_LAW)
+    (tmp_path / "s.yaml").write_text("""
+name: gossip
+duration: 2.0
+controller_modules: [gossip.py]
+vehicles:
+  a: {model: usv, initial: {pos: [0, 0, null]}, controller: {type: gossip, rate: 10}}
+  b: {model: usv, initial: {pos: [0, 9, null]}, controller: {type: gossip, rate: 10}}
+communication: {topology: edges, edges: [[a, b]], delay: 0.25}
+recording: {rate: 10}
+""")
+    ts = execute(prepare(tmp_path / "s.yaml"), record=False).timeseries
+    t, heard, age = ts["t"], ts["b/signal/heard_ticks"], ts["b/signal/heard_age"]
+    assert np.all(heard[t < 0.25] == -1)  # nothing arrives before the 0.25 s delay
+    late = t >= 0.5
+    # at 10 Hz the newest message delivered is from 0.3 s ago (0.25 s delay, the next tick)
+    np.testing.assert_allclose(age[late], 0.3, atol=1e-9)
+    np.testing.assert_allclose(heard[late], np.round(t[late] * 10) - 3)  # a's count then
+    assert np.all(ts["a/signal/heard_ticks"] == -1)  # the edge is one way
+
+
 def test_validate_accepts_exactly_what_run_builds(tmp_path):
     # a controller whose outputs the vehicle cannot take is refused by validate, not mid-run
     bad = {"name": "mismatch", "duration": 1.0,

@@ -210,3 +210,17 @@ def test_set_actuators_by_name_is_clamped_to_the_range():
     assert a["prop"] == pytest.approx(100.0 * (1 - np.exp(-4.0)), rel=1e-3)  # 1 s lag, 4 s
     with pytest.raises(KeyError, match="no actuator 'flap'"):
         v.set_actuators(flap=0.1)
+
+
+def test_hull_contacts_are_counted_per_vehicle():
+    # two CyberShip II hulls (0.29 m beam) side by side 0.25 m apart overlap: MuJoCo's contacts
+    # between their collision boxes count for both; a third, 3 m away, touches nothing
+    world = World([VehicleSpec("a", "cybership2", pos=(0, 0, None)),
+                   VehicleSpec("b", "cybership2", pos=(0, 0.25, None)),
+                   VehicleSpec("c", "cybership2", pos=(3, 0, None))])
+    world.step(1)
+    n = world.vehicle_contacts()
+    assert n[0] > 0 and n[0] == n[1] and n[2] == 0
+    world.step(1000)  # the contact pushes them apart
+    assert not world.vehicle_contacts().any()
+    assert world.state("b").position[1] - world.state("a").position[1] > 0.29
