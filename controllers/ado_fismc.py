@@ -19,9 +19,10 @@ Per control tick of follower i (world ENU x, y, psi; body FLU u, v, r):
 3. Switching gain k(S): ``fuzzy`` (FISMC: k = k_max F(S / surface_scale), the 7-set Gaussian
    system of eqs. 32-34, :class:`controllers.sliding_mode.FuzzyGain`) or ``fixed`` (k = k_max);
    sw = tanh (the paper's eq. 28) or sign (the conventional SMC).
-4. ``tau_max``: the command is clipped to what the thrusters give; the ADO is fed the clipped
-   command and the surface's integral holds while clipped (anti-windup; the paper assumes
-   unbounded forces).
+4. What the thrusters gave: the ADO compares the motion with the force the vessel's allocation
+   reports it achieved of the last command (``obs.achieved``; else the command), through the
+   thrusters' lag (``actuator_time_constant``); ``tau_max`` clips the command; while either cuts
+   it short the surface's integral holds (anti-windup; the paper assumes unbounded forces).
 
 Commands: body-frame force_x, force_y (N) and torque_z (N m) for a fully actuated vessel.
 """
@@ -229,10 +230,3 @@ class ConventionalSmc(AdoFismc):
 
     defaults = {**AdoFismc.defaults, "gain_schedule": "fixed", "switching": "sign",
                 "disturbance_observer": False}
-
-
-def leader_state(A, kappa0, t: float) -> np.ndarray:
-    """kappa_0(t) = expm(A t) kappa_0(0) of the virtual leader (eq. 3)."""
-    from scipy.linalg import expm
-
-    return expm(np.asarray(A, float) * t) @ np.asarray(kappa0, float)
