@@ -10,9 +10,10 @@ Importing this package registers the built-in laws; ``pyproject.toml`` declares 
 from controllers import (  # noqa: F401  (register)
     adaptive_fixed_time,
     ado_fismc,
+    cascade_backstepping,
     los_pid,
     quadrotor_cascade,
     virtual_school,
 )
 
-__all__ = ["adaptive_fixed_time", "ado_fismc", "los_pid", "quadrotor_cascade", "virtual_school"]
+__all__ = ["adaptive_fixed_time", "ado_fismc", "cascade_backstepping", "los_pid", "quadrotor_cascade", "virtual_school"]

@@ -431,6 +431,21 @@ class World:
             out[self.quadrotors.index] = self.quadrotors.crashed
         return out
 
+    def disturbance_wrenches(self, t: float | None = None) -> np.ndarray:
+        """Per vehicle in world order: the external disturbance acting at time t (s, default
+        now) in body frame, (N, 6) in N and N m: the scenario's disturbances plus those set with
+        :meth:`set_disturbance` (world forces rotated into the body)."""
+        t = self.time if t is None else t
+        body = self.disturbance_body.copy()
+        world = self.disturbance_world.copy()
+        if self.disturbances is not None:
+            b, w = self.disturbances(t)
+            body += b
+            world += w
+        R = np.array([v.state().rotation for v in self._vlist])
+        body[:, :3] += np.einsum("nji,nj->ni", R, world)
+        return body
+
     def vehicle_contacts(self) -> np.ndarray:
         """Per vehicle in world order: how many of MuJoCo's current contacts touch another
         vehicle (hull against hull; the contacts of the last step)."""

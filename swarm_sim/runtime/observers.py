@@ -49,7 +49,8 @@ class TimeSeries(Observer):
                                ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
                                ("ctrl", (len(agent.vehicle.actuator_ids),)), ("slot", (3,)),
                                ("formation_error", ()), ("heading_error", ()),
-                               ("tracking_error", ()), ("crashed", ()), ("contacts", ())):
+                               ("tracking_error", ()), ("crashed", ()), ("contacts", ()),
+                               ("disturbance", (6,))):
                 self.shapes[f"{vid}/{key}"] = shape
         self.data: dict[str, list] = {k: [] for k in self.shapes}
 
@@ -62,6 +63,7 @@ class TimeSeries(Observer):
         ctrl = runner.world.data.ctrl
         nan3 = np.full(3, np.nan)
         crashed = runner.world.crashed()
+        disturbance = runner.world.disturbance_wrenches(snap.t)
         for i, vid in enumerate(self.ids):
             s = snap.states[vid]
             self._put(f"{vid}/position", s.position)
@@ -77,6 +79,7 @@ class TimeSeries(Observer):
             self._put(f"{vid}/tracking_error", snap.tracking_error.get(vid, np.nan))
             self._put(f"{vid}/crashed", float(crashed[i]))
             self._put(f"{vid}/contacts", float(snap.contacts[i]))
+            self._put(f"{vid}/disturbance", disturbance[i].copy())
             sig = self.sig[vid]
             for k, v in runner.agents[vid].signals.items():
                 sig.setdefault(k, [np.nan] * (n - 1)).append(v)

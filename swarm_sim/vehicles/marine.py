@@ -236,10 +236,16 @@ class TorpedoAUV(MarineCraft):
     down) and/or ``command(force_x=X, torque_y=M, torque_z=N)`` (N, N m, body FLU): n from the
     propeller's T = k n|n|, fins from the fin lift at the current relative surge speed,
     M_frd = M_u|u|ds u|u| ds and N_frd = N_u|u|dr u|u| dr (Prestero 2001, eq. 4.49). Each channel
-    takes one of its two forms (e.g. a thrust with fin angles), not both."""
+    takes one of its two forms (e.g. a thrust with fin angles), not both. What the clamped fins
+    and propeller give of the general forms is :attr:`achieved` (steady state)."""
 
     adapter_name = "torpedo_auv"
     MIN_FIN_SPEED = 0.2  # m/s: below this the fins are treated as if at this speed
+
+    def _clipped(self, actuator: int, value: float) -> float:
+        """The setpoint MuJoCo will use: value clamped to the actuator's ctrlrange."""
+        lo, hi = self.model.actuator_ctrlrange[actuator]
+        return float(min(max(value, lo), hi))
 
     def command(self, propeller_speed=None, rpm=None, rudder=None, stern=None,
                 force_x=None, torque_y=None, torque_z=None) -> None:
@@ -250,15 +256,24 @@ class TorpedoAUV(MarineCraft):
                                        (rudder, torque_z, "rudder or torque_z")):
             if direct is not None and general is not None:
                 raise ValueError(f"{self.id}: give {names}, not both")
+        self.achieved = None
         if any(v is not None for v in (force_x, torque_y, torque_z)):
             u = max(abs(self.relative_surge_speed()), self.MIN_FIN_SPEED)
             prop = self.props[0]
+            self.achieved = {}
             if force_x is not None:
                 propeller_speed = float(self.thrust_to_speed(prop, force_x))
+                n = self._clipped(self.props[0]["ctrl"], propeller_speed)
+                k = prop["kT_pos"] if n >= 0 else prop["kT_neg"]
+                self.achieved["force_x"] = k * n * abs(n)
             if torque_y is not None:
-                stern = -float(torque_y) / (self.param("M_u|u|ds")[0] * u * u)
+                gain = -self.param("M_u|u|ds")[0] * u * u  # FLU moment per rad of stern plane
+                stern = float(torque_y) / gain
+                self.achieved["torque_y"] = gain * self._clipped(self.actuator("stern"), stern)
             if torque_z is not None:
-                rudder = -float(torque_z) / (self.param("N_u|u|dr")[0] * u * u)
+                gain = -self.param("N_u|u|dr")[0] * u * u
+                rudder = float(torque_z) / gain
+                self.achieved["torque_z"] = gain * self._clipped(self.actuator("rudder"), rudder)
         if propeller_speed is not None:
             self.data.ctrl[self.props[0]["ctrl"]] = propeller_speed
         if rudder is not None:

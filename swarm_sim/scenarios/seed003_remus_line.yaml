@@ -1,0 +1,72 @@
+name: seed003_remus_line
+description: >
+  Seed 003, case 1 (straight line): a REMUS 100 leader (Prestero's model, 6 DOF, neutrally
+  buoyant at 10 m) tracks the reference u = 2 m/s, r = 0, heading pi/4 from (0, 0); two REMUS
+  followers keep 5 m abreast of it (a side-by-side queue) from its actual state, heard over an
+  acoustic star link (0.1 s plus range / 1500 m/s, 0.5 s modem slots, 5 % loss). Every vehicle
+  runs the cascade backstepping law with its nonlinear disturbance observer (the paper's
+  equations and gains were lost: the published design its words describe, gains OWN,
+  controllers/cascade_backstepping.py); the planar law steers with the rudder, a depth hold
+  with the stern planes. The paper's initial states; constant plus sinusoidal surge-force and
+  yaw-moment disturbances (values OWN). Prestero's propeller is raised to 2500 rpm (2 m/s needs
+  about 1900 rpm; his REMUS tops out at 1.54 m/s at 1500 rpm), as in seed 002. Results:
+  docs/seed003.md.
+seed: 3
+duration: 100.0
+physics: {timestep: 0.01}
+environment: {water_density: 1030.0}
+
+reference: {type: segments, start: [0.0, 0.0, -10.0], heading_deg: 45.0, segments: [{speed: 2.0}]}
+
+vehicles:
+  leader:
+    model: remus100
+    initial: {pos: [-3.0, 3.0, -10.0], rpy_deg: [0, 0, 0], vel_body: [0.5, 0, 0]}
+    overrides: &remus {displaced_volume: 0.029591, prop.ctrlrange: [-261.8, 261.8]}
+    radius: 1.0
+    controller: &law
+      type: cascade_backstepping
+      rate: 20
+      params: {depth: 10.0}
+  follower1:
+    model: remus100
+    initial: {pos: [0.0, -5.0, -10.0]}
+    overrides: *remus
+    radius: 1.0
+    controller:
+      type: cascade_backstepping
+      rate: 20
+      params: {depth: 10.0, leader: leader, offset: [0.0, -5.0]}
+  follower2:
+    model: remus100
+    initial: {pos: [-5.0, 5.0, -10.0]}
+    overrides: *remus
+    radius: 1.0
+    controller:
+      type: cascade_backstepping
+      rate: 20
+      params: {depth: 10.0, leader: leader, offset: [0.0, 5.0]}
+
+formation:
+  leader: leader
+  frame: leader_heading
+  tolerance: 0.5
+  evaluate_after: 40.0
+  offsets: {follower1: [0.0, -5.0, 0.0], follower2: [0.0, 5.0, 0.0]}
+
+communication: {topology: star, hub: leader, directed: true, delay: 0.1, sound_speed: 1500.0,
+                interval: 0.5, loss: 0.05}
+
+disturbances:
+  - {type: constant, vehicles: all, force: [2.0, 0.0, 0.0], torque: [0.0, 0.0, 0.5]}
+  - {type: sinusoidal, vehicles: all, force: [2.0, 0.0, 0.0], torque: [0.0, 0.0, 0.5], period: 12.566}
+
+recording: {rate: 10.0}
+
+checks:
+  - {name: "paper: formation errors converge within about 20 s (below 0.5 m from 20 s on)",
+     metric: formation_error, vehicles: followers, after: 20.0, statistic: max, below: 0.5}
+  - {name: "the leader tracks its reference within 0.5 m from 20 s on", metric: tracking_error,
+     vehicles: [leader], after: 20.0, statistic: max, below: 0.5}
+  - {name: "no instability: depth held within 1 m", metric: depth, vehicles: all, after: 10.0,
+     statistic: max, below: 11.0}
