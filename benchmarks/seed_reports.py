@@ -1,4 +1,4 @@
-"""The results tables of docs/seed000.md, docs/seed001.md and docs/seed002.md, from real runs.
+"""The results tables of docs/seed000.md ... docs/seed003.md, generated from real runs.
 
 Runs every scenario of a seed's study for its whole duration (two at a time, no recording) into
 ``runs/<scenario name>/``, or reuses those folders with ``--reuse``, computes the tables from
@@ -6,7 +6,7 @@ their ``summary.json`` and ``timeseries.npz``, and writes them into the doc betw
 ``<!-- BEGIN generated: ... -->`` and ``<!-- END generated: ... -->`` markers. After a physics
 change, run it again instead of editing numbers by hand.
 
-    python benchmarks/seed_reports.py seed000 seed001 seed002 [--runs runs] [--reuse]
+    python benchmarks/seed_reports.py seed000 seed001 seed002 seed003 [--runs runs] [--reuse]
 """
 
 from __future__ import annotations
@@ -29,6 +29,8 @@ STUDIES = {
     "seed001": ["seed001_cs2_formation", "seed001_cs2_formation_smc",
                 "seed001_cs2_formation_scaled", "seed001_cs2_formation_scaled_smc",
                 "seed001_cs2_formation_scaled_no_ado", "seed001_cs2_formation_scaled_paper_speed"],
+    "seed003": ["seed003_remus_line", "seed003_remus_line_no_observer", "seed003_remus_circle",
+                "seed003_remus_circle_no_observer", "seed003_remus_line_pure_cascade"],
     "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
                 "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
 }
@@ -111,6 +113,55 @@ def seed001_table(runs: Path) -> str:
     lines.append("")
     lines.append("Effort and chattering are averaged over the four vessels, from `evaluate_after` on; "
                  "RMS and max are the worst vessel's.")
+    return "\n".join(lines)
+
+
+# -- seed 003 ------------------------------------------------------------------------------------
+TRIO = ["leader", "follower1", "follower2"]
+
+
+def _estimate_error(ts: dict, vid: str, signal: str, column: int, after: float) -> tuple[float, float]:
+    """RMS of (observer estimate - the disturbance acting) and RMS of the disturbance, after."""
+    t = ts["t"]
+    w = t >= after
+    est, true = ts[f"{vid}/signal/{signal}"][w], ts[f"{vid}/disturbance"][w, column]
+    return float(np.sqrt(np.nanmean((est - true) ** 2))), float(np.sqrt(np.mean(true**2)))
+
+
+def seed003_table(runs: Path) -> str:
+    """With and without the disturbance observer: ``swarm-sim compare`` rows, the leader's own
+    tracking, and how well the observers' estimates follow the disturbance acting."""
+    from swarm_sim.evaluation.compare import row
+
+    lines = ["| case | observer | checks | convergence to 0.6 m | formation RMS / max after 40 s | "
+             "leader tracking RMS after 40 s | estimate error RMS, surge / yaw (disturbance RMS) | "
+             "surge force effort / chattering | yaw moment effort / chattering |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name in STUDIES["seed003"]:
+        summary, ts = load(runs, name)
+        r = row(summary)
+        case = ("line, pure cascade" if "pure_cascade" in name else "circle" if "circle" in name
+                else "line")
+        observer = "off" if "no_observer" in name else "on"
+        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        t = ts["t"]
+        lead = ts["leader/tracking_error"][t >= 40.0]
+        if observer == "on":
+            eu = [_estimate_error(ts, v, "d_u_hat", 0, 20.0) for v in TRIO]
+            er = [_estimate_error(ts, v, "d_r_hat", 5, 20.0) for v in TRIO]
+            est = (f"{max(e for e, _ in eu):.2f} N / {max(e for e, _ in er):.2f} N m "
+                   f"({eu[0][1]:.2f} N / {er[0][1]:.2f} N m)")
+        else:
+            est = "n/a"
+        lines.append(
+            f"| {case} | {observer} | {checks_passed(summary)} | {conv} | "
+            f"{fmt(r['rms_after_m'], '.2f')} / {fmt(r['max_after_m'], '.2f', ' m')} | "
+            f"{np.sqrt(np.mean(lead ** 2)):.2f} m | {est} | "
+            f"{fmt(r['force_x_effort'], '.3g')} N² / {fmt(r['force_x_chattering'], '.3g')} N/s | "
+            f"{fmt(r['torque_z_effort'], '.3g')} N² m² / {fmt(r['torque_z_chattering'], '.3g')} N m/s |")
+    lines.append("")
+    lines.append("Convergence: the slower follower; RMS and max: the worse follower; estimate errors: the "
+                 "worst of the three vehicles, after 20 s; effort and chattering: the followers' mean.")
     return "\n".join(lines)
 
 
@@ -228,6 +279,7 @@ def seed002_variants(runs: Path) -> str:
 
 TABLES = {"seed000": {"seed000-results": seed000_table},
           "seed001": {"seed001-results": seed001_table},
+          "seed003": {"seed003-results": seed003_table},
           "seed002": {"seed002-vehicles": seed002_vehicles, "seed002-variants": seed002_variants}}
 
 

@@ -16,4 +16,5 @@ from controllers import (  # noqa: F401  (register)
     virtual_school,
 )
 
-__all__ = ["adaptive_fixed_time", "ado_fismc", "cascade_backstepping", "los_pid", "quadrotor_cascade", "virtual_school"]
+__all__ = ["adaptive_fixed_time", "ado_fismc", "cascade_backstepping", "los_pid",
+           "quadrotor_cascade", "virtual_school"]

@@ -26,14 +26,22 @@ in the body frame, [x_e, y_e] = R(psi)^T (p - p_d), psi_e = psi - psi_d, with
 first, and with psi_e = 0, r = r_d the position subsystem is driven by surge. Backstepping:
 
     yaw:   alpha_r = r_d - k_psi psi_e,       z_r = r - alpha_r
-           tau_r = m33 (alpha_r_dot - k_r z_r - psi_e) - (m11 - m22) u v + d33 r - d_r_hat
-    surge: alpha_u = u_d cos psi_e + v_d sin psi_e - r y_e - k_x x_e,   z_u = u - alpha_u
-           tau_u = m11 (alpha_u_dot - k_u z_u - x_e) - m22 v r + d11 u - d_u_hat
+           tau_r = m33 (alpha_r_dot - k_r z_r) - c_psi psi_e - (m11 - m22) u v + d33 r - d_r_hat
+    surge: alpha_u = u_d cos psi_e + v_d sin psi_e - k_x x_e,   z_u = u - alpha_u
+           tau_u = m11 (alpha_u_dot - k_u z_u) - c_x x_e - m22 v r + d11 u - d_u_hat
 
-(V = psi_e^2/2 + z_r^2/2 + x_e^2/2 + z_u^2/2 decreases: V_dot = -k_psi psi_e^2 - k_r z_r^2
-- k_x x_e^2 - k_u z_u^2). The sway error y_e has no input of its own: it converges through the
-coupling r_d x_e when the reference turns (r_d persistently exciting, the condition of these
-cascade designs); on a straight line it is left to the sway damping.
+With V = c_psi psi_e^2/2 + m33 z_r^2/2 the yaw subsystem decays exponentially; then (psi_e = 0,
+r = r_d) the position subsystem is x_e_dot = -k_x x_e + z_u + r_d y_e, y_e_dot = v - v_d -
+r_d x_e, with V = c_x (x_e^2 + y_e^2)/2 + m11 z_u^2/2: V_dot = -c_x k_x x_e^2 - m11 k_u z_u^2 +
+c_x y_e (v - v_d). The sway error y_e has no input of its own: it is steered through the
+rotation r_d of the error frame, so it converges when the reference turns (r_d persistently
+exciting, the condition of these cascade designs; Lefeber et al. 2003) and is left to the sway
+dynamics on a straight line.
+
+**Approach angle** (``lookahead`` Delta > 0, ours): the yaw subsystem tracks psi_d - atan(y_e /
+Delta) instead of psi_d, so with psi_e' -> 0 the sway error obeys y_e_dot ~ -u_d y_e / Delta + ...
+and converges on a straight line too (the line-of-sight idea, Fossen 2021 Ch. 12);
+``lookahead: 0`` is the pure cascade.
 
 **Nonlinear disturbance observer** (Chen 2000; the paper's eqs. 31-33): for m nu_dot =
 f(nu) + tau + d per channel, d_hat = zeta + L m nu, zeta_dot = -L zeta - L (L m nu + f(nu) + tau),
@@ -108,6 +116,7 @@ class CascadeBackstepping(Controller):
     outputs = ("force_x", "torque_y", "torque_z")
     param_types = {"leader": str | None}
     bounds = {"k_x": (0.0, None), "k_u": (0.0, None), "k_psi": (0.0, None), "k_r": (0.0, None),
+              "c_x": (0.0, None), "c_psi": (0.0, None), "lookahead": (0.0, None),
               "observer_gain": (0.0, None), "u_max": (0.0, None), "r_max": (0.0, None),
               "m11": (1e-6, None), "m22": (1e-6, None), "m33": (1e-6, None),
               "thrust_time_constant": (0.0, None), "fin_time_constant": (0.0, None)}
@@ -116,7 +125,9 @@ class CascadeBackstepping(Controller):
         "leader": None, "offset": [0.0, 0.0],  # m: ahead, to the left
         # gains (the paper's tables are lost: OWN)
         "k_x": 0.2, "k_u": 0.5, "k_psi": 0.8, "k_r": 2.0,  # 1/s
-        "u_max": 2.6, "u_min": 0.3,  # m/s, limits of the virtual surge speed
+        "c_x": 2.0, "c_psi": 2.0,  # N/m, N m/rad: the cross terms' weights in V
+        "lookahead": 0.0,  # m: the approach angle's Delta; 0 = the pure cascade
+        "u_max": 3.0, "u_min": 0.3,  # m/s, limits of the virtual surge speed
         "r_max": 0.3,  # rad/s, limit of the virtual yaw rate
         "disturbance_observer": True, "observer_gain": 2.0,  # 1/s
         # the actuators' lags (s), known to the observer: propeller speed, rudder
@@ -197,12 +208,15 @@ class CascadeBackstepping(Controller):
         c, s = math.cos(psi), math.sin(psi)
         ex, ey = obs.position[0] - p_d[0], obs.position[1] - p_d[1]
         x_e, y_e = c * ex + s * ey, -s * ex + c * ey
-        psi_e = wrap(psi - psi_d)
         cd, sd = math.cos(psi_d), math.sin(psi_d)
+        psi_e0 = wrap(psi - psi_d)  # to the slot's heading: projects its velocity on ours
+        if p["lookahead"] > 0:  # steer towards the slot's line: the approach angle
+            psi_d = psi_d - math.atan(y_e / p["lookahead"])
+        psi_e = wrap(psi - psi_d)
         u_d, v_d_b = cd * v_d[0] + sd * v_d[1], -sd * v_d[0] + cd * v_d[1]
         # backstepping: virtual yaw rate and surge speed, their errors, the laws
         alpha_r = float(np.clip(r_d - p["k_psi"] * psi_e, -p["r_max"], p["r_max"]))
-        alpha_u = u_d * math.cos(psi_e) + v_d_b * math.sin(psi_e) - r * y_e - p["k_x"] * x_e
+        alpha_u = u_d * math.cos(psi_e0) + v_d_b * math.sin(psi_e0) - p["k_x"] * x_e
         alpha_u = float(np.clip(alpha_u, p["u_min"], p["u_max"]))
         if self.prev is None:
             da_u = da_r = 0.0
@@ -212,8 +226,8 @@ class CascadeBackstepping(Controller):
         z_u, z_r = u - alpha_u, r - alpha_r
         d_u = self.ndo_u.estimate(u) if p["disturbance_observer"] else 0.0
         d_r = self.ndo_r.estimate(r) if p["disturbance_observer"] else 0.0
-        tau_u = p["m11"] * (da_u - p["k_u"] * z_u - x_e) - f_u - d_u
-        tau_r = p["m33"] * (da_r - p["k_r"] * z_r - psi_e) - f_r - d_r
+        tau_u = p["m11"] * (da_u - p["k_u"] * z_u) - p["c_x"] * x_e - f_u - d_u
+        tau_r = p["m33"] * (da_r - p["k_r"] * z_r) - p["c_psi"] * psi_e - f_r - d_r
         self.tau = (tau_u, tau_r)
         self.signals = {"x_e": x_e, "y_e": y_e, "psi_e": psi_e, "z_u": z_u, "z_r": z_r,
                         "alpha_u": alpha_u, "alpha_r": alpha_r, "d_u_hat": d_u, "d_r_hat": d_r,
