@@ -390,7 +390,7 @@ class CheckConfig(Strict):
 class Scenario(Strict):
     name: str
     description: str = ""
-    seed: int = 0
+    seed: int = Field(0, ge=0)  # numpy's generators take non-negative seeds
     duration: float = Field(..., gt=0)  # s
     physics: PhysicsConfig = PhysicsConfig()
     environment: EnvironmentConfig = EnvironmentConfig()
