@@ -10,8 +10,8 @@ description: >
   controllers/cascade_backstepping.py); the planar law steers with the rudder, a depth hold uses
   the stern planes. The paper's initial states; constant plus sinusoidal surge-force and
   yaw-moment disturbances (values OWN). Prestero's propeller is raised to 3000 rpm (his REMUS
-  makes 1.54 m/s at 1500 rpm; 2 m/s plus room to catch up needs about 2400 rpm), as seed 002
-  raises it. Results: docs/seed003.md.
+  makes 1.54 m/s at 1500 rpm: 2 m/s needs about 1950 rpm, the followers' catch-up at up to
+  3 m/s about 2900 rpm), as seed 002 raises it. Results: docs/seed003.md.
 seed: 3
 duration: 100.0
 physics: {timestep: 0.01}
