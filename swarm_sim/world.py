@@ -431,10 +431,11 @@ class World:
             out[self.quadrotors.index] = self.quadrotors.crashed
         return out
 
-    def disturbance_wrenches(self, t: float | None = None) -> np.ndarray:
+    def disturbance_wrenches(self, t: float | None = None, rotations=None) -> np.ndarray:
         """Per vehicle in world order: the external disturbance acting at time t (s, default
         now) in body frame, (N, 6) in N and N m: the scenario's disturbances plus those set with
-        :meth:`set_disturbance` (world forces rotated into the body)."""
+        :meth:`set_disturbance` (world forces rotated into the body by ``rotations``, (N, 3, 3)
+        body -> world, default the current ones)."""
         t = self.time if t is None else t
         body = self.disturbance_body.copy()
         world = self.disturbance_world.copy()
@@ -442,8 +443,10 @@ class World:
             b, w = self.disturbances(t)
             body += b
             world += w
-        R = np.array([v.state().rotation for v in self._vlist])
-        body[:, :3] += np.einsum("nji,nj->ni", R, world)
+        if world.any():
+            if rotations is None:
+                rotations = [s.rotation for s in self.states().values()]
+            body[:, :3] += np.einsum("nji,nj->ni", np.asarray(rotations), world)
         return body
 
     def vehicle_contacts(self) -> np.ndarray:

@@ -224,3 +224,11 @@ def test_hull_contacts_are_counted_per_vehicle():
     world.step(1000)  # the contact pushes them apart
     assert not world.vehicle_contacts().any()
     assert world.state("b").position[1] - world.state("a").position[1] > 0.29
+
+
+def test_disturbance_wrenches_are_reported_in_the_body_frame():
+    # a vessel yawed 90 degrees (nose north): a world force east is a force to its right
+    world = World([VehicleSpec("usv", "usv", pos=(0, 0, None), rpy=(0, 0, np.pi / 2))])
+    world.set_disturbance("usv", force_body=(0, 0, 1.0), torque_body=(0, 0, 0.5),
+                          force_world=(2.0, 0, 0))
+    np.testing.assert_allclose(world.disturbance_wrenches(), [[0, -2.0, 1.0, 0, 0, 0.5]], atol=1e-12)

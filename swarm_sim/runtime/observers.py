@@ -63,7 +63,8 @@ class TimeSeries(Observer):
         ctrl = runner.world.data.ctrl
         nan3 = np.full(3, np.nan)
         crashed = runner.world.crashed()
-        disturbance = runner.world.disturbance_wrenches(snap.t)
+        disturbance = runner.world.disturbance_wrenches(
+            snap.t, [snap.states[vid].rotation for vid in self.ids])
         for i, vid in enumerate(self.ids):
             s = snap.states[vid]
             self._put(f"{vid}/position", s.position)
