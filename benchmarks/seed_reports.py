@@ -54,6 +54,11 @@ def fmt(x, spec=".3g", unit=""):
     return "n/a" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:{spec}}{unit}"
 
 
+def convergence(r: dict) -> str:
+    """A compare row's convergence time, "never" if it did not settle."""
+    return "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+
+
 def checks_passed(summary: dict) -> str:
     c = summary["checks"]
     return f"{sum(x['passed'] for x in c)}/{len(c)}"
@@ -70,7 +75,7 @@ def seed000_table(runs: Path) -> str:
         summary, _ = load(runs, name)
         r = row(summary)
         case = "disturbed" if "disturbed" in name else "ideal"
-        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        conv = convergence(r)
         lines.append(
             f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
             f"{fmt(r['rms_after_m'], '.3g', ' m')} | {fmt(r['max_after_m'], '.3g', ' m')} | "
@@ -99,7 +104,7 @@ def seed001_table(runs: Path) -> str:
         case = ("scaled, paper's speeds" if "paper_speed" in name else "scaled, no ADO"
                 if "no_ado" in name else "scaled" if "scaled" in name else "paper")
         case += f" (after {r['after_s']:.0f} s)"
-        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        conv = convergence(r)
         heel = max(float(np.nanmax(np.abs(ts[f"{v}/rpy"][:, 0]))) for v in VESSELS)
         lines.append(
             f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
@@ -143,7 +148,7 @@ def seed003_table(runs: Path) -> str:
         case = ("line, pure cascade" if "pure_cascade" in name else "circle" if "circle" in name
                 else "line")
         observer = "off" if "no_observer" in name else "on"
-        conv = "never" if r["convergence_time_s"] is None else fmt(r["convergence_time_s"], ".1f", " s")
+        conv = convergence(r)
         t = ts["t"]
         lead = ts["leader/tracking_error"][t >= 40.0]
         if observer == "on":

@@ -1,8 +1,6 @@
 """CyberShip II-class vessel: draft, stability and speed against closed forms from its hull and
 the CyberShip II damping polynomial (Skjetne, Smogeli and Fossen 2004)."""
 
-import importlib.util
-
 import numpy as np
 import pytest
 import trimesh
@@ -11,20 +9,14 @@ from scipy.optimize import brentq
 from swarm_sim import VehicleSpec, World
 from swarm_sim.models import MODELS_DIR
 from swarm_sim.physics.hydrostatics import submerged_moments, up_axis_in_body
+from tests.scripts import load_script
 
 MODEL = MODELS_DIR / "cybership2"
 RHO, G = 1025.0, 9.81
 
 
-def load(name, path):
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-hull = load("cs2_make_hull", MODEL / "assets" / "make_hull.py")
-derive = load("cs2_derive", MODEL / "derive.py")
+hull = load_script(MODEL / "assets" / "make_hull.py", "cs2_make_hull")
+derive = load_script(MODEL / "derive.py", "cs2_derive")
 D = derive.derive()
 MASS = D["mass"]
 COM = np.array([D["com_x"], 0.0, D["com_z"]])

@@ -1,13 +1,12 @@
 """Every model folder is complete, compiles, and steps cleanly under random in-range commands."""
 
-import importlib.util
-
 import mujoco
 import numpy as np
 import pytest
 import trimesh
 
 from swarm_sim import VehicleSpec, World, models
+from tests.scripts import load_script
 
 MODELS = models.available_models()
 
@@ -60,13 +59,6 @@ def test_steps_5s_under_random_commands_without_warnings(name):
     assert world.time == pytest.approx(5.0)
 
 
-def load(path):
-    spec = importlib.util.spec_from_file_location(path.stem, path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 @pytest.mark.parametrize("script,stl,builder", [
     ("usv/assets/make_hull.py", "usv/assets/usv_hull.stl", "build_hull"),
     ("cybership2/assets/make_hull.py", "cybership2/assets/cybership2_hull.stl", "build_hull"),
@@ -75,14 +67,14 @@ def load(path):
 ])
 def test_committed_meshes_match_their_generators(script, stl, builder):
     root = models.MODELS_DIR
-    built = getattr(load(root / script), builder)()
+    built = getattr(load_script(root / script), builder)()
     stored = trimesh.load(root / stl)
     assert stored.volume == pytest.approx(built.volume, rel=1e-5)
     np.testing.assert_allclose(stored.bounds, built.bounds, atol=1e-5)
 
 
 def test_usv_xml_carries_the_derived_numbers():
-    derive = load(models.MODELS_DIR / "usv" / "derive.py").derive()
+    derive = load_script(models.MODELS_DIR / "usv" / "derive.py").derive()
     nums = models.numerics(models.load_model("usv"))
     for key in ("X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot", "X_u", "Y_v", "Z_w",
                 "K_p", "M_q", "N_r", "N_r|r|", "Y_v|v|"):
@@ -96,7 +88,7 @@ def test_usv_xml_carries_the_derived_numbers():
 
 
 def test_cybership2_xml_carries_the_derived_numbers():
-    derive = load(models.MODELS_DIR / "cybership2" / "derive.py")
+    derive = load_script(models.MODELS_DIR / "cybership2" / "derive.py")
     D = derive.derive()
     nums = models.numerics(models.load_model("cybership2"))
     for key in list(derive.CS2) + ["Z_wdot", "K_pdot", "M_qdot", "Z_w", "K_p", "M_q", "wet_volume",

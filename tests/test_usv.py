@@ -1,7 +1,5 @@
 """Catamaran USV: floating, righting and speed against hydrostatic and thrust-balance formulas."""
 
-import importlib.util
-
 import numpy as np
 import pytest
 import trimesh
@@ -9,21 +7,15 @@ import trimesh
 from swarm_sim import VehicleSpec, World
 from swarm_sim.models import MODELS_DIR
 from swarm_sim.physics.hydrostatics import submerged_moments, up_axis_in_body
+from tests.scripts import load_script
 
 MODEL = MODELS_DIR / "usv"
 RHO, G, MASS = 1025.0, 9.81, 50.0
 COM = np.array([-0.12166, 0.0, 0.14380])  # usv.xml inertial pos
 
 
-def load(name, path):
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-hull = load("make_hull", MODEL / "assets" / "make_hull.py")
-derive = load("derive", MODEL / "derive.py")
+hull = load_script(MODEL / "assets" / "make_hull.py", "make_hull")
+derive = load_script(MODEL / "derive.py", "derive")
 D = derive.derive()
 
 

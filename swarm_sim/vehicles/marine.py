@@ -153,16 +153,24 @@ class SurfaceCraft(MarineCraft):
             cache[key] = np.linalg.pinv(B[:, free])
         return cache[key]
 
-    def _set_speeds(self, n) -> None:
+    def _apply(self, speeds, speeds_name: str, force_x, *wrench_rest) -> None:
+        """The shared body of the adapters' ``command``: either the speeds (rad/s, one per
+        propeller or thruster) or the wrench ``COMMAND_KEYS`` (force_x given) by allocation."""
+        keys = ", ".join(self.COMMAND_KEYS)
+        if speeds is not None:
+            if force_x is not None:
+                raise ValueError(f"{self.id}: give {speeds_name} or {keys}, not both")
+            n = np.asarray(speeds, float)
+            if n.shape != (len(self.props),):
+                names = ", ".join(p["name"] for p in self.props)
+                raise ValueError(f"{self.id}: {speeds_name} needs {len(self.props)} values ({names})")
+            self.achieved = None
+        elif force_x is not None:
+            n = self.allocate(float(force_x), *(float(x) for x in wrench_rest))
+        else:
+            raise ValueError(f"{self.id}: command needs {speeds_name} or {keys}")
         for prop, ni in zip(self.props, n):
             self.data.ctrl[prop["ctrl"]] = ni
-
-    def _check_speeds(self, speeds, name: str) -> np.ndarray:
-        n = np.asarray(speeds, float)
-        if n.shape != (len(self.props),):
-            names = ", ".join(p["name"] for p in self.props)
-            raise ValueError(f"{self.id}: {name} needs {len(self.props)} values ({names})")
-        return n
 
     def initial_height(self, world) -> float:
         """Height of the origin (m) at which buoyancy carries the weight, upright (bisection)."""
@@ -192,16 +200,7 @@ class SurfaceVessel(SurfaceCraft):
     COMMAND_KEYS = ("force_x", "torque_z")
 
     def command(self, propeller_speeds=None, force_x=None, torque_z=0.0) -> None:
-        if propeller_speeds is not None:
-            if force_x is not None:
-                raise ValueError(f"{self.id}: give propeller_speeds or force_x + torque_z")
-            n = self._check_speeds(propeller_speeds, "propeller_speeds")
-            self.achieved = None
-        elif force_x is not None:
-            n = self.allocate(float(force_x), float(torque_z))
-        else:
-            raise ValueError(f"{self.id}: command needs propeller_speeds or force_x (+ torque_z)")
-        self._set_speeds(n)
+        self._apply(propeller_speeds, "propeller_speeds", force_x, torque_z)
 
 
 @register_adapter
@@ -216,17 +215,7 @@ class FullyActuatedVessel(SurfaceCraft):
     COMMAND_KEYS = ("force_x", "force_y", "torque_z")
 
     def command(self, thruster_speeds=None, force_x=None, force_y=0.0, torque_z=0.0) -> None:
-        if thruster_speeds is not None:
-            if force_x is not None:
-                raise ValueError(f"{self.id}: give thruster_speeds or force_x, force_y, torque_z")
-            n = self._check_speeds(thruster_speeds, "thruster_speeds")
-            self.achieved = None
-        elif force_x is not None:
-            n = self.allocate(float(force_x), float(force_y), float(torque_z))
-        else:
-            raise ValueError(f"{self.id}: command needs thruster_speeds or force_x (+ force_y, "
-                             "torque_z)")
-        self._set_speeds(n)
+        self._apply(thruster_speeds, "thruster_speeds", force_x, force_y, torque_z)
 
 
 @register_adapter
