@@ -16,7 +16,8 @@ from swarm_sim.api import Controller, Message, Observation
 
 class Agent:
     def __init__(self, vehicle_id: str, vehicle, sensor, controller: Controller | None, target,
-                 sonar=None, grid=None, query_radius: float | None = None, relays: dict | None = None):
+                 sonar=None, grid=None, query_radius: float | None = None, relays: dict | None = None,
+                 proximity=None):
         """target: a target source ``(t, inbox) -> Target | None`` or None; relays: vehicle id ->
         path for the references this vehicle computes and sends (a hub)."""
         self.id = vehicle_id
@@ -28,6 +29,7 @@ class Agent:
         self.grid = grid
         self.query_radius = query_radius
         self.relays = relays or {}
+        self.proximity = proximity  # a ProximitySensor: nearby obstacles' closest points
         self.sensor_signals: dict[str, float] = {}
         self.signals: dict[str, float] = {}  # the controller's and sensors' newest values
 
@@ -53,6 +55,10 @@ class Agent:
         if self.grid is not None:
             obs.obstacles = self.cells_near(state.position)
             self.sensor_signals["occupied_cells_near"] = float(len(obs.obstacles))
+        if self.proximity is not None:  # measured relative to the vehicle, placed at its estimate
+            rel = self.proximity.nearest_points(state.position) - state.position
+            obs.obstacles = obs.position[None, :] + rel
+            self.sensor_signals["obstacles_near"] = float(len(rel))
         return obs
 
     def message(self, t: float, obs: Observation) -> Message:

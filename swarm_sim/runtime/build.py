@@ -30,6 +30,7 @@ from swarm_sim.runtime.schedule import Schedule, Task, whole_steps
 from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
 from swarm_sim.scenario import Scenario, ScenarioError
 from swarm_sim.sensors import NavigationSensor
+from swarm_sim.sensors.proximity import ProximitySensor
 from swarm_sim.sensors.sonar import Sonar
 from swarm_sim.vehicles import ADAPTERS
 from swarm_sim.world import PhysicsOptions, Seabed, World
@@ -235,20 +236,25 @@ def instantiate(p: Plan, seed: int):
     sensor_rngs = rng.spawn(len(p.ids))
     comms_rng = rng.spawn(1)[0]
     sonar_rngs = rng.spawn(len(p.ids))
+    proximity_rngs = rng.spawn(len(p.ids))  # spawned last: the others' streams stay as they were
     hubs: dict[str, dict] = {}
     for vid, v in sc.vehicles.items():
         if v.reference_via:
             hubs.setdefault(v.reference_via, {})[vid] = p.paths[vid]
     agents = {}
-    for (vid, v), sensor_rng, sonar_rng in zip(sc.vehicles.items(), sensor_rngs, sonar_rngs):
+    for (vid, v), sensor_rng, sonar_rng, prox_rng in zip(sc.vehicles.items(), sensor_rngs, sonar_rngs,
+                                                         proximity_rngs):
         vp = p.vehicles[vid]
         dt = vp.control_every * world.timestep
         controller = vp.controller(vid, vp.params, dt) if vp.controller else None
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
         grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
+        proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng)
+                     if v.proximity else None)
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
-                            v.occupancy.query_radius if v.occupancy else None, hubs.get(vid))
+                            v.occupancy.query_radius if v.occupancy else None, hubs.get(vid),
+                            proximity)
     leader = sc.formation.leader if sc.formation else None
     comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
     return world, agents, comms

@@ -205,6 +205,13 @@ class OccupancyConfig(Strict):
     query_radius: float = Field(200.0, gt=0)  # m: occupied cells this near reach the controller
 
 
+class ProximityConfig(Strict):
+    """The nearest surface point of every obstacle within ``range`` (:mod:`swarm_sim.sensors.proximity`)."""
+
+    range: float = Field(..., gt=0)  # m
+    noise: float = Field(0.0, ge=0)  # m, standard deviation on each point
+
+
 class VehicleConfig(Strict):
     model: str
     initial: InitialState = InitialState()
@@ -219,9 +226,12 @@ class VehicleConfig(Strict):
     radius: float = Field(1.0, gt=0)  # m: size for separation and clearance metrics
     sonar: SonarConfig | None = None
     occupancy: OccupancyConfig | None = None
+    proximity: ProximityConfig | None = None  # nearby obstacles' closest points -> obs.obstacles
 
     @model_validator(mode="after")
     def _needs(self):
+        if self.proximity is not None and self.occupancy is not None:
+            raise ValueError("'proximity' and 'occupancy' both fill obs.obstacles: give one")
         if self.occupancy is not None and self.sonar is None:
             raise ValueError("'occupancy' is built from a sonar: give 'sonar' too")
         if self.reference_via is not None and self.reference is None:
