@@ -12,9 +12,10 @@ from controllers import (  # noqa: F401  (register)
     ado_fismc,
     cascade_backstepping,
     los_pid,
+    pigeon_swarm,
     quadrotor_cascade,
     virtual_school,
 )
 
-__all__ = ["adaptive_fixed_time", "ado_fismc", "cascade_backstepping", "los_pid",
+__all__ = ["adaptive_fixed_time", "ado_fismc", "cascade_backstepping", "los_pid", "pigeon_swarm",
            "quadrotor_cascade", "virtual_school"]

@@ -28,8 +28,13 @@ sgn(q_e0) q_ev, w_c_dot from a second-order sliding-mode (Levant) differentiator
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import numpy as np
+
+from swarm_sim.api import Controller, Target, register
+from swarm_sim.frames import euler_to_quat
+from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
 def sig(x, power: float):
@@ -81,19 +86,22 @@ def attitude_from_thrust(force, yaw: float) -> np.ndarray:
     return q if q[0] >= 0 else -q
 
 
-def repulsion(points, position, radius: float, eta: float, a_max: float) -> np.ndarray:
+def repulsion(points, position, radius: float, eta: float, a_max: float,
+              body: float = 0.0) -> np.ndarray:
     """Sum of the potential gradients -grad U, U = eta/2 (1/d - 1/R)^2 for d < R (m/s^2), of the
-    points (k, 3) (closest obstacle points or neighbours' surfaces) within ``radius`` of
-    ``position``; each term capped at ``a_max``."""
+    points (k, 3) (closest obstacle points or neighbours' positions) within ``radius`` of the
+    vehicle's surface (d: distance from ``position`` less the vehicle's radius ``body``); each
+    term capped at ``a_max``."""
     out = np.zeros(3)
     p = np.asarray(position, float)
     for x in np.asarray(points, float).reshape(-1, 3):
         r = p - x
-        d = float(np.linalg.norm(r))
-        if d >= radius or d < 1e-9:
+        dist = float(np.linalg.norm(r))
+        d = dist - body
+        if d >= radius or dist < 1e-9:
             continue
-        mag = min(eta * (1.0 / d - 1.0 / radius) / (d * d), a_max)
-        out += mag * r / d
+        mag = a_max if d <= 1e-3 else min(eta * (1.0 / d - 1.0 / radius) / (d * d), a_max)
+        out += mag * r / dist
     return out
 
 
@@ -168,3 +176,141 @@ class TerminalSlidingFormation:
         w = (-(self.beta / self.pq) * sig(v, 2.0 - self.pq) - self.k1 * s
              - self.k2 * sig(s, self.rho))
         return (np.asarray(neighbour_acc, float) + w) / degree
+
+
+# -- the registered law ----------------------------------------------------------------------------
+
+PAYLOAD_KEY = "swarm"
+
+
+@register("pigeon_swarm")
+class PigeonSwarm(Controller):
+    """Seed 004: ACSL + FTFCP + PHOAP for one quadrotor (rotor speeds through its own mixer)."""
+
+    outputs = ("rotor_speeds",)
+    param_types = {"role": Literal["leader", "follower"], "leader": str | None}
+    bounds = {"mass": (1e-6, None), "k_f": (1e-12, None), "omega_max": (1e-6, None),
+              "detection_radius": (0.0, None), "safety_radius": (0.0, None),
+              "max_tilt_deg": (1.0, 80.0), "command_filter": (0.0, None)}
+    defaults = {
+        "role": "follower", "leader": None, "offset": [0.0, 0.0, 0.0],  # m, world frame
+        "leader_gain": 0.0, "neighbour_gain": 1.0,  # b_i and a_ij
+        # FTFCP (OWN: the paper's values were lost)
+        "beta": 1.5, "p_over_q": 1.6667, "k1": 2.5, "k2": 1.0, "rho": 0.5,
+        "command_filter": 0.0,  # s: first-order filter on the acceleration command (0: none)
+        # the leader's linear tracking law (m/s^2 per m, per m/s)
+        "kp": 1.0, "kd": 1.8,
+        # PHOAP: obstacles within detection_radius of the surface push, and (followers)
+        # neighbours within safety_radius
+        "detection_radius": 4.0, "eta": 8.0, "safety_radius": 2.0, "eta_neighbour": 4.0,
+        "repulsion_max": 10.0,  # m/s^2 per source
+        "body_radius": 0.35,  # m: distances are to the drone's own surface
+        # ACSL
+        "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
+        "yaw": 0.0,  # rad, the commanded heading
+        # limits: the tracking/formation part first, then the total with the repulsion on top
+        "max_tilt_deg": 40.0, "max_acceleration": 6.0, "max_total_acceleration": 12.0,
+        # the vehicle it believes: PX4 Iris (swarm_sim/models/quadrotor/README.md)
+        "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
+        "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
+        "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
+    }
+
+    def reset(self) -> None:
+        p = self.p
+        self.attitude = AttitudeTracker(p["inertia"], p["k_q"], p["k_w"], p["c_q"], p["gamma"],
+                                        p["sigma"], p["diff_L"])
+        self.formation = TerminalSlidingFormation(p["beta"], p["p_over_q"], p["k1"], p["k2"], p["rho"])
+        xy = np.asarray(p["rotor_xy"], float)
+        B = rotor_wrench_matrix(np.column_stack([xy, np.zeros(len(xy))]),
+                                np.tile([0.0, 0.0, 1.0], (len(xy), 1)), p["rotor_spin"], p["k_f"],
+                                p["k_m"])
+        self.mixer = np.linalg.inv(B[2:6])
+        self.acc = np.zeros(3)
+
+    def broadcast(self, t: float) -> dict:
+        return {PAYLOAD_KEY: {"acc": self.acc.tolist(), "offset": list(self.p["offset"])}}
+
+    def _leader_acc(self, obs, target: Target | None, obstacles) -> np.ndarray:
+        p = self.p
+        a = np.zeros(3)
+        if target is not None:
+            a = (np.asarray(target.acceleration, float) + p["kp"] * (target.position - obs.position)
+                 + p["kd"] * (target.velocity - obs.velocity))
+        return _clip(a, p["max_acceleration"]) + repulsion(
+            obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
+            p["body_radius"])
+
+    def _follower_acc(self, obs, neighbours, obstacles) -> tuple[np.ndarray, float]:
+        p = self.p
+        d_i = np.asarray(p["offset"], float)
+        e, v, nb, degree = np.zeros(3), np.zeros(3), np.zeros(3), 0.0
+        others = []
+        for vid, msg in neighbours.items():
+            age = obs.t - msg.t_sent
+            info = msg.payload.get(PAYLOAD_KEY, {})
+            acc = np.asarray(info.get("acc", [0.0, 0.0, 0.0]), float)
+            pos = msg.position + msg.velocity * age + 0.5 * acc * age * age
+            vel = msg.velocity + acc * age
+            if vid == p["leader"]:
+                w = p["leader_gain"]
+                e += w * (obs.position - d_i - pos)
+            else:
+                w = p["neighbour_gain"]
+                d_j = np.asarray(info.get("offset", [0.0, 0.0, 0.0]), float)
+                e += w * ((obs.position - d_i) - (pos - d_j))
+                others.append(pos)
+            v += w * (obs.velocity - vel)
+            nb += w * acc
+            degree += w
+        if degree <= 0:
+            return np.zeros(3), 0.0
+        a = _clip(self.formation.acceleration(e, v, degree, nb), p["max_acceleration"])
+        a += repulsion(obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
+                       p["body_radius"])
+        a += repulsion(others, obs.position, p["safety_radius"], p["eta_neighbour"],
+                       p["repulsion_max"], 2 * p["body_radius"])
+        return a, float(np.linalg.norm(self.formation.surface(e, v)))
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        p = self.p
+        obstacles = obs.obstacles if obs.obstacles is not None else np.zeros((0, 3))
+        if p["role"] == "leader":
+            a, s_norm = self._leader_acc(obs, target, obstacles), 0.0
+        else:
+            a, s_norm = self._follower_acc(obs, neighbours, obstacles)
+        a = _clip(a, p["max_total_acceleration"])
+        T_f = p["command_filter"]
+        if T_f > 0:
+            a = self.acc + (1.0 - math.exp(-self.dt / T_f)) * (a - self.acc)
+        self.acc = a
+        m, g = p["mass"], p["gravity"]
+        F = m * (a + np.array([0.0, 0.0, g]))
+        horiz, tilt_max = math.hypot(F[0], F[1]), math.tan(math.radians(p["max_tilt_deg"]))
+        F[2] = max(F[2], 0.2 * m * g)
+        if horiz > tilt_max * F[2]:
+            F[:2] *= tilt_max * F[2] / horiz
+        q = euler_to_quat(*obs.rpy)
+        q_c = attitude_from_thrust(F, p["yaw"])
+        tau, q_e = self.attitude.torque(q, q_c, obs.omega_body, self.dt)
+        z_body = quat_to_z(q)
+        thrust = max(float(F @ z_body), 0.0)
+        w2 = self.mixer @ np.concatenate([[thrust], tau])
+        speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2))
+        self.signals = {"attitude_error": 2.0 * math.asin(min(float(np.linalg.norm(q_e[1:])), 1.0)),
+                        "surface_norm": s_norm, "acc_norm": float(np.linalg.norm(a)),
+                        "k_hat": self.attitude.k_hat, "thrust": thrust,
+                        "obstacles_seen": float(len(obstacles))}
+        return {"rotor_speeds": tuple(float(x) for x in speeds)}
+
+
+def _clip(a: np.ndarray, limit: float) -> np.ndarray:
+    """a scaled down to at most ``limit`` in magnitude."""
+    n = float(np.linalg.norm(a))
+    return a * (limit / n) if n > limit else a
+
+
+def quat_to_z(q) -> np.ndarray:
+    """The body z-axis in the world frame of quaternion [w, x, y, z]."""
+    w, x, y, z = q
+    return np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
