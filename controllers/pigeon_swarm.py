@@ -191,12 +191,18 @@ class PigeonSwarm(Controller):
     param_types = {"role": Literal["leader", "follower"], "leader": str | None}
     bounds = {"mass": (1e-6, None), "k_f": (1e-12, None), "omega_max": (1e-6, None),
               "detection_radius": (0.0, None), "safety_radius": (0.0, None),
-              "max_tilt_deg": (1.0, 80.0), "command_filter": (0.0, None)}
+              "max_tilt_deg": (1.0, 80.0), "command_filter": (0.0, None),
+              "neighbour_filter": (0.0, None)}
     defaults = {
         "role": "follower", "leader": None, "offset": [0.0, 0.0, 0.0],  # m, world frame
         "leader_gain": 0.0, "neighbour_gain": 1.0,  # b_i and a_ij
+        # the neighbours' broadcast accelerations, fed forward with this weight through a
+        # low-pass (they answer one tick late; raw, on an odd cycle of the graph they alternate
+        # sign from tick to tick and the swarm chatters; 0: not fed forward)
+        "neighbour_feedforward": 1.0, "neighbour_filter": 0.0,  # -, s
         # FTFCP (OWN: the paper's values were lost)
         "beta": 1.5, "p_over_q": 1.6667, "k1": 2.5, "k2": 1.0, "rho": 0.5,
+        "k_bias": 0.0, "bias_zone": 1.0,  # 1/s^2 (0: none), m of lumped error per link
         "command_filter": 0.0,  # s: first-order filter on the acceleration command (0: none)
         # the leader's linear tracking law (m/s^2 per m, per m/s)
         "kp": 1.0, "kd": 1.8,
@@ -227,6 +233,8 @@ class PigeonSwarm(Controller):
                                 p["k_m"])
         self.mixer = np.linalg.inv(B[2:6])
         self.acc = np.zeros(3)
+        self.nb_filtered = np.zeros(3)
+        self.bias = np.zeros(3)
 
     def broadcast(self, t: float) -> dict:
         return {PAYLOAD_KEY: {"acc": self.acc.tolist(), "offset": list(self.p["offset"])}}
@@ -245,6 +253,7 @@ class PigeonSwarm(Controller):
         p = self.p
         d_i = np.asarray(p["offset"], float)
         e, v, nb, degree = np.zeros(3), np.zeros(3), np.zeros(3), 0.0
+        nb_neighbours = np.zeros(3)
         others = []
         for vid, msg in neighbours.items():
             age = obs.t - msg.t_sent
@@ -261,15 +270,34 @@ class PigeonSwarm(Controller):
                 e += w * ((obs.position - d_i) - (pos - d_j))
                 others.append(pos)
             v += w * (obs.velocity - vel)
-            nb += w * acc
+            if vid == p["leader"]:
+                nb += w * acc
+            else:
+                nb_neighbours += w * acc
             degree += w
         if degree <= 0:
             return np.zeros(3), 0.0
-        a = _clip(self.formation.acceleration(e, v, degree, nb), p["max_acceleration"])
-        a += repulsion(obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
-                       p["body_radius"])
-        a += repulsion(others, obs.position, p["safety_radius"], p["eta_neighbour"],
-                       p["repulsion_max"], 2 * p["body_radius"])
+        # the neighbours' accelerations answer one tick late: fed forward through a low-pass
+        # (raw, on an odd cycle of the graph they alternate sign from tick to tick)
+        T_n = p["neighbour_filter"]
+        a_n = 1.0 - math.exp(-self.dt / T_n) if T_n > 0 else 1.0
+        self.nb_filtered = self.nb_filtered + a_n * (nb_neighbours - self.nb_filtered)
+        # an adaptive estimate of the constant part of what the law does not model (drag at
+        # speed, the neighbours' steady accelerations): d_hat_dot = -k_i s, held while clipped
+        s_vec = self.formation.surface(e, v)
+        a_raw = self.formation.acceleration(e, v, degree,
+                                            nb + p["neighbour_feedforward"] * self.nb_filtered)
+        a_raw = a_raw + self.bias / degree
+        a = _clip(a_raw, p["max_acceleration"])
+        push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
+                          p["repulsion_max"], p["body_radius"])
+                + repulsion(others, obs.position, p["safety_radius"], p["eta_neighbour"],
+                            p["repulsion_max"], 2 * p["body_radius"]))
+        # adapt only near the formation, unclipped and unpushed (no windup in the manoeuvres)
+        if (np.linalg.norm(a_raw) <= p["max_acceleration"] and not push.any()
+                and np.linalg.norm(e) < p["bias_zone"] * degree):
+            self.bias = self.bias - self.dt * p["k_bias"] * s_vec
+        a = a + push
         return a, float(np.linalg.norm(self.formation.surface(e, v)))
 
     def step(self, t, obs, neighbours, target) -> dict:
