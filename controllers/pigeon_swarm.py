@@ -199,7 +199,10 @@ class PigeonSwarm(Controller):
         # the neighbours' broadcast accelerations, fed forward with this weight through a
         # low-pass (they answer one tick late; raw, on an odd cycle of the graph they alternate
         # sign from tick to tick and the swarm chatters; 0: not fed forward)
-        "neighbour_feedforward": 1.0, "neighbour_filter": 0.0,  # -, s
+        "neighbour_feedforward": 0.0, "neighbour_filter": 0.0,  # -, s
+        # instead: every follower estimates the leader's acceleration by consensus over the
+        # graph (the leader's own where heard) and takes its neighbours to accelerate so
+        "leader_acceleration_estimate": True,
         # FTFCP (OWN: the paper's values were lost)
         "beta": 1.5, "p_over_q": 1.6667, "k1": 2.5, "k2": 1.0, "rho": 0.5,
         "k_bias": 0.0, "bias_zone": 1.0,  # 1/s^2 (0: none), m of lumped error per link
@@ -235,9 +238,12 @@ class PigeonSwarm(Controller):
         self.acc = np.zeros(3)
         self.nb_filtered = np.zeros(3)
         self.bias = np.zeros(3)
+        self.leader_acc = np.zeros(3)  # the estimate of the leader's acceleration
 
     def broadcast(self, t: float) -> dict:
-        return {PAYLOAD_KEY: {"acc": self.acc.tolist(), "offset": list(self.p["offset"])}}
+        est = self.acc if self.p["role"] == "leader" else self.leader_acc
+        return {PAYLOAD_KEY: {"acc": self.acc.tolist(), "offset": list(self.p["offset"]),
+                              "leader_acc": np.asarray(est).tolist()}}
 
     def _leader_acc(self, obs, target: Target | None, obstacles) -> np.ndarray:
         p = self.p
@@ -254,6 +260,7 @@ class PigeonSwarm(Controller):
         d_i = np.asarray(p["offset"], float)
         e, v, nb, degree = np.zeros(3), np.zeros(3), np.zeros(3), 0.0
         nb_neighbours = np.zeros(3)
+        est_sum, est_weight = np.zeros(3), 0.0  # the leader's acceleration: consensus of estimates
         others = []
         for vid, msg in neighbours.items():
             age = obs.t - msg.t_sent
@@ -272,8 +279,11 @@ class PigeonSwarm(Controller):
             v += w * (obs.velocity - vel)
             if vid == p["leader"]:
                 nb += w * acc
+                est_sum += w * acc
             else:
                 nb_neighbours += w * acc
+                est_sum += w * np.asarray(info.get("leader_acc", [0.0, 0.0, 0.0]), float)
+            est_weight += w
             degree += w
         if degree <= 0:
             return np.zeros(3), 0.0
@@ -282,6 +292,9 @@ class PigeonSwarm(Controller):
         T_n = p["neighbour_filter"]
         a_n = 1.0 - math.exp(-self.dt / T_n) if T_n > 0 else 1.0
         self.nb_filtered = self.nb_filtered + a_n * (nb_neighbours - self.nb_filtered)
+        self.leader_acc = est_sum / est_weight
+        if p["leader_acceleration_estimate"]:  # neighbours taken to accelerate as the leader
+            nb = nb + (degree - p["leader_gain"] * (p["leader"] in neighbours)) * self.leader_acc
         # an adaptive estimate of the constant part of what the law does not model (drag at
         # speed, the neighbours' steady accelerations): d_hat_dot = -k_i s, held while clipped
         s_vec = self.formation.surface(e, v)
