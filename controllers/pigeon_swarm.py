@@ -211,9 +211,10 @@ class PigeonSwarm(Controller):
         "kp": 1.0, "kd": 1.8,
         # PHOAP: obstacles within detection_radius of the surface push, and (followers)
         # neighbours within safety_radius
-        "detection_radius": 4.0, "eta": 8.0, "safety_radius": 2.0, "eta_neighbour": 4.0,
+        "detection_radius": 5.0, "eta": 20.0, "safety_radius": 2.0, "eta_neighbour": 4.0,
         "repulsion_max": 10.0,  # m/s^2 per source
         "body_radius": 0.35,  # m: distances are to the drone's own surface
+        "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
         # ACSL
         "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
         "yaw": 0.0,  # rad, the commanded heading
@@ -302,6 +303,11 @@ class PigeonSwarm(Controller):
                                             nb + p["neighbour_feedforward"] * self.nb_filtered)
         a_raw = a_raw + self.bias / degree
         a = _clip(a_raw, p["max_acceleration"])
+        # the pigeon hierarchy: near an obstacle, avoiding it comes before keeping the slot (the
+        # formation pull fades with the distance to the nearest obstacle within the radius)
+        if len(obstacles):
+            near = float(np.min(np.linalg.norm(obstacles - obs.position, axis=1))) - p["body_radius"]
+            a = a * min(max(near / p["detection_radius"], p["min_formation_weight"]), 1.0)
         push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
                           p["repulsion_max"], p["body_radius"])
                 + repulsion(others, obs.position, p["safety_radius"], p["eta_neighbour"],

@@ -22,42 +22,42 @@ vehicles:
     keyframe: hover
     initial: {pos: [0.0, 0.0, 10.0], rpy_deg: [30.0, -20.0, 60.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {role: leader}}
   f1:
     model: quadrotor
     keyframe: hover
     initial: {pos: [-2.0, 6.0, 9.0], rpy_deg: [-40.0, 10.0, -120.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, leader_gain: 1.0, offset: &o1 [-4.0, 4.0, 0.0]}}
   f2:
     model: quadrotor
     keyframe: hover
     initial: {pos: [-6.0, -2.0, 11.0], rpy_deg: [20.0, 45.0, 170.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, leader_gain: 1.0, offset: &o2 [-4.0, -4.0, 0.0]}}
   f3:
     model: quadrotor
     keyframe: hover
     initial: {pos: [-10.0, 10.0, 10.0], rpy_deg: [-15.0, -35.0, 20.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o3 [-8.0, 8.0, 0.0]}}
   f4:
     model: quadrotor
     keyframe: hover
     initial: {pos: [-5.0, -9.0, 10.0], rpy_deg: [45.0, 30.0, -60.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o4 [-8.0, -8.0, 0.0]}}
   f5:
     model: quadrotor
     keyframe: hover
     initial: {pos: [-14.0, 3.0, 10.0], rpy_deg: [10.0, -45.0, 90.0]}
     radius: 0.3
-    proximity: {range: 5.0}
+    proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o5 [-12.0, 0.0, 0.0]}}
 
 formation:
