@@ -32,6 +32,7 @@ from typing import Literal
 
 import numpy as np
 
+from controllers.quadrotor_cascade import QuadrotorCascadePID
 from swarm_sim.api import Controller, Target, register
 from swarm_sim.frames import euler_to_quat
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
@@ -84,6 +85,25 @@ def attitude_from_thrust(force, yaw: float) -> np.ndarray:
         q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
     q = np.array(q)
     return q if q[0] >= 0 else -q
+
+
+def approach_braking(points, position, velocity, radius: float, gain: float) -> np.ndarray:
+    """A braking acceleration (m/s^2) against the speed of approach to each point within
+    ``radius``: -gain (1 - d/R) (v . n) n where v . n < 0 (n from the point to the vehicle), so a
+    fast approach is slowed before the potential's steep part (ours: the potential alone cannot
+    stop a drone catching up at 5 m/s)."""
+    out = np.zeros(3)
+    p, v = np.asarray(position, float), np.asarray(velocity, float)
+    for x in np.asarray(points, float).reshape(-1, 3):
+        r = p - x
+        d = float(np.linalg.norm(r))
+        if d >= radius or d < 1e-9:
+            continue
+        n = r / d
+        closing = float(v @ n)
+        if closing < 0:
+            out -= gain * (1.0 - d / radius) * closing * n
+    return out
 
 
 def repulsion(points, position, radius: float, eta: float, a_max: float,
@@ -211,10 +231,11 @@ class PigeonSwarm(Controller):
         "kp": 1.0, "kd": 1.8,
         # PHOAP: obstacles within detection_radius of the surface push, and (followers)
         # neighbours within safety_radius
-        "detection_radius": 5.0, "eta": 20.0, "safety_radius": 2.0, "eta_neighbour": 4.0,
+        "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 10.0,
         "repulsion_max": 10.0,  # m/s^2 per source
         "body_radius": 0.35,  # m: distances are to the drone's own surface
         "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
+        "k_brake": 2.0,  # 1/s: braking against the approach speed within detection_radius
         # ACSL
         "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
         "yaw": 0.0,  # rad, the commanded heading
@@ -262,7 +283,6 @@ class PigeonSwarm(Controller):
         e, v, nb, degree = np.zeros(3), np.zeros(3), np.zeros(3), 0.0
         nb_neighbours = np.zeros(3)
         est_sum, est_weight = np.zeros(3), 0.0  # the leader's acceleration: consensus of estimates
-        others = []
         for vid, msg in neighbours.items():
             age = obs.t - msg.t_sent
             info = msg.payload.get(PAYLOAD_KEY, {})
@@ -276,7 +296,6 @@ class PigeonSwarm(Controller):
                 w = p["neighbour_gain"]
                 d_j = np.asarray(info.get("offset", [0.0, 0.0, 0.0]), float)
                 e += w * ((obs.position - d_i) - (pos - d_j))
-                others.append(pos)
             v += w * (obs.velocity - vel)
             if vid == p["leader"]:
                 nb += w * acc
@@ -310,8 +329,10 @@ class PigeonSwarm(Controller):
             a = a * min(max(near / p["detection_radius"], p["min_formation_weight"]), 1.0)
         push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
                           p["repulsion_max"], p["body_radius"])
-                + repulsion(others, obs.position, p["safety_radius"], p["eta_neighbour"],
-                            p["repulsion_max"], 2 * p["body_radius"]))
+                + approach_braking(obstacles, obs.position, obs.velocity, p["detection_radius"],
+                                   p["k_brake"])
+                + repulsion(_near(obs), obs.position, p["safety_radius"], p["eta_neighbour"],
+                            p["repulsion_max"], p["body_radius"]))
         # adapt only near the formation, unclipped and unpushed (no windup in the manoeuvres)
         if (np.linalg.norm(a_raw) <= p["max_acceleration"] and not push.any()
                 and np.linalg.norm(e) < p["bias_zone"] * degree):
@@ -351,6 +372,11 @@ class PigeonSwarm(Controller):
         return {"rotor_speeds": tuple(float(x) for x in speeds)}
 
 
+def _near(obs) -> np.ndarray:
+    """The sensed near sides of other vehicles (k, 3), none without a proximity sensor."""
+    return obs.vehicles_near if obs.vehicles_near is not None else np.zeros((0, 3))
+
+
 def _clip(a: np.ndarray, limit: float) -> np.ndarray:
     """a scaled down to at most ``limit`` in magnitude."""
     n = float(np.linalg.norm(a))
@@ -361,3 +387,33 @@ def quat_to_z(q) -> np.ndarray:
     """The body z-axis in the world frame of quaternion [w, x, y, z]."""
     w, x, y, z = q
     return np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
+
+
+@register("quadrotor_pid_potential")
+class PotentialFieldPID(QuadrotorCascadePID):
+    """Seed 004's baseline: the cascaded PID on the formation slot (or the vehicle's own path)
+    with a plain potential field added to the commanded acceleration: every obstacle point
+    within ``detection_radius`` and every neighbour within ``safety_radius`` pushes, for leader
+    and followers alike (no hierarchy)."""
+
+    defaults = {**QuadrotorCascadePID.defaults, "output": "rotor_speeds",
+                "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 10.0,
+                "repulsion_max": 10.0, "body_radius": 0.35}
+
+    def step(self, t, obs, neighbours, target):
+        if target is not None:
+            obstacles = obs.obstacles if obs.obstacles is not None else np.zeros((0, 3))
+            p = self.p
+            push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
+                              p["repulsion_max"], p["body_radius"])
+                    + repulsion(_near(obs), obs.position, p["safety_radius"], p["eta_neighbour"],
+                                p["repulsion_max"], p["body_radius"]))
+            target = Target(target.position, target.velocity, target.heading,
+                            np.asarray(target.acceleration, float) + push)
+        command = super().step(t, obs, neighbours, target)
+        sig_ = self.signals
+        if "roll_cmd" in sig_:  # the same attitude error as the ACSL's: the angle of q_c^* q
+            q_c = euler_to_quat(sig_["roll_cmd"], sig_["pitch_cmd"], sig_["yaw_cmd"])
+            q_e = quat_mul(quat_conj(q_c), euler_to_quat(*obs.rpy))
+            sig_["attitude_error"] = 2.0 * math.asin(min(float(np.linalg.norm(q_e[1:])), 1.0))
+        return command

@@ -41,6 +41,8 @@ class Observation:
     # centres (k, 3) of the occupied cells of the vehicle's own obstacle map near it (world ENU,
     # m), for vehicles with a sonar and an occupancy grid; None for the others
     obstacles: np.ndarray | None = None
+    # the near side of other vehicles within a proximity sensor's range (k, 3), world ENU, m
+    vehicles_near: np.ndarray | None = None
     # what the vehicle's thrust allocation realised of the last command, in the command's
     # keywords and units (N, N m; steady-state thrust, before the thrusters' lag), for vehicles
     # whose allocation reports it: a controller's anti-windup and disturbance observer need it

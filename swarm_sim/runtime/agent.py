@@ -58,7 +58,10 @@ class Agent:
         if self.proximity is not None:  # measured relative to the vehicle, placed at its estimate
             rel = self.proximity.nearest_points(state.position) - state.position
             obs.obstacles = obs.position[None, :] + rel
+            rel_v = self.proximity.nearest_vehicles(state.position) - state.position
+            obs.vehicles_near = obs.position[None, :] + rel_v
             self.sensor_signals["obstacles_near"] = float(len(rel))
+            self.sensor_signals["vehicles_near"] = float(len(rel_v))
         return obs
 
     def message(self, t: float, obs: Observation) -> Message:

@@ -249,8 +249,8 @@ def instantiate(p: Plan, seed: int):
         controller = vp.controller(vid, vp.params, dt) if vp.controller else None
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
         grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
-        proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng)
-                     if v.proximity else None)
+        proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng,
+                                     _others(world, sc, vid)) if v.proximity else None)
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
                             v.occupancy.query_radius if v.occupancy else None, hubs.get(vid),
@@ -258,6 +258,17 @@ def instantiate(p: Plan, seed: int):
     leader = sc.formation.leader if sc.formation else None
     comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
     return world, agents, comms
+
+
+def _others(world, sc, vid: str):
+    """The other vehicles' (position, radius) now, for a proximity sensor."""
+    radii = {o: v.radius for o, v in sc.vehicles.items() if o != vid}
+
+    def others():
+        states = world.states()
+        return [(states[o].position, r) for o, r in radii.items()]
+
+    return others
 
 
 def target_source(p: Plan, vid: str):

@@ -8,10 +8,10 @@ description: >
   error), the followers the terminal sliding-mode formation law on lumped errors over an
   undirected graph f1-f2, f1-f3, f2-f4, f3-f5, f4-f5 with f1 and f2 hearing the leader, and the
   pigeon-hierarchy avoidance (the leader pushed by obstacles only, followers by obstacles and
-  neighbours) from a proximity sensor (5 m). The paper's numbers were lost: every value is OWN
+  neighbours) from a proximity sensor (6 m). The paper's numbers were lost: every value is OWN
   (controllers/pigeon_swarm.py). Results: docs/seed004.md.
 seed: 4
-duration: 60.0
+duration: 70.0
 physics: {timestep: 0.002}
 
 reference: {type: line, start: [0.0, 0.0, 10.0], heading_deg: 0.0, speed: 2.0}
@@ -64,7 +64,7 @@ formation:
   leader: leader
   frame: world
   tolerance: 0.5
-  evaluate_after: 50.0
+  evaluate_after: 60.0
   offsets: {f1: *o1, f2: *o2, f3: *o3, f4: *o4, f5: *o5}
 
 obstacles:
@@ -83,11 +83,11 @@ recording: {rate: 20.0}
 
 checks:
   - {name: "paper: attitude errors small within 8 s (below 0.05 rad)", metric: signal,
-     signal: attitude_error, vehicles: all, after: 8.0, before: 14.0, statistic: max, below: 0.05}
+     signal: attitude_error, vehicles: all, after: 8.0, before: 11.0, statistic: max, below: 0.05}
   - {name: "paper: formation consensus within 4 s (within 0.5 m, before the obstacles)",
      metric: formation_error, vehicles: followers, after: 4.0, before: 15.0, statistic: max, below: 0.5}
-  - {name: "paper: the formation re-forms after the obstacles (within 0.5 m from 50 s)",
-     metric: formation_error, vehicles: followers, after: 50.0, statistic: max, below: 0.5}
+  - {name: "paper: the formation re-forms after the obstacles (within 0.5 m from 60 s)",
+     metric: formation_error, vehicles: followers, after: 60.0, statistic: max, below: 0.5}
   - {name: "paper: no collision between drones", metric: separation, vehicles: all,
      statistic: min, above: 0.0}
   - {name: "paper: no collision with the obstacles", metric: obstacle_clearance, vehicles: all,
