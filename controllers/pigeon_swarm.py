@@ -236,7 +236,9 @@ class PigeonSwarm(Controller):
         "body_radius": 0.35,  # m: distances are to the drone's own surface
         "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
         "k_brake": 2.0,  # 1/s: braking against the approach speed within detection_radius
-        "max_speed": 3.5,  # m/s: the formation pull does not accelerate a follower beyond it
+        # m/s: the formation pull does not accelerate a follower beyond these, with an obstacle
+        # in sensor range and without (a pigeon slows down among branches, not in open air)
+        "max_speed_near": 3.5, "max_speed": 6.0,
         # ACSL
         "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
         "yaw": 0.0,  # rad, the commanded heading
@@ -325,7 +327,7 @@ class PigeonSwarm(Controller):
         a = _clip(a_raw, p["max_acceleration"])
         # a speed governor: above max_speed the pull may not speed the drone up further
         speed = float(np.linalg.norm(obs.velocity))
-        if speed > p["max_speed"]:
+        if speed > (p["max_speed_near"] if len(obstacles) else p["max_speed"]):
             along = float(a @ obs.velocity) / speed
             if along > 0:
                 a = a - along * obs.velocity / speed

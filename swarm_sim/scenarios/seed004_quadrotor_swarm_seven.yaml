@@ -21,42 +21,42 @@ vehicles:
   f1:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [-3.0, 7.0, 9.0], rpy_deg: [-40.0, 10.0, -120.0]}
+    initial: {pos: [-2.0, 7.5, 9.0], rpy_deg: [-40.0, 10.0, -120.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, leader_gain: 1.0, offset: &o1 [0.0, 5.0, 0.0]}}
   f2:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [3.0, -6.0, 11.0], rpy_deg: [20.0, 45.0, 170.0]}
+    initial: {pos: [-7.0, 4.0, 11.0], rpy_deg: [20.0, 45.0, 170.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o2 [-4.33, 2.5, 0.0]}}
   f3:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [-8.0, -3.0, 10.0], rpy_deg: [-15.0, -35.0, 20.0]}
+    initial: {pos: [-6.5, -5.5, 10.0], rpy_deg: [-15.0, -35.0, 20.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o3 [-4.33, -2.5, 0.0]}}
   f4:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [-9.0, 6.0, 10.0], rpy_deg: [45.0, 30.0, -60.0]}
+    initial: {pos: [-2.5, -8.0, 10.0], rpy_deg: [45.0, 30.0, -60.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, leader_gain: 1.0, offset: &o4 [-0.0, -5.0, 0.0]}}
   f5:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [-2.0, -9.0, 10.0], rpy_deg: [10.0, -45.0, 90.0]}
+    initial: {pos: [1.5, -5.5, 10.0], rpy_deg: [10.0, -45.0, 90.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o5 [4.33, -2.5, 0.0]}}
   f6:
     model: quadrotor
     keyframe: hover
-    initial: {pos: [-12.0, 1.0, 10.0], rpy_deg: [-30.0, 25.0, 0.0]}
+    initial: {pos: [1.5, 5.0, 10.5], rpy_deg: [-30.0, 25.0, 0.0]}
     radius: 0.3
     proximity: {range: 6.0}
     controller: {type: pigeon_swarm, rate: 250, params: {leader: leader, offset: &o6 [4.33, 2.5, 0.0]}}
