@@ -215,7 +215,7 @@ class PigeonSwarm(Controller):
               "neighbour_filter": (0.0, None)}
     defaults = {
         "role": "follower", "leader": None, "offset": [0.0, 0.0, 0.0],  # m, world frame
-        "leader_gain": 0.0, "neighbour_gain": 1.0,  # b_i and a_ij
+        "leader_gain": 0.0, "neighbour_gain": 0.5,  # b_i and a_ij
         # the neighbours' broadcast accelerations, fed forward with this weight through a
         # low-pass (they answer one tick late; raw, on an odd cycle of the graph they alternate
         # sign from tick to tick and the swarm chatters; 0: not fed forward)
@@ -231,7 +231,7 @@ class PigeonSwarm(Controller):
         "kp": 1.0, "kd": 1.8,
         # PHOAP: obstacles within detection_radius of the surface push, and (followers)
         # neighbours within safety_radius
-        "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 10.0,
+        "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
         "repulsion_max": 10.0,  # m/s^2 per source
         "body_radius": 0.35,  # m: distances are to the drone's own surface
         "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
@@ -243,7 +243,7 @@ class PigeonSwarm(Controller):
         "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
         "yaw": 0.0,  # rad, the commanded heading
         # limits: the tracking/formation part first, then the total with the repulsion on top
-        "max_tilt_deg": 40.0, "max_acceleration": 6.0, "max_total_acceleration": 12.0,
+        "max_tilt_deg": 40.0, "max_acceleration": 9.0, "max_total_acceleration": 12.0,
         # the vehicle it believes: PX4 Iris (swarm_sim/models/quadrotor/README.md)
         "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
         "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
@@ -406,7 +406,7 @@ class PotentialFieldPID(QuadrotorCascadePID):
     and followers alike (no hierarchy)."""
 
     defaults = {**QuadrotorCascadePID.defaults, "output": "rotor_speeds",
-                "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 10.0,
+                "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
                 "repulsion_max": 10.0, "body_radius": 0.35}
 
     def step(self, t, obs, neighbours, target):

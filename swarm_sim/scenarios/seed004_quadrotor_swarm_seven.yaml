@@ -69,13 +69,13 @@ formation:
   offsets: {f1: *o1, f2: *o2, f3: *o3, f4: *o4, f5: *o5, f6: *o6}
 
 obstacles:
-  - {name: pillar1, type: cylinder, pos: [30.0, 1.0, 0.0], radius: 1.5, height: 30.0,
+  - {name: pillar1, type: cylinder, pos: [40.0, 1.0, 0.0], radius: 1.5, height: 30.0,
      detection_radius: 4.0, safety_radius: 0.5}
-  - {name: pillar2, type: cylinder, pos: [50.0, -2.0, 0.0], radius: 1.2, height: 30.0,
+  - {name: pillar2, type: cylinder, pos: [58.0, -2.0, 0.0], radius: 1.2, height: 30.0,
      detection_radius: 4.0, safety_radius: 0.5}
-  - {name: pillar3, type: cylinder, pos: [65.0, 3.0, 0.0], radius: 1.5, height: 30.0,
+  - {name: pillar3, type: cylinder, pos: [74.0, 3.0, 0.0], radius: 1.5, height: 30.0,
      detection_radius: 4.0, safety_radius: 0.5}
-  - {name: pillar4, type: cylinder, pos: [80.0, -0.5, 0.0], radius: 1.0, height: 30.0,
+  - {name: pillar4, type: cylinder, pos: [90.0, -0.5, 0.0], radius: 1.0, height: 30.0,
      detection_radius: 4.0, safety_radius: 0.5}
 
 communication:
