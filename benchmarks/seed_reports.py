@@ -1,4 +1,4 @@
-"""The results tables of docs/seed000.md ... docs/seed003.md, generated from real runs.
+"""The results tables of docs/seed000.md ... docs/seed004.md, generated from real runs.
 
 Runs every scenario of a seed's study for its whole duration (two at a time, no recording) into
 ``runs/<scenario name>/``, or reuses those folders with ``--reuse``, computes the tables from
@@ -6,7 +6,7 @@ their ``summary.json`` and ``timeseries.npz``, and writes them into the doc betw
 ``<!-- BEGIN generated: ... -->`` and ``<!-- END generated: ... -->`` markers. After a physics
 change, run it again instead of editing numbers by hand.
 
-    python benchmarks/seed_reports.py seed000 seed001 seed002 seed003 [--runs runs] [--reuse]
+    python benchmarks/seed_reports.py seed000 seed001 seed002 seed003 seed004 [--runs runs] [--reuse]
 """
 
 from __future__ import annotations
@@ -31,6 +31,9 @@ STUDIES = {
                 "seed001_cs2_formation_scaled_no_ado", "seed001_cs2_formation_scaled_paper_speed"],
     "seed003": ["seed003_remus_line", "seed003_remus_line_no_observer", "seed003_remus_circle",
                 "seed003_remus_circle_no_observer", "seed003_remus_line_pure_cascade"],
+    "seed004": ["seed004_quadrotor_swarm_open", "seed004_quadrotor_swarm",
+                "seed004_quadrotor_swarm_seven", "seed004_quadrotor_swarm_disturbed",
+                "seed004_quadrotor_swarm_baseline"],
     "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
                 "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
 }
@@ -282,9 +285,71 @@ def seed002_variants(runs: Path) -> str:
     return "\n".join(lines)
 
 
+# -- seed 004 ------------------------------------------------------------------------------------
+def _settled(t: np.ndarray, err: np.ndarray, tol: float, end: float) -> float | None:
+    """First time after which ``err`` stays <= tol up to ``end`` (s); None if not by then."""
+    from swarm_sim.evaluation.metrics import convergence_time
+
+    w = t <= end
+    return convergence_time(t[w], err[w], tol)
+
+
+def _when(time: float | None) -> str:
+    return "never" if time is None else f"{time:.1f} s"
+
+
+def seed004_table(runs: Path) -> str:
+    """Per run: the claims' figures. "Before the obstacles" ends at the first time any drone's
+    proximity sensor reports an obstacle (the whole run in the open scenario)."""
+    lines = ["| run | controller | checks | attitude within 0.05 rad from | formation within 0.5 m from | "
+             "formation error at 4 s | RMS / max before the obstacles (from 10 s) | max while passing | "
+             "re-formed (0.5 m) from | RMS / max after re-forming | min separation | min clearance | "
+             "rotor speed RMS | chattering |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name in STUDIES["seed004"]:
+        summary, ts = load(runs, name)
+        t = ts["t"]
+        ids = [k.split("/")[0] for k in ts if k.endswith("/position")]
+        followers = [v for v in ids if v != "leader"]
+        att = np.max([ts[f"{v}/signal/attitude_error"] for v in ids], axis=0)
+        form = np.max([ts[f"{v}/formation_error"] for v in followers], axis=0)
+        seen = np.max([ts[f"{v}/signal/obstacles_near"] for v in ids], axis=0) > 0
+        first = float(t[np.argmax(seen)]) if seen.any() else float(t[-1])
+        last = float(t[len(seen) - 1 - np.argmax(seen[::-1])]) if seen.any() else None
+        cruise = (t >= 10.0) & (t <= first)
+        passing = (t >= first) & (t <= last) if last is not None else np.zeros_like(t, bool)
+        reform = _settled(t, form, 0.5, float(t[-1])) if last is not None else None
+        after = t >= (reform if reform is not None else t[-1])
+        clear = summary["metrics"]["obstacle_clearance"]
+        cmds = summary["metrics"]["commands"]
+        rms = np.sqrt(np.mean([c["effort_mean_square"] for v in cmds.values() for c in v.values()]))
+        tv = np.mean([c["chattering_per_s"] for v in cmds.values() for c in v.values()])
+        label = name.removeprefix("seed004_quadrotor_swarm").lstrip("_") or "pillars"
+        controllers = ", ".join(sorted(set(summary["controllers"].values())))
+        lines.append(
+            f"| {label} | {controllers} | {checks_passed(summary)} | "
+            f"{_when(_settled(t, att, 0.05, first))} | {_when(_settled(t, form, 0.5, first))} | "
+            f"{form[np.searchsorted(t, 4.0)]:.2f} m | "
+            f"{np.sqrt(np.mean(form[cruise] ** 2)):.2g} / {np.max(form[cruise]):.2g} m | "
+            + (f"{np.max(form[passing]):.1f} m | " if passing.any() else "n/a | ")
+            + ("n/a | " if last is None else f"{_when(reform)} | ")
+            + (f"{np.sqrt(np.mean(form[after] ** 2)):.2g} / {np.max(form[after]):.2g} m | "
+               if reform is not None else "n/a | ")
+            + f"{summary['metrics']['min_separation']['min']:.2f} m | "
+            + (f"{min(c['min'] for c in clear.values()):.2f} m | " if clear else "n/a | ")
+            + f"{rms:.0f} rad/s | {tv:.0f} rad/s² |")
+    lines.append("")
+    lines.append("Attitude: the worst drone; formation: the worst follower; separation and clearance are "
+                 "between surfaces (drones 0.3 m radius); rotor speed RMS and chattering (total variation "
+                 "of the rotor-speed commands per second) are averaged over every rotor of every drone, "
+                 "over the whole run.")
+    return "\n".join(lines)
+
+
 TABLES = {"seed000": {"seed000-results": seed000_table},
           "seed001": {"seed001-results": seed001_table},
           "seed003": {"seed003-results": seed003_table},
+          "seed004": {"seed004-results": seed004_table},
           "seed002": {"seed002-vehicles": seed002_vehicles, "seed002-variants": seed002_variants}}
 
 

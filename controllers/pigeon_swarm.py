@@ -228,13 +228,14 @@ class PigeonSwarm(Controller):
         "k_bias": 0.0, "bias_zone": 1.0,  # 1/s^2 (0: none), m of lumped error per link
         "command_filter": 0.0,  # s: first-order filter on the acceleration command (0: none)
         # the leader's linear tracking law (m/s^2 per m, per m/s)
-        "kp": 1.0, "kd": 1.8,
+        "kp": 1.0, "kd": 1.8, "catch_up_speed": 0.5,  # m/s faster than the reference at most
         # PHOAP: obstacles within detection_radius of the surface push, and (followers)
         # neighbours within safety_radius
         "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
         "repulsion_max": 10.0,  # m/s^2 per source
         "body_radius": 0.35,  # m: distances are to the drone's own surface
         "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
+        "fade_radius": 2.5,  # m: it fades linearly from 1 at this distance from the surface
         "k_brake": 2.0,  # 1/s: braking against the approach speed within detection_radius
         # m/s: the formation pull does not accelerate a follower beyond these, with an obstacle
         # in sensor range and without (a pigeon slows down among branches, not in open air)
@@ -274,8 +275,11 @@ class PigeonSwarm(Controller):
         p = self.p
         a = np.zeros(3)
         if target is not None:
-            a = (np.asarray(target.acceleration, float) + p["kp"] * (target.position - obs.position)
-                 + p["kd"] * (target.velocity - obs.velocity))
+            # kp e + kd e_dot with the position error's share of the velocity command capped:
+            # held back by an obstacle, the leader does not sprint after its reference
+            v_cmd = target.velocity + _clip((p["kp"] / p["kd"]) * (target.position - obs.position),
+                                            p["catch_up_speed"])
+            a = np.asarray(target.acceleration, float) + p["kd"] * (v_cmd - obs.velocity)
         return _clip(a, p["max_acceleration"]) + repulsion(
             obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
             p["body_radius"])
@@ -335,7 +339,7 @@ class PigeonSwarm(Controller):
         # formation pull fades with the distance to the nearest obstacle within the radius)
         if len(obstacles):
             near = float(np.min(np.linalg.norm(obstacles - obs.position, axis=1))) - p["body_radius"]
-            a = a * min(max(near / p["detection_radius"], p["min_formation_weight"]), 1.0)
+            a = a * min(max(near / p["fade_radius"], p["min_formation_weight"]), 1.0)
         push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
                           p["repulsion_max"], p["body_radius"])
                 + approach_braking(obstacles, obs.position, obs.velocity, p["detection_radius"],
