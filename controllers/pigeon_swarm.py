@@ -1,4 +1,4 @@
-"""Seed 004 (work in progress): a quadrotor swarm with quaternion attitude tracking through an
+"""Seed 004: a quadrotor swarm with quaternion attitude tracking through an
 auxiliary error system (ACSL), a terminal sliding-mode formation law on lumped errors (FTFCP)
 and pigeon-hierarchy obstacle avoidance (PHOAP). Pure numpy; world ENU, body FLU.
 
@@ -14,9 +14,15 @@ Translational loop (per follower i, neighbours j over an undirected graph a_ij, 
     w_i = -(q beta / p) sig(v_i)^(2 - p/q) - k1 s_i - k2 sig(s_i)^rho        (s_i_dot = ...)
 
 so that v_i_dot = w_i: s_i reaches zero in finite time, then e_i and v_i do (Feng, Yu and Man
-2002). PHOAP adds repulsive potential gradients: the leader feels only obstacles inside its
-detection radius; followers feel obstacles and neighbours (U = eta/2 (1/d - 1/R)^2 for d < R,
-d the distance to the surface).
+2002), if every a_j is known now. Here a_j is each follower's consensus estimate of the leader's
+acceleration (the neighbours' own broadcast accelerations, one tick late, make the commands
+alternate over an odd cycle of the graph; they remain an option): the errors then converge
+asymptotically, at the graph's pace (docs/seed004.md).
+
+PHOAP adds repulsive potential gradients, U = eta/2 (1/d - 1/R)^2 for d < R, d the distance from
+the drone's surface: the leader feels only obstacles inside its detection radius; followers feel
+obstacles and the drones they sense, and put avoidance first (the formation pull fades near an
+obstacle, they brake against their approach to it, and a speed governor holds the pull back).
 
 Rotational loop (ACSL): the command attitude q_c from the thrust direction of m (a + g e_z) and
 the yaw command; the error q_e = q_c^* (x) q; an adaptive command angular rate
@@ -211,7 +217,7 @@ class PigeonSwarm(Controller):
     param_types = {"role": Literal["leader", "follower"], "leader": str | None}
     bounds = {"mass": (1e-6, None), "k_f": (1e-12, None), "omega_max": (1e-6, None),
               "detection_radius": (0.0, None), "safety_radius": (0.0, None),
-              "max_tilt_deg": (1.0, 80.0), "command_filter": (0.0, None),
+              "max_tilt_deg": (1.0, 80.0),
               "neighbour_filter": (0.0, None)}
     defaults = {
         "role": "follower", "leader": None, "offset": [0.0, 0.0, 0.0],  # m, world frame
@@ -225,8 +231,6 @@ class PigeonSwarm(Controller):
         "leader_acceleration_estimate": True,
         # FTFCP (OWN: the paper's values were lost)
         "beta": 1.5, "p_over_q": 1.6667, "k1": 2.5, "k2": 1.0, "rho": 0.5,
-        "k_bias": 0.0, "bias_zone": 1.0,  # 1/s^2 (0: none), m of lumped error per link
-        "command_filter": 0.0,  # s: first-order filter on the acceleration command (0: none)
         # the leader's linear tracking law (m/s^2 per m, per m/s)
         "kp": 1.0, "kd": 1.8, "catch_up_speed": 0.5,  # m/s faster than the reference at most
         # PHOAP: obstacles within detection_radius of the surface push, and (followers)
@@ -263,7 +267,6 @@ class PigeonSwarm(Controller):
         self.mixer = np.linalg.inv(B[2:6])
         self.acc = np.zeros(3)
         self.nb_filtered = np.zeros(3)
-        self.bias = np.zeros(3)
         self.leader_acc = np.zeros(3)  # the estimate of the leader's acceleration
 
     def broadcast(self, t: float) -> dict:
@@ -284,12 +287,14 @@ class PigeonSwarm(Controller):
             obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
             p["body_radius"])
 
-    def _follower_acc(self, obs, neighbours, obstacles) -> tuple[np.ndarray, float]:
+    def _lumped_errors(self, obs, neighbours):
+        """(e, v, sum_j a_ij a_j + b_i a_L, degree) from the messages heard, each carried to
+        the present by the sender's commanded acceleration; updates the consensus estimate of
+        the leader's acceleration (the leader's own where heard, the neighbours' estimates)."""
         p = self.p
         d_i = np.asarray(p["offset"], float)
         e, v, nb, degree = np.zeros(3), np.zeros(3), np.zeros(3), 0.0
-        nb_neighbours = np.zeros(3)
-        est_sum, est_weight = np.zeros(3), 0.0  # the leader's acceleration: consensus of estimates
+        nb_neighbours, est_sum = np.zeros(3), np.zeros(3)
         for vid, msg in neighbours.items():
             age = obs.t - msg.t_sent
             info = msg.payload.get(PAYLOAD_KEY, {})
@@ -299,44 +304,44 @@ class PigeonSwarm(Controller):
             if vid == p["leader"]:
                 w = p["leader_gain"]
                 e += w * (obs.position - d_i - pos)
+                nb += w * acc
+                est_sum += w * acc
             else:
                 w = p["neighbour_gain"]
                 d_j = np.asarray(info.get("offset", [0.0, 0.0, 0.0]), float)
                 e += w * ((obs.position - d_i) - (pos - d_j))
-            v += w * (obs.velocity - vel)
-            if vid == p["leader"]:
-                nb += w * acc
-                est_sum += w * acc
-            else:
                 nb_neighbours += w * acc
                 est_sum += w * np.asarray(info.get("leader_acc", [0.0, 0.0, 0.0]), float)
-            est_weight += w
+            v += w * (obs.velocity - vel)
             degree += w
         if degree <= 0:
-            return np.zeros(3), 0.0
-        # the neighbours' accelerations answer one tick late: fed forward through a low-pass
-        # (raw, on an odd cycle of the graph they alternate sign from tick to tick)
+            return e, v, nb, 0.0
+        self.leader_acc = est_sum / degree
+        if p["leader_acceleration_estimate"]:  # neighbours taken to accelerate as the leader
+            nb = nb + (degree - p["leader_gain"] * (p["leader"] in neighbours)) * self.leader_acc
+        # the neighbours' own accelerations answer one tick late: optionally fed forward through
+        # a low-pass (raw, on an odd cycle of the graph they alternate sign from tick to tick)
         T_n = p["neighbour_filter"]
         a_n = 1.0 - math.exp(-self.dt / T_n) if T_n > 0 else 1.0
         self.nb_filtered = self.nb_filtered + a_n * (nb_neighbours - self.nb_filtered)
-        self.leader_acc = est_sum / est_weight
-        if p["leader_acceleration_estimate"]:  # neighbours taken to accelerate as the leader
-            nb = nb + (degree - p["leader_gain"] * (p["leader"] in neighbours)) * self.leader_acc
-        # an adaptive estimate of the constant part of what the law does not model (drag at
-        # speed, the neighbours' steady accelerations): d_hat_dot = -k_i s, held while clipped
-        s_vec = self.formation.surface(e, v)
-        a_raw = self.formation.acceleration(e, v, degree,
-                                            nb + p["neighbour_feedforward"] * self.nb_filtered)
-        a_raw = a_raw + self.bias / degree
-        a = _clip(a_raw, p["max_acceleration"])
-        # a speed governor: above max_speed the pull may not speed the drone up further
+        return e, v, nb + p["neighbour_feedforward"] * self.nb_filtered, degree
+
+    def _follower_acc(self, obs, neighbours, obstacles) -> tuple[np.ndarray, float]:
+        """The follower's command (m/s^2) and |s_i|: the formation pull, governed and faded
+        near obstacles, plus the pushes of obstacles and sensed drones."""
+        p = self.p
+        e, v, nb, degree = self._lumped_errors(obs, neighbours)
+        if degree <= 0:
+            return np.zeros(3), 0.0
+        a = _clip(self.formation.acceleration(e, v, degree, nb), p["max_acceleration"])
+        # the speed governor: beyond max_speed the pull may not speed the drone up further
         speed = float(np.linalg.norm(obs.velocity))
         if speed > (p["max_speed_near"] if len(obstacles) else p["max_speed"]):
             along = float(a @ obs.velocity) / speed
             if along > 0:
                 a = a - along * obs.velocity / speed
         # the pigeon hierarchy: near an obstacle, avoiding it comes before keeping the slot (the
-        # formation pull fades with the distance to the nearest obstacle within the radius)
+        # formation pull fades with the distance to the nearest obstacle surface)
         if len(obstacles):
             near = float(np.min(np.linalg.norm(obstacles - obs.position, axis=1))) - p["body_radius"]
             a = a * min(max(near / p["fade_radius"], p["min_formation_weight"]), 1.0)
@@ -346,12 +351,7 @@ class PigeonSwarm(Controller):
                                    p["k_brake"])
                 + repulsion(_near(obs), obs.position, p["safety_radius"], p["eta_neighbour"],
                             p["repulsion_max"], p["body_radius"]))
-        # adapt only near the formation, unclipped and unpushed (no windup in the manoeuvres)
-        if (np.linalg.norm(a_raw) <= p["max_acceleration"] and not push.any()
-                and np.linalg.norm(e) < p["bias_zone"] * degree):
-            self.bias = self.bias - self.dt * p["k_bias"] * s_vec
-        a = a + push
-        return a, float(np.linalg.norm(self.formation.surface(e, v)))
+        return a + push, float(np.linalg.norm(self.formation.surface(e, v)))
 
     def step(self, t, obs, neighbours, target) -> dict:
         p = self.p
@@ -361,9 +361,6 @@ class PigeonSwarm(Controller):
         else:
             a, s_norm = self._follower_acc(obs, neighbours, obstacles)
         a = _clip(a, p["max_total_acceleration"])
-        T_f = p["command_filter"]
-        if T_f > 0:
-            a = self.acc + (1.0 - math.exp(-self.dt / T_f)) * (a - self.acc)
         self.acc = a
         m, g = p["mass"], p["gravity"]
         F = m * (a + np.array([0.0, 0.0, g]))

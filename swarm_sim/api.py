@@ -38,8 +38,9 @@ class Observation:
     rpy: np.ndarray
     vel_body: np.ndarray
     omega_body: np.ndarray
-    # centres (k, 3) of the occupied cells of the vehicle's own obstacle map near it (world ENU,
-    # m), for vehicles with a sonar and an occupancy grid; None for the others
+    # obstacle points near the vehicle (k, 3), world ENU, m: the centres of the occupied cells
+    # of its own obstacle map (a sonar and an occupancy grid), or the closest surface point of
+    # each obstacle within a proximity sensor's range; None for vehicles with neither
     obstacles: np.ndarray | None = None
     # the near side of other vehicles within a proximity sensor's range (k, 3), world ENU, m
     vehicles_near: np.ndarray | None = None
