@@ -60,6 +60,17 @@ def quat_mul(a, b) -> np.ndarray:
                      aw * bz + ax * by - ay * bx + az * bw])
 
 
+def _norm(v) -> float:
+    """|v| of a small vector (m, m/s, ...), without np.linalg.norm's per-call overhead."""
+    v = np.asarray(v, float)
+    return math.sqrt(float(v @ v))
+
+
+def cross(a, b) -> np.ndarray:
+    """a x b of 3-vectors (numpy's general np.cross costs ten times as much per call)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def quat_conj(q) -> np.ndarray:
     return np.array([q[0], -q[1], -q[2], -q[3]])
 
@@ -67,13 +78,13 @@ def quat_conj(q) -> np.ndarray:
 def attitude_from_thrust(force, yaw: float) -> np.ndarray:
     """The quaternion [w, x, y, z] whose body z-axis is along ``force`` (world) with heading
     ``yaw`` (rad): the x-axis is the yaw direction projected on the plane normal to z."""
-    z = np.asarray(force, float) / np.linalg.norm(force)
+    z = np.asarray(force, float) / _norm(force)
     heading = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-    y = np.cross(z, heading)
-    if np.linalg.norm(y) < 1e-9:  # thrust along the heading: any perpendicular
-        y = np.cross(z, [0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    y = y / np.linalg.norm(y)
-    x = np.cross(y, z)
+    y = cross(z, heading)
+    if _norm(y) < 1e-9:  # thrust along the heading: any perpendicular
+        y = cross(z, [0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    y = y / _norm(y)
+    x = cross(y, z)
     R = np.column_stack([x, y, z])
     # Shepperd's method for a proper rotation matrix
     tr = np.trace(R)
@@ -102,7 +113,7 @@ def approach_braking(points, position, velocity, radius: float, gain: float) -> 
     p, v = np.asarray(position, float), np.asarray(velocity, float)
     for x in np.asarray(points, float).reshape(-1, 3):
         r = p - x
-        d = float(np.linalg.norm(r))
+        d = _norm(r)
         if d >= radius or d < 1e-9:
             continue
         n = r / d
@@ -122,7 +133,7 @@ def repulsion(points, position, radius: float, eta: float, a_max: float,
     p = np.asarray(position, float)
     for x in np.asarray(points, float).reshape(-1, 3):
         r = p - x
-        dist = float(np.linalg.norm(r))
+        dist = _norm(r)
         d = dist - body
         if d >= radius or dist < 1e-9:
             continue
@@ -179,7 +190,7 @@ class AttitudeTracker:
         w = np.asarray(w, float)
         w_e = w - w_c
         J = self.J
-        tau = J * (w_c_dot - self.k_w * w_e) + np.cross(w, J * w) - self.c_q * s * q_ev
+        tau = J * (w_c_dot - self.k_w * w_e) + cross(w, J * w) - self.c_q * s * q_ev
         return tau, q_e
 
 
@@ -335,7 +346,7 @@ class PigeonSwarm(Controller):
             return np.zeros(3), 0.0
         a = _clip(self.formation.acceleration(e, v, degree, nb), p["max_acceleration"])
         # the speed governor: beyond max_speed the pull may not speed the drone up further
-        speed = float(np.linalg.norm(obs.velocity))
+        speed = _norm(obs.velocity)
         if speed > (p["max_speed_near"] if len(obstacles) else p["max_speed"]):
             along = float(a @ obs.velocity) / speed
             if along > 0:
@@ -351,7 +362,7 @@ class PigeonSwarm(Controller):
                                    p["k_brake"])
                 + repulsion(_near(obs), obs.position, p["safety_radius"], p["eta_neighbour"],
                             p["repulsion_max"], p["body_radius"]))
-        return a + push, float(np.linalg.norm(self.formation.surface(e, v)))
+        return a + push, _norm(self.formation.surface(e, v))
 
     def step(self, t, obs, neighbours, target) -> dict:
         p = self.p
@@ -375,8 +386,8 @@ class PigeonSwarm(Controller):
         thrust = max(float(F @ z_body), 0.0)
         w2 = self.mixer @ np.concatenate([[thrust], tau])
         speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2))
-        self.signals = {"attitude_error": 2.0 * math.asin(min(float(np.linalg.norm(q_e[1:])), 1.0)),
-                        "surface_norm": s_norm, "acc_norm": float(np.linalg.norm(a)),
+        self.signals = {"attitude_error": 2.0 * math.asin(min(_norm(q_e[1:]), 1.0)),
+                        "surface_norm": s_norm, "acc_norm": _norm(a),
                         "k_hat": self.attitude.k_hat, "thrust": thrust,
                         "obstacles_seen": float(len(obstacles))}
         return {"rotor_speeds": tuple(float(x) for x in speeds)}
@@ -389,7 +400,7 @@ def _near(obs) -> np.ndarray:
 
 def _clip(a: np.ndarray, limit: float) -> np.ndarray:
     """a scaled down to at most ``limit`` in magnitude."""
-    n = float(np.linalg.norm(a))
+    n = _norm(a)
     return a * (limit / n) if n > limit else a
 
 
@@ -425,5 +436,5 @@ class PotentialFieldPID(QuadrotorCascadePID):
         if "roll_cmd" in sig_:  # the same attitude error as the ACSL's: the angle of q_c^* q
             q_c = euler_to_quat(sig_["roll_cmd"], sig_["pitch_cmd"], sig_["yaw_cmd"])
             q_e = quat_mul(quat_conj(q_c), euler_to_quat(*obs.rpy))
-            sig_["attitude_error"] = 2.0 * math.asin(min(float(np.linalg.norm(q_e[1:])), 1.0))
+            sig_["attitude_error"] = 2.0 * math.asin(min(_norm(q_e[1:]), 1.0))
         return command

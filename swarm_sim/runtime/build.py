@@ -242,6 +242,7 @@ def instantiate(p: Plan, seed: int):
         if v.reference_via:
             hubs.setdefault(v.reference_via, {})[vid] = p.paths[vid]
     agents = {}
+    positions = _positions_now(world)
     for (vid, v), sensor_rng, sonar_rng, prox_rng in zip(sc.vehicles.items(), sensor_rngs, sonar_rngs,
                                                          proximity_rngs):
         vp = p.vehicles[vid]
@@ -250,7 +251,7 @@ def instantiate(p: Plan, seed: int):
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
         grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
         proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng,
-                                     _others(world, sc, vid)) if v.proximity else None)
+                                     _others(positions, sc, vid)) if v.proximity else None)
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
                             v.occupancy.query_radius if v.occupancy else None, hubs.get(vid),
@@ -260,15 +261,23 @@ def instantiate(p: Plan, seed: int):
     return world, agents, comms
 
 
-def _others(world, sc, vid: str):
+def _positions_now(world):
+    """A callable: every vehicle's position (m) at the world's present time, computed once per
+    time however many sensors ask."""
+    cache: dict = {"t": None, "positions": None}
+
+    def positions() -> dict:
+        if cache["t"] != world.time:
+            cache["t"], cache["positions"] = world.time, {k: s.position for k, s in world.states().items()}
+        return cache["positions"]
+
+    return positions
+
+
+def _others(positions, sc, vid: str):
     """The other vehicles' (position, radius) now, for a proximity sensor."""
     radii = {o: v.radius for o, v in sc.vehicles.items() if o != vid}
-
-    def others():
-        states = world.states()
-        return [(states[o].position, r) for o, r in radii.items()]
-
-    return others
+    return lambda: [(positions()[o], r) for o, r in radii.items()]
 
 
 def target_source(p: Plan, vid: str):
