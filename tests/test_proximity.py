@@ -11,7 +11,8 @@ from swarm_sim.sensors.proximity import ProximitySensor
 
 
 def _obstacles():
-    return [make_obstacle(S.SphereObstacle(type="sphere", name="ball", pos=(10.0, 0.0, 5.0), radius=2.0), None),
+    return [make_obstacle(S.SphereObstacle(type="sphere", name="ball", pos=(10.0, 0.0, 5.0), radius=2.0),
+                          None),
             make_obstacle(S.CylinderObstacle(type="cylinder", name="pillar", pos=(0.0, 8.0, 0.0),
                                              radius=1.5, height=30.0), None),
             make_obstacle(S.BoxObstacle(type="box", name="crate", pos=(-6.0, -6.0, 5.0),
@@ -45,7 +46,8 @@ def test_other_vehicles_are_seen_as_spheres_of_their_radius():
     others = [(np.array([3.0, 4.0, 0.0]), 0.5), (np.array([0.0, 0.0, 20.0]), 0.3)]
     sensor = ProximitySensor([], range_m=6.0, others=lambda: others)
     got = sensor.nearest_vehicles(np.zeros(3))
-    np.testing.assert_allclose(got, [[3.0 * 4.5 / 5, 4.0 * 4.5 / 5, 0.0]], atol=1e-12)  # the far one is out of range
+    # the near side of the first, 4.5 m away; the second is out of range
+    np.testing.assert_allclose(got, [[3.0 * 4.5 / 5, 4.0 * 4.5 / 5, 0.0]], atol=1e-12)
 
 
 def test_noise_is_gaussian_with_the_given_deviation():
