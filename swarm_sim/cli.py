@@ -8,6 +8,11 @@
 ``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE] [--settling SIGNAL]``  a table of
 metrics across runs.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
+``swarm-sim sweep SWEEP [--out DIR] [--workers N] [--ray ADDRESS|local] [--check]``  a sweep
+file's runs (seeds x axes x variants) on local processes or Ray, resuming what DIR holds;
+writes DIR/results.csv, statistics.csv, comparisons.csv, plots/ and sweep.json. Exit code 0 if
+every run ended ok, 1 if some did not (their status is in the table), 2 invalid input, 130
+interrupted (run it again to resume).
 
 Exit codes: 0 ran and every check passed; 1 a check failed; 2 invalid input (the message names
 the file, the key path and what was expected); 3 the simulation diverged; 4 an error that is not
@@ -199,6 +204,35 @@ def _cmd_demo(args) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args) -> int:
+    from swarm_sim.scenario import ScenarioError
+    from swarm_sim.sweeps import check_runs, expand, load_sweep, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        print("error: --workers must be at least 1", file=sys.stderr)
+        return EXIT_INPUT
+    try:
+        sweep, base = load_sweep(args.sweep)
+        runs = expand(sweep, base, args.sweep)
+        if args.check:
+            check_runs(runs)
+            print(f"{args.sweep}: valid ({len(runs)} runs: {len(sweep.variants)} variants, "
+                  f"{len(runs) // len(sweep.variants) // len(sweep.seed_list())} points, "
+                  f"{len(sweep.seed_list())} seeds)")
+            return EXIT_OK
+        out = args.out or f"sweeps_out/{sweep.name}"
+        result = run_sweep(sweep, base, out, args.workers, args.ray, args.sweep, runs=runs)
+    except ScenarioError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    bad = sum(r["status"] != "ok" for r in result.rows)
+    print(f"{sweep.name}: {len(result.rows)}/{len(runs)} runs finished ({result.ran} this time, "
+          f"{result.wall_s:.0f} s), {bad} not ok -> {out}")
+    if result.interrupted:
+        return 130
+    return 1 if bad else EXIT_OK
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="swarm-sim", description="MuJoCo sandbox for "
                                      "heterogeneous robot swarms")
@@ -223,6 +257,14 @@ def main(argv: list[str] | None = None) -> int:
     cmp_.add_argument("--settling", action="append", default=[], metavar="SIGNAL",
                       help="add the 2%% settling time of this controller signal (repeatable)")
     cmp_.set_defaults(fn=_cmd_compare)
+    sw = sub.add_parser("sweep", help="a sweep file's runs over seeds, axes and variants")
+    sw.add_argument("sweep", help="a sweep file (docs/sweeps.md)")
+    sw.add_argument("--out", help="sweep folder (default sweeps_out/<sweep name>); resumed if it exists")
+    sw.add_argument("--workers", type=int, help="processes (or Ray CPUs) at once (default: one per core)")
+    sw.add_argument("--ray", metavar="ADDRESS", help="run on Ray: 'local' starts a cluster here, "
+                    "an address joins one")
+    sw.add_argument("--check", action="store_true", help="validate every run, run nothing")
+    sw.set_defaults(fn=_cmd_sweep)
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     demo.set_defaults(fn=_cmd_demo)

@@ -21,8 +21,8 @@ from pydantic import ValidationError
 
 from swarm_sim.scenario.schema import Scenario
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "merge", "parse_scenario", "read_scenario_data",
-           "resolve_scenario_path"]
+__all__ = ["Scenario", "ScenarioError", "error_from_validation", "load_scenario", "merge", "parse_scenario",
+           "read_scenario_data", "read_yaml", "resolve_scenario_path"]
 
 
 class ScenarioError(ValueError):
@@ -66,24 +66,28 @@ def parse_scenario(data, file: str = "<scenario>") -> Scenario:
     if not isinstance(data, dict):
         raise ScenarioError(file, "", "expected a mapping of scenario keys at the top level")
     try:
-        scenario = Scenario.model_validate(data)
+        return Scenario.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        path = _key_path(err["loc"])
-        if err["type"] == "value_error":
-            # cross-reference checks say where themselves: "formation.leader: no vehicle ..."
-            msg = err["msg"].removeprefix("Value error, ")
-            m = re.match(r"^([\w.\-]+): (.*)$", msg, re.S)
-            if m and ("." in m.group(1) or not path):
-                inner, msg = m.group(1), m.group(2)
-                path = f"{path}.{inner}" if path and not inner.startswith(path) else inner
-            raise ScenarioError(file, path, msg) from None
-        if err["type"] in ("missing", "too_long") and isinstance(err["loc"][-1], int):
-            # a fixed-length list (a vector) with too few or too many values
-            raise ScenarioError(file, _key_path(err["loc"][:-1]), "wrong number of values "
-                                f"({'too few' if err['type'] == 'missing' else 'too many'})") from None
-        raise ScenarioError(file, path, _describe(err)) from None
-    return scenario
+        raise error_from_validation(exc, file) from None
+
+
+def error_from_validation(exc: ValidationError, file: str) -> ScenarioError:
+    """The first error of a pydantic validation as ``file: key.path: what was expected``."""
+    err = exc.errors()[0]
+    path = _key_path(err["loc"])
+    if err["type"] == "value_error":
+        # cross-reference checks say where themselves: "formation.leader: no vehicle ..."
+        msg = err["msg"].removeprefix("Value error, ")
+        m = re.match(r"^([\w.\-]+): (.*)$", msg, re.S)
+        if m and ("." in m.group(1) or not path):
+            inner, msg = m.group(1), m.group(2)
+            path = f"{path}.{inner}" if path and not inner.startswith(path) else inner
+        return ScenarioError(file, path, msg)
+    if err["type"] in ("missing", "too_long") and isinstance(err["loc"][-1], int):
+        # a fixed-length list (a vector) with too few or too many values
+        return ScenarioError(file, _key_path(err["loc"][:-1]), "wrong number of values "
+                             f"({'too few' if err['type'] == 'missing' else 'too many'})")
+    return ScenarioError(file, path, _describe(err))
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -147,8 +151,9 @@ def _non_finite(data, path=()) -> str | None:
     return None
 
 
-def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
-    """The file's YAML mapping with its ``extends`` chain merged in (not yet validated)."""
+def read_yaml(path: str | Path):
+    """A YAML file's content; a key written twice, a number that is not finite or a syntax
+    error is a :class:`ScenarioError` naming the file and where."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -164,6 +169,13 @@ def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
     bad = _non_finite(data)
     if bad:
         raise ScenarioError(str(path), bad, "expected a finite number, got NaN or infinity")
+    return data
+
+
+def read_scenario_data(path: str | Path, _seen: tuple = ()) -> dict:
+    """The file's YAML mapping with its ``extends`` chain merged in (not yet validated)."""
+    path = Path(path)
+    data = read_yaml(path)
     if not isinstance(data, dict) or "extends" not in data:
         return data
     base = data.pop("extends")

@@ -1,0 +1,199 @@
+"""Sweeps: the sweep file's validation, the grid's expansion, the statistics against scipy and
+hand computations, and small sweeps of a two-USV scenario on both executors (local processes and
+a local Ray cluster: the same table), with a diverging parameter value, a run over its time
+limit, and a resumed sweep that redoes nothing."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from swarm_sim.cli import main
+from swarm_sim.scenario import ScenarioError
+from swarm_sim.sweeps import expand, load_sweep, run_sweep
+from swarm_sim.sweeps.spec import SeriesReduction
+from swarm_sim.sweeps.stats import mean_ci, paired, summarize
+from swarm_sim.sweeps.worker import reduce_series
+
+SCENARIO = """
+name: pair
+duration: 6.0
+vehicles:
+  calm:
+    model: usv
+    initial: {pos: [0, 0, null]}
+    controller: {type: usv_los_pid, rate: 10, params: {u_max: 1.5}}
+    reference: {type: line, start: [0, 0, 0], heading_deg: 0, speed: 1.0}
+    sensors: {position_noise: 0.1}
+  wild:
+    model: usv
+    initial: {pos: [20, 0, null]}
+disturbances:
+  - {type: constant, vehicles: [wild], force: [10.0, 0, 0], start: 2.0}
+checks:
+  - {name: "calm tracks within 2 m", metric: tracking_error, vehicles: [calm], statistic: max, below: 2.0}
+"""
+
+SWEEP = """
+name: small
+scenario: pair.yaml
+seeds: 2
+axes:
+  - {key: disturbances.0.force.0, name: push, values: [10.0, 1.0e+300]}
+variants:
+  slow: {}
+  fast: {set: {vehicles.calm.controller.params.u_max: 2.5}}
+collect:
+  checks: true
+  metrics: {sim_time: sim_time}
+  series:
+    calm_final: {series: "calm/tracking_error", reduce: final}
+    worst_speed: {series: "*/vel_body", reduce: max, after: 1.0}
+"""
+
+
+@pytest.fixture
+def files(tmp_path):
+    (tmp_path / "pair.yaml").write_text(SCENARIO)
+    (tmp_path / "small.yaml").write_text(SWEEP)
+    return tmp_path
+
+
+def _table(path):
+    with open(path) as f:
+        return [{k: v for k, v in r.items() if k != "wall_s"} for r in csv.DictReader(f)]
+
+
+# -- the file and the grid ------------------------------------------------------------------------
+@pytest.mark.parametrize("change,key,words", [
+    ("seedz: 3\n", "seedz", "unknown key"),
+    ("axes: [{key: x, values: [1], linspace: [0, 1, 3]}]\n", "axes.0", "exactly one of"),
+    ("seeds: 0\n", "seeds", "at least one"),
+    ("axes: [{key: x, random: {low: 2, high: 1, count: 3}}]\n", "axes.0.random", "high must exceed low"),
+])
+def test_a_bad_sweep_file_names_the_key(files, change, key, words):
+    path = files / "bad.yaml"
+    base = SWEEP.replace("seeds: 2\n", "").replace("axes:\n  - {key: disturbances.0.force.0, name: push, "
+                                                   "values: [10.0, 1.0e+300]}\n", "")
+    path.write_text(base + change)
+    with pytest.raises(ScenarioError) as err:
+        load_sweep(path)
+    assert err.value.file == str(path) and err.value.path.startswith(key), err.value
+    assert words in err.value.message
+
+
+def test_the_grid_is_every_variant_point_and_seed_with_the_keys_set(files):
+    sweep, base = load_sweep(files / "small.yaml")
+    runs = expand(sweep, base)
+    assert len(runs) == 2 * 2 * 2 and len({r.id for r in runs}) == 8
+    fast = [r for r in runs if r.variant == "fast" and r.point["push"] == 1e300]
+    assert [r.seed for r in fast] == [0, 1]
+    data = fast[0].resolved.data
+    assert data["disturbances"][0]["force"] == [1e300, 0, 0]
+    assert data["vehicles"]["calm"]["controller"]["params"]["u_max"] == 2.5 and data["seed"] == 0
+
+
+def test_an_axis_key_the_scenario_refuses_is_caught_before_anything_runs(files):
+    path = files / "typo.yaml"
+    path.write_text(SWEEP.replace("params.u_max", "params.u_maxx"))
+    assert main(["sweep", str(path), "--check"]) == 2
+    with pytest.raises(ScenarioError, match=r"vehicles\.calm\.controller\.params"):
+        run_sweep(*load_sweep(path), files / "out", progress=False)
+    assert not (files / "out" / "runs.jsonl").exists()
+
+
+def test_random_axes_are_drawn_from_the_sweep_seed(files):
+    path = files / "r.yaml"
+    path.write_text(SWEEP.replace("values: [10.0, 1.0e+300]",
+                                  "random: {low: 1, high: 100, count: 4, log: true}"))
+    a = [r.point["push"] for r in expand(*load_sweep(path))]
+    b = [r.point["push"] for r in expand(*load_sweep(path))]
+    assert a == b and len(set(a)) == 4 and all(1 <= x <= 100 for x in a)
+
+
+# -- statistics -------------------------------------------------------------------------------------
+def test_mean_and_confidence_interval_are_student_t_over_the_seeds():
+    m, sd, lo, hi, n = mean_ci([1.0, 2.0, 3.0, 4.0, math.nan])
+    half = sps.t.ppf(0.975, 3) * math.sqrt(5 / 3) / 2  # s = sqrt(5/3), sqrt(n) = 2
+    assert (m, n) == (2.5, 4) and sd == pytest.approx(math.sqrt(5 / 3))
+    assert (lo, hi) == pytest.approx((2.5 - half, 2.5 + half))
+
+
+def test_paired_comparison_matches_scipy_on_the_same_seeds():
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(1.0, 0.3, 12), rng.normal(1.2, 0.3, 12)
+    rows = [{"variant": v, "seed": s, "status": "ok", "err": float(x[s])}
+            for v, x in (("a", a), ("b", b)) for s in range(12)]
+    rows.append({"variant": "b", "seed": 99, "status": "ok", "err": 5.0})  # unpaired: ignored
+    (c,) = paired(rows, [], ["a", "b"])
+    assert c["n"] == 12 and c["mean_difference"] == pytest.approx(np.mean(b - a))
+    assert c["t_test_p"] == pytest.approx(sps.ttest_rel(b, a).pvalue)
+    assert c["wilcoxon_p"] == pytest.approx(sps.wilcoxon(b - a).pvalue)
+    s = {(r["variant"], r["value"]): r for r in summarize(rows, [])}
+    assert s[("a", "err")]["mean"] == pytest.approx(np.mean(a)) and s[("b", "err")]["n"] == 13
+
+
+def test_series_reductions():
+    t = np.arange(0.0, 10.0, 1.0)
+    ts = {"t": t, "u1/e": t.copy(), "u2/e": -2 * t, "gap": np.column_stack([t, t + 1])}
+    assert reduce_series(ts, SeriesReduction(series="u*/e", reduce="max", after=2.0, before=5.0)) == 5.0
+    assert reduce_series(ts, SeriesReduction(series="u*/e", reduce="min", across="min")) == -18.0
+    assert reduce_series(ts, SeriesReduction(series="u*/e", absolute=True, reduce="final")) == 18.0
+    assert reduce_series(ts, SeriesReduction(series="u1/e", reduce="rms")) == pytest.approx(
+        math.sqrt(np.mean(t**2)))
+    assert reduce_series(ts, SeriesReduction(series="gap", reduce="final")) == 10.0
+    assert math.isnan(reduce_series(ts, SeriesReduction(series="nothing/*")))
+
+
+# -- whole sweeps ---------------------------------------------------------------------------------
+def test_a_diverging_value_is_recorded_and_the_sweep_goes_on(files):
+    out = files / "out"
+    assert main(["sweep", str(files / "small.yaml"), "--out", str(out), "--workers", "2"]) == 1
+    rows = _table(out / "results.csv")
+    assert len(rows) == 8
+    status = {(r["variant"], float(r["push"])): r["status"] for r in rows}
+    assert status[("slow", 10.0)] in ("ok", "checks_failed") and status[("slow", 1e300)] == "diverged"
+    diverged = [r for r in rows if r["status"] == "diverged"]
+    assert len(diverged) == 4 and all("'wild'" in r["message"] for r in diverged)
+    assert all(float(r["sim_time"]) < 2.5 for r in diverged)  # stopped at the blow-up (2 s)
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["statuses"]["diverged"] == 4 and meta["runs_finished"] == 8
+    assert (out / "statistics.csv").exists() and (out / "comparisons.csv").exists()
+    assert any(p.endswith(".png") for p in meta["plots"])
+
+
+def test_a_resumed_sweep_redoes_nothing_and_finishes_what_is_missing(files):
+    sweep, base = load_sweep(files / "small.yaml")
+    out = files / "out"
+    first = run_sweep(sweep, base, out, workers=2, progress=False)
+    table = _table(out / "results.csv")
+    assert first.ran == 8 and len(table) == 8
+    again = run_sweep(sweep, base, out, workers=2, progress=False)
+    assert again.ran == 0 and _table(out / "results.csv") == table
+    lines = (out / "runs.jsonl").read_text().splitlines()
+    (out / "runs.jsonl").write_text("\n".join(lines[:5]) + "\n" + lines[5][:20])  # interrupted: a torn line
+    resumed = run_sweep(sweep, base, out, workers=2, progress=False)
+    assert resumed.ran == 3 and _table(out / "results.csv") == table
+
+
+def test_a_run_over_its_time_limit_is_recorded_as_timeout(files):
+    path = files / "slow.yaml"
+    path.write_text(SWEEP.replace("seeds: 2", "seeds: 1\nduration: 100000\ntime_limit: 1.0")
+                    .replace("values: [10.0, 1.0e+300]", "values: [10.0]"))
+    result = run_sweep(*load_sweep(path), files / "slow", workers=2, progress=False)
+    assert [r["status"] for r in result.rows] == ["timeout", "timeout"]
+    assert all("time limit" in r["message"] and 0 < r["sim_time"] < 100000 for r in result.rows)
+
+
+@pytest.mark.slow
+def test_local_processes_and_ray_give_the_same_table(files):
+    pytest.importorskip("ray")
+    sweep, base = load_sweep(files / "small.yaml")
+    run_sweep(sweep, base, files / "local", workers=2, progress=False)
+    run_sweep(sweep, base, files / "ray", workers=2, ray_address="local", progress=False)
+    local, ray = _table(files / "local" / "results.csv"), _table(files / "ray" / "results.csv")
+    assert local == ray  # every value, as written, bit for bit
+    assert json.loads((files / "ray" / "sweep.json").read_text())["executor"] == "ray (local)"
