@@ -4,7 +4,8 @@ benchmark on this machine.
 The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_physics), one REMUS
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
-(bench_sonar) and start-up with a cold and a warm numba cache (bench_startup). Every ratio is
+(bench_sonar), start-up with a cold and a warm numba cache (bench_startup) and sweep throughput
+on local processes and Ray (bench_sweeps). Every ratio is
 measured in one run; absolute times depend on the machine and its load.
 
     python benchmarks/report.py [--pvs DIR] [--others-duration 30]
@@ -26,6 +27,7 @@ import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
 import bench_sonar  # noqa: E402
 import bench_startup  # noqa: E402
+import bench_sweeps  # noqa: E402
 import mujoco  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
@@ -122,6 +124,14 @@ def main(argv=None) -> None:
     for label, v in st.items():
         L.append(f"| {label} | {v['import_s']:.2f} s | {v['native_s']:.2f} s | {v['first_world_s']:.2f} s "
                  f"| {v['total_s']:.2f} s |")
+    L += ["", "## Sweeps", "",
+          "One small sweep (the default scenario, 8 seeds of 10 s, no recording) with 1 and 2 local "
+          "worker processes and on a local Ray cluster (`benchmarks/bench_sweeps.py`). *Overhead per "
+          "run*: worker time not spent inside runs (process or cluster start, imports, transport), "
+          "per run.", "",
+          "| executor | workers | runs | wall | runs per minute | mean run | overhead per run |",
+          "|---|---:|---:|---:|---:|---:|---:|"]
+    L += bench_sweeps.table_rows(bench_sweeps.main([]))
     rows = _targets(phys, remus, headline, share["share"])
     L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
     for what, value, goal, at_least in rows:
