@@ -197,3 +197,33 @@ def test_local_processes_and_ray_give_the_same_table(files):
     local, ray = _table(files / "local" / "results.csv"), _table(files / "ray" / "results.csv")
     assert local == ray  # every value, as written, bit for bit
     assert json.loads((files / "ray" / "sweep.json").read_text())["executor"] == "ray (local)"
+
+
+def test_an_interrupted_sweep_keeps_what_finished_and_resumes_after_it(files):
+    # Ctrl-C on a terminal reaches the sweep and its workers (the process group): exit 130, the
+    # finished runs kept; run again, it does only the rest
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = files / "long.yaml"
+    path.write_text(SWEEP.replace("seeds: 2", "seeds: 4\nduration: 40")
+                    .replace("values: [10.0, 1.0e+300]", "values: [10.0]").replace("  fast: {set: "
+                    "{vehicles.calm.controller.params.u_max: 2.5}}\n", ""))
+    out = files / "long_out"
+    proc = subprocess.Popen([sys.executable, "-m", "swarm_sim.cli", "sweep", str(path), "--out", str(out),
+                             "--workers", "1"], start_new_session=True, stderr=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, env={**os.environ, "MUJOCO_GL": "disable"})
+    log = out / "runs.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (log.exists() and log.read_text().count("\n") >= 1):
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    assert proc.wait(60) == 130
+    kept = log.read_text().count("\n")
+    assert 1 <= kept < 4
+    resumed = run_sweep(*load_sweep(path), out, workers=1, progress=False)
+    assert resumed.ran == 4 - kept and len(resumed.rows) == 4
+    assert all(r["status"] in ("ok", "checks_failed") for r in resumed.rows)

@@ -31,7 +31,8 @@ def run_local(runs: list[RunSpec], collect: Collect, workers: int | None = None)
     todo, tries = list(runs), {r.id: 0 for r in runs}
     while todo:
         broken = []
-        with ProcessPoolExecutor(max_workers=min(workers, len(todo))) as pool:
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)))
+        try:
             pending = {pool.submit(run_one, spec, collect): spec for spec in todo}
             todo = []
             while pending:
@@ -42,6 +43,8 @@ def run_local(runs: list[RunSpec], collect: Collect, workers: int | None = None)
                         yield future.result()
                     except BrokenProcessPool:
                         broken.append(spec)
+        finally:  # interrupted (Ctrl-C, the consumer stopped): start nothing more
+            pool.shutdown(wait=True, cancel_futures=True)
         for spec in broken:
             tries[spec.id] += 1
             if tries[spec.id] >= 2:
