@@ -18,6 +18,16 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, ax, value: str, title: str, path: Path) -> Path:
+    """Label, lay out, write and close a figure."""
+    ax.set_ylabel(value)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _file(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_")[:80]
 
@@ -46,15 +56,10 @@ def plot_against_axes(statistics: list[dict], axes: list[str], out: Path) -> lis
                 ax.plot(x, m, "o-", label=label)
                 ax.fill_between(x, lo, hi, alpha=0.25)
             ax.set_xlabel(axis)
-            ax.set_ylabel(value)
-            ax.set_title(f"{value}: mean and 95 % CI over seeds", fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-            fig.tight_layout()
-            path = out / f"{_file(value)}_vs_{_file(axis)}.png"
-            fig.savefig(path, dpi=110)
-            plt.close(fig)
-            files.append(path)
+            files.append(_save(plt, fig, ax, value, f"{value}: mean and 95 % CI over seeds",
+                               out / f"{_file(value)}_vs_{_file(axis)}.png"))
     return files
 
 
@@ -69,12 +74,7 @@ def box_plots(rows: list[dict], values: list[str], variants: list[str], out: Pat
             continue
         fig, ax = plt.subplots(figsize=(1.6 + 1.4 * len(variants), 4.0))
         ax.boxplot(data, tick_labels=variants)
-        ax.set_ylabel(value)
-        ax.set_title(f"{value} per variant (all runs)", fontsize=9)
         ax.grid(alpha=0.3, axis="y")
-        fig.tight_layout()
-        path = out / f"box_{_file(value)}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        files.append(path)
+        files.append(_save(plt, fig, ax, value, f"{value} per variant (all runs)",
+                           out / f"box_{_file(value)}.png"))
     return files
