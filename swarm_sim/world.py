@@ -151,6 +151,8 @@ class World:
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
         self._saved_state = np.empty(mujoco.mj_stateSize(self.model, _STATE))  # block start
         self._dt = float(self.model.opt.timestep)  # fixed for the world's life
+        self._initial = np.empty_like(self._saved_state)  # for rewind()
+        mujoco.mj_getState(self.model, self.data, self._initial, _STATE)
 
     # -- composition --------------------------------------------------------------------------
     def _compose(self, seabed: Seabed | None, scenery=()):
@@ -264,6 +266,23 @@ class World:
                     d.act[vehicle.act_adr] = key.act
                 if key.ctrl is not None:
                     d.ctrl[vehicle.actuator_ids_arr] = key.ctrl
+        self.forward()
+
+    def rewind(self, disturbances=None) -> None:
+        """Back to the state the world was built in (time 0, the initial poses, velocities,
+        actuator states and setpoints, no impacts, no disturbance set), with these
+        disturbances: a new episode without compiling again."""
+        mujoco.mj_setState(self.model, self.data, self._initial, _STATE)
+        self.disturbance_body[:] = 0.0
+        self.disturbance_world[:] = 0.0
+        self.disturbances = disturbances if disturbances else None
+        if self.quadrotors is not None:
+            self.quadrotors.rewind()
+        for v in self._vlist:
+            v.achieved = None
+        self._warnings[:] = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        if self.native is not None:
+            self.native.rewind(self)
         self.forward()
 
     # -- physics --------------------------------------------------------------------------------

@@ -191,6 +191,12 @@ class NativeBlock:
             for j in range(window):
                 draws[k, j] = dist._random(k, c, lo + j)
 
+    def rewind(self, world) -> None:
+        """A new episode of the same world: its disturbances (a new seed), nothing drawn yet."""
+        self.disturbances = world.disturbances
+        if self.disturbances:
+            self.arrays["d_draw_base"][:] = -1 << 40
+
     def attach(self) -> None:
         """(Re)write the marker and the block's address into ``d.userdata``."""
         ud = self.data.userdata.view(np.int64)

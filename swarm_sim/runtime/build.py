@@ -209,7 +209,7 @@ def _environment(env) -> Environment:
                   gust_period=env.wind.gust_period))
 
 
-def _world(p: Plan) -> World:
+def _world(p: Plan, seed: int) -> World:
     from swarm_sim.vehicles.base import VehicleSpec
 
     sc = p.scenario
@@ -217,7 +217,7 @@ def _world(p: Plan) -> World:
                          vel_body=v.initial.vel_body, omega_body=v.initial.omega_body,
                          overrides=dict(v.overrides), keyframe=v.keyframe)
              for vid, v in sc.vehicles.items()]
-    disturbances = Disturbances(sc.disturbances, p.ids, p.seed)
+    disturbances = Disturbances(sc.disturbances, p.ids, seed)
     seabed = Seabed(sc.environment.seabed_depth) if sc.environment.seabed_depth else None
     try:
         return World(specs, _environment(sc.environment),
@@ -227,11 +227,15 @@ def _world(p: Plan) -> World:
         raise _keyed_error(p.source, exc) from None
 
 
-def instantiate(p: Plan, seed: int):
+def instantiate(p: Plan, seed: int, world: World | None = None):
     """(world, agents, comms) of one episode. One generator from the seed, split in a fixed
-    order (sensors, comms, sonars), so the same seed gives bit-identical runs."""
+    order (sensors, comms, sonars), so the same seed gives bit-identical runs. world: this
+    plan's compiled world, rewound instead of compiled again."""
     sc = p.scenario
-    world = _world(p)
+    if world is None:
+        world = _world(p, seed)
+    else:
+        world.rewind(Disturbances(sc.disturbances, p.ids, seed))
     rng = np.random.default_rng(seed)
     sensor_rngs = rng.spawn(len(p.ids))
     comms_rng = rng.spawn(1)[0]

@@ -76,12 +76,15 @@ class Runner:
         self._finished = False
 
     # -- episode --------------------------------------------------------------------------------
-    def reset(self, seed: int | None = None) -> None:
-        """Build a fresh episode (world, agents, comms) with this seed (default: the plan's)."""
-        if self.world is not None:
-            self.world.close()
+    def reset(self, seed: int | None = None, reuse_world: bool = False) -> None:
+        """Build a fresh episode (world, agents, comms) with this seed (default: the plan's).
+        reuse_world: rewind the compiled world to its initial state instead of compiling it
+        again (the same episode, bit for bit; much cheaper for short episodes)."""
         self.seed = self.plan.seed if seed is None else int(seed)
-        self.world, self.agents, self.comms = instantiate(self.plan, self.seed)
+        keep = self.world if reuse_world else None
+        if self.world is not None and keep is None:
+            self.world.close()
+        self.world, self.agents, self.comms = instantiate(self.plan, self.seed, keep)
         self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
@@ -104,18 +107,37 @@ class Runner:
     def step(self) -> None:
         """Handle the instant due now, then advance the world to the next one; at the last
         instant (t = duration) only handle it and set :attr:`done`."""
+        self.begin_instant()
+        self.end_instant()
+
+    def begin_instant(self) -> list:
+        """The first half of :meth:`step`: sonars due ping, the vehicles due to act observe
+        themselves and broadcast, due messages are delivered; returns the agents due to act
+        (their observations in :attr:`pending_observations`, their inboxes in the comms)."""
         if self._finished:
             raise RuntimeError("the run is over: reset() starts a new episode")
-        p, world, step = self.plan, self.world, self._step
-        t = world.time
+        p, step = self.plan, self._step
+        t = self.world.time
         for task in p.schedule.due(step, "sonar"):
             agent = self.agents[task.vehicle]
             ping = agent.ping(t)
             for o in self.observers:
                 o.ping(self, agent, t, ping)
-        due = [self.agents[task.vehicle] for task in p.schedule.due(step, "control")]
-        if due:
-            self._control(t, due)
+        self._due = [self.agents[task.vehicle] for task in p.schedule.due(step, "control")]
+        self.pending_observations = self._observe(t, self._due) if self._due else {}
+        return self._due
+
+    @property
+    def at_last_instant(self) -> bool:
+        return self._step >= self.plan.total_steps
+
+    def end_instant(self) -> None:
+        """The second half of :meth:`step`: the due controllers act, a sample is taken if due,
+        the world advances to the next instant (or the run is done)."""
+        p, world, step = self.plan, self.world, self._step
+        t = world.time
+        if self._due:
+            self._act(t, self._due, self.pending_observations)
         if step % p.sample_every == 0:
             self._sample(t)
         if step >= p.total_steps:
@@ -138,7 +160,7 @@ class Runner:
             self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
                             "rotors off", pos, "WARN")
 
-    def _control(self, t: float, due: list) -> None:
+    def _observe(self, t: float, due: list) -> dict:
         world, comms = self.world, self.comms
         true_pos = ({vid: s.position for vid, s in world.states().items()}
                     if comms.sound_speed else None)
@@ -147,6 +169,10 @@ class Runner:
             obs[agent.id] = o = agent.observe(world.state(agent.id))
             comms.broadcast(agent.message(t, o), true_pos)
         comms.deliver(t)
+        return obs
+
+    def _act(self, t: float, due: list, obs: dict) -> None:
+        comms = self.comms
         for agent in due:
             command = agent.act(t, obs[agent.id], comms.inbox[agent.id])
             if command is not None:

@@ -146,6 +146,11 @@ class QuadrotorGroup:
     def restore(self, saved) -> None:
         self.crashed[:], self.impact_time[:], self.impact_velocity[:] = saved
 
+    def rewind(self) -> None:
+        """No drone ditched, no impact reported (a new episode)."""
+        self.crashed[:], self.impact_time[:], self.impact_velocity[:] = 0, np.nan, 0.0
+        self._reported[:] = False
+
     def new_impacts(self) -> list[tuple[int, float, np.ndarray]]:
         """(vehicle index in the group, time s, world velocity m/s) of impacts not yet reported."""
         fresh = np.nonzero((self.crashed != 0) & ~self._reported)[0]
