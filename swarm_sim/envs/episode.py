@@ -106,6 +106,8 @@ class Episode:
             r.end_instant()
             if not r.done:
                 self._advance_to_agents()
+            if r.at_last_instant and not r.done:  # t = duration: observed, nothing more to act on
+                r.end_instant()
         except SimulationDiverged as exc:
             diverged = str(exc)
             self.over = True

@@ -49,7 +49,7 @@ class ActionMap:
         a = np.clip(np.asarray(action, float).reshape(-1), -1.0, 1.0)
         if a.shape != self.low.shape:
             raise ValueError(f"action needs {self.size} values ({', '.join(self.names)}), got {a.size}")
-        x = self.low + 0.5 * (a + 1.0) * (self.high - self.low)
+        x = 0.5 * (1.0 - a) * self.low + 0.5 * (1.0 + a) * self.high  # exact at -1 and 1
         out = {}
         for key, sl in self.keywords:
             v = x[sl]
