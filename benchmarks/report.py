@@ -4,9 +4,10 @@ benchmark on this machine.
 The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_physics), one REMUS
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
-(bench_sonar), start-up with a cold and a warm numba cache (bench_startup) and sweep throughput
-on local processes and Ray (bench_sweeps). Every ratio is
-measured in one run; absolute times depend on the machine and its load.
+(bench_sonar), start-up with a cold and a warm numba cache (bench_startup), sweep throughput
+on local processes and Ray (bench_sweeps) and learning-environment steps per second
+(bench_envs). Every ratio is measured in one run; absolute times depend on the machine and its
+load.
 
     python benchmarks/report.py [--pvs DIR] [--others-duration 30]
 """
@@ -23,6 +24,7 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "disable")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_envs  # noqa: E402
 import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
 import bench_sonar  # noqa: E402
@@ -132,6 +134,14 @@ def main(argv=None) -> None:
           "| executor | workers | runs | wall | runs per minute | mean run | overhead per run |",
           "|---|---:|---:|---:|---:|---:|---:|"]
     L += bench_sweeps.table_rows(bench_sweeps.main([]))
+    L += ["", "## Learning environments", "",
+          "Environment steps per second with random actions (`benchmarks/bench_envs.py`): the "
+          "Gymnasium environment with one USV agent at 10 Hz, the PettingZoo parallel environment "
+          "with five agents (a drone at 250 Hz and four USVs: a step per drone tick), without and "
+          "with a 320 x 240 frame from MuJoCo's offscreen renderer each step (software OpenGL "
+          "here); and `reset`, which rewinds the compiled world, against compiling it again.", "",
+          "| environment | steps per second | with a frame each step |", "|---|---:|---:|"]
+    L += bench_envs.table_rows(bench_envs.main([]))
     rows = _targets(phys, remus, headline, share["share"])
     L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
     for what, value, goal, at_least in rows:
