@@ -150,7 +150,8 @@ def test_a_reward_of_ones_own_and_a_recording_per_episode(tmp_path):
 def test_rgb_array_frames_headless():
     # MuJoCo's offscreen renderer needs an EGL (or OSMesa) library: skipped where there is none
     code = ("import numpy as np; from swarm_sim.envs import ScenarioEnv\n"
-            "e = ScenarioEnv('usv_station_keeping', agent='usv1', render_mode='rgb_array', width=160, height=120)\n"
+            "e = ScenarioEnv('usv_station_keeping', agent='usv1', render_mode='rgb_array',\n"
+            "                width=160, height=120)\n"
             "e.reset(seed=0); e.step(np.zeros(2)); f = e.render()\n"
             "print(f.shape, f.dtype, int(f.std() > 1))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,

@@ -41,5 +41,6 @@ def test_readme_first_command_runs_the_default_scenario():
 def test_readme_runtime_example_runs():
     scope = run_block("Runner(plan)")
     runner = scope["runner"]
-    assert runner.done and abs(runner.time - 5.0) < 1e-9 and runner.seed == 7
+    # the block runs an episode to its end, then starts another on the rewound world
+    assert not runner.done and runner.time == 0.0 and runner.seed == 8
     assert abs(scope["result"].timeseries["t"][-1] - 5.0) < 1e-9
