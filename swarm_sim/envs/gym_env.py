@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from swarm_sim.envs.episode import Episode
+from swarm_sim.envs.render import FramesOf
 from swarm_sim.envs.rewards import DefaultReward, terminated
 
 
@@ -35,8 +36,7 @@ class ScenarioEnv(gym.Env):
         self.reward_fn = reward_fn or DefaultReward()
         self.max_error = float(max_error)
         self.render_mode = render_mode
-        self._size = (width, height)
-        self._frames = None
+        self._frames = FramesOf(self.episode, agent, render_mode, (width, height))
         amap = self.episode.maps[agent]
         self.action_space = gym.spaces.Box(-1.0, 1.0, (amap.size,), np.float32)
         n = self.episode.obs_size[agent]
@@ -66,16 +66,8 @@ class ScenarioEnv(gym.Env):
         return self.episode.last_obs[self.agent], float(reward), bool(term), bool(trunc), extra
 
     def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        if self._frames is None:
-            from swarm_sim.envs.render import Frames
-
-            self._frames = Frames(self.episode.runner.world, self.agent, *self._size)
-        return self._frames.render()
+        return self._frames.frame()
 
     def close(self):
-        if self._frames is not None:
-            self._frames.close()
-            self._frames = None
+        self._frames.close()
         self.episode.close()

@@ -15,6 +15,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from swarm_sim.envs.episode import Episode
+from swarm_sim.envs.render import FramesOf
 from swarm_sim.envs.rewards import DefaultReward, terminated
 
 
@@ -37,8 +38,7 @@ class ScenarioParallelEnv(ParallelEnv):
         self.reward_fn = reward_fn or DefaultReward()
         self.max_error = float(max_error)
         self.render_mode = render_mode
-        self._size = (width, height)
-        self._frames = None
+        self._frames = FramesOf(self.episode, self.possible_agents[0], render_mode, (width, height))
         self._rng = np.random.default_rng()
         ep = self.episode
         self._observation_spaces = {a: spaces.Box(-np.inf, np.inf, (ep.obs_size[a],), np.float64)
@@ -83,16 +83,8 @@ class ScenarioParallelEnv(ParallelEnv):
         return obs, rewards, terms, truncs, infos
 
     def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        if self._frames is None:
-            from swarm_sim.envs.render import Frames
-
-            self._frames = Frames(self.episode.runner.world, self.possible_agents[0], *self._size)
-        return self._frames.render()
+        return self._frames.frame()
 
     def close(self):
-        if self._frames is not None:
-            self._frames.close()
-            self._frames = None
+        self._frames.close()
         self.episode.close()

@@ -27,3 +27,23 @@ class Frames:
 
     def close(self) -> None:
         self.renderer.close()
+
+
+class FramesOf:
+    """An environment's frames, made on first use: ``frame()`` (None unless rgb_array)."""
+
+    def __init__(self, episode, follow: str, render_mode: str | None, size: tuple[int, int]):
+        self.episode, self.follow, self.render_mode, self.size = episode, follow, render_mode, size
+        self._frames = None
+
+    def frame(self):
+        if self.render_mode != "rgb_array":
+            return None
+        if self._frames is None:
+            self._frames = Frames(self.episode.runner.world, self.follow, *self.size)
+        return self._frames.render()
+
+    def close(self) -> None:
+        if self._frames is not None:
+            self._frames.close()
+            self._frames = None
