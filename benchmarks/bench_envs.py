@@ -10,6 +10,7 @@ without EGL); and the cost of ``reset`` (the world rewound) against compiling it
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -76,9 +77,20 @@ def measure(steps: int) -> list[dict]:
 
 
 def _can_render() -> bool:
+    """Whether this process can render (MuJoCo picks its OpenGL back end once, at import)."""
     code = ("import mujoco; m = mujoco.MjModel.from_xml_string('<mujoco/>'); "
             "mujoco.Renderer(m, 8, 8)")
-    return subprocess.run([sys.executable, "-c", code], capture_output=True).returncode == 0
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    return (env["MUJOCO_GL"] != "disable"
+            and subprocess.run([sys.executable, "-c", code], capture_output=True, env=env).returncode == 0)
+
+
+def measure_in_subprocess(steps: int) -> list[dict]:
+    """:func:`measure` in a fresh process with MUJOCO_GL=egl (for callers that run headless
+    with rendering disabled, as benchmarks/report.py does)."""
+    out = subprocess.run([sys.executable, __file__, "--steps", str(steps), "--json"], capture_output=True,
+                         text=True, env={**os.environ, "MUJOCO_GL": "egl"}, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def table_rows(rows: list[dict]) -> list[str]:
@@ -95,8 +107,12 @@ def table_rows(rows: list[dict]) -> list[str]:
 def main(argv=None) -> list[dict]:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--json", action="store_true", help="print the rows as one JSON line")
     args = p.parse_args(argv)
     rows = measure(args.steps)
+    if args.json:
+        print(json.dumps(rows))
+        return rows
     print("| environment | steps per second | with a frame each step |")
     print("|---|---:|---:|")
     print("\n".join(table_rows(rows)))

@@ -141,7 +141,7 @@ def main(argv=None) -> None:
           "with a 320 x 240 frame from MuJoCo's offscreen renderer each step (software OpenGL "
           "here); and `reset`, which rewinds the compiled world, against compiling it again.", "",
           "| environment | steps per second | with a frame each step |", "|---|---:|---:|"]
-    L += bench_envs.table_rows(bench_envs.main([]))
+    L += bench_envs.table_rows(bench_envs.measure_in_subprocess(2000))
     rows = _targets(phys, remus, headline, share["share"])
     L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
     for what, value, goal, at_least in rows:
