@@ -8,6 +8,9 @@
 ``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE] [--settling SIGNAL]``  a table of
 metrics across runs.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
+``swarm-sim plot RUN_DIR ... [--out DIR]``  paper-style figures (PNG and PDF) of run folders:
+trajectories with obstacles and slots, errors, commands, controller signals, separation and
+clearance; several folders overlay.
 ``swarm-sim sweep SWEEP [--out DIR] [--workers N] [--ray ADDRESS|local] [--check]``  a sweep
 file's runs (seeds x axes x variants) on local processes or Ray, resuming what DIR holds;
 writes DIR/results.csv, statistics.csv, comparisons.csv, plots/ and sweep.json. Exit code 0 if
@@ -204,6 +207,18 @@ def _cmd_demo(args) -> int:
     return EXIT_OK
 
 
+def _cmd_plot(args) -> int:
+    from swarm_sim.evaluation.figures import write
+
+    try:
+        files = write(args.runs, args.out or Path(args.runs[0]) / "plots")
+    except FileNotFoundError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    print(f"{len(files)} files -> {files[0].parent}")
+    return EXIT_OK
+
+
 def _cmd_sweep(args) -> int:
     from swarm_sim.scenario import ScenarioError
     from swarm_sim.sweeps import check_runs, expand, load_sweep, run_sweep
@@ -257,6 +272,10 @@ def main(argv: list[str] | None = None) -> int:
     cmp_.add_argument("--settling", action="append", default=[], metavar="SIGNAL",
                       help="add the 2%% settling time of this controller signal (repeatable)")
     cmp_.set_defaults(fn=_cmd_compare)
+    pl = sub.add_parser("plot", help="paper-style figures of run folders (overlaid)")
+    pl.add_argument("runs", nargs="+", help="run folders holding timeseries.npz")
+    pl.add_argument("--out", help="folder for the figures (default RUN_DIR/plots of the first)")
+    pl.set_defaults(fn=_cmd_plot)
     sw = sub.add_parser("sweep", help="a sweep file's runs over seeds, axes and variants")
     sw.add_argument("sweep", help="a sweep file (docs/sweeps.md)")
     sw.add_argument("--out", help="sweep folder (default sweeps_out/<sweep name>); resumed if it exists")
