@@ -1,12 +1,17 @@
 """rerun recordings, written headless in columns (rerun-sdk 0.41).
 
-Entity layout (docs/physics-in-mujoco.md): ``world`` (Z-up view), ``world/<id>`` (pose), ``world/<id>/mesh``
-(static), ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation
-slots), ``world/sonar/<id>`` (each ping's returns and beam origin), ``world/occupancy/<id>`` (the
-occupied grid cells near the vehicle, at each ping), ``events/encounters`` (text) and
-``events/markers`` (points), ``telemetry/<id>/<signal>`` (scalars). Samples are buffered and
+Entity layout (docs/looking-at-a-run.md): ``world`` (Z-up view), ``world/<id>`` (pose),
+``world/<id>/mesh`` (static, true scale, a colour per vehicle), ``world/<id>/label`` (a marker
+of fixed screen size with the id, so a 0.5 m drone is found in a 1 km scene),
+``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation slots),
+``world/surface`` and ``world/seabed``, ``world/sonar/<id>`` (each ping's returns and beam
+origin), ``world/occupancy/<id>`` (the occupied grid cells near the vehicle, at each ping),
+``events/encounters`` (text) and ``events/markers`` (points); scalars: ``telemetry/errors/<id>/
+formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
+``telemetry/<id>/actuators/<name>/setpoint`` and ``state``, ``telemetry/<id>/signals/<name>``
+(the controller's and sensors' signals), ``telemetry/<id>/speed``. Samples are buffered and
 sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
-time, so an interrupted run keeps what it had.
+time, so an interrupted run keeps what it had. :meth:`Recorder.layout` sends the blueprint.
 """
 
 from __future__ import annotations
@@ -17,8 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-_COLORS = {"quadrotor": [230, 80, 60], "surface_vessel": [240, 240, 235],
-           "fully_actuated_vessel": [200, 60, 50], "torpedo_auv": [250, 190, 30]}
+# one colour per vehicle (matplotlib's tab10, the plots' too)
+PALETTE = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189],
+           [140, 86, 75], [227, 119, 194], [127, 127, 127], [188, 189, 34], [23, 190, 207]]
+
+
+def vehicle_color(index: int) -> list[int]:
+    return PALETTE[index % len(PALETTE)]
 
 
 class Recorder:
@@ -31,12 +41,9 @@ class Recorder:
         self.chunk_seconds = chunk_seconds
         self.rec = rr.RecordingStream("swarm-sim", recording_id=recording_id)
         self.rec.save(str(self.path))
+        self.rrb = rrb
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        self.rec.send_blueprint(rrb.Blueprint(
-            rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3-D"),
-                           rrb.Vertical(rrb.TimeSeriesView(origin="telemetry", name="signals"),
-                                        rrb.TextLogView(origin="events", name="events")),
-                           column_shares=[3, 2])))
+        self.colors: dict[str, list[int]] = {}
         self._t: list[float] = []
         self._pose: dict[str, list] = defaultdict(list)
         self._slots: dict[str, list] = defaultdict(list)
@@ -46,11 +53,65 @@ class Recorder:
         self._last_flush = 0.0
 
     # -- static -------------------------------------------------------------------------------
-    def vehicle_mesh(self, vid: str, mesh, adapter: str) -> None:
-        color = _COLORS.get(adapter, [180, 180, 180])
-        self.rec.log(f"world/{vid}/mesh", self.rr.Mesh3D(
-            vertex_positions=np.asarray(mesh.vertices, np.float32),
-            triangle_indices=np.asarray(mesh.faces, np.uint32), albedo_factor=color), static=True)
+    def vehicle(self, vid: str, mesh, color: list[int]) -> None:
+        """The vehicle's mesh (body frame, true scale) and its labelled marker, in its colour."""
+        rr = self.rr
+        self.colors[vid] = color
+        if mesh is not None:
+            self.rec.log(f"world/{vid}/mesh", rr.Mesh3D(
+                vertex_positions=np.asarray(mesh.vertices, np.float32),
+                triangle_indices=np.asarray(mesh.faces, np.uint32), albedo_factor=color), static=True)
+        self.rec.log(f"world/{vid}/label", rr.Points3D([[0.0, 0.0, 0.0]], radii=rr.Radius.ui_points(5.0),
+                                                       colors=[color], labels=[vid]), static=True)
+
+    def surface(self, center, half_size: float, seabed_depth: float | None) -> None:
+        """The water surface (z = 0) as a grid of lines, so what is under it stays visible, and a
+        flat seabed as a solid plane; ``half_size`` m around center."""
+        rr = self.rr
+        cx, cy, h = float(center[0]), float(center[1]), float(half_size)
+        ticks = np.linspace(-h, h, 21)
+        lines = [[[cx + x, cy - h, 0.0], [cx + x, cy + h, 0.0]] for x in ticks]
+        lines += [[[cx - h, cy + y, 0.0], [cx + h, cy + y, 0.0]] for y in ticks]
+        self.rec.log("world/surface", rr.LineStrips3D(lines, radii=rr.Radius.ui_points(0.6),
+                                                      colors=[[70, 140, 220]]), static=True)
+        if seabed_depth is not None:
+            z = -float(seabed_depth)
+            quad = np.array([[cx - h, cy - h, z], [cx + h, cy - h, z], [cx + h, cy + h, z],
+                             [cx - h, cy + h, z]], np.float32)
+            faces = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
+            self.rec.log("world/seabed", rr.Mesh3D(vertex_positions=quad, triangle_indices=faces,
+                                                   albedo_factor=[120, 105, 80]), static=True)
+
+    def layout(self, vehicles: dict[str, dict], center, span: float) -> None:
+        """The blueprint: the 3-D view (eye on the swarm's start), the errors of all vehicles on
+        one axis, per vehicle a tab of its actuators (setpoint and state, one axis each) and one
+        of its signals (one axis each), the events; the time panel following the end. vehicles:
+        id -> {"actuators": [...], "signals": [...]}; center, span: the course the eye frames (m)."""
+        rrb = self.rrb
+        c = np.asarray(center, float)
+        eye = rrb.EyeControls3D(position=(c + np.array([-0.45, -0.75, 0.45]) * span).tolist(),
+                                look_target=c.tolist(), eye_up=[0.0, 0.0, 1.0])
+
+        def grid(vid, group, names):
+            return rrb.Grid(*[rrb.TimeSeriesView(origin=f"telemetry/{vid}/{group}/{n}", name=n)
+                              for n in names], name=f"{vid} {group}")
+
+        actuators = [grid(v, "actuators", d["actuators"]) for v, d in vehicles.items() if d["actuators"]]
+        signals = [grid(v, "signals", d["signals"]) for v, d in vehicles.items() if d["signals"]]
+        errors = rrb.TimeSeriesView(origin="telemetry/errors", name="formation and tracking errors (m)")
+        headings = rrb.TimeSeriesView(origin="telemetry/heading_errors", name="heading errors (rad)")
+        right = [rrb.Horizontal(errors, headings, column_shares=[3, 2])]
+        if actuators:
+            right.append(rrb.Tabs(*actuators, name="actuators"))
+        if signals:
+            right.append(rrb.Tabs(*signals, name="signals"))
+        right.append(rrb.TextLogView(origin="events", name="events"))
+        self.rec.send_blueprint(rrb.Blueprint(
+            rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3-D", eye_controls=eye),
+                           rrb.Vertical(*right, row_shares=[2, 3, 3, 1][:len(right) - 1] + [1]),
+                           column_shares=[3, 2]),
+            rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
+            rrb.TimePanel(state="collapsed", timeline="sim_time", play_state="following")))
 
     def obstacle(self, name: str, mesh) -> None:
         self.rec.log(f"world/obstacles/{name}", self.rr.Mesh3D(
@@ -114,13 +175,18 @@ class Recorder:
                     ts = rr.TimeColumn("sim_time", duration=np.array([r[0] for r in rows]))
                     rec.send_columns(f"world/slots/{vid}", indexes=[ts],
                                      columns=rr.Points3D.columns(positions=np.array([r[1] for r in rows])))
+                    rec.log(f"world/slots/{vid}", rr.Points3D.from_fields(
+                        radii=rr.Radius.ui_points(4.0), colors=[self.colors.get(vid, [200, 200, 200])]),
+                        static=True)
             for key, vals in self._scalars.items():
                 ts = rr.TimeColumn("sim_time", duration=np.asarray(self._scalar_t[key]))
                 rec.send_columns(key, indexes=[ts], columns=rr.Scalars.columns(scalars=np.asarray(vals)))
             rec.set_time("sim_time", duration=float(self._t[-1]))
             for vid, pts in self._trail.items():
                 trail = np.asarray(pts)[:: max(1, len(pts) // 2000)]
-                rec.log(f"world/trails/{vid}", rr.LineStrips3D([trail], radii=[0.05]))
+                color = self.colors.get(vid, [200, 200, 200])
+                rec.log(f"world/trails/{vid}", rr.LineStrips3D([trail], radii=rr.Radius.ui_points(1.5),
+                                                               colors=[color]))
             self._last_flush = self._t[-1]
         self._t.clear()
         for buf in (self._pose, self._slots, self._scalars, self._scalar_t):

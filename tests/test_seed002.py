@@ -98,7 +98,7 @@ def test_recording_shows_sonar_hits_cells_and_encounters(run):
     for vid in AUVS:
         assert rows[f"/world/sonar/{vid}/hits"] > 600  # one per ping, 1 Hz over 640 s
         assert rows[f"/world/occupancy/{vid}"] > 600
-        assert f"/telemetry/{vid}/repulsion" in rows and f"/telemetry/{vid}/W_q_norm" in rows
+        assert f"/telemetry/{vid}/signals/repulsion" in rows and f"/telemetry/{vid}/signals/W_q_norm" in rows
     assert "/world/obstacles/seamount" in rows
     assert any("seamount" in e["text"] for e in res.summary["events"])
 

@@ -53,7 +53,7 @@ def test_recording_holds_the_entity_layout(tmp_path):
     for vid in ("lead", "usv2", "usv3"):
         assert rows[f"/world/{vid}"] == 61  # 3 s at 20 Hz, both ends included
         assert f"/world/{vid}/mesh" in rows and f"/world/trails/{vid}" in rows
-        assert f"/telemetry/{vid}/heading_error" in rows
+        assert f"/telemetry/{vid}/signals/heading_error" in rows
         assert times[f"/world/{vid}"] == pytest.approx((0.0, 3.0))
     for vid in ("usv2", "usv3"):
         assert rows[f"/world/slots/{vid}"] == 61

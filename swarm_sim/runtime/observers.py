@@ -153,17 +153,33 @@ class Recording(Observer):
     def __init__(self, path, recording_id: str, chunk_seconds: float):
         self.path, self.recording_id, self.chunk_seconds = path, recording_id, chunk_seconds
         self.recorder = None
+        self._laid_out = False
 
     def start(self, runner) -> None:
-        from swarm_sim.recording import Recorder
+        from swarm_sim.recording import Recorder, vehicle_color
 
         self.recorder = rec = Recorder(self.path, self.recording_id, self.chunk_seconds)
-        for vid, v in runner.world.vehicles.items():
-            mesh = _vehicle_mesh(runner.world, vid)
-            if mesh is not None:
-                rec.vehicle_mesh(vid, mesh, v.adapter_name)
+        self._laid_out = False
+        for i, vid in enumerate(runner.world.vehicles):
+            rec.vehicle(vid, _vehicle_mesh(runner.world, vid), vehicle_color(i))
         for o in runner.plan.obstacles:
             rec.obstacle(o.name, o.mesh())
+        center, span = _start_extent(runner)
+        env = runner.plan.scenario.environment
+        if runner.world.marine is not None or env.seabed_depth is not None:
+            rec.surface(center, max(3.0 * span, 200.0), env.seabed_depth)
+        self.center, self.span = center, span
+        sc = runner.plan.scenario
+        rec.event(0.0, f"{sc.name}: {len(runner.world.vehicles)} vehicles "
+                  f"({', '.join(runner.world.vehicles)}), {runner.plan.duration:g} s, seed {runner.seed}",
+                  center)
+
+    def _layout(self, runner) -> None:
+        """The blueprint, once the controllers' signals are known (after the first tick)."""
+        groups = {vid: {"actuators": list(agent.vehicle.actuator_names), "signals": sorted(agent.signals)}
+                  for vid, agent in runner.agents.items()}
+        self.recorder.layout(groups, self.center, self.span)
+        self._laid_out = True
 
     def ping(self, runner, agent, t, ping) -> None:
         self.recorder.sonar(t, agent.id, ping.origin, ping.hits)
@@ -172,17 +188,25 @@ class Recording(Observer):
             self.recorder.occupancy(t, agent.id, near, agent.grid.res)
 
     def sample(self, runner, snap) -> None:
+        if not self._laid_out:
+            self._layout(runner)
         ctrl = runner.world.data.ctrl
         scalars = {}
         for vid, agent in runner.agents.items():
             for k, val in agent.signals.items():
-                scalars[f"telemetry/{vid}/{k}"] = val
+                scalars[f"telemetry/{vid}/signals/{k}"] = val
             if vid in snap.formation_error:
-                scalars[f"telemetry/{vid}/formation_error"] = snap.formation_error[vid]
-            scalars[f"telemetry/{vid}/speed"] = float(np.linalg.norm(snap.states[vid].vel_world))
+                scalars[f"telemetry/errors/{vid}/formation"] = snap.formation_error[vid]
+            if vid in snap.tracking_error:
+                scalars[f"telemetry/errors/{vid}/tracking"] = snap.tracking_error[vid]
+            if vid in snap.heading_error:
+                scalars[f"telemetry/heading_errors/{vid}"] = snap.heading_error[vid]
+            state = snap.states[vid]
+            scalars[f"telemetry/{vid}/speed"] = float(np.linalg.norm(state.vel_world))
             v = agent.vehicle
-            for name, j in zip(v.actuator_names, v.actuator_ids):
-                scalars[f"telemetry/{vid}/actuators/{name}"] = float(ctrl[j])
+            for name, j, lagged in zip(v.actuator_names, v.actuator_ids, state.actuator_states):
+                scalars[f"telemetry/{vid}/actuators/{name}/setpoint"] = float(ctrl[j])
+                scalars[f"telemetry/{vid}/actuators/{name}/state"] = float(lagged)
         poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
         self.recorder.sample(snap.t, poses, snap.slots, scalars)
 
@@ -192,6 +216,21 @@ class Recording(Observer):
     def finish(self, runner, status, message) -> None:
         if self.recorder is not None:
             self.recorder.close()
+
+
+def _start_extent(runner) -> tuple[np.ndarray, float]:
+    """The centre of the whole course and its size (m): the vehicles' start, their paths over
+    the run (the leader's carries the formation), the obstacles; at least 20 m."""
+    pos = np.array([s.position for s in runner.world.states().values()])
+    p = runner.plan
+    for path in p.paths.values():
+        pos = np.vstack([pos, [path(t).position for t in np.linspace(0.0, p.duration, 50)]])
+    lo, hi = pos.min(0), pos.max(0)
+    for o in runner.plan.obstacles:
+        b = o.mesh().bounds
+        lo, hi = np.minimum(lo, b[0]), np.maximum(hi, b[1])
+    span = max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
+    return 0.5 * (lo + hi), span
 
 
 def _vehicle_mesh(world, vid):
