@@ -63,6 +63,8 @@ class Recorder:
                 triangle_indices=np.asarray(mesh.faces, np.uint32), albedo_factor=color), static=True)
         self.rec.log(f"world/{vid}/label", rr.Points3D([[0.0, 0.0, 0.0]], radii=rr.Radius.ui_points(5.0),
                                                        colors=[color], labels=[vid]), static=True)
+        self.rec.log(f"world/slots/{vid}", rr.Points3D.from_fields(radii=rr.Radius.ui_points(4.0),
+                                                                   colors=[color]), static=True)
 
     def surface(self, center, half_size: float, seabed_depth: float | None) -> None:
         """The water surface (z = 0) as a grid of lines, so what is under it stays visible, and a
@@ -175,9 +177,7 @@ class Recorder:
                     ts = rr.TimeColumn("sim_time", duration=np.array([r[0] for r in rows]))
                     rec.send_columns(f"world/slots/{vid}", indexes=[ts],
                                      columns=rr.Points3D.columns(positions=np.array([r[1] for r in rows])))
-                    rec.log(f"world/slots/{vid}", rr.Points3D.from_fields(
-                        radii=rr.Radius.ui_points(4.0), colors=[self.colors.get(vid, [200, 200, 200])]),
-                        static=True)
+
             for key, vals in self._scalars.items():
                 ts = rr.TimeColumn("sim_time", duration=np.asarray(self._scalar_t[key]))
                 rec.send_columns(key, indexes=[ts], columns=rr.Scalars.columns(scalars=np.asarray(vals)))

@@ -56,7 +56,7 @@ def test_recording_holds_the_entity_layout(tmp_path):
         assert f"/telemetry/{vid}/signals/heading_error" in rows
         assert times[f"/world/{vid}"] == pytest.approx((0.0, 3.0))
     for vid in ("usv2", "usv3"):
-        assert rows[f"/world/slots/{vid}"] == 61
+        assert rows[f"/world/slots/{vid}"] == 61 + 1  # the samples and the static colour and size
     for name in ("buoy_north", "buoy_south", "pier"):
         assert f"/world/obstacles/{name}" in rows
 
