@@ -11,6 +11,9 @@ metrics across runs.
 ``swarm-sim plot RUN_DIR ... [--out DIR]``  paper-style figures (PNG and PDF) of run folders:
 trajectories with obstacles and slots, errors, commands, controller signals, separation and
 clearance; several folders overlay.
+``swarm-sim render SCENARIO --out run.mp4 [--camera chase|top|free] [--duration S] [--fps F]``
+the scenario rendered offscreen to a video (MUJOCO_GL=egl or osmesa headless).
+``swarm-sim view SCENARIO [--speed X]``  the scenario live in MuJoCo's viewer (needs a display).
 ``swarm-sim sweep SWEEP [--out DIR] [--workers N] [--ray ADDRESS|local] [--check]``  a sweep
 file's runs (seeds x axes x variants) on local processes or Ray, resuming what DIR holds;
 writes DIR/results.csv, statistics.csv, comparisons.csv, plots/ and sweep.json. Exit code 0 if
@@ -219,6 +222,37 @@ def _cmd_plot(args) -> int:
     return EXIT_OK
 
 
+def _cmd_render(args) -> int:
+    import os
+
+    from swarm_sim.scenario import ScenarioError
+
+    if os.environ.get("MUJOCO_GL", "") in ("", "disable"):
+        os.environ["MUJOCO_GL"] = "egl"  # headless by default; MuJoCo reads it at first render
+    from swarm_sim.video import render
+
+    try:
+        r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width, args.height,
+                   args.seed)
+    except ScenarioError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    print(f"{r['frames']} frames at {args.fps:g} fps -> {r['path']}")
+    return EXIT_OK
+
+
+def _cmd_view(args) -> int:
+    from swarm_sim.scenario import ScenarioError
+    from swarm_sim.viewer import view
+
+    try:
+        view(args.scenario, args.speed, args.duration, args.seed)
+    except ScenarioError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    return EXIT_OK
+
+
 def _cmd_sweep(args) -> int:
     from swarm_sim.scenario import ScenarioError
     from swarm_sim.sweeps import check_runs, expand, load_sweep, run_sweep
@@ -276,6 +310,22 @@ def main(argv: list[str] | None = None) -> int:
     pl.add_argument("runs", nargs="+", help="run folders holding timeseries.npz")
     pl.add_argument("--out", help="folder for the figures (default RUN_DIR/plots of the first)")
     pl.set_defaults(fn=_cmd_plot)
+    rd = sub.add_parser("render", help="render a scenario offscreen to a video")
+    rd.add_argument("scenario")
+    rd.add_argument("--out", required=True, help="the video file (.mp4)")
+    rd.add_argument("--camera", choices=("chase", "top", "free"), default="chase")
+    rd.add_argument("--duration", type=float, help="override the scenario's duration (s)")
+    rd.add_argument("--seed", type=int, help="override the scenario's seed")
+    rd.add_argument("--fps", type=float, default=25.0, help="frames per simulated second")
+    rd.add_argument("--width", type=int, default=960)
+    rd.add_argument("--height", type=int, default=540)
+    rd.set_defaults(fn=_cmd_render)
+    vw = sub.add_parser("view", help="watch a scenario live in MuJoCo's viewer")
+    vw.add_argument("scenario")
+    vw.add_argument("--speed", type=float, default=1.0, help="times real time")
+    vw.add_argument("--duration", type=float, help="override the scenario's duration (s)")
+    vw.add_argument("--seed", type=int, help="override the scenario's seed")
+    vw.set_defaults(fn=_cmd_view)
     sw = sub.add_parser("sweep", help="a sweep file's runs over seeds, axes and variants")
     sw.add_argument("sweep", help="a sweep file (docs/sweeps.md)")
     sw.add_argument("--out", help="sweep folder (default sweeps_out/<sweep name>); resumed if it exists")

@@ -1,0 +1,88 @@
+"""A scenario rendered offscreen to a video (``swarm-sim render``): the controllers in the loop
+as in ``swarm-sim run``, MuJoCo's renderer (headless with MUJOCO_GL=egl or osmesa) at a fixed
+frame rate of simulated time, written with imageio's ffmpeg.
+
+Cameras: ``chase`` follows the formation leader (or the first vehicle) from behind and above;
+``top`` looks straight down on the course's centre; ``free`` a fixed oblique view of the course.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+CAMERAS = ("chase", "top", "free")
+
+
+def course(plan, world) -> tuple[np.ndarray, float]:
+    """The centre (m) and size (m) of the course: the vehicles' start and their paths."""
+    pos = [s.position for s in world.states().values()]
+    for path in plan.paths.values():
+        pos += [path(t).position for t in np.linspace(0.0, plan.duration, 50)]
+    pos = np.array(pos)
+    lo, hi = pos.min(0), pos.max(0)
+    return 0.5 * (lo + hi), max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
+
+
+def camera(kind: str, plan, world):
+    """An MjvCamera of this kind for the world."""
+    import mujoco
+
+    if kind not in CAMERAS:
+        raise ValueError(f"camera: one of {', '.join(CAMERAS)}, got {kind!r}")
+    cam = mujoco.MjvCamera()
+    center, span = course(plan, world)
+    if kind == "chase":
+        form = plan.formation
+        follow = form.leader if form is not None and form.leader else plan.ids[0]
+        cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        cam.trackbodyid = world.vehicles[follow].body_id
+        cam.distance, cam.elevation, cam.azimuth = min(max(0.2 * span, 12.0), 60.0), -25.0, 200.0
+    else:
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.lookat[:] = center
+        cam.distance = 1.1 * span if kind == "top" else 0.9 * span
+        cam.elevation, cam.azimuth = (-89.9, 90.0) if kind == "top" else (-30.0, 225.0)
+    return cam
+
+
+def render(scenario, out: str | Path, camera_kind: str = "chase", duration: float | None = None,
+           fps: float = 25.0, width: int = 640, height: int = 480, seed: int | None = None,
+           progress=None) -> dict:
+    """Run the scenario and write a video of it; returns {"frames", "path", "mean", "std"} (the
+    frames' pixel statistics, to tell a blank video)."""
+    import imageio.v2 as imageio
+    import mujoco
+
+    from swarm_sim.runtime import prepare
+    from swarm_sim.runtime.loop import Runner
+
+    plan = prepare(scenario, seed=seed, duration=duration)
+    runner = Runner(plan)
+    runner.reset()
+    world = runner.world
+    cam = camera(camera_kind, plan, world)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    renderer = mujoco.Renderer(world.model, height, width)
+    stats = []
+    next_frame, n = 0.0, 0
+    try:
+        with imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
+            while not runner.done:
+                if runner.time >= next_frame - 1e-9:
+                    renderer.update_scene(world.data, camera=cam)
+                    frame = renderer.render()
+                    writer.append_data(frame)
+                    stats.append((float(frame.mean()), float(frame.std())))
+                    n += 1
+                    next_frame = n / fps
+                    if progress is not None:
+                        progress(runner.time)
+                runner.step()
+    finally:
+        renderer.close()
+        world.close()
+    s = np.array(stats)
+    return {"frames": n, "path": out, "mean": s[:, 0], "std": s[:, 1]}
