@@ -94,14 +94,20 @@ class Recorder:
         eye = rrb.EyeControls3D(position=(c + np.array([-0.45, -0.75, 0.45]) * span).tolist(),
                                 look_target=c.tolist(), eye_up=[0.0, 0.0, 1.0])
 
+        whole = rrb.VisibleTimeRange("sim_time", start=rrb.TimeRangeBoundary.infinite(),
+                                     end=rrb.TimeRangeBoundary.infinite())
+
+        def series(origin, name):  # the whole run, up to the time cursor
+            return rrb.TimeSeriesView(origin=origin, name=name, time_ranges=whole)
+
         def grid(vid, group, names):
-            return rrb.Grid(*[rrb.TimeSeriesView(origin=f"telemetry/{vid}/{group}/{n}", name=n)
-                              for n in names], name=f"{vid} {group}")
+            views = [series(f"telemetry/{vid}/{group}/{n}", n) for n in names]
+            return rrb.Grid(*views, name=f"{vid} {group}")
 
         actuators = [grid(v, "actuators", d["actuators"]) for v, d in vehicles.items() if d["actuators"]]
         signals = [grid(v, "signals", d["signals"]) for v, d in vehicles.items() if d["signals"]]
-        errors = rrb.TimeSeriesView(origin="telemetry/errors", name="formation and tracking errors (m)")
-        headings = rrb.TimeSeriesView(origin="telemetry/heading_errors", name="heading errors (rad)")
+        errors = series("telemetry/errors", "formation and tracking errors (m)")
+        headings = series("telemetry/heading_errors", "heading errors (rad)")
         right = [rrb.Horizontal(errors, headings, column_shares=[3, 2])]
         if actuators:
             right.append(rrb.Tabs(*actuators, name="actuators"))
