@@ -95,7 +95,9 @@ def test_a_short_video_rendered_headless_is_not_blank(tmp_path):
             "print(r['frames'], r['std'].min())")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
                          env={**os.environ, "MUJOCO_GL": "egl"}, timeout=300)
-    if res.returncode != 0 and ("EGL" in res.stderr or "OpenGL" in res.stderr or "gl" in res.stderr.lower()):
+    no_gl = ("EGL" in res.stderr or "OpenGL" in res.stderr or "libGL" in res.stderr
+             or "gladLoad" in res.stderr)
+    if res.returncode != 0 and no_gl:
         pytest.skip(f"no offscreen OpenGL here: {res.stderr.strip().splitlines()[-1][:200]}")
     assert res.returncode == 0, res.stderr
     frames, std = res.stdout.split()
