@@ -40,7 +40,7 @@ import numpy as np
 
 from controllers.quadrotor_cascade import QuadrotorCascadePID
 from swarm_sim.api import Controller, Target, register
-from swarm_sim.frames import euler_to_quat
+from swarm_sim.frames import euler_to_quat, quat_to_rotmat, rotmat_to_quat
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
@@ -85,23 +85,7 @@ def attitude_from_thrust(force, yaw: float) -> np.ndarray:
         y = cross(z, [0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
     y = y / _norm(y)
     x = cross(y, z)
-    R = np.column_stack([x, y, z])
-    # Shepperd's method for a proper rotation matrix
-    tr = np.trace(R)
-    if tr > 0:
-        s = math.sqrt(tr + 1.0) * 2
-        q = [0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s]
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2
-        q = [(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s]
-    elif R[1, 1] > R[2, 2]:
-        s = math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2
-        q = [(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s]
-    else:
-        s = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
-        q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
-    q = np.array(q)
-    return q if q[0] >= 0 else -q
+    return rotmat_to_quat(np.column_stack([x, y, z]))  # w >= 0
 
 
 def approach_braking(points, position, velocity, radius: float, gain: float) -> np.ndarray:
@@ -382,7 +366,7 @@ class PigeonSwarm(Controller):
         q = euler_to_quat(*obs.rpy)
         q_c = attitude_from_thrust(F, p["yaw"])
         tau, q_e = self.attitude.torque(q, q_c, obs.omega_body, self.dt)
-        z_body = quat_to_z(q)
+        z_body = quat_to_rotmat(q)[:, 2]  # the body z-axis in the world
         thrust = max(float(F @ z_body), 0.0)
         w2 = self.mixer @ np.concatenate([[thrust], tau])
         speeds = np.sqrt(np.clip(w2, 0.0, p["omega_max"] ** 2))
@@ -402,12 +386,6 @@ def _clip(a: np.ndarray, limit: float) -> np.ndarray:
     """a scaled down to at most ``limit`` in magnitude."""
     n = _norm(a)
     return a * (limit / n) if n > limit else a
-
-
-def quat_to_z(q) -> np.ndarray:
-    """The body z-axis in the world frame of quaternion [w, x, y, z]."""
-    w, x, y, z = q
-    return np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
 
 
 @register("quadrotor_pid_potential")

@@ -11,6 +11,7 @@ import traceback
 
 import numpy as np
 
+from swarm_sim.evaluation.metrics import statistic
 from swarm_sim.runtime import execute, prepare
 from swarm_sim.runtime.loop import Runner
 from swarm_sim.scenario import ScenarioError
@@ -89,26 +90,26 @@ def _number(x) -> float:
         return math.nan
 
 
-_REDUCE = {"max": np.max, "min": np.min, "mean": np.mean, "rms": lambda a: np.sqrt(np.mean(a**2))}
+_ACROSS = {"max": np.max, "min": np.min, "mean": np.mean}
 
 
 def reduce_series(ts: dict, red: SeriesReduction) -> float:
-    """One number from the arrays matching ``red.series`` (``*`` for a vehicle id): each reduced
-    over its samples in [after, before] (NaNs ignored; ``final``: the last sample in the window,
-    its largest entry for a per-vehicle array), then across the matches."""
+    """One number from the arrays matching ``red.series`` (``*`` for a vehicle id): each series
+    (a per-vehicle array's columns count as series) reduced over [after, before] by
+    :func:`swarm_sim.evaluation.metrics.statistic` (NaNs ignored; ``final``: the last finite
+    sample), optionally of |x|, then across them all."""
     t = ts.get("t")
     keys = [k for k in ts if k != "t" and fnmatch.fnmatchcase(k, red.series)]
-    if t is None or not keys:
+    if t is None:
         return math.nan
-    window = (t >= red.after) & (t <= (red.before if red.before is not None else np.inf))
     values = []
     for k in keys:
-        x = np.abs(np.asarray(ts[k], float)) if red.absolute else np.asarray(ts[k], float)
-        if x.shape[:1] != t.shape or not window.any():
+        x = np.asarray(ts[k], float)
+        if x.shape[:1] != t.shape:
             continue
-        x = x[window]
-        x = np.ravel(x[-1]) if red.reduce == "final" else np.ravel(x)
-        x = x[np.isfinite(x)]
-        if x.size:
-            values.append(float(np.max(x) if red.reduce == "final" else _REDUCE[red.reduce](x)))
-    return float(_REDUCE[red.across](np.array(values))) if values else math.nan
+        x = np.abs(x) if red.absolute else x
+        for column in x.reshape(len(t), -1).T:
+            v = statistic(t, column, red.after, red.reduce, red.before)
+            if math.isfinite(v):
+                values.append(v)
+    return float(_ACROSS[red.across](np.array(values))) if values else math.nan
