@@ -18,10 +18,12 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import numpy as np  # noqa: E402
+
 
 def _steps_per_second(make, steps: int, render: bool) -> float:
     env = make(render)
-    rng = __import__("numpy").random.default_rng(0)
+    rng = np.random.default_rng(0)
     multi = hasattr(env, "possible_agents")
     env.reset(seed=0)
     n, t0 = 0, time.perf_counter()

@@ -225,55 +225,39 @@ def _cmd_plot(args) -> int:
 def _cmd_render(args) -> int:
     import os
 
-    from swarm_sim.scenario import ScenarioError
-
     if os.environ.get("MUJOCO_GL", "") in ("", "disable"):
         os.environ["MUJOCO_GL"] = "egl"  # headless by default; MuJoCo reads it at first render
     from swarm_sim.video import render
 
-    try:
-        r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width, args.height,
-                   args.seed)
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+    r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width, args.height,
+               args.seed)
     print(f"{r['frames']} frames at {args.fps:g} fps -> {r['path']}")
     return EXIT_OK
 
 
 def _cmd_view(args) -> int:
-    from swarm_sim.scenario import ScenarioError
     from swarm_sim.viewer import view
 
-    try:
-        view(args.scenario, args.speed, args.duration, args.seed)
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+    view(args.scenario, args.speed, args.duration, args.seed)
     return EXIT_OK
 
 
 def _cmd_sweep(args) -> int:
-    from swarm_sim.scenario import ScenarioError
     from swarm_sim.sweeps import check_runs, expand, load_sweep, run_sweep
 
     if args.workers is not None and args.workers < 1:
         print("error: --workers must be at least 1", file=sys.stderr)
         return EXIT_INPUT
-    try:
-        sweep, base = load_sweep(args.sweep)
-        runs = expand(sweep, base, args.sweep)
-        if args.check:
-            check_runs(runs)
-            print(f"{args.sweep}: valid ({len(runs)} runs: {len(sweep.variants)} variants, "
-                  f"{len(runs) // len(sweep.variants) // len(sweep.seed_list())} points, "
-                  f"{len(sweep.seed_list())} seeds)")
-            return EXIT_OK
-        out = args.out or f"sweeps_out/{sweep.name}"
-        result = run_sweep(sweep, base, out, args.workers, args.ray, args.sweep, runs=runs)
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+    sweep, base = load_sweep(args.sweep)
+    runs = expand(sweep, base, args.sweep)
+    if args.check:
+        check_runs(runs)
+        print(f"{args.sweep}: valid ({len(runs)} runs: {len(sweep.variants)} variants, "
+              f"{len(runs) // len(sweep.variants) // len(sweep.seed_list())} points, "
+              f"{len(sweep.seed_list())} seeds)")
+        return EXIT_OK
+    out = args.out or f"sweeps_out/{sweep.name}"
+    result = run_sweep(sweep, base, out, args.workers, args.ray, args.sweep, runs=runs)
     bad = sum(r["status"] != "ok" for r in result.rows)
     print(f"{sweep.name}: {len(result.rows)}/{len(runs)} runs finished ({result.ran} this time, "
           f"{result.wall_s:.0f} s), {bad} not ok -> {out}")
@@ -341,7 +325,13 @@ def main(argv: list[str] | None = None) -> int:
     d = getattr(args, "duration", None)
     if d is not None and not (d > 0 and d < float("inf")):
         parser.error("--duration must be a positive number of seconds")
-    return args.fn(args)
+    from swarm_sim.scenario import ScenarioError
+
+    try:
+        return args.fn(args)
+    except ScenarioError as exc:  # bad input, wherever a command meets it: exit 2 with the key path
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
 
 
 if __name__ == "__main__":

@@ -12,17 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from swarm_sim.runtime.build import course_extent
+
 CAMERAS = ("chase", "top", "free")
-
-
-def course(plan, world) -> tuple[np.ndarray, float]:
-    """The centre (m) and size (m) of the course: the vehicles' start and their paths."""
-    pos = [s.position for s in world.states().values()]
-    for path in plan.paths.values():
-        pos += [path(t).position for t in np.linspace(0.0, plan.duration, 50)]
-    pos = np.array(pos)
-    lo, hi = pos.min(0), pos.max(0)
-    return 0.5 * (lo + hi), max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
 
 
 def camera(kind: str, plan, world):
@@ -32,7 +24,7 @@ def camera(kind: str, plan, world):
     if kind not in CAMERAS:
         raise ValueError(f"camera: one of {', '.join(CAMERAS)}, got {kind!r}")
     cam = mujoco.MjvCamera()
-    center, span = course(plan, world)
+    center, span = course_extent(plan, world)
     if kind == "chase":
         form = plan.formation
         follow = form.leader if form is not None and form.leader else plan.ids[0]

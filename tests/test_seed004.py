@@ -141,13 +141,20 @@ def test_the_leader_is_pushed_by_obstacles_only_and_followers_by_neighbours_too(
     # on its reference and in its slot: nothing to do but what the pushes ask
     for role in ("leader", "follower"):
         np.testing.assert_allclose(acc(role, np.zeros((0, 3)), np.zeros((0, 3))), 0.0, atol=1e-9)
-    # a drone beside: the leader ignores it, the follower is pushed away from it (-y)
+    # a drone beside: the leader ignores it, the follower is pushed away from it (-y) by the
+    # neighbour potential, eta (1/d - 1/R) / d^2 at d = 1 - 0.35 m (the body) with eta = 30,
+    # R = 2.5 m: 80.8 m/s^2, capped at repulsion_max = 10 (the defaults)
     np.testing.assert_allclose(acc("leader", np.zeros((0, 3)), drone_beside), 0.0, atol=1e-9)
-    a = acc("follower", np.zeros((0, 3)), drone_beside)
-    assert a[1] < -1.0 and abs(a[0]) < 1e-9
-    # an obstacle 2 m to the right pushes both (+y); inside the leader's detection radius only
+    np.testing.assert_allclose(acc("follower", np.zeros((0, 3)), drone_beside), [0.0, -10.0, 0.0],
+                               atol=1e-9)
+    # an obstacle 2 m to the right pushes both (+y) by the obstacle potential (eta = 30,
+    # R = 5 m, d = 1.65 m: 4.47 m/s^2; moving past it, not towards it, nothing brakes, and at its
+    # slot the follower has no formation pull to fade); beyond the detection radius, nothing
+    d = 2.0 - 0.35
+    push = 30.0 * (1 / d - 1 / 5.0) / d**2
     for role in ("leader", "follower"):
-        assert acc(role, [[0.0, -2.0, 10.0]], np.zeros((0, 3)))[1] > 0.5
+        np.testing.assert_allclose(acc(role, [[0.0, -2.0, 10.0]], np.zeros((0, 3))), [0.0, push, 0.0],
+                                   atol=1e-9)
     np.testing.assert_allclose(acc("leader", [[0.0, -6.0, 10.0]], np.zeros((0, 3))), 0.0, atol=1e-9)
 
 

@@ -46,9 +46,11 @@ class StepInfo:
 
 
 class Episode:
-    def __init__(self, scenario, agents: list[str], duration: float | None = None,
+    def __init__(self, scenario, agents: list[str] | None, duration: float | None = None,
                  obstacle_points: int = 4, record: str | Path | None = None):
+        """agents: the vehicles the policies drive (None: every vehicle)."""
         self.plan = prepare(scenario, duration=duration)
+        agents = list(self.plan.ids) if agents is None else agents
         unknown = [a for a in agents if a not in self.plan.ids]
         if unknown or not agents:
             raise ValueError(f"agents {unknown or agents}: not vehicles of {self.plan.scenario.name} "

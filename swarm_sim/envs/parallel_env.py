@@ -29,10 +29,8 @@ class ScenarioParallelEnv(ParallelEnv):
                  reward_fn=None, max_error: float = 100.0, obstacle_points: int = 4,
                  render_mode: str | None = None, record: str | Path | None = None,
                  width: int = 480, height: int = 360):
-        from swarm_sim.runtime import prepare
-
-        chosen = list(agents) if agents is not None else [v for v in prepare(scenario).ids]
-        self.episode = Episode(scenario, chosen, duration, obstacle_points, record)
+        self.episode = Episode(scenario, agents, duration, obstacle_points, record)
+        chosen = self.episode.agents
         self.possible_agents = list(chosen)
         self.agents: list[str] = []
         self.reward_fn = reward_fn or DefaultReward()

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 OWN, TARGET, PER_NEIGHBOUR, PER_OBSTACLE = 15, 8, 8, 4
@@ -81,8 +82,6 @@ def action_map(vehicle) -> ActionMap:
         keywords.append((key, slice(start, start + len(ids))))
         ctrl += [int(i) for i in ids]
         start += len(ids)
-    import mujoco
-
     names = [mujoco.mj_id2name(vehicle.model, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or str(i) for i in ctrl]
     return ActionMap(keywords, rng[ctrl, 0].astype(float).copy(), rng[ctrl, 1].astype(float).copy(), names)
 

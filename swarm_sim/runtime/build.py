@@ -265,6 +265,20 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
     return world, agents, comms
 
 
+def course_extent(p: Plan, world) -> tuple[np.ndarray, float]:
+    """The centre of a run's whole course and its size (m): the vehicles' start, their paths
+    over the run (the leader's carries the formation), the obstacles; at least 20 m. For cameras
+    that frame the run (the recording's eye, the video's top and free views)."""
+    pos = np.array([s.position for s in world.states().values()])
+    for path in p.paths.values():
+        pos = np.vstack([pos, [path(t).position for t in np.linspace(0.0, p.duration, 50)]])
+    lo, hi = pos.min(0), pos.max(0)
+    for o in p.obstacles:
+        b = o.mesh().bounds
+        lo, hi = np.minimum(lo, b[0]), np.maximum(hi, b[1])
+    return 0.5 * (lo + hi), max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
+
+
 def _positions_now(world):
     """A callable: every vehicle's position (m) at the world's present time, computed once per
     time however many sensors ask."""

@@ -14,6 +14,7 @@ import io
 import numpy as np
 
 from swarm_sim.evaluation.metrics import CommandStats
+from swarm_sim.runtime.build import course_extent
 
 NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
 
@@ -164,7 +165,7 @@ class Recording(Observer):
             rec.vehicle(vid, _vehicle_mesh(runner.world, vid), vehicle_color(i))
         for o in runner.plan.obstacles:
             rec.obstacle(o.name, o.mesh())
-        center, span = _start_extent(runner)
+        center, span = course_extent(runner.plan, runner.world)
         env = runner.plan.scenario.environment
         if runner.world.marine is not None or env.seabed_depth is not None:
             rec.surface(center, max(3.0 * span, 200.0), env.seabed_depth)
@@ -216,21 +217,6 @@ class Recording(Observer):
     def finish(self, runner, status, message) -> None:
         if self.recorder is not None:
             self.recorder.close()
-
-
-def _start_extent(runner) -> tuple[np.ndarray, float]:
-    """The centre of the whole course and its size (m): the vehicles' start, their paths over
-    the run (the leader's carries the formation), the obstacles; at least 20 m."""
-    pos = np.array([s.position for s in runner.world.states().values()])
-    p = runner.plan
-    for path in p.paths.values():
-        pos = np.vstack([pos, [path(t).position for t in np.linspace(0.0, p.duration, 50)]])
-    lo, hi = pos.min(0), pos.max(0)
-    for o in runner.plan.obstacles:
-        b = o.mesh().bounds
-        lo, hi = np.minimum(lo, b[0]), np.maximum(hi, b[1])
-    span = max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
-    return 0.5 * (lo + hi), span
 
 
 def _vehicle_mesh(world, vid):
