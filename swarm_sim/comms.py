@@ -1,4 +1,5 @@
-"""The communication graph: who hears whom, with delay and packet loss.
+"""The communication graph: who hears whom, with delay and packet loss, over one network or
+several (a radio net among the drone and the boats, an acoustic one under water).
 
 Each vehicle broadcasts its observed state at its control ticks (at most once per ``interval``
 s, like an acoustic modem's time slots); a message on edge sender -> receiver is dropped with
@@ -35,16 +36,18 @@ def edges_for(config, ids: list[str], leader: str | None) -> list[tuple[str, str
     return pairs if config.directed else pairs + [(b, a) for a, b in pairs]
 
 
-class CommGraph:
-    def __init__(self, config, ids: list[str], leader: str | None, rng: np.random.Generator):
-        self.delay, self.loss, self.rng = config.delay, config.loss, rng
+class Network:
+    """One medium's links: its edges, delay, loss, acoustic travel time and modem slots, and the
+    messages it sent and dropped."""
+
+    def __init__(self, config, ids: list[str], leader: str | None):
+        members = ids if config.members == "all" else [v for v in ids if v in config.members]
+        self.name = config.name
+        self.delay, self.loss = config.delay, config.loss
         self.sound_speed, self.interval = config.sound_speed, config.interval
-        self._last_sent: dict[str, float] = {}
-        self.edges = edges_for(config, ids, leader)
+        self.edges = edges_for(config, members, leader if leader in members else None)
         self.receivers = {vid: [b for a, b in self.edges if a == vid] for vid in ids}
-        self.inbox: dict[str, dict[str, Message]] = {vid: {} for vid in ids}
-        self._queue: list = []
-        self._count = itertools.count()
+        self._last_sent: dict[str, float] = {}
         self.sent = self.dropped = 0
 
     def due(self, sender: str, t: float) -> bool:
@@ -52,27 +55,65 @@ class CommGraph:
         last = self._last_sent.get(sender)
         return last is None or t - last >= self.interval - 1e-9
 
+
+class CommGraph:
+    """The networks of a run (one, or several with their own media) and every vehicle's inbox."""
+
+    def __init__(self, config, ids: list[str], leader: str | None, rng: np.random.Generator):
+        self.rng = rng
+        self.networks = [Network(n, ids, leader) for n in config.all_networks()]
+        self.edges = [e for n in self.networks for e in n.edges]
+        self.inbox: dict[str, dict[str, Message]] = {vid: {} for vid in ids}
+        self._queue: list = []
+        self._count = itertools.count()
+
+    @property
+    def acoustic(self) -> bool:
+        """Whether a network's delay depends on range (it needs the true positions)."""
+        return any(n.sound_speed for n in self.networks)
+
+    @property
+    def sent(self) -> int:
+        return sum(n.sent for n in self.networks)
+
+    @property
+    def dropped(self) -> int:
+        return sum(n.dropped for n in self.networks)
+
+    def due(self, sender: str, t: float) -> bool:
+        """Whether ``sender`` may broadcast at time t (s) on at least one of its networks."""
+        return any(n.due(sender, t) for n in self.networks if n.receivers[sender])
+
     def broadcast(self, msg: Message, positions: dict | None = None) -> None:
-        """Send msg to the sender's receivers; positions (id -> true position, m) give the
-        acoustic travel time when ``sound_speed`` is set. Skipped if the interval has not passed."""
-        if not self.due(msg.sender, msg.t_sent):
-            return
-        self._last_sent[msg.sender] = msg.t_sent
-        for receiver in self.receivers[msg.sender]:
-            self.sent += 1
-            if self.loss and self.rng.random() < self.loss:
-                self.dropped += 1
+        """Send msg to the sender's receivers on each network whose modem interval has passed;
+        positions (id -> true position, m) give the acoustic travel time where ``sound_speed`` is
+        set. Each network draws its losses from the run's one generator, in network order."""
+        for net in self.networks:
+            if not net.receivers[msg.sender] or not net.due(msg.sender, msg.t_sent):
                 continue
-            delay = self.delay
-            if self.sound_speed and positions is not None:
-                delay += float(np.linalg.norm(positions[receiver] - positions[msg.sender])) / self.sound_speed
-            heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count), receiver, msg))
+            net._last_sent[msg.sender] = msg.t_sent
+            for receiver in net.receivers[msg.sender]:
+                net.sent += 1
+                if net.loss and self.rng.random() < net.loss:
+                    net.dropped += 1
+                    continue
+                delay = net.delay
+                if net.sound_speed and positions is not None:
+                    delay += float(np.linalg.norm(positions[receiver] - positions[msg.sender])) \
+                        / net.sound_speed
+                heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count), receiver, msg))
 
     def deliver(self, t: float) -> None:
-        """Move every message due by time t (s) into its receiver's inbox."""
+        """Move every message due by time t (s) into its receiver's inbox (the newest of each
+        sender is kept, whichever network brought it)."""
         while self._queue and self._queue[0][0] <= t + 1e-12:
             _, _, receiver, msg = heapq.heappop(self._queue)
             box = self.inbox[receiver]
             old = box.get(msg.sender)
             if old is None or old.t_sent <= msg.t_sent:
                 box[msg.sender] = msg
+
+    def statistics(self) -> dict:
+        """Messages sent and dropped, in all and per network."""
+        return {"sent": self.sent, "dropped": self.dropped,
+                "networks": {n.name: {"sent": n.sent, "dropped": n.dropped} for n in self.networks}}

@@ -6,10 +6,12 @@ of fixed screen size with the id, so a 0.5 m drone is found in a 1 km scene),
 ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation slots),
 ``world/surface`` and ``world/seabed``, ``world/sonar/<id>`` (each ping's returns and beam
 origin), ``world/occupancy/<id>`` (the occupied grid cells near the vehicle, at each ping),
-``events/encounters`` (text) and ``events/markers`` (points); scalars: ``telemetry/errors/<id>/
+``events/encounters`` (text) and ``events/markers`` (points); a search mission's
+``world/mission/targets``, ``world/mission/contacts``, ``world/mission/footprints/<id>`` and its
+coverage maps ``mission/coverage/<domain>`` (images); scalars: ``telemetry/errors/<id>/
 formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 ``telemetry/<id>/actuators/<name>/setpoint`` and ``state``, ``telemetry/<id>/signals/<name>``
-(the controller's and sensors' signals), ``telemetry/<id>/speed``. Samples are buffered and
+(the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``. Samples are buffered and
 sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
 time, so an interrupted run keeps what it had. :meth:`Recorder.layout` sends the blueprint.
 """
@@ -84,11 +86,12 @@ class Recorder:
             self.rec.log("world/seabed", rr.Mesh3D(vertex_positions=quad, triangle_indices=faces,
                                                    albedo_factor=[120, 105, 80]), static=True)
 
-    def layout(self, vehicles: dict[str, dict], center, span: float) -> None:
+    def layout(self, vehicles: dict[str, dict], center, span: float, mission: list[str] = ()) -> None:
         """The blueprint: the 3-D view (eye on the swarm's start), the errors of all vehicles on
         one axis, per vehicle a tab of its actuators (setpoint and state, one axis each) and one
         of its signals (one axis each), the events; the time panel following the end. vehicles:
-        id -> {"actuators": [...], "signals": [...]}; center, span: the course the eye frames (m)."""
+        id -> {"actuators": [...], "signals": [...]}; center, span: the course the eye frames (m);
+        mission: the domains of a search's coverage maps (a row of them with its progress)."""
         rrb = self.rrb
         c = np.asarray(center, float)
         eye = rrb.EyeControls3D(position=(c + np.array([-0.45, -0.75, 0.45]) * span).tolist(),
@@ -109,6 +112,10 @@ class Recorder:
         errors = series("telemetry/errors", "formation and tracking errors (m)")
         headings = series("telemetry/heading_errors", "heading errors (rad)")
         right = [rrb.Horizontal(errors, headings, column_shares=[3, 2])]
+        if mission:
+            right.append(rrb.Horizontal(
+                *[rrb.Spatial2DView(origin=f"mission/coverage/{d}", name=f"{d} coverage") for d in mission],
+                series("telemetry/mission", "mission: found, coverage")))
         if actuators:
             right.append(rrb.Tabs(*actuators, name="actuators"))
         if signals:
@@ -116,7 +123,7 @@ class Recorder:
         right.append(rrb.TextLogView(origin="events", name="events"))
         self.rec.send_blueprint(rrb.Blueprint(
             rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3-D", eye_controls=eye),
-                           rrb.Vertical(*right, row_shares=[2, 3, 3, 1][:len(right) - 1] + [1]),
+                           rrb.Vertical(*right, row_shares=[2, 3, 3, 3][:len(right) - 1] + [1]),
                            column_shares=[3, 2]),
             rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
             rrb.TimePanel(state="collapsed", timeline="sim_time", play_state="following")))
@@ -168,6 +175,54 @@ class Recorder:
         c = np.asarray(centres, np.float32).reshape(-1, 3)
         self.rec.log(f"world/occupancy/{vid}", rr.Boxes3D(centers=c, half_sizes=np.full_like(c, size / 2),
                                                           colors=[[255, 120, 40]]))
+
+    # -- a search mission (swarm_sim.mission) -------------------------------------------------
+    def targets(self, t: float, targets: list, found: set) -> None:
+        """The mission's targets, labelled; found ones green, the others orange (surface) or
+        yellow (seabed); logged again whenever one is found."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        colors = [[40, 220, 90] if tg.name in found else [255, 130, 0] if tg.kind == "surface"
+                  else [250, 220, 30] for tg in targets]
+        self.rec.log("world/mission/targets", rr.Points3D(
+            [tg.position for tg in targets], radii=rr.Radius.ui_points(6.0), colors=colors,
+            labels=[tg.name for tg in targets]))
+
+    def footprint(self, t: float, vid: str, polygon) -> None:
+        """A camera's footprint on the water (a closed outline)."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        ring = np.column_stack([polygon, np.full(len(polygon), 0.3)])
+        self.rec.log(f"world/mission/footprints/{vid}", rr.LineStrips3D(
+            [np.vstack([ring, ring[:1]])], radii=rr.Radius.ui_points(1.0), colors=[self.colors.get(vid, [255] * 3)]))
+
+    def contacts(self, t: float, positions, false: list[bool]) -> None:
+        """Every contact confirmed so far (red: no target there)."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        self.rec.log("world/mission/contacts", rr.Points3D(
+            np.asarray(positions, np.float32).reshape(-1, 3), radii=rr.Radius.ui_points(4.0),
+            colors=[[230, 30, 30] if f else [255, 255, 255] for f in false]))
+
+    def coverage(self, t: float, domain: str, first_seen: np.ndarray, extent, targets: list) -> None:
+        """The coverage map of a domain as an image (north up; grey: not seen yet, then the time
+        it was first seen, dark to light), with the targets on it."""
+        rr = self.rr
+        import matplotlib
+
+        self.rec.set_time("sim_time", duration=float(t))
+        seen = np.isfinite(first_seen)
+        scale = np.where(seen, first_seen, 0.0) / max(float(t), 1e-9)
+        rgb = (matplotlib.colormaps["viridis"](scale)[..., :3] * 255).astype(np.uint8)
+        rgb[~seen] = (60, 60, 60)
+        self.rec.log(f"mission/coverage/{domain}", rr.Image(rgb[::-1]))
+        x0, x1, y0, y1 = extent
+        ny, nx = first_seen.shape
+        mine = [tg for tg in targets if tg.kind == domain]
+        if mine:
+            uv = [[(tg.position[0] - x0) / (x1 - x0) * nx, (y1 - tg.position[1]) / (y1 - y0) * ny] for tg in mine]
+            self.rec.log(f"mission/coverage/{domain}/targets", rr.Points2D(
+                uv, radii=rr.Radius.ui_points(5.0), labels=[tg.name for tg in mine], colors=[[255, 80, 80]]))
 
     def flush(self) -> None:
         rr, rec = self.rr, self.rec

@@ -153,11 +153,138 @@ class LinearSystemPath:
                       np.array([ddk[0], ddk[1], 0.0]))
 
 
+def lawnmower_corners(area, spacing: float, legs_heading_deg: float = 0.0) -> np.ndarray:
+    """Corner points (n, 2) of a lawnmower (boustrophedon) over area [[x0, y0], [x1, y1]] (m):
+    ceil(width / spacing) legs across the whole length, ``spacing`` m apart and centred on the
+    area, the first along its lower edge going +x (legs along y for 90 deg: going +y)."""
+    (x0, y0), (x1, y1) = area
+    if legs_heading_deg == 90:  # legs along y: lay it out with the axes swapped
+        return lawnmower_corners([[y0, x0], [y1, x1]], spacing)[:, ::-1].copy()
+    n = max(1, int(np.ceil((y1 - y0) / spacing - 1e-9)))
+    ys = 0.5 * (y0 + y1) + (np.arange(n) - (n - 1) / 2) * spacing
+    pts = []
+    for k, y in enumerate(ys):
+        ends = (x0, x1) if k % 2 == 0 else (x1, x0)
+        pts += [(ends[0], y), (ends[1], y)]
+    return np.array(pts, float)
+
+
+def expanding_square_corners(area, spacing: float) -> np.ndarray:
+    """Corner points (n, 2) of an expanding square from the centre of area (m): legs east,
+    north, west, south, ... of lengths s, s, 2s, 2s, 3s, ... (s = spacing; IAMSAR's pattern),
+    until a ring's half-width reaches the area's, then one leg as long again to close it."""
+    (x0, y0), (x1, y1) = area
+    p = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
+    dirs = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+    half = 0.5 * max(x1 - x0, y1 - y0)
+    pts, k = [p.copy()], 0
+    while True:
+        k += 1
+        length = np.ceil(k / 2) * spacing
+        p = p + length * dirs[(k - 1) % 4]
+        pts.append(p.copy())
+        if k % 2 == 0 and 0.5 * length >= half:  # this ring's half-width reaches the area's edge
+            break
+    pts.append(p + length * dirs[k % 4])  # the last leg closes the outer ring
+    return np.array(pts)
+
+
+class RoundedPolyline:
+    """A polyline (m, 2-D) flown with each corner rounded by an arc of radius ``radius`` (less
+    where a leg is too short for it: each leg lends at most half its length to either corner),
+    as pieces of constant curvature kappa (0 on the legs, +-1/r on the arcs, positive turning
+    left); :meth:`at` gives position, unit tangent, heading and curvature at arc length s."""
+
+    def __init__(self, points, radius: float):
+        pts = np.asarray(points, float)
+        keep = np.r_[True, np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-9]
+        pts = pts[keep]
+        seg = np.diff(pts, axis=0)
+        lengths = np.linalg.norm(seg, axis=1)
+        u = seg / lengths[:, None]
+        cut_in, cut_out = np.zeros(len(seg)), np.zeros(len(seg))  # what the arcs take of each leg
+        arcs = []
+        for i in range(1, len(pts) - 1):
+            turn = float(np.arctan2(u[i - 1, 0] * u[i, 1] - u[i - 1, 1] * u[i, 0], u[i - 1] @ u[i]))
+            if abs(turn) < 1e-9:
+                arcs.append(None)
+                continue
+            d = min(radius * np.tan(abs(turn) / 2), 0.5 * lengths[i - 1], 0.5 * lengths[i])
+            cut_out[i - 1], cut_in[i] = d, d
+            arcs.append((d / np.tan(abs(turn) / 2), turn))
+        self.pieces = []  # (start point, heading at start, curvature, length)
+        for i in range(len(seg)):
+            start = pts[i] + u[i] * cut_in[i]
+            psi = float(np.arctan2(u[i, 1], u[i, 0]))
+            self.pieces.append((start, psi, 0.0, lengths[i] - cut_in[i] - cut_out[i]))
+            if i < len(arcs) and arcs[i] is not None:
+                r, turn = arcs[i]
+                self.pieces.append((pts[i + 1] - u[i] * cut_out[i], psi, np.sign(turn) / r, abs(turn) * r))
+        self.starts = np.concatenate([[0.0], np.cumsum([p[3] for p in self.pieces])])
+        self.length = float(self.starts[-1])
+        self.min_radius = min((1.0 / abs(p[2]) for p in self.pieces if p[2]), default=np.inf)
+
+    def at(self, s: float):
+        """(position (2,), tangent (2,), heading (rad), curvature (1/m)) at arc length s (m),
+        clamped to the ends."""
+        s = min(max(s, 0.0), self.length)
+        k = min(int(np.searchsorted(self.starts, s, side="right")) - 1, len(self.pieces) - 1)
+        p0, psi0, kappa, _ = self.pieces[k]
+        sigma = s - self.starts[k]
+        psi = psi0 + kappa * sigma
+        if kappa:
+            p = p0 + np.array([np.sin(psi) - np.sin(psi0), np.cos(psi0) - np.cos(psi)]) / kappa
+        else:
+            p = p0 + sigma * np.array([np.cos(psi0), np.sin(psi0)])
+        return p, np.array([np.cos(psi), np.sin(psi)]), float(np.arctan2(np.sin(psi), np.cos(psi))), kappa
+
+
+class SurveyPath:
+    """A survey pattern (:func:`lawnmower_corners`, :func:`expanding_square_corners`) from its
+    launch point, corners rounded (:class:`RoundedPolyline`), at constant speed v after ``hold``
+    s and constant height z; it stops at its end. :meth:`shifted` gives a parallel path ``lateral``
+    m to the left: position p + lateral n, velocity v (1 - kappa lateral) T, acceleration
+    v^2 kappa (1 - kappa lateral) n (n the left normal, T the tangent)."""
+
+    def __init__(self, cfg, lateral: float = 0.0, z: float | None = None):
+        self.cfg = cfg
+        corners = (lawnmower_corners(cfg.area, cfg.spacing, cfg.legs_heading_deg)
+                   if cfg.pattern == "lawnmower" else expanding_square_corners(cfg.area, cfg.spacing))
+        if cfg.launch is not None:
+            corners = np.vstack([cfg.launch, corners])
+        self.corners = corners
+        self.line = RoundedPolyline(corners, cfg.turn_radius or 0.5 * cfg.spacing)
+        self.lateral = float(lateral)
+        self.z = float(cfg.z if z is None else z)
+        self.duration = cfg.hold + self.line.length / cfg.speed  # s to the end of the pattern
+
+    def shifted(self, lateral: float, z: float) -> SurveyPath:
+        return SurveyPath(self.cfg, lateral, z)
+
+    def __call__(self, t: float) -> Target:
+        v = self.cfg.speed
+        s = v * (t - self.cfg.hold)
+        p, T, psi, kappa = self.line.at(s)
+        n = np.array([-T[1], T[0]])
+        moving = 0.0 < s < self.line.length
+        stretch = 1.0 - kappa * self.lateral
+        vel = v * stretch * T if moving else np.zeros(2)
+        acc = v * v * kappa * stretch * n if moving else np.zeros(2)
+        xy = p + self.lateral * n
+        return Target(np.array([xy[0], xy[1], self.z]), np.array([vel[0], vel[1], 0.0]), psi,
+                      np.array([acc[0], acc[1], 0.0]))
+
+
 PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
-         "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath}
+         "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath, "survey": SurveyPath}
 
 
-def make_path(cfg):
+def make_path(cfg, leader_path=None):
+    """The path of a reference; a 'parallel' one is the leader's (a survey path) shifted."""
+    if cfg.type == "parallel":
+        if not isinstance(leader_path, SurveyPath):
+            raise ValueError("a 'parallel' reference needs a top-level 'survey' reference to shift")
+        return leader_path.shifted(cfg.lateral, cfg.z)
     return PATHS[cfg.type](cfg)
 
 

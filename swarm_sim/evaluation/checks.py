@@ -109,7 +109,20 @@ def _signal(ctx, vid, c):
                                                 f"(it has: {', '.join(have) or 'none'})")
 
 
+@check_metric("mission")
+def _mission(ctx, vid, c):
+    """A series of the mission as a whole (``mission/<signal>``: targets_found,
+    targets_found_fraction, false_contacts, coverage_surface, coverage_seabed, ...)."""
+    key = f"mission/{c.signal}"
+    if key in ctx.ts:
+        return ctx.ts[key], None
+    have = sorted(k[len("mission/"):] for k in ctx.ts if k.startswith("mission/") and "/map/" not in k)
+    return np.full(ctx.ts["t"].shape, np.nan), f"the mission has no series {c.signal!r} (it has: {', '.join(have)})"
+
+
 def _vehicles(ctx, c) -> list[str]:
+    if c.metric == "mission":
+        return ["mission"]
     if c.vehicles == "all":
         return ctx.followers if c.metric in ("formation_error", "heading_error") else ctx.ids
     if c.vehicles == "followers":

@@ -225,6 +225,10 @@ def figures(runs: list[Run]) -> dict[str, object]:
            "separation_clearance": separation_clearance(runs)}
     for vid in runs[0].ids:
         out[f"signals_{vid}"] = signals(runs, vid)
+    from swarm_sim.evaluation import mission_figures
+
+    out["mission_coverage"] = mission_figures.coverage_maps(runs[0])
+    out["mission_progress"] = mission_figures.progress(runs)
     return {k: v for k, v in out.items() if v is not None}
 
 

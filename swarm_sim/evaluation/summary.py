@@ -100,9 +100,12 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
             "hull_contacts": {vid: int(np.count_nonzero(ts[f"{vid}/contacts"] > 0)) for vid in p.ids},
             "obstacle_clearance": clearance_metrics(ts, obstacles, p.ids),
             "commands": command_stats,
-            "messages": {"sent": runner.comms.sent, "dropped": runner.comms.dropped},
+            "messages": runner.comms.statistics(),
             "sonar": sonar,
+            "survey_sonar": {vid: {"pings": a.detectors["survey_sonar"][0].pings}
+                             for vid, a in runner.agents.items() if "survey_sonar" in a.detectors},
             "crashes": runner.crashes},
+        **({"mission": runner.mission.summary()} if runner.mission is not None else {}),
         "vehicle_status": {vid: "crashed" if vid in runner.crashes else "ok" for vid in p.ids},
         "events": [{"t": et, "text": txt} for et, txt in runner.events],
         "checks": checks,

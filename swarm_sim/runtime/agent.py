@@ -17,9 +17,10 @@ from swarm_sim.api import Controller, Message, Observation
 class Agent:
     def __init__(self, vehicle_id: str, vehicle, sensor, controller: Controller | None, target,
                  sonar=None, grid=None, query_radius: float | None = None, relays: dict | None = None,
-                 proximity=None):
+                 proximity=None, detectors: dict | None = None, book=None):
         """target: a target source ``(t, inbox) -> Target | None`` or None; relays: vehicle id ->
-        path for the references this vehicle computes and sends (a hub)."""
+        path for the references this vehicle computes and sends (a hub); detectors: a mission's
+        sensors, kind -> (sensor, Clusterer); book: the vehicle's ContactBook in a mission."""
         self.id = vehicle_id
         self.vehicle = vehicle
         self.sensor = sensor
@@ -30,6 +31,10 @@ class Agent:
         self.query_radius = query_radius
         self.relays = relays or {}
         self.proximity = proximity  # a ProximitySensor: nearby obstacles' closest points
+        self.detectors = detectors or {}
+        self.book = book
+        self.nav_error = np.zeros(3)  # m: the last observation's position less the true one
+        self._looks = 0
         self.sensor_signals: dict[str, float] = {}
         self.signals: dict[str, float] = {}  # the controller's and sensors' newest values
 
@@ -44,12 +49,24 @@ class Agent:
             sig["occupied_cells"] = float(len(self.grid.occupied()))
         return ping
 
+    def look(self, kind: str, t: float, state):
+        """One look of the mission sensor ``kind`` from the true state; the detections go to its
+        clusterer, whose new contacts enter the vehicle's book (and the returned Look)."""
+        sensor, clusterer = self.detectors[kind]
+        look = sensor.look(t, state.position, state.rotation, self.nav_error)
+        self._looks += 1
+        for centroid in clusterer.add(t, self._looks, look.detections):
+            look.contacts.append(self.book.confirm(t, centroid, look.domain, kind))
+        self.sensor_signals[f"{kind}_contacts"] = float(len(clusterer.confirmed))
+        return look
+
     def cells_near(self, position) -> np.ndarray:
         """Occupied cell centres (k, 3) of the grid within the query radius of position."""
         return self.grid.occupied_near(position, self.query_radius)
 
     def observe(self, state) -> Observation:
         obs = self.sensor.observe(state)
+        self.nav_error = obs.position - state.position
         if self.vehicle.achieved is not None:
             obs.achieved = dict(self.vehicle.achieved)
         if self.grid is not None:
@@ -68,11 +85,15 @@ class Agent:
         payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
         if self.controller is not None:
             payload.update(self.controller.broadcast(t))
+        if self.book is not None and self.book.known:
+            payload["contacts"] = self.book.payload()
         return Message(self.id, t, obs.position, obs.velocity, obs.heading, payload)
 
     def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
         """The controller's command (applied by the adapter), or None without a controller."""
         command = None
+        if self.book is not None:
+            self.book.merge(inbox, t)
         if self.controller is not None:
             target = self.target(t, inbox) if self.target is not None else None
             command = self.controller.step(t, obs, dict(inbox), target)

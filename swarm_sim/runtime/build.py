@@ -21,6 +21,12 @@ from swarm_sim import models, plugins
 from swarm_sim.api import Controller, ParameterError
 from swarm_sim.comms import CommGraph
 from swarm_sim.disturbances import Disturbances
+from swarm_sim.mission.camera import Camera
+from swarm_sim.mission.chart import Chart
+from swarm_sim.mission.contacts import Clusterer, ContactBook
+from swarm_sim.mission.seabed_sonar import SurveySonar
+from swarm_sim.mission.state import Mission
+from swarm_sim.mission.targets import TargetScenery, place_targets
 from swarm_sim.obstacles import make_obstacle
 from swarm_sim.occupancy import OccupancyGrid
 from swarm_sim.physics.environment import Current, Environment, Wind
@@ -36,6 +42,8 @@ from swarm_sim.vehicles import ADAPTERS
 from swarm_sim.world import PhysicsOptions, Seabed, World
 
 UNCONTROLLED_RATE = 10.0  # Hz: vehicles without a controller still observe and broadcast
+DETECTOR_KINDS = ("camera", "survey_sonar")  # a mission's sensors: schedule kinds and config keys
+DETECTOR_DOMAINS = {"camera": "surface", "survey_sonar": "seabed"}
 
 
 @dataclass
@@ -48,6 +56,7 @@ class VehiclePlan:
     params: dict
     control_every: int  # physics steps
     sonar_every: int | None
+    looks_every: dict = field(default_factory=dict)  # mission sensor kind -> physics steps
 
 
 @dataclass
@@ -64,6 +73,7 @@ class Plan:
     formation: Formation | None = None
     slots: dict = field(default_factory=dict)  # follower id -> its FormationSlot (the metrics)
     resolved: dict | None = None  # the scenario data after extends and overrides (resolved.yaml)
+    chart: Chart | None = None  # the charted seabed (mission sensors)
 
     @property
     def ids(self) -> list[str]:
@@ -162,7 +172,20 @@ def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
             OccupancyGrid.from_config(v.occupancy)
         except ValueError as exc:
             raise ScenarioError(source, f"{where}.occupancy", str(exc)) from None
-    return VehiclePlan(vid, adapter, cls, params, every, sonar_every)
+    looks_every = {}
+    for kind in DETECTOR_KINDS:
+        cfg = getattr(v, kind)
+        if cfg is None:
+            continue
+        looks_every[kind] = whole_steps(cfg.rate, dt)
+        if looks_every[kind] is None:
+            raise ScenarioError(source, f"{where}.{kind}.rate", f"{cfg.rate:g} Hz is not a whole "
+                                f"number of {dt * 1e3:g} ms physics steps")
+        if kind == "survey_sonar" and root.find("site", cfg.site) is None:
+            sites = [s.name for s in root.find_all("site")]
+            raise ScenarioError(source, f"{where}.survey_sonar.site", f"model {v.model!r} has no site "
+                                f"{cfg.site!r} to mount a sonar on; it has {', '.join(sites)}")
+    return VehiclePlan(vid, adapter, cls, params, every, sonar_every, looks_every)
 
 
 def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = ".") -> Plan:
@@ -187,17 +210,50 @@ def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = 
         except (OSError, ValueError) as exc:
             raise ScenarioError(source, f"obstacles.{k}", str(exc)) from None
     tasks = [Task("sonar", vid, p.sonar_every) for vid, p in vehicles.items() if p.sonar_every]
+    tasks += [Task(kind, vid, every) for vid, p in vehicles.items() for kind, every in p.looks_every.items()]
     tasks += [Task("control", vid, p.control_every) for vid, p in vehicles.items()]
     tasks.append(Task("sample", None, sample_every))
     leader_path = make_path(scenario.reference) if scenario.reference else None
-    paths = {vid: make_path(v.reference) for vid, v in scenario.vehicles.items() if v.reference}
+    paths = {vid: _vehicle_path(vid, v, leader_path, source) for vid, v in scenario.vehicles.items()
+             if v.reference}
     formation = Formation(scenario.formation) if scenario.formation else None
     if formation and formation.leader and leader_path is not None and formation.leader not in paths:
         paths[formation.leader] = leader_path
     slots = {vid: FormationSlot(formation, vid, leader_path) for vid in formation.offsets} \
         if formation else {}
+    chart = Chart(scenario.environment.seabed_depth, obstacles)
+    if scenario.mission is not None:
+        _check_mission(scenario, chart, source)
     return Plan(scenario, source, base_dir, vehicles, Schedule(tasks), sample_every, obstacles,
-                leader_path, paths, formation, slots)
+                leader_path, paths, formation, slots, chart=chart)
+
+
+def _check_mission(scenario, chart, source: str) -> None:
+    """Seabed targets need a seabed; the targets must lie in the area."""
+    m = scenario.mission
+    (x0, y0), (x1, y1) = m.area
+    r = m.random_targets
+    if chart.depth is None and (any(t.kind == "seabed" for t in m.targets) or (r and r.seabed)):
+        raise ScenarioError(source, "mission.targets", "seabed targets need a seabed: give "
+                            "environment.seabed_depth (or a seamount)")
+    for k, t in enumerate(m.targets):
+        if not (x0 <= t.pos[0] <= x1 and y0 <= t.pos[1] <= y1):
+            raise ScenarioError(source, f"mission.targets.{k}.pos", f"{list(t.pos)} lies outside the "
+                                f"mission area {[list(c) for c in m.area]}")
+
+
+def _vehicle_path(vid: str, v, leader_path, source: str):
+    """A vehicle's own path; a 'parallel' one must keep its offset inside every turn."""
+    where = f"vehicles.{vid}.reference"
+    try:
+        path = make_path(v.reference, leader_path)
+    except ValueError as exc:
+        raise ScenarioError(source, where, str(exc)) from None
+    if v.reference.type == "parallel" and abs(v.reference.lateral) >= path.line.min_radius:
+        raise ScenarioError(source, f"{where}.lateral", f"{abs(v.reference.lateral):g} m reaches past the "
+                            f"centre of the path's tightest turn ({path.line.min_radius:.1f} m radius): "
+                            "give less, or a larger turn_radius")
+    return path
 
 
 def _environment(env) -> Environment:
@@ -209,7 +265,7 @@ def _environment(env) -> Environment:
                   gust_period=env.wind.gust_period))
 
 
-def _world(p: Plan, seed: int) -> World:
+def _world(p: Plan, seed: int, scenery=()) -> World:
     from swarm_sim.vehicles.base import VehicleSpec
 
     sc = p.scenario
@@ -222,7 +278,7 @@ def _world(p: Plan, seed: int) -> World:
     try:
         return World(specs, _environment(sc.environment),
                      PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
-                     scenery=p.obstacles, disturbances=disturbances)
+                     scenery=list(p.obstacles) + list(scenery), disturbances=disturbances)
     except (KeyError, ValueError) as exc:  # model-level checks: the message names the key path
         raise _keyed_error(p.source, exc) from None
 
@@ -232,23 +288,27 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
     order (sensors, comms, sonars), so the same seed gives bit-identical runs. world: this
     plan's compiled world, rewound instead of compiled again."""
     sc = p.scenario
+    targets = _targets(p, seed)
     if world is None:
-        world = _world(p, seed)
+        world = _world(p, seed, [TargetScenery(targets)] if targets else [])
     else:
+        if targets:
+            TargetScenery(targets).place(world.model)
         world.rewind(Disturbances(sc.disturbances, p.ids, seed))
     rng = np.random.default_rng(seed)
     sensor_rngs = rng.spawn(len(p.ids))
     comms_rng = rng.spawn(1)[0]
     sonar_rngs = rng.spawn(len(p.ids))
-    proximity_rngs = rng.spawn(len(p.ids))  # spawned last: the others' streams stay as they were
+    proximity_rngs = rng.spawn(len(p.ids))  # spawned after the others: their streams stay as they were
+    look_rngs = rng.spawn(len(p.ids))
     hubs: dict[str, dict] = {}
     for vid, v in sc.vehicles.items():
         if v.reference_via:
             hubs.setdefault(v.reference_via, {})[vid] = p.paths[vid]
     agents = {}
     positions = _positions_now(world)
-    for (vid, v), sensor_rng, sonar_rng, prox_rng in zip(sc.vehicles.items(), sensor_rngs, sonar_rngs,
-                                                         proximity_rngs):
+    for (vid, v), sensor_rng, sonar_rng, prox_rng, look_rng in zip(
+            sc.vehicles.items(), sensor_rngs, sonar_rngs, proximity_rngs, look_rngs):
         vp = p.vehicles[vid]
         dt = vp.control_every * world.timestep
         controller = vp.controller(vid, vp.params, dt) if vp.controller else None
@@ -259,10 +319,40 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
                             v.occupancy.query_radius if v.occupancy else None, hubs.get(vid),
-                            proximity)
+                            proximity, _detectors(p, vid, world, look_rng, targets),
+                            ContactBook(vid) if sc.mission else None)
     leader = sc.formation.leader if sc.formation else None
     comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
-    return world, agents, comms
+    mission = None
+    if sc.mission is not None:
+        sensors = [(vid, kind, DETECTOR_DOMAINS[kind]) for vid, a in agents.items() for kind in a.detectors]
+        mission = Mission(sc.mission, targets, sensors)
+    return world, agents, comms, mission
+
+
+def _targets(p: Plan, seed: int) -> list:
+    """The mission's targets for this seed (none without a mission)."""
+    if p.scenario.mission is None:
+        return []
+    try:
+        return place_targets(p.scenario.mission, p.chart, seed)
+    except ValueError as exc:
+        raise ScenarioError(p.source, "mission.random_targets", str(exc)) from None
+
+
+def _detectors(p: Plan, vid: str, world, rng, targets) -> dict:
+    """The vehicle's mission sensors with their clusterers: kind -> (sensor, Clusterer)."""
+    v, out = p.scenario.vehicles[vid], {}
+    if v.camera is not None:
+        c = v.camera
+        out["camera"] = (Camera(c, vid, targets, rng),
+                         Clusterer(c.confirm_radius, c.confirm_detections, c.confirm_detections,
+                                   c.confirm_window))
+    if v.survey_sonar is not None:
+        c = v.survey_sonar
+        out["survey_sonar"] = (SurveySonar(c, world, vid, rng, p.chart, targets),
+                               Clusterer(c.cluster_radius, c.min_returns, c.min_pings, c.confirm_window))
+    return out
 
 
 def course_extent(p: Plan, world) -> tuple[np.ndarray, float]:

@@ -24,7 +24,7 @@ import numpy as np
 
 from swarm_sim.api import wrap
 from swarm_sim.evaluation import metrics as M
-from swarm_sim.runtime.build import Plan, instantiate
+from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.world import SimulationDiverged
 
 
@@ -68,6 +68,7 @@ class Runner:
         self.world = None
         self.agents: dict = {}
         self.comms = None
+        self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
         self.events: list[tuple[float, str]] = []
         self.crashes: dict[str, dict] = {}  # vehicle id -> impact time (s), speed (m/s)
         self.seed = plan.seed
@@ -84,7 +85,7 @@ class Runner:
         keep = self.world if reuse_world else None
         if self.world is not None and keep is None:
             self.world.close()
-        self.world, self.agents, self.comms = instantiate(self.plan, self.seed, keep)
+        self.world, self.agents, self.comms, self.mission = instantiate(self.plan, self.seed, keep)
         self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
@@ -123,6 +124,14 @@ class Runner:
             ping = agent.ping(t)
             for o in self.observers:
                 o.ping(self, agent, t, ping)
+        for kind in DETECTOR_KINDS:
+            for task in p.schedule.due(step, kind):
+                agent = self.agents[task.vehicle]
+                look = agent.look(kind, t, self.world.state(agent.id))
+                for text, pos, level in self.mission.look(look):
+                    self.emit_event(t, text, pos, level)
+                for o in self.observers:
+                    o.look(self, agent, t, look)
         self._due = [self.agents[task.vehicle] for task in p.schedule.due(step, "control")]
         self.pending_observations = self._observe(t, self._due) if self._due else {}
         return self._due
@@ -163,7 +172,7 @@ class Runner:
     def _observe(self, t: float, due: list) -> dict:
         world, comms = self.world, self.comms
         true_pos = ({vid: s.position for vid, s in world.states().items()}
-                    if comms.sound_speed else None)
+                    if comms.acoustic else None)
         obs = {}
         for agent in due:
             obs[agent.id] = o = agent.observe(world.state(agent.id))
@@ -178,6 +187,9 @@ class Runner:
             if command is not None:
                 for o in self.observers:
                     o.command(self, agent.id, t, command)
+            if self.mission is not None and agent.id == self.mission.hub:
+                for text, pos, level in self.mission.learn(t, agent.book):
+                    self.emit_event(t, text, pos, level)
 
     # -- samples and events ---------------------------------------------------------------------
     def snapshot(self, t: float) -> Snapshot:

@@ -17,6 +17,7 @@ from swarm_sim.evaluation.metrics import CommandStats
 from swarm_sim.runtime.build import course_extent
 
 NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
+MAP_INTERVAL = 30.0  # s of sim time between a mission's coverage maps in the recording
 
 
 class Observer:
@@ -25,6 +26,8 @@ class Observer:
     def start(self, runner) -> None: ...
 
     def ping(self, runner, agent, t: float, ping) -> None: ...
+
+    def look(self, runner, agent, t: float, look) -> None: ...
 
     def command(self, runner, vehicle_id: str, t: float, command: dict) -> None: ...
 
@@ -53,6 +56,9 @@ class TimeSeries(Observer):
                                ("tracking_error", ()), ("crashed", ()), ("contacts", ()),
                                ("disturbance", (6,))):
                 self.shapes[f"{vid}/{key}"] = shape
+        if runner.mission is not None:  # the mission's series, and its coverage maps at the end
+            self.shapes.update({f"mission/{k}": () for k in runner.mission.series()})
+        self.mission = runner.mission
         self.data: dict[str, list] = {k: [] for k in self.shapes}
 
     def _put(self, key, value):
@@ -88,6 +94,9 @@ class TimeSeries(Observer):
             for col in sig.values():
                 if len(col) < n:
                     col.append(np.nan)
+        if self.mission is not None:
+            for k, v in self.mission.series().items():
+                self._put(f"mission/{k}", v)
         self._put("separation", snap.gaps)
         for name, d in snap.clearance.items():
             self._put(f"clearance/{name}", d)
@@ -99,6 +108,9 @@ class TimeSeries(Observer):
         for vid, sigs in self.sig.items():
             for k, col in sigs.items():
                 out[f"{vid}/signal/{k}"] = np.asarray(col, float)
+        if self.mission is not None:  # not time series: (ny, nx) first-seen times (s) per domain
+            for dom, first in self.mission.maps().items():
+                out[f"mission/map/{dom}"] = first
         return out
 
 
@@ -171,6 +183,10 @@ class Recording(Observer):
             rec.surface(center, max(3.0 * span, 200.0), env.seabed_depth)
         self.center, self.span = center, span
         sc = runner.plan.scenario
+        self._found: set = set()
+        self._next_map = 0.0
+        if runner.mission is not None:
+            rec.targets(0.0, runner.mission.targets, self._found)
         rec.event(0.0, f"{sc.name}: {len(runner.world.vehicles)} vehicles "
                   f"({', '.join(runner.world.vehicles)}), {runner.plan.duration:g} s, seed {runner.seed}",
                   center)
@@ -179,7 +195,8 @@ class Recording(Observer):
         """The blueprint, once the controllers' signals are known (after the first tick)."""
         groups = {vid: {"actuators": list(agent.vehicle.actuator_names), "signals": sorted(agent.signals)}
                   for vid, agent in runner.agents.items()}
-        self.recorder.layout(groups, self.center, self.span)
+        domains = list(runner.mission.maps()) if runner.mission is not None else []
+        self.recorder.layout(groups, self.center, self.span, domains)
         self._laid_out = True
 
     def ping(self, runner, agent, t, ping) -> None:
@@ -187,6 +204,30 @@ class Recording(Observer):
         if agent.grid is not None:
             near = agent.cells_near(runner.world.state(agent.id).position)
             self.recorder.occupancy(t, agent.id, near, agent.grid.res)
+
+    def look(self, runner, agent, t, look) -> None:
+        if look.footprint is not None:
+            self.recorder.footprint(t, agent.id, look.footprint)
+        if look.contacts:
+            m = runner.mission
+            every = [c for book in (a.book for a in runner.agents.values()) for c in book.payload()
+                     if c.origin == book.owner]
+            self.recorder.contacts(t, [c.position for c in every], [m.associate(c)[0] is None for c in every])
+
+    def _mission(self, runner, t: float, scalars: dict, final: bool = False) -> None:
+        """The mission's series, its targets when one is newly found, its maps every 30 s."""
+        m = runner.mission
+        for k, v in m.series().items():
+            scalars[f"telemetry/mission/{k}"] = v
+        found = {name for name, f in m.found.items() if f is not None}
+        if found != self._found:
+            self._found = found
+            self.recorder.targets(t, m.targets, found)
+        if t >= self._next_map or final:
+            grid = next(iter(m.grids.values()))
+            for dom, first in m.maps().items():
+                self.recorder.coverage(t, dom, first, grid.extent, m.targets)
+            self._next_map = t + MAP_INTERVAL
 
     def sample(self, runner, snap) -> None:
         if not self._laid_out:
@@ -208,6 +249,8 @@ class Recording(Observer):
             for name, j, lagged in zip(v.actuator_names, v.actuator_ids, state.actuator_states):
                 scalars[f"telemetry/{vid}/actuators/{name}/setpoint"] = float(ctrl[j])
                 scalars[f"telemetry/{vid}/actuators/{name}/state"] = float(lagged)
+        if runner.mission is not None:
+            self._mission(runner, snap.t, scalars)
         poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
         self.recorder.sample(snap.t, poses, snap.slots, scalars)
 
@@ -216,6 +259,8 @@ class Recording(Observer):
 
     def finish(self, runner, status, message) -> None:
         if self.recorder is not None:
+            if runner.mission is not None and runner.world is not None:
+                self._mission(runner, runner.time, {}, final=True)
             self.recorder.close()
 
 

@@ -173,8 +173,46 @@ class LinearSystemReference(Strict):
     z: float = 0.0  # m
 
 
+class SurveyReference(Strict):
+    """A survey pattern over a rectangular area, flown at constant speed and height with its
+    corners rounded (:class:`swarm_sim.references.SurveyPath`): a lawnmower (legs ``spacing`` m
+    apart, parallel to ``legs_heading_deg``, from the area's first corner) or an expanding square
+    (from the area's centre, legs growing by ``spacing`` every second leg), reached from
+    ``launch`` in a straight transit."""
+
+    type: Literal["survey"]
+    pattern: Literal["lawnmower", "expanding_square"]
+    area: tuple[tuple[float, float], tuple[float, float]]  # [min corner, max corner], m, ENU
+    spacing: float = Field(..., gt=0)  # m between legs
+    speed: float = Field(..., gt=0)  # m/s along the path
+    z: float = 0.0  # m, ENU (negative: a depth)
+    legs_heading_deg: Literal[0, 90] = 0  # lawnmower legs along x (0) or y (90)
+    turn_radius: float | None = Field(None, gt=0)  # m; default spacing / 2 (a lawnmower U-turn)
+    launch: tuple[float, float] | None = None  # m: where the path starts (default: the pattern's start)
+    hold: float = Field(0.0, ge=0)  # s at the start before moving (a dive, a take-off)
+
+    @model_validator(mode="after")
+    def _area(self):
+        (x0, y0), (x1, y1) = self.area
+        if not (x1 > x0 and y1 > y0):
+            raise ValueError("area: give [[x_min, y_min], [x_max, y_max]] with max > min")
+        if self.spacing > min(x1 - x0, y1 - y0):
+            raise ValueError(f"spacing {self.spacing:g} m exceeds the area's narrower side")
+        return self
+
+
+class ParallelReference(Strict):
+    """The top-level reference shifted ``lateral`` m to its left (negative: right) and set at
+    height ``z``, as a rigid formation: on a turn the inner side slows (v (1 - kappa lateral))."""
+
+    type: Literal["parallel"]
+    lateral: float = 0.0  # m, to the left of the path
+    z: float = 0.0  # m, ENU
+
+
 Reference = Annotated[LineReference | CircleReference | WaypointsReference | PointReference
-                      | ExpressionReference | SegmentsReference | LinearSystemReference,
+                      | ExpressionReference | SegmentsReference | LinearSystemReference
+                      | SurveyReference | ParallelReference,
                       Field(discriminator="type")]
 
 
@@ -212,6 +250,48 @@ class ProximityConfig(Strict):
     noise: float = Field(0.0, ge=0)  # m, standard deviation on each point
 
 
+class CameraConfig(Strict):
+    """A downward camera (:mod:`swarm_sim.mission.camera`): its footprint on the water, a
+    detection probability per frame falling with slant range, false alarms, and the rule that
+    turns detections into a contact."""
+
+    fov_deg: tuple[float, float] = (90.0, 70.0)  # across and along the body's x axis, degrees
+    rate: float = Field(1.0, gt=0)  # Hz, frames
+    p_max: float = Field(0.9, gt=0, le=1)  # detection probability per frame at short range
+    range_50: float = Field(60.0, gt=0)  # m, slant range at which it falls to p_max / 2
+    exponent: float = Field(4.0, gt=0)  # steepness of the fall: p = p_max / (1 + (s / range_50)^k)
+    false_alarms: float = Field(0.05, ge=0)  # expected false detections per frame (Poisson)
+    position_noise: float = Field(1.0, ge=0)  # m, standard deviation of a detection's position
+    confirm_detections: int = Field(2, ge=1)  # detections from different frames ...
+    confirm_radius: float = Field(5.0, gt=0)  # ... within this many m make a contact
+    confirm_window: float = Field(30.0, gt=0)  # s: detections older than this are forgotten
+
+    @field_validator("fov_deg")
+    @classmethod
+    def _fov(cls, v):
+        if not all(0 < a < 170 for a in v):
+            raise ValueError("fields of view are between 0 and 170 degrees")
+        return v
+
+
+class SurveySonarConfig(Strict):
+    """A downward multibeam echosounder (:mod:`swarm_sim.mission.seabed_sonar`): one fan of beams
+    across the track; returns standing out of the charted seabed make contacts."""
+
+    site: str = "sonar"  # the model's mount site
+    swath_deg: float = Field(120.0, gt=0, lt=180)  # across-track fan, centred on straight down
+    beams: int = Field(101, ge=2, le=1024)
+    rate: float = Field(2.0, gt=0)  # Hz, pings
+    range: float = Field(80.0, gt=0)  # m
+    range_noise: float = Field(0.05, ge=0)  # m, standard deviation
+    dropout: float = Field(0.0, ge=0, lt=1)  # probability a beam returns nothing
+    min_height: float = Field(0.4, gt=0)  # m above the chart: a return standing out of the seabed
+    cluster_radius: float = Field(2.0, gt=0)  # m
+    min_returns: int = Field(4, ge=1)  # standing returns within cluster_radius ...
+    min_pings: int = Field(2, ge=1)  # ... from this many pings make a contact
+    confirm_window: float = Field(30.0, gt=0)  # s: returns older than this are forgotten
+
+
 class VehicleConfig(Strict):
     model: str
     initial: InitialState = InitialState()
@@ -227,6 +307,8 @@ class VehicleConfig(Strict):
     sonar: SonarConfig | None = None
     occupancy: OccupancyConfig | None = None
     proximity: ProximityConfig | None = None  # nearby obstacles' closest points -> obs.obstacles
+    camera: CameraConfig | None = None  # a downward camera looking for surface targets (mission)
+    survey_sonar: SurveySonarConfig | None = None  # a downward multibeam for seabed targets (mission)
 
     @model_validator(mode="after")
     def _needs(self):
@@ -314,9 +396,9 @@ Obstacle = Annotated[SphereObstacle | CylinderObstacle | BoxObstacle | MeshObsta
                      Field(discriminator="type")]
 
 
-class CommunicationConfig(Strict):
-    """Who hears whom. Named topologies are symmetric unless ``directed``; ``edges`` are
-    [sender, receiver] pairs."""
+class LinkConfig(Strict):
+    """Who hears whom over one medium. Named topologies are symmetric unless ``directed``;
+    ``edges`` are [sender, receiver] pairs."""
 
     topology: Literal["complete", "star", "chain", "ring", "edges"] = "complete"
     hub: str | None = None  # star centre (default: the formation leader)
@@ -334,6 +416,39 @@ class CommunicationConfig(Strict):
         if self.topology == "edges" and not self.edges:
             raise ValueError("topology 'edges' needs a list of [sender, receiver] edges")
         return self
+
+
+class NetworkConfig(LinkConfig):
+    """One of several networks (a radio net in the air and on the surface, an acoustic one under
+    water): its own members, topology, delay, loss and modem slots."""
+
+    name: str
+    members: list[str] | Literal["all"] = "all"
+
+
+class CommunicationConfig(LinkConfig):
+    """One network over every vehicle (the link keys here), or several (``networks``); a vehicle
+    in several broadcasts on each and hears on each."""
+
+    networks: list[NetworkConfig] = []
+
+    @model_validator(mode="after")
+    def _one_or_several(self):
+        if self.networks:
+            top = sorted(self.model_fields_set - {"networks"})
+            if top:
+                raise ValueError(f"with 'networks', give the link keys in each network, not here "
+                                 f"({', '.join(top)})")
+            names = [n.name for n in self.networks]
+            if len(set(names)) != len(names):
+                raise ValueError("networks: names must be unique")
+        return self
+
+    def all_networks(self) -> list:
+        """The networks, the top-level one named 'comms' when none are listed."""
+        if self.networks:
+            return list(self.networks)
+        return [NetworkConfig(name="comms", **self.model_dump(exclude={"networks"}))]
 
 
 class DisturbanceConfig(Strict):
@@ -361,6 +476,62 @@ class RecordingConfig(Strict):
     chunk_seconds: float = Field(10.0, gt=0)  # sim seconds buffered between flushes
 
 
+Rect = tuple[tuple[float, float], tuple[float, float]]  # [[x_min, y_min], [x_max, y_max]], m
+
+
+def _check_rect(v):
+    (x0, y0), (x1, y1) = v
+    if not (x1 > x0 and y1 > y0):
+        raise ValueError("give [[x_min, y_min], [x_max, y_max]] with max > min")
+    return v
+
+
+class PlacedTarget(Strict):
+    """A target at a given place: on the water (``surface``) or resting on the seabed."""
+
+    name: str
+    kind: Literal["surface", "seabed"]
+    pos: tuple[float, float]  # m, ENU x, y (z: the water, or the charted seabed)
+    radius: float = Field(0.6, gt=0)  # m
+
+
+class RandomTargets(Strict):
+    """Targets drawn uniformly from the scenario seed within ``area`` (default: the mission's),
+    at least ``min_separation`` m apart."""
+
+    surface: int = Field(0, ge=0)
+    seabed: int = Field(0, ge=0)
+    area: Rect | None = None
+    min_separation: float = Field(30.0, ge=0)
+    radius: float = Field(0.6, gt=0)  # m
+
+    _area = field_validator("area")(lambda v: v if v is None else _check_rect(v))
+
+
+class MissionConfig(Strict):
+    """A search (:mod:`swarm_sim.mission`): targets, the area whose coverage is measured, the hub
+    where contacts are fused (a target is found when a contact of it reaches the hub)."""
+
+    area: Rect
+    cell: float = Field(10.0, gt=0)  # m, coverage grid cell edge
+    hub: str
+    association_radius: float = Field(10.0, gt=0)  # m: a contact this near a target is of it
+    targets: list[PlacedTarget] = []
+    random_targets: RandomTargets | None = None
+
+    _area = field_validator("area")(_check_rect)
+
+    @model_validator(mode="after")
+    def _some(self):
+        names = [t.name for t in self.targets]
+        if len(set(names)) != len(names):
+            raise ValueError("targets: names must be unique")
+        r = self.random_targets
+        if not self.targets and (r is None or r.surface + r.seabed == 0):
+            raise ValueError("a mission needs targets: give 'targets' or 'random_targets'")
+        return self
+
+
 class CheckConfig(Strict):
     """A pass criterion: ``statistic`` of ``metric`` over ``vehicles`` between ``after`` and
     ``before`` s (default: to the end), compared with ``below`` and/or ``above``."""
@@ -369,7 +540,10 @@ class CheckConfig(Strict):
     metric: str  # a registered check metric (swarm_sim.evaluation.checks)
     vehicles: list[str] | Literal["all", "followers", "leader"] = "all"
     obstacle: str | None = None  # obstacle_clearance: one obstacle (default: all)
-    signal: str | None = None  # metric 'signal': a recorded controller or sensor signal's name
+    # metric 'signal': a recorded controller or sensor signal's name; metric 'mission': one of
+    # the mission's series (targets_found, targets_found_fraction, false_contacts, coverage_surface,
+    # coverage_seabed)
+    signal: str | None = None
     absolute: bool = False  # take |x| before the statistic (errors of either sign)
     after: float = Field(0.0, ge=0)
     before: float | None = Field(None, gt=0)
@@ -392,8 +566,9 @@ class CheckConfig(Strict):
             raise ValueError("a check needs 'below' or 'above'")
         if self.before is not None and self.before <= self.after:
             raise ValueError("'before' must be later than 'after'")
-        if (self.metric == "signal") != (self.signal is not None):
-            raise ValueError("metric 'signal' needs 'signal: <name>', and 'signal' needs that metric")
+        if (self.metric in ("signal", "mission")) != (self.signal is not None):
+            raise ValueError("metrics 'signal' and 'mission' need 'signal: <name>', and 'signal' "
+                             "needs one of them")
         return self
 
 
@@ -411,6 +586,7 @@ class Scenario(Strict):
     communication: CommunicationConfig = CommunicationConfig()
     disturbances: list[DisturbanceConfig] = []
     recording: RecordingConfig = RecordingConfig()
+    mission: MissionConfig | None = None  # a search for targets (detections, coverage)
     checks: list[CheckConfig] = []
     # modules that register further controllers: dotted names, or .py files next to the scenario
     controller_modules: list[str] = []
@@ -446,13 +622,24 @@ class Scenario(Strict):
             if self.formation.frame == "path" and self.formation.source != "reference":
                 raise ValueError("formation.frame 'path' needs formation.source 'reference'")
         c = self.communication
-        for vid in [c.hub] if c.hub else []:
-            known(vid, "communication.hub")
-        for vid in c.order or []:
-            known(vid, "communication.order")
-        for k, (a, b) in enumerate(c.edges or []):
-            known(a, f"communication.edges.{k}")
-            known(b, f"communication.edges.{k}")
+        for where, n in ([("communication", c)] if not c.networks else
+                         [(f"communication.networks.{k}", n) for k, n in enumerate(c.networks)]):
+            members = list(self.vehicles) if getattr(n, "members", "all") == "all" else n.members
+            for vid in members:
+                known(vid, f"{where}.members")
+
+            def member(vid, key):
+                known(vid, key)
+                if vid not in members:
+                    raise ValueError(f"{key}: {vid!r} is not a member of this network")
+
+            for vid in [n.hub] if n.hub else []:
+                member(vid, f"{where}.hub")
+            for vid in n.order or []:
+                member(vid, f"{where}.order")
+            for k, (a, b) in enumerate(n.edges or []):
+                member(a, f"{where}.edges.{k}")
+                member(b, f"{where}.edges.{k}")
         for vid, v in self.vehicles.items():
             if v.reference_via is not None:
                 known(v.reference_via, f"vehicles.{vid}.reference_via")
@@ -465,7 +652,15 @@ class Scenario(Strict):
         names = [o.name for o in self.obstacles]
         if len(set(names)) != len(names):
             raise ValueError("obstacles: names must be unique")
+        if self.mission is not None:
+            known(self.mission.hub, "mission.hub")
+        for vid, v in self.vehicles.items():
+            if (v.camera or v.survey_sonar) and self.mission is None:
+                raise ValueError(f"vehicles.{vid}: a camera or survey sonar looks for a mission's "
+                                 "targets: give 'mission'")
         for k, chk in enumerate(self.checks):
+            if chk.metric == "mission" and self.mission is None:
+                raise ValueError(f"checks.{k}: metric 'mission' needs a 'mission'")
             if isinstance(chk.vehicles, list):
                 for vid in chk.vehicles:
                     known(vid, f"checks.{k}.vehicles")

@@ -55,7 +55,9 @@ def beam_directions(horizontal_fov_deg: float, vertical_fov_deg: float, beams_ho
 
 
 class Sonar:
-    def __init__(self, config, world, vehicle_id: str, rng: np.random.Generator):
+    def __init__(self, config, world, vehicle_id: str, rng: np.random.Generator,
+                 local: np.ndarray | None = None):
+        """local: beam directions (n, 3) in the mount frame, instead of the config's fan."""
         self.cfg = config
         self.rng = rng
         self.model, self.data = world.model, world.data
@@ -66,8 +68,9 @@ class Sonar:
         except (KeyError, ValueError):
             raise ValueError(f"vehicle {vehicle_id!r} has no site {config.site!r} to mount its sonar on") \
                 from None
-        self.local = beam_directions(config.horizontal_fov_deg, config.vertical_fov_deg,
-                                     config.beams_horizontal, config.beams_vertical, config.tilt_deg)
+        self.local = local if local is not None else beam_directions(
+            config.horizontal_fov_deg, config.vertical_fov_deg, config.beams_horizontal,
+            config.beams_vertical, config.tilt_deg)
         n = len(self.local)
         self._geomid = np.zeros(n, np.int32)
         self._dist = np.zeros(n)
