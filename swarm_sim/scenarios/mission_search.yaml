@@ -3,7 +3,7 @@ description: >
   A cross-domain search of a 900 m x 900 m area (docs/mission.md): a drone at 60 m leads three
   USVs along a survey pattern (a lawnmower of 150 m legs, reached from the launch point), looking
   with a downward camera for targets on the water; the middle USV is the acoustic hub of three
-  REMUS 100 sweeping the seabed 25 m above it in a school abreast (35 m apart) with downward
+  REMUS 100 sweeping the seabed 25 m above it in a school abreast (50 m apart) with downward
   multibeams, over a seamount that rises above their depth on the fourth leg (a forward-looking
   sonar and the virtual-school potential take them round it). Four targets float and four lie on
   the seabed, drawn from the seed. Contacts go to the hub over a radio star (the drone and the
@@ -11,7 +11,7 @@ description: >
   current, 4 m/s wind with gusts, navigation noise. Checks: every target found, coverage,
   no collision, the formations' errors bounded outside the seamount passage.
 seed: 17
-duration: 4150.0
+duration: 4060.0
 
 environment:
   water_density: 1025.0
@@ -54,13 +54,13 @@ vehicles:
     radius: 1.1
   auv1: &auv
     model: remus100
-    initial: {pos: [-560.0, -500.0, -45.0], rpy_deg: [0, 0, 51], vel_body: [1.0, 0, 0]}
+    initial: {pos: [-580.0, -490.0, -45.0], rpy_deg: [0, 0, 51], vel_body: [1.0, 0, 0]}
     # neutral trim in 1025 kg/m^3; propeller to 2500 rpm (REMUS 100's top speed): the outer AUV
-    # of the school runs at 2.2 m/s in the U-turns
+    # of the school runs at 2.5 m/s in the U-turns
     overrides: {displaced_volume: 0.029735, prop.ctrlrange: [-261.8, 261.8]}
     radius: 1.0
     reference_via: usv2
-    reference: {type: parallel, lateral: 35.0, z: -45.0}
+    reference: {type: parallel, lateral: 50.0, z: -45.0}
     controller: &school
       type: remus_virtual_school
       rate: 20
@@ -81,8 +81,8 @@ vehicles:
     reference: {type: parallel, lateral: 0.0, z: -45.0}
   auv3:
     <<: *auv
-    initial: {pos: [-520.0, -550.0, -45.0], rpy_deg: [0, 0, 51], vel_body: [1.0, 0, 0]}
-    reference: {type: parallel, lateral: -35.0, z: -45.0}
+    initial: {pos: [-500.0, -560.0, -45.0], rpy_deg: [0, 0, 51], vel_body: [1.0, 0, 0]}
+    reference: {type: parallel, lateral: -50.0, z: -45.0}
 
 formation:
   leader: uav
@@ -97,7 +97,7 @@ formation:
 obstacles:
   # rises to 20 m depth, 25 m above the school's, on its fourth leg (y = 75 m)
   - {name: seamount, type: seamount, center: [60.0, 60.0], height: 50.0, radius: 120.0, base_depth: 70.0,
-     extent: 150.0, resolution: 61, detection_radius: 40.0, safety_radius: 5.0}
+     extent: 150.0, resolution: 61, safety_radius: 5.0}
 
 communication:
   networks:
@@ -130,5 +130,6 @@ checks:
   - {name: "no AUV within 5 m of the seamount", metric: obstacle_clearance, obstacle: seamount,
      vehicles: [auv1, auv2, auv3], statistic: min, above: 5.0}
   # the outer boat lags its slot by up to ~12 m in the U-turns (docs/mission.md), 2-4 m on the legs
-  - {name: "boats within 15 m of their slots from 200 s", metric: formation_error, vehicles: followers,
-     after: 200.0, statistic: max, below: 15.0}
+  # (the pattern ends at 4009 s: the drone stops and the boats with it, which is no formation keeping)
+  - {name: "boats within 15 m of their slots from 200 s to the pattern's end", metric: formation_error,
+     vehicles: followers, after: 200.0, before: 4000.0, statistic: max, below: 15.0}

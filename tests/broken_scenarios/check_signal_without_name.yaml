@@ -1,4 +1,4 @@
-# expect: checks.0 :: needs 'signal
+# expect: checks.0 :: need 'signal
 name: broken
 duration: 5.0
 vehicles:
