@@ -11,7 +11,8 @@ origin), ``world/occupancy/<id>`` (the occupied grid cells near the vehicle, at 
 coverage maps ``mission/coverage/<domain>`` (images); scalars: ``telemetry/errors/<id>/
 formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 ``telemetry/<id>/actuators/<name>/setpoint`` and ``state``, ``telemetry/<id>/signals/<name>``
-(the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``. Samples are buffered and
+(the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``.
+Samples are buffered and
 sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
 time, so an interrupted run keeps what it had. :meth:`Recorder.layout` sends the blueprint.
 """
@@ -194,7 +195,8 @@ class Recorder:
         self.rec.set_time("sim_time", duration=float(t))
         ring = np.column_stack([polygon, np.full(len(polygon), 0.3)])
         self.rec.log(f"world/mission/footprints/{vid}", rr.LineStrips3D(
-            [np.vstack([ring, ring[:1]])], radii=rr.Radius.ui_points(1.0), colors=[self.colors.get(vid, [255] * 3)]))
+            [np.vstack([ring, ring[:1]])], radii=rr.Radius.ui_points(1.0),
+            colors=[self.colors.get(vid, [255] * 3)]))
 
     def contacts(self, t: float, positions, false: list[bool]) -> None:
         """Every contact confirmed so far (red: no target there)."""
@@ -220,7 +222,8 @@ class Recorder:
         ny, nx = first_seen.shape
         mine = [tg for tg in targets if tg.kind == domain]
         if mine:
-            uv = [[(tg.position[0] - x0) / (x1 - x0) * nx, (y1 - tg.position[1]) / (y1 - y0) * ny] for tg in mine]
+            uv = [[(tg.position[0] - x0) / (x1 - x0) * nx, (y1 - tg.position[1]) / (y1 - y0) * ny]
+                  for tg in mine]
             self.rec.log(f"mission/coverage/{domain}/targets", rr.Points2D(
                 uv, radii=rr.Radius.ui_points(5.0), labels=[tg.name for tg in mine], colors=[[255, 80, 80]]))
 

@@ -276,7 +276,8 @@ class SurveyPath:
 
 
 PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
-         "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath, "survey": SurveyPath}
+         "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath,
+         "survey": SurveyPath}
 
 
 def make_path(cfg, leader_path=None):

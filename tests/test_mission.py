@@ -70,7 +70,8 @@ def test_clusterer_confirms_on_enough_points_from_enough_looks():
     new = c.add(1.0, 2, np.array([[0.2, 0.2, 0.0]]))
     assert len(new) == 1 and new[0] == pytest.approx([0.175, 0.175, 0.0])  # the centroid of four
     assert c.add(2.0, 3, np.array([[0.3, 0, 0]] * 5)) == []  # absorbed by the contact
-    assert c.add(3.0, 4, np.array([[50.0, 0, 0]])) == [] and c.add(40.0, 5, np.array([[50.0, 0, 0]] * 2)) == []
+    assert c.add(3.0, 4, np.array([[50.0, 0, 0]])) == []
+    assert c.add(40.0, 5, np.array([[50.0, 0, 0]] * 2)) == []
     # the first point at 50 m was forgotten after 30 s: two points from one look are not enough
 
 
@@ -138,7 +139,8 @@ def test_two_networks_have_their_own_members_delays_and_counts():
     assert g.inbox["auv"]["usv"].t_sent == 0.0
     with pytest.raises(ValueError, match="not a member"):
         S.Scenario(name="x", duration=1, vehicles={"a": {"model": "usv"}, "b": {"model": "usv"}},
-                   communication={"networks": [{"name": "n", "members": ["a"], "topology": "star", "hub": "b"}]})
+                   communication={"networks": [{"name": "n", "members": ["a"], "topology": "star",
+                                                 "hub": "b"}]})
 
 
 def test_swath_beams_fan_about_straight_down():

@@ -117,7 +117,8 @@ def _mission(ctx, vid, c):
     if key in ctx.ts:
         return ctx.ts[key], None
     have = sorted(k[len("mission/"):] for k in ctx.ts if k.startswith("mission/") and "/map/" not in k)
-    return np.full(ctx.ts["t"].shape, np.nan), f"the mission has no series {c.signal!r} (it has: {', '.join(have)})"
+    problem = f"the mission has no series {c.signal!r} (it has: {', '.join(have)})"
+    return np.full(ctx.ts["t"].shape, np.nan), problem
 
 
 def _vehicles(ctx, c) -> list[str]:

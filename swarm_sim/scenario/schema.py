@@ -628,7 +628,7 @@ class Scenario(Strict):
             for vid in members:
                 known(vid, f"{where}.members")
 
-            def member(vid, key):
+            def member(vid, key, members=members):
                 known(vid, key)
                 if vid not in members:
                     raise ValueError(f"{key}: {vid!r} is not a member of this network")
