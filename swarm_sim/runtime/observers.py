@@ -217,8 +217,9 @@ class Recording(Observer):
     def _mission(self, runner, t: float, scalars: dict, final: bool = False) -> None:
         """The mission's series, its targets when one is newly found, its maps every 30 s."""
         m = runner.mission
-        for k, v in m.series().items():
-            scalars[f"telemetry/mission/{k}"] = v
+        for k, v in m.series().items():  # the fractions (0-1) on one axis; the counts are in the summary
+            if k.startswith("coverage") or k.endswith("fraction"):
+                scalars[f"telemetry/mission/{k}"] = v
         found = {name for name, f in m.found.items() if f is not None}
         if found != self._found:
             self._found = found

@@ -4,12 +4,12 @@ description: >
   USVs along a survey pattern (a lawnmower of 150 m legs, reached from the launch point), looking
   with a downward camera for targets on the water; the middle USV is the acoustic hub of three
   REMUS 100 sweeping the seabed 25 m above it in a school abreast (50 m apart) with downward
-  multibeams, over a seamount that rises above their depth on the fourth leg (a forward-looking
-  sonar and the virtual-school potential take them round it). Four targets float and four lie on
-  the seabed, drawn from the seed. Contacts go to the hub over a radio star (the drone and the
-  boats) and an acoustic star (the hub and the AUVs: 2-s modem slots, 10 % loss); a 0.15 m/s
-  current, 4 m/s wind with gusts, navigation noise. Checks: every target found, coverage,
-  no collision, the formations' errors bounded outside the seamount passage.
+  multibeams, over a seamount that rises above their depth on the fourth leg (the forward-looking
+  sonar and the virtual-school potential lift them over it, to the surface: docs/mission.md).
+  Four targets float and four lie on the seabed, drawn from the seed. Contacts go to the hub over
+  a radio star (the drone and the boats) and an acoustic star (the hub and the AUVs: 2-s modem
+  slots, 10 % loss); a 0.15 m/s current, 4 m/s wind with gusts, navigation noise. Checks: every
+  target found, coverage, no collision, the formations' errors bounded outside the seamount's legs.
 seed: 17
 duration: 4060.0
 
@@ -130,6 +130,13 @@ checks:
   - {name: "no AUV within 5 m of the seamount", metric: obstacle_clearance, obstacle: seamount,
      vehicles: [auv1, auv2, auv3], statistic: min, above: 5.0}
   # the outer boat lags its slot by up to ~12 m in the U-turns (docs/mission.md), 2-4 m on the legs
+  # the school keeps |p_e - c| (seed 002's distance error to the virtual leader) within 14 m on and
+  # off the U-turns (the outer AUV at its top speed) until the seamount's legs (1650-3250 s), where
+  # the potential lifts it to the surface (docs/mission.md), and again after them
+  - {name: "AUVs |p_e - c| < 20 m before the seamount's legs", metric: signal, signal: distance_error,
+     absolute: true, vehicles: [auv1, auv2, auv3], after: 200.0, before: 1650.0, statistic: max, below: 20.0}
+  - {name: "AUVs |p_e - c| < 20 m after them", metric: signal, signal: distance_error, absolute: true,
+     vehicles: [auv1, auv2, auv3], after: 3250.0, before: 4000.0, statistic: max, below: 20.0}
   # (the pattern ends at 4009 s: the drone stops and the boats with it, which is no formation keeping)
   - {name: "boats within 15 m of their slots from 200 s to the pattern's end", metric: formation_error,
      vehicles: followers, after: 200.0, before: 4000.0, statistic: max, below: 15.0}
