@@ -206,9 +206,10 @@ class Recorder:
             np.asarray(positions, np.float32).reshape(-1, 3), radii=rr.Radius.ui_points(4.0),
             colors=[[230, 30, 30] if f else [255, 255, 255] for f in false]))
 
-    def coverage(self, t: float, domain: str, first_seen: np.ndarray, extent, targets: list) -> None:
+    def coverage(self, t: float, domain: str, first_seen: np.ndarray, extent, targets: list,
+                 found: set = frozenset()) -> None:
         """The coverage map of a domain as an image (north up; grey: not seen yet, then the time
-        it was first seen, dark to light), with the targets on it."""
+        it was first seen, dark to light), with the targets on it (green once found, else red)."""
         rr = self.rr
         import matplotlib
 
@@ -225,7 +226,8 @@ class Recorder:
             uv = [[(tg.position[0] - x0) / (x1 - x0) * nx, (y1 - tg.position[1]) / (y1 - y0) * ny]
                   for tg in mine]
             self.rec.log(f"mission/coverage/{domain}/targets", rr.Points2D(
-                uv, radii=rr.Radius.ui_points(5.0), labels=[tg.name for tg in mine], colors=[[255, 80, 80]]))
+                uv, radii=rr.Radius.ui_points(5.0), labels=[tg.name for tg in mine],
+                colors=[[40, 220, 90] if tg.name in found else [255, 80, 80] for tg in mine]))
 
     def flush(self) -> None:
         rr, rec = self.rr, self.rec

@@ -202,3 +202,29 @@ def test_ci_mission_series_and_maps(ci_mission):
     assert np.all(np.diff(cov) >= -1e-12) and cov[-1] > 0.85
     first = ts["mission/map/surface"]
     assert first.shape == (30, 30) and np.nanmax(first) <= ts["t"][-1]
+
+
+def test_the_recording_shows_the_mission(tmp_path):
+    """A recorded 200-s run of the CI mission: targets, footprints, contacts, coverage maps and
+    the mission's row of views in the blueprint."""
+    import rerun.chunk as rc
+
+    from swarm_sim.runtime.execute import execute, prepare
+
+    result = execute(prepare("mission_search_ci", duration=200.0), tmp_path)
+    assert result.summary["mission"]["targets_found"] >= 1  # the raft, at 153 s
+    reader = rc.RrdReader(tmp_path / "recording.rrd")
+    rows = {}
+    for chunk in reader.stream():
+        rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    assert rows["/world/mission/targets"] >= 2  # at the start, and again when the raft is found
+    assert rows["/world/mission/footprints/uav"] >= 150  # a camera frame a second
+    assert rows["/world/mission/contacts"] >= 1
+    assert rows["/mission/coverage/surface"] >= 6 and "/mission/coverage/seabed" in rows  # every 30 s
+    assert "/telemetry/mission/coverage_seabed" in rows
+    views = set()
+    for chunk in reader.stream(store=reader.blueprints()[0]):
+        rb = chunk.to_record_batch()
+        if "ViewBlueprint:space_origin" in rb.schema.names:
+            views.add(rb.column("ViewBlueprint:space_origin").to_pylist()[0][0])
+    assert {"mission/coverage/surface", "mission/coverage/seabed", "telemetry/mission"} <= views

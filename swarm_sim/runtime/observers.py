@@ -227,7 +227,7 @@ class Recording(Observer):
         if t >= self._next_map or final:
             grid = next(iter(m.grids.values()))
             for dom, first in m.maps().items():
-                self.recorder.coverage(t, dom, first, grid.extent, m.targets)
+                self.recorder.coverage(t, dom, first, grid.extent, m.targets, found)
             self._next_map = t + MAP_INTERVAL
 
     def sample(self, runner, snap) -> None:
