@@ -1,12 +1,14 @@
 """The step-wise runner, in the shape of dm_control's ``Environment``: ``reset(seed)``,
 ``step()``, ``run()``.
 
-One :meth:`Runner.step` is one scheduled instant: sonars due ping (into their grids), vehicles
-due observe themselves and broadcast, due messages are delivered, due controllers command their
-vehicles (held until their next tick: zero-order hold), a sample is taken if due; then the world
-advances to the next instant at which anything is due. Observers (time series, encounters,
-command statistics, the rerun recording) hang on the hooks ``start``, ``ping``, ``command``,
-``sample``, ``event`` and ``finish``; the runner knows nothing of files or YAML.
+One :meth:`Runner.step` is one scheduled instant: sonars due ping (into their grids), a
+mission's cameras and multibeams due look (their contacts into the vehicles' books, the look
+into the mission's coverage), vehicles due observe themselves and broadcast, due messages are
+delivered, due controllers command their vehicles (held until their next tick: zero-order hold),
+a sample is taken if due; then the world advances to the next instant at which anything is due.
+Observers (time series, encounters, command statistics, the rerun recording) hang on the hooks
+``start``, ``ping``, ``look``, ``command``, ``sample``, ``event`` and ``finish``; the runner knows
+nothing of files or YAML.
 
 :meth:`Runner.run` turns every way a run can end into a status, and the outputs so far are kept:
 ``ok``, ``diverged`` (the message names the vehicle and the last good time), ``interrupted``
