@@ -209,7 +209,7 @@ def test_an_interrupted_sweep_keeps_what_finished_and_resumes_after_it(files):
     import time
 
     path = files / "long.yaml"
-    path.write_text(SWEEP.replace("seeds: 2", "seeds: 4\nduration: 40")
+    path.write_text(SWEEP.replace("seeds: 2", "seeds: 4\nduration: 150")
                     .replace("values: [10.0, 1.0e+300]", "values: [10.0]").replace("  fast: {set: "
                     "{vehicles.calm.controller.params.u_max: 2.5}}\n", ""))
     out = files / "long_out"
