@@ -209,13 +209,16 @@ def test_an_interrupted_sweep_keeps_what_finished_and_resumes_after_it(files):
     import time
 
     path = files / "long.yaml"
-    path.write_text(SWEEP.replace("seeds: 2", "seeds: 4\nduration: 150")
+    path.write_text(SWEEP.replace("seeds: 2", "seeds: 4\nduration: 40")
                     .replace("values: [10.0, 1.0e+300]", "values: [10.0]").replace("  fast: {set: "
                     "{vehicles.calm.controller.params.u_max: 2.5}}\n", ""))
     out = files / "long_out"
+    # SIGINT back to its default in the child: a test run from a background job (`cmd &` in a
+    # script) inherits it ignored, and Python then never raises KeyboardInterrupt
     proc = subprocess.Popen([sys.executable, "-m", "swarm_sim.cli", "sweep", str(path), "--out", str(out),
                              "--workers", "1"], start_new_session=True, stderr=subprocess.DEVNULL,
-                            stdout=subprocess.DEVNULL, env={**os.environ, "MUJOCO_GL": "disable"})
+                            stdout=subprocess.DEVNULL, env={**os.environ, "MUJOCO_GL": "disable"},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     log = out / "runs.jsonl"
     deadline = time.time() + 120
     while time.time() < deadline and not (log.exists() and log.read_text().count("\n") >= 1):
