@@ -50,10 +50,14 @@ class Network:
         self._last_sent: dict[str, float] = {}
         self.sent = self.dropped = 0
 
-    def due(self, sender: str, t: float) -> bool:
-        """Whether ``sender`` may broadcast at time t (s) under the modem interval."""
+    def take_slot(self, sender: str, t: float) -> bool:
+        """Whether ``sender`` has receivers here and may broadcast at time t (s) under the modem
+        interval; if so, the slot is taken (its next one is ``interval`` s later)."""
         last = self._last_sent.get(sender)
-        return last is None or t - last >= self.interval - 1e-9
+        if not self.receivers[sender] or (last is not None and t - last < self.interval - 1e-9):
+            return False
+        self._last_sent[sender] = t
+        return True
 
 
 class CommGraph:
@@ -80,18 +84,13 @@ class CommGraph:
     def dropped(self) -> int:
         return sum(n.dropped for n in self.networks)
 
-    def due(self, sender: str, t: float) -> bool:
-        """Whether ``sender`` may broadcast at time t (s) on at least one of its networks."""
-        return any(n.due(sender, t) for n in self.networks if n.receivers[sender])
-
     def broadcast(self, msg: Message, positions: dict | None = None) -> None:
         """Send msg to the sender's receivers on each network whose modem interval has passed;
         positions (id -> true position, m) give the acoustic travel time where ``sound_speed`` is
         set. Each network draws its losses from the run's one generator, in network order."""
         for net in self.networks:
-            if not net.receivers[msg.sender] or not net.due(msg.sender, msg.t_sent):
+            if not net.take_slot(msg.sender, msg.t_sent):
                 continue
-            net._last_sent[msg.sender] = msg.t_sent
             for receiver in net.receivers[msg.sender]:
                 net.sent += 1
                 if net.loss and self.rng.random() < net.loss:

@@ -202,6 +202,10 @@ def test_ci_mission_series_and_maps(ci_mission):
     assert np.all(np.diff(cov) >= -1e-12) and cov[-1] > 0.85
     first = ts["mission/map/surface"]
     assert first.shape == (30, 30) and np.nanmax(first) <= ts["t"][-1]
+    # the map and the series are one record: the share of cells seen is the final coverage
+    assert np.isfinite(first).mean() == pytest.approx(ts["mission/coverage_surface"][-1])
+    seabed = ts["mission/map/seabed"]
+    assert np.isfinite(seabed).mean() == pytest.approx(cov[-1])
 
 
 def test_the_recording_shows_the_mission(tmp_path):

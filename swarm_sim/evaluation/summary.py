@@ -102,8 +102,6 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
             "commands": command_stats,
             "messages": runner.comms.statistics(),
             "sonar": sonar,
-            "survey_sonar": {vid: {"pings": a.detectors["survey_sonar"][0].pings}
-                             for vid, a in runner.agents.items() if "survey_sonar" in a.detectors},
             "crashes": runner.crashes},
         **({"mission": runner.mission.summary()} if runner.mission is not None else {}),
         "vehicle_status": {vid: "crashed" if vid in runner.crashes else "ok" for vid in p.ids},

@@ -52,6 +52,8 @@ def polygon_area(poly: np.ndarray) -> float:
 
 
 class Camera:
+    domain = "surface"
+
     def __init__(self, cfg, vehicle_id: str, targets: list, rng: np.random.Generator):
         self.cfg, self.vehicle_id, self.rng = cfg, vehicle_id, rng
         self.targets = [t for t in targets if t.kind == "surface"]
@@ -64,7 +66,7 @@ class Camera:
         cfg, rng = self.cfg, self.rng
         self.frames += 1
         poly = footprint(np.asarray(position, float), rotation, cfg.fov_deg)
-        look = Look(t, self.vehicle_id, "camera", "surface", footprint=poly)
+        look = Look(t, self.vehicle_id, "camera", self.domain, footprint=poly)
         if poly is None:
             return look
         seen = inside(poly, self.positions[:, :2]) if len(self.targets) else np.zeros(0, bool)

@@ -25,21 +25,19 @@ def swath_directions(swath_deg: float, beams: int) -> np.ndarray:
 
 
 class SurveySonar:
+    domain = "seabed"
+
     def __init__(self, cfg, world, vehicle_id: str, rng: np.random.Generator, chart, targets: list):
         self.cfg, self.vehicle_id, self.chart = cfg, vehicle_id, chart
         self.sonar = Sonar(cfg, world, vehicle_id, rng, local=swath_directions(cfg.swath_deg, cfg.beams))
         self.targets = [t for t in targets if t.kind == "seabed"]
-
-    @property
-    def pings(self) -> int:
-        return self.sonar.pings
 
     def look(self, t: float, position, rotation, nav_error) -> Look:
         """One ping at time t (s) (the pose comes from MjData); nav_error (3,) m: the AUV's
         estimate less its true position."""
         ping = self.sonar.ping(t)
         hits = ping.hits
-        look = Look(t, self.vehicle_id, "survey_sonar", "seabed", points=hits[:, :2])
+        look = Look(t, self.vehicle_id, "survey_sonar", self.domain, points=hits[:, :2])
         if len(hits):
             proud = hits[:, 2] - self.chart.height(hits[:, 0], hits[:, 1]) > self.cfg.min_height
             standing = hits[proud]

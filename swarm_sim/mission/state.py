@@ -26,6 +26,7 @@ class Mission:
                             "false_contacts": 0} for key in self.grids}
         self.found: dict[str, dict | None] = {t.name: None for t in targets}
         self.detected: dict[str, float] = {}  # target -> first contact of it confirmed (s)
+        self.confirmed: list = []  # (contact, its target's name or None) as the sensors confirm them
         self.at_hub: dict = {}  # contact key -> what the hub made of it
 
     # -- scoring --------------------------------------------------------------------------------
@@ -55,6 +56,7 @@ class Mission:
         events = []
         for c in look.contacts:
             name, d = self.associate(c)
+            self.confirmed.append((c, name))
             tally["contacts"] += 1
             if name is None:
                 tally["false_contacts"] += 1

@@ -43,7 +43,6 @@ from swarm_sim.world import PhysicsOptions, Seabed, World
 
 UNCONTROLLED_RATE = 10.0  # Hz: vehicles without a controller still observe and broadcast
 DETECTOR_KINDS = ("camera", "survey_sonar")  # a mission's sensors: schedule kinds and config keys
-DETECTOR_DOMAINS = {"camera": "surface", "survey_sonar": "seabed"}
 
 
 @dataclass
@@ -325,7 +324,8 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
     comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
     mission = None
     if sc.mission is not None:
-        sensors = [(vid, kind, DETECTOR_DOMAINS[kind]) for vid, a in agents.items() for kind in a.detectors]
+        sensors = [(vid, kind, sensor.domain) for vid, a in agents.items()
+                   for kind, (sensor, _) in a.detectors.items()]
         mission = Mission(sc.mission, targets, sensors)
     return world, agents, comms, mission
 

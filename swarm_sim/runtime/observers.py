@@ -208,11 +208,10 @@ class Recording(Observer):
     def look(self, runner, agent, t, look) -> None:
         if look.footprint is not None:
             self.recorder.footprint(t, agent.id, look.footprint)
-        if look.contacts:
-            m = runner.mission
-            every = [c for book in (a.book for a in runner.agents.values()) for c in book.payload()
-                     if c.origin == book.owner]
-            self.recorder.contacts(t, [c.position for c in every], [m.associate(c)[0] is None for c in every])
+        if look.contacts:  # (the mission has just accounted for them)
+            confirmed = runner.mission.confirmed
+            self.recorder.contacts(t, [c.position for c, _ in confirmed],
+                                   [name is None for _, name in confirmed])
 
     def _mission(self, runner, t: float, scalars: dict, final: bool = False) -> None:
         """The mission's series, its targets when one is newly found, its maps every 30 s."""
