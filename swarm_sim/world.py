@@ -47,6 +47,9 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
                         mujoco.mjtWarning.mjWARN_BADQVEL)
 
 
+HULL_PRESSURE_EDGE = 0.25  # m: longest edge of the hull mesh the wave pressure is integrated on
+
+
 @dataclass
 class PhysicsOptions:
     """timestep (s) and integrator (``euler``, ``implicitfast``, ``implicit`` or ``rk4``)."""
@@ -142,6 +145,11 @@ class World:
         self.disturbance_body = np.zeros((len(self._vlist), 6))  # N, N m (body FLU)
         self.disturbance_world = np.zeros((len(self._vlist), 3))  # N (world ENU)
         self._setup_vehicles(vehicle_roots)
+        in_use = self.effects_in_use()
+        if not native and in_use:
+            raise ValueError("the numpy reference step (native=False) models calm conditions only; "
+                             f"it has none of the effects this world uses ({', '.join(in_use)}): "
+                             "run it with the native step")
         self.native = NativeBlock(self) if native else None
         if self.native is None:
             passive.register(self.model, self)
@@ -153,6 +161,16 @@ class World:
         self._dt = float(self.model.opt.timestep)  # fixed for the world's life
         self._initial = np.empty_like(self._saved_state)  # for rewind()
         mujoco.mj_getState(self.model, self.data, self._initial, _STATE)
+
+    def effects_in_use(self) -> list[str]:
+        """The switchable effects (:mod:`swarm_sim.effects`) some vehicle of this world feels
+        (waves only if the environment has a sea state)."""
+        used = set()
+        for spec in self.specs:
+            for name in spec.effects.on():
+                if name != "waves" or self.environment.waves is not None:
+                    used.add(name)
+        return sorted(used)
 
     # -- composition --------------------------------------------------------------------------
     def _compose(self, seabed: Seabed | None, scenery=()):
@@ -220,7 +238,10 @@ class World:
         for vehicle, vroot in zip(self._vlist, vehicle_roots):
             site_pose = self._site_pose_fn(vehicle)
             if isinstance(vehicle, MarineCraft):
-                table, volume = self._hull_table(vroot, vehicle.id)
+                table, volume, mesh = self._hull_table(vroot, vehicle.id)
+                if vehicle.floats and self.environment.waves is not None:
+                    vehicle.hull_mesh = trimesh.remesh.subdivide_to_size(
+                        mesh.vertices, mesh.faces, HULL_PRESSURE_EDGE)
                 vehicle.setup(site_pose, table, volume)
             else:
                 vehicle.setup(site_pose)
@@ -245,7 +266,7 @@ class World:
         mesh = trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."),
                             process=True)
         table = HydrostaticTable.for_mesh(mesh)
-        return table, table.volume
+        return table, table.volume, mesh
 
     def _place_vehicles(self, vehicle_roots) -> None:
         d = self.data

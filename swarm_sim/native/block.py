@@ -61,10 +61,17 @@ class NativeBlock:
         self._set("disturbance_body", world.disturbance_body)
         self._set("disturbance_world", world.disturbance_world)
         wind_amp = np.asarray(env.wind.gust_amplitude, float)
+        waves = env.waves
+        depth = waves.depth if waves is not None and waves.depth is not None else 0.0
+        crest = waves.crest_bound if waves is not None else 0.0
         self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
-                                 env.wind.gust_period, m.opt.timestep]))
+                                 env.wind.gust_period, m.opt.timestep, depth, crest]))
+        if waves is not None:
+            a = waves.arrays()
+            h[S.H_NWAVE] = waves.amplitude.size
+            self._set("waves", _f([a[k] for k in ("amplitude", "omega", "k", "cos", "sin", "phase")]))
         self._set("status", np.zeros(1, np.int64))
-        h[S.H_NSCRATCH] = 128 + 6 * n
+        h[S.H_NSCRATCH] = 128 + 16 * n
         self._set("scratch", np.zeros(h[S.H_NSCRATCH]))
         self._set("wind_velocity", _f(env.wind.velocity))
         self._set("gust_amplitude", _f(wind_amp))
@@ -122,6 +129,13 @@ class NativeBlock:
         self._set("roll_grid", _f(hs.ROLL_GRID))
         self._set("pitch_grid", _f(hs.PITCH_GRID))
         self._set("current_uniform", _f(current.velocity))
+        self._set("m_fx", _f(g.fx))
+        self._set("p_fx", _f(g.p_fx if g.p_fx.size else np.zeros((1, K.N_PX))))
+        h[S.H_NVERT], h[S.H_NFACE] = len(g.hull_verts), len(g.hull_faces)
+        self._set("hull_verts", _f(g.hull_verts if g.hull_verts.size else np.zeros((1, 3))))
+        self._set("hull_faces", _i(g.hull_faces if g.hull_faces.size else np.zeros((1, 3))))
+        self._set("m_head", np.zeros(max(len(g.hull_verts), 1)))
+        self._set("m_deck", _f(g.deck))
         if current.depths is not None:
             h[S.H_NDEPTH] = len(current.depths)
             self._set("current_depths", _f(current.depths))
@@ -140,6 +154,8 @@ class NativeBlock:
                      "wreck_height", "water_damping", "mass", "inertia"):
             self._set(f"q_{name}", _f(getattr(g, name)))
         self._set("q_water_angular", _f(g.water_angular))
+        for name in ("fx", "rotor_pos", "rotor_axes", "k_f"):
+            self._set(f"q_{name}" if name != "k_f" else "q_kf", _f(getattr(g, name)))
         # the group's own state arrays: the step writes impacts where Python reads them
         self._set("q_crashed", g.crashed)
         self._set("q_impact_time", g.impact_time)

@@ -25,6 +25,9 @@ import math
 import numpy as np
 from numba import njit
 
+from swarm_sim.native import effects as fx
+from swarm_sim.native import sea
+
 # Disturbance kinds and frames (codes shared with swarm_sim.native.step)
 CONSTANT, SINUSOIDAL, RANDOM = 0, 1, 2
 BODY, WORLD = 0, 1
@@ -106,23 +109,45 @@ def _polynomial(start, vehicle, factors, values, nu, fins, z, out):
         out[i] = acc
 
 
+# columns of the marine effects table m_fx (one row per marine vehicle)
+(FX_WAVES, FX_WIND, FX_INFLOW, FX_FINS, FX_PRESSURE, FX_AREA_F, FX_AREA_L, FX_LENGTH, FX_CX, FX_CY,
+ FX_CN, FX_RUDDER_C, FX_RUDDER_X, FX_STERN_C, FX_STERN_X, FX_CLA, FX_STALL, FX_BLEND, FX_ASPECT,
+ FX_OSWALD, FX_V0, FX_V1, FX_F0, FX_F1, N_FX) = range(25)
+# columns of the propeller inflow table p_fx
+PX_DIAMETER, PX_WAKE, PX_J0_THRUST, PX_J0_TORQUE, N_PX = range(5)
+
+
 @njit(cache=True, error_model="numpy")
-def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
-                  c_start, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr,
-                  prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
-                  prop_kpos, prop_kneg, prop_kq,
-                  flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
-                  rho, g, current_uniform, current_depths, current_velocities, scratch):
-    """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
-    (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
-    deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
-    holds those values at every attitude), NaN where the table does not.
-    scratch: at least 128 + 6 N floats."""
-    n = body.shape[0]
-    R = scratch[0:9].reshape((3, 3))
-    nu, cur, fins, vs, tau = scratch[9:15], scratch[15:18], scratch[18:20], scratch[20:24], scratch[24:30]
-    z, G = scratch[30:45], scratch[45:81].reshape((6, 6))
-    props = scratch[128:128 + 6 * n].reshape((n, 6))
+def _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
+                         current_velocities, waves, wave_depth, t, nu_all, acc_all, eta_all, cur, wv):
+    """nu_all (n, 6) = body velocity relative to the water (current and, where a vehicle feels
+    the waves, their orbital velocity at its origin); acc_all (n, 3) the waves' acceleration
+    there (body frame), eta_all (n,) the elevation above it."""
+    for i in range(body.shape[0]):
+        b, a = body[i], dof[i]
+        _current_at(-xpos[b, 2], current_uniform, current_depths, current_velocities, cur)
+        acc_all[i, :] = 0.0
+        eta_all[i] = 0.0
+        if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
+            sea.wave_at(xpos[b, 0], xpos[b, 1], xpos[b, 2], t, waves[0], waves[1], waves[2],
+                        waves[3], waves[4], waves[5], wave_depth, wv)
+            eta_all[i] = wv[sea.ETA]
+            for c in range(3):
+                cur[c] += wv[sea.VEL + c]
+            for c in range(3):
+                acc_all[i, c] = (xmat[b, c] * wv[sea.ACC] + xmat[b, 3 + c] * wv[sea.ACC + 1]
+                                 + xmat[b, 6 + c] * wv[sea.ACC + 2])
+        for c in range(3):
+            nu_all[i, c] = (xmat[b, c] * (qvel[a] - cur[0]) + xmat[b, 3 + c] * (qvel[a + 1] - cur[1])
+                            + xmat[b, 6 + c] * (qvel[a + 2] - cur[2]))
+            nu_all[i, 3 + c] = qvel[a + 3 + c]
+
+
+@njit(cache=True, error_model="numpy")
+def _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos, prop_unit,
+                prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, props):
+    """props (n, 6) = each vehicle's propeller wrench: T = k n|n| (or K_T(J) with the inflow
+    along the shaft where the vehicle feels it), zero for a propeller out of the water."""
     props[:] = 0.0
     for p in range(prop_vehicle.shape[0]):
         i = prop_vehicle[p]
@@ -133,29 +158,98 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         if s >= 0.0:  # the propeller is out of the water
             continue
         rev = act[prop_act[p]]
-        nn = rev * abs(rev)
-        thrust = (prop_kpos[p] if rev >= 0 else prop_kneg[p]) * nn
-        torque = prop_kq[p] * nn
+        kt = prop_kpos[p] if rev >= 0 else prop_kneg[p]
+        if m_fx[i, FX_INFLOW] != 0.0:
+            om0, om1, om2 = nu_all[i, 3], nu_all[i, 4], nu_all[i, 5]
+            r0, r1, r2 = prop_pos[p, 0], prop_pos[p, 1], prop_pos[p, 2]
+            ua = ((nu_all[i, 0] + om1 * r2 - om2 * r1) * prop_unit[p, 0]
+                  + (nu_all[i, 1] + om2 * r0 - om0 * r2) * prop_unit[p, 1]
+                  + (nu_all[i, 2] + om0 * r1 - om1 * r0) * prop_unit[p, 2])
+            d, w = p_fx[p, PX_DIAMETER], p_fx[p, PX_WAKE]
+            thrust = fx.propeller_thrust(kt, rev, ua, d, w, p_fx[p, PX_J0_THRUST])
+            torque = math.copysign(1.0, prop_kq[p]) * fx.propeller_thrust(
+                abs(prop_kq[p]), rev, ua, d, w, p_fx[p, PX_J0_TORQUE])
+        else:
+            nn = rev * abs(rev)
+            thrust = kt * nn
+            torque = prop_kq[p] * nn
         for k in range(6):
             props[i, k] += thrust * prop_unit[p, k] + torque * prop_torque_unit[p, k]
+
+
+@njit(cache=True, error_model="numpy")
+def _fins_and_wind(i, nu, fins, m_fx, R, qvel_lin, wind, air_density, wet, w):
+    """Adds to w (6,) the stalling fins' lift and induced drag (times the wet fraction) and the
+    wind on the hull of vehicle i, where it feels them (FRD formulas, FLU result)."""
+    if m_fx[i, FX_FINS] != 0.0:
+        u, v, ww, q, r = nu[0], -nu[1], -nu[2], -nu[4], -nu[5]  # FRD
+        cla, stall, blend = m_fx[i, FX_CLA], m_fx[i, FX_STALL], m_fx[i, FX_BLEND]
+        ar, e = m_fx[i, FX_ASPECT], m_fx[i, FX_OSWALD]
+        xr, xs = m_fx[i, FX_RUDDER_X], m_fx[i, FX_STERN_X]
+        fxr, fy = fx.fin_force(m_fx[i, FX_RUDDER_C], u, v + xr * r, fins[0], cla, stall, blend, ar, e)
+        fxs, fz = fx.fin_force(m_fx[i, FX_STERN_C], u, ww - xs * q, fins[1], cla, stall, blend, ar, e)
+        w[0] += wet * (fxr + fxs)
+        w[1] -= wet * fy
+        w[2] -= wet * fz
+        w[4] += wet * xs * fz  # M_frd = -x_s F_z, M_flu = -M_frd
+        w[5] -= wet * xr * fy  # N_frd = x_r F_y
+    if m_fx[i, FX_WIND] != 0.0:
+        vb0 = R[0, 0] * (qvel_lin[0] - wind[0]) + R[1, 0] * (qvel_lin[1] - wind[1]) + R[2, 0] * (qvel_lin[2] - wind[2])
+        vb1 = R[0, 1] * (qvel_lin[0] - wind[0]) + R[1, 1] * (qvel_lin[1] - wind[1]) + R[2, 1] * (qvel_lin[2] - wind[2])
+        X, Y, N = fx.hull_wind(vb0, -vb1, air_density, m_fx[i, FX_AREA_F], m_fx[i, FX_AREA_L],
+                               m_fx[i, FX_LENGTH], m_fx[i, FX_CX], m_fx[i, FX_CY], m_fx[i, FX_CN])
+        w[0] += X
+        w[1] -= Y
+        w[5] -= N
+
+
+@njit(cache=True, error_model="numpy")
+def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
+                  c_start, c_factors, c_value, MA, volume_scale, wet_volume, fin_act, M_addr,
+                  prop_vehicle, prop_act, prop_pos, prop_unit, prop_torque_unit,
+                  prop_kpos, prop_kneg, prop_kq,
+                  flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
+                  rho, g, current_uniform, current_depths, current_velocities,
+                  m_fx, p_fx, waves, wave_depth, crest, hull_verts, hull_faces, head,
+                  wind, air_density, scratch):
+    """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
+    (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
+    deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
+    holds those values at every attitude), NaN where the table does not. m_fx, p_fx: the
+    switchable effects of each vehicle and propeller (columns FX_*, PX_*); waves (6, K): the
+    sea's components (amplitude, omega, k, cos, sin, phase), wind (3,) m/s.
+    scratch: at least 128 + 16 N floats."""
+    n = body.shape[0]
+    R = scratch[0:9].reshape((3, 3))
+    cur, fins, vs, tau = scratch[15:18], scratch[18:20], scratch[20:24], scratch[24:30]
+    z, G, wv, poly = scratch[30:45], scratch[45:81].reshape((6, 6)), scratch[81:89], scratch[89:105].reshape((4, 4))
+    hp = scratch[105:111]
+    props = scratch[128:128 + 6 * n].reshape((n, 6))
+    nu_all = scratch[128 + 6 * n:128 + 12 * n].reshape((n, 6))
+    acc_all = scratch[128 + 12 * n:128 + 15 * n].reshape((n, 3))
+    eta_all = scratch[128 + 15 * n:128 + 16 * n]
+    _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
+                         current_velocities, waves, wave_depth, t, nu_all, acc_all, eta_all, cur, wv)
+    if prop_vehicle.shape[0]:
+        _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos,
+                    prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, props)
+    else:
+        props[:] = 0.0
     for i in range(n):
         b, a = body[i], dof[i]
         for r in range(3):
             for c in range(3):
                 R[r, c] = xmat[b, 3 * r + c]
-        _current_at(-xpos[b, 2], current_uniform, current_depths, current_velocities, cur)
-        for c in range(3):
-            nu[c] = (R[0, c] * (qvel[a] - cur[0]) + R[1, c] * (qvel[a + 1] - cur[1])
-                     + R[2, c] * (qvel[a + 2] - cur[2]))
-            nu[3 + c] = qvel[a + 3 + c]
+        nu = nu_all[i]
         up0, up1, up2 = R[2, 0], R[2, 1], R[2, 2]  # world up-axis in body coordinates
         roll = math.atan2(up1, up2)
         pitch = math.asin(min(max(-up0, -1.0), 1.0))
-        if xpos[b, 2] <= h0[i] and deep[i, 0] == deep[i, 0]:
+        height = xpos[b, 2] - eta_all[i]  # above the local surface (the mean one in calm water)
+        if height <= h0[i] and deep[i, 0] == deep[i, 0]:
             vs[:] = deep[i]  # below the table: the hull is wet whatever its attitude
         else:
             hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid,
-                               pitch_grid, xpos[b, 2], roll, pitch, vs)
+                               pitch_grid, height, roll, pitch, vs)
         V = vs[0] * volume_scale[i]
         Sx, Sy, Sz = vs[1] * volume_scale[i], vs[2] * volume_scale[i], vs[3] * volume_scale[i]
         wet = min(max(V / wet_volume[i], 0.0), 1.0)
@@ -164,12 +258,28 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         _polynomial(c_start, i, c_factors, c_value, nu, fins, z, tau)
         rg = rho * g
         w = wrench[world_index[i]]
-        w[0] += wet * tau[0] + rg * V * up0 + props[i, 0]
-        w[1] += wet * tau[1] + rg * V * up1 + props[i, 1]
-        w[2] += wet * tau[2] + rg * V * up2 + props[i, 2]
-        w[3] += wet * tau[3] + rg * (Sy * up2 - Sz * up1) + props[i, 3]
-        w[4] += wet * tau[4] + rg * (Sz * up0 - Sx * up2) + props[i, 4]
-        w[5] += wet * tau[5] + rg * (Sx * up1 - Sy * up0) + props[i, 5]
+        for k in range(6):
+            w[k] += wet * tau[k] + props[i, k]
+        if m_fx[i, FX_PRESSURE] != 0.0:  # hydrostatics and Froude-Krylov on the hull mesh
+            hp[:] = 0.0
+            v0, v1, f0, f1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1]), int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
+            sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], xpos[b], R, t, waves[0],
+                              waves[1], waves[2], waves[3], waves[4], waves[5], wave_depth,
+                              crest, rho, g, head[v0:v1], poly, hp)
+            for k in range(6):
+                w[k] += volume_scale[i] * hp[k]
+        else:
+            w[0] += rg * V * up0 + rho * V * acc_all[i, 0]  # buoyancy; FK of a small body
+            w[1] += rg * V * up1 + rho * V * acc_all[i, 1]
+            w[2] += rg * V * up2 + rho * V * acc_all[i, 2]
+            w[3] += rg * (Sy * up2 - Sz * up1)
+            w[4] += rg * (Sz * up0 - Sx * up2)
+            w[5] += rg * (Sx * up1 - Sy * up0)
+        if m_fx[i, FX_WAVES] != 0.0:  # diffraction: the added mass times the water's acceleration
+            for r in range(6):
+                w[r] += wet * (MA[i, r, 0] * acc_all[i, 0] + MA[i, r, 1] * acc_all[i, 1]
+                               + MA[i, r, 2] * acc_all[i, 2])
+        _fins_and_wind(i, nu, fins, m_fx, R, qvel[a:a + 3], wind, air_density, wet, w)
         _add_mass(M, M_addr[i], MA[i], wet, R, G)
 
 
@@ -244,6 +354,75 @@ def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, bo
         if crashed[j]:
             _wreck(w, j, xpos[b, 2], R, qvel[a:a + 6], dt, wreck_volume, wreck_height,
                    water_damping, water_angular, drag_area, mass, inertia, rho, g, vb)
+
+
+# columns of the quadrotor effects table q_fx
+QX_DOWNWASH, QX_GROUND, QX_WAVES, QX_RADIUS, QX_C1, QX_C2, QX_C3, N_QX = range(8)
+# columns of the decks table m_deck (a rectangle on each marine vehicle a rotor can be over)
+DK_HAS, DK_X, DK_Y, DK_TOP, DK_HALF_L, DK_HALF_W, N_DK = range(7)
+
+
+@njit(cache=True, error_model="numpy")
+def _surface_below(x, y, z, t, waves_on, waves, m_body, m_deck, xpos, xmat):
+    """Height (m) of the point (x, y, z) above what is under it: the water (its wave surface
+    where the drone feels the waves) or the deck rectangle of a vessel it is over."""
+    h = z
+    if waves_on and waves.shape[1] > 0:
+        h = z - sea.elevation(x, y, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
+    for m in range(m_body.shape[0]):
+        if m_deck[m, DK_HAS] == 0.0:
+            continue
+        b = m_body[m]
+        dx, dy, dz = x - xpos[b, 0], y - xpos[b, 1], z - xpos[b, 2]
+        lx = xmat[b, 0] * dx + xmat[b, 3] * dy + xmat[b, 6] * dz  # the point in the vessel's frame
+        ly = xmat[b, 1] * dx + xmat[b, 4] * dy + xmat[b, 7] * dz
+        if abs(lx - m_deck[m, DK_X]) > m_deck[m, DK_HALF_L] or abs(ly - m_deck[m, DK_Y]) > m_deck[m, DK_HALF_W]:
+            continue
+        deck_z = xpos[b, 2] + xmat[b, 6] * lx + xmat[b, 7] * ly + xmat[b, 8] * m_deck[m, DK_TOP]
+        if z > deck_z:
+            h = min(h, z - deck_z)
+    return h
+
+
+@njit(cache=True, error_model="numpy")
+def rotor_interactions(t, xpos, xmat, act, wrench, world_force, world_index, body, crashed,
+                       rotor_act, rotor_pos, rotor_axes, k_f, q_fx, waves, m_body, m_deck):
+    """Adds the other drones' downwash (world -z force) and the ground / deck effect (extra
+    thrust along each rotor's axis, times the Cheeseman-Bennett factor - 1) where a drone
+    feels them."""
+    nq = body.shape[0]
+    for j in range(nq):
+        if crashed[j]:
+            continue
+        b = body[j]
+        w = wrench[world_index[j]]
+        if q_fx[j, QX_DOWNWASH] != 0.0:
+            for i in range(nq):
+                if i == j or crashed[i]:
+                    continue
+                bi = body[i]
+                thrust = 0.0
+                for k in range(4):
+                    thrust += k_f[i] * act[rotor_act[i, k]] ** 2
+                dz = xpos[bi, 2] - xpos[b, 2]
+                dxy = math.hypot(xpos[bi, 0] - xpos[b, 0], xpos[bi, 1] - xpos[b, 1])
+                world_force[world_index[j], 2] -= fx.downwash(
+                    dz, dxy, q_fx[i, QX_RADIUS], q_fx[i, QX_C1], q_fx[i, QX_C2], q_fx[i, QX_C3], thrust)
+        if q_fx[j, QX_GROUND] != 0.0 and xmat[b, 8] > 0.5:  # upright within 60 deg
+            for k in range(4):
+                r0, r1, r2 = rotor_pos[j, k, 0], rotor_pos[j, k, 1], rotor_pos[j, k, 2]
+                x = xpos[b, 0] + xmat[b, 0] * r0 + xmat[b, 1] * r1 + xmat[b, 2] * r2
+                y = xpos[b, 1] + xmat[b, 3] * r0 + xmat[b, 4] * r1 + xmat[b, 5] * r2
+                z = xpos[b, 2] + xmat[b, 6] * r0 + xmat[b, 7] * r1 + xmat[b, 8] * r2
+                h = _surface_below(x, y, z, t, q_fx[j, QX_WAVES] != 0.0, waves, m_body, m_deck, xpos, xmat)
+                extra = k_f[j] * act[rotor_act[j, k]] ** 2 * (fx.ground_factor(h, q_fx[j, QX_RADIUS]) - 1.0)
+                a0, a1, a2 = rotor_axes[j, k, 0] * extra, rotor_axes[j, k, 1] * extra, rotor_axes[j, k, 2] * extra
+                w[0] += a0
+                w[1] += a1
+                w[2] += a2
+                w[3] += r1 * a2 - r2 * a1
+                w[4] += r2 * a0 - r0 * a2
+                w[5] += r0 * a1 - r1 * a0
 
 
 @njit(cache=True, error_model="numpy")

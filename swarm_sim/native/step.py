@@ -20,6 +20,7 @@ import contextlib
 import ctypes
 import functools
 import glob
+import math
 import os
 from collections import namedtuple
 
@@ -36,7 +37,8 @@ USERDATA_SLOTS = 2  # <size nuserdata>: [marker, address of the parameter block]
 
 # header of the parameter block: counts, then one address per array (ARRAYS, in order)
 (H_DATA, H_FACTOR, H_NBODY, H_NV, H_NA, H_NU, H_NM, H_N, H_NMAR, H_NPROP, H_NQUAD, H_NDIST,
- H_NDRAW, H_NDEPTH, H_NR, H_NP, H_NROWS, H_NTERMS, H_NSCRATCH, HEADER) = range(20)
+ H_NDRAW, H_NDEPTH, H_NR, H_NP, H_NROWS, H_NTERMS, H_NSCRATCH, H_NWAVE, H_NVERT, H_NFACE,
+ HEADER) = range(23)
 ARRAYS = (
     # MuJoCo's data
     "xpos", "xmat", "qvel", "act", "ctrl", "M", "qfrc",
@@ -48,15 +50,18 @@ ARRAYS = (
     "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
     "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh", "m_deep",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
+    "m_fx", "p_fx", "hull_verts", "hull_faces", "m_head", "m_deck", "waves",
     # quadrotors
     "q_index", "q_body", "q_dof", "q_B", "q_rotor_act", "q_rotor_ctrl", "q_rotor_axis",
     "q_c_rotor", "q_drag_area", "q_angular_drag", "q_wreck_volume", "q_wreck_height",
     "q_water_damping", "q_water_angular", "q_mass", "q_inertia", "q_crashed", "q_impact_time",
-    "q_impact_velocity", "wind_velocity", "gust_amplitude",
+    "q_impact_velocity", "wind_velocity", "gust_amplitude", "q_fx", "q_rotor_pos", "q_rotor_axes",
+    "q_kf",
     # disturbances
     "d_kind", "d_frame", "d_start", "d_end", "d_period", "d_phase", "d_interval", "d_amplitude",
     "d_mask", "d_draw_base", "d_draws",
-    # scalars (water density, gravity, air density, gust period, timestep), the status word and
+    # scalars (water density, gravity, air density, gust period, timestep, water depth for the
+    # waves (<= 0: deep), highest possible crest), the status word and
     # scratch space (no allocation in the step)
     "scalars", "status", "scratch",
 )
@@ -139,7 +144,7 @@ def _quadrotors(h, t, xpos, xmat, qvel, act, ctrl, wrench, scalars, scratch):
 
 
 @njit(cache=True)
-def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch):
+def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind):
     nm, npr, nr, npch = h[H_NMAR], h[H_NPROP], h[H_NR], h[H_NP]
     K.marine_wrench(
         t, xpos, xmat, qvel, act, carray(_f64(h[S.M]), h[H_NM]), wrench,
@@ -160,7 +165,28 @@ def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch):
         carray(_f64(h[S.pitch_grid]), npch), carray(_f64(h[S.m_deep]), (nm, 4)),
         scalars[0], scalars[1], carray(_f64(h[S.current_uniform]), 3),
         carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
-        carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)), scratch)
+        carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)),
+        carray(_f64(h[S.m_fx]), (nm, K.N_FX)), carray(_f64(h[S.p_fx]), (npr, K.N_PX)),
+        _waves(h), scalars[5], scalars[6], carray(_f64(h[S.hull_verts]), (h[H_NVERT], 3)),
+        carray(_i64(h[S.hull_faces]), (h[H_NFACE], 3)), carray(_f64(h[S.m_head]), h[H_NVERT]),
+        wind, scalars[2], scratch)
+
+
+@njit(cache=True)
+def _waves(h):
+    return carray(_f64(h[S.waves]), (6, h[H_NWAVE]))
+
+
+@njit(cache=True)
+def _rotors(h, t, xpos, xmat, act, wrench, world_force):
+    nq, nm = h[H_NQUAD], h[H_NMAR]
+    K.rotor_interactions(
+        t, xpos, xmat, act, wrench, world_force, carray(_i64(h[S.q_index]), nq),
+        carray(_i64(h[S.q_body]), nq), carray(_u8(h[S.q_crashed]), nq),
+        carray(_i64(h[S.q_rotor_act]), (nq, 4)), carray(_f64(h[S.q_rotor_pos]), (nq, 4, 3)),
+        carray(_f64(h[S.q_rotor_axes]), (nq, 4, 3)), carray(_f64(h[S.q_kf]), nq),
+        carray(_f64(h[S.q_fx]), (nq, K.N_QX)), _waves(h), carray(_i64(h[S.m_body]), nm),
+        carray(_f64(h[S.m_deck]), (nm, K.N_DK)))
 
 
 @njit(cache=True)
@@ -176,7 +202,7 @@ def run(block_address, m, d, t):
     xmat = carray(_f64(h[S.xmat]), (nb, 9))
     qvel = carray(_f64(h[S.qvel]), nv)
     act = carray(_f64(h[S.act]), h[H_NA])
-    scalars = carray(_f64(h[S.scalars]), 5)
+    scalars = carray(_f64(h[S.scalars]), 7)
     scratch = carray(_f64(h[S.scratch]), h[H_NSCRATCH])
     wrench = carray(_f64(h[S.wrench]), (n, 6))
     world_force = carray(_f64(h[S.world_force]), (n, 3))
@@ -187,8 +213,15 @@ def run(block_address, m, d, t):
     if h[H_NQUAD]:
         _quadrotors(h, t, xpos, xmat, qvel, act, carray(_f64(h[S.ctrl]), h[H_NU]), wrench,
                     scalars, scratch)
+    if h[H_NQUAD]:
+        _rotors(h, t, xpos, xmat, act, wrench, world_force)
     if h[H_NMAR]:
-        _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch)
+        wind = scratch[112:115]  # outside marine_wrench's own scratch
+        gust = math.sin(2 * math.pi * t / scalars[3])
+        wv, ga = carray(_f64(h[S.wind_velocity]), 3), carray(_f64(h[S.gust_amplitude]), 3)
+        for k in range(3):
+            wind[k] = wv[k] + ga[k] * gust
+        _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind)
     K.apply_wrench(wrench, world_force, xmat, carray(_i64(h[S.body]), n),
                    carray(_i64(h[S.dof]), n), carray(_f64(h[S.qfrc]), nv))
     if h[H_NMAR]:

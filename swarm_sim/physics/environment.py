@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarm_sim.physics.waves import WaveField
+
 
 @dataclass
 class Current:
@@ -70,7 +72,8 @@ class Wind:
 
 @dataclass
 class Environment:
-    """Fluids and fields: densities (kg/m^3), gravity (m/s^2), current and wind. A world reads
+    """Fluids and fields: densities (kg/m^3), gravity (m/s^2), current, wind and waves
+    (:class:`swarm_sim.physics.waves.WaveField`). A world reads
     them when it is built (its native step keeps a copy)."""
 
     water_density: float = 1025.0
@@ -78,6 +81,7 @@ class Environment:
     gravity: float = 9.81
     current: Current = field(default_factory=Current)
     wind: Wind = field(default_factory=Wind)
+    waves: WaveField | None = None  # a sea state (None: calm water)
 
     def __post_init__(self):
         for name in ("water_density", "air_density", "gravity"):

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from swarm_sim import frames
+from swarm_sim.effects import Effects
 from swarm_sim.native import kinematics
 
 
@@ -31,6 +32,7 @@ class VehicleSpec:
     overrides: named parameters of this instance (see :func:`swarm_sim.models.apply_overrides`).
     keyframe: name of a model keyframe whose actuator states and controls to start from
         (e.g. ``hover``).
+    effects: which switchable effects this vehicle feels (:class:`swarm_sim.effects.Effects`).
     """
 
     id: str
@@ -41,6 +43,7 @@ class VehicleSpec:
     omega_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
     overrides: dict = field(default_factory=dict)
     keyframe: str | None = None
+    effects: Effects = field(default_factory=Effects)
 
     def __post_init__(self):
         if not self.id or "/" in self.id or not self.id.replace("_", "").replace("-", "").isalnum():

@@ -17,6 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
+from swarm_sim.native import kernels
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
 from swarm_sim.vehicles.base import Vehicle, register_adapter
@@ -43,6 +44,8 @@ class MarineCraft(Vehicle):
         z_c = float(self.param("damping_depth", [0.0])[0])
         self.C_frd[3] -= z_c * self.C_frd[1]
         self.C_frd[4] += z_c * self.C_frd[0]
+        self.effects = self.spec.effects
+        self.fin_model = self._fin_model() if self.effects.fin_stall else None
         # the whole per-step polynomial in FLU: named terms plus the Kirchhoff terms, less those the
         # model omits (<text name="kirchhoff_omit" data="N_uv ..."/>), plus the whole frame term
         # (kinematics of MuJoCo's world-frame velocity: never omitted)
@@ -75,7 +78,10 @@ class MarineCraft(Vehicle):
                     ctrl=self.actuator(name), pos=p, axis=R[:, 0],
                     kT_pos=float(self.param(f"{name}.kT_pos")[0]),
                     kT_neg=float(self.param(f"{name}.kT_neg", self.param(f"{name}.kT_pos"))[0]),
-                    kQ=float(self.param(f"{name}.kQ", 0.0)[0])))
+                    kQ=float(self.param(f"{name}.kQ", 0.0)[0]),
+                    inflow=self._inflow(name) if self.effects.propeller_inflow else None))
+        self.wind = self._wind() if self.effects.hull_wind and self.floats else None
+        self.deck = self.param("landing_deck") if "landing_deck" in self.params else None
         offdiag = self.model.dof_simplenum[self.dof_adr:self.dof_adr + 6]
         rownnz = self.model.M_rownnz[self.dof_adr:self.dof_adr + 6]
         if np.any(offdiag != 0) or not np.array_equal(rownnz, np.arange(1, 7)):
@@ -85,11 +91,68 @@ class MarineCraft(Vehicle):
         adr = self.model.M_rowadr[self.dof_adr + _TRIL[:, 0]] + _TRIL[:, 1]
         self.M_addr = adr.astype(int)
 
-    def thrust_to_speed(self, prop: dict, thrust: np.ndarray) -> np.ndarray:
-        """Propeller speed (rad/s) giving ``thrust`` (N) in steady state: T = k n|n|."""
+    def _needs(self, effect: str, names: list[str]) -> list[np.ndarray]:
+        missing = [n for n in names if n not in self.params]
+        if missing:
+            raise ValueError(f"vehicles.{self.id}.effects.{effect}: model {self.spec.model!r} has no "
+                             f"{', '.join(missing)} (<numeric> in its XML); switch the effect off "
+                             "for this vehicle or give the parameters as overrides")
+        return [self.params[n] for n in names]
+
+    def _fin_model(self) -> dict:
+        """The fin sets as lifting surfaces (:func:`swarm_sim.native.effects.fin_force`): their
+        linear coefficients and positions, taken out of the coefficient polynomial (which keeps
+        the body's own lift), so that below stall the sum is the model's linear fin terms:
+        rudder F_y = c_r u^2 dr - |c_r| u (v + x_r r), N = x_r F_y (x_r = N_uudr / Y_uudr);
+        stern F_z = c_s u^2 ds - |c_s| u (w - x_s q), M = -x_s F_z (x_s = -M_uuds / Z_uuds)
+        (Prestero 2001, eqs. 4.26-4.29, FRD)."""
+        cr, nr, cs, ms = (float(v[0]) for v in self._needs(
+            "fin_stall", ["Y_u|u|dr", "N_u|u|dr", "Z_u|u|ds", "M_u|u|ds"]))
+        cla, stall_deg, blend, aspect, oswald = (float(v[0]) for v in self._needs(
+            "fin_stall", ["fin.lift_slope", "fin.stall_deg", "fin.blend", "fin.aspect_ratio",
+                          "fin.oswald"]))
+        xr, xs = nr / cr, -ms / cs
+        C = self.C_frd
+        for name, delta in (("Y_u|u|dr", -cr), ("N_u|u|dr", -nr), ("Z_u|u|ds", -cs), ("M_u|u|ds", -ms),
+                            ("Y_uv", abs(cr)), ("Y_ur", abs(cr) * xr), ("N_uv", abs(cr) * xr),
+                            ("N_ur", abs(cr) * xr * xr), ("Z_uw", abs(cs)), ("Z_uq", -abs(cs) * xs),
+                            ("M_uw", -abs(cs) * xs), ("M_uq", abs(cs) * xs * xs)):
+            C[hd.coefficient_name_to_index(name)] += delta
+        return dict(rudder_c=cr, rudder_x=xr, stern_c=cs, stern_x=xs, lift_slope=cla,
+                    stall=np.deg2rad(stall_deg), blend=blend, aspect_ratio=aspect, oswald=oswald)
+
+    def _inflow(self, name: str) -> tuple[float, float, float, float]:
+        """(D m, wake fraction, J0 of K_T, J0 of K_Q) of propeller ``name``."""
+        return tuple(float(v[0]) for v in self._needs(
+            "propeller_inflow", [f"{name}.diameter", f"{name}.wake_fraction", f"{name}.J0_thrust",
+                                 f"{name}.J0_torque"]))
+
+    def _wind(self) -> tuple[float, ...]:
+        """(A_F m^2, A_L m^2, L_oa m, c_x, c_y, c_n) of the hull's wind load."""
+        areas, coeffs = self._needs("hull_wind", ["wind_areas", "wind_coefficients"])
+        if areas.size != 3 or coeffs.size != 3:
+            raise ValueError(f"model {self.spec.model!r}: wind_areas is (A_F, A_L, L_oa) and "
+                             "wind_coefficients (c_x, c_y, c_n)")
+        return tuple(areas.tolist()) + tuple(coeffs.tolist())
+
+    def speed_for_thrust(self, prop: dict, thrust, inflow_speed: float = 0.0) -> np.ndarray:
+        """Propeller speed (rad/s) giving ``thrust`` (N) in steady state: T = k n|n|, or with the
+        propeller's inflow (:func:`swarm_sim.native.effects.propeller_thrust`) the positive root
+        of k n^2 - b n = T, b = 2 pi k (1 - w) u_a / (D J0), at the axial inflow u_a (m/s)."""
         thrust = np.asarray(thrust, float)
         k = np.where(thrust >= 0, prop["kT_pos"], prop["kT_neg"])
-        return np.sign(thrust) * np.sqrt(np.abs(thrust) / k)
+        n = np.sign(thrust) * np.sqrt(np.abs(thrust) / k)
+        if prop.get("inflow") is None:
+            return n
+        D, w, j0, _ = prop["inflow"]
+        b = 2 * np.pi * prop["kT_pos"] * (1 - w) * inflow_speed / (D * j0)
+        forward = (b + np.sqrt(np.maximum(b * b + 4 * prop["kT_pos"] * thrust, 0.0))) / (2 * prop["kT_pos"])
+        return np.where(thrust >= 0, forward, n)
+
+    def thrust_to_speed(self, prop: dict, thrust: np.ndarray) -> np.ndarray:
+        """:meth:`speed_for_thrust` at the vehicle's present surge speed through the water."""
+        u = self.relative_surge_speed() if prop.get("inflow") is not None else 0.0
+        return self.speed_for_thrust(prop, thrust, u)
 
     def relative_surge_speed(self) -> float:
         """Surge speed through the water (m/s): body-x velocity relative to the current."""
@@ -142,7 +205,12 @@ class SurfaceCraft(MarineCraft):
                 break
         T = np.clip(T, t_lo, t_hi)
         self.achieved = dict(zip(self.COMMAND_KEYS, (B @ T).tolist()))
-        n = np.sign(T) * np.sqrt(np.abs(T) / np.where(T >= 0, k_pos, k_neg))
+        if any(p.get("inflow") is not None for p in self.props):
+            u = self.relative_surge_speed()
+            n = np.array([float(self.speed_for_thrust(p, Ti, u * p["axis"][0]))
+                          for p, Ti in zip(self.props, T)])
+        else:
+            n = np.sign(T) * np.sqrt(np.abs(T) / np.where(T >= 0, k_pos, k_neg))
         return np.clip(n, lo, hi)
 
     def _pinv(self, B: np.ndarray, free: np.ndarray) -> np.ndarray:
@@ -310,6 +378,45 @@ class MarineGroup:
         self.prop_sum = np.zeros((len(vehicles), len(props)))
         self.prop_sum[self.prop_vehicle, np.arange(len(props))] = 1.0
         self.M_addr = np.stack([v.M_addr for v in vehicles])  # (n, 21)
+        self._effect_tables(vehicles, environment, [p for _, p in props])
+
+    def _effect_tables(self, vehicles, env, props) -> None:
+        """The switchable effects as the native step reads them: fx (n, N_FX) per vehicle,
+        p_fx (props, N_PX), the hull meshes of the vessels whose wave pressure is integrated,
+        and each vessel's landing deck (n, N_DK)."""
+        K = kernels
+        waves = env.waves is not None
+        self.fx = np.zeros((len(vehicles), K.N_FX))
+        self.deck = np.zeros((len(vehicles), K.N_DK))
+        verts, faces, nv, nf = [], [], 0, 0
+        for i, v in enumerate(vehicles):
+            row = self.fx[i]
+            row[K.FX_WAVES] = float(waves and v.effects.waves)
+            if row[K.FX_WAVES] and v.floats:
+                mv, mf = v.hull_mesh
+                row[K.FX_PRESSURE] = 1.0
+                row[K.FX_V0], row[K.FX_V1], row[K.FX_F0], row[K.FX_F1] = nv, nv + len(mv), nf, nf + len(mf)
+                verts.append(mv)
+                faces.append(mf)
+                nv, nf = nv + len(mv), nf + len(mf)
+            row[K.FX_INFLOW] = float(any(p["inflow"] is not None for p in v.props))
+            if v.wind is not None:
+                row[K.FX_WIND] = 1.0
+                row[[K.FX_AREA_F, K.FX_AREA_L, K.FX_LENGTH, K.FX_CX, K.FX_CY, K.FX_CN]] = v.wind
+            if v.fin_model is not None:
+                f = v.fin_model
+                row[K.FX_FINS] = 1.0
+                row[[K.FX_RUDDER_C, K.FX_RUDDER_X, K.FX_STERN_C, K.FX_STERN_X, K.FX_CLA, K.FX_STALL,
+                     K.FX_BLEND, K.FX_ASPECT, K.FX_OSWALD]] = [
+                    f["rudder_c"], f["rudder_x"], f["stern_c"], f["stern_x"], f["lift_slope"],
+                    f["stall"], f["blend"], f["aspect_ratio"], f["oswald"]]
+            if v.deck is not None:
+                self.deck[i, K.DK_HAS] = 1.0
+                self.deck[i, K.DK_X:K.DK_HALF_W + 1] = v.deck
+        self.p_fx = np.array([p["inflow"] if p["inflow"] is not None else (1.0, 0.0, 1.0, 1.0)
+                              for p in props], float).reshape(-1, K.N_PX)
+        self.hull_verts = np.concatenate(verts) if verts else np.zeros((0, 3))
+        self.hull_faces = np.concatenate(faces).astype(np.int64) if faces else np.zeros((0, 3), np.int64)
 
     def hydrostatics(self, h, roll, pitch):
         """Submerged volume (m^3) and first moment (m^4) of each vehicle, body frame."""

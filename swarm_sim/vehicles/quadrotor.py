@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_sim.native import kernels
 from swarm_sim.physics import aerodynamics
 from swarm_sim.vehicles.base import Vehicle, register_adapter
 
@@ -50,6 +51,32 @@ class Quadrotor(Vehicle):
         self.rotor_act = np.array([self.act_adr[self.actuator_names.index(n)] for n in self.ROTORS])
         self.rotor_ctrl = np.array([self.actuator(n) for n in self.ROTORS])
         self.omega_max = float(self.model.actuator_ctrlrange[self.rotor_ctrl[0], 1])
+
+    def effect_row(self, environment) -> np.ndarray:
+        """This drone's row of the native step's effects table (columns QX_*): its flags, its
+        rotor radius and its wake's downwash coefficients. The published coefficients
+        (gym-pybullet-drones, for a Crazyflie: ``downwash_reference`` = c1 N, c2, c3 m, rotor
+        radius m, hover thrust N) are carried over by similarity: lengths with the rotor radius,
+        the force with the hover thrust (the wake's momentum flux)."""
+        K, e = kernels, self.spec.effects
+        row = np.zeros(K.N_QX)
+        row[K.QX_DOWNWASH], row[K.QX_GROUND] = float(e.downwash), float(e.ground_effect)
+        row[K.QX_WAVES] = float(e.waves and environment.waves is not None)
+        if not (e.downwash or e.ground_effect):
+            return row
+        names = ["rotor_radius"] + (["downwash_reference"] if e.downwash else [])
+        missing = [n for n in names if n not in self.params]
+        if missing:
+            raise ValueError(f"vehicles.{self.id}.effects: model {self.spec.model!r} has no "
+                             f"{', '.join(missing)} (<numeric> in its XML)")
+        radius = float(self.param("rotor_radius")[0])
+        row[K.QX_RADIUS] = radius
+        if e.downwash:
+            c1, c2, c3, r_ref, thrust_ref = self.param("downwash_reference")
+            scale = radius / r_ref
+            row[K.QX_C1] = c1 * self.mass * environment.gravity / thrust_ref
+            row[K.QX_C2], row[K.QX_C3] = c2, c3 * scale
+        return row
 
     def hover_speed(self, gravity: float = 9.81) -> float:
         """Rotor speed (rad/s) at which four rotors carry the weight: sqrt(m g / (4 k_f))."""
@@ -101,6 +128,13 @@ class QuadrotorGroup:
         self.impact_time = np.full(len(vehicles), np.nan)  # s
         self.impact_velocity = np.zeros((len(vehicles), 3))  # m/s, world
         self._reported = np.zeros(len(vehicles), bool)
+        self.rotor_pos = np.stack([v.rotor_pos for v in vehicles])  # (n, 4, 3) m, body
+        self.rotor_axes = np.stack([v.rotor_axes for v in vehicles])
+        self.k_f = np.array([v.k_f for v in vehicles])
+        self.fx = np.zeros((len(vehicles), kernels.N_QX))
+        for i, v in enumerate(vehicles):
+            self.fx[i] = v.effect_row(environment)
+
 
     def wrench(self, d, t, pos, R, v_world, omega_body) -> np.ndarray:
         """Body-frame wrench (n, 6) about each body origin (N, N m)."""
