@@ -274,6 +274,8 @@ class World:
             spec = vehicle.spec
             R = frames.euler_to_rotmat(*spec.rpy)
             z = spec.pos[2] if spec.pos[2] is not None else vehicle.initial_height(self)
+            if spec.pos[2] is None and self.environment.waves is not None and spec.effects.waves:
+                z += float(self.environment.waves.elevation(spec.pos[0], spec.pos[1], 0.0))
             d.qpos[vehicle.qpos_adr:vehicle.qpos_adr + 3] = [spec.pos[0], spec.pos[1], z]
             d.qpos[vehicle.qpos_adr + 3:vehicle.qpos_adr + 7] = frames.rotmat_to_quat(R)
             d.qvel[vehicle.dof_adr:vehicle.dof_adr + 3] = R @ np.asarray(spec.vel_body, float)
@@ -289,10 +291,17 @@ class World:
                     d.ctrl[vehicle.actuator_ids_arr] = key.ctrl
         self.forward()
 
-    def rewind(self, disturbances=None) -> None:
+    def rewind(self, disturbances=None, waves=None) -> None:
         """Back to the state the world was built in (time 0, the initial poses, velocities,
         actuator states and setpoints, no impacts, no disturbance set), with these
-        disturbances: a new episode without compiling again."""
+        disturbances and, if given, this realisation of the world's sea state (same number of
+        components; a new seed's phases): a new episode without compiling again."""
+        if waves is not None:
+            if self.environment.waves is None or waves.amplitude.size != self.environment.waves.amplitude.size:
+                raise ValueError("rewind: the waves must be a realisation of the world's own sea state")
+            self.environment.waves = waves
+            if self.native is not None:
+                self.native.set_waves(waves)
         mujoco.mj_setState(self.model, self.data, self._initial, _STATE)
         self.disturbance_body[:] = 0.0
         self.disturbance_world[:] = 0.0

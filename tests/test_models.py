@@ -79,6 +79,10 @@ def test_usv_xml_carries_the_derived_numbers():
     for key in ("X_udot", "Y_vdot", "Z_wdot", "K_pdot", "M_qdot", "N_rdot", "X_u", "Y_v", "Z_w",
                 "K_p", "M_q", "N_r", "N_r|r|", "Y_v|v|"):
         assert nums[key][0] == pytest.approx(derive[key], rel=1e-5), key
+    for prop in ("prop_left", "prop_right"):
+        assert nums[f"{prop}.diameter"][0] == pytest.approx(derive["prop.diameter"], rel=1e-5)
+    np.testing.assert_allclose(nums["wind_areas"][:2], [derive["wind.frontal_area"],
+                                                        derive["wind.lateral_area"]], rtol=1e-5)
     root = models.load_model("usv")
     inertial = models.root_body(root).inertial
     np.testing.assert_allclose(inertial.diaginertia, [derive["Ixx"], derive["Iyy"], derive["Izz"]],

@@ -136,6 +136,8 @@ class NativeBlock:
         self._set("hull_faces", _i(g.hull_faces if g.hull_faces.size else np.zeros((1, 3))))
         self._set("m_head", np.zeros(max(len(g.hull_verts), 1)))
         self._set("m_deck", _f(g.deck))
+        h[S.H_NSAMPLE] = len(g.samples)
+        self._set("m_samples", _f(g.samples if g.samples.size else np.zeros((1, 4))))
         if current.depths is not None:
             h[S.H_NDEPTH] = len(current.depths)
             self._set("current_depths", _f(current.depths))
@@ -212,6 +214,12 @@ class NativeBlock:
         self.disturbances = world.disturbances
         if self.disturbances:
             self.arrays["d_draw_base"][:] = -1 << 40
+
+    def set_waves(self, waves) -> None:
+        """Another realisation of the sea state (same components), written in place."""
+        a = waves.arrays()
+        self.arrays["waves"][:] = [a[k] for k in ("amplitude", "omega", "k", "cos", "sin", "phase")]
+        self.arrays["scalars"][6] = waves.crest_bound
 
     def attach(self) -> None:
         """(Re)write the marker and the block's address into ``d.userdata``."""

@@ -112,31 +112,53 @@ def _polynomial(start, vehicle, factors, values, nu, fins, z, out):
 # columns of the marine effects table m_fx (one row per marine vehicle)
 (FX_WAVES, FX_WIND, FX_INFLOW, FX_FINS, FX_PRESSURE, FX_AREA_F, FX_AREA_L, FX_LENGTH, FX_CX, FX_CY,
  FX_CN, FX_RUDDER_C, FX_RUDDER_X, FX_STERN_C, FX_STERN_X, FX_CLA, FX_STALL, FX_BLEND, FX_ASPECT,
- FX_OSWALD, FX_V0, FX_V1, FX_F0, FX_F1, N_FX) = range(25)
+ FX_OSWALD, FX_V0, FX_V1, FX_F0, FX_F1, FX_S0, FX_S1, N_FX) = range(27)
 # columns of the propeller inflow table p_fx
 PX_DIAMETER, PX_WAKE, PX_J0_THRUST, PX_J0_TORQUE, N_PX = range(5)
 
 
 @njit(cache=True, error_model="numpy")
+def _wave_mean(b, s0, s1, samples, xpos, xmat, t, waves, wave_depth, wv, mean):
+    """mean (8,) = the wave state (sea.wave_at's layout) at the body origin (s0 == s1) or
+    averaged over the hull's sample points samples[s0:s1] (x, y, z body frame, weight)."""
+    if s0 == s1:
+        sea.wave_at(xpos[b, 0], xpos[b, 1], xpos[b, 2], t, waves[0], waves[1], waves[2],
+                    waves[3], waves[4], waves[5], wave_depth, mean)
+        return
+    mean[:] = 0.0
+    for j in range(s0, s1):
+        p = samples[j]
+        x = xpos[b, 0] + xmat[b, 0] * p[0] + xmat[b, 1] * p[1] + xmat[b, 2] * p[2]
+        y = xpos[b, 1] + xmat[b, 3] * p[0] + xmat[b, 4] * p[1] + xmat[b, 5] * p[2]
+        z = xpos[b, 2] + xmat[b, 6] * p[0] + xmat[b, 7] * p[1] + xmat[b, 8] * p[2]
+        sea.wave_at(x, y, z, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
+                    wave_depth, wv)
+        for c in range(8):
+            mean[c] += p[3] * wv[c]
+
+
+@njit(cache=True, error_model="numpy")
 def _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
-                         current_velocities, waves, wave_depth, t, nu_all, acc_all, eta_all, cur, wv):
+                         current_velocities, waves, wave_depth, samples, t, nu_all, acc_all,
+                         eta_all, cur, wv, mean):
     """nu_all (n, 6) = body velocity relative to the water (current and, where a vehicle feels
-    the waves, their orbital velocity at its origin); acc_all (n, 3) the waves' acceleration
-    there (body frame), eta_all (n,) the elevation above it."""
+    the waves, their orbital velocity: at its origin, or for a surface hull averaged over its
+    wetted surface, strip theory with equal sections); acc_all (n, 3) the waves' acceleration
+    likewise (body frame), eta_all (n,) the elevation there."""
     for i in range(body.shape[0]):
         b, a = body[i], dof[i]
         _current_at(-xpos[b, 2], current_uniform, current_depths, current_velocities, cur)
         acc_all[i, :] = 0.0
         eta_all[i] = 0.0
         if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
-            sea.wave_at(xpos[b, 0], xpos[b, 1], xpos[b, 2], t, waves[0], waves[1], waves[2],
-                        waves[3], waves[4], waves[5], wave_depth, wv)
-            eta_all[i] = wv[sea.ETA]
+            _wave_mean(b, int(m_fx[i, FX_S0]), int(m_fx[i, FX_S1]), samples, xpos, xmat, t,
+                       waves, wave_depth, wv, mean)
+            eta_all[i] = mean[sea.ETA]
             for c in range(3):
-                cur[c] += wv[sea.VEL + c]
+                cur[c] += mean[sea.VEL + c]
             for c in range(3):
-                acc_all[i, c] = (xmat[b, c] * wv[sea.ACC] + xmat[b, 3 + c] * wv[sea.ACC + 1]
-                                 + xmat[b, 6 + c] * wv[sea.ACC + 2])
+                acc_all[i, c] = (xmat[b, c] * mean[sea.ACC] + xmat[b, 3 + c] * mean[sea.ACC + 1]
+                                 + xmat[b, 6 + c] * mean[sea.ACC + 2])
         for c in range(3):
             nu_all[i, c] = (xmat[b, c] * (qvel[a] - cur[0]) + xmat[b, 3 + c] * (qvel[a + 1] - cur[1])
                             + xmat[b, 6 + c] * (qvel[a + 2] - cur[2]))
@@ -210,7 +232,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                   prop_kpos, prop_kneg, prop_kq,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
                   rho, g, current_uniform, current_depths, current_velocities,
-                  m_fx, p_fx, waves, wave_depth, crest, hull_verts, hull_faces, head,
+                  m_fx, p_fx, waves, wave_depth, crest, hull_verts, hull_faces, head, samples,
                   wind, air_density, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
     (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
@@ -223,13 +245,14 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
     R = scratch[0:9].reshape((3, 3))
     cur, fins, vs, tau = scratch[15:18], scratch[18:20], scratch[20:24], scratch[24:30]
     z, G, wv, poly = scratch[30:45], scratch[45:81].reshape((6, 6)), scratch[81:89], scratch[89:105].reshape((4, 4))
-    hp = scratch[105:111]
+    hp, mean = scratch[105:111], scratch[115:123]
     props = scratch[128:128 + 6 * n].reshape((n, 6))
     nu_all = scratch[128 + 6 * n:128 + 12 * n].reshape((n, 6))
     acc_all = scratch[128 + 12 * n:128 + 15 * n].reshape((n, 3))
     eta_all = scratch[128 + 15 * n:128 + 16 * n]
     _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
-                         current_velocities, waves, wave_depth, t, nu_all, acc_all, eta_all, cur, wv)
+                         current_velocities, waves, wave_depth, samples, t, nu_all, acc_all,
+                         eta_all, cur, wv, mean)
     if prop_vehicle.shape[0]:
         _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos,
                     prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, props)

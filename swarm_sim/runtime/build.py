@@ -29,7 +29,9 @@ from swarm_sim.mission.state import Mission
 from swarm_sim.mission.targets import TargetScenery, place_targets
 from swarm_sim.obstacles import make_obstacle
 from swarm_sim.occupancy import OccupancyGrid
+from swarm_sim.effects import Effects
 from swarm_sim.physics.environment import Current, Environment, Wind
+from swarm_sim.physics.waves import WaveField
 from swarm_sim.references import Formation, make_path
 from swarm_sim.runtime.agent import Agent
 from swarm_sim.runtime.schedule import Schedule, Task, whole_steps
@@ -255,13 +257,30 @@ def _vehicle_path(vid: str, v, leader_path, source: str):
     return path
 
 
-def _environment(env) -> Environment:
+def sea_state(env, seed: int) -> WaveField | None:
+    """The scenario's waves for one seed (its own generator stream), or None in calm water."""
+    w = env.waves
+    if w is None:
+        return None
+    return WaveField.from_spectrum(
+        w.spectrum, w.significant_height, w.peak_period, np.deg2rad(w.heading_deg), w.spreading,
+        w.components, w.gamma, w.depth if w.depth is not None else env.seabed_depth, seed,
+        env.gravity)
+
+
+def _environment(env, seed: int) -> Environment:
     return Environment(
         water_density=env.water_density, air_density=env.air_density, gravity=env.gravity,
         current=Current(velocity=env.current.velocity, depths=env.current.depths,
                         velocities=env.current.velocities),
         wind=Wind(velocity=env.wind.velocity, gust_amplitude=env.wind.gust_amplitude,
-                  gust_period=env.wind.gust_period))
+                  gust_period=env.wind.gust_period),
+        waves=sea_state(env, seed))
+
+
+def effects_of(sc, vid: str) -> Effects:
+    """What vehicle ``vid`` feels: the defaults, the scenario's switches, then its own."""
+    return Effects().updated(sc.effects.changes()).updated(sc.vehicles[vid].effects.changes())
 
 
 def _world(p: Plan, seed: int, scenery=()) -> World:
@@ -270,12 +289,13 @@ def _world(p: Plan, seed: int, scenery=()) -> World:
     sc = p.scenario
     specs = [VehicleSpec(vid, v.model, pos=v.initial.pos, rpy=tuple(np.deg2rad(v.initial.rpy_deg)),
                          vel_body=v.initial.vel_body, omega_body=v.initial.omega_body,
-                         overrides=dict(v.overrides), keyframe=v.keyframe)
+                         overrides=dict(v.overrides), keyframe=v.keyframe,
+                         effects=effects_of(sc, vid))
              for vid, v in sc.vehicles.items()]
     disturbances = Disturbances(sc.disturbances, p.ids, seed)
     seabed = Seabed(sc.environment.seabed_depth) if sc.environment.seabed_depth else None
     try:
-        return World(specs, _environment(sc.environment),
+        return World(specs, _environment(sc.environment, seed),
                      PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
                      scenery=list(p.obstacles) + list(scenery), disturbances=disturbances)
     except (KeyError, ValueError) as exc:  # model-level checks: the message names the key path
@@ -293,7 +313,7 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
     else:
         if targets:
             TargetScenery(targets).place(world.model)
-        world.rewind(Disturbances(sc.disturbances, p.ids, seed))
+        world.rewind(Disturbances(sc.disturbances, p.ids, seed), sea_state(sc.environment, seed))
     rng = np.random.default_rng(seed)
     sensor_rngs = rng.spawn(len(p.ids))
     comms_rng = rng.spawn(1)[0]

@@ -58,12 +58,47 @@ class WindConfig(Strict):
     gust_period: float = Field(10.0, gt=0)  # s
 
 
+class WavesConfig(Strict):
+    """A sea state (swarm_sim.physics.waves): linear waves from a spectrum, seeded phases."""
+
+    spectrum: Literal["jonswap", "pierson_moskowitz", "regular"] = "jonswap"
+    significant_height: float = Field(..., gt=0, le=20)  # m (regular: the wave height H)
+    peak_period: float = Field(..., gt=0, le=30)  # s (regular: the period)
+    heading_deg: float = 0.0  # direction the waves travel to, counter-clockwise from east (+x)
+    spreading: float | None = Field(None, gt=0)  # s of cos^2s((th - th0) / 2); None: long-crested
+    components: int = Field(24, ge=1, le=200)
+    gamma: float = Field(3.3, ge=1, le=10)  # JONSWAP peak enhancement
+    depth: float | None = Field(None, gt=0)  # m for the dispersion; None: seabed_depth, or deep
+
+    @model_validator(mode="after")
+    def _regular(self):
+        if self.spectrum == "regular" and (self.spreading is not None or self.components != 24):
+            raise ValueError("a regular wave is one component: no 'spreading' or 'components'")
+        return self
+
+
+class EffectsConfig(Strict):
+    """The switchable effects (swarm_sim.effects); at the top level unset flags take the
+    defaults, in a vehicle's block they take the scenario's."""
+
+    waves: bool | None = None
+    hull_wind: bool | None = None
+    propeller_inflow: bool | None = None
+    fin_stall: bool | None = None
+    downwash: bool | None = None
+    ground_effect: bool | None = None
+
+    def changes(self) -> dict[str, bool]:
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
 class EnvironmentConfig(Strict):
     water_density: float = Field(1025.0, gt=0)
     air_density: float = Field(1.225, gt=0)
     gravity: float = Field(9.81, gt=0)
     current: CurrentConfig = CurrentConfig()
     wind: WindConfig = WindConfig()
+    waves: WavesConfig | None = None  # a sea state; None: calm water
     seabed_depth: float | None = Field(None, gt=0)  # m; a flat seabed plane
 
 
@@ -309,6 +344,7 @@ class VehicleConfig(Strict):
     proximity: ProximityConfig | None = None  # nearby obstacles' closest points -> obs.obstacles
     camera: CameraConfig | None = None  # a downward camera looking for surface targets (mission)
     survey_sonar: SurveySonarConfig | None = None  # a downward multibeam for seabed targets (mission)
+    effects: EffectsConfig = EffectsConfig()  # this vehicle's switches (unset: the scenario's)
 
     @model_validator(mode="after")
     def _needs(self):
@@ -579,6 +615,7 @@ class Scenario(Strict):
     duration: float = Field(..., gt=0)  # s
     physics: PhysicsConfig = PhysicsConfig()
     environment: EnvironmentConfig = EnvironmentConfig()
+    effects: EffectsConfig = EffectsConfig()  # which effects the vehicles feel (swarm_sim.effects)
     vehicles: dict[str, VehicleConfig] = Field(..., min_length=1)
     formation: FormationConfig | None = None
     reference: Reference | None = None  # the leader's path

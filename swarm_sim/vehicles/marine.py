@@ -26,6 +26,27 @@ from swarm_sim.vehicles.base import Vehicle, register_adapter
 _TRIL = np.array([(i, j) for i in range(6) for j in range(i + 1)])
 
 
+def wetted_samples(verts: np.ndarray, faces: np.ndarray, bins: int = 8) -> np.ndarray:
+    """Points (P, 4: x, y, z in the body frame, weight) over which a surface hull averages the
+    waves' kinematics: the faces below the body's z = 0 plane (the design waterline), grouped
+    in ``bins`` slices along x on each side of the centreline, each at its area-weighted centre
+    and weighted by its area (weights sum to 1)."""
+    tri = verts[faces]
+    c = tri.mean(1)
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    wet = c[:, 2] < 0.0
+    c, area = c[wet], area[wet]
+    edges = np.linspace(c[:, 0].min(), c[:, 0].max() + 1e-9, bins + 1)
+    which = np.clip(np.searchsorted(edges, c[:, 0], side="right") - 1, 0, bins - 1) * 2 + (c[:, 1] >= 0)
+    out = []
+    for k in np.unique(which):
+        m = which == k
+        out.append(np.append(np.average(c[m], axis=0, weights=area[m]), area[m].sum()))
+    out = np.array(out)
+    out[:, 3] /= out[:, 3].sum()
+    return out
+
+
 class MarineCraft(Vehicle):
     """Shared setup of marine adapters: added mass, coefficient model, hull, propellers, fins."""
 
@@ -388,7 +409,7 @@ class MarineGroup:
         waves = env.waves is not None
         self.fx = np.zeros((len(vehicles), K.N_FX))
         self.deck = np.zeros((len(vehicles), K.N_DK))
-        verts, faces, nv, nf = [], [], 0, 0
+        verts, faces, samples, nv, nf, ns = [], [], [], 0, 0, 0
         for i, v in enumerate(vehicles):
             row = self.fx[i]
             row[K.FX_WAVES] = float(waves and v.effects.waves)
@@ -399,6 +420,10 @@ class MarineGroup:
                 verts.append(mv)
                 faces.append(mf)
                 nv, nf = nv + len(mv), nf + len(mf)
+                pts = wetted_samples(mv, mf)
+                row[K.FX_S0], row[K.FX_S1] = ns, ns + len(pts)
+                samples.append(pts)
+                ns += len(pts)
             row[K.FX_INFLOW] = float(any(p["inflow"] is not None for p in v.props))
             if v.wind is not None:
                 row[K.FX_WIND] = 1.0
@@ -415,6 +440,7 @@ class MarineGroup:
                 self.deck[i, K.DK_X:K.DK_HALF_W + 1] = v.deck
         self.p_fx = np.array([p["inflow"] if p["inflow"] is not None else (1.0, 0.0, 1.0, 1.0)
                               for p in props], float).reshape(-1, K.N_PX)
+        self.samples = np.concatenate(samples) if samples else np.zeros((0, 4))
         self.hull_verts = np.concatenate(verts) if verts else np.zeros((0, 3))
         self.hull_faces = np.concatenate(faces).astype(np.int64) if faces else np.zeros((0, 3), np.int64)
 

@@ -91,6 +91,11 @@
          of the hull's frontal and lateral area: they also give roll and pitch moments -->
     <numeric name="damping_depth" data="0.0361116"/>
     <!-- thrusters: T = kT n|n| (N/(rad/s)^2) -->
+    <!-- wind on the hull (effect hull_wind, off by default), Fossen 2021 eqs. 10.10-10.16:
+         A_F = B x freeboard, A_L = 0.8 L x freeboard (superstructure over 80 % of the length),
+         freeboard 0.178 m of the hull mesh; L_oa; c_x, c_y, c_n mid-range for ships -->
+    <numeric name="wind_areas" data="0.0516 0.1787 1.255"/>
+    <numeric name="wind_coefficients" data="0.7 0.8 0.1"/>
     <numeric name="prop_port.kT_pos" data="3.41957e-05"/>
     <numeric name="prop_port.kT_neg" data="2.05174e-05"/>
     <numeric name="prop_port.kQ" data="0"/>

@@ -76,6 +76,13 @@
          buoyancy rho g V f with f the submerged fraction of a wreck_height (m) slab, OWN values
          (2.5 l: 25 N against its 14.7 N weight, so it floats awash); water drag
          -1/2 rho_w CdA |v| v with the drag areas above, plus linear damping (N s/m, N m s/rad) -->
+    <!-- rotor radius (m): the Iris's 10-inch propellers (PX4's 0.128 m collision radius) -->
+    <numeric name="rotor_radius" data="0.128"/>
+    <!-- downwash (effect downwash, off by default): gym-pybullet-drones' model and its
+         Crazyflie coefficients c1 = 2267.18 N, c2 = 0.16, c3 = -0.11 m, with that drone's
+         rotor radius 0.0231348 m and hover thrust 0.027 kg x 9.8 m/s^2 = 0.2646 N; swarm-sim
+         scales them to this drone (lengths with the rotor radius, force with the weight) -->
+    <numeric name="downwash_reference" data="2267.18 0.16 -0.11 0.0231348 0.2646"/>
     <numeric name="wreck_volume" data="0.0025"/>
     <numeric name="wreck_height" data="0.1"/>
     <numeric name="water_damping" data="40.0"/>

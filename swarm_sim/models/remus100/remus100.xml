@@ -98,6 +98,22 @@
     <numeric name="prop.kT_pos" data="1.5644e-4"/>
     <numeric name="prop.kT_neg" data="1.5644e-4"/>
     <numeric name="prop.kQ" data="-2.2007e-5"/>
+    <!-- propeller inflow (effect propeller_inflow, off by default): K_T(J) = K_T0 (1 - J / J0)
+         as in Fossen's remus100.py (Wageningen B3-0.718 linearised: K_T 0.4566 -> 0.1798 and
+         K_Q 0.0700 -> 0.0312 at J = 0.6632, so J0 = 1.094 and 1.196), D = 0.14 m,
+         V_a = 0.944 U (wake fraction 0.056); the bollard k above is kept -->
+    <numeric name="prop.diameter" data="0.14"/>
+    <numeric name="prop.wake_fraction" data="0.056"/>
+    <numeric name="prop.J0_thrust" data="1.09399"/>
+    <numeric name="prop.J0_torque" data="1.19649"/>
+    <!-- fins as lifting surfaces (effect fin_stall, off by default): Prestero's lift slope and
+         effective aspect ratio and efficiency (c_La = 3.12 /rad, AR 2.21, e = 0.9); stall at
+         15 deg of local angle of attack, blended over M = 50 /rad (Beard & McLain 2012) -->
+    <numeric name="fin.lift_slope" data="3.12"/>
+    <numeric name="fin.stall_deg" data="15"/>
+    <numeric name="fin.blend" data="50"/>
+    <numeric name="fin.aspect_ratio" data="2.21"/>
+    <numeric name="fin.oswald" data="0.9"/>
     <!-- which actuators are fins, in the coefficient model's names -->
     <text name="fin.dr" data="rudder"/>
     <text name="fin.ds" data="stern"/>

@@ -18,6 +18,10 @@ RHO = hull.DESIGN_DENSITY
 M = hull.DESIGN_MASS  # kg (seed 000's 50 kg vessel)
 BEAM = 2 * (hull.PONTOON_Y + hull.PONTOON_BEAM / 2)  # overall beam (m)
 KG = 0.20  # CG height above the keel (m), OWN choice (batteries and electronics low in the hulls)
+K_POS = 0.01108  # Otter forward thrust coefficient, N/(rad/s)^2
+KT0 = 0.4566  # Wageningen B3-0.718 K_T at J = 0 (Fossen's remus100.py)
+DECK = (0.60, 1.10, 0.051)  # deck box above the hulls: width, length, height (m), usv.xml
+MAST = (0.04, 0.255)  # mast above the deck: diameter, height (m)
 
 
 def derive() -> dict[str, float]:
@@ -70,6 +74,13 @@ def derive() -> dict[str, float]:
         # sway crossflow drag: 1/2 rho Cd (2 L T0), Cd = 1.0 (OWN, Hoerner's 2-D value for a
         # blunt section)
         "Y_v|v|": -0.5 * RHO * 1.0 * 2 * hull.LENGTH * T0,
+        # propeller inflow: the diameter at which the Wageningen B3-0.718 bollard coefficient
+        # K_T0 = 0.4566 (Fossen's remus100.py) gives the Otter's k_pos: k = rho D^4 K_T0 / (2 pi)^2
+        "prop.diameter": (K_POS * (2 * np.pi) ** 2 / (RHO * KT0)) ** 0.25,
+        # windage above the design waterline: both pontoons' fronts, the deck box and the mast
+        # (frontal); one pontoon's side, the deck box and the mast (lateral)
+        "wind.frontal_area": 2 * hull.PONTOON_BEAM * (hull.HEIGHT - T0) + DECK[0] * DECK[2] + MAST[0] * MAST[1],
+        "wind.lateral_area": hull.LENGTH * (hull.HEIGHT - T0) + DECK[1] * DECK[2] + MAST[0] * MAST[1],
     }
 
 

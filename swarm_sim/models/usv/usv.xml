@@ -77,5 +77,25 @@
     <numeric name="prop_right.kT_pos" data="0.01108"/>
     <numeric name="prop_right.kT_neg" data="0.006445"/>
     <numeric name="prop_right.kQ" data="0"/>
+    <!-- propeller inflow (effect propeller_inflow, off by default): K_T(J) = K_T0 (1 - J / J0),
+         J = 2 pi (1 - w) u_a / (n D); J0 of the Wageningen B3-0.718 line of Fossen's remus100.py
+         (K_T: 0.4566 -> 0.1798 at J = 0.6632; K_Q: 0.0700 -> 0.0312), D from K_T0 and k_pos
+         (derive.py), no wake (outboard thrusters in open water) -->
+    <numeric name="prop_left.diameter" data="0.174848"/>
+    <numeric name="prop_left.wake_fraction" data="0"/>
+    <numeric name="prop_left.J0_thrust" data="1.09399"/>
+    <numeric name="prop_left.J0_torque" data="1.19649"/>
+    <numeric name="prop_right.diameter" data="0.174848"/>
+    <numeric name="prop_right.wake_fraction" data="0"/>
+    <numeric name="prop_right.J0_thrust" data="1.09399"/>
+    <numeric name="prop_right.J0_torque" data="1.19649"/>
+    <!-- wind on the hull (effect hull_wind, off by default), Fossen 2021 eqs. 10.10-10.16:
+         A_F, A_L (m^2, above the design waterline, derive.py), L_oa (m); c_x, c_y, c_n in the
+         middle of Fossen's ranges for ships (0.50-0.90, 0.70-0.95, 0.05-0.20) -->
+    <numeric name="wind_areas" data="0.162701 0.553903 2.0"/>
+    <numeric name="wind_coefficients" data="0.7 0.8 0.1"/>
+    <!-- the deck box a drone can land on or hover over (ground effect): centre x, y, top z,
+         half length, half width (m, body frame) -->
+    <numeric name="landing_deck" data="-0.05 0 0.295 0.55 0.30"/>
   </custom>
 </mujoco>
