@@ -421,8 +421,8 @@ def rotor_interactions(t, xpos, xmat, act, wrench, world_force, world_index, bod
         w = wrench[world_index[j]]
         if q_fx[j, QX_DOWNWASH] != 0.0:
             for i in range(nq):
-                if i == j or crashed[i]:
-                    continue
+                if i == j or crashed[i] or q_fx[i, QX_C1] == 0.0:
+                    continue  # itself, a wreck, or a drone whose model has no wake model
                 bi = body[i]
                 thrust = 0.0
                 for k in range(4):

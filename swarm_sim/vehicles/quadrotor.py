@@ -62,16 +62,15 @@ class Quadrotor(Vehicle):
         row = np.zeros(K.N_QX)
         row[K.QX_DOWNWASH], row[K.QX_GROUND] = float(e.downwash), float(e.ground_effect)
         row[K.QX_WAVES] = float(e.waves and environment.waves is not None)
-        if not (e.downwash or e.ground_effect):
-            return row
         names = ["rotor_radius"] + (["downwash_reference"] if e.downwash else [])
         missing = [n for n in names if n not in self.params]
-        if missing:
+        if missing and (e.downwash or e.ground_effect):
             raise ValueError(f"vehicles.{self.id}.effects: model {self.spec.model!r} has no "
                              f"{', '.join(missing)} (<numeric> in its XML)")
-        radius = float(self.param("rotor_radius")[0])
+        # a drone's wake acts on the drones below that feel downwash, whatever its own switch
+        radius = float(self.param("rotor_radius", 0.0)[0])
         row[K.QX_RADIUS] = radius
-        if e.downwash:
+        if "downwash_reference" in self.params and radius > 0:
             c1, c2, c3, r_ref, thrust_ref = self.param("downwash_reference")
             scale = radius / r_ref
             row[K.QX_C1] = c1 * self.mass * environment.gravity / thrust_ref

@@ -104,8 +104,8 @@
          V_a = 0.944 U (wake fraction 0.056); the bollard k above is kept -->
     <numeric name="prop.diameter" data="0.14"/>
     <numeric name="prop.wake_fraction" data="0.056"/>
-    <numeric name="prop.J0_thrust" data="1.09399"/>
-    <numeric name="prop.J0_torque" data="1.19649"/>
+    <numeric name="prop.J0_thrust" data="1.093992"/>
+    <numeric name="prop.J0_torque" data="1.196495"/>
     <!-- fins as lifting surfaces (effect fin_stall, off by default): Prestero's lift slope and
          effective aspect ratio and efficiency (c_La = 3.12 /rad, AR 2.21, e = 0.9); stall at
          15 deg of local angle of attack, blended over M = 50 /rad (Beard & McLain 2012) -->

@@ -83,12 +83,12 @@
          (derive.py), no wake (outboard thrusters in open water) -->
     <numeric name="prop_left.diameter" data="0.174848"/>
     <numeric name="prop_left.wake_fraction" data="0"/>
-    <numeric name="prop_left.J0_thrust" data="1.09399"/>
-    <numeric name="prop_left.J0_torque" data="1.19649"/>
+    <numeric name="prop_left.J0_thrust" data="1.093992"/>
+    <numeric name="prop_left.J0_torque" data="1.196495"/>
     <numeric name="prop_right.diameter" data="0.174848"/>
     <numeric name="prop_right.wake_fraction" data="0"/>
-    <numeric name="prop_right.J0_thrust" data="1.09399"/>
-    <numeric name="prop_right.J0_torque" data="1.19649"/>
+    <numeric name="prop_right.J0_thrust" data="1.093992"/>
+    <numeric name="prop_right.J0_torque" data="1.196495"/>
     <!-- wind on the hull (effect hull_wind, off by default), Fossen 2021 eqs. 10.10-10.16:
          A_F, A_L (m^2, above the design waterline, derive.py), L_oa (m); c_x, c_y, c_n in the
          middle of Fossen's ranges for ships (0.50-0.90, 0.70-0.95, 0.05-0.20) -->
