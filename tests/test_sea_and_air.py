@@ -156,7 +156,7 @@ def test_waves_move_a_submerged_auv_with_the_orbit():
     # a neutrally buoyant AUV under long waves: (m + A11) dv/dt = (rho V + A11) a_w (Morison
     # inertia: Froude-Krylov rho V a_w and diffraction A11 a_w, with rho V = m), so started with
     # the water it moves with the water's orbit, a w e^{kz} (deep water)
-    field = wv.WaveField.from_spectrum("regular", 0.2, 10.0, 0.0)
+    field = wv.WaveField.from_spectrum("regular", 0.02, 10.0, 0.0)
     v0, _ = field.kinematics([0.0, 0.0, -10.0], 0.0)  # started with the water's velocity
     world = World([VehicleSpec("auv", "remus100", pos=(0, 0, -10), vel_body=tuple(v0),
                                overrides={"displaced_volume": 30.479 / 1025.0})],
@@ -165,12 +165,13 @@ def test_waves_move_a_submerged_auv_with_the_orbit():
         world.step(int(2 / world.timestep))
         s = world.state("auv")
         vel, _ = field.kinematics(s.position, world.time)
-        speed = 0.1 * (2 * np.pi / 10) * np.exp(field.k[0] * s.position[2])
+        speed = 0.01 * (2 * np.pi / 10) * np.exp(field.k[0] * s.position[2])
         assert np.linalg.norm(vel) == pytest.approx(speed, rel=1e-9)
-        # within 5 % (3.2 % measured): its CG 19.6 mm below the CB swings like a pendulum in
-        # the accelerating water (m r_g x a has no counterpart in the pressure force, which acts
-        # at the CB; the first step's acceleration is the water's to 0.05 %)
-        assert np.linalg.norm(s.vel_world - vel) < 0.05 * speed
+        # within 2 % (1.1 % measured after 40 s, whatever the height): the CG 19.6 mm below the
+        # CB makes it sway like a pendulum in the accelerating water (m r_g x a has no
+        # counterpart in the pressure force at the CB), and pitch couples into heave through the
+        # added mass's Z_qdot
+        assert np.linalg.norm(s.vel_world - vel) < 0.02 * speed
 
 
 # -- wind on a hull -------------------------------------------------------------------------
