@@ -4,7 +4,8 @@ Entity layout (docs/looking-at-a-run.md): ``world`` (Z-up view), ``world/<id>`` 
 ``world/<id>/mesh`` (static, true scale, a colour per vehicle), ``world/<id>/label`` (a marker
 of fixed screen size with the id, so a 0.5 m drone is found in a 1 km scene),
 ``world/trails/<id>``, ``world/obstacles/<name>``, ``world/slots/<id>`` (formation slots),
-``world/surface`` and ``world/seabed``, ``world/sonar/<id>`` (each ping's returns and beam
+``world/surface`` and ``world/seabed`` (``world/sea``, the moving wave surface around the swarm,
+in a sea state), ``world/sonar/<id>`` (each ping's returns and beam
 origin), ``world/occupancy/<id>`` (the occupied grid cells near the vehicle, at each ping),
 ``events/encounters`` (text) and ``events/markers`` (points); a search mission's
 ``world/mission/targets``, ``world/mission/contacts``, ``world/mission/footprints/<id>`` and its
@@ -69,16 +70,18 @@ class Recorder:
         self.rec.log(f"world/slots/{vid}", rr.Points3D.from_fields(radii=rr.Radius.ui_points(4.0),
                                                                    colors=[color]), static=True)
 
-    def surface(self, center, half_size: float, seabed_depth: float | None) -> None:
-        """The water surface (z = 0) as a grid of lines, so what is under it stays visible, and a
-        flat seabed as a solid plane; ``half_size`` m around center."""
+    def surface(self, center, half_size: float, seabed_depth: float | None, flat: bool = True) -> None:
+        """The water surface (z = 0) as a grid of lines, so what is under it stays visible
+        (unless not ``flat``: a sea state draws :meth:`sea`), and a flat seabed as a solid
+        plane; ``half_size`` m around center."""
         rr = self.rr
         cx, cy, h = float(center[0]), float(center[1]), float(half_size)
-        ticks = np.linspace(-h, h, 21)
-        lines = [[[cx + x, cy - h, 0.0], [cx + x, cy + h, 0.0]] for x in ticks]
-        lines += [[[cx - h, cy + y, 0.0], [cx + h, cy + y, 0.0]] for y in ticks]
-        self.rec.log("world/surface", rr.LineStrips3D(lines, radii=rr.Radius.ui_points(0.6),
-                                                      colors=[[70, 140, 220]]), static=True)
+        if flat:
+            ticks = np.linspace(-h, h, 21)
+            lines = [[[cx + x, cy - h, 0.0], [cx + x, cy + h, 0.0]] for x in ticks]
+            lines += [[[cx - h, cy + y, 0.0], [cx + h, cy + y, 0.0]] for y in ticks]
+            self.rec.log("world/surface", rr.LineStrips3D(lines, radii=rr.Radius.ui_points(0.6),
+                                                          colors=[[70, 140, 220]]), static=True)
         if seabed_depth is not None:
             z = -float(seabed_depth)
             quad = np.array([[cx - h, cy - h, z], [cx + h, cy - h, z], [cx + h, cy + h, z],
@@ -86,6 +89,24 @@ class Recorder:
             faces = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
             self.rec.log("world/seabed", rr.Mesh3D(vertex_positions=quad, triangle_indices=faces,
                                                    albedo_factor=[120, 105, 80]), static=True)
+
+    def sea(self, t: float, field, center, half_size: float, lines: int = 31, points: int = 61) -> None:
+        """The wave surface eta(x, y, t) (:class:`swarm_sim.physics.waves.WaveField`) on a square
+        patch ``half_size`` m around center, as a grid of lines that moves with the waves."""
+        rr = self.rr
+        self.rec.set_time("sim_time", duration=float(t))
+        cx, cy, h = float(center[0]), float(center[1]), float(half_size)
+        ticks = np.linspace(-h, h, lines)
+        along = np.linspace(-h, h, points)
+        fixed = np.broadcast_to(ticks[:, None], (lines, points))  # one line per row
+        runs = np.broadcast_to(along[None, :], (lines, points))
+        strips = []
+        for x, y in ((cx + fixed, cy + runs), (cx + runs, cy + fixed)):  # constant x, constant y
+            z = field.elevation(x, y, t)
+            strips += [np.column_stack([x[i], y[i], z[i]]) for i in range(lines)]
+        self.rec.log("world/sea", rr.LineStrips3D(np.asarray(strips, np.float32),
+                                                  radii=rr.Radius.ui_points(0.6),
+                                                  colors=[[70, 140, 220]]))
 
     def layout(self, vehicles: dict[str, dict], center, span: float, mission: list[str] = ()) -> None:
         """The blueprint: the 3-D view (eye on the swarm's start), the errors of all vehicles on

@@ -47,7 +47,7 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
                         mujoco.mjtWarning.mjWARN_BADQVEL)
 
 
-HULL_PRESSURE_EDGE = 0.25  # m: longest edge of the hull mesh the wave pressure is integrated on
+HULL_PRESSURE_EDGE = 0.35  # m: longest edge of the hull mesh the wave pressure is integrated on
 
 
 @dataclass

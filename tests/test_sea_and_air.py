@@ -101,12 +101,39 @@ def test_hull_pressure_in_calm_water_is_buoyancy(h, roll, pitch):
                   [0.0, np.cos(roll), -np.sin(roll)], n])
     out = np.zeros(6)
     empty = np.zeros(0)
-    sea.hull_pressure(v, f, np.array([0.0, 0.0, h]), R, 0.0, empty, empty, empty, empty, empty,
-                      empty, 0.0, 0.0, 1025.0, G, np.zeros(len(v)), np.zeros((4, 4)), out)
+    sea.hull_pressure(v, f, np.zeros(6), np.array([0.0, 0.0, h]), R, 0.0, empty, empty, empty,
+                      empty, empty, empty, 0.0, 0.0, 1025.0, G, np.zeros(len(v)), np.zeros(1),
+                      np.zeros((4, 4)), out)
     V, S = submerged_moments(mesh.triangles, n[None], np.array([h]))
     rg = 1025.0 * G
     np.testing.assert_allclose(out[:3], rg * V[0] * n, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(out[3:], rg * np.cross(S[0], n), rtol=1e-9, atol=1e-9)
+
+
+def test_hull_pressure_on_the_grid_matches_the_vertex_sums():
+    # the wave's head summed at the grid nodes and interpolated (what the step does) against the
+    # same sum at every vertex: within 1 % of the hull's weight in force, 1 % of weight x 1 m in
+    # moment, in a JONSWAP sea (Hs 0.5 m, Tp 4 s) at several instants and attitudes
+    from swarm_sim.vehicles.marine import pressure_grid
+
+    _, v, f = _usv_mesh()
+    field = wv.WaveField.from_spectrum("jonswap", 0.5, 4.0, 0.7, spreading=4, seed=2)
+    a = field.arrays()
+    grid = pressure_grid(v, field)
+    assert grid[2] > 0
+    weight = 50 * G
+    for t, roll in ((0.0, 0.0), (3.3, 0.1), (7.9, -0.15)):
+        R = np.array([[1, 0, 0], [0, np.cos(roll), -np.sin(roll)], [0, np.sin(roll), np.cos(roll)]])
+        out = {}
+        for name, g in (("grid", grid), ("vertices", np.zeros(6))):
+            w = np.zeros(6)
+            sea.hull_pressure(v, f, g, np.array([3.0, -2.0, 0.0]), R, t, a["amplitude"], a["omega"],
+                              a["k"], a["cos"], a["sin"], a["phase"], 0.0, field.crest_bound, 1025.0,
+                              G, np.zeros(len(v)), np.zeros(int(2 * grid[2] * grid[5])),
+                              np.zeros((4, 4)), w)
+            out[name] = w
+        assert np.abs(out["grid"][:3] - out["vertices"][:3]).max() < 0.01 * weight
+        assert np.abs(out["grid"][3:] - out["vertices"][3:]).max() < 0.01 * weight * 1.0
 
 
 def _heave_response(period, heading_deg, cycles=20):

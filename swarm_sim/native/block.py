@@ -136,6 +136,9 @@ class NativeBlock:
         self._set("hull_faces", _i(g.hull_faces if g.hull_faces.size else np.zeros((1, 3))))
         self._set("m_head", np.zeros(max(len(g.hull_verts), 1)))
         self._set("m_deck", _f(g.deck))
+        self._set("m_grid", _f(g.grids))
+        h[S.H_NNODE] = max(int(2 * g.grids[:, 2].max() * g.grids[:, 5].max()), 1)
+        self._set("m_nodes", np.zeros(h[S.H_NNODE]))
         h[S.H_NSAMPLE] = len(g.samples)
         self._set("m_samples", _f(g.samples if g.samples.size else np.zeros((1, 4))))
         if current.depths is not None:

@@ -233,13 +233,14 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
                   rho, g, current_uniform, current_depths, current_velocities,
                   m_fx, p_fx, waves, wave_depth, crest, hull_verts, hull_faces, head, samples,
-                  wind, air_density, scratch):
+                  grids, nodes, wind, air_density, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
     (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
     deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
     holds those values at every attitude), NaN where the table does not. m_fx, p_fx: the
     switchable effects of each vehicle and propeller (columns FX_*, PX_*); waves (6, K): the
-    sea's components (amplitude, omega, k, cos, sin, phase), wind (3,) m/s.
+    sea's components (amplitude, omega, k, cos, sin, phase), wind (3,) m/s; grids (N, 6) the
+    pressure grid of each hull (sea.hull_pressure), nodes its scratch.
     scratch: at least 128 + 16 N floats."""
     n = body.shape[0]
     R = scratch[0:9].reshape((3, 3))
@@ -286,9 +287,9 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         if m_fx[i, FX_PRESSURE] != 0.0:  # hydrostatics and Froude-Krylov on the hull mesh
             hp[:] = 0.0
             v0, v1, f0, f1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1]), int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
-            sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], xpos[b], R, t, waves[0],
-                              waves[1], waves[2], waves[3], waves[4], waves[5], wave_depth,
-                              crest, rho, g, head[v0:v1], poly, hp)
+            sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], grids[i], xpos[b], R, t,
+                              waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
+                              wave_depth, crest, rho, g, head[v0:v1], nodes, poly, hp)
             for k in range(6):
                 w[k] += volume_scale[i] * hp[k]
         else:

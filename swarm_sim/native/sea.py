@@ -59,16 +59,6 @@ def elevation(x, y, t, amp, omega, k, cdir, sdir, phase):
 
 
 @njit(cache=True, error_model="numpy")
-def pressure_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth):
-    """Total pressure over rho g (m): -z plus the dynamic head of every component."""
-    head = -z
-    for i in range(amp.shape[0]):
-        zp = _decay(k[i], z, depth)[2]
-        head += amp[i] * zp * math.cos(k[i] * (x * cdir[i] + y * sdir[i]) - omega[i] * t + phase[i])
-    return head
-
-
-@njit(cache=True, error_model="numpy")
 def _add_triangle(a, b, c, pa, pb, pc, out):
     """out (6,) -= the force and moment about the body origin of a linear pressure (pa, pb, pc
     at the corners, Pa) on the triangle a b c (body frame, counter-clockwise seen from outside):
@@ -92,25 +82,72 @@ def _add_triangle(a, b, c, pa, pb, pc, out):
 
 
 @njit(cache=True, error_model="numpy")
-def hull_pressure(verts, faces, pos, R, t, amp, omega, k, cdir, sdir, phase, depth, crest,
-                  rho, g, head, poly, out):
+def _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth):
+    """p_d / (rho g) (m) of the waves at (x, y, z)."""
+    head = 0.0
+    for i in range(amp.shape[0]):
+        zp = _decay(k[i], z, depth)[2]
+        head += amp[i] * zp * math.cos(k[i] * (x * cdir[i] + y * sdir[i]) - omega[i] * t + phase[i])
+    return head
+
+
+@njit(cache=True, error_model="numpy")
+def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phase, depth, crest,
+                  rho, g, head, nodes, poly, out):
     """out (6,) += body wrench (N, N m, about the origin) of the water pressure
     p = rho g (p_d / (rho g) - z) (hydrostatic + Froude-Krylov of the incident wave) on the
     wetted part of a closed hull mesh (verts (V, 3) body frame, faces (F, 3) outward).
 
     Where p < 0 the hull is dry: each face is clipped along the line p = 0 (p is linear on a
     face) and the wet polygon is fanned into triangles. In calm water this is rho g V up and
-    rho g S x up exactly (the waterplane carries no pressure). head (V,) and poly (4, 4) are
-    scratch; vertices above the highest possible crest skip the wave sum."""
+    rho g S x up exactly (the waterplane carries no pressure).
+
+    The dynamic head is summed over the components at the nodes of a grid over the hull
+    (grid = (x0, dx, nx, y0, dy, ny) in the body frame, at two depths: the surface and the
+    lowest vertex) and interpolated (bilinear, then linear in depth) to the vertices; with
+    nx = 0 it is summed at every vertex. A vertex above the highest crest the surface can reach
+    near the hull is dry without either: eta at the origin plus min(sum |a|, sum a k r), r its
+    horizontal distance from the origin (|grad eta| <= sum a k). head (V,), nodes (2 nx ny,)
+    and poly (4, 4) are scratch."""
     nv = verts.shape[0]
+    eta0 = elevation(pos[0], pos[1], t, amp, omega, k, cdir, sdir, phase)
+    slope = 0.0
+    for i in range(amp.shape[0]):
+        slope += abs(amp[i]) * k[i]
+    x0, dx, nx, y0, dy, ny = grid[0], grid[1], int(grid[2]), grid[3], grid[4], int(grid[5])
+    z_low = 0.0
+    for v in range(nv):
+        z_low = min(z_low, pos[2] + R[2, 0] * verts[v, 0] + R[2, 1] * verts[v, 1] + R[2, 2] * verts[v, 2])
+    z_low = min(z_low, -1e-3)
+    for a in range(nx):
+        for b in range(ny):
+            bx, by = x0 + a * dx, y0 + b * dy
+            x = pos[0] + R[0, 0] * bx + R[0, 1] * by
+            y = pos[1] + R[1, 0] * bx + R[1, 1] * by
+            nodes[2 * (a * ny + b)] = _dynamic_head(x, y, 0.0, t, amp, omega, k, cdir, sdir, phase, depth)
+            nodes[2 * (a * ny + b) + 1] = _dynamic_head(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth)
     for v in range(nv):
         x = pos[0] + R[0, 0] * verts[v, 0] + R[0, 1] * verts[v, 1] + R[0, 2] * verts[v, 2]
         y = pos[1] + R[1, 0] * verts[v, 0] + R[1, 1] * verts[v, 1] + R[1, 2] * verts[v, 2]
         z = pos[2] + R[2, 0] * verts[v, 0] + R[2, 1] * verts[v, 1] + R[2, 2] * verts[v, 2]
-        if z >= crest:
-            head[v] = -z  # above every crest: dry
+        reach = min(crest, slope * math.hypot(x - pos[0], y - pos[1]))
+        if z >= eta0 + reach + 1e-9 or z >= crest:
+            head[v] = -z  # above every crest near the hull: dry
+        elif nx == 0:
+            head[v] = -z + _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth)
         else:
-            head[v] = pressure_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth)
+            fa = min(max((verts[v, 0] - x0) / dx, 0.0), nx - 1.0)
+            fb = min(max((verts[v, 1] - y0) / dy, 0.0), ny - 1.0)
+            ia, ib = min(int(fa), nx - 2), min(int(fb), ny - 2)
+            wa, wb = fa - ia, fb - ib
+            fz = min(max(z / z_low, 0.0), 1.0)  # 0 at the surface (and above), 1 at the keel
+            hd = 0.0
+            for da in range(2):
+                for db in range(2):
+                    w = (wa if da else 1.0 - wa) * (wb if db else 1.0 - wb)
+                    j = 2 * ((ia + da) * ny + ib + db)
+                    hd += w * ((1.0 - fz) * nodes[j] + fz * nodes[j + 1])
+            head[v] = -z + hd
     rg = rho * g
     for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]

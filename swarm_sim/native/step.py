@@ -38,7 +38,7 @@ USERDATA_SLOTS = 2  # <size nuserdata>: [marker, address of the parameter block]
 # header of the parameter block: counts, then one address per array (ARRAYS, in order)
 (H_DATA, H_FACTOR, H_NBODY, H_NV, H_NA, H_NU, H_NM, H_N, H_NMAR, H_NPROP, H_NQUAD, H_NDIST,
  H_NDRAW, H_NDEPTH, H_NR, H_NP, H_NROWS, H_NTERMS, H_NSCRATCH, H_NWAVE, H_NVERT, H_NFACE,
- H_NSAMPLE, HEADER) = range(24)
+ H_NSAMPLE, H_NNODE, HEADER) = range(25)
 ARRAYS = (
     # MuJoCo's data
     "xpos", "xmat", "qvel", "act", "ctrl", "M", "qfrc",
@@ -50,7 +50,8 @@ ARRAYS = (
     "p_vehicle", "p_act", "p_pos", "p_unit", "p_torque_unit",
     "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh", "m_deep",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
-    "m_fx", "p_fx", "hull_verts", "hull_faces", "m_head", "m_deck", "m_samples", "waves",
+    "m_fx", "p_fx", "hull_verts", "hull_faces", "m_head", "m_deck", "m_samples", "m_grid", "m_nodes",
+    "waves",
     # quadrotors
     "q_index", "q_body", "q_dof", "q_B", "q_rotor_act", "q_rotor_ctrl", "q_rotor_axis",
     "q_c_rotor", "q_drag_area", "q_angular_drag", "q_wreck_volume", "q_wreck_height",
@@ -169,7 +170,8 @@ def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind):
         carray(_f64(h[S.m_fx]), (nm, K.N_FX)), carray(_f64(h[S.p_fx]), (npr, K.N_PX)),
         _waves(h), scalars[5], scalars[6], carray(_f64(h[S.hull_verts]), (h[H_NVERT], 3)),
         carray(_i64(h[S.hull_faces]), (h[H_NFACE], 3)), carray(_f64(h[S.m_head]), h[H_NVERT]),
-        carray(_f64(h[S.m_samples]), (h[H_NSAMPLE], 4)), wind, scalars[2], scratch)
+        carray(_f64(h[S.m_samples]), (h[H_NSAMPLE], 4)), carray(_f64(h[S.m_grid]), (nm, 6)),
+        carray(_f64(h[S.m_nodes]), h[H_NNODE]), wind, scalars[2], scratch)
 
 
 @njit(cache=True)

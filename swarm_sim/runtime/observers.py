@@ -160,6 +160,15 @@ class CommandStatistics(Observer):
         return {vid: s.summary() for vid, s in self.stats.items()}
 
 
+SEA_INTERVAL = 0.5  # s between frames of the recorded wave surface
+
+
+def sea_patch(field) -> float:
+    """Half size (m) of the recorded wave patch: two peak wavelengths, 20-100 m."""
+    peak = field.k[np.argmax(field.amplitude)]
+    return float(np.clip(2 * 2 * np.pi / peak, 20.0, 100.0))
+
+
 class Recording(Observer):
     """The rerun recording: static meshes, poses, slots, telemetry, sonar, occupancy, events."""
 
@@ -179,8 +188,11 @@ class Recording(Observer):
             rec.obstacle(o.name, o.mesh())
         center, span = course_extent(runner.plan, runner.world)
         env = runner.plan.scenario.environment
+        self._waves = runner.world.environment.waves
+        self._next_sea = 0.0
         if runner.world.marine is not None or env.seabed_depth is not None:
-            rec.surface(center, max(3.0 * span, 200.0), env.seabed_depth)
+            # in a sea state the flat surface gives way to the moving one (world/sea)
+            rec.surface(center, max(3.0 * span, 200.0), env.seabed_depth, flat=self._waves is None)
         self.center, self.span = center, span
         sc = runner.plan.scenario
         self._found: set = set()
@@ -252,6 +264,10 @@ class Recording(Observer):
         if runner.mission is not None:
             self._mission(runner, snap.t, scalars)
         poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
+        if self._waves is not None and snap.t >= self._next_sea:
+            self.recorder.sea(snap.t, self._waves, np.mean([p for p, _ in poses.values()], 0),
+                              sea_patch(self._waves))
+            self._next_sea = snap.t + SEA_INTERVAL
         self.recorder.sample(snap.t, poses, snap.slots, scalars)
 
     def event(self, runner, t, text, position, level) -> None:

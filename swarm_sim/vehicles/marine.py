@@ -26,7 +26,23 @@ from swarm_sim.vehicles.base import Vehicle, register_adapter
 _TRIL = np.array([(i, j) for i in range(6) for j in range(i + 1)])
 
 
-def wetted_samples(verts: np.ndarray, faces: np.ndarray, bins: int = 8) -> np.ndarray:
+PRESSURE_GRID_SPACING = 0.35  # m, at most; and at most a quarter of the shortest wave
+
+
+def pressure_grid(verts: np.ndarray, waves) -> np.ndarray:
+    """(x0, dx, nx, y0, dy, ny): the body-frame grid over the hull's plan on which
+    :func:`swarm_sim.native.sea.hull_pressure` sums the waves, or nx = 0 (sum at the vertices)
+    where the grid would not be smaller than the mesh."""
+    spacing = min(PRESSURE_GRID_SPACING, 0.25 * 2 * np.pi / float(np.max(waves.k)))
+    lo, hi = verts[:, :2].min(0), verts[:, :2].max(0)
+    n = np.maximum(np.ceil((hi - lo) / spacing).astype(int) + 1, 2)
+    if 2 * n[0] * n[1] >= len(verts):
+        return np.zeros(6)
+    d = (hi - lo) / (n - 1)
+    return np.array([lo[0], d[0], n[0], lo[1], d[1], n[1]], float)
+
+
+def wetted_samples(verts: np.ndarray, faces: np.ndarray, bins: int = 4) -> np.ndarray:
     """Points (P, 4: x, y, z in the body frame, weight) over which a surface hull averages the
     waves' kinematics: the faces below the body's z = 0 plane (the design waterline), grouped
     in ``bins`` slices along x on each side of the centreline, each at its area-weighted centre
@@ -410,6 +426,7 @@ class MarineGroup:
         self.fx = np.zeros((len(vehicles), K.N_FX))
         self.deck = np.zeros((len(vehicles), K.N_DK))
         verts, faces, samples, nv, nf, ns = [], [], [], 0, 0, 0
+        self.grids = np.zeros((len(vehicles), 6))
         for i, v in enumerate(vehicles):
             row = self.fx[i]
             row[K.FX_WAVES] = float(waves and v.effects.waves)
@@ -420,6 +437,7 @@ class MarineGroup:
                 verts.append(mv)
                 faces.append(mf)
                 nv, nf = nv + len(mv), nf + len(mf)
+                self.grids[i] = pressure_grid(mv, env.waves)
                 pts = wetted_samples(mv, mf)
                 row[K.FX_S0], row[K.FX_S1] = ns, ns + len(pts)
                 samples.append(pts)
