@@ -92,6 +92,17 @@ def _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth):
 
 
 @njit(cache=True, error_model="numpy")
+def _dynamic_heads(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth):
+    """p_d / (rho g) (m) at (x, y) at the surface and at z_low (one cosine per component)."""
+    top, low = 0.0, 0.0
+    for i in range(amp.shape[0]):
+        c = amp[i] * math.cos(k[i] * (x * cdir[i] + y * sdir[i]) - omega[i] * t + phase[i])
+        top += c * _decay(k[i], 0.0, depth)[2]
+        low += c * _decay(k[i], z_low, depth)[2]
+    return top, low
+
+
+@njit(cache=True, error_model="numpy")
 def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phase, depth, crest,
                   rho, g, head, nodes, poly, out):
     """out (6,) += body wrench (N, N m, about the origin) of the water pressure
@@ -124,8 +135,8 @@ def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phas
             bx, by = x0 + a * dx, y0 + b * dy
             x = pos[0] + R[0, 0] * bx + R[0, 1] * by
             y = pos[1] + R[1, 0] * bx + R[1, 1] * by
-            nodes[2 * (a * ny + b)] = _dynamic_head(x, y, 0.0, t, amp, omega, k, cdir, sdir, phase, depth)
-            nodes[2 * (a * ny + b) + 1] = _dynamic_head(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth)
+            top, low = _dynamic_heads(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth)
+            nodes[2 * (a * ny + b)], nodes[2 * (a * ny + b) + 1] = top, low
     for v in range(nv):
         x = pos[0] + R[0, 0] * verts[v, 0] + R[0, 1] * verts[v, 1] + R[0, 2] * verts[v, 2]
         y = pos[1] + R[1, 0] * verts[v, 0] + R[1, 1] * verts[v, 1] + R[1, 2] * verts[v, 2]
