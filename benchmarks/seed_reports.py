@@ -25,7 +25,8 @@ os.environ.setdefault("MUJOCO_GL", "disable")
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 STUDIES = {
     "seed000": ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
-                "seed000_uav_usv_line_disturbed", "seed000_uav_usv_line_disturbed_baseline"],
+                "seed000_uav_usv_line_disturbed", "seed000_uav_usv_line_disturbed_baseline",
+                "seed000_uav_usv_line_sea_state", "seed000_uav_usv_line_sea_state_baseline"],
     "seed001": ["seed001_cs2_formation", "seed001_cs2_formation_smc",
                 "seed001_cs2_formation_scaled", "seed001_cs2_formation_scaled_smc",
                 "seed001_cs2_formation_scaled_no_ado", "seed001_cs2_formation_scaled_paper_speed"],
@@ -77,7 +78,7 @@ def seed000_table(runs: Path) -> str:
     for name in STUDIES["seed000"]:
         summary, _ = load(runs, name)
         r = row(summary)
-        case = "disturbed" if "disturbed" in name else "ideal"
+        case = "disturbed" if "disturbed" in name else "sea state" if "sea_state" in name else "ideal"
         conv = convergence(r)
         lines.append(
             f"| {case} | {r['controller']} | {checks_passed(summary)} | {conv} | "
