@@ -166,10 +166,11 @@ def _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, cur
 
 
 @njit(cache=True, error_model="numpy")
-def _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos, prop_unit,
-                prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, props):
+def _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos, prop_unit,
+                prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves, props):
     """props (n, 6) = each vehicle's propeller wrench: T = k n|n| (or K_T(J) with the inflow
-    along the shaft where the vehicle feels it), zero for a propeller out of the water."""
+    along the shaft where the vehicle feels it), zero for a propeller out of the water (above
+    the mean surface, or above the wave surface where the vehicle feels the waves)."""
     props[:] = 0.0
     for p in range(prop_vehicle.shape[0]):
         i = prop_vehicle[p]
@@ -177,6 +178,10 @@ def _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, pro
         s = xpos[b, 2]
         for k in range(3):
             s += xmat[b, 6 + k] * prop_pos[p, k]
+        if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
+            x = xpos[b, 0] + xmat[b, 0] * prop_pos[p, 0] + xmat[b, 1] * prop_pos[p, 1] + xmat[b, 2] * prop_pos[p, 2]
+            y = xpos[b, 1] + xmat[b, 3] * prop_pos[p, 0] + xmat[b, 4] * prop_pos[p, 1] + xmat[b, 5] * prop_pos[p, 2]
+            s -= sea.elevation(x, y, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
         if s >= 0.0:  # the propeller is out of the water
             continue
         rev = act[prop_act[p]]
@@ -255,8 +260,8 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                          current_velocities, waves, wave_depth, samples, t, nu_all, acc_all,
                          eta_all, cur, wv, mean)
     if prop_vehicle.shape[0]:
-        _propellers(xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos,
-                    prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, props)
+        _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos,
+                    prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves, props)
     else:
         props[:] = 0.0
     for i in range(n):

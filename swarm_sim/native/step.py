@@ -254,15 +254,18 @@ def callback():
     where = layout()
     nuser, userdata, time = where.model_nuserdata, where.data_userdata, where.data_time
 
-    @cfunc(types.void(types.voidptr, types.voidptr), cache=True)  # cached per offsets
-    def passive(m, d):
-        mi, di = _address(m), _address(d)
-        if _load_i64(mi + nuser) < USERDATA_SLOTS:
-            return
-        ud = _load_i64(di + userdata)
-        if _load_i64(ud) != MAGIC:
-            return
-        run(_load_i64(ud + 8), mi, di, _load_f64(di + time))
+    from swarm_sim.native import cached_here
+
+    with cached_here():  # with the other native functions: recompiled when any of them changes
+        @cfunc(types.void(types.voidptr, types.voidptr), cache=True)  # cached per offsets
+        def passive(m, d):
+            mi, di = _address(m), _address(d)
+            if _load_i64(mi + nuser) < USERDATA_SLOTS:
+                return
+            ud = _load_i64(di + userdata)
+            if _load_i64(ud) != MAGIC:
+                return
+            run(_load_i64(ud + 8), mi, di, _load_f64(di + time))
 
     return passive
 

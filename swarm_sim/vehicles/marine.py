@@ -42,6 +42,13 @@ def pressure_grid(verts: np.ndarray, waves) -> np.ndarray:
     return np.array([lo[0], d[0], n[0], lo[1], d[1], n[1]], float)
 
 
+def sample_bins(verts: np.ndarray, waves) -> int:
+    """Slices along the hull for :func:`wetted_samples`: each at most a quarter of the
+    shortest wave long (at least 2)."""
+    length = float(np.ptp(verts[:, 0]))
+    return max(2, int(np.ceil(length / (0.25 * 2 * np.pi / float(np.max(waves.k))))))
+
+
 def wetted_samples(verts: np.ndarray, faces: np.ndarray, bins: int = 4) -> np.ndarray:
     """Points (P, 4: x, y, z in the body frame, weight) over which a surface hull averages the
     waves' kinematics: the faces below the body's z = 0 plane (the design waterline), grouped
@@ -438,7 +445,7 @@ class MarineGroup:
                 faces.append(mf)
                 nv, nf = nv + len(mv), nf + len(mf)
                 self.grids[i] = pressure_grid(mv, env.waves)
-                pts = wetted_samples(mv, mf)
+                pts = wetted_samples(mv, mf, sample_bins(mv, env.waves))
                 row[K.FX_S0], row[K.FX_S1] = ns, ns + len(pts)
                 samples.append(pts)
                 ns += len(pts)
