@@ -48,6 +48,7 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
 
 
 HULL_PRESSURE_EDGE = 0.35  # m: longest edge of the hull mesh the wave pressure is integrated on
+# (and at most a quarter of the shortest wave)
 
 
 @dataclass
@@ -239,9 +240,10 @@ class World:
             site_pose = self._site_pose_fn(vehicle)
             if isinstance(vehicle, MarineCraft):
                 table, volume, mesh = self._hull_table(vroot, vehicle.id)
-                if vehicle.floats and self.environment.waves is not None:
-                    vehicle.hull_mesh = trimesh.remesh.subdivide_to_size(
-                        mesh.vertices, mesh.faces, HULL_PRESSURE_EDGE)
+                waves = self.environment.waves
+                if vehicle.floats and waves is not None:  # edges <= a quarter of the shortest wave
+                    edge = min(HULL_PRESSURE_EDGE, 0.25 * 2 * np.pi / float(np.max(waves.k)))
+                    vehicle.hull_mesh = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces, edge)
                 vehicle.setup(site_pose, table, volume)
             else:
                 vehicle.setup(site_pose)
