@@ -4,7 +4,8 @@ benchmark on this machine.
 The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_physics), one REMUS
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
-(bench_sonar), start-up with a cold and a warm numba cache (bench_startup), sweep throughput
+(bench_sonar), the cost of each switchable effect (bench_effects), start-up with a cold and a
+warm numba cache (bench_startup), sweep throughput
 on local processes and Ray (bench_sweeps) and learning-environment steps per second
 (bench_envs). Every ratio is measured in one run; absolute times depend on the machine and its
 load.
@@ -24,6 +25,7 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "disable")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_effects  # noqa: E402
 import bench_envs  # noqa: E402
 import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
@@ -105,6 +107,11 @@ def main(argv=None) -> None:
         L.append(f"| {r['scenario']} | {r['vehicles']} | {r['sim_s']:.0f} s | {r['recorded']:.1f}x | "
                  f"{r['no_record']:.1f}x | {r['physics_only']:.1f}x | {r['floor_us']:.1f} µs | "
                  f"{r['over_floor']:.1f} |")
+    L += ["", "## Switchable effects", "",
+          "Per physics step, fleets of four with one effect on against the same fleet without it "
+          "and against MuJoCo's floor, in turns in one run (`benchmarks/bench_effects.py`; the "
+          "models and sources: `docs/sea-and-air.md`).", ""]
+    L += bench_effects.table_rows(bench_effects.main([]))
     s = bench_sonar.measure()
     share = bench_sonar.share_of_run()
     L += ["", "## Sonar and occupancy grid", "",

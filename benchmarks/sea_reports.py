@@ -20,33 +20,10 @@ from seed_reports import DOCS, write_tables  # noqa: E402
 
 from swarm_sim import Environment, VehicleSpec, World  # noqa: E402
 from swarm_sim.effects import Effects  # noqa: E402
+from swarm_sim.evaluation.seakeeping import heave_response  # noqa: E402
 from swarm_sim.native import effects as fx  # noqa: E402
-from swarm_sim.physics.waves import WaveField  # noqa: E402
 
 G = 9.81
-
-
-def heave_response(period: float, heading_deg: float, height: float = 0.02) -> tuple[float, float]:
-    """|z| / |eta| at the hull's centre and its phase (deg) in regular waves (least squares over
-    the second half of max(20 periods, 10 s))."""
-    field = WaveField.from_spectrum("regular", height, period, np.deg2rad(heading_deg))
-    world = World([VehicleSpec("b", "usv", pos=(0, 0, None))], Environment(waves=field))
-    n = max(int(round(period / world.timestep / 20)), 1)
-    t, z = [], []
-    end = max(20 * period, 10.0)
-    while world.time < end:
-        world.step(n)
-        t.append(world.time)
-        z.append(world.state("b").position[2])
-    t, z = np.array(t), np.array(z)
-    keep = t > end / 2
-    w = 2 * np.pi / period
-    A = np.c_[np.cos(w * t[keep]), np.sin(w * t[keep]), np.ones(keep.sum())]
-    cz = np.linalg.lstsq(A, z[keep], rcond=None)[0]
-    eta = np.array([field.elevation(0.0, 0.0, ti) for ti in t[keep]])
-    ce = np.linalg.lstsq(A, eta, rcond=None)[0]
-    ratio = (cz[0] - 1j * cz[1]) / (ce[0] - 1j * ce[1])
-    return abs(ratio), float(np.degrees(np.angle(ratio)))
 
 
 def rao_table() -> str:
@@ -71,6 +48,10 @@ def _hold_level(world, seconds: float, dt: float = 0.1) -> None:
         world.step(n)
 
 
+def _speed_row(label: str, u: dict) -> str:
+    return f"| {label} | {u[False]:.3f} m/s | {u[True]:.3f} m/s | {100 * (u[True] / u[False] - 1):+.0f} % |"
+
+
 def speed_table() -> str:
     rows = ["| vehicle, command | steady speed, thrust k n² | with K_T(J) inflow | change |",
             "|---|---:|---:|---:|"]
@@ -84,7 +65,7 @@ def speed_table() -> str:
             world.command("auv", rpm=rpm)
             _hold_level(world, 90.0)
             u[on] = world.state("auv").vel_body[0]
-        rows.append(f"| {label} | {u[False]:.3f} m/s | {u[True]:.3f} m/s | {100 * (u[True] / u[False] - 1):+.0f} % |")
+        rows.append(_speed_row(label, u))
     for label, n in (("USV, both propellers 103.9 rad/s", 103.93), ("USV, both 60 rad/s", 60.0)):
         u = {}
         for on in (False, True):
@@ -92,7 +73,7 @@ def speed_table() -> str:
             world.command("b", propeller_speeds=[n, n])
             world.step(15000)
             u[on] = world.state("b").vel_body[0]
-        rows.append(f"| {label} | {u[False]:.3f} m/s | {u[True]:.3f} m/s | {100 * (u[True] / u[False] - 1):+.0f} % |")
+        rows.append(_speed_row(label, u))
     return "\n".join(rows)
 
 

@@ -34,7 +34,7 @@ STUDIES = {
                 "seed003_remus_circle_no_observer", "seed003_remus_line_pure_cascade"],
     "seed004": ["seed004_quadrotor_swarm_open", "seed004_quadrotor_swarm",
                 "seed004_quadrotor_swarm_seven", "seed004_quadrotor_swarm_disturbed",
-                "seed004_quadrotor_swarm_baseline"],
+                "seed004_quadrotor_swarm_baseline", "seed004_quadrotor_swarm_rotor_effects"],
     "seed002": ["seed002_remus_school_seamount", "seed002_remus_school_seamount_no_avoidance",
                 "seed002_remus_school_seamount_paper_gains", "seed002_remus_school_seamount_ci"],
 }

@@ -299,7 +299,8 @@ class World:
         disturbances and, if given, this realisation of the world's sea state (same number of
         components; a new seed's phases): a new episode without compiling again."""
         if waves is not None:
-            if self.environment.waves is None or waves.amplitude.size != self.environment.waves.amplitude.size:
+            own = self.environment.waves
+            if own is None or waves.amplitude.size != own.amplitude.size:
                 raise ValueError("rewind: the waves must be a realisation of the world's own sea state")
             self.environment.waves = waves
             if self.native is not None:

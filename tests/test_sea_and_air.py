@@ -9,11 +9,13 @@ from scipy import integrate, optimize
 
 from swarm_sim import Environment, VehicleSpec, World
 from swarm_sim.effects import Effects
+from swarm_sim.evaluation.seakeeping import heave_response
 from swarm_sim.models import MODELS_DIR
 from swarm_sim.native import effects as fx
 from swarm_sim.native import sea
 from swarm_sim.physics import waves as wv
 from swarm_sim.physics.hydrostatics import submerged_moments, up_axis_in_body
+from tests.test_remus import fin_hold
 
 G = 9.81
 
@@ -136,33 +138,11 @@ def test_hull_pressure_on_the_grid_matches_the_vertex_sums():
         assert np.abs(out["grid"][3:] - out["vertices"][3:]).max() < 0.01 * weight * 1.0
 
 
-def _heave_response(period, heading_deg, cycles=20):
-    """|z| / |eta| at the hull's centre and the phase (deg), least-squares over the 2nd half."""
-    field = wv.WaveField.from_spectrum("regular", 0.02, period, np.deg2rad(heading_deg))
-    world = World([VehicleSpec("b", "usv", pos=(0, 0, None))], Environment(waves=field))
-    n = max(int(round(period / world.timestep / 20)), 1)
-    t, z = [], []
-    end = max(cycles * period, 10.0)
-    while world.time < end:
-        world.step(n)
-        t.append(world.time)
-        z.append(world.state("b").position[2])
-    t, z = np.array(t), np.array(z)
-    keep = t > end / 2
-    w = 2 * np.pi / period
-    A = np.c_[np.cos(w * t[keep]), np.sin(w * t[keep]), np.ones(keep.sum())]
-    cz = np.linalg.lstsq(A, z[keep], rcond=None)[0]
-    eta = np.array([field.elevation(0.0, 0.0, ti) for ti in t[keep]])
-    ce = np.linalg.lstsq(A, eta, rcond=None)[0]
-    ratio = (cz[0] - 1j * cz[1]) / (ce[0] - 1j * ce[1])
-    return abs(ratio), np.degrees(np.angle(ratio))
-
-
 def test_floating_hull_heaves_with_long_waves():
     # RAO -> 1 as the wavelength grows past the 2 m hull (lambda = g T^2 / 2 pi: 25 m, 100 m)
     for heading in (0.0, 90.0):
-        rao4, _ = _heave_response(4.0, heading)
-        rao8, phase8 = _heave_response(8.0, heading)
+        rao4, _ = heave_response(4.0, heading)
+        rao8, phase8 = heave_response(8.0, heading)
         assert 0.97 < rao4 < 1.02 and abs(rao8 - 1) < 0.005 and abs(phase8) < 1.0
 
 
@@ -173,7 +153,7 @@ def test_heave_resonance_near_the_waterplane_frequency():
     # head seas the 2 m hull spans three resonant wavelengths and no peak appears (README).
     omega_n = np.sqrt(1025 * G * 0.868 / 100.0)
     omegas = np.array([6.5, 7.5, 8.0, 8.5, 9.0, 9.5, 10.5])
-    rao = np.array([_heave_response(2 * np.pi / w, 90.0)[0] for w in omegas])
+    rao = np.array([heave_response(2 * np.pi / w, 90.0)[0] for w in omegas])
     peak = omegas[np.argmax(rao)]
     assert abs(peak - omega_n) / omega_n < 0.15
     assert rao.max() > 1.5 * rao[0] and rao.max() > 2 * rao[-1]
@@ -276,7 +256,7 @@ def test_remus_and_usv_steady_speeds_with_inflow():
     # the USV at full speed on both: 2 k n^2 (1 - c u) = 77.55 u (Otter's X_u), c = 2 pi / (n D J0)
     j0 = 1.093992
     world, n = _remus(0.0)
-    hold_level(world, 900)
+    fin_hold(world, 900)  # 90 s
     k = 1.5644e-4
     b = 2 * np.pi * 0.944 / (n * 0.14 * j0)
     u_closed = optimize.brentq(lambda x: k * n * n * (1 - b * x) - 1.62 * x * x, 0, 3)
@@ -292,16 +272,6 @@ def test_remus_and_usv_steady_speeds_with_inflow():
     assert u_usv == pytest.approx(1.56, abs=0.01)  # from 3.10 m/s without inflow
 
 
-def hold_level(world, steps, dt_ctrl=0.1):
-    """Hold pitch and heading with a PD on the fins (Prestero's REMUS is open-loop unstable)."""
-    n = int(round(dt_ctrl / world.timestep))
-    for _ in range(steps):
-        s = world.state("auv")
-        world.command("auv", torque_y=-20 * s.rpy[1] - 10 * s.omega_body[1],
-                      torque_z=-20 * s.rpy[2] - 10 * s.omega_body[2])
-        world.step(n)
-
-
 def test_force_command_reaches_its_thrust_with_inflow():
     # the adapter inverts K_T(J) at the present speed: the commanded 2.5 N is what acts
     world, _ = _remus(1.2)
@@ -315,7 +285,10 @@ def test_force_command_reaches_its_thrust_with_inflow():
 # -- fins -----------------------------------------------------------------------------------
 
 
-def beard_mclain(alpha, cla=3.12, a0=np.deg2rad(15), M=50.0):
+STALL = np.deg2rad(15)
+
+
+def beard_mclain(alpha, cla=3.12, a0=STALL, M=50.0):
     """Beard & McLain (2012), eqs. 4.9-4.10, written out here as the test's own reference."""
     s = (1 + np.exp(-M * (alpha - a0)) + np.exp(M * (alpha + a0))) / (
         (1 + np.exp(-M * (alpha - a0))) * (1 + np.exp(M * (alpha + a0))))
@@ -372,7 +345,8 @@ def test_fins_beyond_stall_lose_their_lift():
     a1, a0 = np.deg2rad(10) + 0.2618, np.deg2rad(10)
     k = c * U2 / 3.12
     drag = lambda a: k * beard_mclain(a) ** 2 / (np.pi * 0.9 * 2.21)  # noqa: E731
-    expected_frd = k * (beard_mclain(a1) - beard_mclain(a0)) * np.cos(beta) - (drag(a1) - drag(a0)) * np.sin(beta)
+    expected_frd = (k * (beard_mclain(a1) - beard_mclain(a0)) * np.cos(beta)
+                    - (drag(a1) - drag(a0)) * np.sin(beta))
     assert -added[True] == pytest.approx(expected_frd, rel=1e-6)
     assert expected_frd < 0
 
@@ -440,3 +414,29 @@ def test_numpy_reference_refuses_the_effects():
     with pytest.raises(ValueError, match="calm conditions only"):
         World([VehicleSpec("d", "quadrotor", pos=(0, 0, 1), effects=Effects(downwash=True))],
               native=False)
+
+
+def test_the_sea_state_scenario_runs_and_records_the_moving_surface(tmp_path):
+    # seed 000's sea-state variant for 3 s: runs, and its recording has the wave surface every
+    # 0.5 s from the first sample at 0.1 s (world/sea: 6 frames) in place of the flat one
+    import rerun.chunk as rc
+
+    from swarm_sim.cli import main
+
+    out = tmp_path / "sea"
+    assert main(["run", "seed000_uav_usv_line_sea_state", "--out", str(out), "--duration", "3"]) in (0, 1)
+    rows, heights = {}, []
+    for chunk in rc.RrdReader(out / "recording.rrd").stream():
+        rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+        if chunk.entity_path == "/world/sea":
+            rb = chunk.to_record_batch()
+            col = [n for n in rb.schema.names if n.endswith("LineStrips3D:strips")][0]
+            heights += [p[2] for row in rb.column(col).to_pylist() for strip in row for p in strip]
+    assert rows.get("/world/sea") == 6 and "/world/surface" not in rows
+    heights = np.array(heights)
+    # JONSWAP Hs 0.5 m: the recorded surface moves by decimetres, no higher than the crest bound
+    from swarm_sim.runtime import prepare
+    from swarm_sim.runtime.build import sea_state
+
+    field = sea_state(prepare("seed000_uav_usv_line_sea_state").scenario.environment, 0)
+    assert 0.05 < heights.std() < 0.25 and np.abs(heights).max() <= field.crest_bound

@@ -179,8 +179,9 @@ def _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, 
         for k in range(3):
             s += xmat[b, 6 + k] * prop_pos[p, k]
         if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
-            x = xpos[b, 0] + xmat[b, 0] * prop_pos[p, 0] + xmat[b, 1] * prop_pos[p, 1] + xmat[b, 2] * prop_pos[p, 2]
-            y = xpos[b, 1] + xmat[b, 3] * prop_pos[p, 0] + xmat[b, 4] * prop_pos[p, 1] + xmat[b, 5] * prop_pos[p, 2]
+            r0, r1, r2 = prop_pos[p, 0], prop_pos[p, 1], prop_pos[p, 2]
+            x = xpos[b, 0] + xmat[b, 0] * r0 + xmat[b, 1] * r1 + xmat[b, 2] * r2
+            y = xpos[b, 1] + xmat[b, 3] * r0 + xmat[b, 4] * r1 + xmat[b, 5] * r2
             s -= sea.elevation(x, y, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
         if s >= 0.0:  # the propeller is out of the water
             continue
@@ -221,8 +222,9 @@ def _fins_and_wind(i, nu, fins, m_fx, R, qvel_lin, wind, air_density, wet, w):
         w[4] += wet * xs * fz  # M_frd = -x_s F_z, M_flu = -M_frd
         w[5] -= wet * xr * fy  # N_frd = x_r F_y
     if m_fx[i, FX_WIND] != 0.0:
-        vb0 = R[0, 0] * (qvel_lin[0] - wind[0]) + R[1, 0] * (qvel_lin[1] - wind[1]) + R[2, 0] * (qvel_lin[2] - wind[2])
-        vb1 = R[0, 1] * (qvel_lin[0] - wind[0]) + R[1, 1] * (qvel_lin[1] - wind[1]) + R[2, 1] * (qvel_lin[2] - wind[2])
+        a0, a1, a2 = qvel_lin[0] - wind[0], qvel_lin[1] - wind[1], qvel_lin[2] - wind[2]
+        vb0 = R[0, 0] * a0 + R[1, 0] * a1 + R[2, 0] * a2  # air-relative velocity, body FLU
+        vb1 = R[0, 1] * a0 + R[1, 1] * a1 + R[2, 1] * a2
         X, Y, N = fx.hull_wind(vb0, -vb1, air_density, m_fx[i, FX_AREA_F], m_fx[i, FX_AREA_L],
                                m_fx[i, FX_LENGTH], m_fx[i, FX_CX], m_fx[i, FX_CY], m_fx[i, FX_CN])
         w[0] += X
@@ -250,7 +252,8 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
     n = body.shape[0]
     R = scratch[0:9].reshape((3, 3))
     cur, fins, vs, tau = scratch[15:18], scratch[18:20], scratch[20:24], scratch[24:30]
-    z, G, wv, poly = scratch[30:45], scratch[45:81].reshape((6, 6)), scratch[81:89], scratch[89:105].reshape((4, 4))
+    z, G, wv = scratch[30:45], scratch[45:81].reshape((6, 6)), scratch[81:89]
+    poly = scratch[89:105].reshape((4, 4))
     hp, mean = scratch[105:111], scratch[115:123]
     props = scratch[128:128 + 6 * n].reshape((n, 6))
     nu_all = scratch[128 + 6 * n:128 + 12 * n].reshape((n, 6))
@@ -291,7 +294,8 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
             w[k] += wet * tau[k] + props[i, k]
         if m_fx[i, FX_PRESSURE] != 0.0:  # hydrostatics and Froude-Krylov on the hull mesh
             hp[:] = 0.0
-            v0, v1, f0, f1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1]), int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
+            v0, v1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1])
+            f0, f1 = int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
             sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], grids[i], xpos[b], R, t,
                               waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
                               wave_depth, crest, rho, g, head[v0:v1], nodes, poly, hp)
@@ -405,7 +409,8 @@ def _surface_below(x, y, z, t, waves_on, waves, m_body, m_deck, xpos, xmat):
         dx, dy, dz = x - xpos[b, 0], y - xpos[b, 1], z - xpos[b, 2]
         lx = xmat[b, 0] * dx + xmat[b, 3] * dy + xmat[b, 6] * dz  # the point in the vessel's frame
         ly = xmat[b, 1] * dx + xmat[b, 4] * dy + xmat[b, 7] * dz
-        if abs(lx - m_deck[m, DK_X]) > m_deck[m, DK_HALF_L] or abs(ly - m_deck[m, DK_Y]) > m_deck[m, DK_HALF_W]:
+        if (abs(lx - m_deck[m, DK_X]) > m_deck[m, DK_HALF_L]
+                or abs(ly - m_deck[m, DK_Y]) > m_deck[m, DK_HALF_W]):
             continue
         deck_z = xpos[b, 2] + xmat[b, 6] * lx + xmat[b, 7] * ly + xmat[b, 8] * m_deck[m, DK_TOP]
         if z > deck_z:
@@ -445,7 +450,8 @@ def rotor_interactions(t, xpos, xmat, act, wrench, world_force, world_index, bod
                 z = xpos[b, 2] + xmat[b, 6] * r0 + xmat[b, 7] * r1 + xmat[b, 8] * r2
                 h = _surface_below(x, y, z, t, q_fx[j, QX_WAVES] != 0.0, waves, m_body, m_deck, xpos, xmat)
                 extra = k_f[j] * act[rotor_act[j, k]] ** 2 * (fx.ground_factor(h, q_fx[j, QX_RADIUS]) - 1.0)
-                a0, a1, a2 = rotor_axes[j, k, 0] * extra, rotor_axes[j, k, 1] * extra, rotor_axes[j, k, 2] * extra
+                a0, a1, a2 = (rotor_axes[j, k, 0] * extra, rotor_axes[j, k, 1] * extra,
+                              rotor_axes[j, k, 2] * extra)
                 w[0] += a0
                 w[1] += a1
                 w[2] += a2

@@ -161,7 +161,8 @@ class WaveField:
         """rho g sum a Z_p cos(psi) (Pa) at points (..., 3)."""
         p = np.asarray(points, float)
         _, _, zp = self._decay(p[..., 2])
-        return rho * self.gravity * np.sum(self.amplitude * zp * np.cos(self._psi(p[..., 0], p[..., 1], t)), -1)
+        psi = self._psi(p[..., 0], p[..., 1], t)
+        return rho * self.gravity * np.sum(self.amplitude * zp * np.cos(psi), -1)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The per-component arrays the native step reads (direction as cos, sin)."""

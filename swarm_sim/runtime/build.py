@@ -21,6 +21,7 @@ from swarm_sim import models, plugins
 from swarm_sim.api import Controller, ParameterError
 from swarm_sim.comms import CommGraph
 from swarm_sim.disturbances import Disturbances
+from swarm_sim.effects import Effects
 from swarm_sim.mission.camera import Camera
 from swarm_sim.mission.chart import Chart
 from swarm_sim.mission.contacts import Clusterer, ContactBook
@@ -29,7 +30,6 @@ from swarm_sim.mission.state import Mission
 from swarm_sim.mission.targets import TargetScenery, place_targets
 from swarm_sim.obstacles import make_obstacle
 from swarm_sim.occupancy import OccupancyGrid
-from swarm_sim.effects import Effects
 from swarm_sim.physics.environment import Current, Environment, Wind
 from swarm_sim.physics.waves import WaveField
 from swarm_sim.references import Formation, make_path

@@ -79,7 +79,8 @@ def derive() -> dict[str, float]:
         "prop.diameter": (K_POS * (2 * np.pi) ** 2 / (RHO * KT0)) ** 0.25,
         # windage above the design waterline: both pontoons' fronts, the deck box and the mast
         # (frontal); one pontoon's side, the deck box and the mast (lateral)
-        "wind.frontal_area": 2 * hull.PONTOON_BEAM * (hull.HEIGHT - T0) + DECK[0] * DECK[2] + MAST[0] * MAST[1],
+        "wind.frontal_area": (2 * hull.PONTOON_BEAM * (hull.HEIGHT - T0) + DECK[0] * DECK[2]
+                              + MAST[0] * MAST[1]),
         "wind.lateral_area": hull.LENGTH * (hull.HEIGHT - T0) + DECK[1] * DECK[2] + MAST[0] * MAST[1],
     }
 
