@@ -35,6 +35,7 @@ from swarm_sim.physics.environment import Environment
 from swarm_sim.physics.hydrostatics import HydrostaticTable
 from swarm_sim.scenario.schema import PhysicsConfig  # the one source of the defaults
 from swarm_sim.vehicles import ADAPTERS, VehicleSpec, VehicleState
+from swarm_sim.vehicles.hull_waves import pressure_mesh
 from swarm_sim.vehicles.marine import MarineCraft, MarineGroup
 from swarm_sim.vehicles.quadrotor import Quadrotor, QuadrotorGroup
 
@@ -45,10 +46,6 @@ INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
                         mujoco.mjtWarning.mjWARN_BADQVEL)
-
-
-HULL_PRESSURE_EDGE = 0.35  # m: longest edge of the hull mesh the wave pressure is integrated on
-# (and at most a quarter of the shortest wave)
 
 
 @dataclass
@@ -240,10 +237,8 @@ class World:
             site_pose = self._site_pose_fn(vehicle)
             if isinstance(vehicle, MarineCraft):
                 table, volume, mesh = self._hull_table(vroot, vehicle.id)
-                waves = self.environment.waves
-                if vehicle.floats and waves is not None:  # edges <= a quarter of the shortest wave
-                    edge = min(HULL_PRESSURE_EDGE, 0.25 * 2 * np.pi / float(np.max(waves.k)))
-                    vehicle.hull_mesh = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces, edge)
+                if vehicle.floats and self.environment.waves is not None:
+                    vehicle.hull_mesh = pressure_mesh(mesh, self.environment.waves)
                 vehicle.setup(site_pose, table, volume)
             else:
                 vehicle.setup(site_pose)

@@ -116,7 +116,7 @@ def test_hull_pressure_on_the_grid_matches_the_vertex_sums():
     # the wave's head summed at the grid nodes and interpolated (what the step does) against the
     # same sum at every vertex: within 1 % of the hull's weight in force, 1 % of weight x 1 m in
     # moment, in a JONSWAP sea (Hs 0.5 m, Tp 4 s) at several instants and attitudes
-    from swarm_sim.vehicles.marine import pressure_grid
+    from swarm_sim.vehicles.hull_waves import pressure_grid
 
     _, v, f = _usv_mesh()
     field = wv.WaveField.from_spectrum("jonswap", 0.5, 4.0, 0.7, spreading=4, seed=2)

@@ -18,56 +18,14 @@ from functools import cached_property
 import numpy as np
 
 from swarm_sim.native import kernels
+from swarm_sim.native.effects import propeller_thrust
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
 from swarm_sim.vehicles.base import Vehicle, register_adapter
+from swarm_sim.vehicles.hull_waves import pressure_grid, sample_bins, wetted_samples
 
 # lower-triangle (row, col) pairs of a free joint's 6x6 block, in MuJoCo's sparse row order
 _TRIL = np.array([(i, j) for i in range(6) for j in range(i + 1)])
-
-
-PRESSURE_GRID_SPACING = 0.35  # m, at most; and at most a quarter of the shortest wave
-
-
-def pressure_grid(verts: np.ndarray, waves) -> np.ndarray:
-    """(x0, dx, nx, y0, dy, ny): the body-frame grid over the hull's plan on which
-    :func:`swarm_sim.native.sea.hull_pressure` sums the waves, or nx = 0 (sum at the vertices)
-    where the grid would not be smaller than the mesh."""
-    spacing = min(PRESSURE_GRID_SPACING, 0.25 * 2 * np.pi / float(np.max(waves.k)))
-    lo, hi = verts[:, :2].min(0), verts[:, :2].max(0)
-    n = np.maximum(np.ceil((hi - lo) / spacing).astype(int) + 1, 2)
-    if 2 * n[0] * n[1] >= len(verts):
-        return np.zeros(6)
-    d = (hi - lo) / (n - 1)
-    return np.array([lo[0], d[0], n[0], lo[1], d[1], n[1]], float)
-
-
-def sample_bins(verts: np.ndarray, waves) -> int:
-    """Slices along the hull for :func:`wetted_samples`: each at most a quarter of the
-    shortest wave long (at least 2)."""
-    length = float(np.ptp(verts[:, 0]))
-    return max(2, int(np.ceil(length / (0.25 * 2 * np.pi / float(np.max(waves.k))))))
-
-
-def wetted_samples(verts: np.ndarray, faces: np.ndarray, bins: int = 4) -> np.ndarray:
-    """Points (P, 4: x, y, z in the body frame, weight) over which a surface hull averages the
-    waves' kinematics: the faces below the body's z = 0 plane (the design waterline), grouped
-    in ``bins`` slices along x on each side of the centreline, each at its area-weighted centre
-    and weighted by its area (weights sum to 1)."""
-    tri = verts[faces]
-    c = tri.mean(1)
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    wet = c[:, 2] < 0.0
-    c, area = c[wet], area[wet]
-    edges = np.linspace(c[:, 0].min(), c[:, 0].max() + 1e-9, bins + 1)
-    which = np.clip(np.searchsorted(edges, c[:, 0], side="right") - 1, 0, bins - 1) * 2 + (c[:, 1] >= 0)
-    out = []
-    for k in np.unique(which):
-        m = which == k
-        out.append(np.append(np.average(c[m], axis=0, weights=area[m]), area[m].sum()))
-    out = np.array(out)
-    out[:, 3] /= out[:, 3].sum()
-    return out
 
 
 class MarineCraft(Vehicle):
@@ -366,7 +324,11 @@ class TorpedoAUV(MarineCraft):
                 propeller_speed = float(self.thrust_to_speed(prop, force_x))
                 n = self._clipped(self.props[0]["ctrl"], propeller_speed)
                 k = prop["kT_pos"] if n >= 0 else prop["kT_neg"]
-                self.achieved["force_x"] = k * n * abs(n)
+                if prop["inflow"] is not None:  # K_T(J) at the present speed
+                    D, w, j0, _ = prop["inflow"]
+                    self.achieved["force_x"] = propeller_thrust(k, n, self.relative_surge_speed(), D, w, j0)
+                else:
+                    self.achieved["force_x"] = k * n * abs(n)
             if torque_y is not None:
                 gain = -self.param("M_u|u|ds")[0] * u * u  # FLU moment per rad of stern plane
                 stern = float(torque_y) / gain
