@@ -206,9 +206,10 @@ def _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, 
 
 
 @njit(cache=True, error_model="numpy")
-def _fins_and_wind(i, nu, fins, m_fx, R, qvel_lin, wind, air_density, wet, w):
+def _fins_and_wind(i, nu, fins, m_fx, R, qvel, a, wind, air_density, wet, w):
     """Adds to w (6,) the stalling fins' lift and induced drag (times the wet fraction) and the
-    wind on the hull of vehicle i, where it feels them (FRD formulas, FLU result)."""
+    wind on the hull of vehicle i (its linear velocity at qvel[a:a + 3]), where it feels them
+    (FRD formulas, FLU result)."""
     if m_fx[i, FX_FINS] != 0.0:
         u, v, ww, q, r = nu[0], -nu[1], -nu[2], -nu[4], -nu[5]  # FRD
         cla, stall, blend = m_fx[i, FX_CLA], m_fx[i, FX_STALL], m_fx[i, FX_BLEND]
@@ -222,7 +223,7 @@ def _fins_and_wind(i, nu, fins, m_fx, R, qvel_lin, wind, air_density, wet, w):
         w[4] += wet * xs * fz  # M_frd = -x_s F_z, M_flu = -M_frd
         w[5] -= wet * xr * fy  # N_frd = x_r F_y
     if m_fx[i, FX_WIND] != 0.0:
-        a0, a1, a2 = qvel_lin[0] - wind[0], qvel_lin[1] - wind[1], qvel_lin[2] - wind[2]
+        a0, a1, a2 = qvel[a] - wind[0], qvel[a + 1] - wind[1], qvel[a + 2] - wind[2]
         vb0 = R[0, 0] * a0 + R[1, 0] * a1 + R[2, 0] * a2  # air-relative velocity, body FLU
         vb1 = R[0, 1] * a0 + R[1, 1] * a1 + R[2, 1] * a2
         X, Y, N = fx.hull_wind(vb0, -vb1, air_density, m_fx[i, FX_AREA_F], m_fx[i, FX_AREA_L],
@@ -312,7 +313,8 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
             for r in range(6):
                 w[r] += wet * (MA[i, r, 0] * acc_all[i, 0] + MA[i, r, 1] * acc_all[i, 1]
                                + MA[i, r, 2] * acc_all[i, 2])
-        _fins_and_wind(i, nu, fins, m_fx, R, qvel[a:a + 3], wind, air_density, wet, w)
+        if m_fx[i, FX_FINS] != 0.0 or m_fx[i, FX_WIND] != 0.0:
+            _fins_and_wind(i, nu, fins, m_fx, R, qvel, a, wind, air_density, wet, w)
         _add_mass(M, M_addr[i], MA[i], wet, R, G)
 
 

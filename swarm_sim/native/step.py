@@ -238,7 +238,7 @@ def load(notice_after: float = 2.0, stream=None) -> None:
 
     stream = stream or sys.stderr
     timer = threading.Timer(notice_after, lambda: print(
-        "compiling swarm-sim's native physics step (once per machine, about 15 s) ...",
+        "compiling swarm-sim's native physics step (once per machine, about 30 s) ...",
         file=stream, flush=True))
     timer.daemon = True
     timer.start()
