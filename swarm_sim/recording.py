@@ -35,6 +35,30 @@ def vehicle_color(index: int) -> list[int]:
     return PALETTE[index % len(PALETTE)]
 
 
+class Trail:
+    """A vehicle's path so far in at most ``limit`` points (bounded memory): every point until
+    the limit, then every other one kept and the stride doubled, and so on; the newest point is
+    always kept."""
+
+    def __init__(self, limit: int = 4000):
+        self.limit, self.stride, self.seen = limit, 1, 0
+        self.kept: list = []
+        self.last = None
+
+    def add(self, p) -> None:
+        self.last = np.array(p, float)
+        if self.seen % self.stride == 0:
+            self.kept.append(self.last)
+            if len(self.kept) > self.limit:
+                self.kept = self.kept[::2]
+                self.stride *= 2
+        self.seen += 1
+
+    def points(self) -> np.ndarray:
+        pts = self.kept if self.kept and self.kept[-1] is self.last else self.kept + [self.last]
+        return np.asarray(pts)
+
+
 class Recorder:
     def __init__(self, path: Path, recording_id: str, chunk_seconds: float = 10.0):
         import rerun as rr
@@ -53,7 +77,7 @@ class Recorder:
         self._slots: dict[str, list] = defaultdict(list)
         self._scalars: dict[str, list] = defaultdict(list)
         self._scalar_t: dict[str, list] = defaultdict(list)
-        self._trail: dict[str, list] = defaultdict(list)
+        self._trail: dict[str, Trail] = defaultdict(Trail)
         self._last_flush = 0.0
 
     # -- static -------------------------------------------------------------------------------
@@ -163,7 +187,7 @@ class Recorder:
         self._t.append(t)
         for vid, (p, q) in poses.items():
             self._pose[vid].append((p, q))
-            self._trail[vid].append(p)
+            self._trail[vid].add(p)
         for vid, p in slots.items():
             self._slots[vid].append((t, p))
         values, times = self._scalars, self._scalar_t
@@ -270,7 +294,7 @@ class Recorder:
                 rec.send_columns(key, indexes=[ts], columns=rr.Scalars.columns(scalars=np.asarray(vals)))
             rec.set_time("sim_time", duration=float(self._t[-1]))
             for vid, pts in self._trail.items():
-                trail = np.asarray(pts)[:: max(1, len(pts) // 2000)]
+                trail = pts.points()
                 color = self.colors.get(vid, [200, 200, 200])
                 rec.log(f"world/trails/{vid}", rr.LineStrips3D([trail], radii=rr.Radius.ui_points(1.5),
                                                                colors=[color]))

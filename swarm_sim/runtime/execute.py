@@ -80,7 +80,7 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
         out.mkdir(parents=True, exist_ok=True)
     runner = runner or Runner(p)
     seed = p.seed if runner.world is None else runner.seed
-    series, stats = TimeSeries(), CommandStatistics()
+    series, stats = TimeSeries(out), CommandStatistics()
     observers = [series, Encounters(), stats]
     sc = p.scenario
     if record and sc.recording.enabled and out is not None:
@@ -102,13 +102,13 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     summary = build_summary(runner, ts, stats.summary(), status, message, wall)
     result = RunResult(summary["status"], summary, ts, tb, out, runner)
     if out is not None:
-        write_outputs(out, result, p.resolved)
+        write_outputs(out, result, p.resolved, series)
     return result
 
 
-def write_outputs(out: Path, result: RunResult, resolved: dict | None) -> None:
+def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries) -> None:
     (out / "summary.json").write_text(json.dumps(finite(result.summary), indent=2, default=json_default))
-    np.savez_compressed(out / "timeseries.npz", **result.timeseries)
+    series.write(out / "timeseries.npz")
     if resolved is not None:
         (out / "resolved.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
     if result.traceback:

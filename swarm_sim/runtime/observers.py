@@ -14,6 +14,7 @@ import io
 import numpy as np
 
 from swarm_sim.evaluation.metrics import CommandStats
+from swarm_sim.runtime.series_store import SeriesStore
 from swarm_sim.runtime.build import course_extent
 
 NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
@@ -39,15 +40,19 @@ class Observer:
 
 
 class TimeSeries(Observer):
-    """Samples at the recording rate, as arrays by :meth:`arrays` (see the README's Outputs)."""
+    """Samples at the recording rate, into a :class:`swarm_sim.runtime.series_store.SeriesStore`
+    (chunks spilled to ``folder`` as the run goes, if given); :meth:`arrays` is the whole run by
+    key (see the README's Outputs)."""
+
+    def __init__(self, folder=None):
+        self.folder = folder
 
     def start(self, runner) -> None:
         self.ids = runner.plan.ids
-        self.t: list[float] = []
-        self.sig: dict[str, dict[str, list]] = {vid: {} for vid in self.ids}
         # every key with its sample shape, so a run stopped before its first sample still has them
         n = len(self.ids)
-        self.shapes = {"separation": (n, n), **{f"clearance/{o.name}": (n,) for o in runner.plan.obstacles}}
+        shapes = {"t": (), "separation": (n, n),
+                  **{f"clearance/{o.name}": (n,) for o in runner.plan.obstacles}}
         for vid, agent in runner.agents.items():
             for key, shape in (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)),
                                ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
@@ -55,63 +60,60 @@ class TimeSeries(Observer):
                                ("formation_error", ()), ("heading_error", ()),
                                ("tracking_error", ()), ("crashed", ()), ("contacts", ()),
                                ("disturbance", (6,))):
-                self.shapes[f"{vid}/{key}"] = shape
+                shapes[f"{vid}/{key}"] = shape
         if runner.mission is not None:  # the mission's series, and its coverage maps at the end
-            self.shapes.update({f"mission/{k}": () for k in runner.mission.series()})
+            shapes.update({f"mission/{k}": () for k in runner.mission.series()})
         self.mission = runner.mission
-        self.data: dict[str, list] = {k: [] for k in self.shapes}
-
-    def _put(self, key, value):
-        self.data[key].append(value)
+        self.store = SeriesStore(shapes, self.folder)
 
     def sample(self, runner, snap) -> None:
-        self.t.append(snap.t)
-        n = len(self.t)
+        row = {"t": snap.t}
         ctrl = runner.world.data.ctrl
-        nan3 = np.full(3, np.nan)
         crashed = runner.world.crashed()
         disturbance = runner.world.disturbance_wrenches(
             snap.t, [snap.states[vid].rotation for vid in self.ids])
         for i, vid in enumerate(self.ids):
             s = snap.states[vid]
-            self._put(f"{vid}/position", s.position)
-            self._put(f"{vid}/quat", s.quat)
-            self._put(f"{vid}/vel_world", s.vel_world)
-            self._put(f"{vid}/vel_body", s.vel_body)
-            self._put(f"{vid}/omega_body", s.omega_body)
-            self._put(f"{vid}/rpy", s.rpy)
-            self._put(f"{vid}/ctrl", ctrl[runner.agents[vid].vehicle.actuator_ids_arr].copy())
-            self._put(f"{vid}/slot", snap.slots.get(vid, nan3))
-            self._put(f"{vid}/formation_error", snap.formation_error.get(vid, np.nan))
-            self._put(f"{vid}/heading_error", snap.heading_error.get(vid, np.nan))
-            self._put(f"{vid}/tracking_error", snap.tracking_error.get(vid, np.nan))
-            self._put(f"{vid}/crashed", float(crashed[i]))
-            self._put(f"{vid}/contacts", float(snap.contacts[i]))
-            self._put(f"{vid}/disturbance", disturbance[i].copy())
-            sig = self.sig[vid]
+            row[f"{vid}/position"] = s.position
+            row[f"{vid}/quat"] = s.quat
+            row[f"{vid}/vel_world"] = s.vel_world
+            row[f"{vid}/vel_body"] = s.vel_body
+            row[f"{vid}/omega_body"] = s.omega_body
+            row[f"{vid}/rpy"] = s.rpy
+            row[f"{vid}/ctrl"] = ctrl[runner.agents[vid].vehicle.actuator_ids_arr]
+            if vid in snap.slots:
+                row[f"{vid}/slot"] = snap.slots[vid]
+            row[f"{vid}/formation_error"] = snap.formation_error.get(vid, np.nan)
+            row[f"{vid}/heading_error"] = snap.heading_error.get(vid, np.nan)
+            row[f"{vid}/tracking_error"] = snap.tracking_error.get(vid, np.nan)
+            row[f"{vid}/crashed"] = float(crashed[i])
+            row[f"{vid}/contacts"] = float(snap.contacts[i])
+            row[f"{vid}/disturbance"] = disturbance[i]
             for k, v in runner.agents[vid].signals.items():
-                sig.setdefault(k, [np.nan] * (n - 1)).append(v)
-            for col in sig.values():
-                if len(col) < n:
-                    col.append(np.nan)
+                key = f"{vid}/signal/{k}"
+                self.store.add_key(key)
+                row[key] = v
         if self.mission is not None:
             for k, v in self.mission.series().items():
-                self._put(f"mission/{k}", v)
-        self._put("separation", snap.gaps)
+                row[f"mission/{k}"] = v
+        row["separation"] = snap.gaps
         for name, d in snap.clearance.items():
-            self._put(f"clearance/{name}", d)
+            row[f"clearance/{name}"] = d
+        self.store.append(row)
 
-    def arrays(self) -> dict[str, np.ndarray]:
-        out = {"t": np.asarray(self.t, float)}
-        for k, v in self.data.items():
-            out[k] = np.asarray(v, float).reshape((len(v),) + self.shapes[k])
-        for vid, sigs in self.sig.items():
-            for k, col in sigs.items():
-                out[f"{vid}/signal/{k}"] = np.asarray(col, float)
-        if self.mission is not None:  # not time series: (ny, nx) first-seen times (s) per domain
-            for dom, first in self.mission.maps().items():
-                out[f"mission/map/{dom}"] = first
-        return out
+    def _maps(self) -> dict:
+        """Not time series: (ny, nx) first-seen times (s) per domain of a mission."""
+        if self.mission is None:
+            return {}
+        return {f"mission/map/{dom}": first for dom, first in self.mission.maps().items()}
+
+    def arrays(self):
+        """The whole run: a mapping key -> array, each read from the store when asked for."""
+        return self.store.series(self._maps())
+
+    def write(self, path) -> None:
+        """``timeseries.npz``, one key at a time (the chunk files are then removed)."""
+        self.store.write_npz(path, self._maps())
 
 
 class Encounters(Observer):

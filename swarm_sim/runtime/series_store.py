@@ -1,0 +1,145 @@
+"""Time series in bounded memory: samples go into preallocated chunks of rows, and each full
+chunk is written to its own file as the run goes, so memory stays flat however long the run.
+
+Layout of a run folder while it runs: ``timeseries.parts/part-00000.npz``, ``part-00001.npz``,
+... (each an ``.npz`` of the chunk's rows for every key it has; a key that appeared later, such
+as a controller signal first set after some time, is NaN before it). :func:`read_parts` reads
+them while the run is still going; at the end :meth:`SeriesStore.write_npz` writes
+``timeseries.npz`` one key at a time (memory: one key's whole series) and removes the parts.
+Without a folder the chunks stay in memory (compact arrays).
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+import zipfile
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+CHUNK_ROWS = 2048  # samples per chunk (102 s at 20 Hz)
+PARTS = "timeseries.parts"
+
+
+class SeriesStore:
+    """Fixed-shape keys sampled row by row (:meth:`append`); keys may be added later
+    (:meth:`add_key`, NaN before)."""
+
+    def __init__(self, shapes: dict[str, tuple], folder: Path | None = None, rows: int = CHUNK_ROWS):
+        self.shapes = dict(shapes)
+        self.rows = rows
+        self.folder = Path(folder) / PARTS if folder is not None else None
+        if self.folder is not None:
+            if self.folder.exists():
+                shutil.rmtree(self.folder)
+            self.folder.mkdir(parents=True)
+        self.memory: list[dict[str, np.ndarray]] = []  # full chunks kept when there is no folder
+        self.parts = 0
+        self.n = 0  # rows in the current chunk
+        self.total = 0
+        self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
+
+    def _new(self, shape) -> np.ndarray:
+        return np.full((self.rows,) + tuple(shape), np.nan)
+
+    def add_key(self, key: str, shape=()) -> None:
+        if key not in self.shapes:
+            self.shapes[key] = tuple(shape)
+            self._buffers[key] = self._new(shape)
+
+    def append(self, row: dict) -> None:
+        """One sample: a value per key (keys left out stay NaN)."""
+        i = self.n
+        for k, v in row.items():
+            self._buffers[k][i] = v
+        self.n += 1
+        self.total += 1
+        if self.n == self.rows:
+            self._spill()
+
+    def _chunk(self) -> dict[str, np.ndarray]:
+        return {k: b[:self.n].copy() for k, b in self._buffers.items()}
+
+    def _spill(self) -> None:
+        """The current chunk to its part file (or to memory), and a fresh chunk."""
+        chunk = self._chunk()
+        if self.folder is not None:
+            np.savez(self.folder / f"part-{self.parts:05d}.npz", **chunk)
+        else:
+            self.memory.append(chunk)
+        self.parts += 1
+        self.n = 0
+        for b in self._buffers.values():
+            b.fill(np.nan)
+
+    def column(self, key: str) -> np.ndarray:
+        """One key's whole series (spilled chunks and the current one)."""
+        shape = self.shapes[key]
+        pieces = []
+        if self.folder is not None:
+            for i in range(self.parts):
+                with np.load(self.folder / f"part-{i:05d}.npz") as z:
+                    pieces.append(z[key] if key in z.files else
+                                  np.full((len(z[z.files[0]]),) + shape, np.nan))
+        else:
+            pieces += [c[key] if key in c else np.full((len(next(iter(c.values()))),) + shape, np.nan)
+                       for c in self.memory]
+        pieces.append(self._buffers[key][:self.n])
+        return np.concatenate(pieces).reshape((-1,) + shape)
+
+    def series(self, extra: dict | None = None) -> Mapping:
+        """A read-only mapping key -> whole series, loaded when asked for (plus ``extra``
+        arrays that are not time series)."""
+        return LazySeries(self, extra or {})
+
+    def write_npz(self, path: Path, extra: dict | None = None) -> None:
+        """``timeseries.npz`` (compressed) one key at a time, then the parts are removed."""
+        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
+            for key in list(self.shapes) + list(extra or {}):
+                value = self.column(key) if key in self.shapes else np.asarray(extra[key])
+                buf = io.BytesIO()
+                np.lib.format.write_array(buf, np.ascontiguousarray(value), allow_pickle=False)
+                zf.writestr(f"{key}.npy", buf.getvalue())
+        if self.folder is not None:
+            shutil.rmtree(self.folder, ignore_errors=True)
+
+
+class LazySeries(Mapping):
+    """key -> array, each read from the store when asked for (the last one kept)."""
+
+    def __init__(self, store: SeriesStore, extra: dict):
+        self.store, self.extra = store, extra
+        self._last: tuple[str, np.ndarray] | None = None
+
+    def __getitem__(self, key):
+        if key in self.extra:
+            return self.extra[key]
+        if key not in self.store.shapes:
+            raise KeyError(key)
+        if self._last is None or self._last[0] != key:
+            self._last = (key, self.store.column(key))
+        return self._last[1]
+
+    def __iter__(self):
+        yield from self.store.shapes
+        yield from self.extra
+
+    def __len__(self):
+        return len(self.store.shapes) + len(self.extra)
+
+
+def read_parts(run_dir: str | Path) -> dict[str, np.ndarray]:
+    """The samples a running (or killed) run has written so far: its part files joined, keys
+    missing from early parts NaN there. Empty if there are none."""
+    folder = Path(run_dir) / PARTS
+    files = sorted(folder.glob("part-*.npz"))
+    parts = [dict(np.load(f)) for f in files]
+    keys = list(dict.fromkeys(k for p in parts for k in p))
+    out = {}
+    for k in keys:
+        shape = next(p[k].shape[1:] for p in parts if k in p)
+        out[k] = np.concatenate([p[k] if k in p else np.full((len(next(iter(p.values()))),) + shape, np.nan)
+                                 for p in parts])
+    return out
