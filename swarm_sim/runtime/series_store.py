@@ -39,6 +39,7 @@ class SeriesStore:
         self.parts = 0
         self.n = 0  # rows in the current chunk
         self.total = 0
+        self.written: Path | None = None  # the timeseries.npz the parts went into
         self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
 
     def _new(self, shape) -> np.ndarray:
@@ -75,7 +76,11 @@ class SeriesStore:
             b.fill(np.nan)
 
     def column(self, key: str) -> np.ndarray:
-        """One key's whole series (spilled chunks and the current one)."""
+        """One key's whole series (spilled chunks and the current one; once
+        :meth:`write_npz` has run, from the file it wrote)."""
+        if self.written is not None:
+            with np.load(self.written) as z:
+                return z[key]
         shape = self.shapes[key]
         pieces = []
         if self.folder is not None:
@@ -104,6 +109,7 @@ class SeriesStore:
                 zf.writestr(f"{key}.npy", buf.getvalue())
         if self.folder is not None:
             shutil.rmtree(self.folder, ignore_errors=True)
+            self.written = Path(path)
 
 
 class LazySeries(Mapping):
