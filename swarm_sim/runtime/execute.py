@@ -14,7 +14,6 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from swarm_sim.evaluation.summary import build_summary, finite, json_default

@@ -14,8 +14,8 @@ import io
 import numpy as np
 
 from swarm_sim.evaluation.metrics import CommandStats
-from swarm_sim.runtime.series_store import SeriesStore
 from swarm_sim.runtime.build import course_extent
+from swarm_sim.runtime.series_store import SeriesStore
 
 NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
 MAP_INTERVAL = 30.0  # s of sim time between a mission's coverage maps in the recording
