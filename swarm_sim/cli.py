@@ -89,6 +89,12 @@ def _cmd_run(args) -> int:
     from swarm_sim.runtime import Runner, execute
     from swarm_sim.scenario import ScenarioError
 
+    resume = getattr(args, "run_dir", None)
+    if resume is not None:  # swarm-sim resume RUN_DIR: the plan the run was made from
+        if not (Path(resume) / "checkpoint.pkl").exists():
+            print(f"error: {resume}: no checkpoint.pkl (run with --checkpoint-every S)", file=sys.stderr)
+            return EXIT_INPUT
+        args.scenario, args.out = str(Path(resume) / "resolved.yaml"), resume
     plan, err = _prepare(args)
     if err:
         print(f"error: {err}", file=sys.stderr)
@@ -107,7 +113,8 @@ def _cmd_run(args) -> int:
         try:
             result = execute(plan, out, record=not args.no_record,
                              progress=(lambda dt: bar.update(round(dt, 6))) if bar else None,
-                             runner=runner)
+                             runner=runner, checkpoint_every=getattr(args, "checkpoint_every", None),
+                             resume=resume is not None)
         except ScenarioError as exc:  # found while compiling the world
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_INPUT
@@ -276,7 +283,14 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     run.add_argument("--seed", type=int, help="override the scenario's seed")
     run.add_argument("--no-record", action="store_true", help="skip the rerun recording")
+    run.add_argument("--checkpoint-every", type=float, metavar="S",
+                     help="write RUN_DIR/checkpoint.pkl every S s of simulated time (swarm-sim resume)")
     run.set_defaults(fn=_cmd_run)
+    res = sub.add_parser("resume", help="go on with a run from its last checkpoint")
+    res.add_argument("run_dir", help="the run folder (with checkpoint.pkl and resolved.yaml)")
+    res.add_argument("--no-record", action="store_true", help="skip the rest of the recording")
+    res.add_argument("--checkpoint-every", type=float, metavar="S", help="keep checkpointing")
+    res.set_defaults(fn=_cmd_run)
     val = sub.add_parser("validate", help="check a scenario file")
     val.add_argument("scenario")
     val.add_argument("--duration", type=float, help="check with this duration (s)")

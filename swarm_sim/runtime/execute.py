@@ -17,6 +17,7 @@ from pathlib import Path
 import yaml
 
 from swarm_sim.evaluation.summary import build_summary, finite, json_default
+from swarm_sim.runtime import checkpoint
 from swarm_sim.runtime.build import Plan, plan
 from swarm_sim.runtime.loop import Runner, RunResult
 from swarm_sim.runtime.observers import CommandStatistics, Encounters, Recording, TimeSeries
@@ -68,33 +69,61 @@ def validate(scenario: str | Path | dict | Resolved, seed: int | None = None,
     return p
 
 
+CHECKPOINT = "checkpoint.pkl"
+
+
 def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, progress=None,
-            runner: Runner | None = None) -> RunResult:
+            runner: Runner | None = None, checkpoint_every: float | None = None,
+            resume: bool = False) -> RunResult:
     """Run a plan from a fresh episode to its end (or its stop) and write the run folder if
     ``out_dir`` is given. ``runner``: a Runner of this plan to use (e.g. one a signal handler
-    can stop); it is reset with its seed if it has been reset before, else with the plan's."""
+    can stop); it is reset with its seed if it has been reset before, else with the plan's.
+    ``checkpoint_every`` (s of simulated time): write ``checkpoint.pkl`` in the run folder that
+    often (:mod:`swarm_sim.runtime.checkpoint`); ``resume``: go on from the folder's checkpoint
+    instead of starting (its recording goes on in a second file, ``<name>.resumed.rrd``)."""
     out = Path(out_dir) if out_dir is not None else None
+    if (checkpoint_every or resume) and out is None:
+        raise ValueError("checkpoints need a run folder")
     created = out is not None and not out.exists()
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+        if p.resolved is not None and not resume:  # what resume rebuilds the plan from
+            (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
     runner = runner or Runner(p)
-    seed = p.seed if runner.world is None else runner.seed
-    series, stats = TimeSeries(out), CommandStatistics()
-    observers = [series, Encounters(), stats]
+    if resume:
+        series, encounters, stats = checkpoint.load(runner, out / CHECKPOINT)
+    else:
+        series, encounters, stats = TimeSeries(out), Encounters(), CommandStatistics()
+    seed = runner.seed if resume or runner.world is not None else p.seed
+    observers = [series, encounters, stats]
     sc = p.scenario
     if record and sc.recording.enabled and out is not None:
-        observers.append(Recording(out / sc.recording.path, f"{sc.name}-seed{seed}",
-                                   sc.recording.chunk_seconds))
+        path = out / sc.recording.path
+        observers.append(Recording(path.with_suffix(".resumed.rrd") if resume else path,
+                                   f"{sc.name}-seed{seed}", sc.recording.chunk_seconds))
     own = list(runner.observers)
     runner.observers = own + observers
+    after_step = None
+    if checkpoint_every:
+        due = [checkpoint_every * (int(runner.time / checkpoint_every + 1e-9) + 1) if resume
+               else checkpoint_every]
+
+        def after_step(r):
+            if r.time >= due[0] - 1e-9:
+                checkpoint.save(r, out / CHECKPOINT, [series, encounters, stats])
+                due[0] += checkpoint_every
     try:
-        try:
-            runner.reset(seed)
-        except ScenarioError:
-            if created and not any(out.iterdir()):
-                out.rmdir()
-            raise
-        status, message, tb, wall = runner.run(progress)
+        if resume:
+            for o in observers[3:]:  # the recording starts again; the others were saved
+                o.start(runner)
+        else:
+            try:
+                runner.reset(seed)
+            except ScenarioError:
+                if created and not any(out.iterdir()):
+                    out.rmdir()
+                raise
+        status, message, tb, wall = runner.run(progress, after_step)
     finally:
         runner.observers = own
     ts = series.arrays()

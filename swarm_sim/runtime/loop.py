@@ -229,10 +229,11 @@ class Runner:
             o.event(self, t, text, position, level)
 
     # -- the whole run --------------------------------------------------------------------------
-    def run(self, progress=None) -> tuple[str, str, str | None, float]:
+    def run(self, progress=None, after_step=None) -> tuple[str, str, str | None, float]:
         """Step to the end (reset first if needed); returns (status, message, traceback, wall s).
-        ``progress(sim_seconds)`` is called as the run advances. Observers are finished in every
-        case, so what was computed is kept."""
+        ``progress(sim_seconds)`` is called as the run advances, ``after_step(runner)`` between
+        two instants (where a checkpoint is whole). Observers are finished in every case, so
+        what was computed is kept."""
         if self.world is None:
             self.reset()
         status, message, tb = "ok", "", None
@@ -246,6 +247,8 @@ class Runner:
                 self.step()
                 if progress is not None:
                     progress(self.time - before)
+                if after_step is not None and not self._finished:
+                    after_step(self)
         except SimulationDiverged as exc:
             status, message = "diverged", str(exc)
             self.emit_event(self.time, message, np.zeros(3), "ERROR")

@@ -42,6 +42,16 @@ class SeriesStore:
         self.written: Path | None = None  # the timeseries.npz the parts went into
         self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
 
+    def __setstate__(self, state) -> None:
+        """Back from a checkpoint: part files written after it (by the run that was stopped)
+        are removed, so the series goes on from the checkpoint's rows."""
+        self.__dict__.update(state)
+        if self.folder is not None:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            for f in self.folder.glob("part-*.npz"):
+                if int(f.stem.split("-")[1]) >= self.parts:
+                    f.unlink()
+
     def _new(self, shape) -> np.ndarray:
         return np.full((self.rows,) + tuple(shape), np.nan)
 
