@@ -104,7 +104,7 @@ def test_hull_pressure_in_calm_water_is_buoyancy(h, roll, pitch):
     out = np.zeros(6)
     empty = np.zeros(0)
     sea.hull_pressure(v, f, np.zeros(6), np.array([0.0, 0.0, h]), R, 0.0, empty, empty, empty,
-                      empty, empty, empty, 0.0, 0.0, 1025.0, G, np.zeros(len(v)), np.zeros(1),
+                      empty, empty, empty, 0.0, 0.0, 0.0, 1025.0, G, np.zeros(len(v)), np.zeros(1),
                       np.zeros((4, 4)), out)
     V, S = submerged_moments(mesh.triangles, n[None], np.array([h]))
     rg = 1025.0 * G
@@ -130,9 +130,9 @@ def test_hull_pressure_on_the_grid_matches_the_vertex_sums():
         for name, g in (("grid", grid), ("vertices", np.zeros(6))):
             w = np.zeros(6)
             sea.hull_pressure(v, f, g, np.array([3.0, -2.0, 0.0]), R, t, a["amplitude"], a["omega"],
-                              a["k"], a["cos"], a["sin"], a["phase"], 0.0, field.crest_bound, 1025.0,
-                              G, np.zeros(len(v)), np.zeros(int(2 * grid[2] * grid[5])),
-                              np.zeros((4, 4)), w)
+                              a["k"], a["cos"], a["sin"], a["phase"], 0.0, field.crest_bound,
+                              field.slope_bound, 1025.0, G, np.zeros(len(v)),
+                              np.zeros(int(2 * grid[2] * grid[5])), np.zeros((4, 4)), w)
             out[name] = w
         assert np.abs(out["grid"][:3] - out["vertices"][:3]).max() < 0.01 * weight
         assert np.abs(out["grid"][3:] - out["vertices"][3:]).max() < 0.01 * weight * 1.0
@@ -434,9 +434,12 @@ def test_the_sea_state_scenario_runs_and_records_the_moving_surface(tmp_path):
             heights += [p[2] for row in rb.column(col).to_pylist() for strip in row for p in strip]
     assert rows.get("/world/sea") == 6 and "/world/surface" not in rows
     heights = np.array(heights)
-    # JONSWAP Hs 0.5 m: the recorded surface moves by decimetres, no higher than the crest bound
+    # the recorded heights are the sea's: their spread over the patch and the six frames is the
+    # realised sea's standard deviation Hs / 4 (to the sampling of a finite patch, 25 %), and no
+    # point is higher than the crest bound
     from swarm_sim.runtime import prepare
     from swarm_sim.runtime.build import sea_state
 
     field = sea_state(prepare("seed000_uav_usv_line_sea_state").scenario.environment, 0)
-    assert 0.05 < heights.std() < 0.25 and np.abs(heights).max() <= field.crest_bound
+    assert heights.std() == pytest.approx(field.significant_height / 4, rel=0.25)
+    assert np.abs(heights).max() <= field.crest_bound

@@ -64,8 +64,9 @@ class NativeBlock:
         waves = env.waves
         depth = waves.depth if waves is not None and waves.depth is not None else 0.0
         crest = waves.crest_bound if waves is not None else 0.0
+        slope = waves.slope_bound if waves is not None else 0.0
         self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
-                                 env.wind.gust_period, m.opt.timestep, depth, crest]))
+                                 env.wind.gust_period, m.opt.timestep, depth, crest, slope]))
         if waves is not None:
             a = waves.arrays()
             h[S.H_NWAVE] = waves.amplitude.size
@@ -222,7 +223,7 @@ class NativeBlock:
         """Another realisation of the sea state (same components), written in place."""
         a = waves.arrays()
         self.arrays["waves"][:] = [a[k] for k in ("amplitude", "omega", "k", "cos", "sin", "phase")]
-        self.arrays["scalars"][6] = waves.crest_bound
+        self.arrays["scalars"][6:8] = waves.crest_bound, waves.slope_bound
 
     def attach(self) -> None:
         """(Re)write the marker and the block's address into ``d.userdata``."""

@@ -34,6 +34,23 @@ BODY, WORLD = 0, 1
 
 
 @njit(cache=True, error_model="numpy")
+def wind_at(t, velocity, gust_amplitude, gust_period, out):
+    """out (3,) = the wind at time t (m/s, world): velocity + gust_amplitude sin(2 pi t / period)
+    (:class:`swarm_sim.physics.environment.Wind`), for the drones and the hulls alike."""
+    gust = math.sin(2 * np.pi * t / gust_period)
+    for k in range(3):
+        out[k] = velocity[k] + gust_amplitude[k] * gust
+
+
+@njit(cache=True, error_model="numpy")
+def _world_point(xpos, xmat, b, p0, p1, p2):
+    """World position (m) of the body-frame point (p0, p1, p2) of body b."""
+    return (xpos[b, 0] + xmat[b, 0] * p0 + xmat[b, 1] * p1 + xmat[b, 2] * p2,
+            xpos[b, 1] + xmat[b, 3] * p0 + xmat[b, 4] * p1 + xmat[b, 5] * p2,
+            xpos[b, 2] + xmat[b, 6] * p0 + xmat[b, 7] * p1 + xmat[b, 8] * p2)
+
+
+@njit(cache=True, error_model="numpy")
 def _interp_index(x, grid):
     """np.interp(x, grid, arange(len(grid))): the fractional index of x in an increasing grid."""
     n = grid.shape[0]
@@ -128,9 +145,7 @@ def _wave_mean(b, s0, s1, samples, xpos, xmat, t, waves, wave_depth, wv, mean):
     mean[:] = 0.0
     for j in range(s0, s1):
         p = samples[j]
-        x = xpos[b, 0] + xmat[b, 0] * p[0] + xmat[b, 1] * p[1] + xmat[b, 2] * p[2]
-        y = xpos[b, 1] + xmat[b, 3] * p[0] + xmat[b, 4] * p[1] + xmat[b, 5] * p[2]
-        z = xpos[b, 2] + xmat[b, 6] * p[0] + xmat[b, 7] * p[1] + xmat[b, 8] * p[2]
+        x, y, z = _world_point(xpos, xmat, b, p[0], p[1], p[2])
         sea.wave_at(x, y, z, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
                     wave_depth, wv)
         for c in range(8):
@@ -175,13 +190,8 @@ def _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, 
     for p in range(prop_vehicle.shape[0]):
         i = prop_vehicle[p]
         b = body[i]
-        s = xpos[b, 2]
-        for k in range(3):
-            s += xmat[b, 6 + k] * prop_pos[p, k]
+        x, y, s = _world_point(xpos, xmat, b, prop_pos[p, 0], prop_pos[p, 1], prop_pos[p, 2])
         if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
-            r0, r1, r2 = prop_pos[p, 0], prop_pos[p, 1], prop_pos[p, 2]
-            x = xpos[b, 0] + xmat[b, 0] * r0 + xmat[b, 1] * r1 + xmat[b, 2] * r2
-            y = xpos[b, 1] + xmat[b, 3] * r0 + xmat[b, 4] * r1 + xmat[b, 5] * r2
             s -= sea.elevation(x, y, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
         if s >= 0.0:  # the propeller is out of the water
             continue
@@ -240,14 +250,15 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                   prop_kpos, prop_kneg, prop_kq,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
                   rho, g, current_uniform, current_depths, current_velocities,
-                  m_fx, p_fx, waves, wave_depth, crest, hull_verts, hull_faces, head, samples,
+                  m_fx, p_fx, waves, wave_depth, crest, slope, hull_verts, hull_faces, head, samples,
                   grids, nodes, wind, air_density, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
     (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
     deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
     holds those values at every attitude), NaN where the table does not. m_fx, p_fx: the
     switchable effects of each vehicle and propeller (columns FX_*, PX_*); waves (6, K): the
-    sea's components (amplitude, omega, k, cos, sin, phase), wind (3,) m/s; grids (N, 6) the
+    sea's components (amplitude, omega, k, cos, sin, phase), crest and slope their sums of |a| and
+    |a| k (m, 1), wind (3,) m/s; grids (N, 6) the
     pressure grid of each hull (sea.hull_pressure), nodes its scratch.
     scratch: at least 128 + 16 N floats."""
     n = body.shape[0]
@@ -299,7 +310,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
             f0, f1 = int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
             sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], grids[i], xpos[b], R, t,
                               waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
-                              wave_depth, crest, rho, g, head[v0:v1], nodes, poly, hp)
+                              wave_depth, crest, slope, rho, g, head[v0:v1], nodes, poly, hp)
             for k in range(6):
                 w[k] += volume_scale[i] * hp[k]
         else:
@@ -345,15 +356,12 @@ def quadrotor_wrench(t, dt, xpos, xmat, qvel, act, ctrl, wrench, world_index, bo
                      B, rotor_act, rotor_ctrl, rotor_axis, c_rotor, drag_area, angular_drag,
                      wreck_volume, wreck_height, water_damping, water_angular, mass, inertia,
                      crashed, impact_time, impact_velocity,
-                     air_density, rho, g, wind_velocity, gust_amplitude, gust_period, scratch):
+                     air_density, rho, g, wind, scratch):
     """Adds each quadrotor's body wrench to ``wrench[world_index[j]]``; a vehicle whose origin
     reaches z < 0 is marked crashed (impact time and velocity kept) and its rotors forced off.
-    scratch: at least 32 floats."""
-    gust = math.sin(2 * np.pi * t / gust_period)
-    wind, v, vb, om = scratch[0:3], scratch[3:6], scratch[6:9], scratch[9:13]
+    wind (3,): the wind now (m/s, :func:`wind_at`). scratch: at least 32 floats."""
+    v, vb, om = scratch[3:6], scratch[6:9], scratch[9:13]
     R = scratch[16:25].reshape((3, 3))
-    for k in range(3):
-        wind[k] = wind_velocity[k] + gust_amplitude[k] * gust
     for j in range(body.shape[0]):
         b, a = body[j], dof[j]
         if xpos[b, 2] < 0.0 and not crashed[j]:
@@ -437,19 +445,19 @@ def rotor_interactions(t, xpos, xmat, act, wrench, world_force, world_index, bod
                 if i == j or crashed[i] or q_fx[i, QX_C1] == 0.0:
                     continue  # itself, a wreck, or a drone whose model has no wake model
                 bi = body[i]
+                dz = xpos[bi, 2] - xpos[b, 2]
+                if dz <= 0.0:
+                    continue  # not above: no wake here
                 thrust = 0.0
                 for k in range(4):
                     thrust += k_f[i] * act[rotor_act[i, k]] ** 2
-                dz = xpos[bi, 2] - xpos[b, 2]
                 dxy = math.hypot(xpos[bi, 0] - xpos[b, 0], xpos[bi, 1] - xpos[b, 1])
                 world_force[world_index[j], 2] -= fx.downwash(
                     dz, dxy, q_fx[i, QX_RADIUS], q_fx[i, QX_C1], q_fx[i, QX_C2], q_fx[i, QX_C3], thrust)
         if q_fx[j, QX_GROUND] != 0.0 and xmat[b, 8] > 0.5:  # upright within 60 deg
             for k in range(4):
                 r0, r1, r2 = rotor_pos[j, k, 0], rotor_pos[j, k, 1], rotor_pos[j, k, 2]
-                x = xpos[b, 0] + xmat[b, 0] * r0 + xmat[b, 1] * r1 + xmat[b, 2] * r2
-                y = xpos[b, 1] + xmat[b, 3] * r0 + xmat[b, 4] * r1 + xmat[b, 5] * r2
-                z = xpos[b, 2] + xmat[b, 6] * r0 + xmat[b, 7] * r1 + xmat[b, 8] * r2
+                x, y, z = _world_point(xpos, xmat, b, r0, r1, r2)
                 h = _surface_below(x, y, z, t, q_fx[j, QX_WAVES] != 0.0, waves, m_body, m_deck, xpos, xmat)
                 extra = k_f[j] * act[rotor_act[j, k]] ** 2 * (fx.ground_factor(h, q_fx[j, QX_RADIUS]) - 1.0)
                 a0, a1, a2 = (rotor_axes[j, k, 0] * extra, rotor_axes[j, k, 1] * extra,

@@ -104,7 +104,7 @@ def _dynamic_heads(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth):
 
 @njit(cache=True, error_model="numpy")
 def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phase, depth, crest,
-                  rho, g, head, nodes, poly, out):
+                  slope, rho, g, head, nodes, poly, out):
     """out (6,) += body wrench (N, N m, about the origin) of the water pressure
     p = rho g (p_d / (rho g) - z) (hydrostatic + Froude-Krylov of the incident wave) on the
     wetted part of a closed hull mesh (verts (V, 3) body frame, faces (F, 3) outward).
@@ -117,14 +117,11 @@ def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phas
     (grid = (x0, dx, nx, y0, dy, ny) in the body frame, at two depths: the surface and the
     lowest vertex) and interpolated (bilinear, then linear in depth) to the vertices; with
     nx = 0 it is summed at every vertex. A vertex above the highest crest the surface can reach
-    near the hull is dry without either: eta at the origin plus min(sum |a|, sum a k r), r its
-    horizontal distance from the origin (|grad eta| <= sum a k). head (V,), nodes (2 nx ny,)
-    and poly (4, 4) are scratch."""
+    near the hull is dry without either: eta at the origin plus min(crest, slope r), r its
+    horizontal distance from the origin (crest = sum |a|, slope = sum |a| k >= |grad eta|).
+    head (V,), nodes (2 nx ny,) and poly (4, 4) are scratch."""
     nv = verts.shape[0]
     eta0 = elevation(pos[0], pos[1], t, amp, omega, k, cdir, sdir, phase)
-    slope = 0.0
-    for i in range(amp.shape[0]):
-        slope += abs(amp[i]) * k[i]
     x0, dx, nx, y0, dy, ny = grid[0], grid[1], int(grid[2]), grid[3], grid[4], int(grid[5])
     z_low = 0.0
     for v in range(nv):

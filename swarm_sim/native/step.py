@@ -20,7 +20,6 @@ import contextlib
 import ctypes
 import functools
 import glob
-import math
 import os
 from collections import namedtuple
 
@@ -62,7 +61,8 @@ ARRAYS = (
     "d_kind", "d_frame", "d_start", "d_end", "d_period", "d_phase", "d_interval", "d_amplitude",
     "d_mask", "d_draw_base", "d_draws",
     # scalars (water density, gravity, air density, gust period, timestep, water depth for the
-    # waves (<= 0: deep), highest possible crest), the status word and
+    # waves (<= 0: deep), highest possible crest sum |a|, steepest slope sum |a| k), the status
+    # word and
     # scratch space (no allocation in the step)
     "scalars", "status", "scratch",
 )
@@ -126,7 +126,7 @@ def _disturbances(h, t, n, wrench, world_force, status):
 
 
 @njit(cache=True)
-def _quadrotors(h, t, xpos, xmat, qvel, act, ctrl, wrench, scalars, scratch):
+def _quadrotors(h, t, xpos, xmat, qvel, act, ctrl, wrench, scalars, scratch, wind):
     nq = h[H_NQUAD]
     K.quadrotor_wrench(
         t, scalars[4], xpos, xmat, qvel, act, ctrl, wrench,
@@ -140,8 +140,7 @@ def _quadrotors(h, t, xpos, xmat, qvel, act, ctrl, wrench, scalars, scratch):
         carray(_f64(h[S.q_mass]), nq), carray(_f64(h[S.q_inertia]), (nq, 3)),
         carray(_u8(h[S.q_crashed]), nq), carray(_f64(h[S.q_impact_time]), nq),
         carray(_f64(h[S.q_impact_velocity]), (nq, 3)),
-        scalars[2], scalars[0], scalars[1], carray(_f64(h[S.wind_velocity]), 3),
-        carray(_f64(h[S.gust_amplitude]), 3), scalars[3], scratch)
+        scalars[2], scalars[0], scalars[1], wind, scratch)
 
 
 @njit(cache=True)
@@ -168,7 +167,7 @@ def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind):
         carray(_f64(h[S.current_depths]), h[H_NDEPTH]),
         carray(_f64(h[S.current_velocities]), (h[H_NDEPTH], 3)),
         carray(_f64(h[S.m_fx]), (nm, K.N_FX)), carray(_f64(h[S.p_fx]), (npr, K.N_PX)),
-        _waves(h), scalars[5], scalars[6], carray(_f64(h[S.hull_verts]), (h[H_NVERT], 3)),
+        _waves(h), scalars[5], scalars[6], scalars[7], carray(_f64(h[S.hull_verts]), (h[H_NVERT], 3)),
         carray(_i64(h[S.hull_faces]), (h[H_NFACE], 3)), carray(_f64(h[S.m_head]), h[H_NVERT]),
         carray(_f64(h[S.m_samples]), (h[H_NSAMPLE], 4)), carray(_f64(h[S.m_grid]), (nm, 6)),
         carray(_f64(h[S.m_nodes]), h[H_NNODE]), wind, scalars[2], scratch)
@@ -204,7 +203,7 @@ def run(block_address, m, d, t):
     xmat = carray(_f64(h[S.xmat]), (nb, 9))
     qvel = carray(_f64(h[S.qvel]), nv)
     act = carray(_f64(h[S.act]), h[H_NA])
-    scalars = carray(_f64(h[S.scalars]), 7)
+    scalars = carray(_f64(h[S.scalars]), 8)
     scratch = carray(_f64(h[S.scratch]), h[H_NSCRATCH])
     wrench = carray(_f64(h[S.wrench]), (n, 6))
     world_force = carray(_f64(h[S.world_force]), (n, 3))
@@ -212,17 +211,14 @@ def run(block_address, m, d, t):
     world_force[:] = carray(_f64(h[S.disturbance_world]), (n, 3))
     if h[H_NDIST]:
         _disturbances(h, t, n, wrench, world_force, carray(_i64(h[S.status]), 1))
+    wind = scratch[112:115]  # outside the families' own scratch
+    K.wind_at(t, carray(_f64(h[S.wind_velocity]), 3), carray(_f64(h[S.gust_amplitude]), 3),
+              scalars[3], wind)
     if h[H_NQUAD]:
         _quadrotors(h, t, xpos, xmat, qvel, act, carray(_f64(h[S.ctrl]), h[H_NU]), wrench,
-                    scalars, scratch)
-    if h[H_NQUAD]:
+                    scalars, scratch, wind)
         _rotors(h, t, xpos, xmat, act, wrench, world_force)
     if h[H_NMAR]:
-        wind = scratch[112:115]  # outside marine_wrench's own scratch
-        gust = math.sin(2 * math.pi * t / scalars[3])
-        wv, ga = carray(_f64(h[S.wind_velocity]), 3), carray(_f64(h[S.gust_amplitude]), 3)
-        for k in range(3):
-            wind[k] = wv[k] + ga[k] * gust
         _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind)
     K.apply_wrench(wrench, world_force, xmat, carray(_i64(h[S.body]), n),
                    carray(_i64(h[S.dof]), n), carray(_f64(h[S.qfrc]), nv))

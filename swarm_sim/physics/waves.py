@@ -122,6 +122,11 @@ class WaveField:
         """sum |a_i| (m): no crest is higher."""
         return float(np.sum(np.abs(self.amplitude)))
 
+    @property
+    def slope_bound(self) -> float:
+        """sum |a_i| k_i: no slope of the surface is steeper."""
+        return float(np.sum(np.abs(self.amplitude) * self.k))
+
     def _psi(self, x, y, t):
         x, y = np.asarray(x, float)[..., None], np.asarray(y, float)[..., None]
         return (self.k * (x * np.cos(self.direction) + y * np.sin(self.direction))
