@@ -21,10 +21,15 @@ time, so an interrupted run keeps what it had. :meth:`Recorder.layout` sends the
 from __future__ import annotations
 
 import math
+import os
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
+
+# Recordings are written without rerun's footer (see Recorder); rerun warns about that on every
+# file unless told otherwise, which must be said before rerun is first imported.
+os.environ.setdefault("RUST_LOG", "warn,re_log_encoding::rrd::file_sink=error")
 
 # one colour per vehicle (matplotlib's tab10, the plots' too)
 PALETTE = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189],
@@ -36,27 +41,33 @@ def vehicle_color(index: int) -> list[int]:
 
 
 class Trail:
-    """A vehicle's path so far in at most ``limit`` points (bounded memory): every point until
-    the limit, then every other one kept and the stride doubled, and so on; the newest point is
-    always kept."""
+    """A vehicle's path so far in at most ``limit`` points, in one preallocated array (bounded
+    memory): every point until the limit, then every other one kept and the stride doubled, and
+    so on; the newest point is always drawn."""
 
-    def __init__(self, limit: int = 4000):
-        self.limit, self.stride, self.seen = limit, 1, 0
-        self.kept: list = []
-        self.last = None
+    def __init__(self, limit: int = 1000):
+        self.stride, self.seen, self.n = 1, 0, 0
+        self.kept = np.empty((limit, 3))
+        self.last = np.zeros(3)
 
     def add(self, p) -> None:
-        self.last = np.array(p, float)
+        self.last[:] = p
         if self.seen % self.stride == 0:
-            self.kept.append(self.last)
-            if len(self.kept) > self.limit:
-                self.kept = self.kept[::2]
+            if self.n == len(self.kept):
+                half = self.kept[::2].copy()
+                self.n = len(half)
+                self.kept[:self.n] = half
                 self.stride *= 2
+            if self.seen % self.stride == 0:
+                self.kept[self.n] = self.last
+                self.n += 1
         self.seen += 1
 
     def points(self) -> np.ndarray:
-        pts = self.kept if self.kept and self.kept[-1] is self.last else self.kept + [self.last]
-        return np.asarray(pts)
+        """(n, 3) m: the kept points, and the newest one if it was not kept."""
+        pts = self.kept[:self.n]
+        newest_kept = (self.seen - 1) % self.stride == 0
+        return pts.copy() if newest_kept else np.vstack([pts, self.last[None]])
 
 
 class Recorder:
@@ -68,7 +79,9 @@ class Recorder:
         self.path = Path(path)
         self.chunk_seconds = chunk_seconds
         self.rec = rr.RecordingStream("swarm-sim", recording_id=recording_id)
-        self.rec.save(str(self.path))
+        # No footer: rerun's file sink keeps an index entry per chunk in memory until the file
+        # is closed (the footer's manifest), which grows without bound in a long run.
+        self.rec.save(str(self.path), write_footer=False)
         self.rrb = rrb
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self.colors: dict[str, list[int]] = {}

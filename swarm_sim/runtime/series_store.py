@@ -70,16 +70,14 @@ class SeriesStore:
         if self.n == self.rows:
             self._spill()
 
-    def _chunk(self) -> dict[str, np.ndarray]:
-        return {k: b[:self.n].copy() for k, b in self._buffers.items()}
-
     def _spill(self) -> None:
-        """The current chunk to its part file (or to memory), and a fresh chunk."""
-        chunk = self._chunk()
+        """The current chunk to its part file (written from the buffers themselves, no copy) or
+        to memory, and the buffers refilled with NaN for the next chunk."""
         if self.folder is not None:
-            np.savez(self.folder / f"part-{self.parts:05d}.npz", **chunk)
+            np.savez(self.folder / f"part-{self.parts:05d}.npz",
+                     **{k: b[:self.n] for k, b in self._buffers.items()})
         else:
-            self.memory.append(chunk)
+            self.memory.append({k: b[:self.n].copy() for k, b in self._buffers.items()})
         self.parts += 1
         self.n = 0
         for b in self._buffers.values():
