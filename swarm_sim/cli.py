@@ -1,8 +1,12 @@
 """Command line.
 
-``swarm-sim run SCENARIO [--out DIR] [--duration S] [--seed N] [--no-record]``
+``swarm-sim run SCENARIO [--out DIR] [--duration S] [--seed N] [--no-record] [--checkpoint-every S]``
     SCENARIO is a path or a shipped scenario's name (``default``). Writes DIR/summary.json,
-    DIR/timeseries.npz, DIR/resolved.yaml and DIR/recording.rrd, however the run ends.
+    DIR/timeseries.npz, DIR/resolved.yaml and DIR/recording.rrd, however the run ends; while it
+    runs, the time series so far in DIR/timeseries.parts/ and, with ``--checkpoint-every``,
+    DIR/checkpoint.pkl every S simulated seconds and when it is stopped.
+``swarm-sim resume RUN_DIR [--no-record] [--checkpoint-every S]``  a stopped or killed run goes
+on from its last checkpoint (the time series after it equal an uninterrupted run's, bit for bit).
 ``swarm-sim validate SCENARIO``  every check ``run`` makes, world compiled, nothing stepped.
 ``swarm-sim list``  models, controllers and shipped scenarios.
 ``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE] [--settling SIGNAL]``  a table of
@@ -89,10 +93,13 @@ def _cmd_run(args) -> int:
     from swarm_sim.runtime import Runner, execute
     from swarm_sim.scenario import ScenarioError
 
+    from swarm_sim.runtime.checkpoint import CheckpointError
+
     resume = getattr(args, "run_dir", None)
     if resume is not None:  # swarm-sim resume RUN_DIR: the plan the run was made from
         if not (Path(resume) / "checkpoint.pkl").exists():
-            print(f"error: {resume}: no checkpoint.pkl (run with --checkpoint-every S)", file=sys.stderr)
+            print(f"error: {Path(resume) / 'checkpoint.pkl'}: no checkpoint to resume from (start the run "
+                  "with --checkpoint-every S)", file=sys.stderr)
             return EXIT_INPUT
         args.scenario, args.out = str(Path(resume) / "resolved.yaml"), resume
     plan, err = _prepare(args)
@@ -115,7 +122,7 @@ def _cmd_run(args) -> int:
                              progress=(lambda dt: bar.update(round(dt, 6))) if bar else None,
                              runner=runner, checkpoint_every=getattr(args, "checkpoint_every", None),
                              resume=resume is not None)
-        except ScenarioError as exc:  # found while compiling the world
+        except (ScenarioError, CheckpointError) as exc:  # found while compiling the world or resuming
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_INPUT
         except Exception as exc:  # a bug before the first step: say so, keep the traceback
@@ -273,6 +280,16 @@ def _cmd_sweep(args) -> int:
     return 1 if bad else EXIT_OK
 
 
+def _positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="swarm-sim", description="MuJoCo sandbox for "
                                      "heterogeneous robot swarms")
@@ -283,13 +300,14 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     run.add_argument("--seed", type=int, help="override the scenario's seed")
     run.add_argument("--no-record", action="store_true", help="skip the rerun recording")
-    run.add_argument("--checkpoint-every", type=float, metavar="S",
+    run.add_argument("--checkpoint-every", type=_positive_seconds, metavar="S",
                      help="write RUN_DIR/checkpoint.pkl every S s of simulated time (swarm-sim resume)")
     run.set_defaults(fn=_cmd_run)
     res = sub.add_parser("resume", help="go on with a run from its last checkpoint")
     res.add_argument("run_dir", help="the run folder (with checkpoint.pkl and resolved.yaml)")
     res.add_argument("--no-record", action="store_true", help="skip the rest of the recording")
-    res.add_argument("--checkpoint-every", type=float, metavar="S", help="keep checkpointing")
+    res.add_argument("--checkpoint-every", type=_positive_seconds, metavar="S",
+                     help="checkpoint every S s from now on (default: as the run did)")
     res.set_defaults(fn=_cmd_run)
     val = sub.add_parser("validate", help="check a scenario file")
     val.add_argument("scenario")

@@ -44,6 +44,8 @@ INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                "rk4": mujoco.mjtIntegrator.mjINT_RK4}
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+# a checkpoint leaves out userdata: it holds this process's address of the native parameter block
+_CHECKPOINT_STATE = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_USERDATA)
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
                         mujoco.mjtWarning.mjWARN_BADQVEL)
 
@@ -311,6 +313,32 @@ class World:
         self._warnings[:] = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
         if self.native is not None:
             self.native.rewind(self)
+        self.forward()
+
+    def episode_state(self) -> dict:
+        """What a checkpoint needs of the world: MuJoCo's integration state (time, qpos, qvel,
+        act, ctrl, warm start, applied forces; not ``userdata``, which holds this process's
+        address of the native parameter block), the disturbances set by hand, the drones'
+        ditching state and each vehicle's last achieved wrench. The world itself (model, sea,
+        native block) is rebuilt from its plan and seed."""
+        state = np.empty(mujoco.mj_stateSize(self.model, _CHECKPOINT_STATE))
+        mujoco.mj_getState(self.model, self.data, state, _CHECKPOINT_STATE)
+        return {"mujoco": state, "disturbance_body": self.disturbance_body.copy(),
+                "disturbance_world": self.disturbance_world.copy(),
+                "quadrotors": self.quadrotors.episode_state() if self.quadrotors is not None else None,
+                "achieved": {v.id: v.achieved for v in self._vlist}}
+
+    def set_episode_state(self, s: dict) -> None:
+        """Put back what :meth:`episode_state` returned (into a world built from the same plan
+        and seed); MuJoCo's warning counters start again from this data's own."""
+        mujoco.mj_setState(self.model, self.data, s["mujoco"], _CHECKPOINT_STATE)
+        self.disturbance_body[:] = s["disturbance_body"]
+        self.disturbance_world[:] = s["disturbance_world"]
+        if self.quadrotors is not None:
+            self.quadrotors.set_episode_state(s["quadrotors"])
+        for vid, a in s["achieved"].items():
+            self.vehicles[vid].achieved = a
+        self._warnings[:] = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
         self.forward()
 
     # -- physics --------------------------------------------------------------------------------

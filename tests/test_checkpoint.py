@@ -1,8 +1,14 @@
 """Checkpoint and resume: a run killed with SIGKILL after a checkpoint and resumed gives the
-time series of an uninterrupted run bit for bit; the episode state (random disturbances, noise,
-lossy links, sonars and occupancy grids) goes on exactly from a checkpoint in-process too."""
+outputs of an uninterrupted run (the time series bit for bit, the same metrics); a run stopped
+by a signal checkpoints where it stopped; the episode state (random disturbances, noise, lossy
+links, sonars and occupancy grids) goes on exactly from a checkpoint in-process too; a
+checkpoint that does not belong to the run is refused with a message naming the file.
 
+Reference: the same scenario run without interruption in the same test."""
+
+import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -11,16 +17,30 @@ import time
 import numpy as np
 import pytest
 
-from swarm_sim.runtime import Runner, prepare
+from swarm_sim.cli import main
+from swarm_sim.runtime import Runner, execute, prepare
 from swarm_sim.runtime import checkpoint as C
-from swarm_sim.runtime.observers import TimeSeries
+from swarm_sim.runtime.observers import Observer, TimeSeries
 
 ENV = {**os.environ, "MUJOCO_GL": "disable"}
+# what a resumed run's summary may differ in: when and how fast it ran, and that it was resumed
+NOT_COMPARED = {"wall_time", "real_time_factor", "provenance", "resumed_at"}
 
 
 def _cli(*args, **kw):
     return subprocess.Popen([sys.executable, "-m", "swarm_sim.cli", *args], env=ENV,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)
+
+
+def _same_outputs(a_dir, b_dir, samples):
+    with np.load(a_dir / "timeseries.npz") as a, np.load(b_dir / "timeseries.npz") as b:
+        assert set(a.files) == set(b.files) and len(a["t"]) == samples
+        for k in a.files:
+            assert np.array_equal(a[k], b[k], equal_nan=True), k
+    sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a_dir, b_dir))
+    assert {k: v for k, v in sa.items() if k not in NOT_COMPARED} == \
+        {k: v for k, v in sb.items() if k not in NOT_COMPARED}
+    return sb
 
 
 def test_a_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
@@ -35,12 +55,36 @@ def test_a_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    assert not (killed / "timeseries.npz").exists()
+    assert not (killed / "timeseries.npz").exists() and (killed / "timeseries.parts").is_dir()
     assert _cli("resume", str(killed), "--no-record").wait() == 0
-    with np.load(full / "timeseries.npz") as a, np.load(killed / "timeseries.npz") as b:
-        assert set(a.files) == set(b.files) and len(a["t"]) == 4001
-        for k in a.files:
-            assert np.array_equal(a[k], b[k], equal_nan=True), k
+    s = _same_outputs(full, killed, 4001)
+    assert s["resumed_at"] and s["resumed_at"][0] % 50 == pytest.approx(0, abs=1e-6)
+    assert s["source"].endswith("default.yaml")  # the scenario it was started from
+
+
+class StopAt(Observer):
+    """Asks the runner to stop once simulated time reaches ``t`` (as SIGINT's handler does)."""
+
+    def __init__(self, t):
+        self.t = t
+
+    def sample(self, runner, snap):
+        if snap.t >= self.t:
+            runner.request_stop("stopped by the test")
+
+
+def test_a_stopped_run_checkpoints_where_it_stopped_and_resumes_from_there(tmp_path):
+    p = prepare("default", duration=60.0)
+    execute(p, tmp_path / "full", record=False)
+    stopped = Runner(p, observers=[StopAt(23.0)])
+    first = execute(p, tmp_path / "stopped", record=False, runner=stopped, checkpoint_every=1000.0)
+    assert first.status == "interrupted"
+    assert pickle.loads((tmp_path / "stopped" / "checkpoint.pkl").read_bytes())["time"] \
+        == pytest.approx(23.0, abs=0.06)  # not a multiple of 1000 s: written at the stop
+    second = execute(prepare("default", duration=60.0), tmp_path / "stopped", record=False, resume=True)
+    assert second.status == "ok"
+    s = _same_outputs(tmp_path / "full", tmp_path / "stopped", 1201)
+    assert s["resumed_at"] == [pytest.approx(23.0, abs=0.06)]
 
 
 @pytest.mark.parametrize("name", ["seed000_uav_usv_line_disturbed", "seed002_remus_school_seamount_ci"])
@@ -49,22 +93,43 @@ def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
     # occupancy grids and the avoidance they drive (seed 002): saved at 17.3 s, loaded into a new
     # runner (its world compiled again), run to 40 s: every sample equals the uninterrupted run's
     p = prepare(name, duration=40.0)
-    whole = Runner(p)
-    series = TimeSeries()
-    whole.observers = [series]
+    whole = Runner(p, observers=[TimeSeries()])
     whole.reset()
     while not whole.done:
         whole.step()
-    first = Runner(p)
-    first.observers = [TimeSeries()]
+    first = Runner(p, observers=[TimeSeries()])
     first.reset()
     while first.time < 17.3:
         first.step()
     C.save(first, tmp_path / "ck.pkl", first.observers)
     second = Runner(p)
-    second.observers = C.load(second, tmp_path / "ck.pkl")
+    second.observers, _ = C.load(second, tmp_path / "ck.pkl")
     while not second.done:
         second.step()
-    a, b = series.arrays(), second.observers[0].arrays()
+    a, b = whole.observers[0].arrays(), second.observers[0].arrays()
+    assert len(a["t"]) == len(b["t"]) and a["t"][-1] == pytest.approx(40.0)
     for k in a:
         assert np.array_equal(a[k], b[k], equal_nan=True), k
+
+
+def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):
+    run = tmp_path / "run"
+    p = prepare("default", duration=2.0)
+    execute(p, run, record=False, checkpoint_every=1.0)
+    ck = run / "checkpoint.pkl"
+    other = prepare("default", duration=3.0)  # another scenario (its duration differs)
+    with pytest.raises(C.CheckpointError, match="another scenario"):
+        C.load(Runner(other), ck)
+    payload = pickle.loads(ck.read_bytes())
+    ck.write_bytes(pickle.dumps({**payload, "code": "0" * 64}))
+    with pytest.raises(C.CheckpointError, match="other swarm-sim code"):
+        C.load(Runner(p), ck)
+    ck.write_bytes(b"not a pickle")
+    assert main(["resume", str(run), "--no-record"]) == 2
+    assert "checkpoint.pkl: not a readable checkpoint" in capsys.readouterr().err
+    ck.unlink()
+    assert main(["resume", str(run)]) == 2
+    assert "checkpoint.pkl: no checkpoint to resume from" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "default", "--checkpoint-every", "0"])
+    assert exc.value.code == 2 and "expected a positive number of seconds" in capsys.readouterr().err

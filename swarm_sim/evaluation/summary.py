@@ -118,11 +118,15 @@ def provenance(source: str, seed: int) -> dict:
 
     import swarm_sim
 
-    path = Path(source)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None
     return {"summary_schema": SUMMARY_SCHEMA_VERSION, "swarm_sim": swarm_sim.__version__,
             "git_commit": _git_commit(), "mujoco": mujoco.__version__, "numpy": np.__version__,
-            "python": platform.python_version(), "scenario_sha256": digest, "seed": seed}
+            "python": platform.python_version(), "scenario_sha256": file_digest(source), "seed": seed}
+
+
+def file_digest(source: str) -> str | None:
+    """SHA-256 of a scenario file (None if the scenario was not a file)."""
+    path = Path(source)
+    return hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None
 
 
 def _git_commit() -> str | None:

@@ -1,32 +1,55 @@
-"""Checkpoints of a running episode (WIP, issue 19): everything a :class:`Runner` holds between
-two instants, written atomically, and a Runner rebuilt from it that continues bit for bit.
+"""Checkpoints of a running episode: everything a :class:`Runner` holds between two instants,
+written atomically, and a Runner rebuilt from it that continues bit for bit.
 
-What is saved: MuJoCo's integration state (time, qpos, qvel, act, ctrl, warm start, applied
-forces; not ``userdata``, which holds this process's address of the native parameter block),
-the world's own mutable arrays (disturbances set by hand, the drones' ditching state, each
-vehicle's last achieved wrench, the divergence-warning counters), and the rest of the episode by
-pickling: agents (sensors and their generators, controllers, sonars, grids), the comms graph
-(queues, generators), the mission, events, crashes, the step counter and the observers given.
-The compiled world, its vehicles, MuJoCo's objects and the plan are not pickled but referred
-to: loading builds them again from the same plan and seed (deterministic) and puts the saved
-state back.
+What is saved: the world's episode state (:meth:`World.episode_state`: MuJoCo's integration
+state, disturbances set by hand, the drones' ditching state, the last achieved wrenches), and
+the rest of the episode by pickling: agents (sensors and their random generators, controllers,
+sonars, occupancy grids), the comms graph (queues, generators), the mission, events, crashes,
+the step counter and the observers given (time series, encounters, command statistics). The
+compiled world, its vehicles, MuJoCo's objects and the plan are not pickled but referred to:
+loading builds them again from the same plan and seed (deterministic) and puts the state back.
+
+A checkpoint names the code and the scenario it was written by (a hash of the package's Python
+sources and of the resolved scenario); loading it with other code or another scenario is
+refused (:class:`CheckpointError`), since neither the pickled objects nor the continuation could
+be trusted then.
 """
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
 import os
 import pickle
 from pathlib import Path
 
 import mujoco
-import numpy as np
 
+import swarm_sim
 from swarm_sim.runtime.build import instantiate
 from swarm_sim.vehicles.base import Vehicle
 
-_SPEC = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_USERDATA)
-VERSION = 1
+FORMAT = 2
+
+
+class CheckpointError(Exception):
+    """A checkpoint that cannot be resumed here (missing, unreadable, other code or scenario)."""
+
+
+def code_digest() -> str:
+    """sha256 of this package's Python sources (what the pickled objects and the physics are)."""
+    digest = hashlib.sha256(mujoco.__version__.encode())
+    root = Path(swarm_sim.__file__).parent
+    for f in sorted(root.rglob("*.py")):
+        digest.update(str(f.relative_to(root)).encode())
+        digest.update(f.read_bytes())
+    return digest.hexdigest()
+
+
+def scenario_digest(plan) -> str:
+    """sha256 of the resolved scenario a plan was made from."""
+    return hashlib.sha256(json.dumps(plan.resolved, sort_keys=True, default=str).encode()).hexdigest()
 
 
 class _Pickler(pickle.Pickler):
@@ -55,53 +78,23 @@ class _Unpickler(pickle.Unpickler):
         self.plan, self.world = plan, world
 
     def persistent_load(self, pid):
-        kind = pid[0]
-        if kind == "world":
-            return self.world
-        if kind == "plan":
-            return self.plan
-        if kind == "vehicle":
+        refs = {"world": self.world, "plan": self.plan, "model": self.world.model, "data": self.world.data}
+        if pid[0] == "vehicle":
             return self.world.vehicles[pid[1]]
-        if kind == "model":
-            return self.world.model
-        if kind == "data":
-            return self.world.data
+        if pid[0] in refs:
+            return refs[pid[0]]
         raise pickle.UnpicklingError(f"unknown reference {pid!r} in a checkpoint")
 
 
-def _world_state(world) -> dict:
-    m, d = world.model, world.data
-    state = np.empty(mujoco.mj_stateSize(m, _SPEC))
-    mujoco.mj_getState(m, d, state, _SPEC)
-    return {"mujoco": state, "disturbance_body": world.disturbance_body.copy(),
-            "disturbance_world": world.disturbance_world.copy(),
-            "quadrotors": world.quadrotors.save() if world.quadrotors is not None else None,
-            "reported": world.quadrotors._reported.copy() if world.quadrotors is not None else None,
-            "achieved": {vid: v.achieved for vid, v in world.vehicles.items()},
-            "warnings": world._warnings.copy()}
-
-
-def _put_world_state(world, s: dict) -> None:
-    mujoco.mj_setState(world.model, world.data, s["mujoco"], _SPEC)
-    world.disturbance_body[:] = s["disturbance_body"]
-    world.disturbance_world[:] = s["disturbance_world"]
-    if world.quadrotors is not None:
-        world.quadrotors.restore(s["quadrotors"])
-        world.quadrotors._reported[:] = s["reported"]
-    for vid, a in s["achieved"].items():
-        world.vehicles[vid].achieved = a
-    world._warnings[:] = s["warnings"]
-
-
-def save(runner, path: str | Path, observers=()) -> None:
-    """Write the episode's state to ``path`` atomically (a temporary file, then a rename)."""
+def save(runner, path: str | Path, observers=(), extra: dict | None = None) -> None:
+    """Write the episode's state to ``path`` atomically (a temporary file, synced, then renamed
+    over the old one: a kill at any moment leaves the previous checkpoint or this one).
+    ``extra``: small plain data kept beside it (e.g. the wall time so far)."""
     buf = io.BytesIO()
-    episode = {"agents": runner.agents, "comms": runner.comms, "mission": runner.mission,
-               "events": runner.events, "crashes": runner.crashes, "radii": runner.radii,
-               "step": runner._step, "finished": runner._finished, "observers": list(observers)}
-    _Pickler(buf, runner).dump(episode)
-    payload = {"version": VERSION, "seed": runner.seed, "world": _world_state(runner.world),
-               "episode": buf.getvalue()}
+    _Pickler(buf, runner).dump({"observers": list(observers), **runner.episode_state()})
+    payload = {"format": FORMAT, "code": code_digest(), "scenario": scenario_digest(runner.plan),
+               "seed": runner.seed, "time": runner.time, "world": runner.world.episode_state(),
+               "episode": buf.getvalue(), "extra": dict(extra or {})}
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
@@ -111,21 +104,37 @@ def save(runner, path: str | Path, observers=()) -> None:
     os.replace(tmp, path)
 
 
-def load(runner, path: str | Path) -> list:
+def read(path: str | Path, plan) -> dict:
+    """The checkpoint at ``path``, checked against this code and ``plan``; raises
+    :class:`CheckpointError` saying what does not match."""
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"{path}: no checkpoint (run with --checkpoint-every S)")
+    try:
+        with open(path, "rb") as f:
+            payload = pickle.load(f)
+    except Exception as exc:
+        raise CheckpointError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc})") from exc
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: a checkpoint of another format (expected format {FORMAT})")
+    if payload["code"] != code_digest():
+        raise CheckpointError(f"{path}: written by other swarm-sim code than this one; a run resumes "
+                              "only with the code that started it")
+    if payload["scenario"] != scenario_digest(plan):
+        raise CheckpointError(f"{path}: written for another scenario than {plan.source}")
+    return payload
+
+
+def load(runner, path: str | Path) -> tuple[list, dict]:
     """Put the episode saved at ``path`` into ``runner`` (a Runner of the same plan): its world
     is built again for the saved seed, then the saved state is put back. Returns the observers
-    that were saved with it."""
-    with open(path, "rb") as f:
-        payload = pickle.load(f)
-    if payload.get("version") != VERSION:
-        raise ValueError(f"{path}: a checkpoint of another format version")
+    saved with it and the ``extra`` data."""
+    payload = read(path, runner.plan)
     runner.seed = payload["seed"]
     world, _, _, _ = instantiate(runner.plan, runner.seed)
-    _put_world_state(world, payload["world"])
-    ep = _Unpickler(io.BytesIO(payload["episode"]), runner.plan, world).load()
+    world.set_episode_state(payload["world"])
+    episode = _Unpickler(io.BytesIO(payload["episode"]), runner.plan, world).load()
     runner.world = world
-    runner.agents, runner.comms, runner.mission = ep["agents"], ep["comms"], ep["mission"]
-    runner.events, runner.crashes, runner.radii = ep["events"], ep["crashes"], ep["radii"]
-    runner._step, runner._finished = ep["step"], ep["finished"]
-    world.forward()
-    return ep["observers"]
+    observers = episode.pop("observers")
+    runner.set_episode_state(episode)
+    return observers, payload["extra"]

@@ -11,12 +11,14 @@ however the run ends.
 from __future__ import annotations
 
 import json
+import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
 
-from swarm_sim.evaluation.summary import build_summary, finite, json_default
+from swarm_sim.evaluation.summary import build_summary, file_digest, finite, json_default
 from swarm_sim.runtime import checkpoint
 from swarm_sim.runtime.build import Plan, plan
 from swarm_sim.runtime.loop import Runner, RunResult
@@ -72,6 +74,62 @@ def validate(scenario: str | Path | dict | Resolved, seed: int | None = None,
 CHECKPOINT = "checkpoint.pkl"
 
 
+@dataclass
+class _Standard:
+    """The standard observers of a run and what a checkpoint carries beside them."""
+
+    series: TimeSeries
+    encounters: Encounters
+    stats: CommandStatistics
+    wall_before: float = 0.0  # wall time (s) of the segments before a resume
+    resumed_at: tuple = ()  # the simulated times (s) the run was resumed from
+    every: float | None = None  # the checkpoint period (s of simulated time)
+    source: tuple = ()  # (scenario file, its SHA-256) the run was started from
+
+    @property
+    def observers(self) -> list:
+        return [self.series, self.encounters, self.stats]
+
+    def save(self, runner, out: Path, wall_now: float) -> None:
+        checkpoint.save(runner, out / CHECKPOINT, self.observers,
+                        {"wall": self.wall_before + wall_now, "resumed_at": list(self.resumed_at),
+                         "every": self.every, "source": list(self.source)})
+
+    @classmethod
+    def fresh(cls, p: Plan, out: Path | None) -> _Standard:
+        return cls(TimeSeries(out), Encounters(), CommandStatistics(), source=(p.source, file_digest(p.source)))
+
+    @classmethod
+    def resumed(cls, runner, out: Path) -> _Standard:
+        (series, encounters, stats), extra = checkpoint.load(runner, out / CHECKPOINT)
+        return cls(series, encounters, stats, extra["wall"], (*extra["resumed_at"], runner.time),
+                   extra["every"], tuple(extra["source"]))
+
+    def summarize(self, runner, status: str, message: str, wall: float) -> dict:
+        """The run's summary; a resumed run's names the scenario file it was started from (not
+        the run folder's resolved.yaml it was rebuilt from), with all its wall time."""
+        summary = build_summary(runner, self.series.arrays(), self.stats.summary(), status, message,
+                                self.wall_before + wall)
+        if self.resumed_at:
+            summary["source"] = self.source[0]
+            summary["provenance"]["scenario_sha256"] = self.source[1]
+            summary["resumed_at"] = list(self.resumed_at)
+        return summary
+
+
+def _checkpointer(std: _Standard, out: Path, every: float, t0: float):
+    """The after-step hook writing a checkpoint at every multiple of ``every`` s after t0."""
+    due = [every * (math.floor(t0 / every + 1e-9) + 1)]
+    clock = time.perf_counter()
+
+    def after_step(runner) -> None:
+        if runner.time >= due[0] - 1e-9:
+            std.save(runner, out, time.perf_counter() - clock)
+            due[0] += every
+
+    return after_step
+
+
 def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, progress=None,
             runner: Runner | None = None, checkpoint_every: float | None = None,
             resume: bool = False) -> RunResult:
@@ -79,39 +137,27 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     ``out_dir`` is given. ``runner``: a Runner of this plan to use (e.g. one a signal handler
     can stop); it is reset with its seed if it has been reset before, else with the plan's.
     ``checkpoint_every`` (s of simulated time): write ``checkpoint.pkl`` in the run folder that
-    often (:mod:`swarm_sim.runtime.checkpoint`); ``resume``: go on from the folder's checkpoint
-    instead of starting (its recording goes on in a second file, ``<name>.resumed.rrd``)."""
+    often, and when a requested stop ends the run (:mod:`swarm_sim.runtime.checkpoint`);
+    ``resume``: go on from the folder's checkpoint instead of starting (raises
+    ``CheckpointError`` if it cannot; checkpoints go on at the saved period unless
+    ``checkpoint_every`` is given; the recording goes on in ``<name>.from-<t>s.rrd``)."""
     out = Path(out_dir) if out_dir is not None else None
-    if (checkpoint_every or resume) and out is None:
+    if (checkpoint_every is not None or resume) and out is None:
         raise ValueError("checkpoints need a run folder")
+    if checkpoint_every is not None and not checkpoint_every > 0:
+        raise ValueError(f"checkpoint_every: expected a positive number of seconds, got {checkpoint_every}")
     created = out is not None and not out.exists()
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         if p.resolved is not None and not resume:  # what resume rebuilds the plan from
             (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
     runner = runner or Runner(p)
-    if resume:
-        series, encounters, stats = checkpoint.load(runner, out / CHECKPOINT)
-    else:
-        series, encounters, stats = TimeSeries(out), Encounters(), CommandStatistics()
+    std = _Standard.resumed(runner, out) if resume else _Standard.fresh(p, out)
+    std.every = checkpoint_every if checkpoint_every is not None else std.every
     seed = runner.seed if resume or runner.world is not None else p.seed
-    observers = [series, encounters, stats]
-    sc = p.scenario
-    if record and sc.recording.enabled and out is not None:
-        path = out / sc.recording.path
-        observers.append(Recording(path.with_suffix(".resumed.rrd") if resume else path,
-                                   f"{sc.name}-seed{seed}", sc.recording.chunk_seconds))
+    observers = std.observers + _recording(p, out, record, seed, runner.time if resume else None)
     own = list(runner.observers)
     runner.observers = own + observers
-    after_step = None
-    if checkpoint_every:
-        due = [checkpoint_every * (int(runner.time / checkpoint_every + 1e-9) + 1) if resume
-               else checkpoint_every]
-
-        def after_step(r):
-            if r.time >= due[0] - 1e-9:
-                checkpoint.save(r, out / CHECKPOINT, [series, encounters, stats])
-                due[0] += checkpoint_every
     try:
         if resume:
             for o in observers[3:]:  # the recording starts again; the others were saved
@@ -123,15 +169,30 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
                 if created and not any(out.iterdir()):
                     out.rmdir()
                 raise
+        after_step = _checkpointer(std, out, std.every, runner.time) if std.every else None
         status, message, tb, wall = runner.run(progress, after_step)
     finally:
         runner.observers = own
-    ts = series.arrays()
-    summary = build_summary(runner, ts, stats.summary(), status, message, wall)
-    result = RunResult(summary["status"], summary, ts, tb, out, runner)
+    if std.every and status == "interrupted" and runner.stop_requested:
+        std.save(runner, out, wall)  # stopped between two instants: resume from here
+    summary = std.summarize(runner, status, message, wall)
+    result = RunResult(summary["status"], summary, std.series.arrays(), tb, out, runner)
     if out is not None:
-        write_outputs(out, result, p.resolved, series)
+        write_outputs(out, result, p.resolved, std.series)
     return result
+
+
+def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed_at: float | None) -> list:
+    """The Recording observer if the scenario records and there is a run folder; a resumed run
+    records into ``<name>.from-<t>s.rrd`` beside the first file (the same recording id, so
+    rerun shows the files as one recording)."""
+    sc = p.scenario
+    if not (record and sc.recording.enabled and out is not None):
+        return []
+    path = out / sc.recording.path
+    if resumed_at is not None:
+        path = path.with_name(f"{path.stem}.from-{resumed_at:g}s{path.suffix}")
+    return [Recording(path, f"{sc.name}-seed{seed}", sc.recording.chunk_seconds)]
 
 
 def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries) -> None:

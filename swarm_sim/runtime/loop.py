@@ -94,6 +94,17 @@ class Runner:
         for o in self.observers:
             o.start(self)
 
+    _EPISODE = ("agents", "comms", "mission", "events", "crashes", "radii", "_step", "_finished")
+
+    def episode_state(self) -> dict:
+        """The episode beside the world (agents, comms, mission, events, crashes, step counter),
+        by reference: what a checkpoint pickles (:mod:`swarm_sim.runtime.checkpoint`)."""
+        return {k: getattr(self, k) for k in self._EPISODE}
+
+    def set_episode_state(self, state: dict) -> None:
+        for k in self._EPISODE:
+            setattr(self, k, state[k])
+
     @property
     def time(self) -> float:
         return self.world.time
@@ -106,6 +117,11 @@ class Runner:
     def request_stop(self, reason: str = "interrupted") -> None:
         """Stop at the next instant (safe to call from a signal handler)."""
         self._stop = reason
+
+    @property
+    def stop_requested(self) -> bool:
+        """Whether a stop was asked for (the run then ends between two instants)."""
+        return self._stop is not None
 
     def step(self) -> None:
         """Handle the instant due now, then advance the world to the next one; at the last

@@ -179,6 +179,15 @@ class QuadrotorGroup:
     def restore(self, saved) -> None:
         self.crashed[:], self.impact_time[:], self.impact_velocity[:] = saved
 
+    def episode_state(self):
+        """The ditching state and which impacts were reported (a checkpoint)."""
+        return self.save(), self._reported.copy()
+
+    def set_episode_state(self, state) -> None:
+        saved, reported = state
+        self.restore(saved)
+        self._reported[:] = reported
+
     def rewind(self) -> None:
         """No drone ditched, no impact reported (a new episode)."""
         self.crashed[:], self.impact_time[:], self.impact_velocity[:] = 0, np.nan, 0.0
