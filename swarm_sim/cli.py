@@ -91,9 +91,8 @@ class _StopOnSignal:
 
 def _cmd_run(args) -> int:
     from swarm_sim.runtime import Runner, execute
-    from swarm_sim.scenario import ScenarioError
-
     from swarm_sim.runtime.checkpoint import CheckpointError
+    from swarm_sim.scenario import ScenarioError
 
     resume = getattr(args, "run_dir", None)
     if resume is not None:  # swarm-sim resume RUN_DIR: the plan the run was made from

@@ -97,7 +97,8 @@ class _Standard:
 
     @classmethod
     def fresh(cls, p: Plan, out: Path | None) -> _Standard:
-        return cls(TimeSeries(out), Encounters(), CommandStatistics(), source=(p.source, file_digest(p.source)))
+        return cls(TimeSeries(out), Encounters(), CommandStatistics(),
+                   source=(p.source, file_digest(p.source)))
 
     @classmethod
     def resumed(cls, runner, out: Path) -> _Standard:
