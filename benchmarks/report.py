@@ -5,10 +5,9 @@ The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_phys
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
 (bench_sonar), the cost of each switchable effect (bench_effects), start-up with a cold and a
-warm numba cache (bench_startup), sweep throughput
-on local processes and Ray (bench_sweeps) and learning-environment steps per second
-(bench_envs). Every ratio is measured in one run; absolute times depend on the machine and its
-load.
+warm numba cache (bench_startup), sweep throughput on local processes and Ray (bench_sweeps),
+learning-environment steps per second (bench_envs) and a long run's memory (bench_soak). Every
+ratio is measured in one run; absolute times depend on the machine and its load.
 
     python benchmarks/report.py [--pvs DIR] [--others-duration 30]
 """
@@ -29,6 +28,7 @@ import bench_effects  # noqa: E402
 import bench_envs  # noqa: E402
 import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
+import bench_soak  # noqa: E402
 import bench_sonar  # noqa: E402
 import bench_startup  # noqa: E402
 import bench_sweeps  # noqa: E402
@@ -43,7 +43,7 @@ DOC, README = ROOT / "docs" / "benchmarks.md", ROOT / "README.md"
 
 # the targets of the speed work (docs/design-notes.md, "The native step"): (what, value, goal,
 # True if the value must be at least the goal)
-def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float) -> list[tuple]:
+def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict) -> list[tuple]:
     rows = [("physics step / floor step, 5 marine vehicles", phys[5]["ratio_floor"], 1.5, False),
             ("physics step / floor step, 100 marine vehicles", phys[100]["ratio_floor"], 1.3, False)]
     if remus["ratio"] is not None:
@@ -55,6 +55,8 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float) -> list[tu
     rows.append(("`seed000_uav_usv_line` wall / (steps x floor step)",
                  scen["seed000_uav_usv_line"]["over_floor"], 3.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
+    rows.append(("`default`, 1800 s recorded: memory slope after the first minute, % of its RSS "
+                 "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
     return rows
 
 
@@ -149,17 +151,26 @@ def main(argv=None) -> None:
           "here); and `reset`, which rewinds the compiled world, against compiling it again.", "",
           "| environment | steps per second | with a frame each step |", "|---|---:|---:|"]
     L += bench_envs.table_rows(bench_envs.measure_in_subprocess(2000))
-    rows = _targets(phys, remus, headline, share["share"])
+    soak = bench_soak.measure_in_subprocess(1800.0)
+    L += ["", "## Long runs", "",
+          "The default scenario over 1800 s of simulated time, recorded and checkpointed every "
+          "300 s, in a process of its own (`benchmarks/bench_soak.py`): its resident memory "
+          "sampled every 30 simulated seconds; the slope is the least-squares fit after the first "
+          "minute.", "",
+          "| RSS after the first minute | largest after it | at the end | slope per simulated hour "
+          "| speed | checkpoints |", "|---:|---:|---:|---:|---:|---:|"]
+    L += bench_soak.table_rows(soak)
+    rows = _targets(phys, remus, headline, share["share"], soak)
     L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
     for what, value, goal, at_least in rows:
         met = value >= goal if at_least else value <= goal
         L.append(f"| {what} | {value:.2f} | {'≥' if at_least else '≤'} {goal:g} | {'yes' if met else 'no'} |")
     DOC.write_text("\n".join(L) + "\n")
-    _readme(phys, remus, headline, st)
+    _readme(phys, remus, headline, st, soak)
     print("\n".join(L))
 
 
-def _readme(phys, remus, headline, startup) -> None:
+def _readme(phys, remus, headline, startup, soak) -> None:
     """The README's summary between its ``benchmarks`` markers."""
     lines = ["| measured on the machine that wrote `docs/benchmarks.md` | |", "|---|---:|"]
     for n in (5, 100):
@@ -172,6 +183,9 @@ def _readme(phys, remus, headline, startup) -> None:
                      f"{r['recorded']:.0f}x real time |")
     lines.append(f"| start-up, warm / cold numba cache | {startup['warm']['total_s']:.1f} s / "
                  f"{startup['cold']['total_s']:.1f} s |")
+    lines.append(f"| memory of a 1800-s recorded run (`default`): after the first minute / slope | "
+                 f"{soak['rss_after_first_minute_mb']:.0f} MB / {soak['slope_mb_per_sim_hour']:.1f} MB "
+                 f"per simulated hour |")
     text = README.read_text()
     pattern = re.compile(r"(<!-- BEGIN generated: benchmarks -->\n).*?(<!-- END generated: benchmarks -->)",
                          re.S)

@@ -6,6 +6,7 @@ checkpoint that does not belong to the run is refused with a message naming the 
 
 Reference: the same scenario run without interruption in the same test."""
 
+import io
 import json
 import os
 import pickle
@@ -115,15 +116,21 @@ def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
 def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):
     run = tmp_path / "run"
     p = prepare("default", duration=2.0)
-    execute(p, run, record=False, checkpoint_every=1.0)
+    ran = execute(p, run, record=False, checkpoint_every=1.0)
     ck = run / "checkpoint.pkl"
     other = prepare("default", duration=3.0)  # another scenario (its duration differs)
     with pytest.raises(C.CheckpointError, match="another scenario"):
         C.load(Runner(other), ck)
-    payload = pickle.loads(ck.read_bytes())
-    ck.write_bytes(pickle.dumps({**payload, "code": "0" * 64}))
+    f = io.BytesIO(ck.read_bytes())
+    header, episode = pickle.load(f), f.read()  # the file: a header, then the pickled episode
+    ck.write_bytes(pickle.dumps({**header, "code": "0" * 64}) + episode)
     with pytest.raises(C.CheckpointError, match="other swarm-sim code"):
         C.load(Runner(p), ck)
+    ck.write_bytes(pickle.dumps(header) + episode[:len(episode) // 2])  # cut short
+    with pytest.raises(C.CheckpointError, match="the file is damaged"):
+        C.load(Runner(p), ck)
+    ck.write_bytes(pickle.dumps(header) + episode)
+    assert main(["resume", str(run), "--no-record"]) == ran.exit_code  # the same bytes resume
     ck.write_bytes(b"not a pickle")
     assert main(["resume", str(run), "--no-record"]) == 2
     assert "checkpoint.pkl: not a readable checkpoint" in capsys.readouterr().err

@@ -18,7 +18,6 @@ be trusted then.
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 import pickle
@@ -88,53 +87,65 @@ class _Unpickler(pickle.Unpickler):
 
 def save(runner, path: str | Path, observers=(), extra: dict | None = None) -> None:
     """Write the episode's state to ``path`` atomically (a temporary file, synced, then renamed
-    over the old one: a kill at any moment leaves the previous checkpoint or this one).
-    ``extra``: small plain data kept beside it (e.g. the wall time so far)."""
-    buf = io.BytesIO()
-    _Pickler(buf, runner).dump({"observers": list(observers), **runner.episode_state()})
-    payload = {"format": FORMAT, "code": code_digest(), "scenario": scenario_digest(runner.plan),
-               "seed": runner.seed, "time": runner.time, "world": runner.world.episode_state(),
-               "episode": buf.getvalue(), "extra": dict(extra or {})}
+    over the old one: a kill at any moment leaves the previous checkpoint or this one). The
+    file is a header (what wrote it, plain data) followed by the pickled episode, streamed to
+    disk without a copy in memory. ``extra``: small plain data kept in the header (e.g. the
+    wall time so far)."""
+    header = {"format": FORMAT, "code": code_digest(), "scenario": scenario_digest(runner.plan),
+              "seed": runner.seed, "time": runner.time, "world": runner.world.episode_state(),
+              "extra": dict(extra or {})}
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
-        pickle.dump(payload, f, protocol=5)
+        pickle.dump(header, f, protocol=5)
+        _Pickler(f, runner).dump({"observers": list(observers), **runner.episode_state()})
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
 
 
-def read(path: str | Path, plan) -> dict:
-    """The checkpoint at ``path``, checked against this code and ``plan``; raises
-    :class:`CheckpointError` saying what does not match."""
+def read_header(path: str | Path, plan=None, file=None) -> dict:
+    """A checkpoint's header, checked against this code and (if given) ``plan``; raises
+    :class:`CheckpointError` saying what does not match. ``file``: the checkpoint open for
+    reading (left just past the header)."""
     path = Path(path)
-    if not path.exists():
-        raise CheckpointError(f"{path}: no checkpoint (run with --checkpoint-every S)")
-    try:
+    if file is None:
+        if not path.exists():
+            raise CheckpointError(f"{path}: no checkpoint (run with --checkpoint-every S)")
         with open(path, "rb") as f:
-            payload = pickle.load(f)
+            return read_header(path, plan, f)
+    try:
+        header = pickle.load(file)
     except Exception as exc:
         raise CheckpointError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc})") from exc
-    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise CheckpointError(f"{path}: a checkpoint of another format (expected format {FORMAT})")
-    if payload["code"] != code_digest():
+    if header["code"] != code_digest():
         raise CheckpointError(f"{path}: written by other swarm-sim code than this one; a run resumes "
                               "only with the code that started it")
-    if payload["scenario"] != scenario_digest(plan):
+    if plan is not None and header["scenario"] != scenario_digest(plan):
         raise CheckpointError(f"{path}: written for another scenario than {plan.source}")
-    return payload
+    return header
 
 
 def load(runner, path: str | Path) -> tuple[list, dict]:
     """Put the episode saved at ``path`` into ``runner`` (a Runner of the same plan): its world
     is built again for the saved seed, then the saved state is put back. Returns the observers
     saved with it and the ``extra`` data."""
-    payload = read(path, runner.plan)
-    runner.seed = payload["seed"]
-    world, _, _, _ = instantiate(runner.plan, runner.seed)
-    world.set_episode_state(payload["world"])
-    episode = _Unpickler(io.BytesIO(payload["episode"]), runner.plan, world).load()
-    runner.world = world
+    path = Path(path)
+    if not path.exists():
+        raise CheckpointError(f"{path}: no checkpoint (run with --checkpoint-every S)")
+    with open(path, "rb") as f:
+        header = read_header(path, runner.plan, f)
+        world, _, _, _ = instantiate(runner.plan, header["seed"])
+        world.set_episode_state(header["world"])
+        try:
+            episode = _Unpickler(f, runner.plan, world).load()
+        except Exception as exc:
+            world.close()
+            raise CheckpointError(f"{path}: its episode could not be read ({type(exc).__name__}: {exc}); "
+                                  "the file is damaged") from exc
+    runner.seed, runner.world = header["seed"], world
     observers = episode.pop("observers")
     runner.set_episode_state(episode)
-    return observers, payload["extra"]
+    return observers, header["extra"]
