@@ -2,8 +2,9 @@
 as the run goes, readable while it runs, joined bit for bit into timeseries.npz at the end."""
 
 import numpy as np
+import pytest
 
-from swarm_sim.runtime import execute, prepare
+from swarm_sim.runtime import execute, prepare, read_series
 from swarm_sim.runtime.series_store import PARTS, SeriesStore, read_parts
 
 
@@ -23,10 +24,17 @@ def test_chunks_spill_to_parts_and_join_exactly(tmp_path):
     assert np.isnan(late[:7]).all() and np.array_equal(late[7:], -np.arange(7, 12))
     so_far = read_parts(tmp_path)  # what a reader sees while the run goes: the spilled parts
     assert len(so_far["t"]) == 10 and np.isnan(so_far["late"][:7]).all()
+    assert read_series(tmp_path).keys() == so_far.keys()  # the reader every command uses
     store.write_npz(tmp_path / "timeseries.npz")
     with np.load(tmp_path / "timeseries.npz") as z:
         np.testing.assert_array_equal(z["p"], store.column("p"))
     assert not (tmp_path / PARTS).exists()
+    np.testing.assert_array_equal(read_series(tmp_path)["late"], late)  # now from the npz, whole
+
+
+def test_a_folder_without_series_is_named_in_the_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no timeseries.npz and no timeseries.parts"):
+        read_series(tmp_path)
 
 
 def test_a_run_spilling_chunks_writes_what_one_held_in_memory_writes(tmp_path):

@@ -27,11 +27,10 @@ class Run:
     """One run folder's time series, vehicle ids and obstacles."""
 
     def __init__(self, folder: str | Path):
+        from swarm_sim.runtime.series_store import read_series
+
         self.folder = Path(folder)
-        path = self.folder / "timeseries.npz"
-        if not path.exists():
-            raise FileNotFoundError(f"{self.folder}: no timeseries.npz (not a run folder)")
-        self.ts = dict(np.load(path))
+        self.ts = read_series(self.folder)  # a run still going (or killed): what it has written
         self.t = self.ts["t"]
         self.ids = [k.split("/")[0] for k in self.ts if k.endswith("/position")]
         self.name = self.folder.name

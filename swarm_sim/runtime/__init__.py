@@ -9,6 +9,7 @@ Typical use::
     plan = prepare("default", duration=10.0)      # a path or a shipped scenario's name
     result = execute(plan, out_dir=None, record=False)
     result.status, result.summary["metrics"], result.timeseries["t"]
+    read_series("runs/default")["t"]               # a run folder's series, ended or still going
 
 or step by step::
 
@@ -21,6 +22,7 @@ from swarm_sim.runtime.build import Plan, plan
 from swarm_sim.runtime.execute import execute, prepare, resolve, validate
 from swarm_sim.runtime.loop import Runner, RunResult, Snapshot
 from swarm_sim.runtime.observers import Observer
+from swarm_sim.runtime.series_store import read_series
 
-__all__ = ["Observer", "Plan", "RunResult", "Runner", "Snapshot", "execute", "plan", "prepare", "resolve",
-           "validate"]
+__all__ = ["Observer", "Plan", "RunResult", "Runner", "Snapshot", "execute", "plan", "prepare", "read_series",
+           "resolve", "validate"]

@@ -10,7 +10,7 @@ compiled world, its vehicles, MuJoCo's objects and the plan are not pickled but 
 loading builds them again from the same plan and seed (deterministic) and puts the state back.
 
 A checkpoint names the code and the scenario it was written by (a hash of the package's Python
-sources and of the resolved scenario); loading it with other code or another scenario is
+sources with the versions of MuJoCo, numba and numpy, and of the resolved scenario); loading it with other code or another scenario is
 refused (:class:`CheckpointError`), since neither the pickled objects nor the continuation could
 be trusted then.
 """
@@ -37,8 +37,12 @@ class CheckpointError(Exception):
 
 
 def code_digest() -> str:
-    """sha256 of this package's Python sources (what the pickled objects and the physics are)."""
-    digest = hashlib.sha256(mujoco.__version__.encode())
+    """sha256 of this package's Python sources and of the versions of MuJoCo, numba and numpy
+    (what the pickled objects and the floating-point results depend on)."""
+    import numba
+    import numpy
+
+    digest = hashlib.sha256(f"{mujoco.__version__} {numba.__version__} {numpy.__version__}".encode())
     root = Path(swarm_sim.__file__).parent
     for f in sorted(root.rglob("*.py")):
         digest.update(str(f.relative_to(root)).encode())

@@ -3,8 +3,8 @@ chunk is written to its own file as the run goes, so memory stays flat however l
 
 Layout of a run folder while it runs: ``timeseries.parts/part-00000.npz``, ``part-00001.npz``,
 ... (each an ``.npz`` of the chunk's rows for every key it has; a key that appeared later, such
-as a controller signal first set after some time, is NaN before it). :func:`read_parts` reads
-them while the run is still going; at the end :meth:`SeriesStore.write_npz` writes
+as a controller signal first set after some time, is NaN before it). :func:`read_series` reads
+a run folder's series, whether the run has ended or is still going (or was killed); at the end :meth:`SeriesStore.write_npz` writes
 ``timeseries.npz`` one key at a time (memory: one key's whole series) and removes the parts.
 Without a folder the chunks stay in memory (compact arrays).
 """
@@ -142,6 +142,22 @@ class LazySeries(Mapping):
 
     def __len__(self):
         return len(self.store.shapes) + len(self.extra)
+
+
+def read_series(run_dir: str | Path) -> dict[str, np.ndarray]:
+    """A run folder's time series, whole: ``timeseries.npz`` once the run has ended, else the
+    part files a running or killed run has written so far (:func:`read_parts`; the samples of
+    the chunk being filled are not on disk yet). Raises FileNotFoundError if there are neither."""
+    folder = Path(run_dir)
+    path = folder / "timeseries.npz"
+    if path.exists():
+        with np.load(path) as z:
+            return dict(z)
+    parts = read_parts(folder)
+    if not parts:
+        raise FileNotFoundError(f"{folder}: no timeseries.npz and no {PARTS}/ (not a run folder, or a "
+                                "run that has not yet filled its first chunk)")
+    return parts
 
 
 def read_parts(run_dir: str | Path) -> dict[str, np.ndarray]:
