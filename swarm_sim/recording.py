@@ -15,7 +15,9 @@ formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 (the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``.
 Samples are buffered and
 sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
-time, so an interrupted run keeps what it had. :meth:`Recorder.layout` sends the blueprint.
+time, so an interrupted run keeps what it had; trails are bounded (:class:`Trail`) and the file
+has no footer, so memory stays flat in a long run (docs/long-runs.md). :meth:`Recorder.layout`
+sends the blueprint.
 """
 
 from __future__ import annotations

@@ -153,3 +153,19 @@ def test_the_viewer_runs_at_the_asked_speed_and_pauses():
     pacer.key(Pacer.RIGHT)  # one instant while paused
     pacer.run(_Viewer(50), clock=lambda: now[0], sleep=sleep)  # paused: one instant, then waits
     assert runner.time == pytest.approx(0.05)  # one instant: the next 20 Hz sample
+
+
+@pytest.mark.parametrize("n", [1, 999, 1000, 1001, 36001])
+def test_a_trail_is_bounded_evenly_spaced_and_ends_at_the_vehicle(n):
+    # reference (closed form): after n points with room for 1000, the kept ones are the
+    # multiples of the smallest power-of-two stride s with ceil(n / s) <= 1000, then the newest
+    from swarm_sim.recording import Trail
+
+    trail = Trail(1000)
+    for i in range(n):
+        trail.add([i, 0.0, 0.0])
+    s = 1
+    while -(-n // s) > 1000:
+        s *= 2
+    expected = list(range(0, n, s)) + ([n - 1] if (n - 1) % s else [])
+    assert trail.points()[:, 0].tolist() == expected and len(expected) <= 1001

@@ -10,9 +10,9 @@ compiled world, its vehicles, MuJoCo's objects and the plan are not pickled but 
 loading builds them again from the same plan and seed (deterministic) and puts the state back.
 
 A checkpoint names the code and the scenario it was written by (a hash of the package's Python
-sources with the versions of MuJoCo, numba and numpy, and of the resolved scenario); loading it with other code or another scenario is
-refused (:class:`CheckpointError`), since neither the pickled objects nor the continuation could
-be trusted then.
+sources with the versions of MuJoCo, numba and numpy, and of the resolved scenario); loading it
+with other code or another scenario is refused (:class:`CheckpointError`), since neither the
+pickled objects nor the continuation could be trusted then.
 """
 
 from __future__ import annotations

@@ -4,8 +4,9 @@ chunk is written to its own file as the run goes, so memory stays flat however l
 Layout of a run folder while it runs: ``timeseries.parts/part-00000.npz``, ``part-00001.npz``,
 ... (each an ``.npz`` of the chunk's rows for every key it has; a key that appeared later, such
 as a controller signal first set after some time, is NaN before it). :func:`read_series` reads
-a run folder's series, whether the run has ended or is still going (or was killed); at the end :meth:`SeriesStore.write_npz` writes
-``timeseries.npz`` one key at a time (memory: one key's whole series) and removes the parts.
+a run folder's series, whether the run has ended or is still going (or was killed); at the end
+:meth:`SeriesStore.write_npz` writes ``timeseries.npz`` one key at a time (memory: one key's
+whole series) and removes the parts.
 Without a folder the chunks stay in memory (compact arrays).
 """
 
