@@ -33,6 +33,7 @@ In every case but 2, the outputs up to the end are written.
 from __future__ import annotations
 
 import argparse
+import json
 import signal
 import sys
 import time
@@ -89,6 +90,16 @@ class _StopOnSignal:
             signal.signal(s, h)
 
 
+def _nothing_to_resume(run_dir: Path) -> str | None:
+    """Why a run folder cannot be resumed (no checkpoint), or None."""
+    if (run_dir / "checkpoint.pkl").exists():
+        return None
+    ended = run_dir / "summary.json"
+    why = (f"the run has ended ({json.loads(ended.read_text()).get('status')}, {ended})" if ended.exists()
+           else "start the run with --checkpoint-every S")
+    return f"{run_dir / 'checkpoint.pkl'}: no checkpoint to resume from ({why})"
+
+
 def _cmd_run(args) -> int:
     from swarm_sim.runtime import Runner, execute
     from swarm_sim.runtime.checkpoint import CheckpointError
@@ -96,9 +107,9 @@ def _cmd_run(args) -> int:
 
     resume = getattr(args, "run_dir", None)
     if resume is not None:  # swarm-sim resume RUN_DIR: the plan the run was made from
-        if not (Path(resume) / "checkpoint.pkl").exists():
-            print(f"error: {Path(resume) / 'checkpoint.pkl'}: no checkpoint to resume from (start the run "
-                  "with --checkpoint-every S)", file=sys.stderr)
+        err = _nothing_to_resume(Path(resume))
+        if err:
+            print(f"error: {err}", file=sys.stderr)
             return EXIT_INPUT
         args.scenario, args.out = str(Path(resume) / "resolved.yaml"), resume
     plan, err = _prepare(args)

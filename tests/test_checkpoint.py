@@ -74,18 +74,24 @@ class StopAt(Observer):
             runner.request_stop("stopped by the test")
 
 
-def test_a_stopped_run_checkpoints_where_it_stopped_and_resumes_from_there(tmp_path):
-    p = prepare("default", duration=60.0)
+def test_a_stopped_run_checkpoints_where_it_stopped_and_resumes_from_there(tmp_path, capsys):
+    # stopped at 123 s, past the first 2048-sample chunk (102.4 s): the resume needs its part file
+    p = prepare("default", duration=150.0)
     execute(p, tmp_path / "full", record=False)
-    stopped = Runner(p, observers=[StopAt(23.0)])
+    stopped = Runner(p, observers=[StopAt(123.0)])
     first = execute(p, tmp_path / "stopped", record=False, runner=stopped, checkpoint_every=1000.0)
     assert first.status == "interrupted"
     assert pickle.loads((tmp_path / "stopped" / "checkpoint.pkl").read_bytes())["time"] \
-        == pytest.approx(23.0, abs=0.06)  # not a multiple of 1000 s: written at the stop
-    second = execute(prepare("default", duration=60.0), tmp_path / "stopped", record=False, resume=True)
+        == pytest.approx(123.0, abs=0.06)  # not a multiple of 1000 s: written at the stop
+    second = execute(prepare("default", duration=150.0), tmp_path / "stopped", record=False, resume=True)
     assert second.status == "ok"
-    s = _same_outputs(tmp_path / "full", tmp_path / "stopped", 1201)
-    assert s["resumed_at"] == [pytest.approx(23.0, abs=0.06)]
+    s = _same_outputs(tmp_path / "full", tmp_path / "stopped", 3001)
+    assert s["resumed_at"] == [pytest.approx(123.0, abs=0.06)]
+    # the run has ended: its checkpoint and parts are gone, and resume says so
+    assert not (tmp_path / "stopped" / "checkpoint.pkl").exists()
+    assert not (tmp_path / "stopped" / "timeseries.parts").exists()
+    assert main(["resume", str(tmp_path / "stopped")]) == 2
+    assert "the run has ended (ok" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("name", ["seed000_uav_usv_line_disturbed", "seed002_remus_school_seamount_ci"])
@@ -116,7 +122,8 @@ def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
 def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):
     run = tmp_path / "run"
     p = prepare("default", duration=2.0)
-    ran = execute(p, run, record=False, checkpoint_every=1.0)
+    whole = execute(p, tmp_path / "whole", record=False)
+    execute(p, run, record=False, runner=Runner(p, observers=[StopAt(1.0)]), checkpoint_every=100.0)
     ck = run / "checkpoint.pkl"
     other = prepare("default", duration=3.0)  # another scenario (its duration differs)
     with pytest.raises(C.CheckpointError, match="another scenario"):
@@ -130,7 +137,7 @@ def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):
     with pytest.raises(C.CheckpointError, match="the file is damaged"):
         C.load(Runner(p), ck)
     ck.write_bytes(pickle.dumps(header) + episode)
-    assert main(["resume", str(run), "--no-record"]) == ran.exit_code  # the same bytes resume
+    assert main(["resume", str(run), "--no-record"]) == whole.exit_code  # the same bytes resume
     ck.write_bytes(b"not a pickle")
     assert main(["resume", str(run), "--no-record"]) == 2
     assert "checkpoint.pkl: not a readable checkpoint" in capsys.readouterr().err

@@ -174,12 +174,15 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
         status, message, tb, wall = runner.run(progress, after_step)
     finally:
         runner.observers = own
-    if std.every and status == "interrupted" and runner.stop_requested:
+    resumable = bool(std.every) and status == "interrupted"
+    if resumable and runner.stop_requested:
         std.save(runner, out, wall)  # stopped between two instants: resume from here
     summary = std.summarize(runner, status, message, wall)
     result = RunResult(summary["status"], summary, std.series.arrays(), tb, out, runner)
     if out is not None:
-        write_outputs(out, result, p.resolved, std.series)
+        write_outputs(out, result, p.resolved, std.series, keep_parts=resumable)
+        if std.every and not resumable:  # the run has ended: nothing left to resume
+            (out / CHECKPOINT).unlink(missing_ok=True)
     return result
 
 
@@ -196,9 +199,11 @@ def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed_at: f
     return [Recording(path, f"{sc.name}-seed{seed}", sc.recording.chunk_seconds)]
 
 
-def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries) -> None:
+def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries,
+                  keep_parts: bool = False) -> None:
+    """The run folder's files (``keep_parts``: leave the time series' part files for a resume)."""
     (out / "summary.json").write_text(json.dumps(finite(result.summary), indent=2, default=json_default))
-    series.write(out / "timeseries.npz")
+    series.write(out / "timeseries.npz", keep_parts)
     if resolved is not None:
         (out / "resolved.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
     if result.traceback:

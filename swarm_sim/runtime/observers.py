@@ -111,9 +111,10 @@ class TimeSeries(Observer):
         """The whole run: a mapping key -> array, each read from the store when asked for."""
         return self.store.series(self._maps())
 
-    def write(self, path) -> None:
-        """``timeseries.npz``, one key at a time (the chunk files are then removed)."""
-        self.store.write_npz(path, self._maps())
+    def write(self, path, keep_parts: bool = False) -> None:
+        """``timeseries.npz``, one key at a time (the chunk files are then removed, unless
+        ``keep_parts``: a run that may be resumed)."""
+        self.store.write_npz(path, self._maps(), keep_parts)
 
 
 class Encounters(Observer):

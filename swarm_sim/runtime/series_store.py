@@ -13,6 +13,7 @@ Without a folder the chunks stay in memory (compact arrays).
 from __future__ import annotations
 
 import io
+import os
 import shutil
 import zipfile
 from collections.abc import Mapping
@@ -108,17 +109,22 @@ class SeriesStore:
         arrays that are not time series)."""
         return LazySeries(self, extra or {})
 
-    def write_npz(self, path: Path, extra: dict | None = None) -> None:
-        """``timeseries.npz`` (compressed) one key at a time, then the parts are removed."""
-        with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
+    def write_npz(self, path: Path, extra: dict | None = None, keep_parts: bool = False) -> None:
+        """``timeseries.npz`` (compressed) one key at a time, under a temporary name renamed when
+        whole; then the parts are removed unless ``keep_parts`` (a checkpoint still needs them:
+        the run may be resumed)."""
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp")
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
             for key in list(self.shapes) + list(extra or {}):
                 value = self.column(key) if key in self.shapes else np.asarray(extra[key])
                 buf = io.BytesIO()
                 np.lib.format.write_array(buf, np.ascontiguousarray(value), allow_pickle=False)
                 zf.writestr(f"{key}.npy", buf.getvalue())
-        if self.folder is not None:
+        os.replace(tmp, path)
+        if self.folder is not None and not keep_parts:
             shutil.rmtree(self.folder, ignore_errors=True)
-            self.written = Path(path)
+            self.written = path
 
 
 class LazySeries(Mapping):
