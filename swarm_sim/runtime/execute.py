@@ -148,10 +148,8 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     if checkpoint_every is not None and not checkpoint_every > 0:
         raise ValueError(f"checkpoint_every: expected a positive number of seconds, got {checkpoint_every}")
     created = out is not None and not out.exists()
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        if p.resolved is not None and not resume:  # what resume rebuilds the plan from
-            (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
+    if out is not None and not resume:
+        _new_run_folder(out, p)
     runner = runner or Runner(p)
     std = _Standard.resumed(runner, out) if resume else _Standard.fresh(p, out)
     std.every = checkpoint_every if checkpoint_every is not None else std.every
@@ -184,6 +182,15 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
         if std.every and not resumable:  # the run has ended: nothing left to resume
             (out / CHECKPOINT).unlink(missing_ok=True)
     return result
+
+
+def _new_run_folder(out: Path, p: Plan) -> None:
+    """The folder of a run starting: its resolved scenario (what a resume rebuilds the plan
+    from), and no checkpoint of an earlier run left in it."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / CHECKPOINT).unlink(missing_ok=True)
+    if p.resolved is not None:
+        (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
 
 
 def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed_at: float | None) -> list:
