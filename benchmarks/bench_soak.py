@@ -51,18 +51,21 @@ class MemoryProbe(Observer):
 
 
 class TimedCheckpoints:
-    """Wraps :func:`checkpoint.save` for the length of a run: the wall time of each write."""
+    """Wraps :func:`checkpoint.save` for the length of a run: the wall time of each write and
+    the size of the file written (a run that ends removes its checkpoint)."""
 
     def __init__(self):
         self.seconds: list[float] = []
+        self.megabytes: list[float] = []
 
     def __enter__(self):
         self.save = checkpoint.save
 
-        def timed(*args, **kw):
+        def timed(runner, path, *args, **kw):
             t0 = time.perf_counter()
-            self.save(*args, **kw)
+            self.save(runner, path, *args, **kw)
             self.seconds.append(time.perf_counter() - t0)
+            self.megabytes.append(Path(path).stat().st_size / 1e6)
 
         checkpoint.save = timed
         return self
@@ -79,8 +82,6 @@ def soak(scenario: str, duration: float, every: float, record: bool = True,
     with tempfile.TemporaryDirectory() as out, TimedCheckpoints() as ck:
         result = execute(plan, Path(out) / "run", record=record, runner=runner,
                          checkpoint_every=checkpoint_every or None)
-        ck_file = Path(out) / "run" / "checkpoint.pkl"
-        ck_mb = ck_file.stat().st_size / 1e6 if ck_file.exists() else None
     t, m = np.array(probe.samples).T
     after = t >= 60.0
     slope = np.polyfit(t[after], m[after], 1)[0] * 3600.0 if after.sum() >= 2 else float("nan")
@@ -90,7 +91,7 @@ def soak(scenario: str, duration: float, every: float, record: bool = True,
             "slope_mb_per_sim_hour": float(slope), "slope_share_per_sim_hour": float(slope / start),
             "real_time_factor": result.summary["real_time_factor"], "checkpoints": len(ck.seconds),
             "checkpoint_s": float(np.mean(ck.seconds)) if ck.seconds else None,
-            "checkpoint_mb": ck_mb}
+            "checkpoint_mb": float(np.max(ck.megabytes)) if ck.megabytes else None}
 
 
 def measure_in_subprocess(duration: float = 1800.0) -> dict:
@@ -128,8 +129,8 @@ def main(argv=None) -> dict:
           f"({100 * r['slope_share_per_sim_hour']:.2f} % of the RSS after the first minute)")
     print(f"speed {r['real_time_factor']:.1f}x real time (simulated s per wall s)")
     if r["checkpoints"]:
-        print(f"{r['checkpoints']} checkpoints, {1000 * r['checkpoint_s']:.0f} ms and "
-              f"{r['checkpoint_mb']:.2f} MB each")
+        print(f"{r['checkpoints']} checkpoints, {1000 * r['checkpoint_s']:.0f} ms each on average, "
+              f"{r['checkpoint_mb']:.2f} MB at most")
     if args.json:
         print(json.dumps(r))
     return r
