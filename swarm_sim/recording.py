@@ -109,6 +109,11 @@ class Recorder:
         self.rec.log(f"world/slots/{vid}", rr.Points3D.from_fields(radii=rr.Radius.ui_points(4.0),
                                                                    colors=[color]), static=True)
 
+    def extend_trail(self, vid: str, points) -> None:
+        """Points (n, 3) m a vehicle went through before this recording began (a resumed run)."""
+        for q in np.asarray(points, float):
+            self._trail[vid].add(q)
+
     def surface(self, center, half_size: float, seabed_depth: float | None, flat: bool = True) -> None:
         """The water surface (z = 0) as a grid of lines, so what is under it stays visible
         (unless not ``flat``: a sea state draws :meth:`sea`), and a flat seabed as a solid

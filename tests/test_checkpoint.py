@@ -94,6 +94,28 @@ def test_a_stopped_run_checkpoints_where_it_stopped_and_resumes_from_there(tmp_p
     assert "the run has ended (ok" in capsys.readouterr().err
 
 
+def _last_trail(path, vid):
+    import rerun.chunk as rc
+
+    strips = [c.to_record_batch().column("LineStrips3D:strips").to_pylist()[-1][0]
+              for c in rc.RrdReader(path).stream() if c.entity_path == f"/world/trails/{vid}"]
+    return np.array(strips[-1])
+
+
+def test_a_resumed_recording_goes_on_in_its_own_file_with_the_whole_trail(tmp_path):
+    # reference: the recording of the same run uninterrupted; the resumed file's last trail is
+    # the same points (drawn from the series before the checkpoint, then its own samples)
+    p = prepare("default", duration=40.0)
+    execute(p, tmp_path / "full")
+    execute(p, tmp_path / "run", runner=Runner(p, observers=[StopAt(25.0)]), checkpoint_every=100.0)
+    execute(prepare("default", duration=40.0), tmp_path / "run", resume=True)
+    resumed = next((tmp_path / "run").glob("recording.from-*s.rrd"))
+    assert resumed.name.startswith("recording.from-25.")
+    for vid in ("uav", "usv1"):
+        a, b = _last_trail(tmp_path / "full" / "recording.rrd", vid), _last_trail(resumed, vid)
+        assert len(a) == 801 and np.array_equal(a, b)
+
+
 @pytest.mark.parametrize("name", ["seed000_uav_usv_line_disturbed", "seed002_remus_school_seamount_ci"])
 def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
     # random hull forces, sensor noise, a lossy delayed link (seed 000 disturbed); sonars, their

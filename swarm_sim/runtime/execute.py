@@ -154,7 +154,8 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     std = _Standard.resumed(runner, out) if resume else _Standard.fresh(p, out)
     std.every = checkpoint_every if checkpoint_every is not None else std.every
     seed = runner.seed if resume or runner.world is not None else p.seed
-    observers = std.observers + _recording(p, out, record, seed, runner.time if resume else None)
+    observers = std.observers + _recording(p, out, record, seed, std if resume else None,
+                                           runner.time if resume else 0.0)
     own = list(runner.observers)
     runner.observers = own + observers
     try:
@@ -193,17 +194,19 @@ def _new_run_folder(out: Path, p: Plan) -> None:
         (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
 
 
-def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed_at: float | None) -> list:
+def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed: _Standard | None,
+               t: float) -> list:
     """The Recording observer if the scenario records and there is a run folder; a resumed run
     records into ``<name>.from-<t>s.rrd`` beside the first file (the same recording id, so
-    rerun shows the files as one recording)."""
+    rerun shows the files as one recording), its trails drawn from the series so far."""
     sc = p.scenario
     if not (record and sc.recording.enabled and out is not None):
         return []
-    path = out / sc.recording.path
-    if resumed_at is not None:
-        path = path.with_name(f"{path.stem}.from-{resumed_at:g}s{path.suffix}")
-    return [Recording(path, f"{sc.name}-seed{seed}", sc.recording.chunk_seconds)]
+    path, history = out / sc.recording.path, None
+    if resumed is not None:
+        path = path.with_name(f"{path.stem}.from-{t:g}s{path.suffix}")
+        history = resumed.series.arrays()
+    return [Recording(path, f"{sc.name}-seed{seed}", sc.recording.chunk_seconds, history)]
 
 
 def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries,

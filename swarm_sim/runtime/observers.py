@@ -175,8 +175,11 @@ def sea_patch(field) -> float:
 class Recording(Observer):
     """The rerun recording: static meshes, poses, slots, telemetry, sonar, occupancy, events."""
 
-    def __init__(self, path, recording_id: str, chunk_seconds: float):
+    def __init__(self, path, recording_id: str, chunk_seconds: float, history=None):
+        """history: the series so far of a resumed run (a mapping like ``TimeSeries.arrays()``),
+        whose positions the trails start from."""
         self.path, self.recording_id, self.chunk_seconds = path, recording_id, chunk_seconds
+        self.history = history
         self.recorder = None
         self._laid_out = False
 
@@ -187,6 +190,8 @@ class Recording(Observer):
         self._laid_out = False
         for i, vid in enumerate(runner.world.vehicles):
             rec.vehicle(vid, _vehicle_mesh(runner.world, vid), vehicle_color(i))
+            if self.history is not None:
+                rec.extend_trail(vid, self.history[f"{vid}/position"])
         for o in runner.plan.obstacles:
             rec.obstacle(o.name, o.mesh())
         center, span = course_extent(runner.plan, runner.world)
