@@ -88,7 +88,7 @@ def test_a_stopped_run_checkpoints_where_it_stopped_and_resumes_from_there(tmp_p
     s = _same_outputs(tmp_path / "full", tmp_path / "stopped", 3001)
     assert s["resumed_at"] == [pytest.approx(123.0, abs=0.06)]
     # the run has ended: its checkpoint and parts are gone, and resume says so
-    assert not (tmp_path / "stopped" / "checkpoint.pkl").exists()
+    assert not list((tmp_path / "stopped").glob("checkpoint.pkl*"))
     assert not (tmp_path / "stopped" / "timeseries.parts").exists()
     assert main(["resume", str(tmp_path / "stopped")]) == 2
     assert "the run has ended (ok" in capsys.readouterr().err

@@ -181,7 +181,7 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
     if out is not None:
         write_outputs(out, result, p.resolved, std.series, keep_parts=resumable)
         if std.every and not resumable:  # the run has ended: nothing left to resume
-            (out / CHECKPOINT).unlink(missing_ok=True)
+            _remove_checkpoint(out)
     return result
 
 
@@ -189,9 +189,15 @@ def _new_run_folder(out: Path, p: Plan) -> None:
     """The folder of a run starting: its resolved scenario (what a resume rebuilds the plan
     from), and no checkpoint of an earlier run left in it."""
     out.mkdir(parents=True, exist_ok=True)
-    (out / CHECKPOINT).unlink(missing_ok=True)
+    _remove_checkpoint(out)
     if p.resolved is not None:
         (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
+
+
+def _remove_checkpoint(out: Path) -> None:
+    """The folder's checkpoint, and the temporary file of one a kill interrupted while written."""
+    for name in (CHECKPOINT, CHECKPOINT + ".tmp"):
+        (out / name).unlink(missing_ok=True)
 
 
 def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed: _Standard | None,
