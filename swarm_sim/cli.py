@@ -92,12 +92,14 @@ class _StopOnSignal:
 
 def _nothing_to_resume(run_dir: Path) -> str | None:
     """Why a run folder cannot be resumed (no checkpoint), or None."""
-    if (run_dir / "checkpoint.pkl").exists():
+    from swarm_sim.runtime.execute import CHECKPOINT
+
+    if (run_dir / CHECKPOINT).exists():
         return None
     ended = run_dir / "summary.json"
     why = (f"the run has ended ({json.loads(ended.read_text()).get('status')}, {ended})" if ended.exists()
            else "start the run with --checkpoint-every S")
-    return f"{run_dir / 'checkpoint.pkl'}: no checkpoint to resume from ({why})"
+    return f"{run_dir / CHECKPOINT}: no checkpoint to resume from ({why})"
 
 
 def _cmd_run(args) -> int:

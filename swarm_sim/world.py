@@ -310,7 +310,7 @@ class World:
             self.quadrotors.rewind()
         for v in self._vlist:
             v.achieved = None
-        self._warnings[:] = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        self._warnings[:] = self._warning_counts()
         if self.native is not None:
             self.native.rewind(self)
         self.forward()
@@ -338,7 +338,7 @@ class World:
             self.quadrotors.set_episode_state(s["quadrotors"])
         for vid, a in s["achieved"].items():
             self.vehicles[vid].achieved = a
-        self._warnings[:] = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        self._warnings[:] = self._warning_counts()
         self.forward()
 
     # -- physics --------------------------------------------------------------------------------
@@ -407,7 +407,7 @@ class World:
         """A block of steps went bad: step it again one by one from its start to name the step
         and the vehicle (deterministic, so the same step fails)."""
         m, d = self.model, self.data
-        self._warnings[:] = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        self._warnings[:] = self._warning_counts()
         mujoco.mj_setState(m, d, self._saved_state, _STATE)
         if saved_group is not None:
             self.quadrotors.restore(saved_group)
@@ -419,6 +419,10 @@ class World:
         raise SimulationDiverged(None, float(d.time), "non-finite state after a block of steps "
                                  "that did not diverge when stepped again")
 
+    def _warning_counts(self) -> list[int]:
+        """MuJoCo's counts of the divergence warnings so far in this data."""
+        return [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+
     def _reset_by_mujoco(self, t_before: float, n: int) -> bool:
         """MuJoCo resets the data when an acceleration goes bad (and zeroes its warning counters
         before counting that warning): then the clock did not advance by n steps."""
@@ -426,7 +430,7 @@ class World:
 
     def _check(self, t_before: float) -> None:
         d = self.data
-        counts = [d.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        counts = self._warning_counts()
         reset = self._reset_by_mujoco(t_before, 1)
         if reset or any(c > k for c, k in zip(counts, self._warnings)):
             w = next((w for w, c, k in zip(_DIVERGENCE_WARNINGS, counts, self._warnings)

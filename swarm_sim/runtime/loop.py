@@ -74,6 +74,7 @@ class Runner:
         self.events: list[tuple[float, str]] = []
         self.crashes: dict[str, dict] = {}  # vehicle id -> impact time (s), speed (m/s)
         self.seed = plan.seed
+        self.radii = np.array([v.radius for v in plan.scenario.vehicles.values()])  # m
         self._stop: str | None = None
         self._step = 0
         self._finished = False
@@ -88,13 +89,12 @@ class Runner:
         if self.world is not None and keep is None:
             self.world.close()
         self.world, self.agents, self.comms, self.mission = instantiate(self.plan, self.seed, keep)
-        self.radii = np.array([v.radius for v in self.plan.scenario.vehicles.values()])
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         for o in self.observers:
             o.start(self)
 
-    _EPISODE = ("agents", "comms", "mission", "events", "crashes", "radii", "_step", "_finished")
+    _EPISODE = ("agents", "comms", "mission", "events", "crashes", "_step", "_finished")
 
     def episode_state(self) -> dict:
         """The episode beside the world (agents, comms, mission, events, crashes, step counter),

@@ -40,7 +40,6 @@ class SeriesStore:
         self.memory: list[dict[str, np.ndarray]] = []  # full chunks kept when there is no folder
         self.parts = 0
         self.n = 0  # rows in the current chunk
-        self.total = 0
         self.written: Path | None = None  # the timeseries.npz the parts went into
         self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
 
@@ -68,7 +67,6 @@ class SeriesStore:
         for k, v in row.items():
             self._buffers[k][i] = v
         self.n += 1
-        self.total += 1
         if self.n == self.rows:
             self._spill()
 
@@ -96,11 +94,9 @@ class SeriesStore:
         if self.folder is not None:
             for i in range(self.parts):
                 with np.load(self.folder / f"part-{i:05d}.npz") as z:
-                    pieces.append(z[key] if key in z.files else
-                                  np.full((len(z[z.files[0]]),) + shape, np.nan))
+                    pieces.append(_rows(z, key, shape))
         else:
-            pieces += [c[key] if key in c else np.full((len(next(iter(c.values()))),) + shape, np.nan)
-                       for c in self.memory]
+            pieces += [_rows(c, key, shape) for c in self.memory]
         pieces.append(self._buffers[key][:self.n])
         return np.concatenate(pieces).reshape((-1,) + shape)
 
@@ -177,6 +173,13 @@ def read_parts(run_dir: str | Path) -> dict[str, np.ndarray]:
     out = {}
     for k in keys:
         shape = next(p[k].shape[1:] for p in parts if k in p)
-        out[k] = np.concatenate([p[k] if k in p else np.full((len(next(iter(p.values()))),) + shape, np.nan)
-                                 for p in parts])
+        out[k] = np.concatenate([_rows(p, k, shape) for p in parts])
     return out
+
+
+def _rows(chunk, key: str, shape: tuple) -> np.ndarray:
+    """A chunk's (a mapping key -> rows, e.g. an open part file) rows of one key: NaN if the
+    key appeared after the chunk."""
+    if key in chunk:
+        return chunk[key]
+    return np.full((len(chunk[next(iter(chunk))]),) + tuple(shape), np.nan)
