@@ -1,4 +1,4 @@
-"""Writes ``swarm_sim/scenarios/swarm100.yaml``: 100 vehicles in one formation (the speed
+"""Writes ``scenarios/swarm100.yaml``: 100 vehicles in one formation (the speed
 benchmark's large scenario). A leader quadrotor flies a line east at 10 m; three drones fly a
 wedge behind it; 48 USVs (a 6 x 8 grid) follow on the surface and 48 REMUS (a staggered 6 x 8
 grid) at 15 m depth, every follower steering for its slot from the leader's state as heard over
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-OUT = Path(__file__).resolve().parents[1] / "swarm_sim" / "scenarios" / "swarm100.yaml"
+OUT = Path(__file__).resolve().parents[1] / "scenarios" / "swarm100.yaml"
 ALTITUDE, SPEED = 10.0, 1.5  # m, m/s
 
 HEADER = """\

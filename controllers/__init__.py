@@ -7,7 +7,7 @@ Importing this package registers the built-in laws; ``pyproject.toml`` declares 
 ``swarm_sim.controllers`` entry points too, the way any other package adds its own.
 """
 
-from controllers import (  # noqa: F401  (register)
+from swarm_sim.controllers import (  # noqa: F401  (register)
     adaptive_fixed_time,
     ado_fismc,
     cascade_backstepping,

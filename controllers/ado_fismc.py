@@ -33,8 +33,8 @@ from typing import Literal
 
 import numpy as np
 
-from controllers.formation_observer import FormationObserver, wrap_heading
-from controllers.sliding_mode import (
+from swarm_sim.controllers.formation_observer import FormationObserver, wrap_heading
+from swarm_sim.controllers.sliding_mode import (
     MODEL_DEFAULTS,
     DisturbanceObserver,
     FuzzyGain,

@@ -38,7 +38,7 @@ from typing import Literal
 
 import numpy as np
 
-from controllers.quadrotor_cascade import QuadrotorCascadePID
+from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePID
 from swarm_sim.api import Controller, Target, register
 from swarm_sim.frames import euler_to_quat, quat_to_rotmat, rotmat_to_quat
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
@@ -244,7 +244,7 @@ class PigeonSwarm(Controller):
         "yaw": 0.0,  # rad, the commanded heading
         # limits: the tracking/formation part first, then the total with the repulsion on top
         "max_tilt_deg": 40.0, "max_acceleration": 9.0, "max_total_acceleration": 12.0,
-        # the vehicle it believes: PX4 Iris (swarm_sim/models/quadrotor/README.md)
+        # the vehicle it believes: PX4 Iris (models/quadrotor/README.md)
         "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
         "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
         "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,

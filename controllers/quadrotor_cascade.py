@@ -41,7 +41,7 @@ class QuadrotorCascadePID(Controller):
         "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
         "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'
         "output": "wrench",  # 'wrench' (thrust + torques) or 'rotor_speeds'
-        # nominal rotors for output 'rotor_speeds' (PX4 Iris, swarm_sim/models/quadrotor/README.md)
+        # nominal rotors for output 'rotor_speeds' (PX4 Iris, models/quadrotor/README.md)
         "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
         "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
     }

@@ -6,6 +6,13 @@ decorators run on import, or ``"my_package.my_law:MyLaw"``: a :class:`swarm_sim.
 subclass, registered under the entry point's name if it did not register itself). A scenario can
 name further modules with ``controller_modules:`` (dotted module names, or ``.py`` files relative
 to the scenario file). swarm-sim's own controllers are declared the same way.
+
+swarm-sim's own laws are the subpackage :mod:`swarm_sim.controllers` (the repository's top-level
+``controllers/`` folder, installed inside swarm-sim's namespace so that no generic top-level name
+lands in site-packages). Scenario files written when it was installed as a top-level
+``controllers`` package (``controller_modules: [controllers.los_pid]``) keep working: such a name
+is read as ``swarm_sim.controllers.los_pid`` unless an importable ``controllers`` package of the
+user's own holds it.
 """
 
 from __future__ import annotations
@@ -13,13 +20,15 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import sys
+import warnings
 from importlib.metadata import entry_points
 from pathlib import Path
 
 from swarm_sim.api import CONTROLLERS, Controller, register
 
 ENTRY_POINT_GROUP = "swarm_sim.controllers"
-_BUILTIN = "controllers"  # this repository's package, also declared as entry points
+_BUILTIN = "swarm_sim.controllers"  # this repository's package, also declared as entry points
+_LEGACY_PREFIX = "controllers."  # its top-level name before it moved into swarm_sim
 _failures: dict[str, str] = {}  # entry point -> why it did not load
 _loaded = False
 
@@ -75,6 +84,33 @@ def import_module(spec: str, base_dir: Path) -> None:
             raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc
         return
     try:
-        importlib.import_module(spec)
+        importlib.import_module(_legacy_builtin(spec) or spec)
     except Exception as exc:
         raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc
+
+
+def _legacy_builtin(spec: str) -> str | None:
+    """``swarm_sim.controllers.X`` for an old scenario's ``controllers.X`` that names one of the
+    built-in modules, unless the user's own top-level ``controllers`` package provides it."""
+    if not spec.startswith(_LEGACY_PREFIX):
+        return None
+    new = _BUILTIN + "." + spec[len(_LEGACY_PREFIX):]
+    try:
+        if importlib.util.find_spec(new) is None:
+            return None
+    except ModuleNotFoundError:
+        return None
+    own = importlib.import_module(_BUILTIN)
+    try:
+        theirs = importlib.util.find_spec("controllers")
+    except (ImportError, ValueError):
+        theirs = None
+    if theirs is not None and theirs.origin != own.__file__:
+        try:
+            if importlib.util.find_spec(spec) is not None:
+                return None  # a user's own controllers package with that module
+        except ModuleNotFoundError:
+            pass
+    warnings.warn(f"controller module {spec!r} is now {new!r} (swarm-sim's controllers moved into "
+                  "its namespace); the old name still works", DeprecationWarning, stacklevel=3)
+    return new

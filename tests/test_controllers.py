@@ -25,7 +25,7 @@ def obs(pos=(0, 0, 0), vel=(0, 0, 0), rpy=(0, 0, 0), vel_body=None, omega=(0, 0,
 def test_controllers_do_not_load_mujoco():
     import subprocess
 
-    code = ("import sys, controllers, swarm_sim.frames, swarm_sim.references; "
+    code = ("import sys, swarm_sim.controllers, swarm_sim.frames, swarm_sim.references; "
             "print('mujoco' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -43,6 +43,8 @@ def test_controllers_import_only_the_api_and_pure_helpers():
             names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else \
                 [a.name for a in node.names] if isinstance(node, ast.Import) else []
             for name in names:
+                if name.startswith("swarm_sim.controllers"):
+                    continue  # one law built on another
                 if name.startswith(("swarm_sim", "mujoco", "dm_control")):
                     assert name in allowed, f"{path.name} imports {name}"
 

@@ -107,6 +107,14 @@ def test_a_built_wheel_runs_the_default_scenario_from_another_folder(tmp_path):
                            timeout=600)
     assert built.returncode == 0, built.stderr
     wheel = next((tmp_path / "wheel").glob("swarm_sim-*.whl"))
+    import zipfile
+
+    names = zipfile.ZipFile(wheel).namelist()
+    tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith((".dist-info", ".data"))}
+    assert tops == {"swarm_sim"}, tops  # no generic top-level `controllers`, `models`, `scenarios`
+    for inside in ("swarm_sim/controllers/los_pid.py", "swarm_sim/models/usv/usv.xml",
+                   "swarm_sim/models/__init__.py", "swarm_sim/scenarios/default.yaml"):
+        assert inside in names, inside
     site = tmp_path / "site"
     inst = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--target", str(site),
                            str(wheel)], capture_output=True, text=True, timeout=600)

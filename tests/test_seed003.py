@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from controllers.cascade_backstepping import (
+from swarm_sim.controllers.cascade_backstepping import (
     CascadeBackstepping,
     DisturbanceObserver1D,
     heading_rate,

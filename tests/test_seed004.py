@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from controllers.pigeon_swarm import (
+from swarm_sim.controllers.pigeon_swarm import (
     AttitudeTracker,
     LevantDifferentiator,
     PigeonSwarm,

@@ -8,7 +8,7 @@ from swarm_sim.runtime import Runner, prepare
 from swarm_sim.scenario.schema import OccupancyConfig
 from swarm_sim.sensors.sonar import SonarPing, beam_directions
 
-SONAR_X = 0.60  # m: the REMUS model's sonar site ahead of the body origin (swarm_sim/models/remus100)
+SONAR_X = 0.60  # m: the REMUS model's sonar site ahead of the body origin (models/remus100)
 
 
 def _sim(tmp_path, sonar, obstacles=(), depth=50.0, rpy=(0, 0, 0), seabed=None):

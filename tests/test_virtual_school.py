@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controllers.virtual_school import (
+from swarm_sim.controllers.virtual_school import (
     PRESTERO,
     VirtualSchool,
     basis,

@@ -37,16 +37,26 @@ class CheckpointError(Exception):
 
 
 def code_digest() -> str:
-    """sha256 of this package's Python sources and of the versions of MuJoCo, numba and numpy
-    (what the pickled objects and the floating-point results depend on)."""
+    """sha256 of this package's Python sources (the engine and its controllers, wherever the
+    install put them), of its model files and of the versions of MuJoCo, numba and numpy (what the
+    pickled objects and the floating-point results depend on)."""
     import numba
     import numpy
 
+    import swarm_sim.controllers
+    import swarm_sim.models
+
     digest = hashlib.sha256(f"{mujoco.__version__} {numba.__version__} {numpy.__version__}".encode())
-    root = Path(swarm_sim.__file__).parent
-    for f in sorted(root.rglob("*.py")):
-        digest.update(str(f.relative_to(root)).encode())
-        digest.update(f.read_bytes())
+    files: dict[str, Path] = {}  # name inside the installed package -> file (a wheel nests them)
+    for package, pattern in ((swarm_sim, "*.py"), (swarm_sim.controllers, "*.py"),
+                             (swarm_sim.models, "*.xml")):
+        root = Path(package.__file__).parent
+        prefix = package.__name__.replace(".", "/")
+        for f in root.rglob(pattern):
+            files.setdefault(f"{prefix}/{f.relative_to(root).as_posix()}", f)
+    for name in sorted(files):
+        digest.update(name.encode())
+        digest.update(files[name].read_bytes())
     return digest.hexdigest()
 
 
