@@ -22,6 +22,8 @@ import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "disable")
 
+from swarm_sim.evaluation.checks import tally  # noqa: E402
+
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 STUDIES = {
     "seed000": ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
@@ -64,8 +66,7 @@ def convergence(r: dict) -> str:
 
 
 def checks_passed(summary: dict) -> str:
-    c = summary["checks"]
-    return f"{sum(x['passed'] for x in c)}/{len(c)}"
+    return tally(summary["checks"])
 
 
 # -- seed 000 ------------------------------------------------------------------------------------

@@ -32,7 +32,6 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-
 from swarm_sim.controllers.formation_observer import FormationObserver, wrap_heading
 from swarm_sim.controllers.sliding_mode import (
     MODEL_DEFAULTS,
@@ -42,6 +41,7 @@ from swarm_sim.controllers.sliding_mode import (
     PlanarModel,
     rotation,
 )
+
 from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
 from swarm_sim.expressions import Expression, ExpressionError
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 
 from swarm_sim.controllers.pid import PID
+
 from swarm_sim.api import Controller, Observation, Target, register, wrap
 
 

@@ -33,6 +33,7 @@ In every case but 2, the outputs up to the end are written.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import signal
 import sys
@@ -40,7 +41,8 @@ import time
 from pathlib import Path
 
 # the other codes are the run's status (swarm_sim.runtime.RunResult.EXIT_CODES)
-EXIT_OK, EXIT_INPUT, EXIT_ERROR = 0, 2, 4
+EXIT_OK, EXIT_INPUT, EXIT_ERROR, EXIT_INTERRUPTED = 0, 2, 4, 130
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a reader that closed early
 
 
 def _prepare(args):
@@ -56,18 +58,24 @@ def _prepare(args):
 
 
 def _cmd_validate(args) -> int:
-    from swarm_sim.runtime import validate
+    from swarm_sim.evaluation.checks import unreachable
+    from swarm_sim.native import step as native_step
+    from swarm_sim.runtime import prepare, validate
     from swarm_sim.scenario import ScenarioError
 
     plan, err = None, None
     try:
-        plan = validate(args.scenario, seed=args.seed, duration=args.duration)
+        plan = prepare(args.scenario, seed=args.seed, duration=args.duration)
+        native_step.load()  # building the world compiles it on a new install: say so, as run does
+        validate(plan)
     except ScenarioError as exc:
         err = str(exc)
     if err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_INPUT
     sc = plan.scenario
+    for warning in unreachable(sc.checks, plan.duration):
+        print(f"warning: {warning}", file=sys.stderr)
     print(f"{args.scenario}: valid ({sc.name}: {len(sc.vehicles)} vehicles, {plan.duration:g} s)")
     return EXIT_OK
 
@@ -119,7 +127,12 @@ def _cmd_run(args) -> int:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_INPUT
     out = Path(args.out) if args.out else Path("runs") / plan.scenario.name
+    args.log_dir = out  # where main() writes error.log if something breaks before the run does
+    from swarm_sim.evaluation.checks import unreachable
     from swarm_sim.native import step as native_step
+
+    for warning in unreachable(plan.scenario.checks, plan.duration):
+        print(f"warning: {warning}", file=sys.stderr)
 
     native_step.load()  # a first run compiles it: say so rather than sit silent
     runner = Runner(plan)
@@ -137,14 +150,6 @@ def _cmd_run(args) -> int:
         except (ScenarioError, CheckpointError) as exc:  # found while compiling the world or resuming
             print(f"error: {exc}", file=sys.stderr)
             return EXIT_INPUT
-        except Exception as exc:  # a bug before the first step: say so, keep the traceback
-            import traceback
-
-            out.mkdir(parents=True, exist_ok=True)
-            (out / "error.log").write_text(traceback.format_exc())
-            print(f"error: {type(exc).__name__}: {exc} while starting the run; the traceback is in "
-                  f"{out / 'error.log'}; please report it", file=sys.stderr)
-            return EXIT_ERROR
         finally:
             if bar is not None:
                 bar.close()
@@ -157,6 +162,9 @@ def _cmd_run(args) -> int:
     if result.traceback:
         print(f"  the traceback is in {out / 'error.log'}; please report it", file=sys.stderr)
     for c in s["checks"]:
+        if c["passed"] is None:
+            print(f"  [SKIP] {c['name']}: {c['reason']}")
+            continue
         val = "n/a" if c["value"] is None else f"{c['value']:.3g}"
         who = f" ({c['worst_vehicle']})" if c["worst_vehicle"] else ""
         print(f"  [{'PASS' if c['passed'] else 'FAIL'}] {c['name']}: {val}{who}")
@@ -183,25 +191,48 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_list(args) -> int:
-    from swarm_sim import models, plugins
-    from swarm_sim.scenario import ScenarioError, load_scenario
-    from swarm_sim.scenarios import shipped
+    import shutil
 
-    print("models:")
-    for name in models.available_models():
-        texts = models.texts(models.load_model(name))
-        print(f"  {name:12s} ({texts.get('adapter', '?')})")
-    print("controllers:")
-    for name, cls in sorted(plugins.available().items()):
-        first = (cls.__doc__ or "").strip().split("\n\n")[0]
-        print(f"  {name:22s} {' '.join(first.split())}")
-    print("scenarios:")
-    for name, path in shipped().items():
-        try:
-            print(f"  {name:44s} {load_scenario(path).description.strip().splitlines()[0][:60]}")
-        except (ScenarioError, IndexError) as exc:
-            print(f"  {name:44s} {'INVALID: ' + str(exc) if isinstance(exc, ScenarioError) else ''}")
+    from swarm_sim import catalog
+
+    kinds = [args.kind] if args.kind else list(catalog.KINDS)
+    entries = {kind: catalog.KINDS[kind]() for kind in kinds}
+    if args.name:
+        found = [e for kind in kinds for e in entries[kind] if e.name == args.name]
+        if not found:
+            names = sorted(e.name for kind in kinds for e in entries[kind])
+            print(f"error: no {args.kind[:-1] if args.kind else 'model, controller or scenario'} named "
+                  f"{args.name!r}; known: {', '.join(names)}", file=sys.stderr)
+            return EXIT_INPUT
+        for e in found:
+            print(f"{e.name} ({e.kind}, {e.origin}{', ' + e.detail if e.detail else ''})\n")
+            print(_wrapped(e.text or "(no description)"))
+        return EXIT_OK
+    width = shutil.get_terminal_size((100, 24)).columns
+    for kind in kinds:
+        print(f"{kind}:")
+        rows = entries[kind]
+        name_w = max((len(e.name) for e in rows), default=0)
+        for e in rows:
+            tag = f"[{e.origin}{', ' + e.detail if e.detail else ''}]"
+            head = f"  {e.name:{name_w}s}  "
+            if args.long:
+                print(f"{head}{tag}")
+                print(_wrapped(e.text or "(no description)", indent="      "))
+                continue
+            room = width - len(head) - len(tag) - 2
+            text = catalog.one_line(e.summary, room) if room >= 20 else ""
+            print(f"{head}{text}  {tag}" if text else f"{head}{tag}")
     return EXIT_OK
+
+
+def _wrapped(text: str, indent: str = "") -> str:
+    import shutil
+    import textwrap
+
+    width = min(shutil.get_terminal_size((100, 24)).columns, 100)
+    return "\n\n".join(textwrap.fill(p, width, initial_indent=indent, subsequent_indent=indent)
+                       for p in text.split("\n\n"))
 
 
 def _cmd_demo(args) -> int:
@@ -239,8 +270,9 @@ def _cmd_demo(args) -> int:
 def _cmd_plot(args) -> int:
     from swarm_sim.evaluation.figures import write
 
+    args.log_dir = args.out or Path(args.runs[0]) / "plots"
     try:
-        files = write(args.runs, args.out or Path(args.runs[0]) / "plots")
+        files = write(args.runs, args.log_dir)
     except FileNotFoundError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -255,6 +287,7 @@ def _cmd_render(args) -> int:
         os.environ["MUJOCO_GL"] = "egl"  # headless by default; MuJoCo reads it at first render
     from swarm_sim.video import render
 
+    args.log_dir = Path(args.out).parent
     r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width, args.height,
                args.seed)
     print(f"{r['frames']} frames at {args.fps:g} fps -> {r['path']}")
@@ -283,12 +316,13 @@ def _cmd_sweep(args) -> int:
               f"{len(sweep.seed_list())} seeds)")
         return EXIT_OK
     out = args.out or f"sweeps_out/{sweep.name}"
+    args.log_dir = out
     result = run_sweep(sweep, base, out, args.workers, args.ray, args.sweep, runs=runs)
     bad = sum(r["status"] != "ok" for r in result.rows)
     print(f"{sweep.name}: {len(result.rows)}/{len(runs)} runs finished ({result.ran} this time, "
           f"{result.wall_s:.0f} s), {bad} not ok -> {out}")
     if result.interrupted:
-        return 130
+        return EXIT_INTERRUPTED
     return 1 if bad else EXIT_OK
 
 
@@ -302,11 +336,63 @@ def _positive_seconds(text: str) -> float:
     return value
 
 
-def main(argv: list[str] | None = None) -> int:
+RUN_EPILOG = """\
+outputs (in the run folder, however the run ends, except after exit 2):
+  summary.json       status, metrics, events, checks and provenance (strict JSON)
+  timeseries.npz     every sampled signal (while running: timeseries.parts/)
+  resolved.yaml      the scenario as run (extends merged, overrides applied, paths absolute)
+  recording.rrd      the rerun recording (unless --no-record); open it with `rerun`
+  checkpoint.pkl     with --checkpoint-every: the episode's state (swarm-sim resume)
+  error.log          after exit 4: the traceback
+
+exit codes:
+  0    it ran and every check that was evaluated passed (a check whose window starts after
+       the run's end is not evaluated: it is reported as such and fails nothing)
+  1    a check failed
+  2    invalid input: the message names the file, the key path and what was expected
+  3    the simulation diverged: the message names the vehicle and the last good time
+  4    an error that is not the user's (a bug): the traceback is in error.log
+  130  interrupted (Ctrl-C or SIGTERM): the run stops at its next instant
+"""
+
+ERRORS_EPILOG = ("exit codes: 0 done; 2 invalid input (the message names the file and key); "
+                 "4 an error that is not yours (a bug: the traceback goes to a log file, named in "
+                 "the message); 130 interrupted.")
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: swarm-sim's version and those of the engines it runs on."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from importlib.metadata import PackageNotFoundError, version
+
+        import swarm_sim
+
+        def of(dist):
+            try:
+                return version(dist)
+            except PackageNotFoundError:
+                return "not installed"
+
+        print(f"swarm-sim {swarm_sim.__version__} (mujoco {of('mujoco')}, dm-control {of('dm-control')}, "
+              f"numba {of('numba')}, rerun-sdk {of('rerun-sdk')}, Python {sys.version.split()[0]})")
+        parser.exit()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line's parser (every command, its options and defaults)."""
+    from swarm_sim.video import DEFAULT_HEIGHT, DEFAULT_WIDTH
+
+    raw = argparse.RawDescriptionHelpFormatter
     parser = argparse.ArgumentParser(prog="swarm-sim", description="MuJoCo sandbox for "
-                                     "heterogeneous robot swarms")
+                                     "heterogeneous robot swarms", epilog=ERRORS_EPILOG)
+    parser.add_argument("--version", action=_VersionAction, help="print the versions and exit")
     sub = parser.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="run a scenario headless")
+    run = sub.add_parser("run", help="run a scenario headless", epilog=RUN_EPILOG, formatter_class=raw,
+                         description="Run a scenario headless and write its run folder.")
     run.add_argument("scenario", help="a scenario file, or a shipped scenario's name (swarm-sim list)")
     run.add_argument("--out", help="run folder (default runs/<scenario name>)")
     run.add_argument("--duration", type=float, help="override the scenario's duration (s)")
@@ -315,18 +401,26 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--checkpoint-every", type=_positive_seconds, metavar="S",
                      help="write RUN_DIR/checkpoint.pkl every S s of simulated time (swarm-sim resume)")
     run.set_defaults(fn=_cmd_run)
-    res = sub.add_parser("resume", help="go on with a run from its last checkpoint")
+    res = sub.add_parser("resume", help="go on with a run from its last checkpoint", epilog=RUN_EPILOG,
+                         formatter_class=raw)
     res.add_argument("run_dir", help="the run folder (with checkpoint.pkl and resolved.yaml)")
     res.add_argument("--no-record", action="store_true", help="skip the rest of the recording")
     res.add_argument("--checkpoint-every", type=_positive_seconds, metavar="S",
                      help="checkpoint every S s from now on (default: as the run did)")
     res.set_defaults(fn=_cmd_run)
-    val = sub.add_parser("validate", help="check a scenario file")
+    val = sub.add_parser("validate", help="check a scenario file", epilog="exit codes: 0 valid "
+                         "(warnings on stderr); 2 invalid (the message names the file, the key path "
+                         "and what was expected); 4 a bug (traceback in ./swarm-sim-error.log).")
     val.add_argument("scenario")
     val.add_argument("--duration", type=float, help="check with this duration (s)")
     val.add_argument("--seed", type=int, help="check with this seed")
     val.set_defaults(fn=_cmd_validate)
-    sub.add_parser("list", help="models, controllers, scenarios").set_defaults(fn=_cmd_list)
+    ls = sub.add_parser("list", help="models, controllers, scenarios (one line each)")
+    ls.add_argument("kind", nargs="?", choices=("models", "controllers", "scenarios"),
+                    help="only this kind")
+    ls.add_argument("name", nargs="?", help="the whole description of this one")
+    ls.add_argument("--long", action="store_true", help="every description in full")
+    ls.set_defaults(fn=_cmd_list)
     cmp_ = sub.add_parser("compare", help="a table of formation metrics from run folders")
     cmp_.add_argument("runs", nargs="+", help="run folders holding summary.json")
     cmp_.add_argument("--json", help="also write the rows to this JSON file")
@@ -344,13 +438,13 @@ def main(argv: list[str] | None = None) -> int:
     rd.add_argument("--camera", choices=("chase", "top", "free"), default="chase")
     rd.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     rd.add_argument("--seed", type=int, help="override the scenario's seed")
-    rd.add_argument("--fps", type=float, default=25.0, help="frames per simulated second")
-    rd.add_argument("--width", type=int, default=960)
-    rd.add_argument("--height", type=int, default=540)
+    rd.add_argument("--fps", type=_positive_number, default=25.0, help="frames per simulated second")
+    rd.add_argument("--width", type=_positive_int, default=DEFAULT_WIDTH, help="pixels")
+    rd.add_argument("--height", type=_positive_int, default=DEFAULT_HEIGHT, help="pixels")
     rd.set_defaults(fn=_cmd_render)
     vw = sub.add_parser("view", help="watch a scenario live in MuJoCo's viewer")
     vw.add_argument("scenario")
-    vw.add_argument("--speed", type=float, default=1.0, help="times real time")
+    vw.add_argument("--speed", type=_positive_number, default=1.0, help="times real time")
     vw.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     vw.add_argument("--seed", type=int, help="override the scenario's seed")
     vw.set_defaults(fn=_cmd_view)
@@ -365,17 +459,103 @@ def main(argv: list[str] | None = None) -> int:
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     demo.set_defaults(fn=_cmd_demo)
+    return parser
+
+
+def _positive_number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
+    return value
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM outside a run's own handler: unwinds like Ctrl-C, so it ends with exit 130."""
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    """While active (main thread only), SIGTERM raises :class:`_Terminated`."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise _Terminated()
+
+    old = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _error_log(args) -> Path:
+    """Where a command's traceback goes: its output folder's ``error.log`` once it knows one
+    (``args.log_dir``), else ``swarm-sim-error.log`` in the working folder (or the temporary
+    folder where that cannot be written)."""
+    import tempfile
+    import traceback
+
+    text = traceback.format_exc()
+    folder = getattr(args, "log_dir", None)
+    candidates = ([Path(folder) / "error.log"] if folder else []) + \
+        [Path("swarm-sim-error.log"), Path(tempfile.gettempdir()) / "swarm-sim-error.log"]
+    for path in candidates:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+            return path.resolve()
+        except OSError:
+            continue
+    return candidates[-1]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
     d = getattr(args, "duration", None)
     if d is not None and not (d > 0 and d < float("inf")):
         parser.error("--duration must be a positive number of seconds")
     from swarm_sim.scenario import ScenarioError
 
-    try:
-        return args.fn(args)
-    except ScenarioError as exc:  # bad input, wherever a command meets it: exit 2 with the key path
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+    with _sigterm_as_interrupt():
+        try:
+            return args.fn(args)
+        except ScenarioError as exc:  # bad input, wherever a command meets it: exit 2 with the key path
+            print(f"error: {exc}", file=sys.stderr)
+            return EXIT_INPUT
+        except BrokenPipeError:  # the reader went away (`swarm-sim list | head`): not an error of ours
+            import os
+
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_BROKEN_PIPE
+        except KeyboardInterrupt as exc:  # before a run's own handler was installed, or elsewhere
+            how = "SIGTERM" if isinstance(exc, _Terminated) else "SIGINT (Ctrl-C)"
+            print(f"swarm-sim {args.command}: interrupted by {how} before it had written anything",
+                  file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Exception as exc:  # not the user's fault: say so in one line, keep the traceback
+            log = _error_log(args)
+            print(f"error: {type(exc).__name__}: {exc}\n"
+                  f"swarm-sim {args.command}: this is a bug in swarm-sim, not a problem with your input; "
+                  f"the traceback is in {log}; please report it", file=sys.stderr)
+            return EXIT_ERROR
 
 
 if __name__ == "__main__":

@@ -30,6 +30,7 @@ ENTRY_POINT_GROUP = "swarm_sim.controllers"
 _BUILTIN = "swarm_sim.controllers"  # this repository's package, also declared as entry points
 _LEGACY_PREFIX = "controllers."  # its top-level name before it moved into swarm_sim
 _failures: dict[str, str] = {}  # entry point -> why it did not load
+_distributions: dict[str, str] = {}  # module of an entry point -> the distribution declaring it
 _loaded = False
 
 
@@ -40,6 +41,8 @@ def _load_entry_points() -> None:
     _loaded = True
     importlib.import_module(_BUILTIN)
     for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.dist is not None and not ep.module.startswith(_BUILTIN):
+            _distributions[ep.module] = ep.dist.name
         try:
             obj = ep.load()
         except Exception as exc:  # a broken third-party package must not hide the others
@@ -53,6 +56,19 @@ def available() -> dict[str, type[Controller]]:
     """Every controller found so far (built-in, entry points, imported modules), by name."""
     _load_entry_points()
     return dict(CONTROLLERS)
+
+
+def origin(cls: type[Controller]) -> str:
+    """Where a registered controller comes from: ``built-in``, ``installed: <distribution>``
+    (an entry point), ``scenario file`` (a ``.py`` a scenario names) or ``module <name>``."""
+    module = cls.__module__
+    if module == _BUILTIN or module.startswith(_BUILTIN + "."):
+        return "built-in"
+    if module in _distributions:
+        return f"installed: {_distributions[module]}"
+    if module.startswith("swarm_sim_user_"):
+        return "scenario file"
+    return f"module {module}"
 
 
 def controller_class(name: str) -> type[Controller]:

@@ -15,6 +15,7 @@ import numpy as np
 from swarm_sim.runtime.build import course_extent
 
 CAMERAS = ("chase", "top", "free")
+DEFAULT_WIDTH, DEFAULT_HEIGHT = 960, 540  # pixels (the command's and the function's defaults)
 
 
 def camera(kind: str, plan, world):
@@ -39,8 +40,17 @@ def camera(kind: str, plan, world):
     return cam
 
 
+def fit_framebuffer(model, width: int, height: int) -> None:
+    """Grow the model's offscreen framebuffer (``visual/global`` offwidth, offheight; 640 x 480
+    unless the MJCF says otherwise) to hold a frame of width x height pixels. Rendering only:
+    the physics does not read it."""
+    vis = model.vis.global_
+    vis.offwidth, vis.offheight = max(vis.offwidth, int(width)), max(vis.offheight, int(height))
+
+
 def render(scenario, out: str | Path, camera_kind: str = "chase", duration: float | None = None,
-           fps: float = 25.0, width: int = 640, height: int = 480, seed: int | None = None,
+           fps: float = 25.0, width: int = DEFAULT_WIDTH, height: int = DEFAULT_HEIGHT,
+           seed: int | None = None,
            progress=None) -> dict:
     """Run the scenario and write a video of it; returns {"frames", "path", "mean", "std"} (the
     frames' pixel statistics, to tell a blank video)."""
@@ -57,6 +67,7 @@ def render(scenario, out: str | Path, camera_kind: str = "chase", duration: floa
     cam = camera(camera_kind, plan, world)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    fit_framebuffer(world.model, width, height)
     renderer = mujoco.Renderer(world.model, height, width)
     stats = []
     next_frame, n = 0.0, 0

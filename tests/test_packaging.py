@@ -37,7 +37,8 @@ def test_the_editable_install_reads_the_top_level_folders_from_another_folder(tm
     # (the wheel is tested the same way in test_plugins.py)
     if not out[0].startswith(str(ROOT)):
         pytest.skip("swarm-sim is not installed from this checkout (not an editable install)")
-    assert out[:3] == [str(ROOT / "models"), str(ROOT / "scenarios"), str(ROOT / "controllers" / "__init__.py")]
+    assert out[:3] == [str(ROOT / "models"), str(ROOT / "scenarios"),
+                       str(ROOT / "controllers" / "__init__.py")]
     assert out[3] == str(["cybership2", "quadrotor", "remus100", "usv"]) and out[4] == "True"
 
 

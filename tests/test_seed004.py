@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 import pytest
-
 from swarm_sim.controllers.pigeon_swarm import (
     AttitudeTracker,
     LevantDifferentiator,
@@ -24,6 +23,7 @@ from swarm_sim.controllers.pigeon_swarm import (
     quat_mul,
     repulsion,
 )
+
 from swarm_sim.api import Message, Observation, Target
 from swarm_sim.evaluation.metrics import convergence_time
 from swarm_sim.frames import quat_to_rotmat

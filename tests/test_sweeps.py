@@ -230,3 +230,79 @@ def test_an_interrupted_sweep_keeps_what_finished_and_resumes_after_it(files):
     resumed = run_sweep(*load_sweep(path), out, workers=1, progress=False)
     assert resumed.ran == 4 - kept and len(resumed.rows) == 4
     assert all(r["status"] in ("ok", "checks_failed") for r in resumed.rows)
+
+
+def _session_processes(sid: int) -> list[int]:
+    """Pids of the live processes (not zombies) in session ``sid`` (from /proc)."""
+    from pathlib import Path
+
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":  # state, ppid, pgrp, session
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def _cmdlines(pids) -> str:
+    out = []
+    for pid in pids:
+        try:
+            out.append(open(f"/proc/{pid}/cmdline").read().replace("\0", " "))
+        except OSError:
+            pass
+    return "\n".join(out)
+
+
+def _start_and_terminate(files, extra, wait_for_children: int, startup: float, marker: str = ""):
+    """Start ``swarm-sim sweep`` in a session of its own, wait for its worker processes, send
+    SIGTERM to the sweep alone (not its group, as `kill PID` does); returns (exit code, seconds
+    until the last process of the session was gone, pids left)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = files / "long.yaml"
+    path.write_text(SWEEP.replace("seeds: 2", "seeds: 6\nduration: 600")
+                    .replace("values: [10.0, 1.0e+300]", "values: [10.0]"))
+    proc = subprocess.Popen([sys.executable, "-m", "swarm_sim.cli", "sweep", str(path), "--out",
+                             str(files / "term_out"), *extra], start_new_session=True,
+                            stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                            env={**os.environ, "MUJOCO_GL": "disable"})
+    deadline = time.time() + startup
+    while time.time() < deadline and (len(_session_processes(proc.pid)) < 1 + wait_for_children
+                                       or marker not in _cmdlines(_session_processes(proc.pid))):
+        time.sleep(0.2)
+    assert len(_session_processes(proc.pid)) >= 1 + wait_for_children, "the workers never started"
+    time.sleep(2.0)  # the workers are inside their runs
+    t0 = time.time()
+    os.kill(proc.pid, signal.SIGTERM)
+    code = proc.wait(30)
+    while _session_processes(proc.pid) and time.time() - t0 < 30:
+        time.sleep(0.1)
+    return code, time.time() - t0, _session_processes(proc.pid)
+
+
+def test_sigterm_to_a_sweep_stops_its_worker_processes(files):
+    # before: the sweep exited at once (SIGTERM's default) and its two workers, reparented, went
+    # on computing their 600-s runs
+    code, took, left = _start_and_terminate(files, ["--workers", "2"], wait_for_children=2, startup=120)
+    assert code == 130 and left == [] and took < 5.0, (code, took, left)
+    sweep = json.loads((files / "term_out" / "sweep.json").read_text())
+    assert sweep["interrupted"] is True
+    resumed_todo = 6 - sweep["runs_finished"]
+    assert resumed_todo == 6  # the runs cut short have no row: a resume runs them again
+
+
+@pytest.mark.slow
+def test_sigterm_to_a_sweep_on_a_local_ray_cluster_shuts_the_cluster_down(files):
+    pytest.importorskip("ray")
+    code, took, left = _start_and_terminate(files, ["--workers", "2", "--ray", "local"],
+                                            wait_for_children=3, startup=180, marker="ray::run_one")
+    assert code == 130 and left == [], (code, took, left)
+    assert took < 5.0, took

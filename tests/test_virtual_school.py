@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from swarm_sim.controllers.virtual_school import (
     PRESTERO,
     VirtualSchool,
@@ -13,6 +12,7 @@ from swarm_sim.controllers.virtual_school import (
     potential_slope,
     spherical,
 )
+
 from swarm_sim.api import Observation, Target
 
 

@@ -1,6 +1,10 @@
 """Pass criteria of a scenario (``checks:``): a statistic of a metric's time series per vehicle,
 compared with bounds.
 
+A check whose window the run never reached (it ended, or was stopped, before ``after``) is not
+evaluated: its entry says so (``evaluated: false``, ``passed: null``) and it counts neither as
+passed nor as failed. :func:`unreachable` names the checks a scenario's duration leaves out.
+
 Each check metric is a function registered by name (``@check_metric("speed")``) that returns the
 vehicle's series from the run's time series; the scenario schema lists the same names. A check
 passes when every selected vehicle's statistic exists and is inside its bounds.
@@ -133,9 +137,33 @@ def _vehicles(ctx, c) -> list[str]:
     return list(c.vehicles)
 
 
+def check_name(c) -> str:
+    """The check's own name, or one made of its statistic, metric, window and bounds."""
+    window = f"after {c.after:g} s" + (f" before {c.before:g} s" if c.before else "")
+    bounds = (f" < {c.below:g}" if c.below is not None else "") + \
+        (f" > {c.above:g}" if c.above is not None else "")
+    what = c.signal if c.metric == "signal" else c.metric
+    return c.name or f"{c.statistic} {'|' + what + '|' if c.absolute else what} {window}{bounds}"
+
+
+def unreachable(checks, duration: float) -> list[str]:
+    """``checks.K (name): ...`` for every check whose window starts at or after ``duration`` (s)."""
+    return [f"checks.{k} ({check_name(c)}): its window starts at {c.after:g} s, not before the run's "
+            f"end at {duration:g} s; it will not be evaluated"
+            for k, c in enumerate(checks) if c.after >= duration - 1e-9 and c.after > 0]
+
+
 def evaluate(k: int, c, ctx: CheckContext) -> dict:
     """The result of check number k (a :class:`CheckConfig`) as a summary entry."""
     t = ctx.ts["t"]
+    head = {"name": check_name(c), "metric": c.metric, "statistic": c.statistic, "after": c.after,
+            "before": c.before, "below": c.below, "above": c.above}
+    end = float(t[-1]) if t.size else None
+    if end is None or (c.after > 0 and end < c.after - 1e-9):
+        ended = "no sample was taken" if end is None else f"the run ended at {end:g} s"
+        return {**head, "values": {}, "value": None, "worst_vehicle": None, "passed": None,
+                "evaluated": False, "reason": f"not evaluated: {ended}, before its window "
+                                              f"(after {c.after:g} s)"}
     per, problems = {}, []
     for vid in _vehicles(ctx, c):
         x, problem = CHECK_METRICS[c.metric](ctx, vid, c)
@@ -149,12 +177,13 @@ def evaluate(k: int, c, ctx: CheckContext) -> dict:
     worst = None
     if per:
         worst = max(per, key=per.get) if c.below is not None else min(per, key=per.get)
-    window = f"after {c.after:g} s" + (f" before {c.before:g} s" if c.before else "")
-    bounds = (f" < {c.below:g}" if c.below is not None else "") + \
-        (f" > {c.above:g}" if c.above is not None else "")
-    what = c.signal if c.metric == "signal" else c.metric
-    name = c.name or f"{c.statistic} {'|' + what + '|' if c.absolute else what} {window}{bounds}"
-    return {"name": name, "metric": c.metric, "statistic": c.statistic, "after": c.after,
-            "before": c.before, "below": c.below, "above": c.above, "values": per,
-            "value": per.get(worst) if worst else None, "worst_vehicle": worst, "passed": passed,
-            **({"problems": problems} if problems else {})}
+    return {**head, "values": per, "value": per.get(worst) if worst else None, "worst_vehicle": worst,
+            "passed": passed, "evaluated": True, **({"problems": problems} if problems else {})}
+
+
+def tally(checks: list[dict]) -> str:
+    """``passed/evaluated`` of a summary's checks, with how many were not evaluated."""
+    done = [c for c in checks if c.get("evaluated", True)]
+    skipped = len(checks) - len(done)
+    return f"{sum(bool(c['passed']) for c in done)}/{len(done)}" + \
+        (f" ({skipped} not evaluated)" if skipped else "")

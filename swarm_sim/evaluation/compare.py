@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from swarm_sim.evaluation.checks import tally
+
 
 def row(summary: dict, settling: tuple[str, ...] = ()) -> dict:
     fe = summary["metrics"]["formation_error"]
@@ -30,7 +32,7 @@ def row(summary: dict, settling: tuple[str, ...] = ()) -> dict:
     out = {
         "run": summary["scenario"], "status": summary["status"],
         "controller": ", ".join(sorted({summary.get("controllers", {}).get(v, "?") for v in controlled})),
-        "checks_passed": f"{sum(c['passed'] for c in checks)}/{len(checks)}",
+        "checks_passed": tally(checks),
         "min_clearance_m": min((c for c in clearance if c is not None), default=None),
         "tracking_rms_m": _worst(tracking),
         "after_s": fe[followers[0]]["after"] if followers else None,

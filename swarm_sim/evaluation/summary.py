@@ -76,7 +76,7 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
     obstacles = [o.name for o in p.obstacles]
     ctx = CheckContext(ts, p.ids, obstacles, p.followers, sc.formation.leader if sc.formation else None)
     checks = [evaluate(k, c, ctx) for k, c in enumerate(sc.checks)]
-    if status == "ok" and not all(c["passed"] for c in checks):
+    if status == "ok" and any(c["passed"] is False for c in checks):
         status = "checks_failed"
     gaps = ts["separation"]
     t = ts["t"]

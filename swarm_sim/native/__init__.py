@@ -8,6 +8,12 @@ their sources (:func:`cached_here`): any change to any of them compiles the whol
 and an unchanged set finds its cache. The folder is under ``NUMBA_CACHE_DIR`` when that is set,
 else under the user's cache folder (``$XDG_CACHE_HOME`` or ``~/.cache``, then
 ``swarm-sim/numba``).
+
+numba's own locator files a function's cache under a hash of its source file's absolute path, so
+a second install of the same code (another virtual environment, a wheel beside an editable
+checkout) would compile everything again. :class:`SourceHashLocator` files the native modules'
+functions under the content-hashed folder alone: any install of the same sources reuses one
+cache (numba checks each file's content hash before it loads an entry, as it always does).
 """
 
 from __future__ import annotations
@@ -19,6 +25,29 @@ import os
 from pathlib import Path
 
 import numba
+from numba.core import caching
+
+_NATIVE_DIR = Path(__file__).resolve().parent
+
+
+class SourceHashLocator(caching.UserProvidedCacheLocator):
+    """numba cache locator for the functions of this folder: their cache lives in
+    ``numba.config.CACHE_DIR`` (:func:`cache_dir`, already named by the sources' hash) itself,
+    not in a sub-folder named after where the sources are installed."""
+
+    def __init__(self, py_func, py_file):
+        super().__init__(py_func, py_file)
+        self._cache_path = numba.config.CACHE_DIR
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        if Path(py_file).resolve().parent != _NATIVE_DIR:
+            return None
+        return super().from_function(py_func, py_file)
+
+
+_LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTreeCacheLocator, "
+             "UserWideCacheLocator, IPythonCacheLocator, ZipCacheLocator")
 
 
 @functools.cache
@@ -37,12 +66,12 @@ def cache_dir() -> str:
 def cached_here():
     """Functions decorated with ``cache=True`` inside the block cache in :func:`cache_dir`
     (numba chooses a function's cache folder when it is decorated)."""
-    previous = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = cache_dir()
+    previous = numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES
+    numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES = cache_dir(), _LOCATORS
     try:
         yield
     finally:
-        numba.config.CACHE_DIR = previous
+        numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES = previous
 
 
 with cached_here():  # the modules' functions are decorated as they are imported

@@ -25,7 +25,6 @@ from pathlib import Path
 
 import mujoco
 
-import swarm_sim
 from swarm_sim.runtime.build import instantiate
 from swarm_sim.vehicles.base import Vehicle
 

@@ -61,10 +61,11 @@ def prepare(scenario: str | Path | dict | Resolved, seed: int | None = None,
     return p
 
 
-def validate(scenario: str | Path | dict | Resolved, seed: int | None = None,
+def validate(scenario: str | Path | dict | Resolved | Plan, seed: int | None = None,
              duration: float | None = None) -> Plan:
-    """Everything ``run`` checks, including building the world, without stepping."""
-    p = prepare(scenario, seed, duration)
+    """Everything ``run`` checks, including building the world, without stepping (a ``Plan``
+    from :func:`prepare` is taken as it is)."""
+    p = scenario if isinstance(scenario, Plan) else prepare(scenario, seed, duration)
     runner = Runner(p)
     runner.reset()
     runner.world.close()

@@ -60,9 +60,9 @@ def run_sweep(sweep: Sweep, base_dir: Path, out: str | Path, workers: int | None
     t0, interrupted, ran = time.perf_counter(), False, 0
     log = RowLog(out)
     bar = _bar(len(runs), len(done), progress)
+    stream = (executors.run_ray(todo, sweep.collect, ray_address, workers) if ray_address
+              else executors.run_local(todo, sweep.collect, workers))
     try:
-        stream = (executors.run_ray(todo, sweep.collect, ray_address, workers) if ray_address
-                  else executors.run_local(todo, sweep.collect, workers))
         for row in stream:
             if row["status"] == "interrupted":  # stopped with the sweep: redone on resume
                 interrupted = True
@@ -75,6 +75,7 @@ def run_sweep(sweep: Sweep, base_dir: Path, out: str | Path, workers: int | None
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        stream.close()  # an interrupted stream stops its workers now, not when it is collected
         log.close()
         bar.close()
     wall = time.perf_counter() - t0

@@ -63,7 +63,8 @@ def collected(summary: dict, ts: dict, collect: Collect) -> dict:
     if collect.checks:
         for c in summary.get("checks", []):
             out[f"check:{c['name']}"] = _number(c.get("value"))
-            out[f"passed:{c['name']}"] = float(bool(c.get("passed")))
+            passed = c.get("passed")  # None: not evaluated (the run ended before its window)
+            out[f"passed:{c['name']}"] = float("nan") if passed is None else float(bool(passed))
     for name, path in collect.metrics.items():
         out[name] = _number(_lookup(summary, path))
     for name, red in collect.series.items():
