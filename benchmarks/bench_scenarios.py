@@ -23,9 +23,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import mujoco  # noqa: E402
 from common import floor_model, no_callback, per_step, wall  # noqa: E402
-from swarm_sim.scenarios import shipped  # noqa: E402
 
 from swarm_sim.runtime import Runner, execute, prepare  # noqa: E402
+from swarm_sim.scenarios import shipped  # noqa: E402
 
 HEADLINE = ("default", "seed000_uav_usv_line", "seed002_remus_school_seamount", "swarm100")
 

@@ -35,6 +35,7 @@ import bench_sweeps  # noqa: E402
 import mujoco  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
+
 from swarm_sim.scenarios import shipped  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -32,6 +32,8 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
+
+from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
 from swarm_sim.controllers.formation_observer import FormationObserver, wrap_heading
 from swarm_sim.controllers.sliding_mode import (
     MODEL_DEFAULTS,
@@ -41,8 +43,6 @@ from swarm_sim.controllers.sliding_mode import (
     PlanarModel,
     rotation,
 )
-
-from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
 from swarm_sim.expressions import Expression, ExpressionError
 
 Scalar = Number | str  # a number or an expression of t (s)

@@ -21,9 +21,8 @@ from __future__ import annotations
 
 import math
 
-from swarm_sim.controllers.pid import PID
-
 from swarm_sim.api import Controller, Observation, Target, register, wrap
+from swarm_sim.controllers.pid import PID
 
 
 class _LOSGuidance(Controller):

@@ -37,9 +37,9 @@ import math
 from typing import Literal
 
 import numpy as np
-from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePID
 
 from swarm_sim.api import Controller, Target, register
+from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePID
 from swarm_sim.frames import euler_to_quat, quat_to_rotmat, rotmat_to_quat
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 

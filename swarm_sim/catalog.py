@@ -94,4 +94,9 @@ def scenarios() -> list[Entry]:
     return out
 
 
-KINDS = {"models": models, "controllers": controllers, "scenarios": scenarios}
+KINDS = ("models", "controllers", "scenarios")
+
+
+def entries(kind: str) -> list[Entry]:
+    """The entries of one of :data:`KINDS`."""
+    return {"models": models, "controllers": controllers, "scenarios": scenarios}[kind]()

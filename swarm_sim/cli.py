@@ -196,7 +196,7 @@ def _cmd_list(args) -> int:
     from swarm_sim import catalog
 
     kinds = [args.kind] if args.kind else list(catalog.KINDS)
-    entries = {kind: catalog.KINDS[kind]() for kind in kinds}
+    entries = {kind: catalog.entries(kind) for kind in kinds}
     if args.name:
         found = [e for kind in kinds for e in entries[kind] if e.name == args.name]
         if not found:
@@ -231,7 +231,8 @@ def _wrapped(text: str, indent: str = "") -> str:
     import textwrap
 
     width = min(shutil.get_terminal_size((100, 24)).columns, 100)
-    return "\n\n".join(textwrap.fill(p, width, initial_indent=indent, subsequent_indent=indent)
+    return "\n\n".join(textwrap.fill(p, width, initial_indent=indent, subsequent_indent=indent,
+                                       break_on_hyphens=False, break_long_words=False)
                        for p in text.split("\n\n"))
 
 
@@ -285,16 +286,26 @@ def _cmd_render(args) -> int:
 
     if os.environ.get("MUJOCO_GL", "") in ("", "disable"):
         os.environ["MUJOCO_GL"] = "egl"  # headless by default; MuJoCo reads it at first render
-    from swarm_sim.video import render
+    from swarm_sim.video import RenderingUnavailable, render
 
     args.log_dir = Path(args.out).parent
-    r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width, args.height,
-               args.seed)
+    try:
+        r = render(args.scenario, args.out, args.camera, args.duration, args.fps, args.width,
+                   args.height, args.seed)
+    except RenderingUnavailable as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
     print(f"{r['frames']} frames at {args.fps:g} fps -> {r['path']}")
     return EXIT_OK
 
 
 def _cmd_view(args) -> int:
+    import os
+
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        print("error: swarm-sim view opens a window and needs a display (DISPLAY is not set); "
+              "run it under xvfb-run, or write a video with swarm-sim render", file=sys.stderr)
+        return EXIT_INPUT
     from swarm_sim.viewer import view
 
     view(args.scenario, args.speed, args.duration, args.seed)
@@ -416,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
     val.add_argument("--seed", type=int, help="check with this seed")
     val.set_defaults(fn=_cmd_validate)
     ls = sub.add_parser("list", help="models, controllers, scenarios (one line each)")
-    ls.add_argument("kind", nargs="?", choices=("models", "controllers", "scenarios"),
+    ls.add_argument("kind", nargs="?", choices=("models", "controllers", "scenarios"),  # catalog.KINDS
                     help="only this kind")
     ls.add_argument("name", nargs="?", help="the whole description of this one")
     ls.add_argument("--long", action="store_true", help="every description in full")

@@ -8,11 +8,13 @@ Cameras: ``chase`` follows the formation leader (or the first vehicle) from behi
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 
-from swarm_sim.runtime.build import course_extent
+# nothing here imports MuJoCo at module level: it reads MUJOCO_GL once, at its first import, and
+# the command line imports this module (for its defaults) before it chooses a GL back end
 
 CAMERAS = ("chase", "top", "free")
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 960, 540  # pixels (the command's and the function's defaults)
@@ -21,6 +23,8 @@ DEFAULT_WIDTH, DEFAULT_HEIGHT = 960, 540  # pixels (the command's and the functi
 def camera(kind: str, plan, world):
     """An MjvCamera of this kind for the world."""
     import mujoco
+
+    from swarm_sim.runtime.build import course_extent
 
     if kind not in CAMERAS:
         raise ValueError(f"camera: one of {', '.join(CAMERAS)}, got {kind!r}")
@@ -40,6 +44,27 @@ def camera(kind: str, plan, world):
     return cam
 
 
+class RenderingUnavailable(RuntimeError):
+    """This machine cannot render offscreen (no OpenGL back end for MUJOCO_GL)."""
+
+
+def gl_available():
+    """MuJoCo with a working offscreen GL context (the module), or :class:`RenderingUnavailable`
+    saying what to install."""
+    try:
+        import mujoco
+
+        context = mujoco.GLContext(16, 16)
+        context.make_current()
+        context.free()
+        return mujoco
+    except Exception as exc:  # no GL back end: the machine's setup, not a bug
+        raise RenderingUnavailable(
+            f"offscreen rendering needs OpenGL through MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r} "
+            f"({type(exc).__name__}: {exc}); install EGL (Debian: libegl1) or OSMesa (libosmesa6) "
+            "and set MUJOCO_GL=egl or osmesa") from exc
+
+
 def fit_framebuffer(model, width: int, height: int) -> None:
     """Grow the model's offscreen framebuffer (``visual/global`` offwidth, offheight; 640 x 480
     unless the MJCF says otherwise) to hold a frame of width x height pixels. Rendering only:
@@ -55,8 +80,8 @@ def render(scenario, out: str | Path, camera_kind: str = "chase", duration: floa
     """Run the scenario and write a video of it; returns {"frames", "path", "mean", "std"} (the
     frames' pixel statistics, to tell a blank video)."""
     import imageio.v2 as imageio
-    import mujoco
 
+    mujoco = gl_available()
     from swarm_sim.runtime import prepare
     from swarm_sim.runtime.loop import Runner
 
@@ -72,7 +97,7 @@ def render(scenario, out: str | Path, camera_kind: str = "chase", duration: floa
     stats = []
     next_frame, n = 0.0, 0
     try:
-        with imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
+        with imageio.get_writer(out, fps=fps, codec="libx264", quality=7, macro_block_size=2) as writer:
             while not runner.done:
                 if runner.time >= next_frame - 1e-9:
                     renderer.update_scene(world.data, camera=cam)

@@ -4,6 +4,7 @@ paused. The viewer is ``mujoco.viewer.launch_passive`` (it needs a display)."""
 
 from __future__ import annotations
 
+import threading
 import time
 
 
@@ -55,6 +56,12 @@ def view(scenario, speed: float = 1.0, duration: float | None = None, seed: int 
     runner = Runner(prepare(scenario, seed=seed, duration=duration))
     runner.reset()
     pacer = Pacer(runner, speed)
+    before = set(threading.enumerate())
     with mujoco.viewer.launch_passive(runner.world.model, runner.world.data,
                                       key_callback=pacer.key) as viewer:
-        return pacer.run(viewer)
+        steps = pacer.run(viewer)
+    # the viewer's window is destroyed by its own thread after close(): a process that exits
+    # before that thread has finished crashes in GLFW (seen: SIGSEGV on MuJoCo 4.0.1 under Xvfb)
+    for thread in set(threading.enumerate()) - before:
+        thread.join(timeout=10.0)
+    return steps

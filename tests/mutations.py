@@ -20,10 +20,10 @@ import traceback
 from collections import Counter
 
 import numpy as np
-from swarm_sim.scenarios import shipped
 
 from swarm_sim.runtime import execute, prepare, validate
 from swarm_sim.scenario import ScenarioError, read_scenario_data
+from swarm_sim.scenarios import shipped
 
 HOSTILE = [None, "x", "", -1, 0, -1e9, 1e9, 0.5, 7, True, [], {}, [1, 2], [[1, 2]], {"a": 1},
            float("nan"), float("inf"), "1/0", "__import__('os')", "t" * 300]

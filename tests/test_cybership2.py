@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 import trimesh
 from scipy.optimize import brentq
-from swarm_sim.models import MODELS_DIR
 
 from swarm_sim import VehicleSpec, World
+from swarm_sim.models import MODELS_DIR
 from swarm_sim.physics.hydrostatics import submerged_moments, up_axis_in_body
 from tests.scripts import load_script
 

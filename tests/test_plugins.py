@@ -123,8 +123,12 @@ def test_a_built_wheel_runs_the_default_scenario_from_another_folder(tmp_path):
     elsewhere.mkdir()
     which = _cli_code("import swarm_sim; print(swarm_sim.__file__)", site, elsewhere)
     assert which.stdout.strip().startswith(str(site)), which.stdout  # not this checkout
+    from swarm_sim.native import step as native_step
+
+    native_step.load()  # this checkout's cache is warm: the wheel's copy of the same code reuses it
     ran = _cli(["run", "default", "--duration", "1", "--out", "r"], site, elsewhere)
     assert ran.returncode in (0, 1), ran.stderr
+    assert "compiling swarm-sim's native physics step" not in ran.stderr  # not once per location
     summary = json.loads((elsewhere / "r" / "summary.json").read_text())
     assert summary["sim_time"] == pytest.approx(1.0) and summary["source"].startswith(str(site))
 

@@ -3,11 +3,11 @@
 from pathlib import Path
 
 import pytest
-from swarm_sim.scenarios import shipped
 
 from swarm_sim.expressions import Expression, ExpressionError
 from swarm_sim.runtime import validate
 from swarm_sim.scenario import ScenarioError, load_scenario, parse_scenario
+from swarm_sim.scenarios import shipped
 
 BROKEN = sorted((Path(__file__).parent / "broken_scenarios").glob("*.yaml"))
 SCENARIOS = list(shipped().values())

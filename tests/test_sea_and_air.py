@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import trimesh
 from scipy import integrate, optimize
-from swarm_sim.models import MODELS_DIR
 
 from swarm_sim import Environment, VehicleSpec, World
 from swarm_sim.effects import Effects
 from swarm_sim.evaluation.seakeeping import heave_response
+from swarm_sim.models import MODELS_DIR
 from swarm_sim.native import effects as fx
 from swarm_sim.native import sea
 from swarm_sim.physics import waves as wv

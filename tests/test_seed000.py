@@ -9,8 +9,8 @@ does not hold in this physics the test pins what does (see docs/seed000.md).
 
 import numpy as np
 import pytest
-from swarm_sim.controllers.adaptive_fixed_time import virtual_leader
 
+from swarm_sim.controllers.adaptive_fixed_time import virtual_leader
 from swarm_sim.runtime import execute, prepare
 
 pytestmark = pytest.mark.slow  # a long reproduction: run by the README command too

@@ -10,10 +10,10 @@ settling within seconds, no collisions, FISMC smoother than SMC) and the paper's
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+
 from swarm_sim.controllers.ado_fismc import AdoFismc
 from swarm_sim.controllers.formation_observer import FormationObserver
 from swarm_sim.controllers.sliding_mode import MODEL_DEFAULTS, DisturbanceObserver, FuzzyGain, PlanarModel
-
 from swarm_sim.runtime import execute, prepare
 
 A = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])  # the paper's leader

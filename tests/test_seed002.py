@@ -10,10 +10,10 @@ Numbers and the full run: docs/seed002.md.
 
 import numpy as np
 import pytest
-from swarm_sim.scenarios import SCENARIOS_DIR
 
 from swarm_sim.runtime import execute, prepare
 from swarm_sim.scenario import merge, read_scenario_data
+from swarm_sim.scenarios import SCENARIOS_DIR
 
 pytestmark = pytest.mark.slow  # a long reproduction: run by the README command too
 

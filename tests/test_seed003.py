@@ -11,14 +11,14 @@ import math
 
 import numpy as np
 import pytest
+
+from swarm_sim.api import Target
 from swarm_sim.controllers.cascade_backstepping import (
     CascadeBackstepping,
     DisturbanceObserver1D,
     heading_rate,
     slot_on_leader,
 )
-
-from swarm_sim.api import Target
 from swarm_sim.evaluation.metrics import convergence_time
 from swarm_sim.runtime import execute, prepare
 

@@ -13,6 +13,8 @@ import math
 
 import numpy as np
 import pytest
+
+from swarm_sim.api import Message, Observation, Target
 from swarm_sim.controllers.pigeon_swarm import (
     AttitudeTracker,
     LevantDifferentiator,
@@ -23,8 +25,6 @@ from swarm_sim.controllers.pigeon_swarm import (
     quat_mul,
     repulsion,
 )
-
-from swarm_sim.api import Message, Observation, Target
 from swarm_sim.evaluation.metrics import convergence_time
 from swarm_sim.frames import quat_to_rotmat
 from swarm_sim.runtime import execute, prepare

@@ -5,12 +5,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from swarm_sim.scenarios import SCENARIOS_DIR, shipped
 
 from swarm_sim.cli import main
 from swarm_sim.evaluation.compare import compare
 from swarm_sim.runtime import Runner, execute, prepare
 from swarm_sim.scenario import load_scenario
+from swarm_sim.scenarios import SCENARIOS_DIR, shipped
 
 SCENARIOS = list(shipped().values())
 

@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+
+from swarm_sim.api import Observation, Target
 from swarm_sim.controllers.virtual_school import (
     PRESTERO,
     VirtualSchool,
@@ -12,8 +14,6 @@ from swarm_sim.controllers.virtual_school import (
     potential_slope,
     spherical,
 )
-
-from swarm_sim.api import Observation, Target
 
 
 def test_bump_is_one_then_decays_smoothly_to_zero():
