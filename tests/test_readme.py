@@ -44,3 +44,28 @@ def test_readme_runtime_example_runs():
     # the block runs an episode to its end, then starts another on the rewound world
     assert not runner.done and runner.time == 0.0 and runner.seed == 8
     assert abs(scope["result"].timeseries["t"][-1] - 5.0) < 1e-9
+
+
+def _covers(row: str, name: str) -> bool:
+    """Whether a row of the README's scenario table names this shipped scenario: the row's file
+    pattern matches it and it is the pattern's base name, or the row names it in full, or names
+    the variant's suffix (a backticked ``_suffix`` it ends with)."""
+    import fnmatch
+
+    pattern = row.split("|")[1].strip().strip("`")
+    if not fnmatch.fnmatch(f"{name}.yaml", pattern):
+        return False
+    tokens = re.findall(r"`([^`]+)`", row)
+    return (name == pattern.removesuffix(".yaml").replace("*", "") or name in tokens
+            or f"{name}.yaml" in tokens or any(t.startswith("_") and name.endswith(t) for t in tokens))
+
+
+def test_the_readme_scenario_table_names_every_shipped_scenario():
+    # before: seed002_remus_school_seamount_paper_gains and seed004_quadrotor_swarm_rotor_effects
+    # were in no row
+    from swarm_sim.scenarios import shipped
+
+    table = README.read_text().split("### Scenarios", 1)[1].split("\n\n")
+    rows = [line for block in table[:4] for line in block.splitlines() if line.startswith("| `")]
+    missing = [name for name in shipped() if not any(_covers(r, name) for r in rows)]
+    assert rows and missing == []

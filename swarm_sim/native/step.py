@@ -232,9 +232,12 @@ def load(notice_after: float = 2.0, stream=None) -> None:
     import sys
     import threading
 
+    from swarm_sim.native import cache_dir
+
     stream = stream or sys.stderr
     timer = threading.Timer(notice_after, lambda: print(
-        "compiling swarm-sim's native physics step (once per machine, about 30 s) ...",
+        "compiling swarm-sim's native physics step (once per version of the native code and cache "
+        f"folder, about 30 s; cached in {cache_dir()}) ...",
         file=stream, flush=True))
     timer.daemon = True
     timer.start()
