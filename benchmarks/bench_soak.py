@@ -74,12 +74,39 @@ class TimedCheckpoints:
         checkpoint.save = self.save
 
 
+class TimedFinish:
+    """Wraps :func:`swarm_sim.rrd.finish` for the length of a run: the wall time of rewriting the
+    recording with its footer, the RSS before and after it, and the chunks before and after."""
+
+    def __init__(self):
+        self.result: dict = {}
+
+    def __enter__(self):
+        import swarm_sim.rrd as rrd
+
+        self.module, self.finish = rrd, rrd.finish
+
+        def timed(path, *args, **kw):
+            before, t0 = rss_mb(), time.perf_counter()
+            counts = self.finish(path, *args, **kw)
+            self.result = {"finish_s": time.perf_counter() - t0, "finish_rss_before_mb": before,
+                           "finish_rss_after_mb": rss_mb(), "rrd_mb": Path(path).stat().st_size / 1e6,
+                           **counts}
+            return counts
+
+        rrd.finish = timed
+        return self
+
+    def __exit__(self, *exc):
+        self.module.finish = self.finish
+
+
 def soak(scenario: str, duration: float, every: float, record: bool = True,
          checkpoint_every: float | None = 300.0) -> dict:
     probe = MemoryProbe(every)
     plan = prepare(scenario, duration=duration)
     runner = Runner(plan, observers=[probe])
-    with tempfile.TemporaryDirectory() as out, TimedCheckpoints() as ck:
+    with tempfile.TemporaryDirectory() as out, TimedCheckpoints() as ck, TimedFinish() as fin:
         result = execute(plan, Path(out) / "run", record=record, runner=runner,
                          checkpoint_every=checkpoint_every or None)
     t, m = np.array(probe.samples).T
@@ -91,7 +118,7 @@ def soak(scenario: str, duration: float, every: float, record: bool = True,
             "slope_mb_per_sim_hour": float(slope), "slope_share_per_sim_hour": float(slope / start),
             "real_time_factor": result.summary["real_time_factor"], "checkpoints": len(ck.seconds),
             "checkpoint_s": float(np.mean(ck.seconds)) if ck.seconds else None,
-            "checkpoint_mb": float(np.max(ck.megabytes)) if ck.megabytes else None}
+            "checkpoint_mb": float(np.max(ck.megabytes)) if ck.megabytes else None, **fin.result}
 
 
 def measure_in_subprocess(duration: float = 1800.0) -> dict:
@@ -131,6 +158,10 @@ def main(argv=None) -> dict:
     if r["checkpoints"]:
         print(f"{r['checkpoints']} checkpoints, {1000 * r['checkpoint_s']:.0f} ms each on average, "
               f"{r['checkpoint_mb']:.2f} MB at most")
+    if "finish_s" in r:
+        print(f"recording finished (footer, chunks merged {r['chunks_in']} -> {r['chunks_out']}, "
+              f"{r['rrd_mb']:.1f} MB) in {r['finish_s']:.1f} s; RSS {r['finish_rss_before_mb']:.1f} -> "
+              f"{r['finish_rss_after_mb']:.1f} MB")
     if args.json:
         print(json.dumps(r))
     return r

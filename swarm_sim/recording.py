@@ -16,7 +16,9 @@ formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 Samples are buffered and
 sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
 time, so an interrupted run keeps what it had; trails are bounded (:class:`Trail`) and the file
-has no footer, so memory stays flat in a long run (docs/long-runs.md). :meth:`Recorder.layout`
+gets no footer while the run goes, so memory stays flat in a long run; when the recording closes
+it is rewritten with its chunks merged and rerun's footer (:mod:`swarm_sim.rrd`,
+docs/long-runs.md). :meth:`Recorder.layout`
 sends the blueprint.
 """
 
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections import defaultdict
 from pathlib import Path
 
@@ -81,9 +84,11 @@ class Recorder:
         self.path = Path(path)
         self.chunk_seconds = chunk_seconds
         self.rec = rr.RecordingStream("swarm-sim", recording_id=recording_id)
-        # No footer: rerun's file sink keeps an index entry per chunk in memory until the file
-        # is closed (the footer's manifest), which grows without bound in a long run.
+        # No footer while the run goes: rerun's file sink keeps an index entry per chunk in
+        # memory until the file is closed (the footer's manifest), which grows without bound in a
+        # long run. close() rewrites the file with its chunks merged and the footer (swarm_sim.rrd).
         self.rec.save(str(self.path), write_footer=False)
+        self.blueprint = None
         self.rrb = rrb
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self.colors: dict[str, list[int]] = {}
@@ -187,12 +192,13 @@ class Recorder:
         if signals:
             right.append(rrb.Tabs(*signals, name="signals"))
         right.append(rrb.TextLogView(origin="events", name="events"))
-        self.rec.send_blueprint(rrb.Blueprint(
+        self.blueprint = rrb.Blueprint(
             rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3-D", eye_controls=eye),
                            rrb.Vertical(*right, row_shares=[2, 3, 3, 3][:len(right) - 1] + [1]),
                            column_shares=[3, 2]),
             rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-            rrb.TimePanel(state="collapsed", timeline="sim_time", play_state="following")))
+            rrb.TimePanel(state="collapsed", timeline="sim_time", play_state="following"))
+        self.rec.send_blueprint(self.blueprint)
 
     def obstacle(self, name: str, mesh) -> None:
         self.rec.log(f"world/obstacles/{name}", self.rr.Mesh3D(
@@ -324,6 +330,16 @@ class Recorder:
             buf.clear()
         rec.flush(timeout_sec=10.0)
 
-    def close(self) -> None:
+    def close(self) -> dict:
+        """Send what is buffered, close the file, then give it rerun's footer with its chunks
+        merged (:func:`swarm_sim.rrd.finish`); returns the chunk counts before and after."""
+        from swarm_sim.rrd import finish
+
         self.flush()
         self.rec.disconnect()
+        try:
+            return finish(self.path, self.blueprint)
+        except Exception as exc:  # the recording is complete without its footer: keep the run's outputs
+            warnings.warn(f"{self.path}: could not write rerun's footer ({type(exc).__name__}: {exc}); "
+                          "the recording is complete but without it", RuntimeWarning, stacklevel=2)
+            return {"chunks_in": 0, "chunks_out": 0}

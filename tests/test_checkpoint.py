@@ -102,6 +102,37 @@ def _last_trail(path, vid):
     return np.array(strips[-1])
 
 
+def _verified(path) -> bool:
+    """``rerun rrd verify`` at its defaults passes (footer included); True where rerun's command
+    is not installed, with the footer checked by swarm_sim.rrd instead."""
+    import shutil
+
+    from swarm_sim.rrd import has_footer
+
+    rerun = shutil.which("rerun")
+    if rerun is None:
+        return has_footer(path)
+    return subprocess.run([rerun, "rrd", "verify", str(path)], capture_output=True).returncode == 0
+
+
+def test_a_killed_recording_gets_its_footer_when_the_run_is_resumed(tmp_path):
+    # a SIGKILL leaves the recording complete to its last flush but without rerun's footer;
+    # resume finishes it, so every file of the run verifies
+    run = tmp_path / "run"
+    proc = _cli("run", "default", "--duration", "120", "--out", str(run), "--checkpoint-every", "30")
+    deadline = time.time() + 120
+    while not (run / "checkpoint.pkl").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not _verified(run / "recording.rrd")
+    assert _cli("resume", str(run)).wait() in (0, 1)
+    files = sorted(run.glob("*.rrd"))
+    assert len(files) == 2 and all(_verified(f) for f in files), files
+
+
 def test_a_resumed_recording_goes_on_in_its_own_file_with_the_whole_trail(tmp_path):
     # reference: the recording of the same run uninterrupted; the resumed file's last trail is
     # the same points (drawn from the series before the checkpoint, then its own samples)
@@ -111,6 +142,8 @@ def test_a_resumed_recording_goes_on_in_its_own_file_with_the_whole_trail(tmp_pa
     execute(prepare("default", duration=40.0), tmp_path / "run", resume=True)
     resumed = next((tmp_path / "run").glob("recording.from-*s.rrd"))
     assert resumed.name.startswith("recording.from-25.")
+    for path in (tmp_path / "full" / "recording.rrd", tmp_path / "run" / "recording.rrd", resumed):
+        assert _verified(path), path  # complete, interrupted and resumed: each with its footer
     for vid in ("uav", "usv1"):
         a, b = _last_trail(tmp_path / "full" / "recording.rrd", vid), _last_trail(resumed, vid)
         assert len(a) == 801 and np.array_equal(a, b)

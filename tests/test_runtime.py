@@ -68,9 +68,10 @@ def test_a_signal_stops_the_run_and_keeps_every_output(tmp_path, sig):
     assert np.isfinite(ts["uav/position"]).all()
     rerun = shutil.which("rerun")
     if rerun:
-        # recordings have no footer on purpose (docs/long-runs.md): the chunks are what is checked
-        check = subprocess.run([rerun, "rrd", "verify", "--check-footers", "false",
-                                str(out / "recording.rrd")], capture_output=True, text=True)
+        # the interrupted run's recording is finished like any other: footer and all (before:
+        # "Missing RRD footer")
+        check = subprocess.run([rerun, "rrd", "verify", str(out / "recording.rrd")],
+                               capture_output=True, text=True)
         assert check.returncode == 0, check.stdout + check.stderr
 
 

@@ -213,7 +213,18 @@ def _recording(p: Plan, out: Path | None, record: bool, seed: int, resumed: _Sta
     if resumed is not None:
         path = path.with_name(f"{path.stem}.from-{t:g}s{path.suffix}")
         history = resumed.series.arrays()
+        _finish_killed_recordings(out)
     return [Recording(path, f"{sc.name}-seed{seed}", sc.recording.chunk_seconds, history)]
+
+
+def _finish_killed_recordings(out: Path) -> None:
+    """Give rerun's footer to the recordings of the run's earlier segments that a kill left
+    without one (complete up to their last flush), so that every file of a resumed run verifies."""
+    from swarm_sim.rrd import finish, has_footer
+
+    for old in sorted(out.glob("*.rrd")):
+        if not has_footer(old):
+            finish(old)
 
 
 def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: TimeSeries,

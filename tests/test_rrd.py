@@ -1,0 +1,79 @@
+"""Finishing a recording (swarm_sim.rrd): a footer-less file rewritten with rerun's footer and its
+chunks merged holds the same rows, values and static data, and passes ``rerun rrd verify``.
+
+Reference: the values written into the footer-less file by the test itself."""
+
+import shutil
+import subprocess
+import warnings
+
+import numpy as np
+import pytest
+
+from swarm_sim.rrd import finish, has_footer
+
+
+def _verify(path):
+    rerun = shutil.which("rerun")
+    if rerun is None:
+        pytest.skip("the rerun command is not installed")
+    out = subprocess.run([rerun, "rrd", "verify", str(path)], capture_output=True, text=True)
+    return out.returncode, out.stdout + out.stderr
+
+
+def _rows(path):
+    """entity -> its scalar values in file order, and the static entities."""
+    from rerun.chunk import RrdReader
+
+    values, static = {}, set()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in RrdReader(str(path)).stream():
+            if chunk.is_static:
+                static.add(chunk.entity_path)
+                continue
+            batch = chunk.to_record_batch()
+            col = batch.column("Scalars:scalars").to_pylist()
+            values.setdefault(chunk.entity_path, []).extend(v[0] for v in col)
+    return values, static
+
+
+def test_a_footerless_recording_is_finished_with_the_same_rows(tmp_path):
+    import rerun as rr
+
+    path = tmp_path / "r.rrd"
+    rec = rr.RecordingStream("swarm-sim", recording_id="test")
+    rec.save(str(path), write_footer=False)
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    rng = np.random.default_rng(0)
+    written = {f"/telemetry/e{e}": [] for e in range(5)}
+    for k in range(40):  # 40 sends of 50 rows per entity, as the Recorder sends every 10 s
+        t = rr.TimeColumn("sim_time", duration=np.arange(50) * 0.05 + 2.5 * k)
+        for e in range(5):
+            x = rng.normal(size=50)
+            written[f"/telemetry/e{e}"].extend(x.tolist())
+            rec.send_columns(f"telemetry/e{e}", indexes=[t], columns=rr.Scalars.columns(scalars=x))
+    rec.flush(timeout_sec=10)
+    rec.disconnect()
+    assert not has_footer(path)
+    code, _ = _verify(path)
+    assert code != 0  # before: every recording failed rerun's verify ("Missing RRD footer")
+
+    counts = finish(path, rows=1000)
+    assert has_footer(path) and _verify(path)[0] == 0
+    assert counts["chunks_in"] >= 200 and counts["chunks_out"] <= 5 * 2 + 5  # 2000 rows per entity
+    values, static = _rows(path)
+    assert values == written  # every value, in order
+    assert "/world" in static
+    assert not list(tmp_path.glob("*.finishing"))
+
+
+def test_finishing_a_recorded_run_keeps_its_blueprint_and_passes_verify(tmp_path):
+    from rerun.chunk import RrdReader
+
+    from swarm_sim.runtime import execute, prepare
+
+    execute(prepare("usv_station_keeping", duration=20.0), tmp_path / "run")
+    path = tmp_path / "run" / "recording.rrd"
+    assert has_footer(path) and _verify(path)[0] == 0
+    assert RrdReader(str(path)).blueprints()  # the layout went with it
