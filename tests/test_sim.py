@@ -190,8 +190,12 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     assert rows[0]["run"] == "default" and rows[0]["force_x_mean"] is None
     assert rows[0]["rms_after_m"] is None
     summary = json.loads((out / "summary.json").read_text())
-    passed = sum(c["passed"] for c in summary["checks"])
-    assert rows[0]["checks_passed"] == f"{passed}/{len(summary['checks'])}"
+    # the 3 s run ends before the windows of two checks (after 10 s, after 45 s): not evaluated
+    done = [c for c in summary["checks"] if c["evaluated"]]
+    skipped = len(summary["checks"]) - len(done)
+    assert skipped > 0 and all(c["passed"] is None for c in summary["checks"] if not c["evaluated"])
+    passed = sum(c["passed"] for c in done)
+    assert rows[0]["checks_passed"] == f"{passed}/{len(done)} ({skipped} not evaluated)"
     # a window that holds samples
     data = load_scenario("default").model_dump()
     data["formation"]["evaluate_after"] = 1.0
