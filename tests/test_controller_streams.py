@@ -1,0 +1,89 @@
+"""The shipped control laws replayed on the observation/command streams recorded from them
+(tests/controller_streams.py): built anew from the recorded parameters and fed the recorded
+inputs in order, every law gives the recorded command, signals and broadcast payload to 1e-12
+relative (1e-12 absolute near zero). Reference: the streams themselves, written by the laws'
+per-vehicle implementation before they were batched."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from tests import controller_streams
+
+STREAMS = controller_streams.load() if controller_streams.STREAMS.exists() else {}
+
+
+def _flatten(x, where: str, numbers: list, paths: list, exact: list) -> None:
+    """The numbers of a nested value (dicts, sequences, dataclasses, arrays) with their paths;
+    strings, booleans, None and the structure itself go to ``exact``."""
+    if dataclasses.is_dataclass(x):
+        exact.append((where, type(x).__name__))
+        for f in dataclasses.fields(x):
+            _flatten(getattr(x, f.name), f"{where}.{f.name}", numbers, paths, exact)
+    elif isinstance(x, dict):
+        exact.append((where, tuple(sorted(map(str, x)))))
+        for k in sorted(x, key=str):
+            _flatten(x[k], f"{where}[{k!r}]", numbers, paths, exact)
+    elif isinstance(x, (list, tuple)):
+        exact.append((where, len(x)))
+        for k, v in enumerate(x):
+            _flatten(v, f"{where}[{k}]", numbers, paths, exact)
+    elif x is None or isinstance(x, (str, bool, np.bool_)):
+        exact.append((where, x))
+    else:
+        a = np.asarray(x, float)
+        exact.append((where, a.shape))
+        numbers.extend(a.ravel().tolist())
+        paths.extend([where] * a.size)
+
+
+def assert_same(got, want, where: str = "") -> None:
+    """Nested dicts, sequences, dataclasses, arrays and numbers equal to 1e-12 relative (1e-12
+    absolute near zero); the structure, strings and flags exactly."""
+    g, w = ([], [], []), ([], [], [])
+    _flatten(got, where, *g)
+    _flatten(want, where, *w)
+    assert g[2] == w[2], next((a, b) for a, b in zip(g[2] + [None], w[2] + [None]) if a != b)
+    a, b = np.array(g[0]), np.array(w[0])
+    close = np.isclose(a, b, rtol=1e-12, atol=1e-12) | (np.isnan(a) & np.isnan(b))
+    if not close.all():
+        k = int(np.argmin(close))
+        raise AssertionError(f"{w[1][k]}: {a[k]!r} != {b[k]!r} (1e-12 relative)")
+
+
+def replay(stream: dict) -> int:
+    """Feed every recorded call to controllers built anew; returns the steps compared."""
+    from swarm_sim import plugins
+
+    controllers = {vid: plugins.controller_class(name)(vid, params, dt)
+                   for vid, (name, params, dt) in stream["controllers"].items()}
+    steps = 0
+    for kind, vid, t, given, out in stream["calls"]:
+        c, want = controllers[vid], out
+        if kind == "broadcast":
+            assert_same(c.broadcast(t), want, f"{vid} broadcast at t = {t}")
+            continue
+        obs, neighbours, target = given
+        command = c.step(t, obs, neighbours, target)
+        assert_same((command, c.signals), want, f"{vid} at t = {t}")
+        steps += 1
+    return steps
+
+
+def test_the_streams_cover_every_shipped_law():
+    import swarm_sim.controllers  # noqa: F401  (registers the shipped laws)
+    from swarm_sim.api import CONTROLLERS
+
+    shipped = {name for name, cls in CONTROLLERS.items()
+               if cls.__module__.startswith("swarm_sim.controllers.")}
+    recorded = {name for s in STREAMS.values() for name, _, _ in s["controllers"].values()}
+    assert len(shipped) >= 10 and recorded == shipped, sorted(shipped ^ recorded)
+
+
+@pytest.mark.parametrize("case", sorted(controller_streams.CASES))
+def test_a_shipped_law_gives_the_recorded_commands(case):
+    assert case in STREAMS, f"no stream for {case}: python -m tests.controller_streams --write"
+    assert replay(STREAMS[case]) > 100
