@@ -149,3 +149,40 @@ def test_heave_period_from_waterplane_stiffness():
     period = np.diff(down)[:2].mean() * world.timestep
     Tn = 2 * np.pi * np.sqrt((MASS - D["Z_wdot"]) / (RHO * G * D["waterplane_area"]))
     assert period == pytest.approx(Tn / np.sqrt(1 - 0.3**2), rel=0.03)
+
+
+def _active_set_reference(B, t_lo, t_hi, tau):
+    """The allocation written out in numpy (the vessels' allocation before the compiled kernel):
+    least squares with np.linalg.pinv on the free columns, thrusters past a limit fixed there."""
+    T = np.zeros(B.shape[1])
+    free = np.ones(B.shape[1], bool)
+    for _ in range(B.shape[1]):
+        T[free] = np.linalg.pinv(B[:, free]) @ (tau - B[:, ~free] @ T[~free])
+        over = free & ((T < t_lo) | (T > t_hi))
+        if not over.any():
+            break
+        T = np.clip(T, t_lo, t_hi)
+        free &= ~over
+        if not free.any():
+            break
+    return np.clip(T, t_lo, t_hi)
+
+
+def test_the_compiled_allocation_matches_the_active_set_least_squares_in_numpy():
+    # reference: _active_set_reference above, on 2000 random wrenches per vessel, many of them
+    # saturating one or more thrusters (CyberShip II: 4 thrusters for X, Y, N; the Otter USV: 2
+    # propellers for X, N), and several at once in one call
+    from swarm_sim.native import allocation
+
+    world = World([VehicleSpec("cs2", "cybership2", pos=(0, 0, None)),
+                   VehicleSpec("usv", "usv", pos=(20, 0, None))])
+    rng = np.random.default_rng(5)
+    for vid, scale in (("cs2", [3.0, 1.5, 0.6]), ("usv", [400.0, 60.0])):
+        B, pinv, *_, t_lo, t_hi = world.vehicles[vid]._allocation
+        tau = rng.uniform(-1, 1, (2000, B.shape[0])) * scale
+        want = np.array([_active_set_reference(B, t_lo, t_hi, w) for w in tau])
+        got = np.empty_like(want)
+        allocation.thrusts(B, pinv, t_lo, t_hi, tau, got)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+        saturated = ((np.isclose(want, t_lo) | np.isclose(want, t_hi)).any(1)).mean()
+        assert 0.2 < saturated < 0.95, saturated  # both branches exercised

@@ -17,7 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
-from swarm_sim.native import kernels
+from swarm_sim.native import allocation, kernels
 from swarm_sim.native.effects import propeller_thrust
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
@@ -174,8 +174,9 @@ class SurfaceCraft(MarineCraft):
 
     @cached_property
     def _allocation(self):
-        """B (rows ``ALLOCATED``, one column per thruster), thrust coefficients, speed ranges and
-        the thrust range of each thruster (N)."""
+        """B (rows ``ALLOCATED``, one column per thruster), the pseudo-inverses of its free
+        columns (:func:`swarm_sim.native.allocation.pseudo_inverses`), thrust coefficients, speed
+        ranges (rad/s) and the thrust range of each thruster (N)."""
         rows = {"X": lambda p: p["axis"][0], "Y": lambda p: p["axis"][1],
                 "N": lambda p: p["pos"][0] * p["axis"][1] - p["pos"][1] * p["axis"][0]}
         B = np.array([[rows[c](p) for p in self.props] for c in self.ALLOCATED])
@@ -185,43 +186,29 @@ class SurfaceCraft(MarineCraft):
         k_neg = np.array([p["kT_neg"] for p in self.props])
         t_lo = np.where(lo < 0, -k_neg * lo * lo, k_pos * lo * lo)
         t_hi = np.where(hi > 0, k_pos * hi * hi, -k_neg * hi * hi)
-        return B, k_pos, k_neg, lo, hi, t_lo, t_hi
+        return B, allocation.pseudo_inverses(B), k_pos, k_neg, lo, hi, t_lo, t_hi
 
     def allocate(self, *wrench: float) -> np.ndarray:
         """Propeller speeds (rad/s) for the ``ALLOCATED`` wrench components (N, N m): least-squares
-        thrusts within each thruster's range, re-solving for the others while any saturates
-        (a thruster at its limit is fixed there and the rest take up what it could not give),
+        thrusts within each thruster's range (:func:`swarm_sim.native.allocation.thrusts`: a
+        thruster at its limit is fixed there and the rest take up what it could not give),
         then T -> n. Sets :attr:`achieved`, the wrench they give."""
-        B, k_pos, k_neg, lo, hi, t_lo, t_hi = self._allocation
-        tau = np.array(wrench, float)
-        T = np.zeros(B.shape[1])
-        free = np.ones(B.shape[1], bool)
-        for _ in range(B.shape[1]):
-            T[free] = self._pinv(B, free) @ (tau - B[:, ~free] @ T[~free])
-            over = free & ((T < t_lo) | (T > t_hi))
-            if not over.any():
-                break
-            T = np.clip(T, t_lo, t_hi)
-            free &= ~over
-            if not free.any():
-                break
-        T = np.clip(T, t_lo, t_hi)
-        self.achieved = dict(zip(self.COMMAND_KEYS, (B @ T).tolist()))
-        if any(p.get("inflow") is not None for p in self.props):
+        B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi = self._allocation
+        m, k = B.shape[1], B.shape[0]
+        T, n, achieved = np.empty((1, m)), np.empty((1, m)), np.empty((1, k))
+        allocation.speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, lo, hi, np.array([wrench], float),
+                          T, n, achieved)
+        self.achieved = dict(zip(self.COMMAND_KEYS, achieved[0].tolist()))
+        if self._has_inflow:  # the speeds at the present inflow instead of still water's
             u = self.relative_surge_speed()
             n = np.array([float(self.speed_for_thrust(p, Ti, u * p["axis"][0]))
-                          for p, Ti in zip(self.props, T)])
-        else:
-            n = np.sign(T) * np.sqrt(np.abs(T) / np.where(T >= 0, k_pos, k_neg))
-        return np.clip(n, lo, hi)
+                          for p, Ti in zip(self.props, T[0])])
+            return np.clip(n, lo, hi)
+        return n[0]
 
-    def _pinv(self, B: np.ndarray, free: np.ndarray) -> np.ndarray:
-        """B^+ of the free thrusters' columns, cached per set of free thrusters."""
-        cache = self.__dict__.setdefault("_pinv_cache", {})
-        key = free.tobytes()
-        if key not in cache:
-            cache[key] = np.linalg.pinv(B[:, free])
-        return cache[key]
+    @cached_property
+    def _has_inflow(self) -> bool:
+        return any(p.get("inflow") is not None for p in self.props)
 
     def _apply(self, speeds, speeds_name: str, force_x, *wrench_rest) -> None:
         """The shared body of the adapters' ``command``: either the speeds (rad/s, one per

@@ -1,0 +1,130 @@
+"""The runtime's own cost per vehicle and control instant, beyond the physics.
+
+N USVs (20 unless told otherwise) in a 5 m grid, each with a controller that returns the same
+command at every tick (50 Hz), no sensor noise, no communication delay, no recording. The run is
+timed three ways in one process, on the same compiled world:
+
+- *physics*: the world stepped alone between the same instants, commands held (``World.step``);
+- *runner*: ``Runner.step`` to the end with no observers (observe, broadcast, deliver, control,
+  apply, and the instant's sampling of the snapshot every sample interval);
+- *run*: ``execute`` without recording, as ``swarm-sim run --no-record`` (the time series,
+  encounters and command statistics observers, the summary; no files written).
+
+The overhead per vehicle-instant is (wall - physics wall) / (N x control instants), in
+microseconds; the issue's target is 5 us. The ratio runner / physics says how much of the run is
+the physics.
+
+Run: python benchmarks/bench_overhead.py [--vehicles 20] [--duration 60] [--rate 50]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+from swarm_sim.api import Controller, register  # noqa: E402
+from swarm_sim.runtime import Runner, execute, prepare  # noqa: E402
+
+
+@register("bench_constant_command")
+class ConstantCommand(Controller):
+    """The same surge force (N) and yaw moment (N m) at every tick."""
+
+    outputs = ("force_x", "torque_z")
+    defaults = {"force_x": 40.0, "torque_z": 0.5}
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        return {"force_x": self.p["force_x"], "torque_z": self.p["torque_z"]}
+
+
+def scenario(vehicles: int, duration: float, rate: float) -> dict:
+    """The benchmark's scenario as a dict: USVs 5 m apart in rows of 5, heading east."""
+    fleet = {}
+    for k in range(vehicles):
+        fleet[f"usv{k:02d}"] = {
+            "model": "usv",
+            "initial": {"pos": [5.0 * (k % 5), 5.0 * (k // 5), None], "rpy_deg": [0, 0, 0]},
+            "controller": {"type": "bench_constant_command", "rate": rate},
+            "radius": 1.1,
+        }
+    return {"name": "bench_overhead", "seed": 0, "duration": duration, "vehicles": fleet}
+
+
+def _physics_alone(runner: Runner) -> float:
+    """Wall (s) of the world stepped between the run's instants, after one command each."""
+    p = runner.plan
+    runner.reset()
+    for agent in runner.agents.values():
+        agent.act(0.0, agent.observe(runner.world.state(agent.id)), {})
+    step, world = 0, runner.world
+    t0 = time.perf_counter()
+    while step < p.total_steps:
+        nxt = p.schedule.next_step(step, p.total_steps)
+        world.step(nxt - step)
+        step = nxt
+    return time.perf_counter() - t0
+
+
+def _runner_alone(runner: Runner) -> float:
+    runner.reset()
+    t0 = time.perf_counter()
+    while not runner.done:
+        runner.step()
+    return time.perf_counter() - t0
+
+
+def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0) -> dict:
+    """Walls (s) of the physics alone, the bare runner and the unrecorded run, and the overhead
+    per vehicle-instant (us) of the latter two."""
+    plan = prepare(scenario(vehicles, duration, rate))
+    runner = Runner(plan)
+    runner.reset()
+    _runner_alone(runner)  # warm-up: first calls, caches
+    physics = _physics_alone(runner)
+    bare = _runner_alone(runner)
+    t0 = time.perf_counter()
+    result = execute(plan, out_dir=None, record=False)
+    run = time.perf_counter() - t0
+    if result.status != "ok":
+        raise RuntimeError(f"the benchmark's run ended {result.status}")
+    instants = int(round(duration * rate)) + 1
+    per = vehicles * instants
+    return {"vehicles": vehicles, "duration": duration, "rate": rate, "instants": instants,
+            "physics_s": physics, "runner_s": bare, "run_s": run,
+            "runner_overhead_us": 1e6 * (bare - physics) / per,
+            "run_overhead_us": 1e6 * (run - physics) / per,
+            "physics_real_time": duration / physics, "runner_real_time": duration / bare,
+            "run_real_time": duration / run}
+
+
+def table_rows(m: dict) -> list[str]:
+    return [f"| physics alone (commands held) | {m['physics_s']:.2f} s | {m['physics_real_time']:.0f}x | |",
+            f"| runner, no observers | {m['runner_s']:.2f} s | {m['runner_real_time']:.0f}x | "
+            f"{m['runner_overhead_us']:.1f} µs |",
+            f"| `execute`, no recording | {m['run_s']:.2f} s | {m['run_real_time']:.0f}x | "
+            f"{m['run_overhead_us']:.1f} µs |"]
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--vehicles", type=int, default=20)
+    p.add_argument("--duration", type=float, default=60.0, help="simulated s")
+    p.add_argument("--rate", type=float, default=50.0, help="control rate, Hz")
+    a = p.parse_args(argv)
+    m = measure(a.vehicles, a.duration, a.rate)
+    print(f"{m['vehicles']} USVs, constant command at {m['rate']:g} Hz, {m['duration']:g} s "
+          f"simulated ({m['instants']} control instants), no noise, no recording")
+    print("| timed | wall | real time | overhead per vehicle-instant |")
+    print("|---|---:|---:|---:|")
+    for row in table_rows(m):
+        print(row)
+    print(f"runner / physics: {m['runner_s'] / m['physics_s']:.1f}; target: <= 5 µs per "
+          f"vehicle-instant beyond the physics ({m['run_overhead_us'] / 5.0:.1f}x the target)")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,80 @@
+"""Thrust allocation of surface craft for many commanded wrenches in one compiled call.
+
+Least squares B T = tau (Fossen 2021, Sec. 11.2.2: T = B^+ tau for an unconstrained
+allocation) with each thruster's thrust range: a thruster whose least-squares thrust leaves its
+range is fixed at the limit and the others are solved again for what remains,
+T_free = B_free^+ (tau - B_fixed T_fixed), until none leaves its range (at most one pass per
+thruster). The pseudo-inverses of every set of free thrusters are computed once per vessel type
+(:func:`pseudo_inverses`), so the kernel does only products and comparisons.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+def pseudo_inverses(B: np.ndarray) -> np.ndarray:
+    """(2^m, m, k): entry ``mask`` holds B[:, free]^+ in the free thrusters' rows (zeros in
+    the others), free = the bits set in ``mask``, for B (k components x m thrusters)."""
+    k, m = B.shape
+    out = np.zeros((1 << m, m, k))
+    for mask in range(1, 1 << m):
+        free = np.array([(mask >> j) & 1 == 1 for j in range(m)])
+        out[mask][free] = np.linalg.pinv(B[:, free])
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def thrusts(B, pinv, t_lo, t_hi, tau, out):
+    """Fill out (N, m) with the thrusts (N) of each row of tau (N, k: wrench components, N and
+    N m) within [t_lo, t_hi] (m,), by the active-set least squares of the module docstring."""
+    k, m = B.shape
+    r = np.empty(k)
+    for i in range(tau.shape[0]):
+        T = out[i]
+        T[:] = 0.0
+        mask = (1 << m) - 1  # the free thrusters
+        for _ in range(m):
+            for a in range(k):
+                s = tau[i, a]
+                for j in range(m):
+                    if not (mask >> j) & 1:
+                        s -= B[a, j] * T[j]
+                r[a] = s
+            over = 0
+            for j in range(m):
+                if (mask >> j) & 1:
+                    s = 0.0
+                    for a in range(k):
+                        s += pinv[mask, j, a] * r[a]
+                    T[j] = s
+                    if s < t_lo[j] or s > t_hi[j]:
+                        over |= 1 << j
+            for j in range(m):
+                T[j] = min(max(T[j], t_lo[j]), t_hi[j])
+            if over == 0:
+                break
+            mask &= ~over
+            if mask == 0:
+                break
+
+
+@njit(cache=True, error_model="numpy")
+def speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, n_lo, n_hi, tau, T, n, achieved):
+    """:func:`thrusts` of each row of tau into T (N, m), then the propeller speeds (rad/s) that
+    give them in still water, n = sgn(T) sqrt(|T| / k) (k = k_pos forward, k_neg astern; the
+    quadratic thrust law T = k n |n|) within [n_lo, n_hi], into n (N, m), and the wrench the
+    thrusts give, B T, into achieved (N, k)."""
+    thrusts(B, pinv, t_lo, t_hi, tau, T)
+    k, m = B.shape
+    for i in range(tau.shape[0]):
+        for j in range(m):
+            t = T[i, j]
+            x = np.sqrt(t / k_pos[j]) if t >= 0 else -np.sqrt(-t / k_neg[j])
+            n[i, j] = min(max(x, n_lo[j]), n_hi[j])
+        for a in range(k):
+            s = 0.0
+            for j in range(m):
+                s += B[a, j] * T[i, j]
+            achieved[i, a] = s
