@@ -4,10 +4,13 @@ and meshes for the recording. Distances are to the obstacle's surface (m, negati
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 from dm_control import mjcf
+
+if TYPE_CHECKING:
+    import trimesh
 
 # Height-field terrain sits in geom group 4: sonar rays against it are cast by
 # swarm_sim.sensors.hfield_ray (MuJoCo's own ray test costs O(n^2) in the samples), those against
@@ -45,6 +48,8 @@ class Sphere(Obstacle):
         return np.linalg.norm(p - np.asarray(self.cfg.pos), axis=1) - self.cfg.radius
 
     def mesh(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         m = trimesh.creation.icosphere(3, radius=self.cfg.radius)
         m.apply_translation(self.cfg.pos)
         return m
@@ -64,6 +69,8 @@ class Cylinder(Obstacle):
         return outside + np.minimum(np.maximum(dr, dz), 0)
 
     def mesh(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         c = self.cfg
         m = trimesh.creation.cylinder(radius=c.radius, height=c.height, sections=32)
         m.apply_translation([c.pos[0], c.pos[1], c.pos[2] + c.height / 2])
@@ -84,6 +91,8 @@ class Box(Obstacle):
         return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
 
     def mesh(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         c = self.cfg
         m = trimesh.creation.box(extents=c.size)
         m.apply_transform(trimesh.transformations.rotation_matrix(np.deg2rad(c.yaw_deg), [0, 0, 1]))
@@ -107,6 +116,8 @@ class _MeshBased(Obstacle):
         return self._mesh
 
     def _tree(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         if not hasattr(self, "_kd"):
             from scipy.spatial import cKDTree
 
@@ -139,6 +150,8 @@ class MeshFile(_MeshBased):
         self.path = (base_dir / cfg.file).resolve()
 
     def _world_mesh(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         m = trimesh.load_mesh(self.path)
         m.apply_scale(self.cfg.scale)
         m.apply_translation(self.cfg.pos)
@@ -182,6 +195,8 @@ class Seamount(_MeshBased):
         return -c.base_depth + bump
 
     def _world_mesh(self):
+        import trimesh  # ~2 s to import: only where a mesh is made
+
         c = self.cfg
         n = c.resolution
         X, Y = np.meshgrid(*self._axes(n), indexing="ij")

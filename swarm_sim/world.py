@@ -24,7 +24,6 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-import trimesh
 from dm_control import mjcf
 
 from swarm_sim import frames, models, passive
@@ -238,9 +237,9 @@ class World:
         for vehicle, vroot in zip(self._vlist, vehicle_roots):
             site_pose = self._site_pose_fn(vehicle)
             if isinstance(vehicle, MarineCraft):
-                table, volume, mesh = self._hull_table(vroot, vehicle.id)
+                table, volume, load_mesh = self._hull_table(vroot, vehicle.id)
                 if vehicle.floats and self.environment.waves is not None:
-                    vehicle.hull_mesh = pressure_mesh(mesh, self.environment.waves)
+                    vehicle.hull_mesh = pressure_mesh(load_mesh(), self.environment.waves)
                 vehicle.setup(site_pose, table, volume)
             else:
                 vehicle.setup(site_pose)
@@ -262,10 +261,15 @@ class World:
         if geom.pos is not None or geom.quat is not None or geom.mesh.scale is not None:
             raise ValueError(f"vehicle {vid!r}: the hull geom and mesh must not be moved or scaled")
         f = geom.mesh.file
-        mesh = trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."),
-                            process=True)
-        table = HydrostaticTable.for_mesh(mesh)
-        return table, table.volume, mesh
+
+        def load_mesh():
+            import trimesh  # only where the mesh itself is needed: trimesh takes ~2 s to import
+
+            return trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."),
+                                process=True)
+
+        table = HydrostaticTable.for_mesh_file(f.contents, f.extension, load_mesh)
+        return table, table.volume, load_mesh
 
     def _place_vehicles(self, vehicle_roots) -> None:
         d = self.data

@@ -77,3 +77,32 @@ def test_table_clamps_heave_exactly(box):
     V, S = StackedTables([table]).lookup(np.zeros(2, int), np.array([-50.0, 50.0]),
                                          np.zeros(2), np.zeros(2))
     assert V[0] == pytest.approx(0.4, rel=1e-12) and V[1] == 0.0
+
+
+def test_a_hull_table_cached_by_its_mesh_file_is_found_without_loading_the_mesh(tmp_path, monkeypatch):
+    # reference: the table built from the mesh itself (HydrostaticTable.for_mesh); the second
+    # look-up, in a fresh memo, must come from the disk cache without calling load_mesh
+    import io
+
+    from swarm_sim.physics import hydrostatics as hs
+
+    monkeypatch.setenv("SWARM_SIM_CACHE", str(tmp_path))
+    monkeypatch.setattr(hs, "_MEMO", {})
+    box = trimesh.creation.box(extents=(2.0, 1.0, 0.5))
+    contents = box.export(file_type="stl")
+    loads = []
+
+    def load_mesh():
+        loads.append(1)
+        return trimesh.load(io.BytesIO(contents), file_type="stl", process=True)
+
+    first = hs.HydrostaticTable.for_mesh_file(contents, ".stl", load_mesh)
+    assert loads == [1] and first.volume == pytest.approx(1.0, rel=1e-9)  # 2 x 1 x 0.5 m
+    monkeypatch.setattr(hs, "_MEMO", {})
+
+    def must_not_load():
+        raise AssertionError("the cached table was not found by the file's hash")
+
+    again = hs.HydrostaticTable.for_mesh_file(contents, ".stl", must_not_load)
+    np.testing.assert_array_equal(again.values, first.values)
+    np.testing.assert_array_equal(again.heave, first.heave)

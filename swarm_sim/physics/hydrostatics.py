@@ -174,8 +174,22 @@ class HydrostaticTable:
         if not mesh.is_watertight:
             raise ValueError("the hull mesh must be closed (watertight) for hydrostatics")
         tri = np.asarray(mesh.triangles, float)
-        key = hashlib.sha256(tri.tobytes() + f"{_TABLE_VERSION}-{HEAVE_SAMPLES}".encode()
-                             + ROLL_GRID.tobytes() + PITCH_GRID.tobytes()).hexdigest()[:20]
+        key = hashlib.sha256(tri.tobytes() + _grid_signature()).hexdigest()[:20]
+        return cls._cached(key, lambda: cls.from_triangles(tri))
+
+    @classmethod
+    def for_mesh_file(cls, contents: bytes, extension: str, load_mesh) -> HydrostaticTable:
+        """Table of the hull mesh file ``contents`` (``load_mesh()`` gives its trimesh), cached on
+        disk by the file's hash and the trimesh version that processes it: a cached table is
+        found without loading the mesh (nor importing trimesh)."""
+        key = hashlib.sha256(b"file\0" + extension.encode() + b"\0" + contents
+                             + _trimesh_version().encode() + _grid_signature()).hexdigest()[:20]
+        return cls._cached(key, lambda: cls.for_mesh(load_mesh()))
+
+    @classmethod
+    def _cached(cls, key: str, build) -> HydrostaticTable:
+        """The table stored under ``key`` (in this process, else on disk), or ``build()``'s,
+        then stored."""
         if key in _MEMO:
             return _MEMO[key]
         cache = _cache_dir() / f"hydrostatics-{key}.npz"
@@ -188,7 +202,7 @@ class HydrostaticTable:
             except (OSError, KeyError, ValueError):
                 table = None  # a damaged cache file is rebuilt
         if table is None:
-            table = cls.from_triangles(tri)
+            table = build()
             try:
                 cache.parent.mkdir(parents=True, exist_ok=True)
                 tmp = cache.with_name(f"{cache.stem}.{os.getpid()}.tmp.npz")
@@ -199,6 +213,17 @@ class HydrostaticTable:
                 pass  # a read-only cache only costs time
         _MEMO[key] = table
         return table
+
+
+def _grid_signature() -> bytes:
+    """What besides the hull a table depends on: its version and sampling grids."""
+    return f"{_TABLE_VERSION}-{HEAVE_SAMPLES}".encode() + ROLL_GRID.tobytes() + PITCH_GRID.tobytes()
+
+
+def _trimesh_version() -> str:
+    from importlib.metadata import version
+
+    return version("trimesh")
 
 
 _MEMO: dict[str, HydrostaticTable] = {}

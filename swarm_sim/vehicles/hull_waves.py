@@ -6,7 +6,6 @@ wetted surface over which their velocity and acceleration are averaged (docs/sea
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 
 PRESSURE_MESH_EDGE = 0.35  # m: longest edge of the mesh the pressure is integrated on, at most
 PRESSURE_GRID_SPACING = 0.35  # m, at most; and at most a quarter of the shortest wave
@@ -20,6 +19,8 @@ def _quarter_wave(waves) -> float:
 def pressure_mesh(mesh, waves) -> tuple[np.ndarray, np.ndarray]:
     """(vertices, faces) of the hull mesh subdivided to edges <= PRESSURE_MESH_EDGE and <= a
     quarter of the shortest wave."""
+    import trimesh
+
     v, f = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces,
                                             min(PRESSURE_MESH_EDGE, _quarter_wave(waves)))
     return v, f.astype(np.int64)
