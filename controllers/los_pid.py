@@ -21,8 +21,20 @@ from __future__ import annotations
 
 import math
 
-from swarm_sim.api import Controller, Observation, Target, register, wrap
+import numpy as np
+
+from swarm_sim.api import (
+    BatchController,
+    Controller,
+    Observation,
+    ObservationBatch,
+    Target,
+    TargetBatch,
+    register,
+    wrap,
+)
 from swarm_sim.controllers.pid import PID
+from swarm_sim.frames import wrap_angle
 
 
 class _LOSGuidance(Controller):
@@ -134,3 +146,93 @@ class AUVLineOfSightPID(_LOSGuidance):
                         "force_x": X, "torque_y": M, "torque_z": N,
                         "heading_error": wrap(psi_d - obs.heading)}
         return {"force_x": X, "torque_y": M, "torque_z": N}
+
+
+class _LOSGuidanceBatch(BatchController):
+    """The LOS guidance and PID speed/heading loops of the module docstring for a group of
+    vehicles at once, row i for vehicle ``ids[i]`` (the same equations as the per-vehicle
+    classes, which it reproduces to rounding: tests/test_controller_streams.py)."""
+
+    def reset(self) -> None:
+        n = len(self.ids)
+        self.i_speed, self.i_heading = np.zeros(n), np.zeros(n)  # PID integrals (m, rad s)
+        self.heading_hold = np.full(n, np.nan)  # rad, NaN until the first tick
+
+    def guidance(self, obs: ObservationBatch, tg: TargetBatch):
+        """Desired speed (m/s) and heading (rad) per row, and the along/cross-track errors (m,
+        NaN for rows without a target)."""
+        p = self.p
+        first = np.isnan(self.heading_hold)
+        self.heading_hold[first] = obs.heading[first]
+        ex, ey = tg.position[:, 0] - obs.position[:, 0], tg.position[:, 1] - obs.position[:, 1]
+        vx, vy = tg.velocity[:, 0], tg.velocity[:, 1]
+        U_d = np.sqrt(vx * vx + vy * vy)
+        moving = U_d > p["min_path_speed"]
+        chi = np.arctan2(vy, vx)
+        tx, ty = np.cos(chi), np.sin(chi)
+        dist = np.sqrt(ex * ex + ey * ey)
+        far = ~moving & (dist > p["hold_radius"])
+        e_x = np.where(moving, ex * tx + ey * ty, dist)
+        e_y = np.where(moving, -ex * ty + ey * tx, 0.0)
+        sight = np.arctan2(ey, ex)
+        hold = np.where(np.isnan(tg.heading), self.heading_hold, tg.heading)
+        psi_d = np.where(moving, chi + np.arctan2(e_y, p["lookahead"]), np.where(far, sight, hold))
+        u_d = np.where(moving, U_d + p["k_x"] * e_x, np.where(far, p["k_x"] * dist, 0.0))
+        self.heading_hold = np.where(tg.valid & far, sight, self.heading_hold)
+        none = ~tg.valid
+        u_d, psi_d = np.where(none, 0.0, u_d), np.where(none, self.heading_hold, psi_d)
+        u_d = np.minimum(np.maximum(u_d, 0.0), p["u_max"])
+        return u_d, psi_d, np.where(none, np.nan, e_x), np.where(none, np.nan, e_y)
+
+    def surge_heading(self, obs: ObservationBatch, u_d, psi_d):
+        """Surge force X (N) and yaw moment N (N m) per row."""
+        p, dt = self.p, self.dt
+        u, r = obs.vel_body[:, 0], obs.omega_body[:, 2]
+        ff = p["surge_damping_lin"] * u_d + p["surge_damping_quad"] * u_d * np.abs(u_d)
+        e_u = u_d - u
+        self.i_speed = np.minimum(np.maximum(self.i_speed + e_u * dt, -p["i_limit_u"]), p["i_limit_u"])
+        X = ff + p["surge_mass"] * (p["k_u"] * e_u + p["k_ui"] * self.i_speed)
+        e_psi = wrap_angle(psi_d - obs.heading)
+        self.i_heading = np.minimum(np.maximum(self.i_heading + e_psi * dt, -p["i_limit_psi"]),
+                                    p["i_limit_psi"])
+        N = p["yaw_inertia"] * ((p["k_psi"] * e_psi + p["k_psi_i"] * self.i_heading) - p["k_r"] * r)
+        return np.minimum(np.maximum(X, -p["max_force_x"]), p["max_force_x"]), N, e_psi
+
+
+class USVLineOfSightPIDBatch(_LOSGuidanceBatch):
+    """:class:`USVLineOfSightPID` for a group of USVs (``force_x``, ``torque_z`` per row)."""
+
+    outputs = USVLineOfSightPID.outputs
+    bounds, defaults = USVLineOfSightPID.bounds, USVLineOfSightPID.defaults
+
+    def step(self, t, obs, inbox, targets) -> dict:
+        u_d, psi_d, e_x, e_y = self.guidance(obs, targets)
+        X, N, e_psi = self.surge_heading(obs, u_d, psi_d)
+        self.signals = {"along_track_error": e_x, "cross_track_error": e_y, "u_d": u_d,
+                        "psi_d": psi_d, "force_x": X, "torque_z": N, "heading_error": e_psi}
+        return {"force_x": X, "torque_z": N}
+
+
+class AUVLineOfSightPIDBatch(_LOSGuidanceBatch):
+    """:class:`AUVLineOfSightPID` for a group of AUVs (``force_x``, ``torque_y``, ``torque_z``)."""
+
+    outputs = AUVLineOfSightPID.outputs
+    bounds, defaults = AUVLineOfSightPID.bounds, AUVLineOfSightPID.defaults
+
+    def step(self, t, obs, inbox, targets) -> dict:
+        p = self.p
+        u_d, psi_d, e_x, e_y = self.guidance(obs, targets)
+        X, N, e_psi = self.surge_heading(obs, u_d, psi_d)
+        z = obs.position[:, 2]
+        e_z = np.where(targets.valid, targets.position[:, 2], z) - z
+        theta_max = np.radians(p["max_pitch_deg"])
+        theta_d = -np.minimum(np.maximum(np.arctan(p["k_z"] * e_z), -theta_max), theta_max)
+        M = p["pitch_inertia"] * (p["k_theta"] * (theta_d - obs.rpy[:, 1]) - p["k_q"] * obs.omega_body[:, 1])
+        self.signals = {"along_track_error": e_x, "cross_track_error": e_y, "u_d": u_d,
+                        "psi_d": psi_d, "depth_error": -e_z, "theta_d": theta_d, "force_x": X,
+                        "torque_y": M, "torque_z": N, "heading_error": e_psi}
+        return {"force_x": X, "torque_y": M, "torque_z": N}
+
+
+USVLineOfSightPID.batched = USVLineOfSightPIDBatch
+AUVLineOfSightPID.batched = AUVLineOfSightPIDBatch

@@ -23,8 +23,8 @@ from typing import Annotated, Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, create_model
 
-__all__ = ["CONTROLLERS", "Controller", "Message", "Number", "Observation", "ParameterError", "Target",
-           "register", "wrap"]
+__all__ = ["BatchController", "CONTROLLERS", "Controller", "Message", "Number", "Observation",
+           "ObservationBatch", "ParameterError", "Target", "TargetBatch", "register", "wrap"]
 
 
 @dataclass
@@ -78,6 +78,85 @@ class Target:
     acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
+@dataclass
+class ObservationBatch:
+    """The observations of a group of vehicles at time t (s), one row per vehicle in ``ids``:
+    the fields of :class:`Observation` stacked, (N, 3) each. ``obstacles`` and
+    ``vehicles_near`` are (N, K, 3) padded with NaN rows (K the largest count of the group) or
+    None; ``achieved`` maps each command keyword to (N,) (NaN where a vehicle reports none)."""
+
+    t: float
+    ids: tuple[str, ...]
+    position: np.ndarray
+    velocity: np.ndarray
+    rpy: np.ndarray
+    vel_body: np.ndarray
+    omega_body: np.ndarray
+    obstacles: np.ndarray | None = None
+    vehicles_near: np.ndarray | None = None
+    achieved: dict | None = None
+
+    @property
+    def heading(self) -> np.ndarray:
+        return self.rpy[:, 2]
+
+    @classmethod
+    def stack(cls, ids, observations: list[Observation]) -> ObservationBatch:
+        """The batch of per-vehicle observations (the same t)."""
+        def rows(name):
+            return np.array([getattr(o, name) for o in observations], float).reshape(-1, 3)
+
+        achieved = None
+        if any(o.achieved is not None for o in observations):
+            keys = sorted({k for o in observations if o.achieved for k in o.achieved})
+            achieved = {k: np.array([(o.achieved or {}).get(k, np.nan) for o in observations])
+                        for k in keys}
+        return cls(float(observations[0].t), tuple(ids), rows("position"), rows("velocity"),
+                   rows("rpy"), rows("vel_body"), rows("omega_body"),
+                   _padded([o.obstacles for o in observations]),
+                   _padded([o.vehicles_near for o in observations]), achieved)
+
+
+def _padded(points: list) -> np.ndarray | None:
+    """(N, K, 3) of per-vehicle point sets (k_i, 3) or None, padded with NaN rows."""
+    if all(p is None for p in points):
+        return None
+    k = max((len(p) for p in points if p is not None), default=0)
+    out = np.full((len(points), k, 3), np.nan)
+    for i, p in enumerate(points):
+        if p is not None and len(p):
+            out[i, :len(p)] = p
+    return out
+
+
+@dataclass
+class TargetBatch:
+    """Where each vehicle of a group should be: ``valid`` (N,) False where it has no target;
+    position (N, 3, m), velocity (N, 3, m/s), acceleration (N, 3, m/s^2), heading (N,, rad,
+    NaN where the target has none). Rows without a target are zeros (heading NaN)."""
+
+    valid: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    heading: np.ndarray
+    acceleration: np.ndarray
+
+    @classmethod
+    def stack(cls, targets: list[Target | None]) -> TargetBatch:
+        n = len(targets)
+        out = cls(np.zeros(n, bool), np.zeros((n, 3)), np.zeros((n, 3)), np.full(n, np.nan),
+                  np.zeros((n, 3)))
+        for i, tg in enumerate(targets):
+            if tg is None:
+                continue
+            out.valid[i] = True
+            out.position[i], out.velocity[i] = tg.position, tg.velocity
+            out.acceleration[i] = tg.acceleration
+            if tg.heading is not None:
+                out.heading[i] = tg.heading
+        return out
+
+
 class ParameterError(ValueError):
     """A controller parameter that does not fit its declaration; ``name`` is the parameter."""
 
@@ -105,8 +184,9 @@ def _type_of(default: Any):
                     "declare it in param_types")
 
 
-class Controller:
-    """Base class: typed parameters by name with defaults, a fixed control period ``dt`` (s).
+class Parameterised:
+    """Typed parameters by name with defaults, shared by :class:`Controller` and
+    :class:`BatchController`.
 
     Subclasses set ``defaults`` (name -> value), optionally ``param_types`` (name -> type, for
     defaults of None or a fixed set of strings via ``typing.Literal``) and ``bounds``
@@ -120,14 +200,6 @@ class Controller:
     outputs: ClassVar[tuple[str, ...]] = ()
     type_name: ClassVar[str] = ""
 
-    def __init__(self, vehicle_id: str, params: dict | None = None, dt: float = 0.02):
-        self.vehicle_id = vehicle_id
-        self.p = self.check_params(params or {})
-        self.dt = float(dt)
-        self.signals: dict[str, float] = {}
-        self.reset()
-
-    # -- parameters ----------------------------------------------------------------------------
     @classmethod
     def params_model(cls) -> type[BaseModel]:
         """The pydantic model of this controller's parameters (built once per class)."""
@@ -182,7 +254,19 @@ class Controller:
         """The command keywords ``step`` returns with these (checked) parameters."""
         return set(cls.outputs)
 
-    # -- the law -------------------------------------------------------------------------------
+
+
+class Controller(Parameterised):
+    """A per-vehicle law: typed parameters (:class:`Parameterised`), a fixed control period
+    ``dt`` (s), ``step`` for one vehicle at a tick."""
+
+    def __init__(self, vehicle_id: str, params: dict | None = None, dt: float = 0.02):
+        self.vehicle_id = vehicle_id
+        self.p = self.check_params(params or {})
+        self.dt = float(dt)
+        self.signals: dict[str, float] = {}
+        self.reset()
+
     def reset(self) -> None:  # pragma: no cover - subclasses keep state
         pass
 
@@ -194,6 +278,49 @@ class Controller:
         """What this controller adds to its vehicle's message at time t (s), e.g. an observer's
         state for its neighbours (``Message.payload``); called before :meth:`step` at a tick."""
         return {}
+
+
+class BatchController(Parameterised):
+    """A law for a group of vehicles of one controller type and rate, evaluated once per tick
+    for all of them in arrays: row i of every input and output is vehicle ``ids[i]``.
+
+    Parameters are checked per vehicle as a :class:`Controller`'s are and kept as rows:
+    ``self.p[name]`` is (N,) for a number, (N, n) for a list of n, a list for strings and None.
+    ``step(t, obs, inbox, targets)`` takes an :class:`ObservationBatch`, the group's inboxes (a
+    list of each vehicle's newest message per sender) and a :class:`TargetBatch`, and returns
+    the command keywords as (N,) arrays; ``self.signals`` maps names to (N,) arrays, NaN where a
+    vehicle reports nothing at this tick."""
+
+    def __init__(self, ids, params: list[dict], dt: float = 0.02):
+        self.ids = tuple(ids)
+        checked = [self.check_params(p or {}) for p in params]
+        self.params = checked
+        self.p = {k: _rows([c[k] for c in checked]) for k in self.defaults}
+        self.dt = float(dt)
+        self.signals: dict[str, np.ndarray] = {}
+        self.reset()
+
+    def reset(self) -> None:  # pragma: no cover - subclasses keep state
+        pass
+
+    def step(self, t: float, obs: ObservationBatch, inbox: list[dict[str, Message]],
+             targets: TargetBatch) -> dict[str, np.ndarray]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def broadcast(self, t: float) -> list[dict]:
+        """What each vehicle's law adds to its message at time t (s), one dict per row."""
+        return [{} for _ in self.ids]
+
+
+def _rows(values: list):
+    """Per-vehicle parameter values as rows: a float array for numbers and lists of numbers,
+    the list itself otherwise (strings, None)."""
+    def numeric(v):
+        if isinstance(v, (list, tuple)):
+            return all(numeric(x) for x in v)
+        return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+    return np.array(values, float) if all(numeric(v) for v in values) else list(values)
 
 
 CONTROLLERS: dict[str, type[Controller]] = {}

@@ -87,3 +87,61 @@ def test_the_streams_cover_every_shipped_law():
 def test_a_shipped_law_gives_the_recorded_commands(case):
     assert case in STREAMS, f"no stream for {case}: python -m tests.controller_streams --write"
     assert replay(STREAMS[case]) > 100
+
+
+def replay_batched(stream: dict) -> int:
+    """Feed the recorded calls, instant by instant, to the batched form of each law that has
+    one (``cls.batched``), a group per (law, period) in vehicle order; returns the rows compared.
+    A batched law's signals are NaN where the per-vehicle law reports none."""
+    from swarm_sim import plugins
+    from swarm_sim.api import ObservationBatch, TargetBatch
+
+    groups: dict[tuple, list[str]] = {}
+    for vid, (name, params, dt) in stream["controllers"].items():
+        if getattr(plugins.controller_class(name), "batched", None) is not None:
+            groups.setdefault((name, dt), []).append(vid)
+    if not groups:
+        return 0
+    built = {key: plugins.controller_class(key[0]).batched(
+        ids, [stream["controllers"][v][1] for v in ids], key[1]) for key, ids in groups.items()}
+    member = {v: key for key, ids in groups.items() for v in ids}
+    rows = 0
+
+    def flush(pending: dict) -> None:
+        nonlocal rows
+        for key, ids in groups.items():
+            calls = [pending.get(v) for v in ids]
+            if all(c is None for c in calls):
+                continue
+            assert all(c is not None for c in calls), f"{key}: not all of {ids} due together"
+            t = calls[0][0]
+            obs = ObservationBatch.stack(ids, [c[1][0] for c in calls])
+            targets = TargetBatch.stack([c[1][2] for c in calls])
+            law = built[key]
+            command = law.step(t, obs, [c[1][1] for c in calls], targets)
+            for i, (vid, c) in enumerate(zip(ids, calls)):
+                want_command, want_signals = c[2]
+                got = ({k: float(v[i]) for k, v in command.items()},
+                       {k: float(v[i]) for k, v in law.signals.items() if not np.isnan(v[i])})
+                assert_same(got, (want_command, want_signals), f"{vid} (batched) at t = {t}")
+                rows += 1
+
+    pending: dict = {}
+    for kind, vid, t, given, out in stream["calls"]:
+        if kind != "step" or vid not in member:
+            continue
+        if pending and next(iter(pending.values()))[0] != t:
+            flush(pending)
+            pending = {}
+        pending[vid] = (t, given, out)
+    flush(pending)
+    return rows
+
+
+BATCHED_CASES = ["seed000_uav_usv_line_baseline", "seed002_remus_school_seamount_ci",
+                 "remus_pair_seamount"]
+
+
+@pytest.mark.parametrize("case", BATCHED_CASES)
+def test_a_batched_law_gives_the_recorded_commands_of_its_group(case):
+    assert replay_batched(STREAMS[case]) > 200
