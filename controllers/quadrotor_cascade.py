@@ -19,7 +19,18 @@ from typing import Literal
 
 import numpy as np
 
-from swarm_sim.api import Controller, Observation, ParameterError, Target, register, wrap
+from swarm_sim.api import (
+    BatchController,
+    Controller,
+    Observation,
+    ObservationBatch,
+    ParameterError,
+    Target,
+    TargetBatch,
+    register,
+    wrap,
+)
+from swarm_sim.frames import wrap_angle
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
@@ -130,3 +141,86 @@ class QuadrotorCascadePID(Controller):
             self.signals.update({f"rotor_{k}": x for k, x in enumerate(speeds)})
             return {"rotor_speeds": tuple(speeds)}
         return {"thrust": max(thrust, 0.0), "torque": torque}
+
+
+class QuadrotorCascadePIDBatch(BatchController):
+    """:class:`QuadrotorCascadePID` for a group of quadrotors, row i for vehicle ``ids[i]``, in
+    arrays (the same equations; the per-vehicle class is reproduced to rounding,
+    tests/test_controller_streams.py). A group shares its ``output``: ``thrust`` (N,) and
+    ``torque`` (N, 3), or ``rotor_speeds`` (N, 4)."""
+
+    param_types, bounds = QuadrotorCascadePID.param_types, QuadrotorCascadePID.bounds
+    defaults = QuadrotorCascadePID.defaults
+    command_keywords = QuadrotorCascadePID.command_keywords
+    validate_params = QuadrotorCascadePID.validate_params
+
+    def reset(self) -> None:
+        p, n = self.p, len(self.ids)
+        outputs = set(p["output"])
+        if len(outputs) != 1:
+            raise ValueError(f"a batch of quadrotor_pid shares its output; got {sorted(outputs)}")
+        self.output = outputs.pop()
+        self.i_pos = np.zeros((n, 3))
+        self.yaw_hold = np.full(n, np.nan)
+        self.kp = np.column_stack([p["kp_xy"], p["kp_xy"], p["kp_z"]])
+        self.kd = np.column_stack([p["kd_xy"], p["kd_xy"], p["kd_z"]])
+        self.ki = np.column_stack([p["ki_xy"], p["ki_xy"], p["ki_z"]])
+        self.a_max = p["gravity"] * np.tan(np.radians(p["max_tilt_deg"]))
+        self.by_reference = np.array([m == "reference" for m in p["yaw_mode"]])
+        self.mixer = np.array([QuadrotorCascadePID(v, c, self.dt).mixer
+                               for v, c in zip(self.ids, self.params)])
+
+    def step(self, t, obs: ObservationBatch, inbox, targets: TargetBatch) -> dict:
+        p, dt = self.p, self.dt
+        m, g = p["mass"], p["gravity"]
+        none = ~targets.valid  # hold where it is
+        tp = np.where(none[:, None], obs.position, targets.position)
+        tv, ta = targets.velocity, targets.acceleration
+        lim, zone, i_lim = p["max_speed_error"][:, None], p["i_zone"][:, None], p["i_limit"][:, None]
+        e_p = tp - obs.position
+        e_v = np.minimum(np.maximum(tv - obs.velocity, -lim), lim)
+        self.i_pos = np.minimum(np.maximum(self.i_pos + np.where(np.abs(e_p) < zone, e_p, 0.0) * dt,
+                                           -i_lim), i_lim)
+        a = ta + self.kp * e_p + self.kd * e_v + self.ki * self.i_pos
+        horiz = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1])
+        scale = np.where(horiz > self.a_max, self.a_max / np.where(horiz > 0, horiz, 1.0), 1.0)
+        a[:, 0] = np.where(horiz > self.a_max, a[:, 0] * scale, a[:, 0])
+        a[:, 1] = np.where(horiz > self.a_max, a[:, 1] * scale, a[:, 1])
+        F = np.column_stack([m * a[:, 0], m * a[:, 1], np.maximum(m * (a[:, 2] + g), 0.2 * m * g)])
+        first = np.isnan(self.yaw_hold)
+        self.yaw_hold[first] = obs.heading[first]
+        along_path = self.by_reference & (np.sqrt(tv[:, 0] * tv[:, 0] + tv[:, 1] * tv[:, 1]) > 0.5)
+        yaw_d = np.where(~np.isnan(targets.heading), targets.heading,
+                         np.where(along_path, np.arctan2(tv[:, 1], tv[:, 0]), self.yaw_hold))
+        c, s = np.cos(yaw_d), np.sin(yaw_d)
+        norm = np.sqrt(F[:, 0] * F[:, 0] + F[:, 1] * F[:, 1] + F[:, 2] * F[:, 2])
+        f = F / norm[:, None]
+        fx, fy = c * f[:, 0] + s * f[:, 1], -s * f[:, 0] + c * f[:, 1]
+        roll_d = np.arcsin(np.minimum(np.maximum(-fy, -1.0), 1.0))
+        pitch_d = np.arctan2(fx, f[:, 2])
+        roll, pitch, yaw = obs.rpy[:, 0], obs.rpy[:, 1], obs.rpy[:, 2]
+        cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+        z_body = np.column_stack([np.cos(yaw) * sp * cr + np.sin(yaw) * sr,
+                                  np.sin(yaw) * sp * cr - np.cos(yaw) * sr, cp * cr])
+        thrust = F[:, 0] * z_body[:, 0] + F[:, 1] * z_body[:, 1] + F[:, 2] * z_body[:, 2]
+        att_err = np.column_stack([roll_d - roll, pitch_d - pitch, wrap_angle(yaw_d - yaw)])
+        rate_d = np.minimum(np.maximum(p["k_att"] * att_err, -p["max_rate"]), p["max_rate"])
+        J, w = p["inertia"], obs.omega_body
+        Jw = J * w
+        gyro = np.column_stack([w[:, 1] * Jw[:, 2] - w[:, 2] * Jw[:, 1],
+                                w[:, 2] * Jw[:, 0] - w[:, 0] * Jw[:, 2],
+                                w[:, 0] * Jw[:, 1] - w[:, 1] * Jw[:, 0]])  # w x J w
+        torque = J * (p["k_rate"] * (rate_d - w)) + gyro
+        self.signals = {"pos_error": np.sqrt((e_p * e_p).sum(1)), "thrust": thrust,
+                        "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
+                        "torque_x": torque[:, 0], "torque_y": torque[:, 1], "torque_z": torque[:, 2]}
+        if self.output == "rotor_speeds":
+            wrench = np.column_stack([np.maximum(thrust, 0.0), torque])
+            w2 = np.einsum("nij,nj->ni", self.mixer, wrench)
+            speeds = np.sqrt(np.minimum(np.maximum(w2, 0.0), p["omega_max"][:, None] ** 2))
+            self.signals.update({f"rotor_{k}": speeds[:, k] for k in range(speeds.shape[1])})
+            return {"rotor_speeds": speeds}
+        return {"thrust": np.maximum(thrust, 0.0), "torque": torque}
+
+
+QuadrotorCascadePID.batched = QuadrotorCascadePIDBatch

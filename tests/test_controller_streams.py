@@ -91,15 +91,17 @@ def test_a_shipped_law_gives_the_recorded_commands(case):
 
 def replay_batched(stream: dict) -> int:
     """Feed the recorded calls, instant by instant, to the batched form of each law that has
-    one (``cls.batched``), a group per (law, period) in vehicle order; returns the rows compared.
-    A batched law's signals are NaN where the per-vehicle law reports none."""
+    one (``cls.batched``), a group per (law, period, command keywords) in vehicle order;
+    returns the rows compared. A batched law's signals are NaN where the per-vehicle law
+    reports none."""
     from swarm_sim import plugins
     from swarm_sim.api import ObservationBatch, TargetBatch
 
     groups: dict[tuple, list[str]] = {}
     for vid, (name, params, dt) in stream["controllers"].items():
-        if getattr(plugins.controller_class(name), "batched", None) is not None:
-            groups.setdefault((name, dt), []).append(vid)
+        cls = plugins.controller_class(name)
+        if getattr(cls, "batched", None) is not None:  # a group shares its command keywords too
+            groups.setdefault((name, dt, tuple(sorted(cls.command_keywords(params)))), []).append(vid)
     if not groups:
         return 0
     built = {key: plugins.controller_class(key[0]).batched(
@@ -121,7 +123,8 @@ def replay_batched(stream: dict) -> int:
             command = law.step(t, obs, [c[1][1] for c in calls], targets)
             for i, (vid, c) in enumerate(zip(ids, calls)):
                 want_command, want_signals = c[2]
-                got = ({k: float(v[i]) for k, v in command.items()},
+                got = ({k: float(v[i]) if v.ndim == 1 else tuple(v[i].tolist())
+                        for k, v in command.items()},
                        {k: float(v[i]) for k, v in law.signals.items() if not np.isnan(v[i])})
                 assert_same(got, (want_command, want_signals), f"{vid} (batched) at t = {t}")
                 rows += 1
@@ -138,8 +141,8 @@ def replay_batched(stream: dict) -> int:
     return rows
 
 
-BATCHED_CASES = ["seed000_uav_usv_line_baseline", "seed002_remus_school_seamount_ci",
-                 "remus_pair_seamount"]
+BATCHED_CASES = ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
+                 "seed002_remus_school_seamount_ci", "remus_pair_seamount"]
 
 
 @pytest.mark.parametrize("case", BATCHED_CASES)
