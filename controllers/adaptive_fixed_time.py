@@ -38,7 +38,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
+from swarm_sim.api import (
+    BatchController,
+    Controller,
+    Number,
+    Observation,
+    ObservationBatch,
+    ParameterError,
+    Target,
+    TargetBatch,
+    register,
+)
 
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:
@@ -149,3 +159,75 @@ class AdaptiveFixedTimeUSV(Controller):
                         "l0": float(self.l[0]), "l1": float(self.l[1]), "l2": float(self.l[2]),
                         "sigma": float(sigma), "tau_u": float(tau[0]), "tau_r": float(tau[1])}
         return {"force_x": float(tau[0]), "torque_z": float(tau[1])}
+
+
+class AdaptiveFixedTimeUSVBatch(BatchController):
+    """:class:`AdaptiveFixedTimeUSV` for a group of USVs, row i for vehicle ``ids[i]``: the same
+    laws (eqs. 16, 20, 30 and the update law on the hand position) in arrays, reproducing the
+    per-vehicle class to rounding (tests/test_controller_streams.py)."""
+
+    param_types, bounds = AdaptiveFixedTimeUSV.param_types, AdaptiveFixedTimeUSV.bounds
+    defaults = AdaptiveFixedTimeUSV.defaults
+    validate_params = AdaptiveFixedTimeUSV.validate_params
+    outputs = AdaptiveFixedTimeUSV.outputs
+
+    def reset(self) -> None:
+        self.l = np.array(self.p["l_init"], float).reshape(len(self.ids), 3)
+        self.on_board = np.array([c["leader"] is not None and c["d"] is not None for c in self.params])
+        self.sway = np.array([bool(c["compensate_sway"]) for c in self.params])
+
+    def _desired(self, obs: ObservationBatch, inbox, targets: TargetBatch):
+        """Virtual leader position and velocity per row (N, 2 each; m, m/s) and which rows have
+        one: from the leader's message (eq. 16, on board) or the target."""
+        eta, v_d = targets.position[:, :2].copy(), targets.velocity[:, :2].copy()
+        have = targets.valid.copy()
+        for i in np.flatnonzero(self.on_board):  # the few vehicles that place their own slot
+            c = self.params[i]
+            msg = inbox[i].get(c["leader"])
+            have[i] = msg is not None
+            if msg is None:
+                continue
+            pos = msg.position + msg.velocity * (obs.t - msg.t_sent)
+            heading = msg.heading
+            if np.linalg.norm(msg.velocity[:2]) > 0.3:
+                heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))
+            eta[i] = virtual_leader(pos, heading, c["d"], np.deg2rad(c["beta_i_deg"]))
+            v_d[i] = msg.velocity[:2]
+        return eta, v_d, have
+
+    def step(self, t, obs: ObservationBatch, inbox, targets: TargetBatch) -> dict:
+        p = self.p
+        eta_d, v_d, have = self._desired(obs, inbox, targets)
+        beta, eps = p["beta"][:, None], p["epsilon"]
+        psi = obs.heading
+        c, s = np.cos(psi), np.sin(psi)
+        speed_d = np.sqrt(v_d[:, 0] ** 2 + v_d[:, 1] ** 2)
+        chi = np.where(speed_d > 0.05, np.arctan2(v_d[:, 1], v_d[:, 0]), psi)
+        p_hd = eta_d + eps[:, None] * np.column_stack([np.cos(chi), np.sin(chi)])
+        p_h = obs.position[:, :2] + eps[:, None] * np.column_stack([c, s])
+        d = p_hd - p_h
+        z1 = np.column_stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]])  # R^T d
+        ff = np.column_stack([c * v_d[:, 0] + s * v_d[:, 1], -s * v_d[:, 0] + c * v_d[:, 1]])
+        u, v, r = obs.vel_body[:, 0], obs.vel_body[:, 1], obs.omega_body[:, 2]
+        a = p["K1"] * np.tanh(z1) + p["K2"] * sig(z1, beta - 1) + ff
+        a[:, 1] = np.where(self.sway, a[:, 1] - v, a[:, 1])
+        nu_d = np.column_stack([np.minimum(np.maximum(a[:, 0], p["u_min"]), p["u_max"]),
+                                np.minimum(np.maximum(a[:, 1] / eps, -p["r_max"]), p["r_max"])])
+        z2 = nu_d - np.column_stack([u, r])
+        speed = np.sqrt(u * u + v * v + r * r)
+        sigma = self.l[:, 0] + self.l[:, 1] * speed + self.l[:, 2] * speed**2
+        P = np.column_stack([np.ones(len(eps)), eps])
+        tau = P * z1 + p["K3"] * np.tanh(z2) + p["K4"] * sig(z2, beta - 1) + sigma[:, None] * z2
+        nz2 = np.sqrt(z2[:, 0] ** 2 + z2[:, 1] ** 2)
+        dl = (p["gamma"] * (nz2 ** (2 - p["beta"]))[:, None] - p["kappa1"][:, None] * self.l
+              - p["kappa2"][:, None] * self.l ** beta)
+        self.l = np.where(have[:, None], np.maximum(self.l + dl * self.dt, 0.0), self.l)
+        nan = np.where(have, 0.0, np.nan)  # rows with nothing to follow report no signals
+        self.signals = {"z1_x": z1[:, 0] + nan, "z1_y": z1[:, 1] + nan, "z2_u": z2[:, 0] + nan,
+                        "z2_r": z2[:, 1] + nan, "u_d": nu_d[:, 0] + nan, "r_d": nu_d[:, 1] + nan,
+                        "l0": self.l[:, 0] + nan, "l1": self.l[:, 1] + nan, "l2": self.l[:, 2] + nan,
+                        "sigma": sigma + nan, "tau_u": tau[:, 0] + nan, "tau_r": tau[:, 1] + nan}
+        return {"force_x": np.where(have, tau[:, 0], 0.0), "torque_z": np.where(have, tau[:, 1], 0.0)}
+
+
+AdaptiveFixedTimeUSV.batched = AdaptiveFixedTimeUSVBatch
