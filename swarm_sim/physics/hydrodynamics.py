@@ -152,28 +152,34 @@ def polynomial_wrench(C: np.ndarray, nu: np.ndarray, fins: np.ndarray) -> np.nda
     return np.einsum("nik,nk->ni", C, monomials(nu, fins))
 
 
+_PAIRS = [(i, j) for i in range(6) for j in range(i, 6)]
+
+
 def _bilinear_coefficients(f) -> np.ndarray:
-    """Coefficients (6, K) of a wrench f(nu) (6,) homogeneous quadratic in nu, by polarisation:
-    f(e_i + e_j) - f(e_i) - f(e_j) for i < j, f(e_i) for i = j (exact)."""
-    C = np.zeros((6, len(BASIS)))
+    """Coefficients (6, K) of a wrench f(nu) homogeneous quadratic in nu, by polarisation:
+    f(e_i + e_j) - f(e_i) - f(e_j) for i < j, f(e_i) for i = j (exact). f maps rows of nu
+    (n, 6) to rows of wrenches (n, 6); it is called twice, on every basis vector and pair."""
     e = np.eye(6)
-    for i, a in enumerate(VELOCITIES):
-        for j, b in enumerate(VELOCITIES[i:], start=i):
-            val = f(e[i]) if i == j else f(e[i] + e[j]) - f(e[i]) - f(e[j])
-            C[:, BASIS_INDEX[a + b]] = val
+    single = f(e)
+    pairs = f(np.array([e[i] if i == j else e[i] + e[j] for i, j in _PAIRS]))
+    C = np.zeros((6, len(BASIS)))
+    for k, (i, j) in enumerate(_PAIRS):
+        C[:, BASIS_INDEX[VELOCITIES[i] + VELOCITIES[j]]] = (
+            pairs[k] if i == j else pairs[k] - single[i] - single[j])
     return C
 
 
 def kirchhoff_coefficients(MA: np.ndarray) -> np.ndarray:
     """The Kirchhoff/Munk term -C_A(nu_r) nu_r of one M_A (6x6) as coefficients (6, K)."""
-    return _bilinear_coefficients(lambda nu: kirchhoff_wrench(MA[None], nu[None])[0])
+    return _bilinear_coefficients(lambda nu: kirchhoff_wrench(np.broadcast_to(MA, (len(nu), 6, 6)), nu))
 
 
 def frame_coefficients(MA: np.ndarray) -> np.ndarray:
     """The frame term M_A [omega x v_r; 0] of one M_A as coefficients (6, K). It is kinematics
     (MuJoCo integrates the world-frame linear velocity), not hydrodynamics, so a model that omits
     Kirchhoff terms keeps all of it."""
-    return _bilinear_coefficients(lambda nu: frame_term(MA[None], nu[None, :3], nu[None, 3:])[0])
+    return _bilinear_coefficients(
+        lambda nu: frame_term(np.broadcast_to(MA, (len(nu), 6, 6)), nu[:, :3], nu[:, 3:]))
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
