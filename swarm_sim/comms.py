@@ -87,30 +87,42 @@ class CommGraph:
     def broadcast(self, msg: Message, positions: dict | None = None) -> None:
         """Send msg to the sender's receivers on each network whose modem interval has passed;
         positions (id -> true position, m) give the acoustic travel time where ``sound_speed`` is
-        set. Each network draws its losses from the run's one generator, in network order."""
+        set. Each network draws its losses from the run's one generator, in network order, one
+        draw per receiver. The receivers a message reaches with one delay share one queue entry
+        (a constant-delay network's: all of them), so the queue holds a few entries per tick
+        rather than one per edge; it delivers in the same order as one entry per receiver."""
         for net in self.networks:
             if not net.take_slot(msg.sender, msg.t_sent):
                 continue
-            for receiver in net.receivers[msg.sender]:
-                net.sent += 1
-                if net.loss and self.rng.random() < net.loss:
-                    net.dropped += 1
-                    continue
-                delay = net.delay
-                if net.sound_speed and positions is not None:
-                    delay += float(np.linalg.norm(positions[receiver] - positions[msg.sender])) \
-                        / net.sound_speed
-                heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count), receiver, msg))
+            receivers = net.receivers[msg.sender]
+            net.sent += len(receivers)
+            if net.loss:
+                kept = self.rng.random(len(receivers)) >= net.loss
+                net.dropped += len(receivers) - int(np.count_nonzero(kept))
+                receivers = [r for r, k in zip(receivers, kept) if k]
+            if not receivers:
+                continue
+            if net.sound_speed and positions is not None:
+                for receiver in receivers:
+                    gap = positions[receiver] - positions[msg.sender]
+                    delay = net.delay + float(np.linalg.norm(gap)) / net.sound_speed
+                    heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count), (receiver,), msg))
+            else:
+                heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), tuple(receivers),
+                                             msg))
 
     def deliver(self, t: float) -> None:
-        """Move every message due by time t (s) into its receiver's inbox (the newest of each
+        """Move every message due by time t (s) into its receivers' inboxes (the newest of each
         sender is kept, whichever network brought it)."""
-        while self._queue and self._queue[0][0] <= t + 1e-12:
-            _, _, receiver, msg = heapq.heappop(self._queue)
-            box = self.inbox[receiver]
-            old = box.get(msg.sender)
-            if old is None or old.t_sent <= msg.t_sent:
-                box[msg.sender] = msg
+        queue, inbox = self._queue, self.inbox
+        while queue and queue[0][0] <= t + 1e-12:
+            _, _, receivers, msg = heapq.heappop(queue)
+            sender, sent = msg.sender, msg.t_sent
+            for receiver in receivers:
+                box = inbox[receiver]
+                old = box.get(sender)
+                if old is None or old.t_sent <= sent:
+                    box[sender] = msg
 
     def statistics(self) -> dict:
         """Messages sent and dropped, in all and per network."""

@@ -296,3 +296,67 @@ def test_seamount_distance_is_the_perpendicular_distance_to_the_cosine_surface()
     ref = np.array([exact(q) for q in p])
     # on the flank, 45 degrees steep; the profile's polyline sagitta bounds the error at ~1e-5 m
     assert sm.distance(p) == pytest.approx(ref, abs=1e-4)
+
+
+class _PerEdgeQueue:
+    """The comms queue as first written (one heap entry per receiver, one loss draw per edge in
+    a loop), on networks of its own: the reference the shared-entry queue of CommGraph must
+    reproduce exactly."""
+
+    def __init__(self, config, ids, rng):
+        self.networks = CommGraph(config, ids, None, rng).networks  # its own slots
+        self.rng, self.queue, self.count = rng, [], 0
+        self.inbox = {vid: {} for vid in ids}
+
+    def broadcast(self, m, positions):
+        import heapq
+
+        for net in self.networks:
+            if not net.take_slot(m.sender, m.t_sent):
+                continue
+            for receiver in net.receivers[m.sender]:
+                if net.loss and self.rng.random() < net.loss:
+                    continue
+                delay = net.delay
+                if net.sound_speed:
+                    gap = positions[receiver] - positions[m.sender]
+                    delay += float(np.linalg.norm(gap)) / net.sound_speed
+                self.count += 1
+                heapq.heappush(self.queue, (m.t_sent + delay, self.count, receiver, m))
+
+    def deliver(self, t):
+        import heapq
+
+        while self.queue and self.queue[0][0] <= t + 1e-12:
+            _, _, receiver, m = heapq.heappop(self.queue)
+            old = self.inbox[receiver].get(m.sender)
+            if old is None or old.t_sent <= m.t_sent:
+                self.inbox[receiver][m.sender] = m
+
+
+def test_the_shared_queue_entries_deliver_what_one_entry_per_edge_delivered():
+    # reference: _PerEdgeQueue above, fed the same broadcasts and a generator in the same state:
+    # a radio net (complete, 0.05 s, 20 % loss) and an acoustic one (star, range delay, 10 %
+    # loss, 0.5 s slots), 8 vehicles broadcasting at jittered times for 30 s
+    radio = S.NetworkConfig(name="radio", topology="complete", delay=0.05, loss=0.2)
+    sonar = S.NetworkConfig(name="acoustic", topology="star", hub="v0", delay=0.1, loss=0.1,
+                            sound_speed=1500.0, interval=0.5)
+    config = S.CommunicationConfig(networks=[radio, sonar])
+    ids = [f"v{k}" for k in range(8)]
+    g = CommGraph(config, ids, None, np.random.default_rng(3))
+    ref = _PerEdgeQueue(config, ids, np.random.default_rng(3))
+    rng = np.random.default_rng(11)
+    pos = {v: rng.uniform(-500, 500, 3) for v in ids}
+    delivered = 0
+    for k in range(300):
+        t = 0.1 * k
+        for v in rng.permutation(ids):
+            m = msg(v, t + rng.uniform(0, 0.01))
+            g.broadcast(m, pos)
+            ref.broadcast(m, pos)
+        g.deliver(t)
+        ref.deliver(t)
+        assert {r: {s: id(x) for s, x in box.items()} for r, box in g.inbox.items()} == \
+            {r: {s: id(x) for s, x in box.items()} for r, box in ref.inbox.items()}, t
+        delivered += sum(len(b) for b in g.inbox.values())
+    assert delivered > 10000 and 0 < g.dropped < g.sent
