@@ -4,7 +4,8 @@ benchmark on this machine.
 The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_physics), one REMUS
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
-(bench_sonar), the cost of each switchable effect (bench_effects), start-up with a cold and a
+(bench_sonar), the control loop's own cost per vehicle and instant (bench_overhead), the cost
+of each switchable effect (bench_effects), start-up with a cold and a
 warm numba cache (bench_startup), sweep throughput on local processes and Ray (bench_sweeps),
 learning-environment steps per second (bench_envs) and a long run's memory (bench_soak). Every
 ratio is measured in one run; absolute times depend on the machine and its load.
@@ -26,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_effects  # noqa: E402
 import bench_envs  # noqa: E402
+import bench_overhead  # noqa: E402
 import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
 import bench_soak  # noqa: E402
@@ -43,7 +45,8 @@ DOC, README = ROOT / "docs" / "benchmarks.md", ROOT / "README.md"
 
 # the targets of the speed work (docs/design-notes.md, "The native step"): (what, value, goal,
 # True if the value must be at least the goal)
-def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict) -> list[tuple]:
+def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict,
+             overhead: dict) -> list[tuple]:
     rows = [("physics step / floor step, 5 marine vehicles", phys[5]["ratio_floor"], 1.5, False),
             ("physics step / floor step, 100 marine vehicles", phys[100]["ratio_floor"], 1.3, False)]
     if remus["ratio"] is not None:
@@ -55,6 +58,9 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
     rows.append(("`seed000_uav_usv_line` wall / (steps x floor step)",
                  scen["seed000_uav_usv_line"]["over_floor"], 3.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
+    rows.append(("runtime cost per vehicle-instant beyond the physics, µs (20 USVs, constant "
+                 "command, 50 Hz, `execute` without recording)", overhead["run_overhead_us"], 5.0,
+                 False))
     rows.append(("`default`, 1800 s recorded: memory slope after the first minute, % of its RSS "
                  "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
     return rows
@@ -109,6 +115,15 @@ def main(argv=None) -> None:
         L.append(f"| {r['scenario']} | {r['vehicles']} | {r['sim_s']:.0f} s | {r['recorded']:.1f}x | "
                  f"{r['no_record']:.1f}x | {r['physics_only']:.1f}x | {r['floor_us']:.1f} µs | "
                  f"{r['over_floor']:.1f} |")
+    overhead = bench_overhead.measure()
+    L += ["", "## The control loop's own cost", "",
+          f"{overhead['vehicles']} USVs whose controller returns the same command at "
+          f"{overhead['rate']:g} Hz, {overhead['duration']:g} s simulated, no noise, no recording "
+          "(`benchmarks/bench_overhead.py`): the world stepped alone between the same instants, "
+          "the runner with no observers, and `execute` without recording. *Overhead*: wall time "
+          "beyond the physics per vehicle and control instant.", "",
+          "| timed | wall | real time | overhead per vehicle-instant |", "|---|---:|---:|---:|"]
+    L += bench_overhead.table_rows(overhead)
     L += ["", "## Switchable effects", "",
           "Per physics step, fleets of four with one effect on against the same fleet without it "
           "and against MuJoCo's floor, in turns in one run (`benchmarks/bench_effects.py`; the "
@@ -160,7 +175,7 @@ def main(argv=None) -> None:
           "| RSS after the first minute | largest after it | at the end | slope per simulated hour "
           "| speed | checkpoints |", "|---:|---:|---:|---:|---:|---:|"]
     L += bench_soak.table_rows(soak)
-    rows = _targets(phys, remus, headline, share["share"], soak)
+    rows = _targets(phys, remus, headline, share["share"], soak, overhead)
     L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
     for what, value, goal, at_least in rows:
         met = value >= goal if at_least else value <= goal
