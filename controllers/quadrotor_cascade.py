@@ -34,6 +34,16 @@ from swarm_sim.frames import wrap_angle
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
+def nominal_mixer(p: dict) -> np.ndarray:
+    """omega^2 (rad^2/s^2) per unit [T, tx, ty, tz] (N, N m) of the controller's nominal rotors
+    (``rotor_xy``, ``rotor_spin``, ``k_f``, ``k_m``): the inverse of the rotors' wrench rows."""
+    xy = np.asarray(p["rotor_xy"], float)
+    positions = np.column_stack([xy, np.zeros(len(xy))])
+    axes = np.tile([0.0, 0.0, 1.0], (len(xy), 1))
+    B = rotor_wrench_matrix(positions, axes, p["rotor_spin"], p["k_f"], p["k_m"])
+    return np.linalg.inv(B[2:6])
+
+
 @register("quadrotor_pid")
 class QuadrotorCascadePID(Controller):
     """Cascaded position/attitude/rate PID: thrust + body torques, or rotor speeds (rad/s)."""
@@ -75,11 +85,7 @@ class QuadrotorCascadePID(Controller):
         self.kd = (p["kd_xy"], p["kd_xy"], p["kd_z"])
         self.ki = (p["ki_xy"], p["ki_xy"], p["ki_z"])
         self.a_max = p["gravity"] * math.tan(math.radians(p["max_tilt_deg"]))
-        xy = np.asarray(p["rotor_xy"], float)
-        positions = np.column_stack([xy, np.zeros(len(xy))])
-        axes = np.tile([0.0, 0.0, 1.0], (len(xy), 1))
-        B = rotor_wrench_matrix(positions, axes, p["rotor_spin"], p["k_f"], p["k_m"])
-        self.mixer = np.linalg.inv(B[2:6])  # rows T, tx, ty, tz per unit omega^2
+        self.mixer = nominal_mixer(p)
 
     # Scalar arithmetic on 3-vectors: at 250 Hz numpy's per-call cost on arrays of three would
     # be most of the run's time.
@@ -167,8 +173,7 @@ class QuadrotorCascadePIDBatch(BatchController):
         self.ki = np.column_stack([p["ki_xy"], p["ki_xy"], p["ki_z"]])
         self.a_max = p["gravity"] * np.tan(np.radians(p["max_tilt_deg"]))
         self.by_reference = np.array([m == "reference" for m in p["yaw_mode"]])
-        self.mixer = np.array([QuadrotorCascadePID(v, c, self.dt).mixer
-                               for v, c in zip(self.ids, self.params)])
+        self.mixer = np.array([nominal_mixer(c) for c in self.params])
 
     def step(self, t, obs: ObservationBatch, inbox, targets: TargetBatch) -> dict:
         p, dt = self.p, self.dt

@@ -142,7 +142,8 @@ def replay_batched(stream: dict) -> int:
 
 
 BATCHED_CASES = ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
-                 "seed002_remus_school_seamount_ci", "remus_pair_seamount"]
+                 "seed002_remus_school_seamount_ci", "seed004_quadrotor_swarm_baseline",
+                 "remus_pair_seamount"]
 
 
 @pytest.mark.parametrize("case", BATCHED_CASES)
