@@ -109,7 +109,7 @@ def replay_batched(stream: dict) -> int:
     member = {v: key for key, ids in groups.items() for v in ids}
     rows = 0
 
-    def flush(pending: dict) -> None:
+    def flush(pending: dict, broadcasts: dict) -> None:
         nonlocal rows
         for key, ids in groups.items():
             calls = [pending.get(v) for v in ids]
@@ -117,6 +117,9 @@ def replay_batched(stream: dict) -> int:
                 continue
             assert all(c is not None for c in calls), f"{key}: not all of {ids} due together"
             t = calls[0][0]
+            if any(v in broadcasts for v in ids):  # what the group sent before it acted
+                for vid, got in zip(ids, built[key].broadcast(t)):
+                    assert_same(got, broadcasts[vid], f"{vid} broadcast (batched) at t = {t}")
             obs = ObservationBatch.stack(ids, [c[1][0] for c in calls])
             targets = TargetBatch.stack([c[1][2] for c in calls])
             law = built[key]
@@ -129,23 +132,86 @@ def replay_batched(stream: dict) -> int:
                 assert_same(got, (want_command, want_signals), f"{vid} (batched) at t = {t}")
                 rows += 1
 
-    pending: dict = {}
+    pending, broadcasts = {}, {}
     for kind, vid, t, given, out in stream["calls"]:
-        if kind != "step" or vid not in member:
+        if vid not in member:
             continue
         if pending and next(iter(pending.values()))[0] != t:
-            flush(pending)
-            pending = {}
-        pending[vid] = (t, given, out)
-    flush(pending)
+            flush(pending, broadcasts)
+            pending, broadcasts = {}, {}
+        if kind == "broadcast":
+            broadcasts[vid] = out
+        else:
+            pending[vid] = (t, given, out)
+    flush(pending, broadcasts)
     return rows
 
 
 BATCHED_CASES = ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
-                 "seed002_remus_school_seamount_ci", "seed004_quadrotor_swarm_baseline",
-                 "remus_pair_seamount"]
+                 "seed002_remus_school_seamount_ci", "seed004_quadrotor_swarm_ci",
+                 "seed004_quadrotor_swarm_baseline", "remus_pair_seamount"]
 
 
 @pytest.mark.parametrize("case", BATCHED_CASES)
 def test_a_batched_law_gives_the_recorded_commands_of_its_group(case):
     assert replay_batched(STREAMS[case]) > 200
+
+
+def _synthetic_ticks(law: str, params: list[dict], ticks: int, seed: int):
+    """Run the per-vehicle law and its batched form side by side on random inputs that reach
+    the branches a short recorded run does not: obstacle points within the detection radius
+    (0 to 7 per vehicle), sensed neighbours, speeds above the governor's, messages with the
+    senders' own broadcasts, rows without a target. Yields (t, rows compared)."""
+    from swarm_sim import plugins
+    from swarm_sim.api import Message, Observation, ObservationBatch, Target, TargetBatch
+
+    cls = plugins.controller_class(law)
+    ids = [f"v{k}" for k in range(len(params))]
+    dt = 0.004
+    per = [cls(v, p, dt) for v, p in zip(ids, params)]
+    batch = cls.batched(ids, params, dt)
+    rng = np.random.default_rng(seed)
+    sent: dict[str, Message] = {}
+    for tick in range(ticks):
+        t = tick * dt
+        obs, targets, inboxes = [], [], []
+        for k, v in enumerate(ids):
+            pos = np.array([3.0 * k, 0.0, 10.0]) + rng.normal(0, 1.0, 3)
+            o = Observation(t, pos, rng.normal(0, 4.0, 3), rng.normal(0, 0.2, 3), rng.normal(0, 1, 3),
+                            rng.normal(0, 0.5, 3))
+            count = int(rng.integers(0, 8))
+            o.obstacles = pos + rng.normal(0, 2.5, (count, 3)) if count or k % 2 else None
+            near = int(rng.integers(0, 3))
+            o.vehicles_near = pos + rng.normal(0, 1.5, (near, 3)) if near else None
+            obs.append(o)
+            targets.append(None if rng.random() < 0.1 else
+                           Target(rng.normal(0, 5, 3), rng.normal(0, 2, 3), None, rng.normal(0, 1, 3)))
+            inboxes.append({s: m for s, m in sent.items() if s != v and rng.random() < 0.8})
+        want_b = [c.broadcast(t) for c in per]
+        got_b = batch.broadcast(t)
+        for v, g, w in zip(ids, got_b, want_b):
+            assert_same(g, w, f"{v} broadcast at t = {t}")
+        commands = batch.step(t, ObservationBatch.stack(ids, obs), inboxes, TargetBatch.stack(targets))
+        for i, (v, c) in enumerate(zip(ids, per)):
+            want = c.step(t, obs[i], inboxes[i], targets[i])
+            got = ({k: float(x[i]) if x.ndim == 1 else tuple(x[i].tolist()) for k, x in commands.items()},
+                   {k: float(x[i]) for k, x in batch.signals.items() if not np.isnan(x[i])})
+            assert_same(got, (want, c.signals), f"{v} at t = {t}")
+        for k, v in enumerate(ids):
+            sent[v] = Message(v, t, obs[k].position, obs[k].velocity, obs[k].heading, want_b[k])
+        yield t, len(ids)
+
+
+SYNTHETIC = {
+    "pigeon_swarm": [{"role": "leader"}] + [
+        {"role": "follower", "leader": "v0", "leader_gain": 1.0, "offset": [0.0, -3.0 * k, 0.0],
+         "neighbour_feedforward": 0.5 * (k % 2), "neighbour_filter": 0.05 * k,
+         "leader_acceleration_estimate": k != 2} for k in range(1, 5)],
+    "quadrotor_pid_potential": [{}, {"yaw_mode": "fixed"}, {"detection_radius": 8.0}, {}],
+}
+
+
+@pytest.mark.parametrize("law", sorted(SYNTHETIC))
+def test_a_batched_law_matches_its_per_vehicle_form_where_the_streams_do_not_reach(law):
+    rows = sum(n for _, n in _synthetic_ticks(law, SYNTHETIC[law], 300, seed=4))
+    assert rows == 300 * len(SYNTHETIC[law])
