@@ -10,14 +10,37 @@ chunks of each entity merged into chunks of up to ``rows`` rows and ``nbytes`` b
 ``rerun rrd verify``, is smaller, and opens faster in the viewer. What it holds in memory at once
 is bounded (a chunk being merged per entity, and the manifest of the merged chunks, about a
 tenth of the original count). The rewrite goes to a temporary file renamed over the original, so
-a crash while finishing leaves the complete footer-less recording.
+a crash while finishing leaves the complete footer-less recording. A file cut mid-message (the
+process killed while it wrote) is first cut back to its last whole message, which rerun's reader
+needs (it refuses the whole file otherwise).
 """
 
 from __future__ import annotations
 
 import os
+import struct
 import warnings
 from pathlib import Path
+
+_STREAM_HEADER = 12  # bytes: "RRF2", the version, the encoding options
+_MESSAGE_HEADER = struct.Struct("<QQ")  # each message: its kind and its payload's length (bytes)
+
+
+def whole_length(path: str | Path) -> int:
+    """The length (bytes) of the ``.rrd`` file up to the end of its last whole message (the
+    file's size unless it was cut while a message was written)."""
+    size = os.path.getsize(path)
+    end = _STREAM_HEADER
+    with open(path, "rb") as f:
+        if f.read(4) != b"RRF2":
+            return size  # not a stream this knows: leave it to rerun's reader
+        while end + _MESSAGE_HEADER.size <= size:
+            f.seek(end)
+            _, length = _MESSAGE_HEADER.unpack(f.read(_MESSAGE_HEADER.size))
+            if end + _MESSAGE_HEADER.size + length > size:
+                break
+            end += _MESSAGE_HEADER.size + length
+    return end
 
 
 def has_footer(path: str | Path) -> bool:
@@ -36,17 +59,21 @@ def has_footer(path: str | Path) -> bool:
 def finish(path: str | Path, blueprint=None, rows: int = 4096, nbytes: int = 4_000_000) -> dict:
     """Rewrite the recording at ``path`` with its chunks merged and rerun's footer; send
     ``blueprint`` (a ``rerun.blueprint.Blueprint``) with it, as the original had. Returns
-    ``{"chunks_in", "chunks_out"}`` (both 0 for a file holding no recording)."""
+    ``{"chunks_in", "chunks_out", "cut_bytes"}`` (chunks 0 for a file holding no recording;
+    cut_bytes: the unfinished message dropped from the end of a file cut while it was written)."""
     import rerun as rr
     from rerun.chunk import RrdReader
 
     path = Path(path)
+    cut = os.path.getsize(path) - whole_length(path)
+    if cut:
+        os.truncate(path, os.path.getsize(path) - cut)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         reader = RrdReader(str(path))
         stores = reader.recordings()
     if not stores:
-        return {"chunks_in": 0, "chunks_out": 0}
+        return {"chunks_in": 0, "chunks_out": 0, "cut_bytes": cut}
     store = stores[0]
     tmp = path.with_name(path.name + ".finishing")
     rec = rr.RecordingStream(store.application_id, recording_id=store.recording_id,
@@ -68,7 +95,7 @@ def finish(path: str | Path, blueprint=None, rows: int = 4096, nbytes: int = 4_0
         raise
     rec.disconnect()
     os.replace(tmp, path)
-    return {"chunks_in": merger.chunks_in, "chunks_out": merger.chunks_out}
+    return {"chunks_in": merger.chunks_in, "chunks_out": merger.chunks_out, "cut_bytes": cut}
 
 
 class _Merger:

@@ -77,3 +77,35 @@ def test_finishing_a_recorded_run_keeps_its_blueprint_and_passes_verify(tmp_path
     path = tmp_path / "run" / "recording.rrd"
     assert has_footer(path) and _verify(path)[0] == 0
     assert RrdReader(str(path)).blueprints()  # the layout went with it
+
+
+def test_a_recording_cut_while_a_message_was_written_is_finished_with_its_whole_messages(tmp_path):
+    # a SIGKILL while the file sink writes leaves half a message at the end; rerun's reader then
+    # refuses the whole file ("Message payload ... exceeds file size"). Reference: the rows the
+    # test wrote, less those of the last send (the message cut in half)
+    import os
+
+    import rerun as rr
+
+    from swarm_sim.rrd import whole_length
+
+    path = tmp_path / "r.rrd"
+    rec = rr.RecordingStream("swarm-sim", recording_id="cut")
+    rec.save(str(path), write_footer=False)
+    sends = []
+    for k in range(10):
+        t = rr.TimeColumn("sim_time", duration=np.arange(20) * 0.1 + 2.0 * k)
+        x = np.full(20, float(k))
+        rec.send_columns("telemetry/e", indexes=[t], columns=rr.Scalars.columns(scalars=x))
+        rec.flush(timeout_sec=10)
+        sends.append(os.path.getsize(path))
+    rec.disconnect()
+    assert whole_length(path) == os.path.getsize(path)
+    os.truncate(path, sends[-1] - 7)  # the last message cut 7 bytes short
+    with pytest.raises(RuntimeError, match="exceeds file size"):
+        _rows(path)
+    result = finish(path)
+    assert result["cut_bytes"] == sends[-1] - 7 - sends[-2]
+    values, _ = _rows(path)
+    assert values["/telemetry/e"] == [float(k) for k in range(9) for _ in range(20)]
+    assert has_footer(path)
