@@ -116,9 +116,8 @@ class _MeshBased(Obstacle):
         return self._mesh
 
     def _tree(self):
-        import trimesh  # ~2 s to import: only where a mesh is made
-
         if not hasattr(self, "_kd"):
+            import trimesh  # ~2 s to import: only where a mesh is made
             from scipy.spatial import cKDTree
 
             m = self.mesh()

@@ -65,9 +65,10 @@ def finish(path: str | Path, blueprint=None, rows: int = 4096, nbytes: int = 4_0
     from rerun.chunk import RrdReader
 
     path = Path(path)
-    cut = os.path.getsize(path) - whole_length(path)
+    end = whole_length(path)
+    cut = os.path.getsize(path) - end
     if cut:
-        os.truncate(path, os.path.getsize(path) - cut)
+        os.truncate(path, end)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         reader = RrdReader(str(path))

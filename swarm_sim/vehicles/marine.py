@@ -194,7 +194,7 @@ class SurfaceCraft(MarineCraft):
         thruster at its limit is fixed there and the rest take up what it could not give),
         then T -> n. Sets :attr:`achieved`, the wrench they give."""
         B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi = self._allocation
-        m, k = B.shape[1], B.shape[0]
+        k, m = B.shape
         T, n, achieved = np.empty((1, m)), np.empty((1, m)), np.empty((1, k))
         allocation.speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, lo, hi, np.array([wrench], float),
                           T, n, achieved)
