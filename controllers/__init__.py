@@ -1,4 +1,4 @@
-"""Control and guidance laws: pure Python + numpy, never MuJoCo.
+"""Control and guidance laws: Python, numpy and numba, never MuJoCo.
 
 A controller maps (time, own observation, neighbour messages, reference) to a command in
 physical units and keeps its own state; it imports only :mod:`swarm_sim.api` and pure helpers

@@ -38,9 +38,8 @@ from typing import Literal
 
 import numpy as np
 
-from swarm_sim.api import BatchController, Controller, Target, TargetBatch, register
+from swarm_sim.api import BatchController, Controller, RowView, Target, TargetBatch, register
 from swarm_sim.controllers.quadrotor_cascade import (
-    QuadrotorCascadePID,
     QuadrotorCascadePIDBatch,
     nominal_mixer,
 )
@@ -392,36 +391,6 @@ def _clip(a: np.ndarray, limit: float) -> np.ndarray:
     return a * (limit / n) if n > limit else a
 
 
-@register("quadrotor_pid_potential")
-class PotentialFieldPID(QuadrotorCascadePID):
-    """Seed 004's baseline: the cascaded PID on the formation slot (or the vehicle's own path)
-    with a plain potential field added to the commanded acceleration: every obstacle point
-    within ``detection_radius`` and every neighbour within ``safety_radius`` pushes, for leader
-    and followers alike (no hierarchy)."""
-
-    defaults = {**QuadrotorCascadePID.defaults, "output": "rotor_speeds",
-                "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
-                "repulsion_max": 10.0, "body_radius": 0.35}
-
-    def step(self, t, obs, neighbours, target):
-        if target is not None:
-            obstacles = obs.obstacles if obs.obstacles is not None else np.zeros((0, 3))
-            p = self.p
-            push = (repulsion(obstacles, obs.position, p["detection_radius"], p["eta"],
-                              p["repulsion_max"], p["body_radius"])
-                    + repulsion(_near(obs), obs.position, p["safety_radius"], p["eta_neighbour"],
-                                p["repulsion_max"], p["body_radius"]))
-            target = Target(target.position, target.velocity, target.heading,
-                            np.asarray(target.acceleration, float) + push)
-        command = super().step(t, obs, neighbours, target)
-        sig_ = self.signals
-        if "roll_cmd" in sig_:  # the same attitude error as the ACSL's: the angle of q_c^* q
-            q_c = euler_to_quat(sig_["roll_cmd"], sig_["pitch_cmd"], sig_["yaw_cmd"])
-            q_e = quat_mul(quat_conj(q_c), euler_to_quat(*obs.rpy))
-            sig_["attitude_error"] = 2.0 * math.asin(min(_norm(q_e[1:]), 1.0))
-        return command
-
-
 def repulsion_rows(points, position, radius, eta, a_max, body) -> np.ndarray:
     """:func:`repulsion` for a group: points (N, K, 3) padded with NaN rows (or None), position
     (N, 3), the parameters (N,); returns (N, 3) m/s^2, each row the sum over its points."""
@@ -444,10 +413,14 @@ def repulsion_rows(points, position, radius, eta, a_max, body) -> np.ndarray:
 
 
 class PotentialFieldPIDBatch(QuadrotorCascadePIDBatch):
-    """:class:`PotentialFieldPID` for a group: the batched cascaded PID with each row's
-    potential-field push added to its target's acceleration (rows with a target only)."""
+    """Seed 004's baseline: the cascaded PID on the formation slot (or the vehicle's own path)
+    with a plain potential field added to the commanded acceleration: every obstacle point
+    within ``detection_radius`` and every neighbour within ``safety_radius`` pushes, for leader
+    and followers alike (no hierarchy); rows with a target only."""
 
-    defaults = PotentialFieldPID.defaults
+    defaults = {**QuadrotorCascadePIDBatch.defaults, "output": "rotor_speeds",
+                "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
+                "repulsion_max": 10.0, "body_radius": 0.35}
 
     def step(self, t, obs, inbox, targets) -> dict:
         p = self.p
@@ -470,7 +443,11 @@ class PotentialFieldPIDBatch(QuadrotorCascadePIDBatch):
         return command
 
 
-PotentialFieldPID.batched = PotentialFieldPIDBatch
+@register("quadrotor_pid_potential")
+class PotentialFieldPID(RowView):
+    """The potential-field baseline for one quadrotor (:class:`PotentialFieldPIDBatch`)."""
+
+    batched = PotentialFieldPIDBatch
 
 
 def _norms(a: np.ndarray) -> np.ndarray:

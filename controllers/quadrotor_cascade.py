@@ -10,6 +10,9 @@ or with ``output: rotor_speeds`` the controller's own mixer (its *nominal* rotor
 and speed limit: the Iris's by default) inverts [T, tau] = B omega^2 and commands the four rotor
 speeds (rad/s) directly, as a flight controller's motor outputs. Nominal mass, inertia and rotor
 data are parameters (the plant's may differ).
+
+One implementation, :class:`QuadrotorCascadePIDBatch`: a compiled loop over a group's rows
+(:func:`cascade_rows`); the per-vehicle :class:`QuadrotorCascadePID` is its row view.
 """
 
 from __future__ import annotations
@@ -18,19 +21,10 @@ import math
 from typing import Literal
 
 import numpy as np
+from numba import njit
 
-from swarm_sim.api import (
-    BatchController,
-    Controller,
-    Observation,
-    ObservationBatch,
-    ParameterError,
-    Target,
-    TargetBatch,
-    register,
-    wrap,
-)
-from swarm_sim.frames import wrap_angle
+from swarm_sim.api import BatchController, ObservationBatch, ParameterError, RowView, TargetBatch, register
+from swarm_sim.controllers.row_math import wrap
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
 
@@ -44,9 +38,87 @@ def nominal_mixer(p: dict) -> np.ndarray:
     return np.linalg.inv(B[2:6])
 
 
-@register("quadrotor_pid")
-class QuadrotorCascadePID(Controller):
-    """Cascaded position/attitude/rate PID: thrust + body torques, or rotor speeds (rad/s)."""
+# the columns of cascade_rows' signals
+SIGNALS = ("pos_error", "thrust", "roll_cmd", "pitch_cmd", "yaw_cmd", "torque_x", "torque_y", "torque_z")
+
+
+@njit(cache=True)
+def cascade_rows(dt, pos, vel, rpy, omega, valid, tp, tv, ta, th, mass, g, kp, kd, ki, lim, zone,
+                 i_lim, a_max, by_reference, inertia, k_att, k_rate, max_rate, i_pos, yaw_hold,
+                 thrust_out, torque_out, signals):
+    """One tick of the cascade for every row i (the module's equations): observed position,
+    velocity (m, m/s, (N, 3)), rpy (rad) and body rates (rad/s); the target (valid (N,): where
+    False the row holds its position; tp, tv, ta (N, 3); th (N,) heading, NaN for none); gains
+    per row. Updates the integrator i_pos (N, 3) and yaw_hold (N,; NaN until the first tick) in
+    place; writes the thrust (N, N), torques (N, 3, N m) and the SIGNALS columns (N, 8)."""
+    for i in range(pos.shape[0]):
+        m = mass[i]
+        e_p = np.empty(3)
+        a = np.empty(3)
+        for k in range(3):
+            target = tp[i, k] if valid[i] else pos[i, k]
+            e_p[k] = target - pos[i, k]
+            e_v = min(max(tv[i, k] - vel[i, k], -lim[i]), lim[i])
+            step = e_p[k] if abs(e_p[k]) < zone[i] else 0.0
+            i_pos[i, k] = min(max(i_pos[i, k] + step * dt, -i_lim[i]), i_lim[i])
+            a[k] = ta[i, k] + kp[i, k] * e_p[k] + kd[i, k] * e_v + ki[i, k] * i_pos[i, k]
+        horiz = math.sqrt(a[0] * a[0] + a[1] * a[1])
+        if horiz > a_max[i]:  # the tilt limit
+            a[0], a[1] = a[0] * (a_max[i] / horiz), a[1] * (a_max[i] / horiz)
+        F0, F1, F2 = m * a[0], m * a[1], max(m * (a[2] + g[i]), 0.2 * m * g[i])
+        if math.isnan(yaw_hold[i]):
+            yaw_hold[i] = rpy[i, 2]
+        if not math.isnan(th[i]):
+            yaw_d = th[i]
+        elif by_reference[i] and math.sqrt(tv[i, 0] * tv[i, 0] + tv[i, 1] * tv[i, 1]) > 0.5:
+            yaw_d = math.atan2(tv[i, 1], tv[i, 0])
+        else:
+            yaw_d = yaw_hold[i]
+        # desired roll and pitch from the thrust direction in the yaw-aligned frame:
+        # Rz(-yaw) z_b = [sin(th) cos(ph), -sin(ph), cos(th) cos(ph)]
+        c, s = math.cos(yaw_d), math.sin(yaw_d)
+        norm = math.sqrt(F0 * F0 + F1 * F1 + F2 * F2)
+        f0, f1, f2 = F0 / norm, F1 / norm, F2 / norm
+        fx, fy = c * f0 + s * f1, -s * f0 + c * f1
+        roll_d = math.asin(min(max(-fy, -1.0), 1.0))
+        pitch_d = math.atan2(fx, f2)
+        roll, pitch, yaw = rpy[i, 0], rpy[i, 1], rpy[i, 2]
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        zb0 = math.cos(yaw) * sp * cr + math.sin(yaw) * sr
+        zb1 = math.sin(yaw) * sp * cr - math.cos(yaw) * sr
+        thrust = F0 * zb0 + F1 * zb1 + F2 * (cp * cr)
+        err = (roll_d - roll, pitch_d - pitch, wrap(yaw_d - yaw))
+        J, w = inertia[i], omega[i]
+        Jw0, Jw1, Jw2 = J[0] * w[0], J[1] * w[1], J[2] * w[2]
+        gyro = (w[1] * Jw2 - w[2] * Jw1, w[2] * Jw0 - w[0] * Jw2, w[0] * Jw1 - w[1] * Jw0)  # w x J w
+        for k in range(3):
+            rate_d = min(max(k_att[i, k] * err[k], -max_rate[i, k]), max_rate[i, k])
+            torque_out[i, k] = J[k] * (k_rate[i, k] * (rate_d - w[k])) + gyro[k]
+        thrust_out[i] = thrust
+        sig = signals[i]
+        sig[0] = math.sqrt(e_p[0] * e_p[0] + e_p[1] * e_p[1] + e_p[2] * e_p[2])
+        sig[1], sig[2], sig[3], sig[4] = thrust, roll_d, pitch_d, yaw_d
+        sig[5], sig[6], sig[7] = torque_out[i, 0], torque_out[i, 1], torque_out[i, 2]
+
+
+@njit(cache=True)
+def mixed_speeds(mixer, thrust, torque, omega_max, out):
+    """Rotor speeds (rad/s) of each row: omega^2 = B^-1 [max(T, 0), tau], clipped to
+    [0, omega_max^2] before the root. mixer (N, 4, 4), thrust (N,), torque (N, 3), out (N, 4)."""
+    for i in range(thrust.shape[0]):
+        wrench = (max(thrust[i], 0.0), torque[i, 0], torque[i, 1], torque[i, 2])
+        top = omega_max[i] * omega_max[i]
+        for r in range(mixer.shape[1]):
+            w2 = 0.0
+            for c in range(4):
+                w2 += mixer[i, r, c] * wrench[c]
+            out[i, r] = math.sqrt(min(max(w2, 0.0), top))
+
+
+class QuadrotorCascadePIDBatch(BatchController):
+    """Cascaded position/attitude/rate PID for a group of quadrotors, row i for vehicle
+    ``ids[i]``: thrust (N,) and body torques (N, 3), or rotor speeds (N, 4, rad/s). A group
+    shares its ``output``."""
 
     param_types = {"yaw_mode": Literal["reference", "fixed"], "output": Literal["wrench", "rotor_speeds"]}
     bounds = {"mass": (1e-6, None), "inertia": (1e-9, None), "gravity": (0.0, None),
@@ -78,89 +150,6 @@ class QuadrotorCascadePID(Controller):
         return p
 
     def reset(self) -> None:
-        p = self.p
-        self.i_pos = [0.0, 0.0, 0.0]
-        self.yaw_hold = None
-        self.kp = (p["kp_xy"], p["kp_xy"], p["kp_z"])
-        self.kd = (p["kd_xy"], p["kd_xy"], p["kd_z"])
-        self.ki = (p["ki_xy"], p["ki_xy"], p["ki_z"])
-        self.a_max = p["gravity"] * math.tan(math.radians(p["max_tilt_deg"]))
-        self.mixer = nominal_mixer(p)
-
-    # Scalar arithmetic on 3-vectors: at 250 Hz numpy's per-call cost on arrays of three would
-    # be most of the run's time.
-    def step(self, t, obs: Observation, neighbours, target: Target | None) -> dict:
-        p = self.p
-        m, g, dt = p["mass"], p["gravity"], self.dt
-        if target is None:
-            target = Target(position=obs.position.copy())
-        pos, vel = obs.position.tolist(), obs.velocity.tolist()
-        tp, tv, ta = (target.position.tolist(), target.velocity.tolist(),
-                      target.acceleration.tolist())
-        lim, zone, i_lim = p["max_speed_error"], p["i_zone"], p["i_limit"]
-        e_p = [tp[k] - pos[k] for k in range(3)]
-        e_v = [min(max(tv[k] - vel[k], -lim), lim) for k in range(3)]
-        # conditional integration (anti-windup on large steps)
-        self.i_pos = [min(max(i + (e if abs(e) < zone else 0.0) * dt, -i_lim), i_lim)
-                      for i, e in zip(self.i_pos, e_p)]
-        a = [ta[k] + self.kp[k] * e_p[k] + self.kd[k] * e_v[k] + self.ki[k] * self.i_pos[k]
-             for k in range(3)]
-        horiz = math.sqrt(a[0] * a[0] + a[1] * a[1])
-        if horiz > self.a_max:
-            a[0], a[1] = a[0] * (self.a_max / horiz), a[1] * (self.a_max / horiz)
-        F = [m * a[0], m * a[1], max(m * (a[2] + g), 0.2 * m * g)]
-        # desired yaw
-        if self.yaw_hold is None:
-            self.yaw_hold = obs.heading
-        if target.heading is not None:
-            yaw_d = target.heading
-        elif p["yaw_mode"] == "reference" and math.sqrt(tv[0] * tv[0] + tv[1] * tv[1]) > 0.5:
-            yaw_d = math.atan2(tv[1], tv[0])
-        else:
-            yaw_d = self.yaw_hold
-        # desired roll and pitch from the thrust direction in the yaw-aligned frame:
-        # Rz(-yaw) z_b = [sin(th) cos(ph), -sin(ph), cos(th) cos(ph)]
-        c, s = math.cos(yaw_d), math.sin(yaw_d)
-        norm = math.sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2])
-        f = [F[0] / norm, F[1] / norm, F[2] / norm]
-        fx, fy = c * f[0] + s * f[1], -s * f[0] + c * f[1]
-        roll_d = math.asin(min(max(-fy, -1.0), 1.0))
-        pitch_d = math.atan2(fx, f[2])
-        roll, pitch, yaw = obs.rpy.tolist()
-        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-        z_body = (math.cos(yaw) * sp * cr + math.sin(yaw) * sr,
-                  math.sin(yaw) * sp * cr - math.cos(yaw) * sr, cp * cr)
-        thrust = F[0] * z_body[0] + F[1] * z_body[1] + F[2] * z_body[2]
-        att_err = (roll_d - roll, pitch_d - pitch, wrap(yaw_d - yaw))
-        rate_d = [min(max(k * e, -r), r) for k, e, r in zip(p["k_att"], att_err, p["max_rate"])]
-        J, w = p["inertia"], obs.omega_body.tolist()
-        Jw = [J[k] * w[k] for k in range(3)]
-        gyro = (w[1] * Jw[2] - w[2] * Jw[1], w[2] * Jw[0] - w[0] * Jw[2],
-                w[0] * Jw[1] - w[1] * Jw[0])  # w x J w
-        torque = tuple(J[k] * (p["k_rate"][k] * (rate_d[k] - w[k])) + gyro[k] for k in range(3))
-        self.signals = {"pos_error": math.sqrt(sum(e * e for e in e_p)), "thrust": thrust,
-                        "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
-                        "torque_x": torque[0], "torque_y": torque[1], "torque_z": torque[2]}
-        if p["output"] == "rotor_speeds":
-            w2 = (self.mixer @ np.array([max(thrust, 0.0), *torque])).tolist()
-            speeds = [math.sqrt(min(max(x, 0.0), p["omega_max"] ** 2)) for x in w2]
-            self.signals.update({f"rotor_{k}": x for k, x in enumerate(speeds)})
-            return {"rotor_speeds": tuple(speeds)}
-        return {"thrust": max(thrust, 0.0), "torque": torque}
-
-
-class QuadrotorCascadePIDBatch(BatchController):
-    """:class:`QuadrotorCascadePID` for a group of quadrotors, row i for vehicle ``ids[i]``, in
-    arrays (the same equations; the per-vehicle class is reproduced to rounding,
-    tests/test_controller_streams.py). A group shares its ``output``: ``thrust`` (N,) and
-    ``torque`` (N, 3), or ``rotor_speeds`` (N, 4)."""
-
-    param_types, bounds = QuadrotorCascadePID.param_types, QuadrotorCascadePID.bounds
-    defaults = QuadrotorCascadePID.defaults
-    command_keywords = QuadrotorCascadePID.command_keywords
-    validate_params = QuadrotorCascadePID.validate_params
-
-    def reset(self) -> None:
         p, n = self.p, len(self.ids)
         outputs = set(p["output"])
         if len(outputs) != 1:
@@ -173,59 +162,29 @@ class QuadrotorCascadePIDBatch(BatchController):
         self.ki = np.column_stack([p["ki_xy"], p["ki_xy"], p["ki_z"]])
         self.a_max = p["gravity"] * np.tan(np.radians(p["max_tilt_deg"]))
         self.by_reference = np.array([m == "reference" for m in p["yaw_mode"]])
-        self.mixer = np.array([nominal_mixer(c) for c in self.params])
+        self.mixer = np.array([nominal_mixer(c) for c in self.params]) \
+            if self.output == "rotor_speeds" else None
 
     def step(self, t, obs: ObservationBatch, inbox, targets: TargetBatch) -> dict:
-        p, dt = self.p, self.dt
-        m, g = p["mass"], p["gravity"]
-        none = ~targets.valid  # hold where it is
-        tp = np.where(none[:, None], obs.position, targets.position)
-        tv, ta = targets.velocity, targets.acceleration
-        lim, zone, i_lim = p["max_speed_error"][:, None], p["i_zone"][:, None], p["i_limit"][:, None]
-        e_p = tp - obs.position
-        e_v = np.minimum(np.maximum(tv - obs.velocity, -lim), lim)
-        self.i_pos = np.minimum(np.maximum(self.i_pos + np.where(np.abs(e_p) < zone, e_p, 0.0) * dt,
-                                           -i_lim), i_lim)
-        a = ta + self.kp * e_p + self.kd * e_v + self.ki * self.i_pos
-        horiz = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1])
-        scale = np.where(horiz > self.a_max, self.a_max / np.where(horiz > 0, horiz, 1.0), 1.0)
-        a[:, 0] = np.where(horiz > self.a_max, a[:, 0] * scale, a[:, 0])
-        a[:, 1] = np.where(horiz > self.a_max, a[:, 1] * scale, a[:, 1])
-        F = np.column_stack([m * a[:, 0], m * a[:, 1], np.maximum(m * (a[:, 2] + g), 0.2 * m * g)])
-        first = np.isnan(self.yaw_hold)
-        self.yaw_hold[first] = obs.heading[first]
-        along_path = self.by_reference & (np.sqrt(tv[:, 0] * tv[:, 0] + tv[:, 1] * tv[:, 1]) > 0.5)
-        yaw_d = np.where(~np.isnan(targets.heading), targets.heading,
-                         np.where(along_path, np.arctan2(tv[:, 1], tv[:, 0]), self.yaw_hold))
-        c, s = np.cos(yaw_d), np.sin(yaw_d)
-        norm = np.sqrt(F[:, 0] * F[:, 0] + F[:, 1] * F[:, 1] + F[:, 2] * F[:, 2])
-        f = F / norm[:, None]
-        fx, fy = c * f[:, 0] + s * f[:, 1], -s * f[:, 0] + c * f[:, 1]
-        roll_d = np.arcsin(np.minimum(np.maximum(-fy, -1.0), 1.0))
-        pitch_d = np.arctan2(fx, f[:, 2])
-        roll, pitch, yaw = obs.rpy[:, 0], obs.rpy[:, 1], obs.rpy[:, 2]
-        cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
-        z_body = np.column_stack([np.cos(yaw) * sp * cr + np.sin(yaw) * sr,
-                                  np.sin(yaw) * sp * cr - np.cos(yaw) * sr, cp * cr])
-        thrust = F[:, 0] * z_body[:, 0] + F[:, 1] * z_body[:, 1] + F[:, 2] * z_body[:, 2]
-        att_err = np.column_stack([roll_d - roll, pitch_d - pitch, wrap_angle(yaw_d - yaw)])
-        rate_d = np.minimum(np.maximum(p["k_att"] * att_err, -p["max_rate"]), p["max_rate"])
-        J, w = p["inertia"], obs.omega_body
-        Jw = J * w
-        gyro = np.column_stack([w[:, 1] * Jw[:, 2] - w[:, 2] * Jw[:, 1],
-                                w[:, 2] * Jw[:, 0] - w[:, 0] * Jw[:, 2],
-                                w[:, 0] * Jw[:, 1] - w[:, 1] * Jw[:, 0]])  # w x J w
-        torque = J * (p["k_rate"] * (rate_d - w)) + gyro
-        self.signals = {"pos_error": np.sqrt((e_p * e_p).sum(1)), "thrust": thrust,
-                        "roll_cmd": roll_d, "pitch_cmd": pitch_d, "yaw_cmd": yaw_d,
-                        "torque_x": torque[:, 0], "torque_y": torque[:, 1], "torque_z": torque[:, 2]}
+        p, n = self.p, len(self.ids)
+        thrust, torque, sig = np.empty(n), np.empty((n, 3)), np.empty((n, len(SIGNALS)))
+        cascade_rows(self.dt, obs.position, obs.velocity, obs.rpy, obs.omega_body, targets.valid,
+                     targets.position, targets.velocity, targets.acceleration, targets.heading,
+                     p["mass"], p["gravity"], self.kp, self.kd, self.ki, p["max_speed_error"],
+                     p["i_zone"], p["i_limit"], self.a_max, self.by_reference, p["inertia"],
+                     p["k_att"], p["k_rate"], p["max_rate"], self.i_pos, self.yaw_hold,
+                     thrust, torque, sig)
+        self.signals = dict(zip(SIGNALS, sig.T))
         if self.output == "rotor_speeds":
-            wrench = np.column_stack([np.maximum(thrust, 0.0), torque])
-            w2 = np.einsum("nij,nj->ni", self.mixer, wrench)
-            speeds = np.sqrt(np.minimum(np.maximum(w2, 0.0), p["omega_max"][:, None] ** 2))
+            speeds = np.empty((n, self.mixer.shape[1]))
+            mixed_speeds(self.mixer, thrust, torque, p["omega_max"], speeds)
             self.signals.update({f"rotor_{k}": speeds[:, k] for k in range(speeds.shape[1])})
             return {"rotor_speeds": speeds}
         return {"thrust": np.maximum(thrust, 0.0), "torque": torque}
 
 
-QuadrotorCascadePID.batched = QuadrotorCascadePIDBatch
+@register("quadrotor_pid")
+class QuadrotorCascadePID(RowView):
+    """Cascaded position/attitude/rate PID: thrust + body torques, or rotor speeds (rad/s)."""
+
+    batched = QuadrotorCascadePIDBatch

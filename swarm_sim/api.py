@@ -24,7 +24,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, create_model
 
 __all__ = ["BatchController", "CONTROLLERS", "Controller", "Message", "Number", "Observation",
-           "ObservationBatch", "ParameterError", "Target", "TargetBatch", "register", "wrap"]
+           "ObservationBatch", "ParameterError", "RowView", "Target", "TargetBatch", "command_rows",
+           "register", "signal_rows", "wrap"]
 
 
 @dataclass
@@ -310,6 +311,60 @@ class BatchController(Parameterised):
     def broadcast(self, t: float) -> list[dict]:
         """What each vehicle's law adds to its message at time t (s), one dict per row."""
         return [{} for _ in self.ids]
+
+
+def command_rows(command: dict, n: int) -> list[dict]:
+    """A batched law's command (keyword -> (N,) or (N, k) array) as one dict per row: floats,
+    and tuples of floats for vector keywords."""
+    rows = [{} for _ in range(n)]
+    for key, value in command.items():
+        value = np.asarray(value, float)
+        items = value.tolist()
+        if value.ndim == 1:
+            for row, x in zip(rows, items):
+                row[key] = x
+        else:
+            for row, x in zip(rows, items):
+                row[key] = tuple(x)
+    return rows
+
+
+def signal_rows(signals: dict, n: int) -> list[dict]:
+    """A batched law's signals (name -> (N,), NaN where a vehicle reports none) per row."""
+    rows = [{} for _ in range(n)]
+    for name, value in signals.items():
+        for row, x in zip(rows, np.asarray(value, float).tolist()):
+            if x == x:  # not NaN
+                row[name] = x
+    return rows
+
+
+class RowView(Controller):
+    """A per-vehicle :class:`Controller` that is row 0 of a batch of one of its ``batched``
+    law: one implementation serves both paths. The parameters' declaration is the batched
+    law's; a subclass names it (``batched = MyLawBatch``) and is registered as usual."""
+
+    batched: ClassVar[type[BatchController]]
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        b = cls.__dict__.get("batched")
+        if b is not None:
+            cls.defaults, cls.param_types, cls.bounds, cls.outputs = (
+                b.defaults, b.param_types, b.bounds, b.outputs)
+            cls.command_keywords, cls.validate_params = b.command_keywords, b.validate_params
+
+    def reset(self) -> None:
+        self.law = self.batched((self.vehicle_id,), [self.p], self.dt)
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        out = self.law.step(t, ObservationBatch.stack((self.vehicle_id,), [obs]), [neighbours],
+                            TargetBatch.stack([target]))
+        self.signals = signal_rows(self.law.signals, 1)[0]
+        return command_rows(out, 1)[0]
+
+    def broadcast(self, t: float) -> dict:
+        return self.law.broadcast(t)[0]
 
 
 def _rows(values: list):

@@ -69,7 +69,7 @@ def record(scenario: str, duration: float) -> dict:
     from swarm_sim.runtime import Runner, prepare
 
     plan = prepare(scenario, duration=duration)
-    runner = Runner(plan)
+    runner = Runner(plan, batch=False)  # the per-vehicle laws, as recorded
     runner.reset()
     calls: list = []
     built = {}

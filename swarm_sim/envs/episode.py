@@ -59,7 +59,7 @@ class Episode:
         self.obstacle_points = obstacle_points
         self.record = Path(record) if record is not None else None
         self.episodes = 0
-        self.runner = Runner(self.plan)
+        self.runner = Runner(self.plan, per_vehicle=self.agents)  # the policies replace their laws
         self.runner.reset()  # compiles the world once; later resets rewind it
         world = self.runner.world
         self.maps: dict[str, ActionMap] = {a: action_map(world.vehicles[a]) for a in self.agents}

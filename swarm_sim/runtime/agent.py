@@ -4,7 +4,9 @@ target source, and what it reports (its signals).
 At a control tick the agent observes itself (the sensor's noisy, delayed view of the true state,
 plus the occupied cells near it if it maps with a sonar), broadcasts that observation (a hub adds
 the references it relays), and, once the due messages are delivered, asks its controller for a
-command, which the adapter saturates and applies (held until the next tick).
+command, which the adapter saturates and applies (held until the next tick). A vehicle whose
+law is evaluated with others' in one call (a :class:`~swarm_sim.runtime.groups.ControlGroup`)
+has no controller of its own: its ``group`` and ``row`` say where its law lives.
 """
 
 from __future__ import annotations
@@ -37,6 +39,13 @@ class Agent:
         self._looks = 0
         self.sensor_signals: dict[str, float] = {}
         self.signals: dict[str, float] = {}  # the controller's and sensors' newest values
+        self.group = None  # the ControlGroup evaluating this vehicle's law, if any
+        self.row = -1  # this vehicle's row in its group
+
+    @property
+    def controlled(self) -> bool:
+        """Whether a law commands this vehicle (its own controller or its group's)."""
+        return self.controller is not None or self.group is not None
 
     def ping(self, t: float):
         """One sonar ping into the grid; returns the :class:`SonarPing`."""
@@ -85,19 +94,34 @@ class Agent:
         payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
         if self.controller is not None:
             payload.update(self.controller.broadcast(t))
+        elif self.group is not None:
+            payload.update(self.group.payload(self.row, t))
         if self.book is not None and self.book.known:
             payload["contacts"] = self.book.payload()
         return Message(self.id, t, obs.position, obs.velocity, obs.heading, payload)
 
-    def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
-        """The controller's command (applied by the adapter), or None without a controller."""
-        command = None
+    def prepare(self, t: float, inbox: dict[str, Message]):
+        """Before the law runs at tick t (s): a mission vehicle's book takes in the contacts
+        heard; returns the vehicle's target (None without a target source or a law)."""
         if self.book is not None:
             self.book.merge(inbox, t)
-        if self.controller is not None:
-            target = self.target(t, inbox) if self.target is not None else None
-            command = self.controller.step(t, obs, dict(inbox), target)
-            self.vehicle.command(**command)
-            self.signals = dict(self.controller.signals)
+        if self.target is None or not self.controlled:
+            return None
+        return self.target(t, inbox)
+
+    def apply(self, command: dict, signals: dict) -> None:
+        """The law's command to the adapter (saturated, held until the next tick) and its
+        signals, with the sensors', as this vehicle's newest."""
+        self.vehicle.command(**command)
+        self.signals = dict(signals)
         self.signals.update(self.sensor_signals)
+
+    def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
+        """The own controller's command (applied by the adapter), or None without one."""
+        target = self.prepare(t, inbox)
+        if self.controller is None:
+            self.signals.update(self.sensor_signals)
+            return None
+        command = self.controller.step(t, obs, dict(inbox), target)
+        self.apply(command, self.controller.signals)
         return command

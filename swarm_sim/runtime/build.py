@@ -34,6 +34,7 @@ from swarm_sim.physics.environment import Current, Environment, Wind
 from swarm_sim.physics.waves import WaveField
 from swarm_sim.references import Formation, make_path
 from swarm_sim.runtime.agent import Agent
+from swarm_sim.runtime.groups import ControlGroup, group_key
 from swarm_sim.runtime.schedule import Schedule, Task, whole_steps
 from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
 from swarm_sim.scenario import Scenario, ScenarioError
@@ -302,10 +303,13 @@ def _world(p: Plan, seed: int, scenery=()) -> World:
         raise _keyed_error(p.source, exc) from None
 
 
-def instantiate(p: Plan, seed: int, world: World | None = None):
-    """(world, agents, comms) of one episode. One generator from the seed, split in a fixed
-    order (sensors, comms, sonars), so the same seed gives bit-identical runs. world: this
-    plan's compiled world, rewound instead of compiled again."""
+def instantiate(p: Plan, seed: int, world: World | None = None, batch: bool = True,
+                per_vehicle=()):
+    """(world, agents, comms, mission, groups) of one episode. One generator from the seed,
+    split in a fixed order (sensors, comms, sonars), so the same seed gives bit-identical runs.
+    world: this plan's compiled world, rewound instead of compiled again. batch: laws with a
+    batched form run as :class:`ControlGroup` s, except for the vehicles in ``per_vehicle``
+    (each then runs its own controller, as every vehicle does with batch False)."""
     sc = p.scenario
     targets = _targets(p, seed)
     if world is None:
@@ -330,7 +334,8 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
             sc.vehicles.items(), sensor_rngs, sonar_rngs, proximity_rngs, look_rngs):
         vp = p.vehicles[vid]
         dt = vp.control_every * world.timestep
-        controller = vp.controller(vid, vp.params, dt) if vp.controller else None
+        grouped = batch and vid not in per_vehicle and group_key(vp) is not None
+        controller = vp.controller(vid, vp.params, dt) if vp.controller and not grouped else None
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
         grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
         proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng,
@@ -347,7 +352,27 @@ def instantiate(p: Plan, seed: int, world: World | None = None):
         sensors = [(vid, kind, sensor.domain) for vid, a in agents.items()
                    for kind, (sensor, _) in a.detectors.items()]
         mission = Mission(sc.mission, targets, sensors)
-    return world, agents, comms, mission
+    groups = _groups(p, agents, world.timestep) if batch else []
+    return world, agents, comms, mission, groups
+
+
+def _groups(p: Plan, agents: dict, timestep: float) -> list[ControlGroup]:
+    """The control groups of the agents left without a controller of their own that have a
+    batched law: one per (law, period, command keywords), members in vehicle order."""
+    members: dict[tuple, list] = {}
+    for vid, agent in agents.items():
+        key = group_key(p.vehicles[vid])
+        if key is not None and agent.controller is None:
+            members.setdefault(key, []).append(agent)
+    groups = []
+    for (cls, every, _), group_agents in members.items():
+        law = cls.batched([a.id for a in group_agents],
+                          [p.vehicles[a.id].params for a in group_agents], every * timestep)
+        group = ControlGroup(group_agents, law)
+        for row, agent in enumerate(group_agents):
+            agent.group, agent.row = group, row
+        groups.append(group)
+    return groups
 
 
 def _targets(p: Plan, seed: int) -> list:

@@ -150,7 +150,7 @@ def load(runner, path: str | Path) -> tuple[list, dict]:
         raise CheckpointError(f"{path}: no checkpoint (run with --checkpoint-every S)")
     with open(path, "rb") as f:
         header = read_header(path, runner.plan, f)
-        world, _, _, _ = instantiate(runner.plan, header["seed"])
+        world = instantiate(runner.plan, header["seed"])[0]
         world.set_episode_state(header["world"])
         try:
             episode = _Unpickler(f, runner.plan, world).load()

@@ -64,11 +64,16 @@ class RunResult:
 
 
 class Runner:
-    def __init__(self, plan: Plan, observers=()):
+    def __init__(self, plan: Plan, observers=(), batch: bool = True, per_vehicle=()):
+        """batch: laws with a batched form run once per tick for their group
+        (:mod:`swarm_sim.runtime.groups`); per_vehicle: vehicle ids kept on their own
+        per-vehicle controller even so (a learning environment's agents)."""
         self.plan = plan
         self.observers = list(observers)
+        self.batch, self.per_vehicle = bool(batch), frozenset(per_vehicle)
         self.world = None
         self.agents: dict = {}
+        self.groups: list = []
         self.comms = None
         self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
         self.events: list[tuple[float, str]] = []
@@ -88,17 +93,19 @@ class Runner:
         keep = self.world if reuse_world else None
         if self.world is not None and keep is None:
             self.world.close()
-        self.world, self.agents, self.comms, self.mission = instantiate(self.plan, self.seed, keep)
+        self.world, self.agents, self.comms, self.mission, self.groups = instantiate(
+            self.plan, self.seed, keep, self.batch, self.per_vehicle)
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         for o in self.observers:
             o.start(self)
 
-    _EPISODE = ("agents", "comms", "mission", "events", "crashes", "_step", "_finished")
+    _EPISODE = ("agents", "groups", "comms", "mission", "events", "crashes", "_step", "_finished")
 
     def episode_state(self) -> dict:
-        """The episode beside the world (agents, comms, mission, events, crashes, step counter),
-        by reference: what a checkpoint pickles (:mod:`swarm_sim.runtime.checkpoint`)."""
+        """The episode beside the world (agents, control groups, comms, mission, events,
+        crashes, step counter), by reference: what a checkpoint pickles
+        (:mod:`swarm_sim.runtime.checkpoint`)."""
         return {k: getattr(self, k) for k in self._EPISODE}
 
     def set_episode_state(self, state: dict) -> None:
@@ -199,9 +206,18 @@ class Runner:
         return obs
 
     def _act(self, t: float, due: list, obs: dict) -> None:
-        comms = self.comms
+        """The due agents act in vehicle order; a control group acts whole where its first
+        member comes (its members are due together: one period, the same first tick)."""
+        inbox = self.comms.inbox
+        commands: dict = {}
         for agent in due:
-            command = agent.act(t, obs[agent.id], comms.inbox[agent.id])
+            group = agent.group
+            if group is None:
+                command = agent.act(t, obs[agent.id], inbox[agent.id])
+            else:
+                if agent.id not in commands:
+                    commands.update(zip(group.ids, group.act(t, obs, inbox)))
+                command = commands[agent.id]
             if command is not None:
                 for o in self.observers:
                     o.command(self, agent.id, t, command)

@@ -154,7 +154,7 @@ class CommandStatistics(Observer):
     def start(self, runner) -> None:
         sc = runner.plan.scenario
         after = sc.formation.evaluate_after if sc.formation else 0.0
-        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controller}
+        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controlled}
 
     def command(self, runner, vehicle_id, t, command) -> None:
         self.stats[vehicle_id].add(t, command)

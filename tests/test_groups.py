@@ -1,0 +1,134 @@
+"""Control groups: vehicles sharing a batched law, its rate and command keywords are
+evaluated in one call per tick, and run the run the per-vehicle laws run."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from swarm_sim.runtime import Runner, execute, prepare
+
+# A user's batched law: each row pushes with its own force and reports what its neighbours'
+# broadcasts carried (their row's force), the way a formation law reads its inbox.
+ROW_LAW = '''
+import numpy as np
+
+from swarm_sim.api import BatchController, RowView, register
+
+
+class PushBatch(BatchController):
+    """force_x = the row's ``force`` (N), torque_z = -k r (N m); broadcasts the force."""
+
+    outputs = ("force_x", "torque_z")
+    defaults = {"force": 10.0, "k": 5.0}
+
+    def reset(self):
+        self.ticks = np.zeros(len(self.ids))
+
+    def broadcast(self, t):
+        return [{"force": f} for f in self.p["force"]]
+
+    def step(self, t, obs, inbox, targets):
+        self.ticks += 1
+        heard = [sum(m.payload["force"] for m in box.values()) for box in inbox]
+        self.signals = {"ticks": self.ticks.copy(), "heard_force": np.array(heard)}
+        return {"force_x": self.p["force"], "torque_z": -self.p["k"] * obs.omega_body[:, 2]}
+
+
+@register("push")
+class Push(RowView):
+    """One vehicle's view of PushBatch."""
+
+    batched = PushBatch
+'''
+
+SCENARIO = {
+    "name": "groups", "duration": 2.0, "controller_modules": ["push.py"],
+    "vehicles": {
+        "a": {"model": "usv", "initial": {"pos": [0, 0, None]},
+              "controller": {"type": "push", "rate": 10, "params": {"force": 10.0}}},
+        "b": {"model": "usv", "initial": {"pos": [0, 8, None]},
+              "controller": {"type": "push", "rate": 10, "params": {"force": 30.0}}},
+        "c": {"model": "usv", "initial": {"pos": [0, 16, None]},
+              "controller": {"type": "push", "rate": 5, "params": {"force": 20.0}}},
+    },
+    "communication": {"topology": "complete", "delay": 0.0},
+    "recording": {"rate": 10},
+}
+
+
+@pytest.fixture
+def scenario(tmp_path):
+    (tmp_path / "push.py").write_text(ROW_LAW)
+    path = tmp_path / "groups.yaml"
+    path.write_text(json.dumps(SCENARIO))
+    return path
+
+
+def test_a_users_batched_law_runs_one_call_per_group_and_tick(scenario):
+    runner = Runner(prepare(scenario))
+    runner.reset()
+    # one group per rate: a and b share 10 Hz, c runs alone at 5 Hz
+    assert sorted(g.ids for g in runner.groups) == [("a", "b"), ("c",)]
+    assert all(a.controller is None for a in runner.agents.values())
+    ts = execute(runner.plan, record=False, runner=runner).timeseries
+    t = ts["t"]
+    # each row's own parameter; ticks counted per row (10 Hz: 21 ticks in 2 s, 5 Hz: 11)
+    assert ts["a/signal/ticks"][-1] == 21 and ts["c/signal/ticks"][-1] == 11
+    # the broadcast rows reach the others (no delay: heard from the first tick on)
+    assert np.all(ts["a/signal/heard_force"] == 50.0) and np.all(ts["b/signal/heard_force"] == 30.0)
+    assert np.all(ts["c/signal/heard_force"] == 40.0)
+    # the pushes were applied: at 30 N the USV b is ahead of a at 10 N once under way
+    assert t[-1] == pytest.approx(2.0)
+    assert ts["b/position"][-1, 0] > ts["a/position"][-1, 0] > 0.0
+
+
+def test_the_row_view_and_the_group_run_the_same_run(scenario):
+    # the per-vehicle path (each vehicle a batch of one through RowView) against the group
+    plan = prepare(scenario)
+    per_vehicle = Runner(plan, batch=False)
+    per_vehicle.reset()
+    assert per_vehicle.groups == [] and all(a.controller for a in per_vehicle.agents.values())
+    a = execute(plan, record=False, runner=per_vehicle).timeseries
+    b = execute(plan, record=False).timeseries
+    for key in a:
+        assert np.array_equal(a[key], b[key], equal_nan=True), key
+
+
+def test_vehicles_kept_per_vehicle_leave_their_group(scenario):
+    runner = Runner(prepare(scenario), per_vehicle={"b"})
+    runner.reset()
+    assert sorted(g.ids for g in runner.groups) == [("a",), ("c",)]
+    assert runner.agents["b"].controller is not None and runner.agents["b"].group is None
+
+
+@pytest.mark.parametrize("name", ["seed004_quadrotor_swarm_ci", "seed000_uav_usv_line",
+                                  "seed002_remus_school_seamount_ci"])
+def test_the_shipped_laws_batched_fly_the_per_vehicle_laws_run(name):
+    # reference: the same episode with every law per vehicle (the recorded laws' own path);
+    # the batched laws agree with it to 1e-12 per command (tests/test_controller_streams.py),
+    # so over 3 s the trajectories agree to well under a millimetre
+    plan = prepare(name, duration=3.0)
+    runs = {}
+    for batch in (True, False):
+        runner = Runner(plan, batch=batch)
+        runs[batch] = execute(plan, record=False, runner=runner).timeseries
+        if batch:
+            assert runner.groups and sum(len(g.ids) for g in runner.groups) >= 3
+    for key in runs[True]:
+        if key.endswith("/position"):
+            np.testing.assert_allclose(runs[True][key], runs[False][key], rtol=0, atol=1e-6,
+                                       err_msg=key)
+
+
+def test_the_command_line_runs_a_batched_user_law(scenario, tmp_path):
+    env = {**os.environ, "MUJOCO_GL": "disable"}
+    done = subprocess.run([sys.executable, "-m", "swarm_sim.cli", "run", str(scenario), "--out",
+                           str(tmp_path / "run"), "--no-record"], env=env, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["status"] == "ok"
