@@ -1,7 +1,9 @@
 """The runtime's own cost per vehicle and control instant, beyond the physics.
 
 N USVs (20 unless told otherwise) in a 5 m grid, each with a controller that returns the same
-command at every tick (50 Hz), no sensor noise, no communication delay, no recording. The run is
+command at every tick (50 Hz), no sensor noise, no communication delay, no recording. The law is
+written twice: as a batched law (``BatchController``: the runtime's fast path, one call per tick
+for the group) and as a plain per-vehicle ``Controller`` (one call per vehicle). The run is
 timed three ways in one process, on the same compiled world:
 
 - *physics*: the world stepped alone between the same instants, commands held (``World.step``);
@@ -26,8 +28,10 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "disable")
 
-from swarm_sim.api import Controller, register  # noqa: E402
+from swarm_sim.api import BatchController, Controller, RowView, register  # noqa: E402
 from swarm_sim.runtime import Runner, execute, prepare  # noqa: E402
+
+LAWS = {"batched": "bench_constant_batch", "per-vehicle": "bench_constant_command"}
 
 
 @register("bench_constant_command")
@@ -41,14 +45,28 @@ class ConstantCommand(Controller):
         return {"force_x": self.p["force_x"], "torque_z": self.p["torque_z"]}
 
 
-def scenario(vehicles: int, duration: float, rate: float) -> dict:
+class ConstantCommandBatch(BatchController):
+    """:class:`ConstantCommand` for a group: each row's own force and moment."""
+
+    outputs, defaults = ConstantCommand.outputs, ConstantCommand.defaults
+
+    def step(self, t, obs, inbox, targets) -> dict:
+        return {"force_x": self.p["force_x"], "torque_z": self.p["torque_z"]}
+
+
+@register("bench_constant_batch")
+class ConstantCommandRow(RowView):
+    batched = ConstantCommandBatch
+
+
+def scenario(vehicles: int, duration: float, rate: float, law: str = "batched") -> dict:
     """The benchmark's scenario as a dict: USVs 5 m apart in rows of 5, heading east."""
     fleet = {}
     for k in range(vehicles):
         fleet[f"usv{k:02d}"] = {
             "model": "usv",
             "initial": {"pos": [5.0 * (k % 5), 5.0 * (k // 5), None], "rpy_deg": [0, 0, 0]},
-            "controller": {"type": "bench_constant_command", "rate": rate},
+            "controller": {"type": LAWS[law], "rate": rate},
             "radius": 1.1,
         }
     return {"name": "bench_overhead", "seed": 0, "duration": duration, "vehicles": fleet}
@@ -77,10 +95,11 @@ def _runner_alone(runner: Runner) -> float:
     return time.perf_counter() - t0
 
 
-def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0) -> dict:
+def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0,
+            law: str = "batched") -> dict:
     """Walls (s) of the physics alone, the bare runner and the unrecorded run, and the overhead
-    per vehicle-instant (us) of the latter two."""
-    plan = prepare(scenario(vehicles, duration, rate))
+    per vehicle-instant (us) of the latter two, for the ``law`` (batched or per-vehicle)."""
+    plan = prepare(scenario(vehicles, duration, rate, law))
     runner = Runner(plan)
     runner.reset()
     _runner_alone(runner)  # warm-up: first calls, caches
@@ -93,7 +112,7 @@ def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0) -> d
         raise RuntimeError(f"the benchmark's run ended {result.status}")
     instants = int(round(duration * rate)) + 1
     per = vehicles * instants
-    return {"vehicles": vehicles, "duration": duration, "rate": rate, "instants": instants,
+    return {"law": law, "vehicles": vehicles, "duration": duration, "rate": rate, "instants": instants,
             "physics_s": physics, "runner_s": bare, "run_s": run,
             "runner_overhead_us": 1e6 * (bare - physics) / per,
             "run_overhead_us": 1e6 * (run - physics) / per,
@@ -102,10 +121,12 @@ def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0) -> d
 
 
 def table_rows(m: dict) -> list[str]:
-    return [f"| physics alone (commands held) | {m['physics_s']:.2f} s | {m['physics_real_time']:.0f}x | |",
-            f"| runner, no observers | {m['runner_s']:.2f} s | {m['runner_real_time']:.0f}x | "
+    law = m["law"]
+    return [f"| {law} | physics alone (commands held) | {m['physics_s']:.2f} s | "
+            f"{m['physics_real_time']:.0f}x | |",
+            f"| {law} | runner, no observers | {m['runner_s']:.2f} s | {m['runner_real_time']:.0f}x | "
             f"{m['runner_overhead_us']:.1f} µs |",
-            f"| `execute`, no recording | {m['run_s']:.2f} s | {m['run_real_time']:.0f}x | "
+            f"| {law} | `execute`, no recording | {m['run_s']:.2f} s | {m['run_real_time']:.0f}x | "
             f"{m['run_overhead_us']:.1f} µs |"]
 
 
@@ -115,15 +136,18 @@ def main(argv=None) -> None:
     p.add_argument("--duration", type=float, default=60.0, help="simulated s")
     p.add_argument("--rate", type=float, default=50.0, help="control rate, Hz")
     a = p.parse_args(argv)
-    m = measure(a.vehicles, a.duration, a.rate)
+    ms = [measure(a.vehicles, a.duration, a.rate, law) for law in LAWS]
+    m = ms[0]
     print(f"{m['vehicles']} USVs, constant command at {m['rate']:g} Hz, {m['duration']:g} s "
           f"simulated ({m['instants']} control instants), no noise, no recording")
-    print("| timed | wall | real time | overhead per vehicle-instant |")
-    print("|---|---:|---:|---:|")
-    for row in table_rows(m):
-        print(row)
-    print(f"runner / physics: {m['runner_s'] / m['physics_s']:.1f}; target: <= 5 µs per "
-          f"vehicle-instant beyond the physics ({m['run_overhead_us'] / 5.0:.1f}x the target)")
+    print("| law | timed | wall | real time | overhead per vehicle-instant |")
+    print("|---|---|---:|---:|---:|")
+    for m in ms:
+        for row in table_rows(m):
+            print(row)
+    for m in ms:
+        print(f"{m['law']}: runner / physics {m['runner_s'] / m['physics_s']:.1f}; target: <= 5 µs per "
+              f"vehicle-instant beyond the physics ({m['run_overhead_us'] / 5.0:.1f}x the target)")
 
 
 if __name__ == "__main__":

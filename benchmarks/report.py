@@ -59,7 +59,7 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
                  scen["seed000_uav_usv_line"]["over_floor"], 3.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
     rows.append(("runtime cost per vehicle-instant beyond the physics, µs (20 USVs, constant "
-                 "command, 50 Hz, `execute` without recording)", overhead["run_overhead_us"], 5.0,
+                 "batched command, 50 Hz, `execute` without recording)", overhead["run_overhead_us"], 5.0,
                  False))
     rows.append(("`default`, 1800 s recorded: memory slope after the first minute, % of its RSS "
                  "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
@@ -115,15 +115,19 @@ def main(argv=None) -> None:
         L.append(f"| {r['scenario']} | {r['vehicles']} | {r['sim_s']:.0f} s | {r['recorded']:.1f}x | "
                  f"{r['no_record']:.1f}x | {r['physics_only']:.1f}x | {r['floor_us']:.1f} µs | "
                  f"{r['over_floor']:.1f} |")
-    overhead = bench_overhead.measure()
+    overheads = [bench_overhead.measure(law=law) for law in bench_overhead.LAWS]
+    overhead = overheads[0]  # the batched law: the runtime's fast path
     L += ["", "## The control loop's own cost", "",
           f"{overhead['vehicles']} USVs whose controller returns the same command at "
           f"{overhead['rate']:g} Hz, {overhead['duration']:g} s simulated, no noise, no recording "
           "(`benchmarks/bench_overhead.py`): the world stepped alone between the same instants, "
           "the runner with no observers, and `execute` without recording. *Overhead*: wall time "
-          "beyond the physics per vehicle and control instant.", "",
-          "| timed | wall | real time | overhead per vehicle-instant |", "|---|---:|---:|---:|"]
-    L += bench_overhead.table_rows(overhead)
+          "beyond the physics per vehicle and control instant. The law as a batched law (one "
+          "call per tick for the group) and as a per-vehicle `Controller`.", "",
+          "| law | timed | wall | real time | overhead per vehicle-instant |",
+          "|---|---|---:|---:|---:|"]
+    for m in overheads:
+        L += bench_overhead.table_rows(m)
     L += ["", "## Switchable effects", "",
           "Per physics step, fleets of four with one effect on against the same fleet without it "
           "and against MuJoCo's floor, in turns in one run (`benchmarks/bench_effects.py`; the "

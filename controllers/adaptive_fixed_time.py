@@ -187,7 +187,7 @@ class AdaptiveFixedTimeUSVBatch(BatchController):
             have[i] = msg is not None
             if msg is None:
                 continue
-            pos = msg.position + msg.velocity * (obs.t - msg.t_sent)
+            pos = msg.position + msg.velocity * (obs.measured[i] - msg.t_sent)
             heading = msg.heading
             if np.linalg.norm(msg.velocity[:2]) > 0.3:
                 heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))

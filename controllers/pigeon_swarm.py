@@ -39,6 +39,7 @@ from typing import Literal
 import numpy as np
 
 from swarm_sim.api import BatchController, Controller, RowView, Target, TargetBatch, register
+from swarm_sim.controllers import pigeon_kernels as K
 from swarm_sim.controllers.quadrotor_cascade import (
     QuadrotorCascadePIDBatch,
     nominal_mixer,
@@ -450,61 +451,6 @@ class PotentialFieldPID(RowView):
     batched = PotentialFieldPIDBatch
 
 
-def _norms(a: np.ndarray) -> np.ndarray:
-    """Row norms of (N, 3)."""
-    return np.sqrt((a * a).sum(1))
-
-
-def _clip_rows(a: np.ndarray, limit) -> np.ndarray:
-    """:func:`_clip` of each row of a (N, 3) to ``limit`` (N,)."""
-    n = _norms(a)
-    over = n > limit
-    return np.where(over[:, None], a * (limit / np.where(over, n, 1.0))[:, None], a)
-
-
-def braking_rows(points, position, velocity, radius, gain) -> np.ndarray:
-    """:func:`approach_braking` for a group (points (N, K, 3) NaN-padded or None; (N, 3) m/s^2)."""
-    n = len(position)
-    if points is None or points.shape[1] == 0:
-        return np.zeros((n, 3))
-    r = position[:, None, :] - points
-    d = np.sqrt((r * r).sum(2))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        nrm = r / d[..., None]
-        closing = (velocity[:, None, :] * nrm).sum(2)
-        used = (d < radius[:, None]) & (d >= 1e-9) & (closing < 0)
-        terms = np.where(used[..., None],
-                         (gain[:, None] * (1.0 - d / radius[:, None]) * closing)[..., None] * nrm, 0.0)
-    out = np.zeros((n, 3))
-    for k in range(terms.shape[1]):
-        out -= terms[:, k]
-    return out
-
-
-def attitudes_from_thrust(force: np.ndarray, yaw: np.ndarray) -> np.ndarray:
-    """:func:`attitude_from_thrust` for rows of forces (N, 3) and headings (N,)."""
-    z = force / _norms(force)[:, None]
-    heading = np.column_stack([np.cos(yaw), np.sin(yaw), np.zeros(len(yaw))])
-    y = np.cross(z, heading)
-    flat = _norms(y) < 1e-9
-    if flat.any():  # thrust along the heading: any perpendicular
-        up = np.cross(z, [0.0, 0.0, 1.0])
-        y[flat] = np.where((np.abs(z[flat, 2]) < 0.9)[:, None], up[flat], [0.0, 1.0, 0.0])
-    y = y / _norms(y)[:, None]
-    x = np.cross(y, z)
-    return rotmat_to_quat(np.stack([x, y, z], axis=2))
-
-
-def quat_mul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton products of rows of quaternions (N, 4) [w, x, y, z]."""
-    aw, ax, ay, az = a.T
-    bw, bx, by, bz = b.T
-    return np.column_stack([aw * bw - ax * bx - ay * by - az * bz,
-                            aw * bx + ax * bw + ay * bz - az * by,
-                            aw * by - ax * bz + ay * bw + az * bx,
-                            aw * bz + ax * by - ay * bx + az * bw])
-
-
 class PigeonSwarmBatch(BatchController):
     """:class:`PigeonSwarm` for a group of quadrotors (leaders and followers), row i for vehicle
     ``ids[i]``: PHOAP, FTFCP on the lumped errors and the ACSL attitude loop in arrays,
@@ -522,32 +468,28 @@ class PigeonSwarmBatch(BatchController):
         self.acc, self.nb_filtered, self.leader_acc = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
         self.k_hat = np.zeros(n)  # the ACSL's adaptive gain
         self.z0, self.z1 = np.full((n, 3), np.nan), np.zeros((n, 3))  # Levant's differentiator
+        rows = {**p, "leader_acceleration_estimate": np.array(
+            [float(bool(c["leader_acceleration_estimate"])) for c in self.params])}
+        self.gains = np.column_stack([rows[k] for k in K.GAINS])
 
     def broadcast(self, t: float) -> list[dict]:
         est = np.where(self.leader_row[:, None], self.acc, self.leader_acc)
         return [{PAYLOAD_KEY: {"acc": self.acc[i].tolist(), "offset": list(c["offset"]),
                                "leader_acc": est[i].tolist()}} for i, c in enumerate(self.params)]
 
-    def _leader_acc(self, obs, tg, obstacles) -> np.ndarray:
-        p = self.p
-        v_cmd = tg.velocity + _clip_rows((p["kp"] / p["kd"])[:, None] * (tg.position - obs.position),
-                                         p["catch_up_speed"])
-        a = np.where(tg.valid[:, None], tg.acceleration + p["kd"][:, None] * (v_cmd - obs.velocity), 0.0)
-        return _clip_rows(a, p["max_acceleration"]) + repulsion_rows(
-            obstacles, obs.position, p["detection_radius"], p["eta"], p["repulsion_max"],
-            p["body_radius"])
-
     def _inbox_arrays(self, obs, inbox):
         """The neighbours' states carried to now, per row and message (N, M, ...), their weights
-        (0 where no message), leader flags and payload offsets and estimates."""
+        (0 where no message), leader flags and payload offsets and estimates, and the count of
+        messages per row."""
         n, m = len(self.ids), max((len(b) for b in inbox), default=0)
         pos, vel, acc = np.zeros((n, m, 3)), np.zeros((n, m, 3)), np.zeros((n, m, 3))
         off, est, age = np.zeros((n, m, 3)), np.zeros((n, m, 3)), np.zeros((n, m))
         weight, lead, hears_leader = np.zeros((n, m)), np.zeros((n, m), bool), np.zeros(n, bool)
+        count = np.array([len(b) for b in inbox], np.int64)
         for i, (c, box) in enumerate(zip(self.params, inbox)):
             for k, (vid, msg) in enumerate(box.items()):
                 info = msg.payload.get(PAYLOAD_KEY, {})
-                age[i, k] = obs.t - msg.t_sent
+                age[i, k] = obs.measured[i] - msg.t_sent
                 pos[i, k], vel[i, k] = msg.position, msg.velocity
                 acc[i, k] = info.get("acc", (0.0, 0.0, 0.0))
                 lead[i, k] = vid == c["leader"]
@@ -557,116 +499,28 @@ class PigeonSwarmBatch(BatchController):
                 est[i, k] = info.get("leader_acc", (0.0, 0.0, 0.0))
         a = age[..., None]
         return (pos + vel * a + 0.5 * acc * a * a, vel + acc * a, acc, off, est, weight, lead,
-                hears_leader, m)
-
-    def _lumped_errors(self, obs, inbox):
-        """(e, v, sum_j a_ij a_j + b_i a_L, degree) per row, as PigeonSwarm._lumped_errors."""
-        p, n = self.p, len(self.ids)
-        pos, vel, acc, off, est, w, lead, hears_leader, m = self._inbox_arrays(obs, inbox)
-        d_i = p["offset"]
-        e, v, nb, degree = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n)
-        nb_neighbours, est_sum = np.zeros((n, 3)), np.zeros((n, 3))
-        for k in range(m):  # in each inbox's order, as the per-vehicle sums
-            wk, lk = w[:, k:k + 1], lead[:, k:k + 1]
-            e += np.where(lk, wk * (obs.position - d_i - pos[:, k]),
-                          wk * ((obs.position - d_i) - (pos[:, k] - off[:, k])))
-            nb += np.where(lk, wk * acc[:, k], 0.0)
-            est_sum += wk * np.where(lk, acc[:, k], est[:, k])
-            nb_neighbours += np.where(lk, 0.0, wk * acc[:, k])
-            v += wk * (obs.velocity - vel[:, k])
-            degree += w[:, k]
-        heard = degree > 0
-        self.leader_acc = np.where(heard[:, None], est_sum / np.where(heard, degree, 1.0)[:, None],
-                                   self.leader_acc)
-        use_estimate = np.array([bool(c["leader_acceleration_estimate"]) for c in self.params])
-        scale = degree - p["leader_gain"] * hears_leader
-        nb = np.where((heard & use_estimate)[:, None], nb + scale[:, None] * self.leader_acc, nb)
-        T_n = p["neighbour_filter"]
-        a_n = np.where(T_n > 0, 1.0 - np.exp(-self.dt / np.where(T_n > 0, T_n, 1.0)), 1.0)
-        self.nb_filtered = np.where(heard[:, None], self.nb_filtered
-                                    + a_n[:, None] * (nb_neighbours - self.nb_filtered), self.nb_filtered)
-        return e, v, nb + p["neighbour_feedforward"][:, None] * self.nb_filtered, degree
-
-    def _follower_acc(self, obs, inbox, obstacles, counts):
-        p = self.p
-        e, v, nb, degree = self._lumped_errors(obs, inbox)
-        heard = degree > 0
-        beta, pq = p["beta"][:, None], p["p_over_q"][:, None]
-        s = e + sig(v, pq) / beta
-        w = (-(beta / pq) * sig(v, 2.0 - pq) - p["k1"][:, None] * s
-             - p["k2"][:, None] * sig(s, p["rho"][:, None]))
-        a = _clip_rows((nb + w) / np.where(heard, degree, 1.0)[:, None], p["max_acceleration"])
-        speed = _norms(obs.velocity)
-        limit = np.where(counts > 0, p["max_speed_near"], p["max_speed"])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            along = (a * obs.velocity).sum(1) / speed
-            govern = (speed > limit) & (along > 0)
-            a = np.where(govern[:, None], a - (along[:, None] * obs.velocity) / speed[:, None], a)
-        if obstacles is not None and obstacles.shape[1]:
-            gaps = np.sqrt(((obstacles - obs.position[:, None, :]) ** 2).sum(2))
-            near = np.where(counts > 0, np.nanmin(np.where(np.isnan(gaps), np.inf, gaps), axis=1), 0.0) \
-                - p["body_radius"]
-            fade = np.minimum(np.maximum(near / p["fade_radius"], p["min_formation_weight"]), 1.0)
-            a = np.where((counts > 0)[:, None], a * fade[:, None], a)
-        push = (repulsion_rows(obstacles, obs.position, p["detection_radius"], p["eta"],
-                               p["repulsion_max"], p["body_radius"])
-                + braking_rows(obstacles, obs.position, obs.velocity, p["detection_radius"], p["k_brake"])
-                + repulsion_rows(obs.vehicles_near, obs.position, p["safety_radius"], p["eta_neighbour"],
-                                 p["repulsion_max"], p["body_radius"]))
-        out = np.where(heard[:, None], a + push, 0.0)
-        return out, np.where(heard, _norms(s), 0.0)
-
-    def _torque(self, q, q_c, w):
-        """The ACSL torque (N, 3) per row and q_e, as AttitudeTracker.torque."""
-        p, dt = self.p, self.dt
-        q_e = quat_mul_rows(q_c * [1.0, -1.0, -1.0, -1.0], q)
-        s = np.where(q_e[:, 0] >= 0, 1.0, -1.0)
-        q_ev = q_e[:, 1:]
-        w_max = AttitudeTracker.__init__.__defaults__[-1]  # the tracker's rate limit, rad/s
-        w_c = np.clip(-(p["k_q"] + self.k_hat)[:, None] * s[:, None] * q_ev, -w_max, w_max)
-        self.k_hat = np.maximum(self.k_hat + dt * (p["gamma"] * (q_ev * q_ev).sum(1)
-                                                   - p["sigma"] * self.k_hat), 0.0)
-        first = np.isnan(self.z0[:, 0])
-        L = p["diff_L"][:, None]
-        err = self.z0 - w_c
-        v0 = -1.5 * np.sqrt(L) * np.sqrt(np.abs(err)) * np.sign(err) + self.z1
-        z1 = self.z1 + dt * (-1.1 * L * np.sign(self.z1 - v0))
-        self.z1 = np.where(first[:, None], self.z1, z1)
-        self.z0 = np.where(first[:, None], w_c, self.z0 + dt * v0)
-        J = p["inertia"]
-        tau = (J * (self.z1 - p["k_w"][:, None] * (w - w_c)) + np.cross(w, J * w)
-               - p["c_q"][:, None] * s[:, None] * q_ev)
-        return tau, q_e
+                count, hears_leader)
 
     def step(self, t, obs, inbox, targets) -> dict:
-        p = self.p
-        obstacles = obs.obstacles
-        counts = (np.zeros(len(self.ids), int) if obstacles is None
-                  else (~np.isnan(obstacles[..., 0])).sum(1))
-        lead = self.leader_row
-        a_lead = self._leader_acc(obs, targets, obstacles)
-        a_follow, s_norm = self._follower_acc(obs, inbox, obstacles, counts)
-        a = _clip_rows(np.where(lead[:, None], a_lead, a_follow), p["max_total_acceleration"])
-        s_norm = np.where(lead, 0.0, s_norm)
-        self.acc = a
-        m, g = p["mass"], p["gravity"]
-        F = m[:, None] * (a + np.column_stack([np.zeros((len(m), 2)), g]))
-        horiz, tilt_max = np.hypot(F[:, 0], F[:, 1]), np.tan(np.radians(p["max_tilt_deg"]))
-        F[:, 2] = np.maximum(F[:, 2], 0.2 * m * g)
-        tilt = horiz > tilt_max * F[:, 2]
-        shrink = tilt_max * F[:, 2] / np.where(tilt, horiz, 1.0)
-        F[:, :2] = np.where(tilt[:, None], F[:, :2] * shrink[:, None], F[:, :2])
-        q = euler_to_quat(obs.rpy[:, 0], obs.rpy[:, 1], obs.rpy[:, 2])
-        q_c = attitudes_from_thrust(F, p["yaw"])
-        tau, q_e = self._torque(q, q_c, obs.omega_body)
-        z_body = quat_to_rotmat(q)[:, :, 2]
-        thrust = np.maximum((F * z_body).sum(1), 0.0)
-        w2 = np.einsum("nij,nj->ni", self.mixer, np.column_stack([thrust, tau]))
-        speeds = np.sqrt(np.clip(w2, 0.0, (p["omega_max"] ** 2)[:, None]))
-        self.signals = {"attitude_error": 2.0 * np.arcsin(np.minimum(_norms(q_e[:, 1:]), 1.0)),
-                        "surface_norm": s_norm, "acc_norm": _norms(a), "k_hat": self.k_hat.copy(),
-                        "thrust": thrust, "obstacles_seen": counts.astype(float)}
+        n = len(self.ids)
+        obstacles, counts = _points(obs.obstacles, n)
+        near, near_counts = _points(obs.vehicles_near, n)
+        speeds, sig = np.empty((n, self.mixer.shape[1])), np.empty((n, len(K.SIGNALS)))
+        K.pigeon_rows(self.dt, self.leader_row, self.gains, self.p["offset"], self.p["inertia"],
+                      self.mixer, obs.position, obs.velocity, obs.rpy, obs.omega_body, targets.valid,
+                      targets.position, targets.velocity, targets.acceleration, obstacles, counts,
+                      near, near_counts, *self._inbox_arrays(obs, inbox), self.acc, self.nb_filtered,
+                      self.leader_acc, self.k_hat, self.z0, self.z1, speeds, sig)
+        self.signals = dict(zip(K.SIGNALS, sig.T))
         return {"rotor_speeds": speeds}
+
+
+def _points(points, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """NaN-padded point sets (N, K, 3) or None as (N, K, 3) and the count of real points per
+    row (padding at each row's end)."""
+    if points is None:
+        return np.zeros((n, 0, 3)), np.zeros(n, np.int64)
+    return np.ascontiguousarray(points), (~np.isnan(points[..., 0])).sum(1).astype(np.int64)
 
 
 PigeonSwarm.batched = PigeonSwarmBatch

@@ -81,10 +81,12 @@ class Target:
 
 @dataclass
 class ObservationBatch:
-    """The observations of a group of vehicles at time t (s), one row per vehicle in ``ids``:
+    """The observations of a group of vehicles at tick t (s), one row per vehicle in ``ids``:
     the fields of :class:`Observation` stacked, (N, 3) each. ``obstacles`` and
     ``vehicles_near`` are (N, K, 3) padded with NaN rows (K the largest count of the group) or
-    None; ``achieved`` maps each command keyword to (N,) (NaN where a vehicle reports none)."""
+    None; ``achieved`` maps each command keyword to (N,) (NaN where a vehicle reports none).
+    ``measured`` (N,) is when each row was measured (s): t itself unless a sensor is delayed
+    (an :class:`Observation`'s ``t``), so a message's age at row i is measured[i] - t_sent."""
 
     t: float
     ids: tuple[str, ...]
@@ -96,6 +98,11 @@ class ObservationBatch:
     obstacles: np.ndarray | None = None
     vehicles_near: np.ndarray | None = None
     achieved: dict | None = None
+    measured: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.measured is None:
+            self.measured = np.full(len(self.ids), float(self.t))
 
     @property
     def heading(self) -> np.ndarray:
@@ -107,18 +114,24 @@ class ObservationBatch:
         def rows(name):
             return np.array([getattr(o, name) for o in observations], float).reshape(-1, 3)
 
-        achieved = None
-        if any(o.achieved is not None for o in observations):
-            keys = sorted({k for o in observations if o.achieved for k in o.achieved})
-            achieved = {k: np.array([(o.achieved or {}).get(k, np.nan) for o in observations])
-                        for k in keys}
         return cls(float(observations[0].t), tuple(ids), rows("position"), rows("velocity"),
                    rows("rpy"), rows("vel_body"), rows("omega_body"),
-                   _padded([o.obstacles for o in observations]),
-                   _padded([o.vehicles_near for o in observations]), achieved)
+                   padded([o.obstacles for o in observations]),
+                   padded([o.vehicles_near for o in observations]),
+                   achieved_rows([o.achieved for o in observations]),
+                   np.array([o.t for o in observations], float))
 
 
-def _padded(points: list) -> np.ndarray | None:
+def achieved_rows(achieved: list) -> dict | None:
+    """Per-vehicle ``achieved`` dicts (or None) as keyword -> (N,), NaN where one lacks it;
+    None if no vehicle reports any."""
+    if all(a is None for a in achieved):
+        return None
+    keys = sorted({k for a in achieved if a for k in a})
+    return {k: np.array([(a or {}).get(k, np.nan) for a in achieved]) for k in keys}
+
+
+def padded(points: list) -> np.ndarray | None:
     """(N, K, 3) of per-vehicle point sets (k_i, 3) or None, padded with NaN rows."""
     if all(p is None for p in points):
         return None

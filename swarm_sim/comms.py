@@ -6,12 +6,18 @@ s, like an acoustic modem's time slots); a message on edge sender -> receiver is
 probability ``loss`` (drawn from the run's generator) or delivered ``delay`` s later, plus
 range / ``sound_speed`` for acoustic links (the range between the true positions at sending). A
 receiver keeps the newest delivered message of each neighbour.
+
+The inboxes are tables, receiver x sender: the newest message's send time, the message, and
+when its sender was first heard (a receiver's inbox lists its senders in that order, as a dict
+filled as messages arrive would). Delivering a message to its receivers is one vectorised
+update of their rows; a receiver's inbox dict is built only when asked for.
 """
 
 from __future__ import annotations
 
 import heapq
 import itertools
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -60,6 +66,26 @@ class Network:
         return True
 
 
+class Inboxes(Mapping):
+    """Every vehicle's inbox, read from the comms' tables: ``inboxes[receiver]`` is a fresh
+    dict sender -> newest Message, in the order the senders were first heard."""
+
+    def __init__(self, graph: CommGraph):
+        self.graph = graph
+
+    def __getitem__(self, receiver: str) -> dict[str, Message]:
+        g = self.graph
+        r = g.index[receiver]
+        ids, row = g.ids, g.newest[r]
+        return {ids[s]: row[s] for s in g.heard_order[r]}
+
+    def __iter__(self):
+        return iter(self.graph.ids)
+
+    def __len__(self) -> int:
+        return len(self.graph.ids)
+
+
 class CommGraph:
     """The networks of a run (one, or several with their own media) and every vehicle's inbox."""
 
@@ -67,7 +93,16 @@ class CommGraph:
         self.rng = rng
         self.networks = [Network(n, ids, leader) for n in config.all_networks()]
         self.edges = [e for n in self.networks for e in n.edges]
-        self.inbox: dict[str, dict[str, Message]] = {vid: {} for vid in ids}
+        self.ids = list(ids)
+        self.index = {vid: i for i, vid in enumerate(self.ids)}
+        n = len(self.ids)
+        self.sent_at = np.full((n, n), -np.inf)  # s: the newest delivered message's send time
+        self.newest = np.full((n, n), None, object)  # receiver x sender: that Message
+        self.heard = np.zeros((n, n), bool)  # receiver x sender: heard at least once
+        self.heard_order: list[list[int]] = [[] for _ in range(n)]  # senders, first heard first
+        self.inbox = Inboxes(self)
+        self._receivers = {(k, vid): np.array([self.index[r] for r in rs], np.int64)
+                           for k, net in enumerate(self.networks) for vid, rs in net.receivers.items()}
         self._queue: list = []
         self._count = itertools.count()
 
@@ -91,38 +126,65 @@ class CommGraph:
         draw per receiver. The receivers a message reaches with one delay share one queue entry
         (a constant-delay network's: all of them), so the queue holds a few entries per tick
         rather than one per edge; it delivers in the same order as one entry per receiver."""
-        for net in self.networks:
+        for k, net in enumerate(self.networks):
             if not net.take_slot(msg.sender, msg.t_sent):
                 continue
-            receivers = net.receivers[msg.sender]
+            receivers = self._receivers[k, msg.sender]
             net.sent += len(receivers)
             if net.loss:
                 kept = self.rng.random(len(receivers)) >= net.loss
                 net.dropped += len(receivers) - int(np.count_nonzero(kept))
-                receivers = [r for r, k in zip(receivers, kept) if k]
-            if not receivers:
+                receivers = receivers[kept]
+            if not len(receivers):
                 continue
             if net.sound_speed and positions is not None:
-                for receiver in receivers:
-                    gap = positions[receiver] - positions[msg.sender]
+                for r in receivers.tolist():
+                    gap = positions[self.ids[r]] - positions[msg.sender]
                     delay = net.delay + float(np.linalg.norm(gap)) / net.sound_speed
-                    heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count), (receiver,), msg))
+                    heapq.heappush(self._queue, (msg.t_sent + delay, next(self._count),
+                                                 np.array([r], np.int64), msg))
             else:
-                heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), tuple(receivers),
-                                             msg))
+                heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), receivers, msg))
 
     def deliver(self, t: float) -> None:
-        """Move every message due by time t (s) into its receivers' inboxes (the newest of each
-        sender is kept, whichever network brought it)."""
-        queue, inbox = self._queue, self.inbox
+        """Move every message due by time t (s) into its receivers' inboxes: per receiver and
+        sender the newest by send time is kept (of equal ones the last due, whichever network
+        brought it), the same as delivering the due messages one by one in queue order."""
+        queue, due = self._queue, []
         while queue and queue[0][0] <= t + 1e-12:
-            _, _, receivers, msg = heapq.heappop(queue)
-            sender, sent = msg.sender, msg.t_sent
-            for receiver in receivers:
-                box = inbox[receiver]
-                old = box.get(sender)
-                if old is None or old.t_sent <= sent:
-                    box[sender] = msg
+            due.append(heapq.heappop(queue))
+        if not due:
+            return
+        index = self.index
+        rows = np.concatenate([e[2] for e in due])
+        counts = [len(e[2]) for e in due]
+        entry = np.repeat(np.arange(len(due)), counts)
+        senders = np.array([index[e[3].sender] for e in due], np.int64)[entry]
+        sent = np.array([e[3].t_sent for e in due])[entry]
+        pair = rows * len(self.ids) + senders
+        if len(due) > 1:  # per pair, the entry a one-by-one delivery would leave: the last of the newest
+            order = np.lexsort((np.arange(len(pair)), sent, pair))
+            last = np.ones(len(order), bool)
+            last[:-1] = pair[order[1:]] != pair[order[:-1]]
+            keep = order[last]
+        else:
+            keep = np.arange(len(pair))
+        r, s_, st = rows[keep], senders[keep], sent[keep]
+        newer = self.sent_at[r, s_] <= st
+        r, s_, st, k = r[newer], s_[newer], st[newer], entry[keep][newer]
+        if not len(r):
+            return
+        fresh = ~self.heard[rows, senders]
+        if fresh.any():  # first hearings, in queue order (each pair's first entry)
+            _, first = np.unique(pair[fresh], return_index=True)
+            for i in np.sort(first).tolist():
+                rr, ss = int(rows[fresh][i]), int(senders[fresh][i])
+                self.heard_order[rr].append(ss)
+            self.heard[rows[fresh], senders[fresh]] = True
+        self.sent_at[r, s_] = st
+        msgs = np.empty(len(due), object)
+        msgs[:] = [e[3] for e in due]
+        self.newest[r, s_] = msgs[k]
 
     def statistics(self) -> dict:
         """Messages sent and dropped, in all and per network."""

@@ -139,10 +139,17 @@ class LinearSystemPath:
         self.k0 = np.asarray(cfg.initial, float)
         self.z = float(cfg.z)
         self._expm = expm
+        self._recent: dict[float, np.ndarray] = {}  # t -> kappa(t): the vehicles of a tick share t
 
     def state(self, t: float) -> np.ndarray:
-        """kappa(t) (m, m, rad; the heading unwrapped)."""
-        return self._expm(self.A * t) @ self.k0
+        """kappa(t) (m, m, rad; the heading unwrapped); the last few times asked are kept (a
+        3 x 3 matrix exponential costs ~1 ms, and every vehicle of a tick asks for the same t)."""
+        k = self._recent.get(t)
+        if k is None:
+            if len(self._recent) >= 8:
+                self._recent.clear()
+            k = self._recent[t] = self._expm(self.A * t) @ self.k0
+        return k.copy()
 
     def __call__(self, t: float) -> Target:
         k = self.state(t)

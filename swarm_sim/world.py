@@ -479,9 +479,14 @@ class World:
 
     def states(self) -> dict[str, VehicleState]:
         """Every vehicle's state, computed in one compiled pass."""
+        return {v.id: v.state_from(row) for v, row in zip(self._vlist, self.state_table())}
+
+    def state_table(self) -> np.ndarray:
+        """Every vehicle's kinematic state now, one row per vehicle in world order (its
+        ``index``), the columns of :func:`swarm_sim.native.kinematics.states` (N, 31)."""
         out = kinematics.allocate(len(self._vlist))
         kinematics.states(self.data.qpos, self.data.qvel, self._qpos_adr, self._dof_adr, out)
-        return {v.id: v.state_from(row) for v, row in zip(self._vlist, out)}
+        return out
 
     def set_disturbance(self, vehicle_id: str, force_body=(0, 0, 0), torque_body=(0, 0, 0),
                         force_world=(0, 0, 0)) -> None:

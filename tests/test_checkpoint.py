@@ -174,6 +174,31 @@ def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
         assert np.array_equal(a[k], b[k], equal_nan=True), k
 
 
+def test_a_swarm_with_proximity_sensors_goes_on_exactly_from_a_checkpoint(tmp_path):
+    # seed 004's drones sense the obstacles and each other (proximity sensors, their own noise
+    # streams) and fly as one control group: saved at 1.7 s, loaded into a new runner, run to
+    # 4 s, every sample equals the uninterrupted run's
+    p = prepare("seed004_quadrotor_swarm_disturbed", duration=4.0)
+    whole = Runner(p, observers=[TimeSeries()])
+    whole.reset()
+    while not whole.done:
+        whole.step()
+    first = Runner(p, observers=[TimeSeries()])
+    first.reset()
+    assert first.groups and first.agents["f1"].proximity is not None
+    while first.time < 1.7:
+        first.step()
+    C.save(first, tmp_path / "ck.pkl", first.observers)
+    second = Runner(p)
+    second.observers, _ = C.load(second, tmp_path / "ck.pkl")
+    while not second.done:
+        second.step()
+    a, b = whole.observers[0].arrays(), second.observers[0].arrays()
+    assert len(a["t"]) == len(b["t"])
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True), k
+
+
 def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):
     run = tmp_path / "run"
     p = prepare("default", duration=2.0)

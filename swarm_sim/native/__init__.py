@@ -75,4 +75,4 @@ def cached_here():
 
 
 with cached_here():  # the modules' functions are decorated as they are imported
-    from swarm_sim.native import allocation, effects, kernels, kinematics, sea, step  # noqa: E402, F401
+    from swarm_sim.native import allocation, effects, kernels, kinematics, sea, sensing, step  # noqa: E402, F401

@@ -76,21 +76,33 @@ class Agent:
     def observe(self, state) -> Observation:
         obs = self.sensor.observe(state)
         self.nav_error = obs.position - state.position
-        if self.vehicle.achieved is not None:
-            obs.achieved = dict(self.vehicle.achieved)
-        if self.grid is not None:
-            obs.obstacles = self.cells_near(state.position)
-            self.sensor_signals["occupied_cells_near"] = float(len(obs.obstacles))
-        if self.proximity is not None:  # measured relative to the vehicle, placed at its estimate
-            rel = self.proximity.nearest_points(state.position) - state.position
-            obs.obstacles = obs.position[None, :] + rel
-            rel_v = self.proximity.nearest_vehicles(state.position) - state.position
-            obs.vehicles_near = obs.position[None, :] + rel_v
-            self.sensor_signals["obstacles_near"] = float(len(rel))
-            self.sensor_signals["vehicles_near"] = float(len(rel_v))
+        obs.obstacles, obs.vehicles_near, obs.achieved = self.surroundings(state.position, obs.position)
         return obs
 
-    def message(self, t: float, obs: Observation) -> Message:
+    def surroundings(self, position, estimate, proximity=None):
+        """What the vehicle senses beside its navigation state, at its true ``position`` (m),
+        placed at its ``estimate``: (obstacle points (k, 3) or None, other vehicles' near
+        sides (k, 3) or None, the allocation's achieved command or None). proximity: its
+        proximity sensor's (points, vehicles) already sensed (:func:`sense_rows`)."""
+        obstacles = near = None
+        achieved = dict(self.vehicle.achieved) if self.vehicle.achieved is not None else None
+        if self.grid is not None:
+            obstacles = self.cells_near(position)
+            self.sensor_signals["occupied_cells_near"] = float(len(obstacles))
+        if self.proximity is not None:  # measured relative to the vehicle, placed at its estimate
+            if proximity is None:
+                proximity = (self.proximity.nearest_points(position),
+                             self.proximity.nearest_vehicles(position))
+            rel, rel_v = proximity[0] - position, proximity[1] - position
+            obstacles = estimate[None, :] + rel
+            near = estimate[None, :] + rel_v
+            self.sensor_signals["obstacles_near"] = float(len(rel))
+            self.sensor_signals["vehicles_near"] = float(len(rel_v))
+        return obstacles, near, achieved
+
+    def message(self, t: float, position, velocity, heading: float) -> Message:
+        """The vehicle's broadcast at t (s): its observed position (m), velocity (m/s) and
+        heading (rad), with what its hub relays, its law adds and its book knows."""
         payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
         if self.controller is not None:
             payload.update(self.controller.broadcast(t))
@@ -98,7 +110,7 @@ class Agent:
             payload.update(self.group.payload(self.row, t))
         if self.book is not None and self.book.known:
             payload["contacts"] = self.book.payload()
-        return Message(self.id, t, obs.position, obs.velocity, obs.heading, payload)
+        return Message(self.id, t, position, velocity, heading, payload)
 
     def prepare(self, t: float, inbox: dict[str, Message]):
         """Before the law runs at tick t (s): a mission vehicle's book takes in the contacts
@@ -113,6 +125,10 @@ class Agent:
         """The law's command to the adapter (saturated, held until the next tick) and its
         signals, with the sensors', as this vehicle's newest."""
         self.vehicle.command(**command)
+        self.take_signals(signals)
+
+    def take_signals(self, signals: dict) -> None:
+        """The law's signals at this tick, with the sensors', as this vehicle's newest."""
         self.signals = dict(signals)
         self.signals.update(self.sensor_signals)
 

@@ -39,7 +39,7 @@ from swarm_sim.runtime.schedule import Schedule, Task, whole_steps
 from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
 from swarm_sim.scenario import Scenario, ScenarioError
 from swarm_sim.sensors import NavigationSensor
-from swarm_sim.sensors.proximity import ProximitySensor
+from swarm_sim.sensors.proximity import OtherVehicles, ProximitySensor
 from swarm_sim.sensors.sonar import Sonar
 from swarm_sim.vehicles import ADAPTERS
 from swarm_sim.world import PhysicsOptions, Seabed, World
@@ -329,7 +329,7 @@ def instantiate(p: Plan, seed: int, world: World | None = None, batch: bool = Tr
         if v.reference_via:
             hubs.setdefault(v.reference_via, {})[vid] = p.paths[vid]
     agents = {}
-    positions = _positions_now(world)
+    radii = [v.radius for v in sc.vehicles.values()]  # m, world order (the scenario's)
     for (vid, v), sensor_rng, sonar_rng, prox_rng, look_rng in zip(
             sc.vehicles.items(), sensor_rngs, sonar_rngs, proximity_rngs, look_rngs):
         vp = p.vehicles[vid]
@@ -339,7 +339,8 @@ def instantiate(p: Plan, seed: int, world: World | None = None, batch: bool = Tr
         sonar = Sonar(v.sonar, world, vid, sonar_rng) if v.sonar else None
         grid = OccupancyGrid.from_config(v.occupancy) if v.occupancy else None
         proximity = (ProximitySensor(p.obstacles, v.proximity.range, v.proximity.noise, prox_rng,
-                                     _others(positions, sc, vid)) if v.proximity else None)
+                                     OtherVehicles(world, radii, world.vehicles[vid].index))
+                     if v.proximity else None)
         agents[vid] = Agent(vid, world.vehicles[vid], NavigationSensor(v.sensors, sensor_rng),
                             controller, target_source(p, vid), sonar, grid,
                             v.occupancy.query_radius if v.occupancy else None, hubs.get(vid),
@@ -352,11 +353,11 @@ def instantiate(p: Plan, seed: int, world: World | None = None, batch: bool = Tr
         sensors = [(vid, kind, sensor.domain) for vid, a in agents.items()
                    for kind, (sensor, _) in a.detectors.items()]
         mission = Mission(sc.mission, targets, sensors)
-    groups = _groups(p, agents, world.timestep) if batch else []
+    groups = _groups(p, agents, world) if batch else []
     return world, agents, comms, mission, groups
 
 
-def _groups(p: Plan, agents: dict, timestep: float) -> list[ControlGroup]:
+def _groups(p: Plan, agents: dict, world) -> list[ControlGroup]:
     """The control groups of the agents left without a controller of their own that have a
     batched law: one per (law, period, command keywords), members in vehicle order."""
     members: dict[tuple, list] = {}
@@ -367,8 +368,8 @@ def _groups(p: Plan, agents: dict, timestep: float) -> list[ControlGroup]:
     groups = []
     for (cls, every, _), group_agents in members.items():
         law = cls.batched([a.id for a in group_agents],
-                          [p.vehicles[a.id].params for a in group_agents], every * timestep)
-        group = ControlGroup(group_agents, law)
+                          [p.vehicles[a.id].params for a in group_agents], every * world.timestep)
+        group = ControlGroup(group_agents, law, [world.vehicles[a.id].index for a in group_agents])
         for row, agent in enumerate(group_agents):
             agent.group, agent.row = group, row
         groups.append(group)
@@ -412,25 +413,6 @@ def course_extent(p: Plan, world) -> tuple[np.ndarray, float]:
         b = o.mesh().bounds
         lo, hi = np.minimum(lo, b[0]), np.maximum(hi, b[1])
     return 0.5 * (lo + hi), max(float(np.linalg.norm(hi[:2] - lo[:2])), 20.0)
-
-
-def _positions_now(world):
-    """A callable: every vehicle's position (m) at the world's present time, computed once per
-    time however many sensors ask."""
-    cache: dict = {"t": None, "positions": None}
-
-    def positions() -> dict:
-        if cache["t"] != world.time:
-            cache["t"], cache["positions"] = world.time, {k: s.position for k, s in world.states().items()}
-        return cache["positions"]
-
-    return positions
-
-
-def _others(positions, sc, vid: str):
-    """The other vehicles' (position, radius) now, for a proximity sensor."""
-    radii = {o: v.radius for o, v in sc.vehicles.items() if o != vid}
-    return lambda: [(positions()[o], r) for o, r in radii.items()]
 
 
 def target_source(p: Plan, vid: str):

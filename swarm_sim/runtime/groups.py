@@ -15,7 +15,12 @@ results are those of the batched path (``Runner(plan, batch=False)`` runs the pe
 
 from __future__ import annotations
 
-from swarm_sim.api import ObservationBatch, TargetBatch, command_rows, signal_rows
+import numpy as np
+
+from swarm_sim.api import ObservationBatch, TargetBatch, achieved_rows, command_rows, padded, signal_rows
+from swarm_sim.native import kinematics
+from swarm_sim.sensors.navigation import NavigationGroup
+from swarm_sim.sensors.proximity import sense_rows
 
 
 def group_key(vehicle_plan) -> tuple | None:
@@ -28,14 +33,40 @@ def group_key(vehicle_plan) -> tuple | None:
 
 
 class ControlGroup:
-    """One batched law and the agents it commands (row i is ``agents[i]``)."""
+    """One batched law and the agents it commands (row i is ``agents[i]``), their navigation
+    sensors measured together, and ``rows``: the members' rows in the world's vehicle order."""
 
-    def __init__(self, agents: list, law):
+    def __init__(self, agents: list, law, rows):
         self.agents = list(agents)
         self.ids = tuple(a.id for a in self.agents)
         self.law = law
+        self.rows = np.asarray(rows, int)
+        self.navigation = NavigationGroup([a.sensor for a in self.agents])
+        by_adapter: dict[type, list[int]] = {}
+        for i, agent in enumerate(self.agents):
+            by_adapter.setdefault(type(agent.vehicle), []).append(i)
+        # (member rows, what applies their command rows): one per adapter among the members
+        self.appliers = [(np.array(rows, int), cls.batch_commands([self.agents[i].vehicle for i in rows]))
+                         for cls, rows in by_adapter.items()]
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
+
+    def observe(self, t: float, table: np.ndarray) -> ObservationBatch:
+        """The members' observations at t (s) from the world's kinematic table (N_world, 31),
+        as :meth:`Agent.observe` gives them one by one (bit for bit)."""
+        (pos, vel, rpy, vel_body, w), measured = self.navigation.observe(t, table[self.rows])
+        true = table[self.rows, kinematics.POS:kinematics.POS + 3]
+        obstacles, near, achieved = [], [], []
+        sensing = [i for i, a in enumerate(self.agents) if a.proximity is not None]
+        sensed = dict(zip(sensing, sense_rows([self.agents[i].proximity for i in sensing], true[sensing])))
+        for i, agent in enumerate(self.agents):
+            agent.nav_error = pos[i] - true[i]
+            o, v, a = agent.surroundings(true[i], pos[i], sensed.get(i))
+            obstacles.append(o)
+            near.append(v)
+            achieved.append(a)
+        return ObservationBatch(t, self.ids, pos, vel, rpy, vel_body, w, padded(obstacles),
+                                padded(near), achieved_rows(achieved), measured)
 
     def payload(self, index: int, t: float) -> dict:
         """What row ``index``'s law adds to its vehicle's message at t (s); the law's
@@ -44,16 +75,19 @@ class ControlGroup:
             self._broadcast_at, self._payloads = t, self.law.broadcast(t)
         return self._payloads[index]
 
-    def act(self, t: float, observations: dict, inbox: dict) -> list[dict]:
+    def act(self, t: float, obs: ObservationBatch, inbox: dict) -> list[dict]:
         """Every member's command at tick t (s), applied to its vehicle; returns them in member
-        order. observations: vehicle id -> Observation; inbox: vehicle id -> newest messages."""
+        order. inbox: vehicle id -> its newest messages."""
         agents = self.agents
         boxes = [inbox[a.id] for a in agents]
         targets = [a.prepare(t, box) for a, box in zip(agents, boxes)]
-        obs = ObservationBatch.stack(self.ids, [observations[a.id] for a in agents])
-        out = self.law.step(t, obs, [dict(b) for b in boxes], TargetBatch.stack(targets))
+        out = self.law.step(t, obs, boxes, TargetBatch.stack(targets))  # each box a fresh dict
+        if len(self.appliers) == 1:
+            self.appliers[0][1](**out)
+        else:
+            for rows, apply in self.appliers:
+                apply(**{k: np.asarray(v)[rows] for k, v in out.items()})
         n = len(agents)
-        commands = command_rows(out, n)
-        for agent, command, signals in zip(agents, commands, signal_rows(self.law.signals, n)):
-            agent.apply(command, signals)
-        return commands
+        for agent, signals in zip(agents, signal_rows(self.law.signals, n)):
+            agent.take_signals(signals)
+        return command_rows(out, n)

@@ -195,14 +195,28 @@ class Runner:
                             "rotors off", pos, "WARN")
 
     def _observe(self, t: float, due: list) -> dict:
+        """The due agents observe themselves and broadcast, in vehicle order (a control group
+        observes all its members where its first comes), then the due messages are delivered.
+        Returns the per-vehicle observations; the groups' are kept for :meth:`_act`."""
         world, comms = self.world, self.comms
-        true_pos = ({vid: s.position for vid, s in world.states().items()}
+        table = world.state_table() if self.groups or comms.acoustic else None
+        true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
-        obs = {}
+        obs, batches = {}, {}
         for agent in due:
-            obs[agent.id] = o = agent.observe(world.state(agent.id))
-            comms.broadcast(agent.message(t, o), true_pos)
+            group = agent.group
+            if group is None:
+                obs[agent.id] = o = agent.observe(world.state(agent.id))
+                comms.broadcast(agent.message(t, o.position, o.velocity, o.heading), true_pos)
+                continue
+            batch = batches.get(id(group))
+            if batch is None:
+                batch = batches[id(group)] = group.observe(t, table)
+            i = agent.row
+            comms.broadcast(agent.message(t, batch.position[i], batch.velocity[i],
+                                          float(batch.rpy[i, 2])), true_pos)
         comms.deliver(t)
+        self._batches = batches
         return obs
 
     def _act(self, t: float, due: list, obs: dict) -> None:
@@ -216,7 +230,7 @@ class Runner:
                 command = agent.act(t, obs[agent.id], inbox[agent.id])
             else:
                 if agent.id not in commands:
-                    commands.update(zip(group.ids, group.act(t, obs, inbox)))
+                    commands.update(zip(group.ids, group.act(t, self._batches[id(group)], inbox)))
                 command = commands[agent.id]
             if command is not None:
                 for o in self.observers:

@@ -15,6 +15,7 @@ from collections import deque
 import numpy as np
 
 from swarm_sim.api import Observation, wrap
+from swarm_sim.native import sensing
 
 
 class NavigationSensor:
@@ -58,3 +59,62 @@ class NavigationSensor:
         vel_body = state.rotation.T @ vel  # the vehicle's own frame: rotation from its AHRS
         return Observation(t=state.time, position=pos, velocity=vel, rpy=rpy, vel_body=vel_body,
                            omega_body=w)
+
+
+class NavigationGroup:
+    """The navigation sensors of a group of vehicles measured together, in arrays, from rows of
+    the world's kinematic table (:func:`swarm_sim.native.kinematics.states`): the same noise,
+    biases and delay as each :class:`NavigationSensor`, bit for bit, each vehicle's noise drawn
+    from its own sensor's generator (one call per vehicle and tick: its position, velocity,
+    attitude and rate noise, those configured, in that order)."""
+
+    def __init__(self, sensors: list[NavigationSensor]):
+        self.rngs = [s.rng for s in sensors]
+        self.bias = np.array([s.bias for s in sensors], float).reshape(-1, 3)
+        self.heading_bias = np.array([s.heading_bias for s in sensors], float)
+        self.scales = []  # per vehicle: the standard deviation of each drawn value, or None
+        for s in sensors:
+            c = s.cfg
+            sigmas = [(c.position_noise, 0), (c.velocity_noise, 1), (s.att_noise, 2), (c.rate_noise, 3)]
+            used = [(sd, k) for sd, k in sigmas if sd]
+            self.scales.append((np.repeat([sd for sd, _ in used], 3), [k for _, k in used])
+                               if used else None)
+        self.delay = np.array([s.delay for s in sensors], float)
+        self._history: deque = deque()  # (t, measured fields) of the delayed sensors
+
+    def measure(self, t: float, rows: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(position, velocity, rpy, vel_body, omega_body), each (N, 3), measured now from the
+        table rows (N, 31) of the group's vehicles."""
+        n = len(rows)
+        noise = np.zeros((n, 4, 3))
+        for i, (rng, scale) in enumerate(zip(self.rngs, self.scales)):
+            if scale is not None:
+                sd, which = scale
+                # == rng.normal(0, sd_k, 3) for each configured quantity k in turn
+                noise[i, which] = (sd * rng.standard_normal(len(sd))).reshape(-1, 3)
+        out = tuple(np.empty((n, 3)) for _ in range(5))
+        sensing.measure_rows(rows, self.bias, self.heading_bias, noise, *out)
+        return out
+
+    def observe(self, t: float, rows: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.ndarray | None]:
+        """The fields the group's controllers get now and when each row was measured (None:
+        all now): each row delayed by its sensor's ``delay`` (the newest measurement taken at
+        or before t - delay, else the oldest kept)."""
+        now = self.measure(t, rows)
+        if not self.delay.any():
+            return now, None
+        history = self._history
+        history.append((t, now))
+        oldest_wanted = t - self.delay.max() + 1e-9
+        while len(history) > 1 and history[1][0] <= oldest_wanted:
+            history.popleft()
+        times = np.array([h[0] for h in history])
+        # per row: the newest kept measurement at or before t - delay (index 0 if none)
+        pick = np.maximum(np.searchsorted(times, t - self.delay + 1e-9, side="right") - 1, 0)
+        out = tuple(np.empty_like(f) for f in now)
+        for k, f in enumerate(out):
+            for j, (_, fields) in enumerate(history):
+                rows_j = pick == j
+                if rows_j.any():
+                    f[rows_j] = fields[k][rows_j]
+        return out, times[pick]

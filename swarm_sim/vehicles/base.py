@@ -178,6 +178,14 @@ class Vehicle:
     def command(self, **kwargs) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    @classmethod
+    def batch_commands(cls, vehicles: list) -> OneByOne:
+        """What applies a group's command rows to these vehicles of this adapter: called with
+        the command keywords as arrays, row i for ``vehicles[i]``. Adapters that can override
+        it with one vectorised pass; this one calls each vehicle's :meth:`command`."""
+        return OneByOne(vehicles)
+
+
     # -- state ------------------------------------------------------------------------------
     def state(self) -> VehicleState:
         out = kinematics.allocate(1)
@@ -203,6 +211,19 @@ class Vehicle:
 
 
 ADAPTERS: dict[str, type[Vehicle]] = {}
+
+
+class OneByOne:
+    """Command rows applied by each vehicle's own ``command`` (row i to ``vehicles[i]``)."""
+
+    def __init__(self, vehicles: list):
+        self.vehicles = list(vehicles)
+
+    def __call__(self, **command) -> None:
+        from swarm_sim.api import command_rows
+
+        for vehicle, row in zip(self.vehicles, command_rows(command, len(self.vehicles))):
+            vehicle.command(**row)
 
 
 def register_adapter(cls: type[Vehicle]) -> type[Vehicle]:

@@ -21,7 +21,7 @@ from swarm_sim.native import allocation, kernels
 from swarm_sim.native.effects import propeller_thrust
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
-from swarm_sim.vehicles.base import Vehicle, register_adapter
+from swarm_sim.vehicles.base import OneByOne, Vehicle, register_adapter
 from swarm_sim.vehicles.hull_waves import pressure_grid, sample_bins, wetted_samples
 
 # lower-triangle (row, col) pairs of a free joint's 6x6 block, in MuJoCo's sparse row order
@@ -229,6 +229,10 @@ class SurfaceCraft(MarineCraft):
         for prop, ni in zip(self.props, n):
             self.data.ctrl[prop["ctrl"]] = ni
 
+    @classmethod
+    def batch_commands(cls, vehicles: list) -> AllocatedCommands:
+        return AllocatedCommands(vehicles)
+
     def initial_height(self, world) -> float:
         """Height of the origin (m) at which buoyancy carries the weight, upright (bisection)."""
         rho = world.environment.water_density
@@ -244,6 +248,45 @@ class SurfaceCraft(MarineCraft):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
         return 0.5 * (lo + hi)
+
+
+class AllocatedCommands:
+    """:meth:`SurfaceCraft.command` for rows of vessels of one adapter at once: the wrench rows
+    allocated in one compiled call per set of vessels with the same allocation (one model and
+    overrides: :func:`swarm_sim.native.allocation.speeds`), the speeds written to the controls
+    and each vessel's ``achieved`` set, as its own ``command`` does bit for bit. Speed commands,
+    and vessels whose propellers see the inflow, go one by one."""
+
+    def __init__(self, vehicles: list):
+        self.vehicles = list(vehicles)
+        self.keys = vehicles[0].COMMAND_KEYS
+        self.one_by_one = OneByOne(vehicles)
+        sets: dict = {}
+        for i, v in enumerate(vehicles):
+            key = None if v._has_inflow else tuple(np.asarray(a).tobytes() for a in v._allocation)
+            sets.setdefault(key, []).append(i)
+        self.by_inflow = np.array(sets.pop(None, []), int)
+        self.sets = [(np.array(rows, int), vehicles[rows[0]]._allocation,
+                      np.array([[p["ctrl"] for p in vehicles[i].props] for i in rows], int))
+                     for rows in sets.values()]
+
+    def __call__(self, **command) -> None:
+        if "force_x" not in command:
+            self.one_by_one(**command)
+            return
+        n = len(self.vehicles)
+        wrench = np.column_stack([np.broadcast_to(np.asarray(command.get(k, 0.0), float), (n,))
+                                  for k in self.keys])
+        ctrl = self.vehicles[0].data.ctrl
+        for rows, (B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi), ctrl_ids in self.sets:
+            k, m = B.shape
+            T, speeds, achieved = np.empty((len(rows), m)), np.empty((len(rows), m)), np.empty((len(rows), k))
+            allocation.speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, lo, hi, wrench[rows], T, speeds, achieved)
+            for i, a in zip(rows.tolist(), achieved.tolist()):
+                self.vehicles[i].achieved = dict(zip(self.keys, a))
+            ctrl[ctrl_ids] = speeds
+        for i in self.by_inflow.tolist():
+            self.vehicles[i].command(**{k: float(wrench[i, j]) for j, k in enumerate(self.keys)})
 
 
 @register_adapter

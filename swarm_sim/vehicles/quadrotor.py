@@ -99,6 +99,37 @@ class Quadrotor(Vehicle):
             raise ValueError(f"{self.id}: command needs rotor_speeds or thrust (+ torque)")
         self.data.ctrl[self.rotor_ctrl] = w
 
+    @classmethod
+    def batch_commands(cls, vehicles: list) -> RotorCommands:
+        return RotorCommands(vehicles)
+
+
+class RotorCommands:
+    """:meth:`Quadrotor.command` for rows of quadrotors at once: rotor speeds (N, 4, rad/s) or
+    thrust (N,) and torques (N, 3) through each vehicle's mixer, saturated, into the controls."""
+
+    def __init__(self, vehicles: list):
+        self.vehicles = list(vehicles)
+        self.mixer = np.stack([v.mixer for v in vehicles])
+        self.ctrl = np.concatenate([v.rotor_ctrl for v in vehicles])
+        self.top = np.array([v.omega_max ** 2 for v in vehicles])[:, None]
+
+    def __call__(self, rotor_speeds=None, thrust=None, torque=None) -> None:
+        n = len(self.vehicles)
+        if rotor_speeds is not None:
+            if thrust is not None:
+                raise ValueError("give rotor_speeds or thrust + torque, not both")
+            w = np.asarray(rotor_speeds, float)
+            if w.shape != (n, 4):
+                raise ValueError(f"rotor_speeds needs 4 values (rad/s) per vehicle; got shape {w.shape}")
+        elif thrust is not None:
+            tau = np.zeros((n, 3)) if torque is None else np.asarray(torque, float).reshape(n, 3)
+            wrench = np.column_stack([np.asarray(thrust, float), tau])
+            w = np.sqrt(np.clip(np.einsum("nij,nj->ni", self.mixer, wrench), 0.0, self.top))
+        else:
+            raise ValueError("command needs rotor_speeds or thrust (+ torque)")
+        self.vehicles[0].data.ctrl[self.ctrl] = w.ravel()
+
 
 class QuadrotorGroup:
     """Forces of all quadrotors of a world in one vectorised pass."""
