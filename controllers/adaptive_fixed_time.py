@@ -40,12 +40,10 @@ import numpy as np
 
 from swarm_sim.api import (
     BatchController,
-    Controller,
     Number,
-    Observation,
     ObservationBatch,
     ParameterError,
-    Target,
+    RowView,
     TargetBatch,
     register,
 )
@@ -65,9 +63,10 @@ def virtual_leader(leader_pos, leader_heading, d: float, beta_i: float) -> np.nd
     return np.asarray(leader_pos, float)[:2] - offset
 
 
-@register("adaptive_fixed_time")
-class AdaptiveFixedTimeUSV(Controller):
-    """Seed 000: adaptive fixed-time backstepping on the USV's hand position (force_x, torque_z)."""
+class AdaptiveFixedTimeUSVBatch(BatchController):
+    """Seed 000: adaptive fixed-time backstepping on the hand positions of a group of USVs
+    (force_x, torque_z per row), row i for vehicle ``ids[i]``: eqs. 16, 20, 30 and the update
+    law on the hand position, in arrays."""
 
     outputs = ("force_x", "torque_z")
     param_types = {"leader": str | None, "d": Number | None, "beta_i_deg": Number | None}
@@ -99,77 +98,7 @@ class AdaptiveFixedTimeUSV(Controller):
                                  "leader, d and beta_i_deg")
         return p
 
-    def reset(self) -> None:
-        self.l = np.array(self.p["l_init"], float)
 
-    def _desired(self, obs: Observation, neighbours, target: Target | None):
-        """Virtual leader position and velocity (ENU, m, m/s), and its course (rad)."""
-        p = self.p
-        if p["leader"] is not None and p["d"] is not None:
-            msg = neighbours.get(p["leader"])
-            if msg is None:
-                return None
-            pos = msg.position + msg.velocity * (obs.t - msg.t_sent)
-            heading = msg.heading
-            if np.linalg.norm(msg.velocity[:2]) > 0.3:
-                heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))
-            eta_id = virtual_leader(pos, heading, p["d"], np.deg2rad(p["beta_i_deg"]))
-            return eta_id, np.asarray(msg.velocity[:2], float)
-        if target is None:
-            return None
-        return target.position[:2].astype(float), target.velocity[:2].astype(float)
-
-    def step(self, t, obs: Observation, neighbours, target) -> dict:
-        p = self.p
-        desired = self._desired(obs, neighbours, target)
-        if desired is None:  # nothing to follow yet: hold still
-            self.signals = {}
-            return {"force_x": 0.0, "torque_z": 0.0}
-        eta_d, v_d = desired
-        beta, eps = p["beta"], p["epsilon"]
-        psi = obs.heading
-        c, s = np.cos(psi), np.sin(psi)
-        RT = np.array([[c, s], [-s, c]])
-        speed_d = float(np.linalg.norm(v_d))
-        chi = float(np.arctan2(v_d[1], v_d[0])) if speed_d > 0.05 else psi
-        p_hd = eta_d + eps * np.array([np.cos(chi), np.sin(chi)])  # hull on eta_d in steady state
-        p_h = obs.position[:2] + eps * np.array([c, s])
-        z1 = RT @ (p_hd - p_h)
-        ff = RT @ v_d  # the desired hand point moves with the virtual leader (straight course)
-        u, v, r = float(obs.vel_body[0]), float(obs.vel_body[1]), float(obs.omega_body[2])
-        K1, K2 = np.asarray(p["K1"], float), np.asarray(p["K2"], float)
-        a = K1 * np.tanh(z1) + K2 * sig(z1, beta - 1) + ff
-        if p["compensate_sway"]:
-            a[1] -= v
-        nu_d = np.array([np.clip(a[0], p["u_min"], p["u_max"]),
-                         np.clip(a[1] / eps, -p["r_max"], p["r_max"])])
-        z2 = nu_d - np.array([u, r])
-        speed = float(np.linalg.norm([u, v, r]))
-        sigma = self.l[0] + self.l[1] * speed + self.l[2] * speed**2
-        K3, K4 = np.asarray(p["K3"], float), np.asarray(p["K4"], float)
-        P = np.array([1.0, eps])
-        tau = P * z1 + K3 * np.tanh(z2) + K4 * sig(z2, beta - 1) + sigma * z2
-        # update laws, forward Euler over the control period; l_i stays >= 0 (l^beta needs it)
-        nz2 = float(np.linalg.norm(z2))
-        gamma = np.asarray(p["gamma"], float)
-        dl = gamma * nz2 ** (2 - beta) - p["kappa1"] * self.l - p["kappa2"] * self.l**beta
-        self.l = np.maximum(self.l + dl * self.dt, 0.0)
-        self.signals = {"z1_x": float(z1[0]), "z1_y": float(z1[1]), "z2_u": float(z2[0]),
-                        "z2_r": float(z2[1]), "u_d": float(nu_d[0]), "r_d": float(nu_d[1]),
-                        "l0": float(self.l[0]), "l1": float(self.l[1]), "l2": float(self.l[2]),
-                        "sigma": float(sigma), "tau_u": float(tau[0]), "tau_r": float(tau[1])}
-        return {"force_x": float(tau[0]), "torque_z": float(tau[1])}
-
-
-class AdaptiveFixedTimeUSVBatch(BatchController):
-    """:class:`AdaptiveFixedTimeUSV` for a group of USVs, row i for vehicle ``ids[i]``: the same
-    laws (eqs. 16, 20, 30 and the update law on the hand position) in arrays, reproducing the
-    per-vehicle class to rounding (tests/test_controller_streams.py)."""
-
-    param_types, bounds = AdaptiveFixedTimeUSV.param_types, AdaptiveFixedTimeUSV.bounds
-    defaults = AdaptiveFixedTimeUSV.defaults
-    validate_params = AdaptiveFixedTimeUSV.validate_params
-    outputs = AdaptiveFixedTimeUSV.outputs
 
     def reset(self) -> None:
         self.l = np.array(self.p["l_init"], float).reshape(len(self.ids), 3)
@@ -230,4 +159,8 @@ class AdaptiveFixedTimeUSVBatch(BatchController):
         return {"force_x": np.where(have, tau[:, 0], 0.0), "torque_z": np.where(have, tau[:, 1], 0.0)}
 
 
-AdaptiveFixedTimeUSV.batched = AdaptiveFixedTimeUSVBatch
+@register("adaptive_fixed_time")
+class AdaptiveFixedTimeUSV(RowView):
+    """Seed 000's law for one USV (:class:`AdaptiveFixedTimeUSVBatch`)."""
+
+    batched = AdaptiveFixedTimeUSVBatch

@@ -38,8 +38,8 @@ import math
 
 import numpy as np
 
-from swarm_sim.api import BatchController, Controller, register, wrap
-from swarm_sim.frames import ENU_TO_NED, flu_to_frd, wrap_angle, yaw_enu_to_ned
+from swarm_sim.api import BatchController, RowView, register
+from swarm_sim.frames import ENU_TO_NED, wrap_angle, yaw_enu_to_ned
 
 # Prestero (2001), App. B, REMUS 100, about the centre of buoyancy, FRD (SI). The controller's
 # prior model: what a designer would write down from the published table.
@@ -131,10 +131,27 @@ def _eta(xi, eps: float, kappa: float = 0.2785):
     return math.tanh(kappa * xi / eps)
 
 
-@register("remus_virtual_school")
-class VirtualSchool(Controller):
-    """Propeller speed, rudder and stern plane for a REMUS following its virtual leader (the
-    target) with the obstacle potential over ``obs.obstacles`` (occupied grid cells)."""
+def basis_rows(u, v, w, q, r, theta, ds, dr, theta_a, psi_a) -> dict[str, np.ndarray]:
+    """:func:`basis` for rows (each argument (N,)): phi_ul (N, 20), phi_q (N, 7), phi_r (N, 5)."""
+    one = np.ones_like(u)
+    uu = u * np.abs(u)
+    fu = np.column_stack([uu, w * q, q * q, v * r, r * r, np.sin(theta), one])
+    fv = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, uu * dr, one])
+    fw = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.cos(theta), uu * ds, one])
+    ca, sa = np.cos(psi_a), np.sin(psi_a)
+    ul = np.concatenate([fu * (np.cos(theta_a) * ca)[:, None], fv * sa[:, None],
+                         fw * (np.sin(theta_a) * ca)[:, None]], axis=1)
+    fq = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.sin(theta), np.cos(theta), one])
+    fr = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, one])
+    return {"ul": ul, "q": fq, "r": fr}
+
+
+class VirtualSchoolBatch(BatchController):
+    """Propeller thrust, rudder and stern plane for a group of REMUS following their virtual
+    leaders (the targets) with the obstacle potential over each row's ``obs.obstacles``
+    (occupied grid cells), row i for vehicle ``ids[i]``: the backstepping and adaptation of
+    eqs. 11-39 in arrays. Rows without a target hold (propeller stopped, fins centred) and keep
+    their state."""
 
     outputs = ("force_x", "rudder", "stern")
     bounds = {"derivative_filter": (0.0, None), "u_min": (0.0, None), "u_max": (0.0, None),
@@ -157,181 +174,6 @@ class VirtualSchool(Controller):
         "fin_limit_deg": 15.0, "max_thrust": 10.72,
         "min_fin_speed": 0.5,  # m/s: g_q, g_r use at least this speed
     }
-
-    def reset(self) -> None:
-        p = self.p
-        self.W0 = {k: p["W0_scale"] * w for k, w in basis_weights().items()}
-        self.W = {k: w.copy() for k, w in self.W0.items()}
-        self._prev: dict[str, float] = {}
-        self._rate: dict[str, float] = {}
-        self.fins = np.zeros(2)  # last stern, rudder (rad)
-
-    def _ddt(self, name: str, x: float) -> float:
-        """Filtered numerical derivative of a signal sampled at the control period."""
-        prev = self._prev.get(name)
-        self._prev[name] = x
-        if prev is None:
-            self._rate[name] = 0.0
-            return 0.0
-        raw = (x - prev) / self.dt
-        k = self.dt / (self.p["derivative_filter"] + self.dt)
-        self._rate[name] += k * (raw - self._rate[name])
-        return self._rate[name]
-
-    def step(self, t, obs, neighbours, target) -> dict:
-        p = self.p
-        if target is None:  # nothing relayed yet: wait, propeller stopped and fins centred
-            self.signals = {"holding": 1.0}
-            return {"force_x": 0.0, "rudder": 0.0, "stern": 0.0}
-        # -- the paper's frames: NED world, FRD body
-        pos = ENU_TO_NED @ obs.position
-        vel = ENU_TO_NED @ obs.velocity
-        u, v, w = flu_to_frd(obs.vel_body)
-        _, q, r = flu_to_frd(obs.omega_body)
-        theta, psi = -obs.rpy[1], float(yaw_enu_to_ned(obs.rpy[2]))  # pitch: FLU nose-down positive
-        pd = ENU_TO_NED @ target.position
-        vd = ENU_TO_NED @ target.velocity
-
-        # -- spherical coordinates of the vehicle's velocity (eqs. 3-6)
-        ul, th_a, ps_a, th_l, ps_l = spherical(max(u, 1e-3), v, w, theta, psi)
-        s = theta - th_a
-        D = 1.0 - math.cos(ps_a) ** 2 * math.sin(s) ** 2
-        th_a_dot, ps_a_dot = self._ddt("th_a", th_a), self._ddt("ps_a", ps_a)
-        g_th = math.cos(ps_a) * math.cos(s) / math.sqrt(D)
-        f_th = -(th_a_dot * math.cos(ps_a) * math.cos(s)
-                 + ps_a_dot * math.sin(ps_a) * math.sin(s)) / math.sqrt(D)
-        g_ps = 1.0 / math.cos(theta)
-        f_ps = (ps_a_dot * math.cos(s) + (q - th_a_dot) * math.sin(ps_a) * math.cos(ps_a) * math.sin(s)) / D
-
-        # -- the line of sight to the virtual leader (eqs. 11-14)
-        d = pd - pos
-        dd = vd - vel
-        pe = max(float(np.linalg.norm(d)), 1e-6)
-        hor = max(float(math.hypot(d[0], d[1])), 1e-6)
-        th_b = math.atan2(-d[2], hor)
-        ps_b = math.atan2(d[1], d[0])
-        hor_dot = (d[0] * dd[0] + d[1] * dd[1]) / hor
-        th_b_dot = (-dd[2] * hor + d[2] * hor_dot) / (hor * hor + d[2] ** 2)
-        ps_b_dot = (d[0] * dd[1] - d[1] * dd[0]) / (hor * hor)
-        uld = float(np.linalg.norm(vd))
-        th_ld = math.asin(min(max(-vd[2] / uld, -1.0), 1.0)) if uld > 1e-9 else 0.0
-        ps_ld = math.atan2(vd[1], vd[0])
-        A_ld = math.cos(th_ld) * math.cos(th_b) * math.cos(ps_ld - ps_b) + math.sin(th_ld) * math.sin(th_b)
-        th_le = th_b - th_l
-        ps_le = wrap(ps_b - ps_l)
-
-        # -- the obstacle potential's gradient B = sum_k f_p'(p_ek) (p - p_k) / p_ek (eq. 21)
-        B = np.zeros(3)
-        n_cells = 0
-        f_nearest = 0.0
-        if obs.obstacles is not None and len(obs.obstacles) and p["gamma_ob"] > 0:
-            cells = np.asarray(obs.obstacles) @ ENU_TO_NED.T
-            rel = pos - cells
-            dist = np.linalg.norm(rel, axis=1)
-            near = dist < p["a"]
-            n_cells = int(near.sum())
-            if n_cells:
-                slope = potential_slope(dist[near], p["a"], p["c_o"], p["h"])
-                B = (slope[:, None] * rel[near] / dist[near, None]).sum(axis=0)
-                f_nearest = float(potential(dist[near].min(), p["a"], p["c_o"], p["h"])[0])
-        g_ob = p["gamma_ob"]
-
-        # -- step 1: virtual controls (eqs. 17, 23, 24, re-derived cross terms)
-        u_R_free = uld * A_ld + p["k_p"] * (pe - p["c"])
-        u_R = min(max(u_R_free, p["u_min"]), p["u_max"])
-        e_l = np.array([math.cos(th_l) * math.cos(ps_l), math.cos(th_l) * math.sin(ps_l), -math.sin(th_l)])
-        th_m, ps_m = 0.5 * (th_l + th_b), ps_b - 0.5 * ps_le
-        S_th, S_ps = _sinc_half(th_le), _sinc_half(ps_le)
-        lam_th = ((pe - p["c"]) * ul * S_th * math.sin(th_le / 2)
-                  + g_ob * u_R * S_th * B @ np.array([math.sin(th_m) * math.cos(ps_b),
-                                                      math.sin(th_m) * math.sin(ps_b), math.cos(th_m)]))
-        lam_ps = ((pe - p["c"]) * ul * math.cos(th_l) * math.cos(th_b) * S_ps * math.sin(ps_le / 2)
-                  + g_ob * u_R * math.cos(th_l) * S_ps * B @ np.array([math.sin(ps_m), -math.cos(ps_m), 0.0]))
-        lam_ul = (pe - p["c"]) - g_ob * float(B @ e_l)
-        e_b = np.array([math.cos(th_b) * math.cos(ps_b), math.cos(th_b) * math.sin(ps_b), -math.sin(th_b)])
-        lam_ob = g_ob * u_R * float(B @ e_b)
-        alpha_q = (th_b_dot - f_th + (lam_th + p["k_theta"] * th_le) / p["gamma_theta"]) / g_th
-        alpha_r = (ps_b_dot - f_ps + (lam_ps + p["k_psi"] * ps_le) / p["gamma_psi"]) / g_ps
-        u_le = u_R - ul
-        e_q = alpha_q - q
-        e_r = alpha_r - r
-
-        # -- step 2: the actual inputs (eqs. 29-31) with the adaptive NN terms
-        ds_prev, dr_prev = self.fins
-        phi = basis(u, v, w, q, r, theta, ds_prev, dr_prev, th_a, ps_a)
-        c = PRESTERO
-        g_u = math.cos(th_a) * math.cos(ps_a) / (c["m"] - c["X_udot"])
-        uf = max(abs(u), p["min_fin_speed"])
-        g_q = c["M_uuds"] * uf * uf / (c["I_yy"] - c["M_qdot"])
-        g_r = c["N_uudr"] * uf * uf / (c["I_zz"] - c["N_rdot"])
-        eps = p["epsilon"]
-        # u_R' = (u_ld A_ld)' + k_p p_e', with p_e' = (p_d' - p') . (p_d - p) / p_e from the
-        # velocities (eq. 12), not from differentiated (noisy) positions; 0 while u_R is clipped
-        pe_dot = float(dd @ d) / pe
-        u_R_dot = (self._ddt("u_ld_A_ld", uld * A_ld) + p["k_p"] * pe_dot
-                   if p["u_min"] < u_R_free < p["u_max"] else 0.0)
-        tau_u = (u_R_dot - self.W["ul"] @ phi["ul"]
-                 + p["d_uM"] * _eta(p["gamma_u"] * u_le * p["d_uM"], eps)
-                 + (p["k_u"] * u_le + lam_ul) / p["gamma_u"]) / g_u
-        tau_q = (self._ddt("alpha_q", alpha_q) - self.W["q"] @ phi["q"]
-                 + p["d_qM"] * _eta(p["gamma_q"] * e_q * p["d_qM"], eps)
-                 + (p["k_q"] * e_q + p["gamma_theta"] * th_le * g_th) / p["gamma_q"]) / g_q
-        tau_r = (self._ddt("alpha_r", alpha_r) - self.W["r"] @ phi["r"]
-                 + p["d_rM"] * _eta(p["gamma_r"] * e_r * p["d_rM"], eps)
-                 + (p["k_r"] * e_r + p["gamma_psi"] * ps_le * g_ps) / p["gamma_r"]) / g_r
-
-        # -- onto the REMUS's actuators; the propeller only pushes (Assumption 1: u > 0 keeps the
-        # fins effective, and a reversing torpedo AUV cannot steer)
-        fin = math.radians(p["fin_limit_deg"])
-        stern = min(max(float(tau_q), -fin), fin)
-        rudder = min(max(float(tau_r), -fin), fin)
-        self.fins = np.array([stern, rudder])
-        thrust = min(max(float(tau_u), 0.0), p["max_thrust"])
-        saturated = {"ul": thrust != tau_u, "q": abs(tau_q) > fin, "r": abs(tau_r) > fin}
-
-        # -- adaptation laws with sigma-modification (eqs. 37-39), explicit Euler at dt; a channel
-        # learns only while its actuator is unsaturated and u >= min_fin_speed (own addition:
-        # with a saturated input the error says nothing about the model and would wind W up)
-        for key, e, gam, Gam, kW in (("ul", u_le, p["gamma_u"], p["Gamma_ul"], p["k_Wu"]),
-                                     ("q", e_q, p["gamma_q"], p["Gamma_q"], p["k_Wq"]),
-                                     ("r", e_r, p["gamma_r"], p["Gamma_r"], p["k_Wr"])):
-            learn = gam * e * phi[key] if (u >= p["min_fin_speed"] and not saturated[key]) else 0.0
-            self.W[key] = self.W[key] - self.dt / Gam * (learn + kW * (self.W[key] - self.W0[key]))
-        self.signals = {
-            "distance_error": pe - p["c"], "theta_le": float(th_le), "psi_le": float(ps_le),
-            "u_le": float(u_le), "e_q": float(e_q), "e_r": float(e_r), "u_R": u_R,
-            "alpha_q": float(alpha_q), "alpha_r": float(alpha_r),
-            "W_ul_norm": float(np.linalg.norm(self.W["ul"])), "W_q_norm": float(np.linalg.norm(self.W["q"])),
-            "W_r_norm": float(np.linalg.norm(self.W["r"])),
-            "repulsion": float(np.linalg.norm(B)), "obstacle_cells": float(n_cells),
-            "potential_nearest": f_nearest, "Lambda_ob": lam_ob,
-            "tau_u": float(tau_u), "thrust": thrust, "stern": stern, "rudder": rudder,
-        }
-        return {"force_x": thrust, "rudder": rudder, "stern": stern}
-
-
-def basis_rows(u, v, w, q, r, theta, ds, dr, theta_a, psi_a) -> dict[str, np.ndarray]:
-    """:func:`basis` for rows (each argument (N,)): phi_ul (N, 20), phi_q (N, 7), phi_r (N, 5)."""
-    one = np.ones_like(u)
-    uu = u * np.abs(u)
-    fu = np.column_stack([uu, w * q, q * q, v * r, r * r, np.sin(theta), one])
-    fv = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, uu * dr, one])
-    fw = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.cos(theta), uu * ds, one])
-    ca, sa = np.cos(psi_a), np.sin(psi_a)
-    ul = np.concatenate([fu * (np.cos(theta_a) * ca)[:, None], fv * sa[:, None],
-                         fw * (np.sin(theta_a) * ca)[:, None]], axis=1)
-    fq = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.sin(theta), np.cos(theta), one])
-    fr = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, one])
-    return {"ul": ul, "q": fq, "r": fr}
-
-
-class VirtualSchoolBatch(BatchController):
-    """:class:`VirtualSchool` for a group of REMUS, row i for vehicle ``ids[i]``: the same
-    backstepping and adaptation (eqs. 11-39) in arrays, reproducing the per-vehicle class to
-    rounding (tests/test_controller_streams.py). Rows without a target hold (propeller
-    stopped, fins centred) and keep their state."""
-
-    outputs, bounds, defaults = VirtualSchool.outputs, VirtualSchool.bounds, VirtualSchool.defaults
     _SIGNALS = ("th_a", "ps_a", "u_ld_A_ld", "alpha_q", "alpha_r")
 
     def reset(self) -> None:
@@ -486,4 +328,8 @@ class VirtualSchoolBatch(BatchController):
         return B, n_cells, f_nearest
 
 
-VirtualSchool.batched = VirtualSchoolBatch
+@register("remus_virtual_school")
+class VirtualSchool(RowView):
+    """Seed 002's law for one REMUS (:class:`VirtualSchoolBatch`)."""
+
+    batched = VirtualSchoolBatch

@@ -497,23 +497,38 @@ class _Terminated(KeyboardInterrupt):
     """SIGTERM outside a run's own handler: unwinds like Ctrl-C, so it ends with exit 130."""
 
 
+_INTERRUPTED: list[str] = []  # the signals received outside a run's own handler, in order
+
+
 @contextlib.contextmanager
 def _sigterm_as_interrupt():
-    """While active (main thread only), SIGTERM raises :class:`_Terminated`."""
+    """While active (main thread only), SIGTERM raises :class:`_Terminated` and SIGINT
+    KeyboardInterrupt, each noted in ``_INTERRUPTED``: an interrupt raised inside a library's
+    callback (numba's compiler calls back into Python while it caches machine code) is
+    swallowed there and resurfaces as that library's own error, which is then still an
+    interrupt, not a bug."""
     import threading
 
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
-    def handler(signum, frame):
+    def on_term(signum, frame):
+        _INTERRUPTED.append("SIGTERM")
         raise _Terminated()
 
-    old = signal.signal(signal.SIGTERM, handler)
+    def on_int(signum, frame):
+        _INTERRUPTED.append("SIGINT (Ctrl-C)")
+        raise KeyboardInterrupt
+
+    old = {signal.SIGTERM: signal.signal(signal.SIGTERM, on_term)}
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        old[signal.SIGINT] = signal.signal(signal.SIGINT, on_int)
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 def _error_log(args) -> Path:
@@ -562,6 +577,10 @@ def main(argv: list[str] | None = None) -> int:
                   file=sys.stderr)
             return EXIT_INTERRUPTED
         except Exception as exc:  # not the user's fault: say so in one line, keep the traceback
+            if _INTERRUPTED:  # an interrupt swallowed in a library callback, resurfacing as its error
+                print(f"swarm-sim {args.command}: interrupted by {_INTERRUPTED[0]} before it had "
+                      "written anything", file=sys.stderr)
+                return EXIT_INTERRUPTED
             log = _error_log(args)
             print(f"error: {type(exc).__name__}: {exc}\n"
                   f"swarm-sim {args.command}: this is a bug in swarm-sim, not a problem with your input; "

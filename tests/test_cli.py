@@ -185,6 +185,28 @@ def test_a_signal_while_the_native_step_compiles_exits_130_in_one_line(sig, tmp_
     assert not (tmp_path / "r" / "summary.json").exists()  # nothing ran; no half-written folder
 
 
+def test_an_interrupt_swallowed_by_a_library_callback_still_exits_130(tmp_path, monkeypatch, capsys):
+    # seen once: Ctrl-C landed while numba's compiler was inside its caching callback into
+    # Python; the callback swallowed the KeyboardInterrupt and numba then failed with
+    # "RuntimeError: no compiled object yet", which the command line took for a bug (exit 4)
+    import swarm_sim.cli as cli
+
+    def interrupted_compile(*args, **kwargs):
+        try:
+            signal.raise_signal(signal.SIGINT)  # through the command line's own handler
+        except KeyboardInterrupt:
+            pass  # what the library callback does with it
+        raise RuntimeError("no compiled object yet for <Library 'disturbance_wrench'>")
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(cli, "_INTERRUPTED", [])
+    monkeypatch.setattr("swarm_sim.runtime.validate", interrupted_compile)
+    assert main(["validate", "usv_station_keeping"]) == 130
+    err = capsys.readouterr().err
+    assert err.strip() == "swarm-sim validate: interrupted by SIGINT (Ctrl-C) before it had written anything"
+    assert not (tmp_path / "swarm-sim-error.log").exists()
+
+
 # -- checks past the end -------------------------------------------------------------------------
 def test_a_check_whose_window_starts_after_the_end_is_not_evaluated(tmp_path):
     # before: `swarm-sim run default --duration 20` reported "after 45 s" as a failure (nan), exit 1

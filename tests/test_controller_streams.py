@@ -159,18 +159,21 @@ def test_a_batched_law_gives_the_recorded_commands_of_its_group(case):
 
 
 def _synthetic_ticks(law: str, params: list[dict], ticks: int, seed: int):
-    """Run the per-vehicle law and its batched form side by side on random inputs that reach
-    the branches a short recorded run does not: obstacle points within the detection radius
-    (0 to 7 per vehicle), sensed neighbours, speeds above the governor's, messages with the
-    senders' own broadcasts, rows without a target. Yields (t, rows compared)."""
+    """Run the law as first written per vehicle (tests/reference_laws.py, an independent
+    implementation) and the shipped batched law side by side on random inputs that reach the
+    branches a short recorded run does not: obstacle points within the detection radius (0 to
+    7 per vehicle), sensed neighbours, speeds above the governor's, messages with the senders'
+    own broadcasts, rows without a target. Yields (t, rows compared)."""
     from swarm_sim import plugins
     from swarm_sim.api import Message, Observation, ObservationBatch, Target, TargetBatch
+    from tests import reference_laws
 
-    cls = plugins.controller_class(law)
+    reference = {"pigeon_swarm": plugins.controller_class("pigeon_swarm"),  # its own per-vehicle code
+                 "quadrotor_pid_potential": reference_laws.PotentialFieldPID}[law]
     ids = [f"v{k}" for k in range(len(params))]
     dt = 0.004
-    per = [cls(v, p, dt) for v, p in zip(ids, params)]
-    batch = cls.batched(ids, params, dt)
+    per = [reference(v, p, dt) for v, p in zip(ids, params)]
+    batch = plugins.controller_class(law).batched(ids, params, dt)
     rng = np.random.default_rng(seed)
     sent: dict[str, Message] = {}
     for tick in range(ticks):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 # layout of the wave state at a point (wave_at's out)
@@ -92,13 +93,14 @@ def _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth):
 
 
 @njit(cache=True, error_model="numpy")
-def _dynamic_heads(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth):
-    """p_d / (rho g) (m) at (x, y) at the surface and at z_low (one cosine per component)."""
+def _dynamic_heads(x, y, t, amp, omega, k, cdir, sdir, phase, zp_top, zp_low):
+    """p_d / (rho g) (m) at (x, y) at the surface and at the depth whose pressure decay of each
+    component is zp_low (zp_top: at the surface), one cosine per component."""
     top, low = 0.0, 0.0
     for i in range(amp.shape[0]):
         c = amp[i] * math.cos(k[i] * (x * cdir[i] + y * sdir[i]) - omega[i] * t + phase[i])
-        top += c * _decay(k[i], 0.0, depth)[2]
-        low += c * _decay(k[i], z_low, depth)[2]
+        top += c * zp_top[i]
+        low += c * zp_low[i]
     return top, low
 
 
@@ -127,12 +129,16 @@ def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phas
     for v in range(nv):
         z_low = min(z_low, pos[2] + R[2, 0] * verts[v, 0] + R[2, 1] * verts[v, 1] + R[2, 2] * verts[v, 2])
     z_low = min(z_low, -1e-3)
+    zp_top, zp_low = np.empty(amp.shape[0]), np.empty(amp.shape[0])  # each component's decay
+    for i in range(amp.shape[0] if nx > 0 else 0):
+        zp_top[i] = _decay(k[i], 0.0, depth)[2]
+        zp_low[i] = _decay(k[i], z_low, depth)[2]
     for a in range(nx):
         for b in range(ny):
             bx, by = x0 + a * dx, y0 + b * dy
             x = pos[0] + R[0, 0] * bx + R[0, 1] * by
             y = pos[1] + R[1, 0] * bx + R[1, 1] * by
-            top, low = _dynamic_heads(x, y, z_low, t, amp, omega, k, cdir, sdir, phase, depth)
+            top, low = _dynamic_heads(x, y, t, amp, omega, k, cdir, sdir, phase, zp_top, zp_low)
             nodes[2 * (a * ny + b)], nodes[2 * (a * ny + b) + 1] = top, low
     for v in range(nv):
         x = pos[0] + R[0, 0] * verts[v, 0] + R[0, 1] * verts[v, 1] + R[0, 2] * verts[v, 2]
