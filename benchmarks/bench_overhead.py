@@ -10,7 +10,9 @@ timed three ways in one process, on the same compiled world:
 - *runner*: ``Runner.step`` to the end with no observers (observe, broadcast, deliver, control,
   apply, and the instant's sampling of the snapshot every sample interval);
 - *run*: ``execute`` without recording, as ``swarm-sim run --no-record`` (the time series,
-  encounters and command statistics observers, the summary; no files written).
+  encounters and command statistics observers, the summary; no files written), less the time
+  it takes to build the episode's world, measured alone just before (start-up has its own
+  benchmark, ``bench_startup.py``).
 
 The overhead per vehicle-instant is (wall - physics wall) / (N x control instants), in
 microseconds; the issue's target is 5 us. The ratio runner / physics says how much of the run is
@@ -106,14 +108,17 @@ def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0,
     physics = _physics_alone(runner)
     bare = _runner_alone(runner)
     t0 = time.perf_counter()
+    runner.reset()  # what execute does first: the world built again
+    build = time.perf_counter() - t0
+    t0 = time.perf_counter()
     result = execute(plan, out_dir=None, record=False)
-    run = time.perf_counter() - t0
+    run = time.perf_counter() - t0 - build
     if result.status != "ok":
         raise RuntimeError(f"the benchmark's run ended {result.status}")
     instants = int(round(duration * rate)) + 1
     per = vehicles * instants
     return {"law": law, "vehicles": vehicles, "duration": duration, "rate": rate, "instants": instants,
-            "physics_s": physics, "runner_s": bare, "run_s": run,
+            "physics_s": physics, "runner_s": bare, "run_s": run, "build_s": build,
             "runner_overhead_us": 1e6 * (bare - physics) / per,
             "run_overhead_us": 1e6 * (run - physics) / per,
             "physics_real_time": duration / physics, "runner_real_time": duration / bare,

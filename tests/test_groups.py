@@ -92,10 +92,15 @@ def test_the_row_view_and_the_group_run_the_same_run(scenario):
     per_vehicle = Runner(plan, batch=False)
     per_vehicle.reset()
     assert per_vehicle.groups == [] and all(a.controller for a in per_vehicle.agents.values())
-    a = execute(plan, record=False, runner=per_vehicle).timeseries
-    b = execute(plan, record=False).timeseries
+    run_a = execute(plan, record=False, runner=per_vehicle)
+    run_b = execute(plan, record=False)
+    a, b = run_a.timeseries, run_b.timeseries
     for key in a:
         assert np.array_equal(a[key], b[key], equal_nan=True), key
+    # the command statistics kept per group (rows of arrays) are those kept per vehicle
+    stats_a, stats_b = run_a.summary["metrics"]["commands"], run_b.summary["metrics"]["commands"]
+    assert stats_a == stats_b and list(stats_b) == ["a", "b", "c"]
+    assert stats_b["b"]["force_x"]["effort_mean_square"] == pytest.approx(30.0**2)  # 30 N held
 
 
 def test_vehicles_kept_per_vehicle_leave_their_group(scenario):

@@ -49,11 +49,13 @@ def _swarm_sim(*args, **kw) -> subprocess.Popen:
 def test_a_signal_stops_the_run_and_keeps_every_output(tmp_path, sig):
     out = tmp_path / "run"
     proc = _swarm_sim("run", "default", "--out", str(out), "--duration", "600")
-    # wait until the run is under way (the recording is opened once the world is built)
+    # wait until the run is under way: the recording is opened once the world is built, then
+    # the recording's setup (the vehicles' meshes: trimesh is imported then) takes a few seconds
+    # on a loaded machine before the first instant
     deadline = time.time() + 120
     while time.time() < deadline and not (out / "recording.rrd").exists():
         time.sleep(0.2)
-    time.sleep(2.0)
+    time.sleep(6.0)
     proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr

@@ -59,7 +59,8 @@ def pairwise_gaps(positions: np.ndarray, radii: np.ndarray) -> np.ndarray:
 
 class CommandStats:
     """Online statistics of one vehicle's command channels at its control ticks: over the whole
-    run and over the window t >= ``after`` (the steady phase after a transient)."""
+    run and over the window t >= ``after`` (the steady phase after a transient). ``rows``: the
+    statistics of a group of vehicles at once (:class:`GroupCommandStats`), row ``rows``."""
 
     def __init__(self, after: float = 0.0):
         self.after = after
@@ -72,10 +73,11 @@ class CommandStats:
         if t >= self.after - 1e-9:
             self.steady.add(t, flat)
 
-    def summary(self) -> dict:
+    def summary(self, row: int | None = None) -> dict:
         out = {}
-        for k, w in self.whole.summary().items():
-            s = self.steady.summary().get(k, {})
+        steady = self.steady.summary(row)
+        for k, w in self.whole.summary(row).items():
+            s = steady.get(k, {})
             out[k] = {"effort_mean_square": w["mean_square"], "chattering_per_s": w["tv_per_s"],
                       "after": self.after, "mean_after": s.get("mean"),
                       "max_abs_after": s.get("max_abs"), "effort_after": s.get("mean_square"),
@@ -83,7 +85,22 @@ class CommandStats:
         return out
 
 
+class GroupCommandStats(CommandStats):
+    """:class:`CommandStats` of a control group's vehicles, which tick together: each channel
+    a row per vehicle, (N,) arrays added per tick (the same sums, in the same order, as one
+    CommandStats per vehicle); ``summary(i)`` is vehicle i's."""
+
+    def add(self, t: float, command: dict) -> None:
+        flat = flatten_rows(command)
+        self.whole.add(t, flat)
+        if t >= self.after - 1e-9:
+            self.steady.add(t, flat)
+
+
 class _Window:
+    """Sums, sums of squares, largest magnitudes and total variation of each channel's values
+    (floats, or (N,) arrays of a group's rows) over the ticks added."""
+
     def __init__(self):
         self.n, self.t0, self.t1 = 0, None, None
         self.sum, self.sum_sq, self.tv, self.max_abs, self.last = {}, {}, {}, {}, {}
@@ -97,17 +114,34 @@ class _Window:
             if k in last:
                 s[k] += v
                 sq[k] += v * v
-                mx[k] = max(mx[k], abs(v))
+                mx[k] = np.maximum(mx[k], abs(v))
                 tv[k] += abs(v - last[k])
             else:  # a channel's first value
-                s[k], sq[k], mx[k], tv[k] = 0.0 + v, 0.0 + v * v, max(0.0, abs(v)), 0.0
+                s[k], sq[k], mx[k], tv[k] = 0.0 + v, 0.0 + v * v, np.maximum(0.0, abs(v)), 0.0 * v
             last[k] = v
 
-    def summary(self) -> dict:
+    def summary(self, row: int | None = None) -> dict:
+        def at(x) -> float:
+            return float(x if row is None else x[row])
+
         T = (self.t1 - self.t0) if self.n > 1 else 0.0
-        return {k: {"mean": self.sum[k] / self.n, "mean_square": self.sum_sq[k] / self.n,
-                    "max_abs": self.max_abs[k],
-                    "tv_per_s": self.tv.get(k, 0.0) / T if T > 0 else 0.0} for k in self.sum}
+        return {k: {"mean": at(self.sum[k]) / self.n, "mean_square": at(self.sum_sq[k]) / self.n,
+                    "max_abs": at(self.max_abs[k]),
+                    "tv_per_s": at(self.tv[k]) / T if T > 0 else 0.0} for k in self.sum}
+
+
+def flatten_rows(command: dict) -> dict[str, np.ndarray]:
+    """A group's command {'thrust': (N,), 'torque': (N, 3)} -> {'thrust': (N,), 'torque_0':
+    (N,), ...}, as :func:`flatten_command` names a vehicle's."""
+    out = {}
+    for k, v in command.items():
+        v = np.asarray(v, float)
+        if v.ndim == 1:
+            out[k] = v
+        else:
+            for i in range(v.shape[1]):
+                out[f"{k}_{i}"] = v[:, i].copy()
+    return out
 
 
 def flatten_command(command: dict) -> dict[str, float]:

@@ -38,9 +38,37 @@ class Agent:
         self.nav_error = np.zeros(3)  # m: the last observation's position less the true one
         self._looks = 0
         self.sensor_signals: dict[str, float] = {}
-        self.signals: dict[str, float] = {}  # the controller's and sensors' newest values
+        self._signals: dict[str, float] = {}  # the controller's and sensors' newest values
+        self._pending = None  # a group law's signals not yet read: (arrays, row, sensors')
         self.group = None  # the ControlGroup evaluating this vehicle's law, if any
         self.row = -1  # this vehicle's row in its group
+
+    @property
+    def signals(self) -> dict[str, float]:
+        """The law's and the sensors' newest values (name -> float). A group's law leaves its
+        signal arrays here at each tick; the row is read out only when someone asks (the
+        samples come at a fraction of the ticks)."""
+        if self._pending is not None:
+            arrays, row, sensors = self._pending
+            self._pending = None
+            out = {}
+            for name, values in arrays.items():
+                x = float(values[row])
+                if x == x:  # NaN: nothing reported at this tick
+                    out[name] = x
+            out.update(sensors)
+            self._signals = out
+        return self._signals
+
+    @signals.setter
+    def signals(self, value: dict) -> None:
+        self._pending = None
+        self._signals = value
+
+    def take_group_signals(self, arrays: dict, row: int) -> None:
+        """Row ``row`` of a group law's signal arrays (name -> (N,)), with the sensors' values
+        now, as this vehicle's newest signals."""
+        self._pending = (arrays, row, dict(self.sensor_signals))
 
     @property
     def controlled(self) -> bool:
@@ -136,7 +164,8 @@ class Agent:
         """The own controller's command (applied by the adapter), or None without one."""
         target = self.prepare(t, inbox)
         if self.controller is None:
-            self.signals.update(self.sensor_signals)
+            signals = self.signals
+            signals.update(self.sensor_signals)
             return None
         command = self.controller.step(t, obs, dict(inbox), target)
         self.apply(command, self.controller.signals)

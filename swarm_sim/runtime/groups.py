@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import ObservationBatch, TargetBatch, achieved_rows, command_rows, padded, signal_rows
+from swarm_sim.api import ObservationBatch, TargetBatch, achieved_rows, padded
 from swarm_sim.native import kinematics
 from swarm_sim.sensors.navigation import NavigationGroup
 from swarm_sim.sensors.proximity import sense_rows
@@ -75,9 +75,10 @@ class ControlGroup:
             self._broadcast_at, self._payloads = t, self.law.broadcast(t)
         return self._payloads[index]
 
-    def act(self, t: float, obs: ObservationBatch, inbox: dict) -> list[dict]:
-        """Every member's command at tick t (s), applied to its vehicle; returns them in member
-        order. inbox: vehicle id -> its newest messages."""
+    def act(self, t: float, obs: ObservationBatch, inbox: dict) -> dict:
+        """Every member's command at tick t (s), applied to its vehicle; returns the command
+        (keyword -> (N,) or (N, k) rows in member order). inbox: vehicle id -> its newest
+        messages."""
         agents = self.agents
         boxes = [inbox[a.id] for a in agents]
         targets = [a.prepare(t, box) for a, box in zip(agents, boxes)]
@@ -87,7 +88,7 @@ class ControlGroup:
         else:
             for rows, apply in self.appliers:
                 apply(**{k: np.asarray(v)[rows] for k, v in out.items()})
-        n = len(agents)
-        for agent, signals in zip(agents, signal_rows(self.law.signals, n)):
-            agent.take_signals(signals)
-        return command_rows(out, n)
+        signals = dict(self.law.signals)  # this tick's arrays (the law makes new ones each tick)
+        for i, agent in enumerate(agents):
+            agent.take_group_signals(signals, i)
+        return out

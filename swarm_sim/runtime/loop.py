@@ -223,18 +223,19 @@ class Runner:
         """The due agents act in vehicle order; a control group acts whole where its first
         member comes (its members are due together: one period, the same first tick)."""
         inbox = self.comms.inbox
-        commands: dict = {}
+        acted: set = set()
         for agent in due:
             group = agent.group
             if group is None:
                 command = agent.act(t, obs[agent.id], inbox[agent.id])
-            else:
-                if agent.id not in commands:
-                    commands.update(zip(group.ids, group.act(t, self._batches[id(group)], inbox)))
-                command = commands[agent.id]
-            if command is not None:
+                if command is not None:
+                    for o in self.observers:
+                        o.command(self, agent.id, t, command)
+            elif id(group) not in acted:
+                acted.add(id(group))
+                command = group.act(t, self._batches[id(group)], inbox)
                 for o in self.observers:
-                    o.command(self, agent.id, t, command)
+                    o.group_command(self, group.ids, t, command)
             if self.mission is not None and agent.id == self.mission.hub:
                 for text, pos, level in self.mission.learn(t, agent.book):
                     self.emit_event(t, text, pos, level)

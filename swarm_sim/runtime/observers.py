@@ -13,7 +13,7 @@ import io
 
 import numpy as np
 
-from swarm_sim.evaluation.metrics import CommandStats
+from swarm_sim.evaluation.metrics import CommandStats, GroupCommandStats
 from swarm_sim.runtime.build import course_extent
 from swarm_sim.runtime.series_store import SeriesStore
 
@@ -31,6 +31,14 @@ class Observer:
     def look(self, runner, agent, t: float, look) -> None: ...
 
     def command(self, runner, vehicle_id: str, t: float, command: dict) -> None: ...
+
+    def group_command(self, runner, ids: tuple, t: float, command: dict) -> None:
+        """A control group's command at tick t: keyword -> (N,) or (N, k) array, row i for
+        vehicle ids[i]. By default :meth:`command` for each vehicle in turn."""
+        from swarm_sim.api import command_rows
+
+        for vid, row in zip(ids, command_rows(command, len(ids))):
+            self.command(runner, vid, t, row)
 
     def sample(self, runner, snap) -> None: ...
 
@@ -154,13 +162,24 @@ class CommandStatistics(Observer):
     def start(self, runner) -> None:
         sc = runner.plan.scenario
         after = sc.formation.evaluate_after if sc.formation else 0.0
-        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controlled}
+        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controller}
+        self._order = list(runner.agents)
+        self.rows = {}  # vehicle id -> (its group's statistics, its row)
+        for g in runner.groups:
+            stats = GroupCommandStats(after)
+            self.rows.update({vid: (stats, i) for i, vid in enumerate(g.ids)})
+            self.stats[g.ids] = stats
 
     def command(self, runner, vehicle_id, t, command) -> None:
         self.stats[vehicle_id].add(t, command)
 
+    def group_command(self, runner, ids, t, command) -> None:
+        self.stats[ids].add(t, command)
+
     def summary(self) -> dict:
-        return {vid: s.summary() for vid, s in self.stats.items()}
+        out = {vid: s.summary() for vid, s in self.stats.items() if isinstance(vid, str)}
+        out.update({vid: stats.summary(i) for vid, (stats, i) in self.rows.items()})
+        return {vid: out[vid] for vid in self._order if vid in out}
 
 
 SEA_INTERVAL = 0.5  # s between frames of the recorded wave surface
