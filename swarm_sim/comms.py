@@ -66,6 +66,9 @@ class Network:
         return True
 
 
+SMALL_DELIVERY = 24  # (receiver, message) pairs: fewer are delivered one by one, more in one update
+
+
 class Inboxes(Mapping):
     """Every vehicle's inbox, read from the comms' tables: ``inboxes[receiver]`` is a fresh
     dict sender -> newest Message, in the order the senders were first heard."""
@@ -156,6 +159,10 @@ class CommGraph:
         if not due:
             return
         index = self.index
+        if sum(len(e[2]) for e in due) <= SMALL_DELIVERY:
+            for _, _, receivers, msg in due:
+                self._deliver_one(receivers.tolist(), index[msg.sender], msg)
+            return
         rows = np.concatenate([e[2] for e in due])
         counts = [len(e[2]) for e in due]
         entry = np.repeat(np.arange(len(due)), counts)
@@ -185,6 +192,18 @@ class CommGraph:
         msgs = np.empty(len(due), object)
         msgs[:] = [e[3] for e in due]
         self.newest[r, s_] = msgs[k]
+
+    def _deliver_one(self, receivers: list[int], s: int, msg: Message) -> None:
+        """One message into its receivers' rows (a receiver keeps the newer of what it has)."""
+        sent_at, newest, heard = self.sent_at, self.newest, self.heard
+        sent = msg.t_sent
+        for r in receivers:
+            if sent_at[r, s] <= sent:
+                if not heard[r, s]:
+                    heard[r, s] = True
+                    self.heard_order[r].append(s)
+                sent_at[r, s] = sent
+                newest[r, s] = msg
 
     def statistics(self) -> dict:
         """Messages sent and dropped, in all and per network."""

@@ -334,10 +334,16 @@ class _PerEdgeQueue:
                 self.inbox[receiver][m.sender] = m
 
 
-def test_the_shared_queue_entries_deliver_what_one_entry_per_edge_delivered():
+@pytest.mark.parametrize("small", [0, 10**9], ids=["one-update", "one-by-one"])
+def test_the_shared_queue_entries_deliver_what_one_entry_per_edge_delivered(small, monkeypatch):
     # reference: _PerEdgeQueue above, fed the same broadcasts and a generator in the same state:
     # a radio net (complete, 0.05 s, 20 % loss) and an acoustic one (star, range delay, 10 %
-    # loss, 0.5 s slots), 8 vehicles broadcasting at jittered times for 30 s
+    # loss, 0.5 s slots), 8 vehicles broadcasting at jittered times for 30 s; the tables
+    # updated in one vectorised pass per instant, or message by message (small deliveries);
+    # each inbox lists its senders in the order they were first heard, as the reference's dicts
+    import swarm_sim.comms
+
+    monkeypatch.setattr(swarm_sim.comms, "SMALL_DELIVERY", small)
     radio = S.NetworkConfig(name="radio", topology="complete", delay=0.05, loss=0.2)
     sonar = S.NetworkConfig(name="acoustic", topology="star", hub="v0", delay=0.1, loss=0.1,
                             sound_speed=1500.0, interval=0.5)
@@ -356,7 +362,7 @@ def test_the_shared_queue_entries_deliver_what_one_entry_per_edge_delivered():
             ref.broadcast(m, pos)
         g.deliver(t)
         ref.deliver(t)
-        assert {r: {s: id(x) for s, x in box.items()} for r, box in g.inbox.items()} == \
-            {r: {s: id(x) for s, x in box.items()} for r, box in ref.inbox.items()}, t
+        assert {r: [(s, id(x)) for s, x in box.items()] for r, box in g.inbox.items()} == \
+            {r: [(s, id(x)) for s, x in box.items()] for r, box in ref.inbox.items()}, t
         delivered += sum(len(b) for b in g.inbox.values())
     assert delivered > 10000 and 0 < g.dropped < g.sent

@@ -10,6 +10,8 @@ thruster). The pseudo-inverses of every set of free thrusters are computed once 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -78,3 +80,16 @@ def speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, n_lo, n_hi, tau, T, n, achieved):
             for j in range(m):
                 s += B[a, j] * T[i, j]
             achieved[i, a] = s
+
+
+@njit(cache=True)
+def rotor_speeds(mixer, thrust, torque, top, out):
+    """Rotor speeds (rad/s) of rows of quadrotors: omega^2 = B^-1 [T, tau] through each row's
+    mixer (N, 4, 4) from thrust (N,, N) and torques (N, 3, N m), clipped to [0, top] (N,,
+    rad^2/s^2) before the root; out (N, 4)."""
+    for i in range(thrust.shape[0]):
+        for r in range(mixer.shape[1]):
+            w2 = mixer[i, r, 0] * thrust[i]
+            for c in range(3):
+                w2 += mixer[i, r, 1 + c] * torque[i, c]
+            out[i, r] = math.sqrt(min(max(w2, 0.0), top[i]))

@@ -77,8 +77,13 @@ class NavigationGroup:
             c = s.cfg
             sigmas = [(c.position_noise, 0), (c.velocity_noise, 1), (s.att_noise, 2), (c.rate_noise, 3)]
             used = [(sd, k) for sd, k in sigmas if sd]
-            self.scales.append((np.repeat([sd for sd, _ in used], 3), [k for _, k in used])
+            # the standard deviation of each drawn value and where it goes in the (4 x 3) noise
+            self.scales.append((np.repeat([sd for sd, _ in used], 3),
+                                np.array([3 * k + c for _, k in used for c in range(3)]))
                                if used else None)
+        self._noise = np.zeros((len(sensors), 12))
+        self._noisy = [(i, s.rng, sc) for i, (s, sc) in enumerate(zip(sensors, self.scales))
+                       if sc is not None]
         self.delay = np.array([s.delay for s in sensors], float)
         self._history: deque = deque()  # (t, measured fields) of the delayed sensors
 
@@ -86,14 +91,12 @@ class NavigationGroup:
         """(position, velocity, rpy, vel_body, omega_body), each (N, 3), measured now from the
         table rows (N, 31) of the group's vehicles."""
         n = len(rows)
-        noise = np.zeros((n, 4, 3))
-        for i, (rng, scale) in enumerate(zip(self.rngs, self.scales)):
-            if scale is not None:
-                sd, which = scale
-                # == rng.normal(0, sd_k, 3) for each configured quantity k in turn
-                noise[i, which] = (sd * rng.standard_normal(len(sd))).reshape(-1, 3)
+        noise = self._noise  # rows without noise stay zero
+        for i, rng, scale in self._noisy:
+            sd, at = scale
+            noise[i, at] = sd * rng.standard_normal(len(sd))  # == rng.normal(0, sd_k, 3) in turn
         out = tuple(np.empty((n, 3)) for _ in range(5))
-        sensing.measure_rows(rows, self.bias, self.heading_bias, noise, *out)
+        sensing.measure_rows(rows, self.bias, self.heading_bias, noise.reshape(n, 4, 3), *out)
         return out
 
     def observe(self, t: float, rows: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.ndarray | None]:

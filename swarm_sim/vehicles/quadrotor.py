@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.native import kernels
+from swarm_sim.native import allocation, kernels
 from swarm_sim.physics import aerodynamics
 from swarm_sim.vehicles.base import Vehicle, register_adapter
 
@@ -112,7 +112,7 @@ class RotorCommands:
         self.vehicles = list(vehicles)
         self.mixer = np.stack([v.mixer for v in vehicles])
         self.ctrl = np.concatenate([v.rotor_ctrl for v in vehicles])
-        self.top = np.array([v.omega_max ** 2 for v in vehicles])[:, None]
+        self.top = np.array([v.omega_max ** 2 for v in vehicles])
 
     def __call__(self, rotor_speeds=None, thrust=None, torque=None) -> None:
         n = len(self.vehicles)
@@ -124,8 +124,8 @@ class RotorCommands:
                 raise ValueError(f"rotor_speeds needs 4 values (rad/s) per vehicle; got shape {w.shape}")
         elif thrust is not None:
             tau = np.zeros((n, 3)) if torque is None else np.asarray(torque, float).reshape(n, 3)
-            wrench = np.column_stack([np.asarray(thrust, float), tau])
-            w = np.sqrt(np.clip(np.einsum("nij,nj->ni", self.mixer, wrench), 0.0, self.top))
+            w = np.empty((n, 4))
+            allocation.rotor_speeds(self.mixer, np.asarray(thrust, float).reshape(n), tau, self.top, w)
         else:
             raise ValueError("command needs rotor_speeds or thrust (+ torque)")
         self.vehicles[0].data.ctrl[self.ctrl] = w.ravel()
