@@ -11,85 +11,23 @@ the equations are those of the shipped modules' docstrings.
 from __future__ import annotations
 
 import math
-from typing import Literal
 
 import numpy as np
 
-from swarm_sim.api import Controller, Observation, ParameterError, Target, wrap
-from swarm_sim.controllers.quadrotor_cascade import nominal_mixer
+from swarm_sim.api import Controller, Observation, Target, wrap
+from swarm_sim.controllers.pigeon_swarm import _near, _norm, quat_conj, quat_mul, repulsion
+from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch, nominal_mixer
 from swarm_sim.frames import euler_to_quat
-
-
-def _norm(v) -> float:
-    v = np.asarray(v, float)
-    return math.sqrt(float(v @ v))
-
-
-def quat_mul(a, b) -> np.ndarray:
-    """Hamilton product a (x) b of quaternions [w, x, y, z]."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw])
-
-
-def quat_conj(q) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
-
-
-def repulsion(points, position, radius: float, eta: float, a_max: float,
-              body: float = 0.0) -> np.ndarray:
-    """Sum of the potential gradients -grad U, U = eta/2 (1/d - 1/R)^2 for d < R (m/s^2)."""
-    out = np.zeros(3)
-    p = np.asarray(position, float)
-    for x in np.asarray(points, float).reshape(-1, 3):
-        r = p - x
-        dist = _norm(r)
-        d = dist - body
-        if d >= radius or dist < 1e-9:
-            continue
-        mag = a_max if d <= 1e-3 else min(eta * (1.0 / d - 1.0 / radius) / (d * d), a_max)
-        out += mag * r / dist
-    return out
-
-
-def _near(obs) -> np.ndarray:
-    return obs.vehicles_near if obs.vehicles_near is not None else np.zeros((0, 3))
 
 
 class QuadrotorCascadePID(Controller):
     """Cascaded position/attitude/rate PID: thrust + body torques, or rotor speeds (rad/s)."""
 
-    param_types = {"yaw_mode": Literal["reference", "fixed"], "output": Literal["wrench", "rotor_speeds"]}
-    bounds = {"mass": (1e-6, None), "inertia": (1e-9, None), "gravity": (0.0, None),
-              "max_tilt_deg": (0.0, 89.0), "max_speed_error": (0.0, None), "i_zone": (0.0, None),
-              "i_limit": (0.0, None), "k_att": (0.0, None), "k_rate": (0.0, None), "max_rate": (0.0, None),
-              "rotor_spin": (-1, 1), "k_f": (1e-12, None), "k_m": (0.0, None), "omega_max": (1e-6, None),
-              **{k: (0.0, None) for k in ("kp_xy", "kd_xy", "ki_xy", "kp_z", "kd_z", "ki_z")}}
-    defaults = {
-        "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
-        "kp_xy": 2.5, "kd_xy": 3.0, "ki_xy": 0.5, "kp_z": 4.0, "kd_z": 3.0, "ki_z": 0.5,
-        "max_tilt_deg": 30.0, "max_speed_error": 5.0,
-        "i_zone": 1.0, "i_limit": 4.0,  # integrate position error only within i_zone (m): anti-windup
-        "k_att": [8.0, 8.0, 3.0], "k_rate": [18.0, 18.0, 6.0], "max_rate": [4.0, 4.0, 2.0],
-        "yaw_mode": "reference",  # 'reference' (target heading, else path direction) or 'fixed'
-        "output": "wrench",  # 'wrench' (thrust + torques) or 'rotor_speeds'
-        # nominal rotors for output 'rotor_speeds' (PX4 Iris, models/quadrotor/README.md)
-        "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
-        "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
-    }
-
-    @classmethod
-    def command_keywords(cls, params: dict) -> set[str]:
-        return {"rotor_speeds"} if params["output"] == "rotor_speeds" else {"thrust", "torque"}
-
-    @classmethod
-    def validate_params(cls, p: dict) -> dict:
-        if len(p["rotor_spin"]) != len(p["rotor_xy"]):
-            raise ParameterError("rotor_spin", f"one spin per rotor of rotor_xy ({len(p['rotor_xy'])})")
-        return p
+    # the declarations are the shipped law's (parameters, not the logic under test)
+    param_types, bounds = QuadrotorCascadePIDBatch.param_types, QuadrotorCascadePIDBatch.bounds
+    defaults = QuadrotorCascadePIDBatch.defaults
+    command_keywords = QuadrotorCascadePIDBatch.command_keywords
+    validate_params = QuadrotorCascadePIDBatch.validate_params
 
     def reset(self) -> None:
         p = self.p

@@ -154,21 +154,7 @@ def test_an_episode_goes_on_exactly_from_a_checkpoint(name, tmp_path):
     # random hull forces, sensor noise, a lossy delayed link (seed 000 disturbed); sonars, their
     # occupancy grids and the avoidance they drive (seed 002): saved at 17.3 s, loaded into a new
     # runner (its world compiled again), run to 40 s: every sample equals the uninterrupted run's
-    p = prepare(name, duration=40.0)
-    whole = Runner(p, observers=[TimeSeries()])
-    whole.reset()
-    while not whole.done:
-        whole.step()
-    first = Runner(p, observers=[TimeSeries()])
-    first.reset()
-    while first.time < 17.3:
-        first.step()
-    C.save(first, tmp_path / "ck.pkl", first.observers)
-    second = Runner(p)
-    second.observers, _ = C.load(second, tmp_path / "ck.pkl")
-    while not second.done:
-        second.step()
-    a, b = whole.observers[0].arrays(), second.observers[0].arrays()
+    a, b = _whole_and_resumed(prepare(name, duration=40.0), 17.3, tmp_path)
     assert len(a["t"]) == len(b["t"]) and a["t"][-1] == pytest.approx(40.0)
     for k in a:
         assert np.array_equal(a[k], b[k], equal_nan=True), k
@@ -179,24 +165,30 @@ def test_a_swarm_with_proximity_sensors_goes_on_exactly_from_a_checkpoint(tmp_pa
     # streams) and fly as one control group: saved at 1.7 s, loaded into a new runner, run to
     # 4 s, every sample equals the uninterrupted run's
     p = prepare("seed004_quadrotor_swarm_disturbed", duration=4.0)
+    a, b = _whole_and_resumed(p, 1.7, tmp_path, lambda r: r.groups and r.agents["f1"].proximity)
+    assert len(a["t"]) == len(b["t"]) and a["t"][-1] == pytest.approx(4.0)
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True), k
+
+
+def _whole_and_resumed(p, at: float, tmp_path, check=None):
+    """The time series of p run whole, and of p saved at ``at`` s, loaded into a new runner
+    (its world compiled again) and run to the end. check(runner): asserted on the first."""
     whole = Runner(p, observers=[TimeSeries()])
     whole.reset()
     while not whole.done:
         whole.step()
     first = Runner(p, observers=[TimeSeries()])
     first.reset()
-    assert first.groups and first.agents["f1"].proximity is not None
-    while first.time < 1.7:
+    assert check is None or check(first)
+    while first.time < at:
         first.step()
     C.save(first, tmp_path / "ck.pkl", first.observers)
     second = Runner(p)
     second.observers, _ = C.load(second, tmp_path / "ck.pkl")
     while not second.done:
         second.step()
-    a, b = whole.observers[0].arrays(), second.observers[0].arrays()
-    assert len(a["t"]) == len(b["t"])
-    for k in a:
-        assert np.array_equal(a[k], b[k], equal_nan=True), k
+    return whole.observers[0].arrays(), second.observers[0].arrays()
 
 
 def test_a_checkpoint_that_is_not_the_runs_is_refused(tmp_path, capsys):

@@ -69,7 +69,6 @@ class NavigationGroup:
     attitude and rate noise, those configured, in that order)."""
 
     def __init__(self, sensors: list[NavigationSensor]):
-        self.rngs = [s.rng for s in sensors]
         self.bias = np.array([s.bias for s in sensors], float).reshape(-1, 3)
         self.heading_bias = np.array([s.heading_bias for s in sensors], float)
         self.scales = []  # per vehicle: the standard deviation of each drawn value, or None
