@@ -305,4 +305,6 @@ def test_sigterm_to_a_sweep_on_a_local_ray_cluster_shuts_the_cluster_down(files)
     code, took, left = _start_and_terminate(files, ["--workers", "2", "--ray", "local"],
                                             wait_for_children=3, startup=180, marker="ray::run_one")
     assert code == 130 and left == [], (code, took, left)
-    assert took < 5.0, took
+    # Ray's own shutdown (raylet, GCS, workers) takes 2-4 s on a quiet 2-core machine and was
+    # seen at 6.8 s beside a loaded test suite; what matters is that nothing is left running
+    assert took < 15.0, took
