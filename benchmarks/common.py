@@ -9,7 +9,6 @@ added mass and its re-factorisation) is measured against it.
 from __future__ import annotations
 
 import contextlib
-import re
 import time
 
 import mujoco
@@ -19,10 +18,10 @@ import numpy as np
 def floor_model(world) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The world's bodies, joints and geoms without actuators, keyframes or our forces, in the
     world's current pose and velocities."""
-    xml = world.mjcf_root.to_xml_string()
-    xml = re.sub(r"<actuator>.*?</actuator>", "", xml, flags=re.S)
-    xml = re.sub(r"<keyframe>.*?</keyframe>", "", xml, flags=re.S)
-    m = mujoco.MjModel.from_xml_string(xml, world.mjcf_root.get_assets())
+    spec = world.spec.copy()
+    for element in list(spec.actuators) + list(spec.keys):
+        spec.delete(element)
+    m = spec.compile()
     d = mujoco.MjData(m)
     d.qpos[:], d.qvel[:] = world.data.qpos, world.data.qvel
     return m, d

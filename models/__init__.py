@@ -11,10 +11,13 @@ family gives a heterogeneous fleet and a Monte Carlo study can perturb coefficie
 
 from __future__ import annotations
 
+import json
 import os
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+import mujoco
 import numpy as np
 from dm_control import mjcf
 
@@ -49,6 +52,48 @@ def model_path(name: str) -> Path:
 def load_model(name: str) -> mjcf.RootElement:
     """A fresh MJCF tree of the model (each call parses again, so overrides stay per instance)."""
     return mjcf.from_path(str(model_path(name)))
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One model with one set of overrides, parsed once per process (:func:`variant`).
+
+    ``root`` is the MJCF tree (read-only: it is shared by every vehicle of this variant);
+    ``spec`` the same model as a ``mujoco.MjSpec`` that worlds attach copies of; ``assets`` the
+    files its meshes name (file name -> bytes)."""
+
+    root: mjcf.RootElement
+    spec: mujoco.MjSpec
+    assets: dict
+
+
+def variant(name: str, overrides: dict | None = None, where: str = "overrides") -> Variant:
+    """The model ``name`` with ``overrides`` applied (:func:`apply_overrides`; errors name
+    ``where``), parsed once per process and kept for reuse (dm_control's parser costs ~70 ms a
+    model; a world of 100 vehicles of two models parses two). The cache holds the 64 variants used
+    last and follows edits of the model file (its modification time is part of the key)."""
+    path = model_path(name)
+    key = (str(path), path.stat().st_mtime_ns,
+           json.dumps(overrides or {}, sort_keys=True, default=_as_list))
+    found = _VARIANTS.pop(key, None)
+    if found is None:
+        root = mjcf.from_path(str(path))
+        apply_overrides(root, dict(overrides or {}), where=where)
+        root_body(root)
+        assets = root.get_assets()
+        found = Variant(root, mujoco.MjSpec.from_string(root.to_xml_string(), assets), assets)
+        while len(_VARIANTS) >= _VARIANTS_KEPT:
+            _VARIANTS.pop(next(iter(_VARIANTS)))
+    _VARIANTS[key] = found  # the newest last: the oldest goes first
+    return found
+
+
+_VARIANTS: dict[tuple, Variant] = {}
+_VARIANTS_KEPT = 64
+
+
+def _as_list(value):
+    return np.asarray(value, float).tolist()
 
 
 def root_body(root: mjcf.RootElement):

@@ -1,7 +1,8 @@
 """World composition and stepping: any number of vehicles of any types in one MuJoCo model.
 
-``World(vehicles, environment, physics)`` composes the vehicles with dm_control's ``mjcf`` (each
-under its id, ``<id>/...``, with a free joint on its attachment frame), adds the water surface
+``World(vehicles, environment, physics)`` composes the vehicles with MuJoCo's ``MjSpec`` (each
+model parsed once per process by :func:`swarm_sim.models.variant`, attached as a copy under its
+id, ``<id>/...``, with a free joint on its attachment frame), adds the water surface
 (visual only) and an optional seabed, compiles, and completes MuJoCo's dynamics in the passive
 callback: the compiled step of :mod:`swarm_sim.native` (disturbances, each vehicle family's
 forces, the added mass into ``d.M``, then ``mj_factorM``), or with ``native=False`` the numpy
@@ -80,8 +81,9 @@ class Seabed:
     depth: float = 100.0
 
 
-def _transmit_through(vroot, joint) -> None:
-    """Give the vehicle's force-free actuators the free joint as transmission.
+def _transmit_through(actuators, joint: str) -> None:
+    """Give a vehicle's force-free actuators (``mujoco.MjsActuator``) its free joint (named
+    ``joint``) as transmission.
 
     The vehicles' actuators are first-order filters (``act`` is the lagged propeller speed or
     fin angle; the forces are ours), with zero gain and bias, so their transmission carries no
@@ -89,13 +91,12 @@ def _transmit_through(vroot, joint) -> None:
     actuator moment is a site Jacobian: 100 vehicles with 3 such actuators took 308 us per bare
     step against 107 us with joint transmissions); a joint transmission costs a fixed gear.
     """
-    for actuator in vroot.find_all("actuator"):
-        gain, bias = actuator.gainprm, actuator.biasprm
-        if actuator.site is None or (gain is not None and np.any(gain)) \
-                or (bias is not None and np.any(bias)):
+    for actuator in actuators:
+        if actuator.trntype != mujoco.mjtTrn.mjTRN_SITE or np.any(actuator.gainprm) \
+                or np.any(actuator.biasprm):
             continue
-        actuator.site = None
-        actuator.joint = joint
+        actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        actuator.target = joint
 
 
 class World:
@@ -120,10 +121,9 @@ class World:
         self.physics_options = physics or PhysicsOptions()
         self.specs = list(vehicles)
         self.disturbances = disturbances if disturbances else None
-        self.mjcf_root, vehicle_roots = self._compose(seabed, scenery)
+        self.spec, vehicle_roots = self._compose(seabed, scenery)
         self.vehicle_roots = dict(zip((v.id for v in self.specs), vehicle_roots))
-        self.model = mujoco.MjModel.from_xml_string(self.mjcf_root.to_xml_string(),
-                                                    self.mjcf_root.get_assets())
+        self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         self._check_force_free_actuators()
         self.vehicles: dict[str, object] = {}
@@ -154,6 +154,7 @@ class World:
             passive.register(self.model, self)
         else:
             self.native.attach()
+        self.floating_heights: dict = {}  # (hull table, volume scale, mass) -> height (m)
         self._place_vehicles(vehicle_roots)
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
         self._saved_state = np.empty(mujoco.mj_stateSize(self.model, _STATE))  # block start
@@ -196,16 +197,20 @@ class World:
                                pos=[0, 0, -seabed.depth], material="seabed")
         for item in scenery:
             item.add_to(root)
+        world = mujoco.MjSpec.from_string(root.to_xml_string(), root.get_assets())
+        world.copy_during_attach = True  # the parsed model stays as it is for the next vehicle
         vehicle_roots = []
         for spec in self.specs:
-            vroot = models.load_model(spec.model)
-            models.apply_overrides(vroot, spec.overrides, where=f"vehicles.{spec.id}.overrides")
-            models.root_body(vroot)
-            vroot.model = spec.id
-            frame = root.worldbody.attach(vroot)
-            _transmit_through(vroot, frame.add("freejoint"))
-            vehicle_roots.append(vroot)
-        return root, vehicle_roots
+            variant = models.variant(spec.model, spec.overrides,
+                                     where=f"vehicles.{spec.id}.overrides")
+            world.assets.update(variant.assets)
+            body = world.worldbody.add_body(name=f"{spec.id}/")  # the attachment frame
+            body.add_freejoint(name=f"{spec.id}/")
+            before = len(world.actuators)
+            body.add_frame().attach_body(variant.spec.worldbody.first_body(), f"{spec.id}/", "")
+            _transmit_through(world.actuators[before:], f"{spec.id}/")
+            vehicle_roots.append(variant.root)
+        return world, vehicle_roots
 
     def _check_force_free_actuators(self) -> None:
         """Actuators moved onto a free joint (:func:`_transmit_through`) must carry no force:

@@ -27,6 +27,88 @@ def test_vehicles_are_composed_under_their_ids():
     assert world.vehicles["usv1"].mass == pytest.approx(50.0)
 
 
+def _dm_control_model(specs) -> mujoco.MjModel:
+    """The fleet composed as the world did before MjSpec, with dm_control's ``attach`` (the
+    reference the composition is checked against): each model parsed and overridden, attached
+    under its id with a free joint on the attachment frame, force-free site actuators moved onto
+    that joint, the world's options as World sets them."""
+    from dm_control import mjcf
+
+    from swarm_sim import models
+
+    root = mjcf.RootElement(model="swarm_world")
+    root.option.timestep, root.option.integrator = 0.002, "implicitfast"
+    root.option.gravity, root.option.density, root.option.viscosity = [0, 0, -9.81], 0.0, 0.0
+    root.size.nuserdata = 2
+    root.visual.headlight.ambient, root.visual.map.zfar = [0.4, 0.4, 0.4], 5000.0
+    root.asset.add("texture", name="sky", type="skybox", builtin="gradient",
+                   rgb1=[0.55, 0.7, 0.9], rgb2=[0.1, 0.15, 0.3], width=256, height=256)
+    root.asset.add("material", name="water", rgba=[0.1, 0.35, 0.6, 0.35])
+    root.asset.add("material", name="seabed", rgba=[0.45, 0.4, 0.3, 1.0])
+    root.worldbody.add("light", name="sun", pos=[0, 0, 100], dir=[0, 0.2, -1], directional=True)
+    root.worldbody.add("geom", name="water_surface", type="plane", size=[2000, 2000, 1],
+                       material="water", contype=0, conaffinity=0, group=1)
+    for spec in specs:
+        vroot = models.load_model(spec.model)
+        models.apply_overrides(vroot, spec.overrides)
+        vroot.model = spec.id
+        joint = root.worldbody.attach(vroot).add("freejoint")
+        for actuator in vroot.find_all("actuator"):
+            own = [p for p in (actuator.gainprm, actuator.biasprm) if p is not None]
+            if actuator.site is not None and not any(np.any(p) for p in own):
+                actuator.site, actuator.joint = None, joint
+    return mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+
+
+def test_the_composed_model_is_dm_controls_array_for_array():
+    # reference: the same fleet composed with dm_control (above); MuJoCo's MjSpec attach must
+    # give the same compiled model (bodies, dofs, geoms, actuators, masses, meshes, names'
+    # layout), so runs are bit for bit those of the dm_control worlds. Keyframes are left out:
+    # dm_control wrote an attached model's keyframe at the world's first actuators
+    world, ref = World(fleet()), _dm_control_model(fleet())
+    compared = 0
+    for name in dir(ref):
+        value = getattr(ref, name)
+        if name.startswith(("_", "key_")) or not isinstance(value, np.ndarray):
+            continue
+        compared += 1
+        np.testing.assert_array_equal(getattr(world.model, name), value, err_msg=name)
+    assert compared > 150 and world.model.names == ref.names
+
+
+def test_a_model_is_parsed_once_per_set_of_overrides(monkeypatch, tmp_path):
+    from swarm_sim import models
+
+    models.variant("usv")  # parsed (or already kept)
+    parsed = []
+    real = models.mjcf.from_path
+    monkeypatch.setattr(models.mjcf, "from_path", lambda path: parsed.append(path) or real(path))
+    world = World(fleet())  # usv1 and the uav's model already kept; usv2's overrides are new
+    assert world.vehicles["usv2"].mass == pytest.approx(60.0)
+    again = World(fleet())
+    assert len(parsed) <= 3 and again.vehicles["usv1"].mass == pytest.approx(50.0)
+    assert models.variant("usv") is models.variant("usv", {})
+    assert models.variant("usv", {"mass": 60.0}) is not models.variant("usv")
+
+
+def test_an_edited_model_file_is_parsed_again(monkeypatch, tmp_path):
+    import shutil
+
+    from swarm_sim import models
+
+    shutil.copytree(models.model_dirs()["usv"], tmp_path / "myusv")
+    (tmp_path / "myusv" / "usv.xml").rename(tmp_path / "myusv" / "myusv.xml")
+    monkeypatch.setenv("SWARM_SIM_MODELS", str(tmp_path))
+    xml = tmp_path / "myusv" / "myusv.xml"
+    first = World([VehicleSpec("a", "myusv", pos=(0, 0, None))]).vehicles["a"].mass
+    xml.write_text(xml.read_text().replace('mass="50"', 'mass="55"'))
+    import os
+
+    os.utime(xml, ns=(xml.stat().st_atime_ns, xml.stat().st_mtime_ns + 10**9))
+    second = World([VehicleSpec("a", "myusv", pos=(0, 0, None))]).vehicles["a"].mass
+    assert first == pytest.approx(50.0) and second == pytest.approx(55.0)
+
+
 def test_overrides_make_a_heterogeneous_fleet():
     world = World(fleet())
     c1, c2 = world.vehicles["usv1"], world.vehicles["usv2"]

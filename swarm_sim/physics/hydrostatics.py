@@ -22,6 +22,7 @@ trimesh costs 1-2 ms a call, far too slow per step). Tables are cached on disk b
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from dataclasses import dataclass
@@ -220,8 +221,9 @@ def _grid_signature() -> bytes:
     return f"{_TABLE_VERSION}-{HEAVE_SAMPLES}".encode() + ROLL_GRID.tobytes() + PITCH_GRID.tobytes()
 
 
+@functools.cache
 def _trimesh_version() -> str:
-    from importlib.metadata import version
+    from importlib.metadata import version  # ~4 ms a call (it reads the package's metadata)
 
     return version("trimesh")
 

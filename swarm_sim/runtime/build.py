@@ -120,9 +120,8 @@ def _vehicle_plan(vid, v, dt, source) -> VehiclePlan:
     if v.model not in available:
         raise ScenarioError(source, f"{where}.model",
                             f"unknown model {v.model!r}; expected one of {', '.join(available)}")
-    root = models.load_model(v.model)
-    try:
-        models.apply_overrides(root, dict(v.overrides), where=f"{where}.overrides")
+    try:  # parsed once per process: the world built from this plan reuses it
+        root = models.variant(v.model, dict(v.overrides), where=f"{where}.overrides").root
     except (KeyError, ValueError) as exc:
         raise _keyed_error(source, exc) from None
     if v.keyframe is not None and root.find("key", v.keyframe) is None:

@@ -234,7 +234,17 @@ class SurfaceCraft(MarineCraft):
         return AllocatedCommands(vehicles)
 
     def initial_height(self, world) -> float:
-        """Height of the origin (m) at which buoyancy carries the weight, upright (bisection)."""
+        """Height of the origin (m) at which buoyancy carries the weight, upright (bisection);
+        vessels of one hull table, scale and mass share it (one search per kind per world)."""
+        g = world.marine
+        k = g.vehicles.index(self)
+        key = (int(g.table_index[k]), float(g.volume_scale[k]), self.mass)
+        found = world.floating_heights.get(key)
+        if found is None:
+            found = world.floating_heights[key] = self._bisect_height(world)
+        return found
+
+    def _bisect_height(self, world) -> float:
         rho = world.environment.water_density
         lo, hi = self.table.heave[0], self.table.heave[-1]
 
