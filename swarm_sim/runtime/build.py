@@ -215,8 +215,8 @@ def plan(scenario: Scenario, source: str = "<scenario>", base_dir: str | Path = 
     tasks += [Task("control", vid, p.control_every) for vid, p in vehicles.items()]
     tasks.append(Task("sample", None, sample_every))
     leader_path = make_path(scenario.reference) if scenario.reference else None
-    paths = {vid: _vehicle_path(vid, v, leader_path, source) for vid, v in scenario.vehicles.items()
-             if v.reference}
+    paths = {vid: _vehicle_path(vid, v, leader_path, source, scenario.reference)
+             for vid, v in scenario.vehicles.items() if v.reference}
     formation = Formation(scenario.formation) if scenario.formation else None
     if formation and formation.leader and leader_path is not None and formation.leader not in paths:
         paths[formation.leader] = leader_path
@@ -243,9 +243,12 @@ def _check_mission(scenario, chart, source: str) -> None:
                                 f"mission area {[list(c) for c in m.area]}")
 
 
-def _vehicle_path(vid: str, v, leader_path, source: str):
-    """A vehicle's own path; a 'parallel' one must keep its offset inside every turn."""
+def _vehicle_path(vid: str, v, leader_path, source: str, leader_cfg=None):
+    """A vehicle's own path; a 'parallel' one must keep its offset inside every turn; the
+    leader's path object itself if the vehicle's reference is the scenario's (``leader_cfg``)."""
     where = f"vehicles.{vid}.reference"
+    if leader_path is not None and v.reference == leader_cfg:
+        return leader_path  # the leader's own path (a YAML alias of it): one path, one evaluation
     try:
         path = make_path(v.reference, leader_path)
     except ValueError as exc:
