@@ -92,6 +92,11 @@ class Expression:
         if not math.isfinite(value):
             raise ExpressionError(f"{source!r} is not finite at t = 0")
 
+    @property
+    def constant(self) -> bool:
+        """Whether it is a plain number (the same at every t)."""
+        return self._const is not None
+
     def __call__(self, t: float) -> float:
         if self._const is not None:
             return self._const

@@ -137,3 +137,75 @@ def test_the_command_line_runs_a_batched_user_law(scenario, tmp_path):
     assert done.returncode == 0, done.stderr
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["status"] == "ok"
+
+
+@pytest.mark.parametrize("frame", ["leader_heading", "world"])
+@pytest.mark.parametrize("offsets", ["constant", "expressions"])
+def test_a_groups_formation_slots_are_each_followers_own_bit_for_bit(frame, offsets):
+    # reference: FormationSlot.__call__ per follower (the per-vehicle path) on random leader
+    # messages, some followers hearing nothing, some leaders slower than the course threshold
+    from swarm_sim.api import Message
+    from swarm_sim.references import Formation
+    from swarm_sim.runtime.targets import FormationSlot, FormationSlotRows
+    from swarm_sim.scenario import schema as S
+
+    rng = np.random.default_rng(5)
+    ids = [f"f{i}" for i in range(7)]
+    offs = {v: ((-10.0 * i, 4.0 - i, 0.5) if offsets == "constant" else
+                (f"-{i} + 0.5*cos(0.1*t)", f"{i}*sin(0.2*t)", 0.0)) for i, v in enumerate(ids)}
+    formation = Formation(S.FormationConfig(leader="l", frame=frame, offsets=offs))
+    slots = [FormationSlot(formation, v, None) for v in ids]
+    assert FormationSlotRows.applies(slots)
+    rows = FormationSlotRows(slots)
+    for k in range(40):
+        t = 0.1 * k + 0.013
+        boxes = []
+        for i in range(len(ids)):
+            speed = rng.choice([0.1, 1.5])  # below and above the course threshold (0.3 m/s)
+            vel = np.array([*speed * rng.normal(size=2) / np.sqrt(2), rng.normal()])
+            msg = Message("l", t - rng.uniform(0, 0.2), rng.normal(size=3) * 50, vel,
+                          float(rng.uniform(-np.pi, np.pi)))
+            boxes.append({} if rng.random() < 0.2 else {"l": msg})
+        got = rows(t, boxes)
+        for i, (slot, box) in enumerate(zip(slots, boxes)):
+            want = slot(t, box)
+            assert got.valid[i] == (want is not None)
+            if want is None:
+                assert not got.position[i].any() and np.isnan(got.heading[i])
+                continue
+            np.testing.assert_array_equal(got.position[i], want.position)
+            np.testing.assert_array_equal(got.velocity[i], want.velocity)
+            np.testing.assert_array_equal(got.acceleration[i], want.acceleration)
+            assert (np.isnan(got.heading[i]) if want.heading is None else got.heading[i] == want.heading)
+
+
+def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
+    # reference: TorpedoAUV.command per vehicle (the per-vehicle path) in a depth-varying
+    # current, at random poses and velocities, with commands inside and beyond the fins' and the
+    # propeller's ranges and thrusts of both signs
+    from swarm_sim import Current, Environment, VehicleSpec, World
+
+    env = Environment(current=Current(depths=[0.0, 40.0], velocities=[[0.3, 0.1, 0.0], [-0.2, 0.0, 0.05]]))
+    specs = [VehicleSpec(f"auv{i}", "remus100", pos=(10.0 * i, 0, -5 - 3 * i),
+                         overrides={"M_u|u|ds": -6.15 - i} if i % 2 else {}) for i in range(5)]
+    one, rows = World(specs, env), World(specs, env)
+    rng = np.random.default_rng(11)
+    vehicles = list(rows.vehicles.values())
+    apply = type(vehicles[0]).batch_commands(vehicles)
+    for _ in range(30):
+        for w in (one, rows):
+            w.data.qvel[:] = 0
+        qvel = rng.normal(size=one.data.qvel.shape) * 0.8
+        one.data.qvel[:] = rows.data.qvel[:] = qvel
+        for v in one.vehicles.values():  # random attitudes
+            q = rng.normal(size=4)
+            one.data.qpos[v.qpos_adr + 3:v.qpos_adr + 7] = q / np.linalg.norm(q)
+        rows.data.qpos[:] = one.data.qpos
+        command = {"force_x": rng.normal(size=5) * 40, "torque_y": rng.normal(size=5) * 30,
+                   "torque_z": rng.normal(size=5) * 30}
+        for i, vid in enumerate(one.vehicles):
+            one.vehicles[vid].command(**{k: float(v[i]) for k, v in command.items()})
+        apply(**command)
+        np.testing.assert_array_equal(rows.data.ctrl, one.data.ctrl)
+        for vid in one.vehicles:
+            assert rows.vehicles[vid].achieved == one.vehicles[vid].achieved

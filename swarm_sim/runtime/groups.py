@@ -19,6 +19,7 @@ import numpy as np
 
 from swarm_sim.api import ObservationBatch, TargetBatch, achieved_rows, padded
 from swarm_sim.native import kinematics
+from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.sensors.navigation import NavigationGroup
 from swarm_sim.sensors.proximity import sense_rows
 
@@ -50,6 +51,9 @@ class ControlGroup:
                          for cls, rows in by_adapter.items()]
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
+        sources = [a.target for a in self.agents]
+        self.slot_rows = FormationSlotRows(sources) if FormationSlotRows.applies(sources) \
+            and all(a.book is None for a in self.agents) else None
 
     def observe(self, t: float, table: np.ndarray) -> ObservationBatch:
         """The members' observations at t (s) from the world's kinematic table (N_world, 31),
@@ -81,8 +85,11 @@ class ControlGroup:
         messages."""
         agents = self.agents
         boxes = [inbox[a.id] for a in agents]
-        targets = [a.prepare(t, box) for a, box in zip(agents, boxes)]
-        out = self.law.step(t, obs, boxes, TargetBatch.stack(targets))  # each box a fresh dict
+        if self.slot_rows is not None:  # formation slots from the leader's state: one pass
+            targets = self.slot_rows(t, boxes)
+        else:
+            targets = TargetBatch.stack([a.prepare(t, box) for a, box in zip(agents, boxes)])
+        out = self.law.step(t, obs, boxes, targets)  # each box a fresh dict
         if len(self.appliers) == 1:
             self.appliers[0][1](**out)
         else:

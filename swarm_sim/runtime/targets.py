@@ -9,13 +9,14 @@
   for the metrics (free of sensing and comms).
 
 Each source is called as ``source(t, inbox) -> Target | None`` (None: nothing heard yet, hold).
+:class:`FormationSlotRows` gives a control group's slots from the leader's state in one pass.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import Message, Target
+from swarm_sim.api import Message, Target, TargetBatch
 from swarm_sim.references import Formation
 
 MOVING_SPEED = 0.3  # m/s: above this the leader's formation frame follows its course, else its yaw
@@ -79,3 +80,61 @@ class FormationSlot:
         s = leader_state
         return self.f.slot(self.vehicle_id, t, s.position, s.vel_world,
                            formation_heading(s.vel_world, s.rpy[2]))
+
+
+class FormationSlotRows:
+    """The targets of a group's followers whose sources are :class:`FormationSlot` s of one
+    formation from the leader's state as each heard it (``source: state``), computed together:
+    the same numbers as each slot's ``__call__`` (the same operations row by row; the rotation
+    as a stacked matrix product, which numpy evaluates as the single one), without a Target
+    per vehicle."""
+
+    def __init__(self, slots: list[FormationSlot]):
+        self.f = slots[0].f
+        self.slots = slots
+        offsets = [self.f.offsets[s.vehicle_id] for s in slots]
+        self._constant = None
+        if all(e.constant for off in offsets for e in off):
+            d = np.array([[e(0.0) for e in off] for off in offsets], float).reshape(len(slots), 3)
+            self._constant = (d, (d - d) / 1e-3)  # dd exactly as Formation.slot differentiates
+
+    @staticmethod
+    def applies(sources) -> bool:
+        """Whether every source is a ``state`` slot of one formation."""
+        return bool(sources) and all(isinstance(s, FormationSlot) and s.mode == "state"
+                                     and s.f is sources[0].f for s in sources)
+
+    def _offsets(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        if self._constant is not None:
+            return self._constant
+        h = 1e-3
+        d = np.array([self.f.offset(s.vehicle_id, t) for s in self.slots])
+        dd = np.array([(self.f.offset(s.vehicle_id, t + h) - d[i]) / h
+                       for i, s in enumerate(self.slots)])
+        return d, dd
+
+    def __call__(self, t: float, boxes: list[dict[str, Message]]) -> TargetBatch:
+        n = len(boxes)
+        pos, vel = np.zeros((n, 3)), np.zeros((n, 3))
+        sent, yaw = np.zeros(n), np.zeros(n)
+        valid = np.zeros(n, bool)
+        for i, box in enumerate(boxes):
+            msg = box.get(self.f.leader)
+            if msg is not None:
+                valid[i] = True
+                pos[i], vel[i], sent[i], yaw[i] = msg.position, msg.velocity, msg.t_sent, msg.heading
+        pos += vel * (t - sent)[:, None]
+        moving = np.linalg.norm(vel[:, :2], axis=1) > MOVING_SPEED
+        heading = np.where(moving, np.arctan2(vel[:, 1], vel[:, 0]), yaw)
+        d, dd = self._offsets(t)
+        if self.f.cfg.frame == "leader_heading":
+            c, s = np.cos(heading), np.sin(heading)
+            R = np.zeros((n, 3, 3))
+            R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+            d, dd = (R @ d[:, :, None])[:, :, 0], (R @ dd[:, :, None])[:, :, 0]
+            heading = np.full(n, np.nan)
+        out = TargetBatch(valid, pos + d, vel + dd, heading, np.zeros((n, 3)))
+        out.position[~valid] = 0.0
+        out.velocity[~valid] = 0.0
+        out.heading[~valid] = np.nan
+        return out

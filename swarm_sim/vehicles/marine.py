@@ -341,6 +341,10 @@ class TorpedoAUV(MarineCraft):
     adapter_name = "torpedo_auv"
     MIN_FIN_SPEED = 0.2  # m/s: below this the fins are treated as if at this speed
 
+    @classmethod
+    def batch_commands(cls, vehicles: list) -> TorpedoCommands:
+        return TorpedoCommands(vehicles)
+
     def _clipped(self, actuator: int, value: float) -> float:
         """The setpoint MuJoCo will use: value clamped to the actuator's ctrlrange."""
         lo, hi = self.model.actuator_ctrlrange[actuator]
@@ -383,6 +387,70 @@ class TorpedoAUV(MarineCraft):
             self.data.ctrl[self.actuator("rudder")] = rudder
         if stern is not None:
             self.data.ctrl[self.actuator("stern")] = stern
+
+
+class TorpedoCommands:
+    """:meth:`TorpedoAUV.command` for rows of AUVs in the general forms (``force_x``,
+    ``torque_y``, ``torque_z`` all given): the surge speeds through the water from the world's
+    kinematic table, then propeller speeds, fin angles and what they achieve as array operations,
+    bit for bit as each vehicle's own command. Other keyword sets, and AUVs whose propeller sees
+    the inflow, go one by one."""
+
+    GENERAL = frozenset(("force_x", "torque_y", "torque_z"))
+
+    def __init__(self, vehicles: list):
+        self.vehicles = list(vehicles)
+        self.one_by_one = OneByOne(vehicles)
+        self.rows = [i for i, v in enumerate(vehicles) if v.props[0].get("inflow") is None]
+        self.slow = [i for i in range(len(vehicles)) if i not in self.rows]
+        fast = [vehicles[i] for i in self.rows]
+        if not fast:
+            return
+        self.world_rows = np.array([v.index for v in fast], int)
+        self.k_pos = np.array([v.props[0]["kT_pos"] for v in fast], float)
+        self.k_neg = np.array([v.props[0]["kT_neg"] for v in fast], float)
+        self.ctrl = np.array([[v.props[0]["ctrl"], v.actuator("stern"), v.actuator("rudder")]
+                              for v in fast], int)
+        ranges = fast[0].model.actuator_ctrlrange[self.ctrl]  # (n, 3, 2)
+        self.lo, self.hi = ranges[:, :, 0], ranges[:, :, 1]
+        self.fin_moment = np.array([[-v.param("M_u|u|ds")[0], -v.param("N_u|u|dr")[0]]
+                                    for v in fast])  # FLU moment per rad / (u^2)
+
+    def __call__(self, **command) -> None:
+        if set(command) != self.GENERAL or not self.rows:
+            self.one_by_one(**command)
+            return
+        from swarm_sim.api import command_rows
+        from swarm_sim.native import kinematics as K
+
+        n = len(self.vehicles)
+        X, M, N = (np.broadcast_to(np.asarray(command[k], float), (n,))[self.rows]
+                   for k in ("force_x", "torque_y", "torque_z"))
+        world = self.vehicles[0].world
+        table = world.state_table()[self.world_rows]
+        R = table[:, K.ROT:K.ROT + 9].reshape(-1, 3, 3)
+        current = world.environment.current.velocity_at(table[:, K.POS:K.POS + 3], world.time)
+        v_rel = table[:, K.V_WORLD:K.V_WORLD + 3] - current
+        surge = (R.transpose(0, 2, 1) @ v_rel[:, :, None])[:, 0, 0]
+        u = np.maximum(np.abs(surge), TorpedoAUV.MIN_FIN_SPEED)
+        k = np.where(X >= 0, self.k_pos, self.k_neg)  # T = k n|n| (speed_for_thrust)
+        speed = np.sign(X) * np.sqrt(np.abs(X) / k)
+        n_clipped = np.minimum(np.maximum(speed, self.lo[:, 0]), self.hi[:, 0])
+        k = np.where(n_clipped >= 0, self.k_pos, self.k_neg)
+        gain_y, gain_z = self.fin_moment[:, 0] * u * u, self.fin_moment[:, 1] * u * u
+        stern, rudder = M / gain_y, N / gain_z
+        achieved = np.column_stack([
+            k * n_clipped * np.abs(n_clipped),
+            gain_y * np.minimum(np.maximum(stern, self.lo[:, 1]), self.hi[:, 1]),
+            gain_z * np.minimum(np.maximum(rudder, self.lo[:, 2]), self.hi[:, 2])]).tolist()
+        for i, a in zip(self.rows, achieved):
+            self.vehicles[i].achieved = dict(zip(("force_x", "torque_y", "torque_z"), a))
+        ctrl = self.vehicles[0].data.ctrl
+        ctrl[self.ctrl] = np.column_stack([speed, stern, rudder])
+        if self.slow:
+            rows = command_rows(command, n)
+            for i in self.slow:
+                self.vehicles[i].command(**rows[i])
 
 
 class MarineGroup:
