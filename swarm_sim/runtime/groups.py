@@ -51,9 +51,14 @@ class ControlGroup:
                          for cls, rows in by_adapter.items()]
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
-        sources = [a.target for a in self.agents]
-        self.slot_rows = FormationSlotRows(sources) if FormationSlotRows.applies(sources) \
-            and all(a.book is None for a in self.agents) else None
+        # members whose targets are formation slots from the leader's state: computed as rows
+        first = next((a.target for a in self.agents
+                      if a.book is None and FormationSlotRows.applies([a.target])), None)
+        slotted = [i for i, a in enumerate(self.agents) if first is not None and a.book is None
+                   and FormationSlotRows.applies([first, a.target])]
+        self.slotted = np.array(slotted, int)
+        self.others = {i for i in range(len(self.agents)) if i not in slotted}
+        self.slot_rows = FormationSlotRows([self.agents[i].target for i in slotted]) if slotted else None
 
     def observe(self, t: float, table: np.ndarray) -> ObservationBatch:
         """The members' observations at t (s) from the world's kinematic table (N_world, 31),
@@ -85,10 +90,16 @@ class ControlGroup:
         messages."""
         agents = self.agents
         boxes = [inbox[a.id] for a in agents]
-        if self.slot_rows is not None:  # formation slots from the leader's state: one pass
+        if self.slot_rows is None:
+            targets = TargetBatch.stack([a.prepare(t, box) for a, box in zip(agents, boxes)])
+        elif not self.others:  # all formation slots from the leader's state: one pass
             targets = self.slot_rows(t, boxes)
         else:
-            targets = TargetBatch.stack([a.prepare(t, box) for a, box in zip(agents, boxes)])
+            targets = TargetBatch.stack([agents[i].prepare(t, boxes[i]) if i in self.others else None
+                                         for i in range(len(agents))])
+            slots = self.slot_rows(t, [boxes[i] for i in self.slotted])
+            for name in ("valid", "position", "velocity", "heading", "acceleration"):
+                getattr(targets, name)[self.slotted] = getattr(slots, name)
         out = self.law.step(t, obs, boxes, targets)  # each box a fresh dict
         if len(self.appliers) == 1:
             self.appliers[0][1](**out)
