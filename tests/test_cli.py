@@ -201,7 +201,13 @@ def test_an_interrupt_swallowed_by_a_library_callback_still_exits_130(tmp_path, 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(cli, "_INTERRUPTED", [])
     monkeypatch.setattr("swarm_sim.runtime.validate", interrupted_compile)
-    assert main(["validate", "usv_station_keeping"]) == 130
+    # Ctrl-C as from a terminal: a test run started as a background job inherits SIGINT ignored,
+    # which the command line leaves as it is (then raise_signal does nothing and this exits 4)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        assert main(["validate", "usv_station_keeping"]) == 130
+    finally:
+        signal.signal(signal.SIGINT, previous)
     err = capsys.readouterr().err
     assert err.strip() == "swarm-sim validate: interrupted by SIGINT (Ctrl-C) before it had written anything"
     assert not (tmp_path / "swarm-sim-error.log").exists()
