@@ -177,6 +177,16 @@ def test_a_groups_formation_slots_are_each_followers_own_bit_for_bit(frame, offs
             np.testing.assert_array_equal(got.velocity[i], want.velocity)
             np.testing.assert_array_equal(got.acceleration[i], want.acceleration)
             assert (np.isnan(got.heading[i]) if want.heading is None else got.heading[i] == want.heading)
+        # the metrics' slots from the leader's true state (FormationSlot.true_slot)
+        from types import SimpleNamespace
+
+        leader = SimpleNamespace(position=rng.normal(size=3) * 50, rpy=rng.normal(size=3),
+                                 vel_world=np.array([*rng.choice([0.1, 1.5]) * rng.normal(size=2), 0.2]))
+        true = rows.true_slots(t, leader)
+        for i, slot in enumerate(slots):
+            want = slot.true_slot(t, leader)
+            np.testing.assert_array_equal(true.position[i], want.position)
+            assert (np.isnan(true.heading[i]) if want.heading is None else true.heading[i] == want.heading)
 
 
 def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():

@@ -192,7 +192,7 @@ def _new_run_folder(out: Path, p: Plan) -> None:
     out.mkdir(parents=True, exist_ok=True)
     _remove_checkpoint(out)
     if p.resolved is not None:
-        (out / "resolved.yaml").write_text(yaml.safe_dump(p.resolved, sort_keys=False))
+        (out / "resolved.yaml").write_text(_yaml_text(p.resolved))
 
 
 def _remove_checkpoint(out: Path) -> None:
@@ -233,7 +233,7 @@ def write_outputs(out: Path, result: RunResult, resolved: dict | None, series: T
     (out / "summary.json").write_text(json.dumps(finite(result.summary), indent=2, default=json_default))
     series.write(out / "timeseries.npz", keep_parts)
     if resolved is not None:
-        (out / "resolved.yaml").write_text(yaml.safe_dump(resolved, sort_keys=False))
+        (out / "resolved.yaml").write_text(_yaml_text(resolved))
     if result.traceback:
         (out / "error.log").write_text(result.traceback)
 
@@ -254,3 +254,9 @@ def _absolute_paths(data: dict, base_dir: Path) -> dict:
         data["controller_modules"] = [absolute(m) if isinstance(m, str) and m.endswith(".py") else m
                                       for m in mods]
     return data
+
+
+def _yaml_text(data) -> str:
+    """``yaml.safe_dump`` in key order, with libyaml's emitter where PyYAML has it (the same
+    text, four times faster: 0.14 s -> 0.04 s for swarm100's 100 vehicles)."""
+    return yaml.dump(data, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)

@@ -27,6 +27,7 @@ import numpy as np
 from swarm_sim.api import wrap
 from swarm_sim.evaluation import metrics as M
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
+from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.world import SimulationDiverged
 
 
@@ -74,6 +75,8 @@ class Runner:
         self.world = None
         self.agents: dict = {}
         self.groups: list = []
+        slots = list(plan.slots.values())  # the metrics' true slots, together where they can be
+        self._true_slots = FormationSlotRows(slots) if FormationSlotRows.applies(slots) else None
         self.comms = None
         self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
         self.events: list[tuple[float, str]] = []
@@ -247,16 +250,23 @@ class Runner:
         pos = np.array([states[v].position for v in p.ids])
         slots, ferr, herr, track = {}, {}, {}, {}
         leader = states[p.formation.leader] if p.formation and p.formation.leader else None
-        for vid, source in p.slots.items():
+        rows = self._true_slots.true_slots(t, leader) \
+            if self._true_slots is not None and leader is not None else None
+        for i, (vid, source) in enumerate(p.slots.items()):
             s = states[vid]
-            slot = source.true_slot(t, leader)
-            slots[vid] = slot.position
-            d = slot.position - s.position
+            if rows is None:
+                slot = source.true_slot(t, leader)
+                position, heading = slot.position, slot.heading
+            else:  # all slots from the leader's state, computed together (bit for bit)
+                position, heading = rows.position[i], rows.heading[i]
+                heading = None if np.isnan(heading) else float(heading)
+            slots[vid] = position
+            d = position - s.position
             if self.agents[vid].vehicle.floats:
                 d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
             ferr[vid] = float(np.linalg.norm(d))
-            if slot.heading is not None:
-                herr[vid] = wrap(float(s.rpy[2]) - slot.heading)
+            if heading is not None:
+                herr[vid] = wrap(float(s.rpy[2]) - heading)
         for vid in (v for v in p.paths if v not in p.slots):  # a follower's error is its slot's
             track[vid] = float(np.linalg.norm(p.paths[vid](t).position - states[vid].position))
         gaps = M.pairwise_gaps(pos[None], self.radii)[0]

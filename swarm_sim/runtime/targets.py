@@ -114,16 +114,31 @@ class FormationSlotRows:
         return d, dd
 
     def __call__(self, t: float, boxes: list[dict[str, Message]]) -> TargetBatch:
+        """The slots from the leader's newest message in each follower's inbox, dead-reckoned
+        to t (s); rows without one are not valid."""
         n = len(boxes)
         pos, vel = np.zeros((n, 3)), np.zeros((n, 3))
         sent, yaw = np.zeros(n), np.zeros(n)
-        valid = np.zeros(n, bool)
-        for i, box in enumerate(boxes):
-            msg = box.get(self.f.leader)
-            if msg is not None:
-                valid[i] = True
-                pos[i], vel[i], sent[i], yaw[i] = msg.position, msg.velocity, msg.t_sent, msg.heading
+        msgs = [box.get(self.f.leader) for box in boxes]
+        valid = np.array([m is not None for m in msgs], bool)
+        heard = [m for m in msgs if m is not None]
+        if heard:
+            pos[valid] = [m.position for m in heard]
+            vel[valid] = [m.velocity for m in heard]
+            sent[valid] = [m.t_sent for m in heard]
+            yaw[valid] = [m.heading for m in heard]
         pos += vel * (t - sent)[:, None]
+        return self._rows(t, valid, pos, vel, yaw)
+
+    def true_slots(self, t: float, leader_state) -> TargetBatch:
+        """The slots from the leader's true state (:meth:`FormationSlot.true_slot`)."""
+        n = len(self.slots)
+        s = leader_state
+        return self._rows(t, np.ones(n, bool), np.tile(s.position, (n, 1)),
+                          np.tile(s.vel_world, (n, 1)), np.full(n, float(s.rpy[2])))
+
+    def _rows(self, t, valid, pos, vel, yaw) -> TargetBatch:
+        n = len(valid)
         moving = np.linalg.norm(vel[:, :2], axis=1) > MOVING_SPEED
         heading = np.where(moving, np.arctan2(vel[:, 1], vel[:, 0]), yaw)
         d, dd = self._offsets(t)
