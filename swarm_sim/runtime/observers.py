@@ -15,7 +15,7 @@ import numpy as np
 
 from swarm_sim.evaluation.metrics import CommandStats, GroupCommandStats
 from swarm_sim.runtime.build import course_extent
-from swarm_sim.runtime.series_store import SeriesStore
+from swarm_sim.runtime.series_store import CHUNK_ROWS, SeriesStore
 
 NEAR_VEHICLE_GAP = 1.0  # m: surface gap under which a vehicle-vehicle encounter is logged
 MAP_INTERVAL = 30.0  # s of sim time between a mission's coverage maps in the recording
@@ -72,7 +72,9 @@ class TimeSeries(Observer):
         if runner.mission is not None:  # the mission's series, and its coverage maps at the end
             shapes.update({f"mission/{k}": () for k in runner.mission.series()})
         self.mission = runner.mission
-        self.store = SeriesStore(shapes, self.folder)
+        plan = runner.plan  # a chunk no longer than the run's samples (the buffers are NaN-filled)
+        samples = plan.total_steps // plan.sample_every + 2
+        self.store = SeriesStore(shapes, self.folder, rows=min(CHUNK_ROWS, samples))
 
     def sample(self, runner, snap) -> None:
         row = {"t": snap.t}

@@ -111,8 +111,9 @@ def resolve_scenario_path(name: str | Path) -> Path:
                         f"(shipped: {', '.join(shipped())})")
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """YAML's safe loader, refusing a mapping key written twice (YAML would keep the last)."""
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """YAML's safe loader, refusing a mapping key written twice (YAML would keep the last); with
+    libyaml's parser where PyYAML has it (swarm100's file: 0.5 s -> 0.1 s)."""
 
     def construct_mapping(self, node, deep=False):
         seen = {}
