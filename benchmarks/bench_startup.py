@@ -26,13 +26,17 @@ t1 = time.perf_counter()
 from swarm_sim.native import step
 step.callback()
 t2 = time.perf_counter()
-runner = Runner(prepare({scenario!r}))
+plan = prepare({scenario!r})
+ta = time.perf_counter()
+runner = Runner(plan)
 runner.reset()
+tb = time.perf_counter()
 for _ in range(10):
     runner.step()
 t3 = time.perf_counter()
 print(json.dumps({{"import_s": t1 - t0, "native_s": t2 - t1, "first_world_s": t3 - t2,
-                  "total_s": t3 - t0}}))
+                  "total_s": t3 - t0, "plan_s": ta - t2, "world_s": tb - ta,
+                  "ten_instants_s": t3 - tb}}))
 """
 
 
@@ -46,6 +50,16 @@ def measure(scenario: str = "default") -> dict:
                                   capture_output=True, text=True, check=True)
             out[label] = json.loads(done.stdout.strip().splitlines()[-1])
     return out
+
+
+def measure_warm(scenario: str) -> dict:
+    """One fresh process with the machine's own numba cache (warm once any run has filled it)."""
+    env = {**os.environ, "MUJOCO_GL": "disable"}
+    subprocess.run([sys.executable, "-c", PROBE.format(scenario=scenario)], env=env,
+                   capture_output=True, text=True, check=True)  # fills the cache if it was empty
+    done = subprocess.run([sys.executable, "-c", PROBE.format(scenario=scenario)], env=env,
+                          capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main(argv=None) -> None:

@@ -154,6 +154,12 @@ def main(argv=None) -> None:
     for label, v in st.items():
         L.append(f"| {label} | {v['import_s']:.2f} s | {v['native_s']:.2f} s | {v['first_world_s']:.2f} s "
                  f"| {v['total_s']:.2f} s |")
+    big = bench_startup.measure_warm("swarm100")
+    L += ["", f"`swarm100` (100 vehicles), warm: its world built in {big['world_s']:.2f} s "
+          f"(target 2 s; its plan {big['plan_s']:.2f} s, the first ten instants, which load the "
+          f"laws' compiled code, {big['ten_instants_s']:.2f} s), {big['total_s']:.2f} s from a fresh process. "
+          f"Warm, the default scenario reaches its tenth instant {st['warm']['total_s']:.2f} s "
+          f"after the interpreter started (target 1 s).", ""]
     L += ["", "## Sweeps", "",
           "One small sweep (the default scenario, 8 seeds of 10 s, no recording) with 1 and 2 local "
           "worker processes and on a local Ray cluster (`benchmarks/bench_sweeps.py`). *Overhead per "
