@@ -157,7 +157,8 @@ def main(argv=None) -> None:
     big = bench_startup.measure_warm("swarm100")
     L += ["", f"`swarm100` (100 vehicles), warm: its world built in {big['world_s']:.2f} s "
           f"(target 2 s; its plan {big['plan_s']:.2f} s, the first ten instants, which load the "
-          f"laws' compiled code, {big['ten_instants_s']:.2f} s), {big['total_s']:.2f} s from a fresh process. "
+          f"laws' compiled code, {big['ten_instants_s']:.2f} s), {big['total_s']:.2f} s from a "
+          "fresh process. "
           f"Warm, the default scenario reaches its tenth instant {st['warm']['total_s']:.2f} s "
           f"after the interpreter started (target 1 s).", ""]
     L += ["", "## Sweeps", "",

@@ -160,7 +160,7 @@ def test_a_groups_formation_slots_are_each_followers_own_bit_for_bit(frame, offs
     for k in range(40):
         t = 0.1 * k + 0.013
         boxes = []
-        for i in range(len(ids)):
+        for _ in ids:
             speed = rng.choice([0.1, 1.5])  # below and above the course threshold (0.3 m/s)
             vel = np.array([*speed * rng.normal(size=2) / np.sqrt(2), rng.normal()])
             msg = Message("l", t - rng.uniform(0, 0.2), rng.normal(size=3) * 50, vel,
