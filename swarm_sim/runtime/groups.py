@@ -51,6 +51,7 @@ class ControlGroup:
                          for cls, rows in by_adapter.items()]
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
+        self._senses_nothing_else = all(a.grid is None and a.proximity is None for a in self.agents)
         # members whose targets are formation slots from the leader's state: computed as rows
         first = next((a.target for a in self.agents
                       if a.book is None and FormationSlotRows.applies([a.target])), None)
@@ -65,6 +66,12 @@ class ControlGroup:
         as :meth:`Agent.observe` gives them one by one (bit for bit)."""
         (pos, vel, rpy, vel_body, w), measured = self.navigation.observe(t, table[self.rows])
         true = table[self.rows, kinematics.POS:kinematics.POS + 3]
+        if self._senses_nothing_else:  # no grid, no proximity sensor: only the achieved commands
+            for agent, error in zip(self.agents, pos - true):
+                agent.nav_error = error
+            achieved = achieved_rows([a.vehicle.achieved for a in self.agents])
+            return ObservationBatch(t, self.ids, pos, vel, rpy, vel_body, w, None, None, achieved,
+                                    measured)
         obstacles, near, achieved = [], [], []
         sensing = [i for i, a in enumerate(self.agents) if a.proximity is not None]
         sensed = dict(zip(sensing, sense_rows([self.agents[i].proximity for i in sensing], true[sensing])))
