@@ -197,7 +197,9 @@ class World:
                                pos=[0, 0, -seabed.depth], material="seabed")
         for item in scenery:
             item.add_to(root)
-        world = mujoco.MjSpec.from_string(root.to_xml_string(), root.get_assets())
+        assets = root.get_assets()  # the scenery's mesh files (an obstacle's STL)
+        world = mujoco.MjSpec.from_string(root.to_xml_string(), assets)
+        world.assets.update(assets)  # where compile() looks for them
         world.copy_during_attach = True  # the parsed model stays as it is for the next vehicle
         vehicle_roots = []
         for spec in self.specs:
