@@ -323,12 +323,16 @@ class Formation:
         c, s = np.cos(heading), np.sin(heading)
         return Target(p.position + np.array([-s * d[1], c * d[1], d[2]]), p.velocity, None)
 
+    def offset_and_rate(self, vid: str, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """d_i(t) (m) and its rate (m/s, a forward difference over 1 ms)."""
+        d = self.offset(vid, t)
+        h = 1e-3
+        return d, (self.offset(vid, t + h) - d) / h
+
     def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:
         """The slot's position and velocity; in the 'world' frame it keeps the leader's heading
         (every follower heads as the leader does), in the leader's heading frame none."""
-        d = self.offset(vid, t)
-        h = 1e-3
-        dd = (self.offset(vid, t + h) - d) / h
+        d, dd = self.offset_and_rate(vid, t)
         heading = leader_heading
         if self.cfg.frame == "leader_heading":
             c, s = np.cos(leader_heading or 0.0), np.sin(leader_heading or 0.0)

@@ -196,12 +196,17 @@ def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
     from swarm_sim import Current, Environment, VehicleSpec, World
 
     env = Environment(current=Current(depths=[0.0, 40.0], velocities=[[0.3, 0.1, 0.0], [-0.2, 0.0, 0.05]]))
+    from swarm_sim.effects import Effects
+
+    # auv3's propeller sees its inflow (K_T(J)): that row goes through its own command
     specs = [VehicleSpec(f"auv{i}", "remus100", pos=(10.0 * i, 0, -5 - 3 * i),
-                         overrides={"M_u|u|ds": -6.15 - i} if i % 2 else {}) for i in range(5)]
+                         overrides={"M_u|u|ds": -6.15 - i} if i % 2 else {},
+                         effects=Effects(propeller_inflow=i == 3)) for i in range(5)]
     one, rows = World(specs, env), World(specs, env)
     rng = np.random.default_rng(11)
     vehicles = list(rows.vehicles.values())
     apply = type(vehicles[0]).batch_commands(vehicles)
+    assert apply.slow == [3] and len(apply.rows) == 4
     for _ in range(30):
         for w in (one, rows):
             w.data.qvel[:] = 0

@@ -76,17 +76,17 @@ def test_the_composed_model_is_dm_controls_array_for_array():
     assert compared > 150 and world.model.names == ref.names
 
 
-def test_a_model_is_parsed_once_per_set_of_overrides(monkeypatch, tmp_path):
+def test_a_model_is_parsed_once_per_set_of_overrides(monkeypatch):
     from swarm_sim import models
 
-    models.variant("usv")  # parsed (or already kept)
     parsed = []
     real = models.mjcf.from_path
     monkeypatch.setattr(models.mjcf, "from_path", lambda path: parsed.append(path) or real(path))
-    world = World(fleet())  # usv1 and the uav's model already kept; usv2's overrides are new
-    assert world.vehicles["usv2"].mass == pytest.approx(60.0)
+    monkeypatch.setattr(models, "_VARIANTS", {})  # nothing kept from earlier tests
+    world = World(fleet())  # four variants: the quadrotor, usv, usv with overrides, remus100
+    assert len(parsed) == 4 and world.vehicles["usv2"].mass == pytest.approx(60.0)
     again = World(fleet())
-    assert len(parsed) <= 3 and again.vehicles["usv1"].mass == pytest.approx(50.0)
+    assert len(parsed) == 4 and again.vehicles["usv1"].mass == pytest.approx(50.0)
     assert models.variant("usv") is models.variant("usv", {})
     assert models.variant("usv", {"mass": 60.0}) is not models.variant("usv")
 

@@ -92,11 +92,9 @@ class FormationSlotRows:
     def __init__(self, slots: list[FormationSlot]):
         self.f = slots[0].f
         self.slots = slots
-        offsets = [self.f.offsets[s.vehicle_id] for s in slots]
         self._constant = None
-        if all(e.constant for off in offsets for e in off):
-            d = np.array([[e(0.0) for e in off] for off in offsets], float).reshape(len(slots), 3)
-            self._constant = (d, (d - d) / 1e-3)  # dd exactly as Formation.slot differentiates
+        if all(e.constant for s in slots for e in self.f.offsets[s.vehicle_id]):
+            self._constant = self._offsets(0.0)  # the same at every t
 
     @staticmethod
     def applies(sources) -> bool:
@@ -105,13 +103,11 @@ class FormationSlotRows:
                                      and s.f is sources[0].f for s in sources)
 
     def _offsets(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The offsets d_i(t) and their rates, (N, 3) each (:meth:`Formation.offset_and_rate`)."""
         if self._constant is not None:
             return self._constant
-        h = 1e-3
-        d = np.array([self.f.offset(s.vehicle_id, t) for s in self.slots])
-        dd = np.array([(self.f.offset(s.vehicle_id, t + h) - d[i]) / h
-                       for i, s in enumerate(self.slots)])
-        return d, dd
+        pairs = [self.f.offset_and_rate(s.vehicle_id, t) for s in self.slots]
+        return np.array([d for d, _ in pairs]), np.array([dd for _, dd in pairs])
 
     def __call__(self, t: float, boxes: list[dict[str, Message]]) -> TargetBatch:
         """The slots from the leader's newest message in each follower's inbox, dead-reckoned

@@ -17,7 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
-from swarm_sim.native import allocation, kernels
+from swarm_sim.native import allocation, kernels, kinematics
 from swarm_sim.native.effects import propeller_thrust
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
@@ -403,12 +403,14 @@ class TorpedoCommands:
         self.one_by_one = OneByOne(vehicles)
         self.rows = [i for i, v in enumerate(vehicles) if v.props[0].get("inflow") is None]
         self.slow = [i for i in range(len(vehicles)) if i not in self.rows]
+        self.slow_one_by_one = OneByOne([vehicles[i] for i in self.slow])
         fast = [vehicles[i] for i in self.rows]
         if not fast:
             return
         self.world_rows = np.array([v.index for v in fast], int)
-        self.k_pos = np.array([v.props[0]["kT_pos"] for v in fast], float)
-        self.k_neg = np.array([v.props[0]["kT_neg"] for v in fast], float)
+        # the propellers' thrust coefficients as rows, for MarineCraft.speed_for_thrust
+        self.propellers = {k: np.array([v.props[0][k] for v in fast], float)
+                           for k in ("kT_pos", "kT_neg")}
         self.ctrl = np.array([[v.props[0]["ctrl"], v.actuator("stern"), v.actuator("rudder")]
                               for v in fast], int)
         ranges = fast[0].model.actuator_ctrlrange[self.ctrl]  # (n, 3, 2)
@@ -420,12 +422,9 @@ class TorpedoCommands:
         if set(command) != self.GENERAL or not self.rows:
             self.one_by_one(**command)
             return
-        from swarm_sim.api import command_rows
-        from swarm_sim.native import kinematics as K
-
-        n = len(self.vehicles)
-        X, M, N = (np.broadcast_to(np.asarray(command[k], float), (n,))[self.rows]
-                   for k in ("force_x", "torque_y", "torque_z"))
+        K, n = kinematics, len(self.vehicles)
+        rows = {k: np.broadcast_to(np.asarray(v, float), (n,)) for k, v in command.items()}
+        X, M, N = (rows[k][self.rows] for k in ("force_x", "torque_y", "torque_z"))
         world = self.vehicles[0].world
         table = world.state_table()[self.world_rows]
         R = table[:, K.ROT:K.ROT + 9].reshape(-1, 3, 3)
@@ -433,10 +432,9 @@ class TorpedoCommands:
         v_rel = table[:, K.V_WORLD:K.V_WORLD + 3] - current
         surge = (R.transpose(0, 2, 1) @ v_rel[:, :, None])[:, 0, 0]
         u = np.maximum(np.abs(surge), TorpedoAUV.MIN_FIN_SPEED)
-        k = np.where(X >= 0, self.k_pos, self.k_neg)  # T = k n|n| (speed_for_thrust)
-        speed = np.sign(X) * np.sqrt(np.abs(X) / k)
+        speed = self.vehicles[self.rows[0]].speed_for_thrust(self.propellers, X)  # T = k n|n|
         n_clipped = np.minimum(np.maximum(speed, self.lo[:, 0]), self.hi[:, 0])
-        k = np.where(n_clipped >= 0, self.k_pos, self.k_neg)
+        k = np.where(n_clipped >= 0, self.propellers["kT_pos"], self.propellers["kT_neg"])
         gain_y, gain_z = self.fin_moment[:, 0] * u * u, self.fin_moment[:, 1] * u * u
         stern, rudder = M / gain_y, N / gain_z
         achieved = np.column_stack([
@@ -448,9 +446,7 @@ class TorpedoCommands:
         ctrl = self.vehicles[0].data.ctrl
         ctrl[self.ctrl] = np.column_stack([speed, stern, rudder])
         if self.slow:
-            rows = command_rows(command, n)
-            for i in self.slow:
-                self.vehicles[i].command(**rows[i])
+            self.slow_one_by_one(**{k: v[self.slow] for k, v in rows.items()})
 
 
 class MarineGroup:
