@@ -52,10 +52,13 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
 
 @dataclass
 class PhysicsOptions:
-    """timestep (s) and integrator (``euler``, ``implicitfast``, ``implicit`` or ``rk4``)."""
+    """timestep (s), integrator (``euler``, ``implicitfast``, ``implicit`` or ``rk4``) and
+    the relative error to which the waves on a surface hull are interpolated between their
+    updates (:func:`swarm_sim.native.sea.update_interval`; 0: evaluated at every step)."""
 
     timestep: float = PhysicsConfig().timestep
     integrator: str = PhysicsConfig().integrator
+    wave_update_error: float = PhysicsConfig().wave_update_error
 
     def __post_init__(self):
         if not 0 < self.timestep <= 0.05:
@@ -63,6 +66,9 @@ class PhysicsOptions:
         if self.integrator not in INTEGRATORS:
             raise ValueError(f"physics.integrator: expected one of {', '.join(INTEGRATORS)}, "
                              f"got {self.integrator!r}")
+        if not 0 <= self.wave_update_error <= 0.05:
+            raise ValueError("physics.wave_update_error: expected a fraction in [0, 0.05], got "
+                             f"{self.wave_update_error}")
 
 
 class SimulationDiverged(RuntimeError):
@@ -321,6 +327,8 @@ class World:
             self.quadrotors.rewind()
         for v in self._vlist:
             v.achieved = None
+        if self.marine is not None:
+            self.marine.set_sea_state(None)  # the waves on the hulls evaluated anew at the first step
         self._warnings[:] = self._warning_counts()
         if self.native is not None:
             self.native.rewind(self)
@@ -337,7 +345,8 @@ class World:
         return {"mujoco": state, "disturbance_body": self.disturbance_body.copy(),
                 "disturbance_world": self.disturbance_world.copy(),
                 "quadrotors": self.quadrotors.episode_state() if self.quadrotors is not None else None,
-                "achieved": {v.id: v.achieved for v in self._vlist}}
+                "achieved": {v.id: v.achieved for v in self._vlist},
+                "sea": self.marine.sea_state() if self.marine is not None else None}
 
     def set_episode_state(self, s: dict) -> None:
         """Put back what :meth:`episode_state` returned (into a world built from the same plan
@@ -349,6 +358,8 @@ class World:
             self.quadrotors.set_episode_state(s["quadrotors"])
         for vid, a in s["achieved"].items():
             self.vehicles[vid].achieved = a
+        if self.marine is not None:
+            self.marine.set_sea_state(s["sea"])
         self._warnings[:] = self._warning_counts()
         self.forward()
 
@@ -403,6 +414,7 @@ class World:
             native.prepare(t0, t0 + n * self._dt)
         mujoco.mj_getState(m, d, self._saved_state, _STATE)
         saved_group = self.quadrotors.save() if self.quadrotors is not None else None
+        saved_sea = self.marine.sea_state() if self.marine is not None else None
         native_step.install()
         mujoco.mj_step(m, d, n)
         if native.status[0]:
@@ -411,10 +423,10 @@ class World:
         # the data (so the clock fell behind), or the state is not finite
         if (self._reset_by_mujoco(t0, n) or not math.isfinite(d.qpos[0])
                 or not math.isfinite(d.qacc[0])):
-            self._replay(saved_group, n)
+            self._replay(saved_group, saved_sea, n)
 
     # -- divergence ---------------------------------------------------------------------------
-    def _replay(self, saved_group, n: int) -> None:
+    def _replay(self, saved_group, saved_sea, n: int) -> None:
         """A block of steps went bad: step it again one by one from its start to name the step
         and the vehicle (deterministic, so the same step fails)."""
         m, d = self.model, self.data
@@ -422,6 +434,8 @@ class World:
         mujoco.mj_setState(m, d, self._saved_state, _STATE)
         if saved_group is not None:
             self.quadrotors.restore(saved_group)
+        if saved_sea is not None:
+            self.marine.set_sea_state(saved_sea)
         self.native.attach()
         for _ in range(n):
             t = d.time

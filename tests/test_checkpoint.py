@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from swarm_sim.cli import main
+from swarm_sim.native import kernels
 from swarm_sim.runtime import Runner, execute, prepare
 from swarm_sim.runtime import checkpoint as C
 from swarm_sim.runtime.observers import Observer, TimeSeries
@@ -167,6 +168,19 @@ def test_a_swarm_with_proximity_sensors_goes_on_exactly_from_a_checkpoint(tmp_pa
     p = prepare("seed004_quadrotor_swarm_disturbed", duration=4.0)
     a, b = _whole_and_resumed(p, 1.7, tmp_path, lambda r: r.groups and r.agents["f1"].proximity)
     assert len(a["t"]) == len(b["t"]) and a["t"][-1] == pytest.approx(4.0)
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True), k
+
+
+def test_a_vessel_in_a_sea_state_goes_on_exactly_from_a_checkpoint(tmp_path):
+    # the waves on each hull are interpolated between update instants the step keeps (native
+    # state beside MuJoCo's): saved at 3.31 s, inside an update interval, loaded into a new
+    # runner, run to 6 s, every sample equals the uninterrupted run's
+    p = prepare("seed000_uav_usv_line_sea_state", duration=6.0)
+    on_schedule = lambda r: (r.world.physics_options.wave_update_error > 0  # noqa: E731
+                             and r.world.marine.fx[:, kernels.FX_PRESSURE].all())
+    a, b = _whole_and_resumed(p, 3.31, tmp_path, on_schedule)
+    assert len(a["t"]) == len(b["t"]) and a["t"][-1] == pytest.approx(6.0)
     for k in a:
         assert np.array_equal(a[k], b[k], equal_nan=True), k
 

@@ -138,6 +138,72 @@ def test_hull_pressure_on_the_grid_matches_the_vertex_sums():
         assert np.abs(out["grid"][3:] - out["vertices"][3:]).max() < 0.01 * weight * 1.0
 
 
+def test_update_interval_is_the_linear_interpolations_error_bound():
+    # linear interpolation of cos(w t) over tau errs by at most (w tau)^2 / 8: for one component
+    # met at w_e = w + k U the interval is sqrt(8 error) / w_e, rounded down to whole steps
+    a, w = np.array([0.3]), np.array([4.0])
+    k = w**2 / G
+    for speed, error in ((0.0, 0.01), (2.0, 0.01), (1.0, 0.002)):
+        tau = np.sqrt(8 * error) / (w[0] + k[0] * speed)
+        got = sea.update_interval(speed, 0.002, error, a, w, k)
+        assert got == pytest.approx(np.floor(tau / 0.002) * 0.002, abs=1e-12)
+    assert sea.update_interval(0.0, 0.002, 0.05, a, np.array([0.1]), np.array([0.001])) == \
+        pytest.approx(sea.SEA_LONGEST)  # a long swell: at most the longest interval
+    # and for a spectrum the interval bounds the error of the interpolated acceleration (here the
+    # surface's own, d^2 eta / dt^2 at the origin) to `error` of its RMS
+    field = wv.WaveField.from_spectrum("jonswap", 0.5, 4.0, 0.0, components=24, seed=1)
+    tau = sea.update_interval(0.0, 0.002, 0.01, field.amplitude, field.omega, field.k)
+    t = np.arange(0.0, 60.0, 0.002)
+    accel = lambda tt: -np.sum(field.amplitude * field.omega**2  # noqa: E731
+                               * np.cos(field.phase - field.omega * tt[:, None]), axis=1)
+    knots = np.arange(0.0, 60.0 + tau, tau)
+    interp = np.interp(t, knots, accel(knots))
+    rms = np.sqrt(np.mean(accel(t) ** 2))
+    assert np.sqrt(np.mean((interp - accel(t)) ** 2)) < 0.01 * rms
+
+
+def test_rotate_ahead_is_the_exponential_of_the_body_rate():
+    # R exp([w]x tau) against scipy's matrix exponential
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        w = rng.normal(size=3)
+        out = np.empty((3, 3))
+        sea.rotate_ahead(R, w, 0.04, out)
+        W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+        np.testing.assert_allclose(out, R @ expm(W * 0.04), atol=1e-14)
+
+
+def test_waves_interpolated_between_updates_move_the_hull_as_evaluated_every_step():
+    # the default (waves on the hull updated every ~20 steps, interpolated between) against the
+    # same USV with the waves evaluated at every step (wave_update_error 0), under way at
+    # ~1.5 m/s in a JONSWAP sea (Hs 0.5 m, Tp 4 s, spread) for 20 s: the heave, roll and pitch
+    # histories agree to 2 % of their RMS motion (measured: 0.2 %, 0.7 %, 0.4 %)
+    from swarm_sim.world import PhysicsOptions
+
+    field = wv.WaveField.from_spectrum("jonswap", 0.5, 4.0, 0.7, spreading=4, seed=2)
+    runs = []
+    for error in (0.0, 0.01):
+        world = World([VehicleSpec("b", "usv", pos=(0, 0, None), vel_body=(1.5, 0, 0))],
+                      Environment(waves=field), PhysicsOptions(wave_update_error=error))
+        world.command("b", propeller_speeds=[70.0, 70.0])
+        rows = []
+        for _ in range(400):
+            world.step(25)
+            s = world.state("b")
+            rows.append([s.position[2], s.rpy[0], s.rpy[1]])
+        runs.append(np.array(rows))
+        if error:
+            row = world.marine.sea[0]
+            assert 10 <= (row[sea.SEA_T1] - row[sea.SEA_T0]) / world.timestep <= 50
+    exact, interpolated = runs
+    motion = np.sqrt(np.mean((exact - exact.mean(0)) ** 2, axis=0))
+    diff = np.sqrt(np.mean((exact - interpolated) ** 2, axis=0))
+    assert (diff < 0.02 * motion).all(), diff / motion
+
+
 def test_floating_hull_heaves_with_long_waves():
     # RAO -> 1 as the wavelength grows past the 2 m hull (lambda = g T^2 / 2 pi: 25 m, 100 m)
     for heading in (0.0, 90.0):

@@ -66,7 +66,8 @@ class NativeBlock:
         crest = waves.crest_bound if waves is not None else 0.0
         slope = waves.slope_bound if waves is not None else 0.0
         self._set("scalars", _f([env.water_density, env.gravity, env.air_density,
-                                 env.wind.gust_period, m.opt.timestep, depth, crest, slope]))
+                                 env.wind.gust_period, m.opt.timestep, depth, crest, slope,
+                                 world.physics_options.wave_update_error]))
         if waves is not None:
             a = waves.arrays()
             h[S.H_NWAVE] = waves.amplitude.size
@@ -142,6 +143,8 @@ class NativeBlock:
         self._set("m_nodes", np.zeros(h[S.H_NNODE]))
         h[S.H_NSAMPLE] = len(g.samples)
         self._set("m_samples", _f(g.samples if g.samples.size else np.zeros((1, 4))))
+        self._set("m_sea", g.sea)  # the group's own: saved with the episode
+        self._set("p_sea", g.prop_sea if g.prop_sea.size else np.zeros((1, 2)))
         if current.depths is not None:
             h[S.H_NDEPTH] = len(current.depths)
             self._set("current_depths", _f(current.depths))

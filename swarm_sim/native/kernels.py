@@ -135,17 +135,20 @@ PX_DIAMETER, PX_WAKE, PX_J0_THRUST, PX_J0_TORQUE, N_PX = range(5)
 
 
 @njit(cache=True, error_model="numpy")
-def _wave_mean(b, s0, s1, samples, xpos, xmat, t, waves, wave_depth, wv, mean):
-    """mean (8,) = the wave state (sea.wave_at's layout) at the body origin (s0 == s1) or
-    averaged over the hull's sample points samples[s0:s1] (x, y, z body frame, weight)."""
+def _wave_mean(pos, rm, s0, s1, samples, t, waves, wave_depth, wv, mean):
+    """mean (8,) = the wave state (sea.wave_at's layout) at the body origin pos (3,) (s0 == s1)
+    or averaged over the hull's sample points samples[s0:s1] (x, y, z body frame, weight) of a
+    body at pos with attitude rm (9,: the rotation body to world, row by row)."""
     if s0 == s1:
-        sea.wave_at(xpos[b, 0], xpos[b, 1], xpos[b, 2], t, waves[0], waves[1], waves[2],
+        sea.wave_at(pos[0], pos[1], pos[2], t, waves[0], waves[1], waves[2],
                     waves[3], waves[4], waves[5], wave_depth, mean)
         return
     mean[:] = 0.0
     for j in range(s0, s1):
         p = samples[j]
-        x, y, z = _world_point(xpos, xmat, b, p[0], p[1], p[2])
+        x = pos[0] + rm[0] * p[0] + rm[1] * p[1] + rm[2] * p[2]
+        y = pos[1] + rm[3] * p[0] + rm[4] * p[1] + rm[5] * p[2]
+        z = pos[2] + rm[6] * p[0] + rm[7] * p[1] + rm[8] * p[2]
         sea.wave_at(x, y, z, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
                     wave_depth, wv)
         for c in range(8):
@@ -153,21 +156,128 @@ def _wave_mean(b, s0, s1, samples, xpos, xmat, t, waves, wave_depth, wv, mean):
 
 
 @njit(cache=True, error_model="numpy")
+def _table_moments(i, height, roll, pitch, flat, table_shape, base0, h0, inv_dh, roll_grid,
+                   pitch_grid, deep, vs):
+    """vs (4,) = (V, S) of vehicle i's hull table at a height above the surface and attitude."""
+    if height <= h0[i] and deep[i, 0] == deep[i, 0]:
+        vs[:] = deep[i]  # below the table: the hull is wet whatever its attitude
+    else:
+        hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid,
+                           pitch_grid, height, roll, pitch, vs)
+
+
+@njit(cache=True, error_model="numpy")
+def _hull_sea_at(i, te, pos, R, row, d_at, k_at, col, prop_vehicle, prop_pos, prop_sea, m_fx,
+                 waves, wave_depth, crest, slope, samples, hull_verts, hull_faces, head, grids,
+                 nodes, flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep, rho, g,
+                 rm, vs, hp, wv, poly):
+    """row[k_at:k_at + 8] = the waves' mean state over hull i's wetted surface, and
+    row[d_at:d_at + 6] = the wave pressure's wrench on its mesh (sea.hull_pressure) less the
+    hydrostatic table's at the same height above that mean surface, prop_sea[p, col] = the
+    elevation (m) over each of its propellers p, with the hull at pos (3,), attitude R (3, 3)
+    and time te (s). rm (9,) is scratch."""
+    for r in range(3):
+        for c in range(3):
+            rm[3 * r + c] = R[r, c]
+    for p in range(prop_vehicle.shape[0]):
+        if prop_vehicle[p] == i:
+            q = prop_pos[p]
+            prop_sea[p, col] = sea.elevation(
+                pos[0] + rm[0] * q[0] + rm[1] * q[1] + rm[2] * q[2],
+                pos[1] + rm[3] * q[0] + rm[4] * q[1] + rm[5] * q[2], te,
+                waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
+    mean = row[k_at:k_at + 8]
+    _wave_mean(pos, rm, int(m_fx[i, FX_S0]), int(m_fx[i, FX_S1]), samples, te, waves, wave_depth,
+               wv, mean)
+    hp[:] = 0.0
+    v0, v1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1])
+    f0, f1 = int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])
+    sea.hull_pressure(hull_verts[v0:v1], hull_faces[f0:f1], grids[i], pos, R, te,
+                      waves[0], waves[1], waves[2], waves[3], waves[4], waves[5],
+                      wave_depth, crest, slope, rho, g, head[v0:v1], nodes, poly, hp)
+    up0, up1, up2 = R[2, 0], R[2, 1], R[2, 2]
+    _table_moments(i, pos[2] - mean[sea.ETA], math.atan2(up1, up2),
+                   math.asin(min(max(-up0, -1.0), 1.0)), flat, table_shape, base0, h0, inv_dh,
+                   roll_grid, pitch_grid, deep, vs)
+    rg = rho * g
+    row[d_at] = hp[0] - rg * vs[0] * up0
+    row[d_at + 1] = hp[1] - rg * vs[0] * up1
+    row[d_at + 2] = hp[2] - rg * vs[0] * up2
+    row[d_at + 3] = hp[3] - rg * (vs[2] * up2 - vs[3] * up1)
+    row[d_at + 4] = hp[4] - rg * (vs[3] * up0 - vs[1] * up2)
+    row[d_at + 5] = hp[5] - rg * (vs[1] * up1 - vs[2] * up0)
+
+
+@njit(cache=True, error_model="numpy")
+def _update_hull_sea(i, t, dt, error, xpos, xmat, qvel, body, dof, sea_rows, prop_vehicle,
+                     prop_pos, prop_sea, m_fx, waves,
+                     wave_depth, crest, slope, samples, hull_verts, hull_faces, head, grids, nodes,
+                     flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep, rho, g,
+                     scratch):
+    """Keeps hull i's row of sea_rows (sea.SEA_* layout), and its propellers' rows of prop_sea
+    (the elevation over each at t0 and t1), bracketing t: at the first call, after
+    the clock went back or jumped beyond the next instant, both instants are evaluated anew (t0
+    = t at the current pose); when t reaches t1 the later instant becomes the earlier one and
+    the next is evaluated at the pose predicted from the current position, velocity and body
+    rates (constant over the interval, sea.update_interval from the current speed)."""
+    row = sea_rows[i]
+    t0, t1 = row[sea.SEA_T0], row[sea.SEA_T1]
+    fresh = row[sea.SEA_VALID] == 0.0 or t < t0 - 1e-9 * dt or t > 2 * t1 - t0
+    if not fresh and t < t1 - 1e-6 * dt:
+        return
+    b, a = body[i], dof[i]
+    R, pos, w = scratch[0:9].reshape((3, 3)), scratch[9:12], scratch[12:15]
+    rm, vs, hp, wv = scratch[30:39], scratch[20:24], scratch[105:111], scratch[81:89]
+    poly = scratch[89:105].reshape((4, 4))
+    R0 = xmat[b].reshape((3, 3))
+    args = (prop_vehicle, prop_pos, prop_sea, m_fx, waves, wave_depth, crest, slope, samples,
+            hull_verts, hull_faces, head, grids, nodes, flat, table_shape, base0, h0, inv_dh,
+            roll_grid, pitch_grid, deep, rho, g, rm, vs, hp, wv, poly)
+    if fresh:
+        _hull_sea_at(i, t, xpos[b], R0, row, sea.SEA_D0, sea.SEA_K0, 0, *args)
+        row[sea.SEA_T0] = t
+    else:
+        row[sea.SEA_D0:sea.SEA_D0 + 6] = row[sea.SEA_D1:sea.SEA_D1 + 6]
+        row[sea.SEA_K0:sea.SEA_K0 + 8] = row[sea.SEA_K1:sea.SEA_K1 + 8]
+        for p in range(prop_vehicle.shape[0]):
+            if prop_vehicle[p] == i:
+                prop_sea[p, 0] = prop_sea[p, 1]
+        row[sea.SEA_T0] = t1
+    speed = math.hypot(qvel[a], qvel[a + 1])
+    row[sea.SEA_T1] = row[sea.SEA_T0] + sea.update_interval(speed, dt, error, waves[0], waves[1],
+                                                            waves[2])
+    lead = row[sea.SEA_T1] - t
+    for c in range(3):
+        pos[c] = xpos[b, c] + qvel[a + c] * lead
+        w[c] = qvel[a + 3 + c]
+    sea.rotate_ahead(R0, w, lead, R)
+    _hull_sea_at(i, row[sea.SEA_T1], pos, R, row, sea.SEA_D1, sea.SEA_K1, 1, *args)
+    row[sea.SEA_VALID] = 1.0
+
+
+@njit(cache=True, error_model="numpy")
 def _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
-                         current_velocities, waves, wave_depth, samples, t, nu_all, acc_all,
-                         eta_all, cur, wv, mean):
+                         current_velocities, waves, wave_depth, samples, t, sea_rows, sea_error,
+                         nu_all, acc_all, eta_all, cur, wv, mean):
     """nu_all (n, 6) = body velocity relative to the water (current and, where a vehicle feels
     the waves, their orbital velocity: at its origin, or for a surface hull averaged over its
     wetted surface, strip theory with equal sections); acc_all (n, 3) the waves' acceleration
-    likewise (body frame), eta_all (n,) the elevation there."""
+    likewise (body frame), eta_all (n,) the elevation there. A surface hull on the update
+    schedule (sea_error > 0) takes that mean interpolated between its rows' instants."""
     for i in range(body.shape[0]):
         b, a = body[i], dof[i]
         _current_at(-xpos[b, 2], current_uniform, current_depths, current_velocities, cur)
         acc_all[i, :] = 0.0
         eta_all[i] = 0.0
         if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
-            _wave_mean(b, int(m_fx[i, FX_S0]), int(m_fx[i, FX_S1]), samples, xpos, xmat, t,
-                       waves, wave_depth, wv, mean)
+            if sea_error > 0.0 and m_fx[i, FX_PRESSURE] != 0.0:
+                row = sea_rows[i]
+                f = sea.update_fraction(row, t)
+                for c in range(8):
+                    mean[c] = (1.0 - f) * row[sea.SEA_K0 + c] + f * row[sea.SEA_K1 + c]
+            else:
+                _wave_mean(xpos[b], xmat[b], int(m_fx[i, FX_S0]), int(m_fx[i, FX_S1]), samples,
+                           t, waves, wave_depth, wv, mean)
             eta_all[i] = mean[sea.ETA]
             for c in range(3):
                 cur[c] += mean[sea.VEL + c]
@@ -182,16 +292,21 @@ def _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, cur
 
 @njit(cache=True, error_model="numpy")
 def _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos, prop_unit,
-                prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves, props):
+                prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves, sea_rows, prop_sea,
+                on_schedule, props):
     """props (n, 6) = each vehicle's propeller wrench: T = k n|n| (or K_T(J) with the inflow
     along the shaft where the vehicle feels it), zero for a propeller out of the water (above
-    the mean surface, or above the wave surface where the vehicle feels the waves)."""
+    the mean surface, or above the wave surface where the vehicle feels the waves: for a hull
+    on the update schedule, its propellers' elevations interpolated between the instants)."""
     props[:] = 0.0
     for p in range(prop_vehicle.shape[0]):
         i = prop_vehicle[p]
         b = body[i]
         x, y, s = _world_point(xpos, xmat, b, prop_pos[p, 0], prop_pos[p, 1], prop_pos[p, 2])
-        if m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
+        if on_schedule and m_fx[i, FX_PRESSURE] != 0.0:
+            f = sea.update_fraction(sea_rows[i], t)
+            s -= (1.0 - f) * prop_sea[p, 0] + f * prop_sea[p, 1]
+        elif m_fx[i, FX_WAVES] != 0.0 and waves.shape[1] > 0:
             s -= sea.elevation(x, y, t, waves[0], waves[1], waves[2], waves[3], waves[4], waves[5])
         if s >= 0.0:  # the propeller is out of the water
             continue
@@ -251,7 +366,7 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
                   flat, table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep,
                   rho, g, current_uniform, current_depths, current_velocities,
                   m_fx, p_fx, waves, wave_depth, crest, slope, hull_verts, hull_faces, head, samples,
-                  grids, nodes, wind, air_density, scratch):
+                  grids, nodes, wind, air_density, sea_rows, prop_sea, sea_error, dt, scratch):
     """Adds each marine vehicle's body wrench to ``wrench[world_index[i]]`` and its added mass
     (times the wet fraction) to ``M`` (MuJoCo's sparse ``d.M``, factored afterwards).
     deep (N, 4): (V, S) of the whole hull, used below the table's lowest height (where the table
@@ -259,7 +374,11 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
     switchable effects of each vehicle and propeller (columns FX_*, PX_*); waves (6, K): the
     sea's components (amplitude, omega, k, cos, sin, phase), crest and slope their sums of |a| and
     |a| k (m, 1), wind (3,) m/s; grids (N, 6) the
-    pressure grid of each hull (sea.hull_pressure), nodes its scratch.
+    pressure grid of each hull (sea.hull_pressure), nodes its scratch; sea_rows (N, sea.N_SEA)
+    each hull's wave terms at its last two update instants and prop_sea (P, 2) the elevation over
+    its propellers then, sea_error the interpolation's
+    tolerance (sea.update_interval; 0: the waves on every hull evaluated at every call), dt the
+    physics step (s).
     scratch: at least 128 + 16 N floats."""
     n = body.shape[0]
     R = scratch[0:9].reshape((3, 3))
@@ -271,12 +390,22 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
     nu_all = scratch[128 + 6 * n:128 + 12 * n].reshape((n, 6))
     acc_all = scratch[128 + 12 * n:128 + 15 * n].reshape((n, 3))
     eta_all = scratch[128 + 15 * n:128 + 16 * n]
+    on_schedule = sea_error > 0.0 and waves.shape[1] > 0
+    for i in range(n if on_schedule else 0):
+        if m_fx[i, FX_PRESSURE] != 0.0:
+            _update_hull_sea(i, t, dt, sea_error, xpos, xmat, qvel, body, dof, sea_rows,
+                             prop_vehicle, prop_pos, prop_sea, m_fx, waves, wave_depth, crest,
+                             slope, samples, hull_verts, hull_faces, head, grids, nodes, flat,
+                             table_shape, base0, h0, inv_dh, roll_grid, pitch_grid, deep, rho, g,
+                             scratch)
     _relative_velocities(xpos, xmat, qvel, body, dof, m_fx, current_uniform, current_depths,
-                         current_velocities, waves, wave_depth, samples, t, nu_all, acc_all,
-                         eta_all, cur, wv, mean)
+                         current_velocities, waves, wave_depth, samples, t, sea_rows,
+                         sea_error if on_schedule else 0.0, nu_all, acc_all, eta_all, cur, wv,
+                         mean)
     if prop_vehicle.shape[0]:
         _propellers(t, xpos, xmat, act, body, nu_all, m_fx, prop_vehicle, prop_act, prop_pos,
-                    prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves, props)
+                    prop_unit, prop_torque_unit, prop_kpos, prop_kneg, prop_kq, p_fx, waves,
+                    sea_rows, prop_sea, on_schedule, props)
     else:
         props[:] = 0.0
     for i in range(n):
@@ -289,11 +418,8 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         roll = math.atan2(up1, up2)
         pitch = math.asin(min(max(-up0, -1.0), 1.0))
         height = xpos[b, 2] - eta_all[i]  # above the local surface (the mean one in calm water)
-        if height <= h0[i] and deep[i, 0] == deep[i, 0]:
-            vs[:] = deep[i]  # below the table: the hull is wet whatever its attitude
-        else:
-            hydrostatic_lookup(flat, table_shape, base0[i], h0[i], inv_dh[i], roll_grid,
-                               pitch_grid, height, roll, pitch, vs)
+        _table_moments(i, height, roll, pitch, flat, table_shape, base0, h0, inv_dh, roll_grid,
+                       pitch_grid, deep, vs)
         V = vs[0] * volume_scale[i]
         Sx, Sy, Sz = vs[1] * volume_scale[i], vs[2] * volume_scale[i], vs[3] * volume_scale[i]
         wet = min(max(V / wet_volume[i], 0.0), 1.0)
@@ -304,7 +430,19 @@ def marine_wrench(t, xpos, xmat, qvel, act, M, wrench, world_index, body, dof,
         w = wrench[world_index[i]]
         for k in range(6):
             w[k] += wet * tau[k] + props[i, k]
-        if m_fx[i, FX_PRESSURE] != 0.0:  # hydrostatics and Froude-Krylov on the hull mesh
+        if m_fx[i, FX_PRESSURE] != 0.0 and on_schedule:
+            # the table's hydrostatics now, the mesh's correction interpolated (_update_hull_sea)
+            row = sea_rows[i]
+            f = sea.update_fraction(row, t)
+            w[0] += rg * V * up0
+            w[1] += rg * V * up1
+            w[2] += rg * V * up2
+            w[3] += rg * (Sy * up2 - Sz * up1)
+            w[4] += rg * (Sz * up0 - Sx * up2)
+            w[5] += rg * (Sx * up1 - Sy * up0)
+            for k in range(6):
+                w[k] += volume_scale[i] * ((1.0 - f) * row[sea.SEA_D0 + k] + f * row[sea.SEA_D1 + k])
+        elif m_fx[i, FX_PRESSURE] != 0.0:  # hydrostatics and Froude-Krylov on the hull mesh
             hp[:] = 0.0
             v0, v1 = int(m_fx[i, FX_V0]), int(m_fx[i, FX_V1])
             f0, f1 = int(m_fx[i, FX_F0]), int(m_fx[i, FX_F1])

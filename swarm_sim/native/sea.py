@@ -93,15 +93,32 @@ def _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth):
 
 
 @njit(cache=True, error_model="numpy")
-def _dynamic_heads(x, y, t, amp, omega, k, cdir, sdir, phase, zp_top, zp_low):
-    """p_d / (rho g) (m) at (x, y) at the surface and at the depth whose pressure decay of each
-    component is zp_low (zp_top: at the surface), one cosine per component."""
-    top, low = 0.0, 0.0
+def _grid_heads(x0, dx, nx, y0, dy, ny, pos, R, t, amp, omega, k, cdir, sdir, phase, zp_top,
+                zp_low, nodes):
+    """nodes[2 (a ny + b) + (0, 1)] = p_d / (rho g) (m) at the surface and at the lowest level
+    (each component's decay zp_top, zp_low) at the grid node (x0 + a dx, y0 + b dy) of a body at
+    pos, R. The nodes lie on a lattice, so each component's phase grows by a fixed angle from
+    node to node: its cosine follows by rotating (cos, sin) by that angle, three cosines and
+    sines a component instead of one a node (exact to rounding, ~1e-15 after a row)."""
+    for j in range(2 * nx * ny):
+        nodes[j] = 0.0
+    ox = pos[0] + R[0, 0] * x0 + R[0, 1] * y0
+    oy = pos[1] + R[1, 0] * x0 + R[1, 1] * y0
     for i in range(amp.shape[0]):
-        c = amp[i] * math.cos(k[i] * (x * cdir[i] + y * sdir[i]) - omega[i] * t + phase[i])
-        top += c * zp_top[i]
-        low += c * zp_low[i]
-    return top, low
+        psi = k[i] * (ox * cdir[i] + oy * sdir[i]) - omega[i] * t + phase[i]
+        da = k[i] * dx * (R[0, 0] * cdir[i] + R[1, 0] * sdir[i])  # phase step along a
+        db = k[i] * dy * (R[0, 1] * cdir[i] + R[1, 1] * sdir[i])  # and along b
+        ca, sa = math.cos(psi), math.sin(psi)
+        cda, sda, cdb, sdb = math.cos(da), math.sin(da), math.cos(db), math.sin(db)
+        top, low = amp[i] * zp_top[i], amp[i] * zp_low[i]
+        for a in range(nx):
+            c, s = ca, sa
+            for b in range(ny):
+                j = 2 * (a * ny + b)
+                nodes[j] += top * c
+                nodes[j + 1] += low * c
+                c, s = c * cdb - s * sdb, s * cdb + c * sdb
+            ca, sa = ca * cda - sa * sda, sa * cda + ca * sda
 
 
 @njit(cache=True, error_model="numpy")
@@ -133,35 +150,34 @@ def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phas
     for i in range(amp.shape[0] if nx > 0 else 0):
         zp_top[i] = _decay(k[i], 0.0, depth)[2]
         zp_low[i] = _decay(k[i], z_low, depth)[2]
-    for a in range(nx):
-        for b in range(ny):
-            bx, by = x0 + a * dx, y0 + b * dy
-            x = pos[0] + R[0, 0] * bx + R[0, 1] * by
-            y = pos[1] + R[1, 0] * bx + R[1, 1] * by
-            top, low = _dynamic_heads(x, y, t, amp, omega, k, cdir, sdir, phase, zp_top, zp_low)
-            nodes[2 * (a * ny + b)], nodes[2 * (a * ny + b) + 1] = top, low
+    _grid_heads(x0, dx, nx, y0, dy, ny, pos, R, t, amp, omega, k, cdir, sdir, phase, zp_top,
+                zp_low, nodes)
+    slope2 = slope * slope
+    inv_dx, inv_dy, inv_low = (1.0 / dx, 1.0 / dy, 1.0 / z_low) if nx > 0 else (0.0, 0.0, 0.0)
     for v in range(nv):
         x = pos[0] + R[0, 0] * verts[v, 0] + R[0, 1] * verts[v, 1] + R[0, 2] * verts[v, 2]
         y = pos[1] + R[1, 0] * verts[v, 0] + R[1, 1] * verts[v, 1] + R[1, 2] * verts[v, 2]
         z = pos[2] + R[2, 0] * verts[v, 0] + R[2, 1] * verts[v, 1] + R[2, 2] * verts[v, 2]
-        reach = min(crest, slope * math.hypot(x - pos[0], y - pos[1]))
-        if z >= eta0 + reach + 1e-9 or z >= crest:
+        above = z - eta0 - 1e-9  # dry if >= min(crest, slope r): compared squared, no root
+        if z >= crest or above >= crest or (
+                above >= 0.0 and above * above >= slope2 * ((x - pos[0]) ** 2 + (y - pos[1]) ** 2)):
             head[v] = -z  # above every crest near the hull: dry
         elif nx == 0:
             head[v] = -z + _dynamic_head(x, y, z, t, amp, omega, k, cdir, sdir, phase, depth)
         else:
-            fa = min(max((verts[v, 0] - x0) / dx, 0.0), nx - 1.0)
-            fb = min(max((verts[v, 1] - y0) / dy, 0.0), ny - 1.0)
+            fa = min(max((verts[v, 0] - x0) * inv_dx, 0.0), nx - 1.0)
+            fb = min(max((verts[v, 1] - y0) * inv_dy, 0.0), ny - 1.0)
             ia, ib = min(int(fa), nx - 2), min(int(fb), ny - 2)
             wa, wb = fa - ia, fb - ib
-            fz = min(max(z / z_low, 0.0), 1.0)  # 0 at the surface (and above), 1 at the keel
-            hd = 0.0
-            for da in range(2):
-                for db in range(2):
-                    w = (wa if da else 1.0 - wa) * (wb if db else 1.0 - wb)
-                    j = 2 * ((ia + da) * ny + ib + db)
-                    hd += w * ((1.0 - fz) * nodes[j] + fz * nodes[j + 1])
-            head[v] = -z + hd
+            fz = min(max(z * inv_low, 0.0), 1.0)  # 0 at the surface (and above), 1 at the keel
+            j = 2 * (ia * ny + ib)  # corners (ia, ib), (ia, ib + 1), (ia + 1, ib), (ia + 1, ib + 1)
+            j2 = j + 2 * ny
+            n00 = nodes[j] + fz * (nodes[j + 1] - nodes[j])
+            n01 = nodes[j + 2] + fz * (nodes[j + 3] - nodes[j + 2])
+            n10 = nodes[j2] + fz * (nodes[j2 + 1] - nodes[j2])
+            n11 = nodes[j2 + 2] + fz * (nodes[j2 + 3] - nodes[j2 + 2])
+            head[v] = -z + ((1.0 - wa) * ((1.0 - wb) * n00 + wb * n01)
+                            + wa * ((1.0 - wb) * n10 + wb * n11))
     rg = rho * g
     for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
@@ -191,3 +207,62 @@ def hull_pressure(verts, faces, grid, pos, R, t, amp, omega, k, cdir, sdir, phas
                 n += 1
         for j in range(1, n - 1):
             _add_triangle(poly[0], poly[j], poly[j + 1], poly[0, 3], poly[j, 3], poly[j + 1, 3], out)
+
+
+# -- the waves on a hull at a lower rate than the step ------------------------------------------
+# A surface hull's wave terms (the pressure correction to its hydrostatic table, and the waves'
+# mean kinematics over its wetted surface) are evaluated at update instants t0 < t1 and
+# interpolated linearly between them; each update evaluates the next instant at the pose
+# predicted from the current state. Layout of a hull's row: valid flag, t0, t1, the wrench
+# correction at t0 and t1 (6 each, body frame), the kinematics at t0 and t1 (wave_at's layout).
+SEA_VALID, SEA_T0, SEA_T1, SEA_D0, SEA_D1, SEA_K0, SEA_K1, N_SEA = 0, 1, 2, 3, 9, 15, 23, 31
+SEA_LONGEST = 0.1  # s: the longest interval between two updates
+
+
+@njit(cache=True, error_model="numpy")
+def update_interval(speed, dt, error, amp, omega, k):
+    """Interval (s, a whole number of steps dt, at most SEA_LONGEST) between two updates of the
+    waves on a hull moving at ``speed`` (m/s) over the water. Linear interpolation of a
+    sinusoid of frequency w over an interval tau errs by at most w^2 tau^2 / 8 of its amplitude;
+    weighting each component by its acceleration amplitude a w^2 at its highest encounter
+    frequency w_e = w + k U, the interval is tau = sqrt(8 error) / w_rms with
+    w_rms^4 = sum (a w^2)^2 w_e^4 / sum (a w^2)^2, so the interpolated accelerations err by at
+    most ``error`` of their root mean square (the heads and velocities by less)."""
+    num, den = 0.0, 0.0
+    for i in range(amp.shape[0]):
+        weight = (amp[i] * omega[i] * omega[i]) ** 2
+        we = omega[i] + k[i] * speed
+        num += weight * we ** 4
+        den += weight
+    if den <= 0.0:
+        return dt
+    tau = math.sqrt(8.0 * error / math.sqrt(num / den))
+    steps = max(1.0, min(math.floor(tau / dt), math.floor(SEA_LONGEST / dt)))
+    return steps * dt
+
+
+@njit(cache=True, error_model="numpy")
+def rotate_ahead(R, w, tau, out):
+    """out (3, 3) = R exp([w]x tau): the attitude R (body to world) turned at the constant body
+    rate w (3,, rad/s) for tau (s) (Rodrigues' formula)."""
+    th = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * tau
+    if th < 1e-12:
+        for r in range(3):
+            for c in range(3):
+                out[r, c] = R[r, c]
+        return
+    s = math.sin(th)
+    v = 1.0 - math.cos(th)
+    ux, uy, uz = w[0] * tau / th, w[1] * tau / th, w[2] * tau / th
+    E = ((1.0 - v * (uy * uy + uz * uz), -s * uz + v * ux * uy, s * uy + v * ux * uz),
+         (s * uz + v * ux * uy, 1.0 - v * (ux * ux + uz * uz), -s * ux + v * uy * uz),
+         (-s * uy + v * ux * uz, s * ux + v * uy * uz, 1.0 - v * (ux * ux + uy * uy)))
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = R[r, 0] * E[0][c] + R[r, 1] * E[1][c] + R[r, 2] * E[2][c]
+
+
+@njit(cache=True, error_model="numpy")
+def update_fraction(row, t):
+    """Where t (s) lies between the row's two update instants (0 at t0, 1 at t1)."""
+    return min(max((t - row[SEA_T0]) / (row[SEA_T1] - row[SEA_T0]), 0.0), 1.0)

@@ -29,6 +29,7 @@ from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
 
 from swarm_sim.native import kernels as K
+from swarm_sim.native import sea
 from swarm_sim.native.layout import layout
 
 MAGIC = 0x53574152_4D53494D  # "SWARMSIM": marks a model's userdata as ours
@@ -50,7 +51,7 @@ ARRAYS = (
     "p_kpos", "p_kneg", "p_kq", "t_flat", "t_shape", "m_base0", "m_h0", "m_inv_dh", "m_deep",
     "roll_grid", "pitch_grid", "current_uniform", "current_depths", "current_velocities",
     "m_fx", "p_fx", "hull_verts", "hull_faces", "m_head", "m_deck", "m_samples", "m_grid", "m_nodes",
-    "waves",
+    "waves", "m_sea", "p_sea",
     # quadrotors
     "q_index", "q_body", "q_dof", "q_B", "q_rotor_act", "q_rotor_ctrl", "q_rotor_axis",
     "q_c_rotor", "q_drag_area", "q_angular_drag", "q_wreck_volume", "q_wreck_height",
@@ -61,7 +62,8 @@ ARRAYS = (
     "d_kind", "d_frame", "d_start", "d_end", "d_period", "d_phase", "d_interval", "d_amplitude",
     "d_mask", "d_draw_base", "d_draws",
     # scalars (water density, gravity, air density, gust period, timestep, water depth for the
-    # waves (<= 0: deep), highest possible crest sum |a|, steepest slope sum |a| k), the status
+    # waves (<= 0: deep), highest possible crest sum |a|, steepest slope sum |a| k, the error
+    # the waves on a hull are interpolated to (0: evaluated every call)), the status
     # word and
     # scratch space (no allocation in the step)
     "scalars", "status", "scratch",
@@ -170,7 +172,9 @@ def _marine(h, t, xpos, xmat, qvel, act, wrench, scalars, scratch, wind):
         _waves(h), scalars[5], scalars[6], scalars[7], carray(_f64(h[S.hull_verts]), (h[H_NVERT], 3)),
         carray(_i64(h[S.hull_faces]), (h[H_NFACE], 3)), carray(_f64(h[S.m_head]), h[H_NVERT]),
         carray(_f64(h[S.m_samples]), (h[H_NSAMPLE], 4)), carray(_f64(h[S.m_grid]), (nm, 6)),
-        carray(_f64(h[S.m_nodes]), h[H_NNODE]), wind, scalars[2], scratch)
+        carray(_f64(h[S.m_nodes]), h[H_NNODE]), wind, scalars[2],
+        carray(_f64(h[S.m_sea]), (nm, sea.N_SEA)), carray(_f64(h[S.p_sea]), (npr, 2)),
+        scalars[8], scalars[4], scratch)
 
 
 @njit(cache=True)

@@ -299,7 +299,8 @@ def _world(p: Plan, seed: int, scenery=()) -> World:
     seabed = Seabed(sc.environment.seabed_depth) if sc.environment.seabed_depth else None
     try:
         return World(specs, _environment(sc.environment, seed),
-                     PhysicsOptions(sc.physics.timestep, sc.physics.integrator), seabed=seabed,
+                     PhysicsOptions(sc.physics.timestep, sc.physics.integrator,
+                                    sc.physics.wave_update_error), seabed=seabed,
                      scenery=list(p.obstacles) + list(scenery), disturbances=disturbances)
     except (KeyError, ValueError) as exc:  # model-level checks: the message names the key path
         raise _keyed_error(p.source, exc) from None

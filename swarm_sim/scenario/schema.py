@@ -33,6 +33,9 @@ def _check_expression(value):
 class PhysicsConfig(Strict):
     timestep: float = Field(0.002, gt=0, le=0.05, description="s")
     integrator: Literal["euler", "implicitfast", "implicit", "rk4"] = "implicitfast"
+    wave_update_error: float = Field(
+        0.01, ge=0, le=0.05, description="relative error of the waves on a surface hull "
+        "interpolated between updates (0: evaluated at every step)")
 
 
 class CurrentConfig(Strict):

@@ -17,7 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
-from swarm_sim.native import allocation, kernels, kinematics
+from swarm_sim.native import allocation, kernels, kinematics, sea
 from swarm_sim.native.effects import propeller_thrust
 from swarm_sim.physics import hydrodynamics as hd
 from swarm_sim.physics.hydrostatics import StackedTables
@@ -534,6 +534,22 @@ class MarineGroup:
         self.samples = np.concatenate(samples) if samples else np.zeros((0, 4))
         self.hull_verts = np.concatenate(verts) if verts else np.zeros((0, 3))
         self.hull_faces = np.concatenate(faces).astype(np.int64) if faces else np.zeros((0, 3), np.int64)
+        # each hull's wave terms at its last two update instants, and the elevation over each
+        # propeller then (the native step's state)
+        self.sea = np.zeros((len(vehicles), sea.N_SEA))
+        self.prop_sea = np.zeros((len(props), 2))
+
+    def sea_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """A copy of the hulls' wave terms at their update instants (what a checkpoint saves)."""
+        return self.sea.copy(), self.prop_sea.copy()
+
+    def set_sea_state(self, state) -> None:
+        """Put back :meth:`sea_state`'s arrays, or with None forget them (evaluated anew)."""
+        if state is None:
+            self.sea[:] = 0.0
+            self.prop_sea[:] = 0.0
+        else:
+            self.sea[:], self.prop_sea[:] = state
 
     def hydrostatics(self, h, roll, pitch):
         """Submerged volume (m^3) and first moment (m^4) of each vehicle, body frame."""
