@@ -49,6 +49,9 @@ so d_hat_dot = L (d - d_hat); switched off by ``disturbance_observer: false``.
 
 Depth (the paper is planar): a pitch reference from the depth error and a PD on pitch through
 the stern planes (``torque_y``). Commands: force_x (N), torque_y and torque_z (N m).
+
+One implementation: :class:`CascadeBacksteppingBatch`, a compiled loop over a group's rows
+(:func:`cascade_rows`); :class:`CascadeBackstepping` is its row view.
 """
 
 from __future__ import annotations
@@ -56,64 +59,194 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
-from swarm_sim.api import Controller, Observation, Target, register, wrap
+from swarm_sim.api import BatchController, RowView, Target, register
+from swarm_sim.controllers.row_math import clamp, wrap
 
 PAYLOAD_KEY = "yaw_rate"
+# the columns of cascade_rows' gains, in this order (disturbance_observer as 1 / 0)
+GAINS = ("k_x", "k_u", "k_psi", "k_r", "c_x", "c_psi", "lookahead", "u_max", "u_min", "r_max",
+         "disturbance_observer", "observer_gain", "thrust_time_constant", "fin_time_constant",
+         "m11", "m22", "m33", "X_u|u|", "N_ur", "N_r|r|", "depth", "k_depth", "pitch_max",
+         "k_pitch", "k_q")
+(K_X, K_U, K_PSI, K_R, C_X, C_PSI, LOOKAHEAD, U_MAX, U_MIN, R_MAX, OBSERVER, OBSERVER_GAIN,
+ T_THRUST, T_FIN, M11, M22, M33, X_UU, N_UR, N_RR, DEPTH, K_DEPTH, PITCH_MAX, K_PITCH,
+ K_Q) = range(len(GAINS))
+OUT = ("force_x", "torque_y", "torque_z")
+SIGNALS = ("x_e", "y_e", "psi_e", "z_u", "z_r", "alpha_u", "alpha_r", "d_u_hat", "d_r_hat",
+           "tau_u", "tau_r", "position_error")
+(X_E, Y_E, PSI_E, Z_U, Z_R, ALPHA_U, ALPHA_R, D_U_HAT, D_R_HAT, TAU_U, TAU_R,
+ POSITION_ERROR) = range(len(SIGNALS))
+# a leader's message as cascade_rows reads it
+MSG = ("x", "y", "vx", "vy", "heading", "yaw_rate", "t_sent")
 
 
-def heading_rate(target: Target) -> float:
-    """r_d (rad/s) of a reference from its velocity and acceleration: (x' y'' - y' x'') / |v|^2."""
-    vx, vy = float(target.velocity[0]), float(target.velocity[1])
-    ax, ay = float(target.acceleration[0]), float(target.acceleration[1])
+@njit(cache=True)
+def heading_rate_of(vx: float, vy: float, ax: float, ay: float) -> float:
+    """r_d (rad/s) of a reference moving at (vx, vy) with acceleration (ax, ay):
+    (x' y'' - y' x'') / |v|^2 (0 below 3e-5 m/s)."""
     speed2 = vx * vx + vy * vy
     return (vx * ay - vy * ax) / speed2 if speed2 > 1e-9 else 0.0
 
 
-def slot_on_leader(p_L, v_L, psi_L: float, r_L: float, offset, age: float):
+def heading_rate(target: Target) -> float:
+    """r_d (rad/s) of a reference from its velocity and acceleration (:func:`heading_rate_of`)."""
+    return heading_rate_of(float(target.velocity[0]), float(target.velocity[1]),
+                           float(target.acceleration[0]), float(target.acceleration[1]))
+
+
+@njit(cache=True)
+def slot_on_leader(p_L, v_L, psi_L, r_L, offset, age):
     """The slot (position m, velocity m/s, heading rad, yaw rate rad/s) of a point rigidly
     offset by ``offset`` (m, leader frame) from a leader seen ``age`` s ago, carried to now
     along the leader's turn (constant speed and yaw rate)."""
     psi = psi_L + r_L * age
     c0, s0 = math.cos(psi_L), math.sin(psi_L)
-    vb = (c0 * v_L[0] + s0 * v_L[1], -s0 * v_L[0] + c0 * v_L[1])  # body velocity then
+    vb0, vb1 = c0 * v_L[0] + s0 * v_L[1], -s0 * v_L[0] + c0 * v_L[1]  # body velocity then
     if abs(r_L) > 1e-9:  # the arc of the turn: integral of R(psi_L + r_L t) vb
         a, b = (math.sin(psi) - s0) / r_L, (math.cos(psi) - c0) / r_L
-        dp = (a * vb[0] + b * vb[1], -b * vb[0] + a * vb[1])
+        dp0, dp1 = a * vb0 + b * vb1, -b * vb0 + a * vb1
     else:
-        dp = (v_L[0] * age, v_L[1] * age)
+        dp0, dp1 = v_L[0] * age, v_L[1] * age
     c, s = math.cos(psi), math.sin(psi)
-    vw = (c * vb[0] - s * vb[1], s * vb[0] + c * vb[1])
-    lx, ly = offset
-    pos = (p_L[0] + dp[0] + c * lx - s * ly, p_L[1] + dp[1] + s * lx + c * ly)
-    vel = (vw[0] - r_L * (s * lx + c * ly), vw[1] + r_L * (c * lx - s * ly))
+    vw0, vw1 = c * vb0 - s * vb1, s * vb0 + c * vb1
+    lx, ly = offset[0], offset[1]
+    pos = (p_L[0] + dp0 + c * lx - s * ly, p_L[1] + dp1 + s * lx + c * ly)
+    vel = (vw0 - r_L * (s * lx + c * ly), vw1 + r_L * (c * lx - s * ly))
     return pos, vel, psi, r_L
+
+
+@njit(cache=True)
+def observer_estimate(zeta: float, started: bool, gain: float, mass: float, x: float) -> float:
+    """Chen's d_hat = zeta + L m x (0 before the first update)."""
+    return zeta + gain * mass * x if started else 0.0
+
+
+@njit(cache=True)
+def observer_update(zeta: float, started: bool, gain: float, mass: float, x: float, f: float,
+                    tau: float, dt: float) -> float:
+    """zeta after one forward-Euler step of zeta_dot = -L zeta - L (L m x + f + tau), started
+    at d_hat = 0 (zeta = -L m x) on the first call."""
+    if not started:
+        zeta = -gain * mass * x
+    d_hat = zeta + gain * mass * x
+    return zeta + dt * (-gain * (d_hat + f + tau))
 
 
 class DisturbanceObserver1D:
     """Chen's nonlinear disturbance observer for m x_dot = f + tau + d (one channel): the
-    estimate obeys d_hat_dot = L (d - d_hat). Forward Euler over the control period."""
+    estimate obeys d_hat_dot = L (d - d_hat). Forward Euler over the control period
+    (:func:`observer_update`, what the law's rows run)."""
 
     def __init__(self, mass: float, gain: float):
         self.m, self.L = float(mass), float(gain)
         self.zeta: float | None = None
 
     def estimate(self, x: float) -> float:
-        return 0.0 if self.zeta is None else self.zeta + self.L * self.m * x
+        return observer_estimate(self.zeta or 0.0, self.zeta is not None, self.L, self.m, x)
 
     def update(self, x: float, f: float, tau: float, dt: float) -> None:
-        if self.zeta is None:
-            self.zeta = -self.L * self.m * x  # d_hat(0) = 0
-        d_hat = self.zeta + self.L * self.m * x
-        self.zeta += dt * (-self.L * (d_hat + f + tau))
+        self.zeta = observer_update(self.zeta or 0.0, self.zeta is not None, self.L, self.m, x,
+                                    f, tau, dt)
 
 
-@register("cascade_backstepping")
-class CascadeBackstepping(Controller):
-    """Seed 003: backstepping on the cascade with a disturbance observer (force_x, torque_y,
-    torque_z)."""
+@njit(cache=True)
+def _lagged(given: float, target: float, T: float, dt: float) -> float:
+    """What an actuator with first-order lag T (s) gives after dt s towards ``target``."""
+    a = 1.0 - math.exp(-dt / max(T, 1e-12)) if T > 0 else 1.0
+    return given + a * (target - given)
 
-    outputs = ("force_x", "torque_y", "torque_z")
+
+@njit(cache=True)
+def cascade_rows(dt, t, pos, rpy, vel_body, omega, achieved, from_leader, heard, msg, tvalid,
+                 tpos, tvel, tacc, thead, offset, gains, zeta, started, prev, has_prev, tau,
+                 given, rate, out, sig):
+    """One tick of the module's law for every row i: observed position (N, 3, m), attitude
+    rpy (rad), body velocity (m/s) and rates (rad/s); achieved (N, 2) the surge force and yaw
+    moment the vehicle reports (NaN: none, the last command is used); a follower's
+    (from_leader) leader message (heard, msg (N, len(MSG))) or the target (valid, position,
+    velocity, acceleration, heading or NaN). Updates the observer states (zeta, started), the
+    virtual inputs of the last tick (prev, has_prev), the last command tau, the lagged
+    actuators (given) and the yaw rate to broadcast (rate) in place; writes the OUT and
+    SIGNALS columns (NaN for a signal a row does not report)."""
+    for i in range(pos.shape[0]):
+        g = gains[i]
+        u, v, r = vel_body[i, 0], vel_body[i, 1], omega[i, 2]
+        rate[i] = r
+        d11 = -g[X_UU] * abs(u)
+        d33 = -g[N_UR] * u - g[N_RR] * abs(r)
+        f_u, f_r = g[M22] * v * r - d11 * u, (g[M11] - g[M22]) * u * v - d33 * r
+        # what acted since the last tick: the achieved (clamped) surge force and yaw moment if
+        # the vehicle reports them, through the actuators' lag
+        got_u = tau[i, 0] if math.isnan(achieved[i, 0]) else achieved[i, 0]
+        got_r = tau[i, 1] if math.isnan(achieved[i, 1]) else achieved[i, 1]
+        given[i, 0] = _lagged(given[i, 0], got_u, g[T_THRUST], dt)
+        given[i, 1] = _lagged(given[i, 1], got_r, g[T_FIN], dt)
+        L = g[OBSERVER_GAIN]
+        if g[OBSERVER] != 0.0:
+            zeta[i, 0] = observer_update(zeta[i, 0], started[i], L, g[M11], u, f_u, given[i, 0], dt)
+            zeta[i, 1] = observer_update(zeta[i, 1], started[i], L, g[M33], r, f_r, given[i, 1], dt)
+            started[i] = True
+        du_hat = observer_estimate(zeta[i, 0], started[i], L, g[M11], u)
+        dr_hat = observer_estimate(zeta[i, 1], started[i], L, g[M33], r)
+        pitch_d = clamp(g[K_DEPTH] * (pos[i, 2] + g[DEPTH]), -g[PITCH_MAX], g[PITCH_MAX])
+        torque_y = -g[K_PITCH] * (rpy[i, 1] - pitch_d) - g[K_Q] * omega[i, 1]  # nose down if shallow
+        for k in range(sig.shape[1]):
+            sig[i, k] = math.nan
+        have = False
+        pdx = pdy = vdx = vdy = psi_d = r_d = 0.0
+        if from_leader[i]:
+            if heard[i]:
+                m = msg[i]
+                (pdx, pdy), (vdx, vdy), psi_d, r_d = slot_on_leader(
+                    (m[0], m[1]), (m[2], m[3]), m[4], m[5], (offset[i, 0], offset[i, 1]), t - m[6])
+                have = True
+        elif tvalid[i] and not math.isnan(thead[i]):
+            pdx, pdy, vdx, vdy, psi_d = tpos[i, 0], tpos[i, 1], tvel[i, 0], tvel[i, 1], thead[i]
+            r_d = heading_rate_of(tvel[i, 0], tvel[i, 1], tacc[i, 0], tacc[i, 1])
+            have = True
+        if not have:  # nothing to follow yet: hold depth, no thrust
+            sig[i, D_U_HAT], sig[i, D_R_HAT] = du_hat, dr_hat
+            tau[i, 0] = tau[i, 1] = 0.0
+            out[i, 0], out[i, 1], out[i, 2] = 0.0, torque_y, 0.0
+            continue
+        psi = rpy[i, 2]
+        c, s = math.cos(psi), math.sin(psi)
+        ex, ey = pos[i, 0] - pdx, pos[i, 1] - pdy
+        x_e, y_e = c * ex + s * ey, -s * ex + c * ey
+        cd, sd = math.cos(psi_d), math.sin(psi_d)
+        psi_e0 = wrap(psi - psi_d)  # to the slot's heading: projects its velocity on ours
+        if g[LOOKAHEAD] > 0:  # steer towards the slot's line: the approach angle
+            psi_d = psi_d - math.atan(y_e / g[LOOKAHEAD])
+        psi_e = wrap(psi - psi_d)
+        u_d, v_d_b = cd * vdx + sd * vdy, -sd * vdx + cd * vdy
+        # backstepping: virtual yaw rate and surge speed, their errors, the laws
+        alpha_r = clamp(r_d - g[K_PSI] * psi_e, -g[R_MAX], g[R_MAX])
+        alpha_u = u_d * math.cos(psi_e0) + v_d_b * math.sin(psi_e0) - g[K_X] * x_e
+        alpha_u = clamp(alpha_u, g[U_MIN], g[U_MAX])
+        da_u = da_r = 0.0
+        if has_prev[i]:
+            da_u, da_r = (alpha_u - prev[i, 0]) / dt, (alpha_r - prev[i, 1]) / dt
+        prev[i, 0], prev[i, 1], has_prev[i] = alpha_u, alpha_r, True
+        z_u, z_r = u - alpha_u, r - alpha_r
+        d_u = du_hat if g[OBSERVER] != 0.0 else 0.0
+        d_r = dr_hat if g[OBSERVER] != 0.0 else 0.0
+        tau_u = g[M11] * (da_u - g[K_U] * z_u) - g[C_X] * x_e - f_u - d_u
+        tau_r = g[M33] * (da_r - g[K_R] * z_r) - g[C_PSI] * psi_e - f_r - d_r
+        tau[i, 0], tau[i, 1] = tau_u, tau_r
+        o = sig[i]
+        o[X_E], o[Y_E], o[PSI_E], o[Z_U], o[Z_R] = x_e, y_e, psi_e, z_u, z_r
+        o[ALPHA_U], o[ALPHA_R], o[D_U_HAT], o[D_R_HAT] = alpha_u, alpha_r, d_u, d_r
+        o[TAU_U], o[TAU_R], o[POSITION_ERROR] = tau_u, tau_r, math.hypot(x_e, y_e)
+        out[i, 0], out[i, 1], out[i, 2] = tau_u, torque_y, tau_r
+
+
+class CascadeBacksteppingBatch(BatchController):
+    """Seed 003: backstepping on the cascade with a disturbance observer for a group of AUVs
+    (force_x, torque_y, torque_z per row), row i for vehicle ``ids[i]``."""
+
+    outputs = OUT
     param_types = {"leader": str | None}
     bounds = {"k_x": (0.0, None), "k_u": (0.0, None), "k_psi": (0.0, None), "k_r": (0.0, None),
               "c_x": (0.0, None), "c_psi": (0.0, None), "lookahead": (0.0, None),
@@ -142,95 +275,52 @@ class CascadeBackstepping(Controller):
     }
 
     def reset(self) -> None:
-        p = self.p
-        self.ndo_u = DisturbanceObserver1D(p["m11"], p["observer_gain"])
-        self.ndo_r = DisturbanceObserver1D(p["m33"], p["observer_gain"])
-        self.prev: tuple[float, float] | None = None  # alpha_u, alpha_r at the last tick
-        self.tau = (0.0, 0.0)  # the last command (surge N, yaw N m)
-        self.given = np.zeros(2)  # what the actuators gave: achieved, through their lag
-        self.r = 0.0
+        n = len(self.ids)
+        self.gains = np.array([[float(c[k]) for k in GAINS] for c in self.params])
+        self.offset = np.array([c["offset"] for c in self.params], float).reshape(n, 2)
+        self.leaders = [c["leader"] for c in self.params]
+        self.from_leader = np.array([name is not None for name in self.leaders])
+        self.zeta, self.started = np.zeros((n, 2)), np.zeros(n, bool)  # the observers' states
+        self.prev, self.has_prev = np.zeros((n, 2)), np.zeros(n, bool)  # alpha_u, alpha_r
+        self.tau = np.zeros((n, 2))  # the last command (surge N, yaw N m)
+        self.given = np.zeros((n, 2))  # what the actuators gave: achieved, through their lag
+        self.rate = np.zeros(n)  # rad/s, the yaw rate broadcast
 
-    def broadcast(self, t: float) -> dict:
+    def broadcast(self, t: float) -> list[dict]:
         """The yaw rate (rad/s): the rest of the state travels in every message."""
-        return {PAYLOAD_KEY: self.r}
+        return [{PAYLOAD_KEY: r} for r in self.rate.tolist()]
 
-    def _reference(self, t: float, neighbours, target: Target | None):
-        """(p_d, p_d_dot, psi_d, r_d) or None."""
-        p = self.p
-        if p["leader"] is not None:
-            msg = neighbours.get(p["leader"])
-            if msg is None:
-                return None
-            return slot_on_leader(msg.position, msg.velocity, msg.heading,
-                                  float(msg.payload.get(PAYLOAD_KEY, 0.0)), p["offset"],
-                                  t - msg.t_sent)
-        if target is None or target.heading is None:
-            return None
-        return (target.position[:2], target.velocity[:2], float(target.heading),
-                heading_rate(target))
+    def _messages(self, inbox) -> tuple[np.ndarray, np.ndarray]:
+        """(heard (N,), msg (N, len(MSG))): each follower's newest message from its leader."""
+        n = len(self.ids)
+        heard, msg = np.zeros(n, bool), np.zeros((n, len(MSG)))
+        for i in np.flatnonzero(self.from_leader):
+            m = inbox[i].get(self.leaders[i])
+            if m is not None:
+                heard[i] = True
+                msg[i] = (m.position[0], m.position[1], m.velocity[0], m.velocity[1], m.heading,
+                          float(m.payload.get(PAYLOAD_KEY, 0.0)), m.t_sent)
+        return heard, msg
 
-    def _model(self, u: float, v: float, r: float):
-        """(f_u, f_r): the surge and yaw right-hand sides without the inputs (N, N m)."""
-        p = self.p
-        d11 = -p["X_u|u|"] * abs(u)
-        d33 = -p["N_ur"] * u - p["N_r|r|"] * abs(r)
-        return (p["m22"] * v * r - d11 * u, (p["m11"] - p["m22"]) * u * v - d33 * r)
+    def step(self, t, obs, inbox, targets) -> dict:
+        n = len(self.ids)
+        achieved = np.full((n, 2), np.nan)
+        for c, key in enumerate(("force_x", "torque_z")):
+            if obs.achieved is not None and key in obs.achieved:
+                achieved[:, c] = obs.achieved[key]
+        heard, msg = self._messages(inbox)
+        out, sig = np.empty((n, len(OUT))), np.empty((n, len(SIGNALS)))
+        cascade_rows(self.dt, float(t), obs.position, obs.rpy, obs.vel_body, obs.omega_body,
+                     achieved, self.from_leader, heard, msg, targets.valid, targets.position,
+                     targets.velocity, targets.acceleration, targets.heading, self.offset,
+                     self.gains, self.zeta, self.started, self.prev, self.has_prev, self.tau,
+                     self.given, self.rate, out, sig)
+        self.signals = dict(zip(SIGNALS, sig.T))
+        return dict(zip(OUT, out.T))
 
-    def _depth(self, obs: Observation) -> float:
-        p = self.p
-        pitch_d = float(np.clip(p["k_depth"] * (obs.position[2] + p["depth"]), -p["pitch_max"],
-                                p["pitch_max"]))  # too shallow: nose down (FLU pitch > 0)
-        return -p["k_pitch"] * (float(obs.rpy[1]) - pitch_d) - p["k_q"] * float(obs.omega_body[1])
 
-    def step(self, t: float, obs: Observation, neighbours, target) -> dict:
-        p = self.p
-        u, v, r = float(obs.vel_body[0]), float(obs.vel_body[1]), float(obs.omega_body[2])
-        self.r = r
-        f_u, f_r = self._model(u, v, r)
-        # what acted since the last tick: the achieved (clamped) surge force and yaw moment if
-        # the vehicle reports them, through the actuators' lag
-        got = obs.achieved or {}
-        target_tau = np.array([got.get("force_x", self.tau[0]), got.get("torque_z", self.tau[1])])
-        T = np.array([p["thrust_time_constant"], p["fin_time_constant"]])
-        a = np.where(T > 0, 1.0 - np.exp(-self.dt / np.maximum(T, 1e-12)), 1.0)
-        self.given = self.given + a * (target_tau - self.given)
-        if p["disturbance_observer"]:
-            self.ndo_u.update(u, f_u, float(self.given[0]), self.dt)
-            self.ndo_r.update(r, f_r, float(self.given[1]), self.dt)
-        ref = self._reference(t, neighbours, target)
-        torque_y = self._depth(obs)
-        if ref is None:  # nothing to follow yet: hold depth, no thrust
-            self.signals = {"d_u_hat": self.ndo_u.estimate(u), "d_r_hat": self.ndo_r.estimate(r)}
-            self.tau = (0.0, 0.0)
-            return {"force_x": 0.0, "torque_y": torque_y, "torque_z": 0.0}
-        p_d, v_d, psi_d, r_d = ref
-        psi = obs.heading
-        c, s = math.cos(psi), math.sin(psi)
-        ex, ey = obs.position[0] - p_d[0], obs.position[1] - p_d[1]
-        x_e, y_e = c * ex + s * ey, -s * ex + c * ey
-        cd, sd = math.cos(psi_d), math.sin(psi_d)
-        psi_e0 = wrap(psi - psi_d)  # to the slot's heading: projects its velocity on ours
-        if p["lookahead"] > 0:  # steer towards the slot's line: the approach angle
-            psi_d = psi_d - math.atan(y_e / p["lookahead"])
-        psi_e = wrap(psi - psi_d)
-        u_d, v_d_b = cd * v_d[0] + sd * v_d[1], -sd * v_d[0] + cd * v_d[1]
-        # backstepping: virtual yaw rate and surge speed, their errors, the laws
-        alpha_r = float(np.clip(r_d - p["k_psi"] * psi_e, -p["r_max"], p["r_max"]))
-        alpha_u = u_d * math.cos(psi_e0) + v_d_b * math.sin(psi_e0) - p["k_x"] * x_e
-        alpha_u = float(np.clip(alpha_u, p["u_min"], p["u_max"]))
-        if self.prev is None:
-            da_u = da_r = 0.0
-        else:
-            da_u, da_r = (alpha_u - self.prev[0]) / self.dt, (alpha_r - self.prev[1]) / self.dt
-        self.prev = (alpha_u, alpha_r)
-        z_u, z_r = u - alpha_u, r - alpha_r
-        d_u = self.ndo_u.estimate(u) if p["disturbance_observer"] else 0.0
-        d_r = self.ndo_r.estimate(r) if p["disturbance_observer"] else 0.0
-        tau_u = p["m11"] * (da_u - p["k_u"] * z_u) - p["c_x"] * x_e - f_u - d_u
-        tau_r = p["m33"] * (da_r - p["k_r"] * z_r) - p["c_psi"] * psi_e - f_r - d_r
-        self.tau = (tau_u, tau_r)
-        self.signals = {"x_e": x_e, "y_e": y_e, "psi_e": psi_e, "z_u": z_u, "z_r": z_r,
-                        "alpha_u": alpha_u, "alpha_r": alpha_r, "d_u_hat": d_u, "d_r_hat": d_r,
-                        "tau_u": tau_u, "tau_r": tau_r,
-                        "position_error": math.hypot(x_e, y_e)}
-        return {"force_x": tau_u, "torque_y": torque_y, "torque_z": tau_r}
+@register("cascade_backstepping")
+class CascadeBackstepping(RowView):
+    """Seed 003's law for one AUV (:class:`CascadeBacksteppingBatch`)."""
+
+    batched = CascadeBacksteppingBatch

@@ -150,7 +150,8 @@ def replay_batched(stream: dict) -> int:
 # seed 002's stream has virtual-school rows holding (no target yet) and rows among sonar cells
 BATCHED_CASES = ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
                  "seed002_remus_school_seamount_ci", "seed004_quadrotor_swarm_ci",
-                 "seed004_quadrotor_swarm_baseline", "remus_pair_seamount"]
+                 "seed004_quadrotor_swarm_baseline", "remus_pair_seamount", "seed003_remus_line",
+                 "seed003_remus_circle_no_observer"]
 
 
 @pytest.mark.parametrize("case", BATCHED_CASES)
