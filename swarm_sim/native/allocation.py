@@ -93,3 +93,30 @@ def rotor_speeds(mixer, thrust, torque, top, out):
             for c in range(3):
                 w2 += mixer[i, r, 1 + c] * torque[i, c]
             out[i, r] = math.sqrt(min(max(w2, 0.0), top[i]))
+
+
+@njit(cache=True, error_model="numpy")
+def torpedo_rows(force_x, torque_y, torque_z, surge, kt_pos, kt_neg, lo, hi, fin_moment,
+                 min_fin_speed, ctrl, achieved):
+    """A torpedo AUV's general command per row (one propeller, stern planes, rudder): the
+    propeller speed n = sgn(X) sqrt(|X| / k) of T = k n|n| (k by the thrust's sign), the fin
+    angles delta = moment / (m u^2) with m the fin moment per rad at unit speed (FLU) and u the
+    surge speed through the water (m/s, at least min_fin_speed); writes the setpoints
+    ctrl (N, 3: n rad/s, stern rad, rudder rad) and what they achieve within the actuators'
+    ranges lo, hi (N, 3) as achieved (N, 3: N, N m, N m). The operations of
+    :meth:`swarm_sim.vehicles.marine.TorpedoAUV.command`, in its order (bit for bit)."""
+    for i in range(force_x.shape[0]):
+        X = force_x[i]
+        k = kt_pos[i] if X >= 0 else kt_neg[i]
+        sign = 1.0 if X > 0 else (-1.0 if X < 0 else 0.0)
+        n = sign * math.sqrt(abs(X) / k)
+        n_clipped = min(max(n, lo[i, 0]), hi[i, 0])
+        k = kt_pos[i] if n_clipped >= 0 else kt_neg[i]
+        u = max(abs(surge[i]), min_fin_speed)
+        gain_y = fin_moment[i, 0] * u * u
+        gain_z = fin_moment[i, 1] * u * u
+        stern, rudder = torque_y[i] / gain_y, torque_z[i] / gain_z
+        ctrl[i, 0], ctrl[i, 1], ctrl[i, 2] = n, stern, rudder
+        achieved[i, 0] = k * n_clipped * abs(n_clipped)
+        achieved[i, 1] = gain_y * min(max(stern, lo[i, 1]), hi[i, 1])
+        achieved[i, 2] = gain_z * min(max(rudder, lo[i, 2]), hi[i, 2])

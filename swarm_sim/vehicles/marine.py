@@ -389,12 +389,18 @@ class TorpedoAUV(MarineCraft):
             self.data.ctrl[self.actuator("stern")] = stern
 
 
+def _rows_of(value, n: int) -> np.ndarray:
+    """A command keyword's value as a contiguous (n,) float array (a scalar: for every row)."""
+    a = np.asarray(value, float)
+    return np.ascontiguousarray(a) if a.shape == (n,) else np.ascontiguousarray(np.broadcast_to(a, (n,)))
+
+
 class TorpedoCommands:
     """:meth:`TorpedoAUV.command` for rows of AUVs in the general forms (``force_x``,
     ``torque_y``, ``torque_z`` all given): the surge speeds through the water from the world's
     kinematic table, then propeller speeds, fin angles and what they achieve as array operations,
-    bit for bit as each vehicle's own command. Other keyword sets, and AUVs whose propeller sees
-    the inflow, go one by one."""
+    bit for bit as each vehicle's own command (:func:`swarm_sim.native.allocation.torpedo_rows`).
+    Other keyword sets, and AUVs whose propeller sees the inflow, go one by one."""
 
     GENERAL = frozenset(("force_x", "torque_y", "torque_z"))
 
@@ -408,7 +414,7 @@ class TorpedoCommands:
         if not fast:
             return
         self.world_rows = np.array([v.index for v in fast], int)
-        # the propellers' thrust coefficients as rows, for MarineCraft.speed_for_thrust
+        # the propellers' thrust coefficients as rows (T = k n|n|, k by the sign of n)
         self.propellers = {k: np.array([v.props[0][k] for v in fast], float)
                            for k in ("kT_pos", "kT_neg")}
         self.ctrl = np.array([[v.props[0]["ctrl"], v.actuator("stern"), v.actuator("rudder")]
@@ -423,28 +429,22 @@ class TorpedoCommands:
             self.one_by_one(**command)
             return
         K, n = kinematics, len(self.vehicles)
-        rows = {k: np.broadcast_to(np.asarray(v, float), (n,)) for k, v in command.items()}
-        X, M, N = (rows[k][self.rows] for k in ("force_x", "torque_y", "torque_z"))
+        rows = {k: _rows_of(v, n) for k, v in command.items()}
+        X, M, N = (rows[k] if not self.slow else rows[k][self.rows]
+                   for k in ("force_x", "torque_y", "torque_z"))
         world = self.vehicles[0].world
         table = world.state_table()[self.world_rows]
         R = table[:, K.ROT:K.ROT + 9].reshape(-1, 3, 3)
         current = world.environment.current.velocity_at(table[:, K.POS:K.POS + 3], world.time)
         v_rel = table[:, K.V_WORLD:K.V_WORLD + 3] - current
         surge = (R.transpose(0, 2, 1) @ v_rel[:, :, None])[:, 0, 0]
-        u = np.maximum(np.abs(surge), TorpedoAUV.MIN_FIN_SPEED)
-        speed = self.vehicles[self.rows[0]].speed_for_thrust(self.propellers, X)  # T = k n|n|
-        n_clipped = np.minimum(np.maximum(speed, self.lo[:, 0]), self.hi[:, 0])
-        k = np.where(n_clipped >= 0, self.propellers["kT_pos"], self.propellers["kT_neg"])
-        gain_y, gain_z = self.fin_moment[:, 0] * u * u, self.fin_moment[:, 1] * u * u
-        stern, rudder = M / gain_y, N / gain_z
-        achieved = np.column_stack([
-            k * n_clipped * np.abs(n_clipped),
-            gain_y * np.minimum(np.maximum(stern, self.lo[:, 1]), self.hi[:, 1]),
-            gain_z * np.minimum(np.maximum(rudder, self.lo[:, 2]), self.hi[:, 2])]).tolist()
-        for i, a in zip(self.rows, achieved):
+        ctrl, achieved = np.empty((len(self.rows), 3)), np.empty((len(self.rows), 3))
+        allocation.torpedo_rows(X, M, N, surge, self.propellers["kT_pos"],
+                                self.propellers["kT_neg"], self.lo, self.hi, self.fin_moment,
+                                TorpedoAUV.MIN_FIN_SPEED, ctrl, achieved)
+        for i, a in zip(self.rows, achieved.tolist()):
             self.vehicles[i].achieved = dict(zip(("force_x", "torque_y", "torque_z"), a))
-        ctrl = self.vehicles[0].data.ctrl
-        ctrl[self.ctrl] = np.column_stack([speed, stern, rudder])
+        self.vehicles[0].data.ctrl[self.ctrl] = ctrl
         if self.slow:
             self.slow_one_by_one(**{k: v[self.slow] for k, v in rows.items()})
 
