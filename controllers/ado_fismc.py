@@ -25,6 +25,10 @@ Per control tick of follower i (world ENU x, y, psi; body FLU u, v, r):
    it short the surface's integral holds (anti-windup; the paper assumes unbounded forces).
 
 Commands: body-frame force_x, force_y (N) and torque_z (N m) for a fully actuated vessel.
+
+One implementation: :class:`AdoFismcBatch` takes a group's rows, the ADO, the surface and the
+control law as (N, 3) arrays and each follower's observer (its own RK4 sub-steps) row by row;
+:class:`AdoFismc` and :class:`ConventionalSmc` are its row views.
 """
 
 from __future__ import annotations
@@ -33,14 +37,15 @@ from typing import Literal
 
 import numpy as np
 
-from swarm_sim.api import Controller, Number, Observation, ParameterError, Target, register
-from swarm_sim.controllers.formation_observer import FormationObserver, wrap_heading
+from swarm_sim.api import BatchController, Number, ParameterError, RowView, register
+from swarm_sim.controllers.formation_observer import FormationObserver
 from swarm_sim.controllers.sliding_mode import (
     MODEL_DEFAULTS,
     DisturbanceObserver,
     FuzzyGain,
     IntegralSlidingSurface,
     PlanarModel,
+    _mv,
     rotation,
 )
 from swarm_sim.expressions import Expression, ExpressionError
@@ -48,11 +53,14 @@ from swarm_sim.expressions import Expression, ExpressionError
 Scalar = Number | str  # a number or an expression of t (s)
 PAYLOAD_KEY = "formation_estimate"
 _H = 1e-4  # s: central difference for dz/dt
+SIGNALS = ("s", "delta_norm", "e_x", "e_y", "e_psi", "S_x", "S_y", "S_psi", "k_x", "k_y", "k_psi",
+           "pi_w_x", "pi_w_y", "pi_w_n", "tau0_norm", "saturated", "pi_given_x", "pi_given_y",
+           "pi_given_n", "kappa_hat_x", "kappa_hat_y", "kappa_hat_psi")
 
 
-@register("ado_fismc")
-class AdoFismc(Controller):
-    """Seed 001's follower: formation observer + ADO-FISMC (force_x, force_y, torque_z)."""
+class AdoFismcBatch(BatchController):
+    """Seed 001's followers: formation observer + ADO-FISMC for a group of vessels (force_x,
+    force_y, torque_z per row), row i for vehicle ``ids[i]``."""
 
     outputs = ("force_x", "force_y", "torque_z")
     param_types = {"offset": tuple[Scalar, Scalar, Scalar], "model": dict[str, Number],
@@ -112,121 +120,152 @@ class AdoFismc(Controller):
         return p
 
     def reset(self) -> None:
-        p = self.p
-        self.model = PlanarModel({**MODEL_DEFAULTS, **p["model"]})
-        self.z = [Expression(c) for c in p["offset"]]
-        self.surface = IntegralSlidingSurface(p["chi"])
-        self.fuzzy = FuzzyGain(p["fuzzy_sigma"])
-        self.observer: FormationObserver | None = None
-        self.ado: DisturbanceObserver | None = None
-        self.kd_dot_prev: np.ndarray | None = None
-        self.pi = np.zeros(3)
-        self.pi_applied = np.zeros(3)  # the command through the thrusters' lag
+        n, rows = len(self.ids), self.params
+        self.model = PlanarModel({k: np.array([{**MODEL_DEFAULTS, **c["model"]}[k] for c in rows])
+                                  for k in MODEL_DEFAULTS})
+        self.z = [[Expression(x) for x in c["offset"]] for c in rows]
+        self.surface = IntegralSlidingSurface(np.array([c["chi"] for c in rows], float))
+        self.fuzzy = FuzzyGain(np.array([c["fuzzy_sigma"] for c in rows], float)[:, None, None])
+        self.k_max = np.array([c["k_max"] for c in rows], float)
+        self.scale = np.array([c["surface_scale"] for c in rows], float)
+        self.fuzzy_rows = np.array([c["gain_schedule"] == "fuzzy" for c in rows])
+        self.tanh_rows = np.array([c["switching"] == "tanh" for c in rows])
+        self.ado_rows = np.array([bool(c["disturbance_observer"]) for c in rows])
+        self.limit = np.array([c["tau_max"] if c["tau_max"] is not None else [np.inf] * 3
+                               for c in rows], float)
+        self.lag = np.array([c["actuator_time_constant"] for c in rows], float)
+        self.observers: list[FormationObserver | None] = [None] * n
+        self.ado = DisturbanceObserver(self.model, np.array([c["ado_gamma"] for c in rows], float),
+                                       np.array([c["ado_lambda"] for c in rows], float),
+                                       np.zeros((n, 3)))
+        self.kd_dot_prev, self.has_prev = np.zeros((n, 3)), np.zeros(n, bool)
+        self.pi = np.zeros((n, 3))
+        self.pi_applied = np.zeros((n, 3))  # the command through the thrusters' lag
+        self.saturated = np.zeros(n, bool)
 
-    def offset(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """z_i(t) and dz_i/dt (central difference of the expressions)."""
-        z = np.array([f(t) for f in self.z])
-        zdot = np.array([(f(t + _H) - f(t - _H)) / (2 * _H) for f in self.z])
+    def offset(self, i: int, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Row i's z_i(t) and dz_i/dt (central difference of the expressions)."""
+        z = np.array([f(t) for f in self.z[i]])
+        zdot = np.array([(f(t + _H) - f(t - _H)) / (2 * _H) for f in self.z[i]])
         return z, zdot
 
-    def broadcast(self, t: float) -> dict:
-        """xi_i = kappa_hat_i - z_i(t): this follower's estimate of the leader's state."""
-        if self.observer is None:
-            return {}
-        return {PAYLOAD_KEY: self.observer.kappa_hat - self.offset(t)[0]}
+    def broadcast(self, t: float) -> list[dict]:
+        """xi_i = kappa_hat_i - z_i(t): each follower's estimate of the leader's state."""
+        return [{} if o is None else {PAYLOAD_KEY: o.kappa_hat - self.offset(i, t)[0]}
+                for i, o in enumerate(self.observers)]
 
-    def _leader(self, target: Target | None):
-        if self.p["leader_gain"] <= 0 or target is None or target.heading is None:
-            return None
-        k0 = np.array([target.position[0], target.position[1], target.heading])
-        return self.p["leader_gain"], k0
+    def _start(self, i: int, kappa, nu) -> None:
+        c = self.params[i]
+        init = kappa if c["observer_init"] is None else c["observer_init"]
+        self.observers[i] = FormationObserver(c["A"], init, c["s0"], c["max_substep"])
+        self.ado.sigma[i], self.ado.estimate[i] = nu, 0.0
+        self.saturated[i] = False
 
-    def _start(self, kappa, nu) -> None:
-        p = self.p
-        init = kappa if p["observer_init"] is None else p["observer_init"]
-        self.observer = FormationObserver(p["A"], init, p["s0"], p["max_substep"])
-        self.ado = DisturbanceObserver(self.model, p["ado_gamma"], p["ado_lambda"], nu)
-        self.saturated = False
+    def _reported(self, obs) -> tuple[np.ndarray, np.ndarray]:
+        """(rows that report what their thrusters achieved (N,), that force (N, 3), 0 for a
+        keyword a reporting row lacks)."""
+        n = len(self.ids)
+        if obs.achieved is None:
+            return np.zeros(n, bool), np.zeros((n, 3))
+        got = np.column_stack([obs.achieved.get(k, np.full(n, np.nan)) for k in self.outputs])
+        return ~np.isnan(got).all(axis=1), np.where(np.isnan(got), 0.0, got)
 
-    def _force_given(self, obs: Observation) -> np.ndarray:
-        """The force (N, N, N m) the thrusters gave since the last tick: what the allocation
-        realised of the last command (if the vessel reports it, else the command) through the
-        thrusters' lag. Notes whether the last command was cut short (``saturated``)."""
-        given = self.pi
-        if obs.achieved is not None:
-            given = np.array([obs.achieved.get(k, 0.0) for k in self.outputs])
-            self.saturated |= bool(np.any(np.abs(given - self.pi) > 1e-6 * (1 + np.abs(self.pi))))
-        T = self.p["actuator_time_constant"]
-        a = 1.0 - np.exp(-self.dt / T) if T > 0 else 1.0
-        self.pi_applied = self.pi_applied + a * (given - self.pi_applied)  # exact, held command
+    def _force_given(self, reported, got, rows) -> np.ndarray:
+        """The force (N, N, N m) the thrusters gave since the last tick, updated in ``rows``:
+        what the allocation realised of the last command (where the vessel reports it, else
+        the command) through the thrusters' lag. Notes which last commands were cut short."""
+        given = np.where(reported[:, None], got, self.pi)
+        cut = np.any(np.abs(given - self.pi) > 1e-6 * (1 + np.abs(self.pi)), axis=1)
+        self.saturated |= reported & cut & rows
+        a = np.ones(len(self.ids))
+        lagged = self.lag > 0
+        a[lagged] = 1.0 - np.exp(-self.dt / self.lag[lagged])
+        applied = self.pi_applied + a[:, None] * (given - self.pi_applied)  # exact, held command
+        self.pi_applied = np.where(rows[:, None], applied, self.pi_applied)
         return self.pi_applied
 
-    def _switching(self, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(k(S), sw(S)): the fuzzy or fixed gain and tanh or sign."""
-        p = self.p
-        k_max = np.asarray(p["k_max"], float)
-        k = k_max * self.fuzzy(S / np.asarray(p["surface_scale"], float)) \
-            if p["gain_schedule"] == "fuzzy" else k_max
-        return k, (np.tanh(S) if p["switching"] == "tanh" else np.sign(S))
+    def _observers(self, t: float, inbox, targets):
+        """Each row's observer advanced over the tick (eq. 12) from what it heard: the estimates
+        before (N, 3), the coupling gains s then (N,), delta and d kappa_hat/dt at t (N, 3)."""
+        n = len(self.ids)
+        kappa_d, s_now = np.empty((n, 3)), np.empty(n)
+        delta, kd_dot = np.empty((n, 3)), np.empty((n, 3))
+        for i, obs_i in enumerate(self.observers):
+            c = self.params[i]
+            heard = [(c["neighbour_gain"], np.asarray(msg.payload[PAYLOAD_KEY], float), msg.t_sent)
+                     for msg in inbox[i].values() if PAYLOAD_KEY in msg.payload]
+            leader = None
+            if c["leader_gain"] > 0 and targets.valid[i] and not np.isnan(targets.heading[i]):
+                leader = (c["leader_gain"], np.array([targets.position[i, 0],
+                                                      targets.position[i, 1], targets.heading[i]]))
+            kappa_d[i], s_now[i] = obs_i.kappa_hat, obs_i.s
+            delta[i], kd_dot[i] = obs_i.advance(t, self.dt, lambda tt, i=i: self.offset(i, tt),
+                                                heard, leader)
+        return kappa_d, s_now, delta, kd_dot
 
-    def step(self, t: float, obs: Observation, neighbours, target) -> dict:
-        p, m = self.p, self.model
-        kappa = np.array([obs.position[0], obs.position[1], obs.heading])
-        nu = np.array([obs.vel_body[0], obs.vel_body[1], obs.omega_body[2]])
-        if self.observer is None:
-            self._start(kappa, nu)
+    def _switching(self, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(k(S), sw(S)) per row: the fuzzy or fixed gain and tanh or sign."""
+        k = np.where(self.fuzzy_rows[:, None], self.k_max * self.fuzzy(S / self.scale), self.k_max)
+        return k, np.where(self.tanh_rows[:, None], np.tanh(S), np.sign(S))
+
+    def step(self, t, obs, inbox, targets) -> dict:
+        m, dt = self.model, self.dt
+        kappa = np.column_stack([obs.position[:, 0], obs.position[:, 1], obs.heading])
+        nu = np.column_stack([obs.vel_body[:, 0], obs.vel_body[:, 1], obs.omega_body[:, 2]])
+        for i in (i for i, o in enumerate(self.observers) if o is None):
+            self._start(i, kappa[i], nu[i])
         # the ADO over the last tick, from the force the thrusters gave
-        tau0 = np.zeros(3)
-        if p["disturbance_observer"]:
-            tau0 = self.ado.update(nu, self._force_given(obs), self.dt)
-        elif obs.achieved is not None:
-            self._force_given(obs)
-        # the formation observer (eq. 12) from what this follower heard
-        heard = [(p["neighbour_gain"], np.asarray(msg.payload[PAYLOAD_KEY], float), msg.t_sent)
-                 for msg in neighbours.values() if PAYLOAD_KEY in msg.payload]
-        kappa_d, s_now = self.observer.kappa_hat.copy(), self.observer.s
-        delta, kd_dot = self.observer.advance(t, self.dt, self.offset, heard, self._leader(target))
-        kd_ddot = np.zeros(3) if self.kd_dot_prev is None else (kd_dot - self.kd_dot_prev) / self.dt
-        self.kd_dot_prev = kd_dot
+        reported, got = self._reported(obs)
+        given = self._force_given(reported, got, self.ado_rows | reported)
+        tau0 = np.zeros((len(self.ids), 3))
+        if self.ado_rows.any():
+            tau0 = np.where(self.ado_rows[:, None], self.ado.update(nu, given, dt, self.ado_rows), 0.0)
+        # the formation observers (eq. 12) from what each follower heard
+        kappa_d, s_now, delta, kd_dot = self._observers(t, inbox, targets)
+        kd_ddot = np.where(self.has_prev[:, None], (kd_dot - self.kd_dot_prev) / dt, 0.0)
+        self.kd_dot_prev, self.has_prev[:] = kd_dot, True
         # the integral sliding surface and the control (eqs. 25-29); its integral holds while
         # the thrusters cannot give what is asked (anti-windup)
         J = rotation(obs.heading)
-        e = wrap_heading(kappa_d - kappa)
-        e_dot = kd_dot - J @ nu
-        if not self.saturated:
-            self.surface.advance(e, self.dt)
+        e = kappa_d - kappa
+        e[:, 2] = np.pi - (np.pi - e[:, 2]) % (2 * np.pi)
+        e_dot = kd_dot - _mv(J, nu)
+        self.surface.advance(e, dt, where=~self.saturated)
         S = self.surface.value(e, e_dot)
         k, sw = self._switching(S)
         chi = self.surface.chi
         kappa_dd = kd_ddot + 2 * chi * e_dot + chi**2 * e + k * sw
-        J_dot_nu = nu[2] * (J @ np.array([-nu[1], nu[0], 0.0]))
-        pi_w = self.ado.estimate if p["disturbance_observer"] else np.zeros(3)
-        pi = m.M @ (J.T @ (kappa_dd - J_dot_nu)) + m.coriolis(nu) + m.damping(nu) - pi_w
-        self.saturated = False
-        if p["tau_max"] is not None:
-            limit = np.asarray(p["tau_max"], float)
-            self.saturated = bool(np.any(np.abs(pi) > limit))
-            pi = np.clip(pi, -limit, limit)
+        J_dot_nu = nu[:, 2:3] * _mv(J, np.column_stack([-nu[:, 1], nu[:, 0], np.zeros(len(nu))]))
+        pi_w = np.where(self.ado_rows[:, None], self.ado.estimate, 0.0)
+        JT = J.transpose(0, 2, 1)
+        pi = _mv(m.M, _mv(JT, kappa_dd - J_dot_nu)) + m.coriolis(nu) + m.damping(nu) - pi_w
+        self.saturated = np.any(np.abs(pi) > self.limit, axis=1)
+        pi = np.minimum(np.maximum(pi, -self.limit), self.limit)
         self.pi = pi
-        self.signals = {
-            "s": s_now, "delta_norm": float(np.linalg.norm(delta)),
-            "e_x": float(e[0]), "e_y": float(e[1]), "e_psi": float(e[2]),
-            "S_x": float(S[0]), "S_y": float(S[1]), "S_psi": float(S[2]),
-            "k_x": float(k[0]), "k_y": float(k[1]), "k_psi": float(k[2]),
-            "pi_w_x": float(pi_w[0]), "pi_w_y": float(pi_w[1]), "pi_w_n": float(pi_w[2]),
-            "tau0_norm": float(np.linalg.norm(tau0)), "saturated": float(self.saturated),
-            "pi_given_x": float(self.pi_applied[0]), "pi_given_y": float(self.pi_applied[1]),
-            "pi_given_n": float(self.pi_applied[2]),
-            "kappa_hat_x": float(kappa_d[0]), "kappa_hat_y": float(kappa_d[1]),
-            "kappa_hat_psi": float(kappa_d[2]),
-        }
-        return {"force_x": float(pi[0]), "force_y": float(pi[1]), "torque_z": float(pi[2])}
+        columns = (s_now, np.linalg.norm(delta, axis=1), *e.T, *S.T, *k.T, *pi_w.T,
+                   np.linalg.norm(tau0, axis=1), self.saturated.astype(float), *self.pi_applied.T,
+                   *kappa_d.T)
+        self.signals = dict(zip(SIGNALS, (np.asarray(c, float) for c in columns)))
+        return {"force_x": pi[:, 0], "force_y": pi[:, 1], "torque_z": pi[:, 2]}
 
 
-@register("conventional_smc")
-class ConventionalSmc(AdoFismc):
+class ConventionalSmcBatch(AdoFismcBatch):
     """The comparison of seed 001: the same surface and equivalent control, a fixed switching
     gain with sign(S), no disturbance observer."""
 
-    defaults = {**AdoFismc.defaults, "gain_schedule": "fixed", "switching": "sign",
+    defaults = {**AdoFismcBatch.defaults, "gain_schedule": "fixed", "switching": "sign",
                 "disturbance_observer": False}
+
+
+@register("ado_fismc")
+class AdoFismc(RowView):
+    """Seed 001's follower: formation observer + ADO-FISMC (:class:`AdoFismcBatch`)."""
+
+    batched = AdoFismcBatch
+
+
+@register("conventional_smc")
+class ConventionalSmc(RowView):
+    """Seed 001's comparison: conventional SMC (:class:`ConventionalSmcBatch`)."""
+
+    batched = ConventionalSmcBatch

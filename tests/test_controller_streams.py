@@ -151,7 +151,8 @@ def replay_batched(stream: dict) -> int:
 BATCHED_CASES = ["seed000_uav_usv_line", "seed000_uav_usv_line_baseline",
                  "seed002_remus_school_seamount_ci", "seed004_quadrotor_swarm_ci",
                  "seed004_quadrotor_swarm_baseline", "remus_pair_seamount", "seed003_remus_line",
-                 "seed003_remus_circle_no_observer"]
+                 "seed003_remus_circle_no_observer", "seed001_cs2_formation",
+                 "seed001_cs2_formation_scaled_no_ado", "seed001_cs2_formation_smc"]
 
 
 @pytest.mark.parametrize("case", BATCHED_CASES)
