@@ -124,6 +124,7 @@ class AdoFismcBatch(BatchController):
         self.model = PlanarModel({k: np.array([{**MODEL_DEFAULTS, **c["model"]}[k] for c in rows])
                                   for k in MODEL_DEFAULTS})
         self.z = [[Expression(x) for x in c["offset"]] for c in rows]
+        self._offsets: list[dict] = [{} for _ in rows]  # t -> (z, dz/dt) per row
         self.surface = IntegralSlidingSurface(np.array([c["chi"] for c in rows], float))
         self.fuzzy = FuzzyGain(np.array([c["fuzzy_sigma"] for c in rows], float)[:, None, None])
         self.k_max = np.array([c["k_max"] for c in rows], float)
@@ -144,9 +145,19 @@ class AdoFismcBatch(BatchController):
         self.saturated = np.zeros(n, bool)
 
     def offset(self, i: int, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Row i's z_i(t) and dz_i/dt (central difference of the expressions)."""
+        """Row i's z_i(t) and dz_i/dt (central difference of the expressions; 0 for a
+        number), kept for the few latest t (the broadcast and the observer's first stage ask
+        at the same instant, a sub-step's end is the next one's start)."""
+        cache = self._offsets[i]
+        hit = cache.get(t)
+        if hit is not None:
+            return hit
         z = np.array([f(t) for f in self.z[i]])
-        zdot = np.array([(f(t + _H) - f(t - _H)) / (2 * _H) for f in self.z[i]])
+        zdot = np.array([0.0 if f.constant else (f(t + _H) - f(t - _H)) / (2 * _H)
+                         for f in self.z[i]])
+        if len(cache) >= 8:
+            cache.clear()
+        cache[t] = (z, zdot)
         return z, zdot
 
     def broadcast(self, t: float) -> list[dict]:
