@@ -43,27 +43,80 @@ from swarm_sim.scenarios import shipped  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 DOC, README = ROOT / "docs" / "benchmarks.md", ROOT / "README.md"
 
-# the targets of the speed work (docs/design-notes.md, "The native step"): (what, value, goal,
-# True if the value must be at least the goal)
+# the targets of the speed work (docs/design-notes.md, "The native step" and "The control loop"):
+# (what, value, goal, True if the value must be at least the goal)
+RECORDED_GOALS = (("default", 100), ("seed000_uav_usv_line", 100),
+                  ("seed001_cs2_formation_scaled", 100), ("seed002_remus_school_seamount", 100),
+                  ("seed003_remus_line", 100), ("seed004_quadrotor_swarm", 40),
+                  ("mission_search", 50), ("swarm100", 20), ("seed000_uav_usv_line_sea_state", 50))
+
+
 def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict,
-             overhead: dict) -> list[tuple]:
+             overhead: dict, effects: list, envs: list, startup: dict, big: dict) -> list[tuple]:
     rows = [("physics step / floor step, 5 marine vehicles", phys[5]["ratio_floor"], 1.5, False),
             ("physics step / floor step, 100 marine vehicles", phys[100]["ratio_floor"], 1.3, False)]
     if remus["ratio"] is not None:
-        rows.append(("one REMUS: sandbox (2 ms) / PythonVehicleSimulator (20 ms), wall per "
-                     "simulated second", remus["ratio"], 1.0, False))
-    for name, goal in (("seed000_uav_usv_line", 100), ("default", 100),
-                       ("seed002_remus_school_seamount", 60), ("swarm100", 20)):
-        rows.append((f"`{name}` with recording, x real time", scen[name]["recorded"], goal, True))
+        rows.append(("one REMUS: sandbox (2 ms) / PythonVehicleSimulator (20 ms), wall per simulated "
+                     "second", remus["ratio"], 1.0, False))
+    for name, goal in RECORDED_GOALS:
+        if name in scen:
+            rows.append((f"`{name}` with recording, x real time", scen[name]["recorded"], goal, True))
     rows.append(("`seed000_uav_usv_line` wall / (steps x floor step)",
-                 scen["seed000_uav_usv_line"]["over_floor"], 3.0, False))
+                 scen["seed000_uav_usv_line"]["over_floor"], 4.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
     rows.append(("runtime cost per vehicle-instant beyond the physics, µs (20 USVs, constant "
                  "batched command, 50 Hz, `execute` without recording)", overhead["run_overhead_us"], 5.0,
                  False))
+    waves = next(r for r in effects if r["model"] == "usv" and r["effect"] == "waves")
+    rows.append(("waves on a USV hull, µs per vehicle-step", (waves["on"] - waves["off"]) / 4, 5.0, False))
+    steps = {r["env"].split(",")[0]: r["steps_per_s"] for r in envs if "steps_per_s" in r}
+    rows.append(("PettingZoo parallel environment, 5 agents (seed000), steps/s",
+                 steps["PettingZoo parallel"], 20000, True))
+    rows.append(("Gymnasium environment, 1 USV, steps/s", steps["Gymnasium"], 5000, True))
+    rows.append(("warm start: the default scenario's tenth instant after the interpreter started, s",
+                 startup["warm"]["total_s"], 1.0, False))
+    rows.append(("`swarm100`'s world built, warm, s", big["world_s"], 2.0, False))
     rows.append(("`default`, 1800 s recorded: memory slope after the first minute, % of its RSS "
                  "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
     return rows
+
+
+def _cells(line: str) -> list[str]:
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
+def previous_figures(doc: Path) -> dict:
+    """The figures of the report ``doc`` holds (the last one written): ``scenarios`` maps a
+    scenario to its (recorded x, floor step) cells, ``targets`` a target's text to its measured
+    cell; empty where the report has none."""
+    prev: dict = {"scenarios": {}, "targets": {}}
+    if not doc.exists():
+        return prev
+    section = None
+    for line in doc.read_text().splitlines():
+        if line.startswith("## "):
+            section = line[3:].strip()
+        if not line.startswith("|"):
+            continue
+        cells = _cells(line)
+        if cells[0] in ("scenario", "target") or set(cells[0]) <= set("-: "):
+            continue
+        if section == "Whole scenarios" and len(cells) >= 8:
+            prev["scenarios"][cells[0]] = (cells[3], cells[6])
+        elif section == "Against the targets" and len(cells) >= 3:
+            prev["targets"][cells[0]] = cells[1]
+    return prev
+
+
+def _previous_target(what: str, prev: dict) -> str:
+    """A target's figure in the previous report: its own row, or for a scenario's real-time
+    factor that report's whole-scenarios table."""
+    if what in prev["targets"]:
+        return prev["targets"][what]
+    m = re.match(r"`([^`]+)` with recording, x real time$", what)
+    if m and m.group(1) in prev["scenarios"]:
+        return prev["scenarios"][m.group(1)][0].rstrip("x")
+    return "–"
 
 
 def main(argv=None) -> None:
@@ -73,6 +126,7 @@ def main(argv=None) -> None:
     p.add_argument("--others-duration", type=float, default=30.0,
                    help="simulated s for the shipped scenarios beyond the four headline ones")
     args = p.parse_args(argv)
+    prev = previous_figures(DOC)
     L = ["# Benchmarks", "",
          "Generated by `python benchmarks/report.py` (do not edit by hand): "
          f"{os.cpu_count()} cores, Python {platform.python_version()}, mujoco {mujoco.__version__}, "
@@ -107,14 +161,18 @@ def main(argv=None) -> None:
           "without, and of the physics alone (commands held); *wall / floor*: the recorded run's "
           "wall time over physics steps x the floor's step time (`benchmarks/bench_scenarios.py`). "
           "The four headline scenarios over their whole duration, the others over "
-          f"{args.others_duration:g} s; each warmed up first (start-up is below).", "",
+          f"{args.others_duration:g} s; each warmed up first (start-up is below). *Previous*: the "
+          "recorded figure of the report this one replaced, with its floor step (the machine's "
+          "speed then).", "",
           "| scenario | vehicles | simulated | recorded | no recording | physics only | floor step "
-          "| wall / floor |",
-          "|---|---:|---:|---:|---:|---:|---:|---:|"]
+          "| wall / floor | previous: recorded (floor step) |",
+          "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in list(headline.values()) + list(others.values()):
+        before = prev["scenarios"].get(r["scenario"])
         L.append(f"| {r['scenario']} | {r['vehicles']} | {r['sim_s']:.0f} s | {r['recorded']:.1f}x | "
                  f"{r['no_record']:.1f}x | {r['physics_only']:.1f}x | {r['floor_us']:.1f} µs | "
-                 f"{r['over_floor']:.1f} |")
+                 f"{r['over_floor']:.1f} | "
+                 + (f"{before[0]} ({before[1]}) |" if before else "– |"))
     overheads = [bench_overhead.measure(law=law) for law in bench_overhead.LAWS]
     overhead = overheads[0]  # the batched law: the runtime's fast path
     L += ["", "## The control loop's own cost", "",
@@ -132,7 +190,8 @@ def main(argv=None) -> None:
           "Per physics step, fleets of four with one effect on against the same fleet without it "
           "and against MuJoCo's floor, in turns in one run (`benchmarks/bench_effects.py`; the "
           "models and sources: `docs/sea-and-air.md`).", ""]
-    L += bench_effects.table_rows(bench_effects.main([]))
+    effects = bench_effects.main([])
+    L += bench_effects.table_rows(effects)
     s = bench_sonar.measure()
     share = bench_sonar.share_of_run()
     L += ["", "## Sonar and occupancy grid", "",
@@ -176,7 +235,8 @@ def main(argv=None) -> None:
           "with a 320 x 240 frame from MuJoCo's offscreen renderer each step (software OpenGL "
           "here); and `reset`, which rewinds the compiled world, against compiling it again.", "",
           "| environment | steps per second | with a frame each step |", "|---|---:|---:|"]
-    L += bench_envs.table_rows(bench_envs.measure_in_subprocess(2000))
+    envs = bench_envs.measure_in_subprocess(2000)
+    L += bench_envs.table_rows(envs)
     soak = bench_soak.measure_in_subprocess(1800.0)
     L += ["", "## Long runs", "",
           "The default scenario over 1800 s of simulated time, recorded and checkpointed every "
@@ -186,11 +246,18 @@ def main(argv=None) -> None:
           "| RSS after the first minute | largest after it | at the end | slope per simulated hour "
           "| speed | checkpoints |", "|---:|---:|---:|---:|---:|---:|"]
     L += bench_soak.table_rows(soak)
-    rows = _targets(phys, remus, headline, share["share"], soak, overhead)
-    L += ["", "## Against the targets", "", "| target | measured | goal | met |", "|---|---:|---:|:---:|"]
+    rows = _targets(phys, remus, {**headline, **others}, share["share"], soak, overhead, effects,
+                    envs, st, big)
+    L += ["", "## Against the targets", "",
+          "Scenarios beyond the four headline ones count over the shorter duration above. Where a "
+          "target is not met, *by* is how far: the factor the value must still gain (or lose).",
+          "", "| target | measured | goal | met | by | previous report |",
+          "|---|---:|---:|:---:|---:|---:|"]
     for what, value, goal, at_least in rows:
         met = value >= goal if at_least else value <= goal
-        L.append(f"| {what} | {value:.2f} | {'≥' if at_least else '≤'} {goal:g} | {'yes' if met else 'no'} |")
+        by = "" if met else f"{(goal / value if at_least else value / goal):.1f}x"
+        L.append(f"| {what} | {value:.2f} | {'≥' if at_least else '≤'} {goal:g} | "
+                 f"{'yes' if met else 'no'} | {by} | {_previous_target(what, prev)} |")
     DOC.write_text("\n".join(L) + "\n")
     _readme(phys, remus, headline, st, soak)
     print("\n".join(L))
