@@ -1,6 +1,9 @@
-"""The compiled row loops of seed 004's law (:mod:`swarm_sim.controllers.pigeon_swarm`): one
+"""The compiled row loop of seed 004's law (:mod:`swarm_sim.controllers.pigeon_swarm`): one
 tick of PHOAP, FTFCP and the ACSL for every row of a group, in the order of operations of the
-module's equations (its docstring), each sum over neighbours or points taken in their order."""
+module's equations (its docstring), each sum over neighbours or points taken in their order.
+Its parts (the potential's push, the approach braking, the thrust's attitude, the terminal
+sliding-mode formation, Levant's differentiator, the ACSL torque) are compiled functions of
+their own, which the module's per-part classes call too (tested on their own)."""
 
 from __future__ import annotations
 
@@ -49,7 +52,7 @@ def _clip3(a, limit):
 
 
 @njit(cache=True)
-def _push(points, count, p, radius, eta, a_max, body, out):
+def push(points, count, p, radius, eta, a_max, body, out):
     """Adds the potential gradients -grad U of the first ``count`` points (k, 3) within radius of
     the surface (module docstring; each term capped at a_max) to out (3,), m/s^2."""
     for k in range(count):
@@ -65,7 +68,7 @@ def _push(points, count, p, radius, eta, a_max, body, out):
 
 
 @njit(cache=True)
-def _brake(points, count, p, v, radius, gain, out):
+def brake(points, count, p, v, radius, gain, out):
     """Adds the braking -gain (1 - d/R) (v . n) n against each approach within radius to out."""
     for k in range(count):
         r0, r1, r2 = p[0] - points[k, 0], p[1] - points[k, 1], p[2] - points[k, 2]
@@ -89,7 +92,7 @@ def _cross(a, b, out):
 
 
 @njit(cache=True)
-def _attitude_from_thrust(F, yaw, q):
+def attitude_from_thrust(F, yaw, q):
     """q [w, x, y, z] (w >= 0) whose body z-axis is along F with heading yaw (rad); the
     rotation [x y z] to a quaternion by Shepperd's method, normalised."""
     n = _norm3(F[0], F[1], F[2])
@@ -139,6 +142,61 @@ def _attitude_from_thrust(F, yaw, q):
 
 
 @njit(cache=True)
+def tsm_acceleration(e, v, degree, nb, beta, pq, k1, k2, rho):
+    """(s, a) of one component of the FTFCP: the nonsingular terminal sliding surface
+    s = e + sig(v)^(p/q) / beta of the lumped errors e (m), v (m/s) and the command
+    a = (nb + w) / degree, w = -(beta q/p) sig(v)^(2 - p/q) - k1 s - k2 sig(s)^rho (m/s^2),
+    nb = sum_j a_ij a_j + b_i a_L, degree = sum_j a_ij + b_i."""
+    s = e + _sig(v, pq) / beta
+    w = -(beta / pq) * _sig(v, 2.0 - pq) - k1 * s - k2 * _sig(s, rho)
+    return s, (nb + w) / degree
+
+
+@njit(cache=True)
+def levant_step(z0, z1, f, L, dt):
+    """One step of Levant's robust exact differentiator (second order; Levant 2003) of each
+    component of f, in place: z0 -> f, z1 -> df/dt, L the Lipschitz constant of d^2f/dt^2
+    (z0 NaN: it starts at f)."""
+    if math.isnan(z0[0]):
+        for c in range(f.shape[0]):
+            z0[c] = f[c]
+        return
+    for c in range(f.shape[0]):
+        err = z0[c] - f[c]
+        sign_e = 1.0 if err > 0 else (-1.0 if err < 0 else 0.0)
+        v0 = -1.5 * math.sqrt(L) * math.sqrt(abs(err)) * sign_e + z1[c]
+        dz = z1[c] - v0
+        z1[c] = z1[c] + dt * (-1.1 * L * (1.0 if dz > 0 else (-1.0 if dz < 0 else 0.0)))
+        z0[c] = z0[c] + dt * v0
+
+
+@njit(cache=True)
+def acsl_torque(q, qc, w, J, k_q, k_w, c_q, gamma, sigma, w_max, k_hat, z0, z1, L, dt, torque, qe):
+    """The ACSL (module docstring): qe (4,) = q_c^* (x) q for the attitude q and command qc
+    ([w, x, y, z]), the command rate w_c = -(k_q + k_hat) sgn q_ev (at most w_max rad/s), its
+    derivative by Levant's differentiator (z0, z1, L) and the torque (3,) N m =
+    J (w_c_dot - k_w (w - w_c)) + w x J w - c_q sgn q_ev for body rates w (rad/s) and principal
+    inertia J (kg m^2); returns k_hat after k_hat_dot = gamma |q_ev|^2 - sigma k_hat (>= 0)."""
+    aw, ax, ay, az = qc[0], -qc[1], -qc[2], -qc[3]
+    bw, bx, by, bz = q[0], q[1], q[2], q[3]
+    qe[0] = aw * bw - ax * bx - ay * by - az * bz
+    qe[1] = aw * bx + ax * bw + ay * bz - az * by
+    qe[2] = aw * by - ax * bz + ay * bw + az * bx
+    qe[3] = aw * bz + ax * by - ay * bx + az * bw
+    sgn = 1.0 if qe[0] >= 0 else -1.0  # the shorter way round
+    wc = np.array([clamp(-(k_q + k_hat) * sgn * qe[1 + c], -w_max, w_max) for c in range(3)])
+    k_hat = max(k_hat + dt * (gamma * (qe[1] * qe[1] + qe[2] * qe[2] + qe[3] * qe[3])
+                              - sigma * k_hat), 0.0)
+    levant_step(z0, z1, wc, L, dt)
+    Jw = np.array([J[0] * w[0], J[1] * w[1], J[2] * w[2]])
+    gyro = np.empty(3)
+    _cross(w, Jw, gyro)
+    for c in range(3):
+        torque[c] = J[c] * (z1[c] - k_w * (w[c] - wc[c])) + gyro[c] - c_q * sgn * qe[1 + c]
+    return k_hat
+
+
+@njit(cache=True)
 def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, omega, valid, tp, tv, ta,
                 obstacles, counts, near, near_counts, m_pos, m_vel, m_acc, m_off, m_est, m_weight,
                 m_lead, m_count, hears_leader, acc, nb_filtered, leader_acc, k_hat, z0, z1, speeds,
@@ -160,7 +218,7 @@ def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, om
                 for k in range(3):
                     a[k] = ta[i, k] + g[KD] * ((tv[i, k] + e[k]) - v[k])
             _clip3(a, g[MAX_ACC])
-            _push(obstacles[i], counts[i], p, g[DETECTION], g[ETA], g[REP_MAX], g[BODY], a)
+            push(obstacles[i], counts[i], p, g[DETECTION], g[ETA], g[REP_MAX], g[BODY], a)
         else:  # FTFCP on the lumped errors (the module's e_i, v_i), PHOAP on top
             d_i = offset[i]
             e, ve, nb = np.zeros(3), np.zeros(3), np.zeros(3)
@@ -191,10 +249,8 @@ def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, om
                 for c in range(3):
                     nb_filtered[i, c] = nb_filtered[i, c] + a_n * (nbn[c] - nb_filtered[i, c])
                     nb[c] = nb[c] + g[FEEDFORWARD] * nb_filtered[i, c]
-                    s[c] = e[c] + _sig(ve[c], g[PQ]) / g[BETA]
-                    w_c = (-(g[BETA] / g[PQ]) * _sig(ve[c], 2.0 - g[PQ]) - g[K1] * s[c]
-                           - g[K2] * _sig(s[c], g[RHO]))
-                    a[c] = (nb[c] + w_c) / degree
+                    s[c], a[c] = tsm_acceleration(e[c], ve[c], degree, nb[c], g[BETA], g[PQ],
+                                                  g[K1], g[K2], g[RHO])
                 _clip3(a, g[MAX_ACC])
                 speed = _norm3(v[0], v[1], v[2])  # the governor
                 if speed > (g[MAX_SPEED_NEAR] if counts[i] > 0 else g[MAX_SPEED]):
@@ -211,12 +267,12 @@ def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, om
                     f = min(max((nearest - g[BODY]) / g[FADE], g[MIN_WEIGHT]), 1.0)
                     for c in range(3):
                         a[c] = a[c] * f
-                push = np.zeros(3)
-                _push(obstacles[i], counts[i], p, g[DETECTION], g[ETA], g[REP_MAX], g[BODY], push)
-                _brake(obstacles[i], counts[i], p, v, g[DETECTION], g[K_BRAKE], push)
-                _push(near[i], near_counts[i], p, g[SAFETY], g[ETA_NB], g[REP_MAX], g[BODY], push)
+                away = np.zeros(3)
+                push(obstacles[i], counts[i], p, g[DETECTION], g[ETA], g[REP_MAX], g[BODY], away)
+                brake(obstacles[i], counts[i], p, v, g[DETECTION], g[K_BRAKE], away)
+                push(near[i], near_counts[i], p, g[SAFETY], g[ETA_NB], g[REP_MAX], g[BODY], away)
                 for c in range(3):
-                    a[c] = a[c] + push[c]
+                    a[c] = a[c] + away[c]
                 s_norm = _norm3(s[0], s[1], s[2])
         _clip3(a, g[MAX_TOTAL])
         for c in range(3):
@@ -237,36 +293,13 @@ def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, om
         if q[0] < 0:
             q = -q
         qc = np.empty(4)
-        _attitude_from_thrust(F, g[YAW], qc)
+        attitude_from_thrust(F, g[YAW], qc)
         # ACSL: q_e = q_c^* (x) q, the adaptive command rate, Levant's derivative, the torque
-        aw, ax, ay, az = qc[0], -qc[1], -qc[2], -qc[3]
-        bw, bx, by, bz = q[0], q[1], q[2], q[3]
-        qe0 = aw * bw - ax * bx - ay * by - az * bz
-        qev = np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                        aw * bz + ax * by - ay * bx + az * bw])
-        sgn = 1.0 if qe0 >= 0 else -1.0
-        wc = np.array([clamp(-(g[K_Q] + k_hat[i]) * sgn * qev[c], -W_MAX, W_MAX) for c in range(3)])
-        k_hat[i] = max(k_hat[i] + dt * (g[GAMMA] * (qev[0] * qev[0] + qev[1] * qev[1] + qev[2] * qev[2])
-                                        - g[SIGMA] * k_hat[i]), 0.0)
-        if math.isnan(z0[i, 0]):  # the differentiator starts at the first command rate
-            for c in range(3):
-                z0[i, c] = wc[c]
-        else:
-            L = g[DIFF_L]
-            for c in range(3):
-                err = z0[i, c] - wc[c]
-                sign_e = 1.0 if err > 0 else (-1.0 if err < 0 else 0.0)
-                v0 = -1.5 * math.sqrt(L) * math.sqrt(abs(err)) * sign_e + z1[i, c]
-                dz = z1[i, c] - v0
-                z1[i, c] = z1[i, c] + dt * (-1.1 * L * (1.0 if dz > 0 else (-1.0 if dz < 0 else 0.0)))
-                z0[i, c] = z0[i, c] + dt * v0
-        J, w = inertia[i], omega[i]
-        Jw = np.array([J[0] * w[0], J[1] * w[1], J[2] * w[2]])
-        gyro = np.empty(3)
-        _cross(w, Jw, gyro)
-        wrench = np.empty(4)
-        for c in range(3):
-            wrench[1 + c] = J[c] * (z1[i, c] - g[K_W] * (w[c] - wc[c])) + gyro[c] - g[C_Q] * sgn * qev[c]
+        wrench, qe = np.empty(4), np.empty(4)
+        k_hat[i] = acsl_torque(q, qc, omega[i], inertia[i], g[K_Q], g[K_W], g[C_Q], g[GAMMA],
+                               g[SIGMA], W_MAX, k_hat[i], z0[i], z1[i], g[DIFF_L], dt,
+                               wrench[1:], qe)
+        qev = qe[1:]
         zb = (2 * (q[1] * q[3] + q[0] * q[2]), 2 * (q[2] * q[3] - q[0] * q[1]),
               1 - 2 * (q[1] * q[1] + q[2] * q[2]))  # the body z-axis in the world
         thrust = max(F[0] * zb[0] + F[1] * zb[1] + F[2] * zb[2], 0.0)

@@ -15,9 +15,9 @@ import math
 import numpy as np
 
 from swarm_sim.api import Controller, Observation, Target, wrap
-from swarm_sim.controllers.pigeon_swarm import _near, _norm, quat_conj, quat_mul, repulsion
 from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch, nominal_mixer
 from swarm_sim.frames import euler_to_quat
+from tests.reference_pigeon import _near, _norm, quat_conj, quat_mul, repulsion
 
 
 class QuadrotorCascadePID(Controller):

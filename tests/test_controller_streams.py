@@ -161,16 +161,16 @@ def test_a_batched_law_gives_the_recorded_commands_of_its_group(case):
 
 
 def _synthetic_ticks(law: str, params: list[dict], ticks: int, seed: int):
-    """Run the law as first written per vehicle (tests/reference_laws.py, an independent
-    implementation) and the shipped batched law side by side on random inputs that reach the
+    """Run the law as first written per vehicle (tests/reference_laws.py, tests/reference_pigeon.py:
+    independent implementations) and the shipped batched law side by side on random inputs that reach the
     branches a short recorded run does not: obstacle points within the detection radius (0 to
     7 per vehicle), sensed neighbours, speeds above the governor's, messages with the senders'
     own broadcasts, rows without a target. Yields (t, rows compared)."""
     from swarm_sim import plugins
     from swarm_sim.api import Message, Observation, ObservationBatch, Target, TargetBatch
-    from tests import reference_laws
+    from tests import reference_laws, reference_pigeon
 
-    reference = {"pigeon_swarm": plugins.controller_class("pigeon_swarm"),  # its own per-vehicle code
+    reference = {"pigeon_swarm": reference_pigeon.PigeonSwarm,  # the law as first written, numpy
                  "quadrotor_pid_potential": reference_laws.PotentialFieldPID}[law]
     ids = [f"v{k}" for k in range(len(params))]
     dt = 0.004

@@ -136,7 +136,7 @@ def test_the_leader_is_pushed_by_obstacles_only_and_followers_by_neighbours_too(
                                        np.array([2.0, 0.0, 0.0]), 0.0)}
         law = PigeonSwarm("x", params, 0.004)
         law.step(0.0, _observation(obstacles, near), neighbours, target)
-        return law.acc
+        return law.law.acc[0]  # the commanded acceleration: row 0 of the view's batch of one
 
     # on its reference and in its slot: nothing to do but what the pushes ask
     for role in ("leader", "follower"):
