@@ -4,7 +4,8 @@ benchmark on this machine.
 The physics step against MuJoCo's floor and against bare ``mj_step`` (bench_physics), one REMUS
 against PythonVehicleSimulator (with ``--pvs``), whole scenarios with and without recording and
 against the floor (bench_scenarios), the sonar's cost and its share of a whole seed 002 run
-(bench_sonar), the control loop's own cost per vehicle and instant (bench_overhead), the cost
+(bench_sonar), the control loop's own cost per vehicle and instant (bench_overhead), where a
+scenario's instant spends its time (bench_instant), the cost
 of each switchable effect (bench_effects), start-up with a cold and a
 warm numba cache (bench_startup), sweep throughput on local processes and Ray (bench_sweeps),
 learning-environment steps per second (bench_envs) and a long run's memory (bench_soak). Every
@@ -27,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_effects  # noqa: E402
 import bench_envs  # noqa: E402
+import bench_instant  # noqa: E402
 import bench_overhead  # noqa: E402
 import bench_physics  # noqa: E402
 import bench_scenarios  # noqa: E402
@@ -186,6 +188,14 @@ def main(argv=None) -> None:
           "|---|---|---:|---:|---:|"]
     for m in overheads:
         L += bench_overhead.table_rows(m)
+    L += ["", "## Where an instant's time goes", "",
+          "Per scenario, 20 s simulated without recording after a 1-s warm-up "
+          "(`benchmarks/bench_instant.py`): the share of the run's wall time, and the time per "
+          "call, of the due vehicles observing and broadcasting with the comms delivering "
+          "(*observe*), the laws acting with their targets and commands (*act*), the samples "
+          "(*sample*) and `World.step` between instants (*physics*). A small physics share means "
+          "the runtime's per-instant Python bounds the scenario, not its physics.", ""]
+    L += bench_instant.table_rows([bench_instant.measure(name) for name in bench_instant.SCENARIOS])
     L += ["", "## Switchable effects", "",
           "Per physics step, fleets of four with one effect on against the same fleet without it "
           "and against MuJoCo's floor, in turns in one run (`benchmarks/bench_effects.py`; the "
