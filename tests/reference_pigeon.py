@@ -9,11 +9,11 @@ Not registered: the shipped law owns the name. The equations: the shipped module
 from __future__ import annotations
 
 import math
-from typing import Literal
 
 import numpy as np
 
 from swarm_sim.api import Controller, Target
+from swarm_sim.controllers.pigeon_swarm import PigeonSwarmBatch, quat_conj, quat_mul
 from swarm_sim.frames import euler_to_quat, quat_to_rotmat, rotmat_to_quat
 from swarm_sim.physics.aerodynamics import rotor_wrench_matrix
 
@@ -26,16 +26,6 @@ def sig(x, power: float):
     return np.abs(x) ** power * np.sign(x)
 
 
-def quat_mul(a, b) -> np.ndarray:
-    """Hamilton product a (x) b of quaternions [w, x, y, z]."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz,
-                     aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw])
-
-
 def _norm(v) -> float:
     """|v| of a small vector (m, m/s, ...), without np.linalg.norm's per-call overhead."""
     v = np.asarray(v, float)
@@ -45,10 +35,6 @@ def _norm(v) -> float:
 def cross(a, b) -> np.ndarray:
     """a x b of 3-vectors (numpy's general np.cross costs ten times as much per call)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-def quat_conj(q) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
 
 
 def attitude_from_thrust(force, yaw: float) -> np.ndarray:
@@ -65,10 +51,7 @@ def attitude_from_thrust(force, yaw: float) -> np.ndarray:
 
 
 def approach_braking(points, position, velocity, radius: float, gain: float) -> np.ndarray:
-    """A braking acceleration (m/s^2) against the speed of approach to each point within
-    ``radius``: -gain (1 - d/R) (v . n) n where v . n < 0 (n from the point to the vehicle), so a
-    fast approach is slowed before the potential's steep part (ours: the potential alone cannot
-    stop a drone catching up at 5 m/s)."""
+    """:func:`swarm_sim.controllers.pigeon_swarm.approach_braking` in numpy (m/s^2)."""
     out = np.zeros(3)
     p, v = np.asarray(position, float), np.asarray(velocity, float)
     for x in np.asarray(points, float).reshape(-1, 3):
@@ -85,10 +68,7 @@ def approach_braking(points, position, velocity, radius: float, gain: float) -> 
 
 def repulsion(points, position, radius: float, eta: float, a_max: float,
               body: float = 0.0) -> np.ndarray:
-    """Sum of the potential gradients -grad U, U = eta/2 (1/d - 1/R)^2 for d < R (m/s^2), of the
-    points (k, 3) (closest obstacle points or neighbours' positions) within ``radius`` of the
-    vehicle's surface (d: distance from ``position`` less the vehicle's radius ``body``); each
-    term capped at ``a_max``."""
+    """:func:`swarm_sim.controllers.pigeon_swarm.repulsion` in numpy (m/s^2)."""
     out = np.zeros(3)
     p = np.asarray(position, float)
     for x in np.asarray(points, float).reshape(-1, 3):
@@ -179,47 +159,9 @@ class PigeonSwarm(Controller):
     """Seed 004: ACSL + FTFCP + PHOAP for one quadrotor (rotor speeds through its own mixer), as
     first written in numpy."""
 
-    outputs = ("rotor_speeds",)
-    param_types = {"role": Literal["leader", "follower"], "leader": str | None}
-    bounds = {"mass": (1e-6, None), "k_f": (1e-12, None), "omega_max": (1e-6, None),
-              "detection_radius": (0.0, None), "safety_radius": (0.0, None),
-              "max_tilt_deg": (1.0, 80.0),
-              "neighbour_filter": (0.0, None)}
-    defaults = {
-        "role": "follower", "leader": None, "offset": [0.0, 0.0, 0.0],  # m, world frame
-        "leader_gain": 0.0, "neighbour_gain": 0.5,  # b_i and a_ij
-        # the neighbours' broadcast accelerations, fed forward with this weight through a
-        # low-pass (they answer one tick late; raw, on an odd cycle of the graph they alternate
-        # sign from tick to tick and the swarm chatters; 0: not fed forward)
-        "neighbour_feedforward": 0.0, "neighbour_filter": 0.0,  # -, s
-        # instead: every follower estimates the leader's acceleration by consensus over the
-        # graph (the leader's own where heard) and takes its neighbours to accelerate so
-        "leader_acceleration_estimate": True,
-        # FTFCP (OWN: the paper's values were lost)
-        "beta": 1.5, "p_over_q": 1.6667, "k1": 2.5, "k2": 1.0, "rho": 0.5,
-        # the leader's linear tracking law (m/s^2 per m, per m/s)
-        "kp": 1.0, "kd": 1.8, "catch_up_speed": 0.5,  # m/s faster than the reference at most
-        # PHOAP: obstacles within detection_radius of the surface push, and (followers)
-        # neighbours within safety_radius
-        "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
-        "repulsion_max": 10.0,  # m/s^2 per source
-        "body_radius": 0.35,  # m: distances are to the drone's own surface
-        "min_formation_weight": 0.1,  # the formation pull's weight at an obstacle's surface
-        "fade_radius": 2.5,  # m: it fades linearly from 1 at this distance from the surface
-        "k_brake": 2.0,  # 1/s: braking against the approach speed within detection_radius
-        # m/s: the formation pull does not accelerate a follower beyond these, with an obstacle
-        # in sensor range and without (a pigeon slows down among branches, not in open air)
-        "max_speed_near": 3.5, "max_speed": 6.0,
-        # ACSL
-        "k_q": 6.0, "k_w": 15.0, "c_q": 0.5, "gamma": 2.0, "sigma": 0.5, "diff_L": 50.0,
-        "yaw": 0.0,  # rad, the commanded heading
-        # limits: the tracking/formation part first, then the total with the repulsion on top
-        "max_tilt_deg": 40.0, "max_acceleration": 9.0, "max_total_acceleration": 12.0,
-        # the vehicle it believes: PX4 Iris (models/quadrotor/README.md)
-        "mass": 1.5, "inertia": [0.029125, 0.029125, 0.055225], "gravity": 9.81,
-        "rotor_xy": [[0.13, -0.22], [-0.13, 0.20], [0.13, 0.22], [-0.13, -0.20]],
-        "rotor_spin": [1, 1, -1, -1], "k_f": 5.84e-6, "k_m": 3.504e-7, "omega_max": 1100.0,
-    }
+    # the declarations are the shipped law's (parameters, not the logic under test)
+    outputs, param_types = PigeonSwarmBatch.outputs, PigeonSwarmBatch.param_types
+    bounds, defaults = PigeonSwarmBatch.bounds, PigeonSwarmBatch.defaults
 
     def reset(self) -> None:
         p = self.p
