@@ -67,6 +67,7 @@ def _cmd_validate(args) -> int:
     try:
         plan = prepare(args.scenario, seed=args.seed, duration=args.duration)
         native_step.load()  # building the world compiles it on a new install: say so, as run does
+        _raise_if_interrupted()
         validate(plan)
     except ScenarioError as exc:
         err = str(exc)
@@ -135,6 +136,7 @@ def _cmd_run(args) -> int:
         print(f"warning: {warning}", file=sys.stderr)
 
     native_step.load()  # a first run compiles it: say so rather than sit silent
+    _raise_if_interrupted()
     runner = Runner(plan)
     bar = None
     if sys.stderr.isatty():
@@ -521,14 +523,38 @@ def _sigterm_as_interrupt():
         _INTERRUPTED.append("SIGINT (Ctrl-C)")
         raise KeyboardInterrupt
 
+    _INTERRUPTED.clear()  # this command's own signals only (main may run again in a process)
     old = {signal.SIGTERM: signal.signal(signal.SIGTERM, on_term)}
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
         old[signal.SIGINT] = signal.signal(signal.SIGINT, on_int)
+    old_hook = sys.unraisablehook
+    sys.unraisablehook = _quiet_after_interrupt(old_hook)
     try:
         yield
     finally:
         for sig, handler in old.items():
             signal.signal(sig, handler)
+        if not _INTERRUPTED:  # interrupted: the process ends, its libraries' cleanup stays quiet
+            sys.unraisablehook = old_hook
+
+
+def _raise_if_interrupted() -> None:
+    """Raise the interrupt that arrived meanwhile but was swallowed inside a library's callback
+    (numba's compiler caching its code) without resurfacing as an error."""
+    if _INTERRUPTED:
+        raise _Terminated() if _INTERRUPTED[0] == "SIGTERM" else KeyboardInterrupt
+
+
+def _quiet_after_interrupt(previous):
+    """A ``sys.unraisablehook`` that drops what a library reports once an interrupt arrived
+    (the interrupt raised inside numba's caching callback, printed by ctypes as "Exception
+    ignored ..." with a traceback, and the half-built compiler objects' failing destructors):
+    the interrupt itself is said in one line. Anything else goes to ``previous``."""
+    def hook(unraisable):
+        if _INTERRUPTED or isinstance(unraisable.exc_value, KeyboardInterrupt):
+            return
+        previous(unraisable)
+    return hook
 
 
 def _error_log(args) -> Path:
