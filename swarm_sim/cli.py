@@ -11,6 +11,9 @@ on from its last checkpoint (the time series after it equal an uninterrupted run
 ``swarm-sim list``  models, controllers and shipped scenarios.
 ``swarm-sim compare RUN_DIR ... [--json FILE] [--markdown FILE] [--settling SIGNAL]``  a table of
 metrics across runs.
+``swarm-sim smoke [PATH ...] [--duration S] [--jobs N] [--junit FILE]``  physics smoke checks of
+model folders, scenario files and controller modules (default: what the working folder holds),
+one line per item; exit 0 if every one passed, 1 if one failed, 2 a path that names nothing.
 ``swarm-sim demo``  steps a three-vehicle world open loop and prints positions.
 ``swarm-sim plot RUN_DIR ... [--out DIR]``  paper-style figures (PNG and PDF) of run folders:
 trajectories with obstacles and slots, errors, commands, controller signals, separation and
@@ -339,6 +342,60 @@ def _cmd_sweep(args) -> int:
     return 1 if bad else EXIT_OK
 
 
+def _cmd_smoke(args) -> int:
+    from swarm_sim import smoke
+    from swarm_sim.native import step as native_step
+    from swarm_sim.smoke import junit
+
+    try:
+        items = smoke.collect(args.paths or ["."])
+    except smoke.SmokeInputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    counts = ", ".join(f"{n} {kind}{'s' if n > 1 else ''}" for kind in smoke.KINDS
+                       if (n := sum(i.kind == kind for i in items)))
+    print(f"swarm-sim smoke: {len(items)} items ({counts})", flush=True)
+    native_step.load()  # a first run compiles it: say so rather than sit silent
+    _raise_if_interrupted()
+    results, t0 = [], time.perf_counter()
+
+    def report(r):
+        results.append(r)
+        print(r.line(), flush=True)
+
+    interrupted = None
+    try:
+        smoke.run(items, args.duration or smoke.DURATION, args.jobs, report)
+    except KeyboardInterrupt as exc:
+        interrupted = "SIGTERM" if isinstance(exc, _Terminated) else "SIGINT (Ctrl-C)"
+    failed = sum(not r.passed for r in results)
+    if args.junit:
+        print(f"JUnit XML -> {junit.write(results, args.junit, interrupted is not None)}")
+    tail = f"; interrupted by {interrupted} after {len(results)} of {len(items)}" if interrupted else ""
+    print(f"swarm-sim smoke: {len(results) - failed} passed, {failed} failed in "
+          f"{time.perf_counter() - t0:.1f} s{tail}")
+    return EXIT_INTERRUPTED if interrupted else (1 if failed else EXIT_OK)
+
+
+SMOKE_EPILOG = """\
+what each PATH may be:
+  a model folder     NAME/NAME.xml with scene.xml and README.md (the SWARM_SIM_MODELS layout):
+                     the scene compiles in MuJoCo; the vehicle steps 5 s under random in-range
+                     commands with no MuJoCo or numerical warning and a finite state
+  a scenario file    .yaml: it validates, its checks' windows lie inside its duration, it runs
+                     --duration s without diverging, and a second run is the same bit for bit
+  a controller       a .py file or a dotted module name: it imports and registers controllers
+                     with typed parameters; steps on a synthetic observation return the
+                     declared command keywords with finite values
+  a folder           every model folder, scenario file and controller module inside it
+The model folders named are visible to the scenarios checked with them.
+
+exit codes: 0 every item passed; 1 an item failed (its line says what and where); 2 a path that
+names nothing to check; 4 a bug (traceback in ./swarm-sim-error.log); 130 interrupted (the items
+that ended are reported, and written to --junit).
+"""
+
+
 def _positive_seconds(text: str) -> float:
     try:
         value = float(text)
@@ -469,6 +526,17 @@ def build_parser() -> argparse.ArgumentParser:
                     "an address joins one")
     sw.add_argument("--check", action="store_true", help="validate every run, run nothing")
     sw.set_defaults(fn=_cmd_sweep)
+    sm = sub.add_parser("smoke", help="physics smoke checks of model folders, scenarios, controllers",
+                        epilog=SMOKE_EPILOG, formatter_class=raw,
+                        description="Physics smoke checks of what a repository holds, for its CI.")
+    sm.add_argument("paths", nargs="*", metavar="PATH",
+                    help="model folders, scenario files, controller modules or folders (default: .)")
+    sm.add_argument("--duration", type=float, metavar="S",
+                    help="simulated seconds each scenario runs (default 2, at most its own duration)")
+    sm.add_argument("--jobs", type=_positive_int, default=1, metavar="N",
+                    help="check N items at once in worker processes (default 1)")
+    sm.add_argument("--junit", metavar="FILE", help="also write the results as JUnit XML")
+    sm.set_defaults(fn=_cmd_smoke)
     demo = sub.add_parser("demo", help="step a three-vehicle world and print positions")
     demo.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     demo.set_defaults(fn=_cmd_demo)

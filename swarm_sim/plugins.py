@@ -80,16 +80,17 @@ def controller_class(name: str) -> type[Controller]:
     return found[name]
 
 
-def import_module(spec: str, base_dir: Path) -> None:
+def import_module(spec: str, base_dir: Path) -> str:
     """Import a controller module named in a scenario: a dotted name, or a ``.py`` file relative
-    to ``base_dir``. Raises ``ImportError`` with the reason."""
+    to ``base_dir``; returns the module's name in ``sys.modules``. Raises ``ImportError`` with
+    the reason."""
     if spec.endswith(".py"):
         path = (base_dir / spec).resolve()
         if not path.is_file():
             raise ImportError(f"no file {spec} next to the scenario")
         name = f"swarm_sim_user_{path.stem}_{abs(hash(str(path))):x}"
         if name in sys.modules:
-            return
+            return name
         module_spec = importlib.util.spec_from_file_location(name, path)
         module = importlib.util.module_from_spec(module_spec)
         sys.modules[name] = module
@@ -98,9 +99,9 @@ def import_module(spec: str, base_dir: Path) -> None:
         except Exception as exc:
             del sys.modules[name]
             raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc
-        return
+        return name
     try:
-        importlib.import_module(_legacy_builtin(spec) or spec)
+        return importlib.import_module(_legacy_builtin(spec) or spec).__name__
     except Exception as exc:
         raise ImportError(f"{spec}: {type(exc).__name__}: {exc}") from exc
 

@@ -30,14 +30,14 @@ def _crashed(spec: RunSpec, message: str) -> dict:
             "status": "crashed", "message": message, "wall_s": float("nan")}
 
 
-def _worker_signals() -> None:
+def worker_signals() -> None:
     """A pool worker's signals: SIGINT ignored (the sweep decides), SIGTERM back to its default
     (a forked worker would otherwise inherit the command line's handler and not die)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _stop_workers(pool: ProcessPoolExecutor, workers: list, grace: float = 3.0) -> None:
+def stop_workers(pool: ProcessPoolExecutor, workers: list, grace: float = 3.0) -> None:
     """Cancel what has not started and end the pool's processes now: SIGTERM, then SIGKILL
     for any still alive after ``grace`` s."""
     pool.shutdown(wait=False, cancel_futures=True)
@@ -60,7 +60,7 @@ def run_local(runs: list[RunSpec], collect: Collect, workers: int | None = None)
     while todo:
         broken = []
         before = set(multiprocessing.active_children())
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), initializer=_worker_signals)
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), initializer=worker_signals)
         try:
             pending = {pool.submit(run_one, spec, collect): spec for spec in todo}
             todo = []
@@ -73,7 +73,7 @@ def run_local(runs: list[RunSpec], collect: Collect, workers: int | None = None)
                     except BrokenProcessPool:
                         broken.append(spec)
         except BaseException:  # interrupted (Ctrl-C, SIGTERM, the consumer stopped): stop them all
-            _stop_workers(pool, [p for p in multiprocessing.active_children() if p not in before])
+            stop_workers(pool, [p for p in multiprocessing.active_children() if p not in before])
             raise
         pool.shutdown(wait=True)
         for spec in broken:
