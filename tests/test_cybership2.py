@@ -26,6 +26,7 @@ def vessel(**kw):
     return World([VehicleSpec("cs2", "cybership2", pos=(0, 0, None), **kw)])
 
 
+@pytest.mark.smoke
 def test_design_draft_is_mass_over_rho_waterplane_and_it_floats_level():
     # wall-sided hull: T = m / (rho A_wp); its centre of flotation is at x_g, so no trim
     assert D["draft"] == pytest.approx(MASS / (RHO * hull.waterplane_area()), rel=1e-12)

@@ -15,6 +15,7 @@ def test_the_three_vehicle_types_exist():
     assert {"quadrotor", "usv", "remus100"} <= set(MODELS)
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("name", MODELS)
 def test_folder_layout(name):
     d = models.model_dirs()[name]
@@ -26,6 +27,7 @@ def test_folder_layout(name):
         assert word.lower() in text.lower(), f"{name}/README.md says nothing about {word}"
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("name", MODELS)
 def test_scene_compiles_in_plain_mujoco(name):
     m = mujoco.MjModel.from_xml_path(str(models.model_dirs()[name] / "scene.xml"))
@@ -40,6 +42,7 @@ def spec_for(name):
     return VehicleSpec("v", name, pos=(0.0, 0.0, z), keyframe=key)
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("name", MODELS)
 def test_steps_5s_under_random_commands_without_warnings(name):
     # Menagerie's check, with our physics: random in-range actuator setpoints every 0.1 s
@@ -119,6 +122,7 @@ def test_remus_hull_is_prestero_size_with_its_cb_at_the_origin():
     np.testing.assert_allclose(mesh.center_mass, 0, atol=1e-6)
 
 
+@pytest.mark.smoke
 def test_a_model_folder_outside_the_repo_is_found_and_simulates(tmp_path, monkeypatch):
     # a variant of the USV in its own folder, found through SWARM_SIM_MODELS
     import shutil

@@ -21,12 +21,14 @@ def set_rotors(world, w):
     world.data.act[q.rotor_act] = w  # start the motors at speed (no lag transient)
 
 
+@pytest.mark.smoke
 def test_hover_speed_formula():
     q = make().vehicles["uav"]
     assert q.hover_speed(G) == pytest.approx(np.sqrt(MASS * G / (4 * K_F)), rel=1e-12)
     assert q.hover_speed(G) == pytest.approx(793.68, abs=0.01)  # sqrt(m g / (4 k_f)) = 793.7 rad/s
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("integrator", ["implicitfast", "euler", "rk4"])
 def test_hover_holds_altitude_and_attitude(integrator):
     world = World([VehicleSpec("uav", "quadrotor", pos=(0, 0, 10), keyframe="hover")],
@@ -56,6 +58,7 @@ def test_single_rotor_yaw_reaction_sign():
     assert (q.B @ w2)[5] == pytest.approx(-K_M * 1e5, rel=1e-12)
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("delta", [-100.0, 50.0, 200.0])
 def test_collective_step_vertical_acceleration(delta):
     world = make()

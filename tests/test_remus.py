@@ -108,6 +108,7 @@ def fin_hold(world, steps, dt_ctrl=0.1, **cmd):
         world.step(n)
 
 
+@pytest.mark.smoke
 def test_terminal_speed_at_1500_rpm():
     # Prestero Table 8.1: 3.86 N at 1500 rpm against X_u|u| = -1.62 -> sqrt(3.86/1.62) = 1.5436
     world = make()
@@ -118,6 +119,7 @@ def test_terminal_speed_at_1500_rpm():
     assert u == pytest.approx(np.sqrt(3.86 / 1.62), rel=2e-3)  # and in fact much closer
 
 
+@pytest.mark.smoke
 def test_neutral_trim_holds_depth():
     world = make()
     world.step(15000)  # 30 s at rest, B = W, CG under CB

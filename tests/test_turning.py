@@ -85,7 +85,8 @@ def frd(state) -> np.ndarray:
     return np.array([state.vel_body[0], -state.vel_body[1], -state.omega_body[2]])
 
 
-@pytest.mark.parametrize("n_left,n_right", [(100.0, 80.0), (100.0, 50.0), (60.0, 100.0)])
+@pytest.mark.parametrize("n_left,n_right", [pytest.param(100.0, 80.0, marks=pytest.mark.smoke), (100.0, 50.0),
+                                             (60.0, 100.0)])
 def test_usv_steady_turn_matches_the_planar_model(n_left, n_right):
     # propellers at y = -+0.395 m (FRD: left is -y), T = kT n|n|: X = T_l + T_r,
     # N = 0.395 (T_l - T_r); left faster turns to starboard (r > 0 in FRD)

@@ -19,6 +19,7 @@ derive = load_script(MODEL / "derive.py", "derive")
 D = derive.derive()
 
 
+@pytest.mark.smoke
 def test_computed_draft_is_mass_over_rho_waterplane():
     # wall-sided hull: T = m / (rho A_wp); the mesh's keel sits at -T for the design mass
     assert D["design_draft"] == pytest.approx(MASS / (RHO * hull.waterplane_area()), rel=1e-12)
@@ -28,6 +29,7 @@ def test_computed_draft_is_mass_over_rho_waterplane():
     assert V[0] * RHO == pytest.approx(MASS, rel=1e-5)
 
 
+@pytest.mark.smoke
 def test_settles_at_its_draft_and_upright_from_a_heeled_drop():
     world = World([VehicleSpec("usv", "usv", pos=(0, 0, 0.05), rpy=(0.2, 0.05, 0.3))])
     world.step(5000)  # 10 s
@@ -74,6 +76,7 @@ def test_exact_integrator_matches_wall_sided_formula():
         assert moment == pytest.approx(-RHO * G * V[0] * gz, rel=1e-4)
 
 
+@pytest.mark.smoke
 @pytest.mark.parametrize("n", [40.0, 80.0, 103.0])
 def test_steady_speed_is_thrust_over_linear_damping(n):
     # equal thrust T = k n^2 on both propellers against X_u = -77.55 N s/m (Otter): U = 2T/|X_u|

@@ -16,6 +16,11 @@ import numpy as np
 SECONDS = 5.0  # simulated time under random commands (s)
 COMMAND_PERIOD = 0.1  # a new random setpoint every ... (s)
 HOVER_BAND = (0.8, 1.1)  # a quadrotor's random rotor speeds, as fractions of its hover speed
+# bounds no vehicle of this field reaches under its own actuators (the shipped models peak at
+# 15 m/s, a quadrotor falling and tumbling, and 7 rad/s): beyond them the physics is feeding
+# energy in (a damping of the wrong sign settles at absurd speeds without ever diverging)
+MAX_SPEED = 50.0  # m/s
+MAX_RATE = 50.0  # rad/s, any body axis
 LAYOUT = ("{name}.xml", "scene.xml", "README.md")
 # warnings about APIs, not about the numbers: they fail nothing
 _API_WARNINGS = (DeprecationWarning, PendingDeprecationWarning, ImportWarning)
@@ -23,12 +28,14 @@ _API_WARNINGS = (DeprecationWarning, PendingDeprecationWarning, ImportWarning)
 
 @dataclass
 class RandomCommandReport:
-    """What :func:`random_commands` saw: ``seconds`` simulated, MuJoCo's warnings that fired (name
-    -> count), the Python warnings raised while stepping (category: message), the divergence if
+    """What :func:`random_commands` saw: ``seconds`` simulated, the largest speed and body rate,
+    MuJoCo's warnings that fired (name -> count), the Python warnings raised while stepping (category: message), the divergence if
     the physics blew up, and the vehicle's final position (m) and speed (m/s)."""
 
     vehicle: str
     seconds: float
+    max_speed: float = 0.0  # m/s, over the samples every command period
+    max_rate: float = 0.0  # rad/s, the largest body rate component over them
     mujoco_warnings: dict[str, int] = field(default_factory=dict)
     python_warnings: list[str] = field(default_factory=list)
     diverged: str | None = None
@@ -43,6 +50,11 @@ class RandomCommandReport:
             out.append(self.diverged)
         out += [f"MuJoCo warning {name} ({n} times)" for name, n in self.mujoco_warnings.items()]
         out += self.python_warnings
+        if self.max_speed > MAX_SPEED:
+            out.append(f"its speed reached {self.max_speed:.3g} m/s (bound {MAX_SPEED:g}: the physics "
+                       "feeds energy in, e.g. a damping coefficient of the wrong sign)")
+        if self.max_rate > MAX_RATE:
+            out.append(f"its body rate reached {self.max_rate:.3g} rad/s (bound {MAX_RATE:g})")
         if not self.diverged and (self.position is None or not np.isfinite(self.position).all()
                                   or not np.isfinite(self.speed)):
             out.append(f"non-finite state after {self.seconds:g} s")
@@ -57,7 +69,8 @@ def random_commands(world, vehicle_id: str, seconds: float = SECONDS, seed: int 
                     period: float = COMMAND_PERIOD) -> RandomCommandReport:
     """Step ``world`` for ``seconds`` (s) with vehicle ``vehicle_id``'s actuators set to uniform
     random values in their control ranges every ``period`` s (a quadrotor's rotor speeds within
-    :data:`HOVER_BAND` of its hover speed, so that it stays airborne); report what went wrong."""
+    :data:`HOVER_BAND` of its hover speed: it tumbles and falls, and ditches if the fall is long
+    enough); report what went wrong (:attr:`RandomCommandReport.problems`)."""
     import mujoco
 
     from swarm_sim.world import SimulationDiverged
@@ -81,6 +94,9 @@ def random_commands(world, vehicle_id: str, seconds: float = SECONDS, seed: int 
                 k = min(chunk, steps - done)
                 world.step(k)
                 done += k
+                s = world.state(vehicle_id)
+                report.max_speed = max(report.max_speed, s.speed)
+                report.max_rate = max(report.max_rate, float(np.abs(s.omega_body).max()))
         except SimulationDiverged as exc:
             report.diverged = str(exc)
     report.seconds = done * world.timestep
@@ -158,4 +174,4 @@ def check_model_folder(folder: Path, seconds: float = SECONDS) -> tuple[bool, st
     if not report.passed:
         return False, f"{name}: under random commands: {'; '.join(report.problems)}"
     return True, (f"compiles; {report.seconds:g} s under random commands, no warnings, finite state "
-                  f"(speed {report.speed:.2g} m/s at the end)")
+                  f"(at most {report.max_speed:.2g} m/s, {report.max_rate:.2g} rad/s)")

@@ -25,6 +25,27 @@ def window_problems(checks, duration: float) -> list[str]:
     return unreachable(checks, duration) + late
 
 
+def implausible(series: dict) -> list[str]:
+    """Vehicles whose sampled speed or body rate passed the bounds no vehicle of this field
+    reaches (:data:`swarm_sim.smoke.model_checks.MAX_SPEED`, ``MAX_RATE``): physics feeding
+    energy in, which stays finite and is not a divergence to the run."""
+    from swarm_sim.smoke.model_checks import MAX_RATE, MAX_SPEED
+
+    t, out = np.asarray(series["t"]), []
+    for key in series:
+        for suffix, bound, unit, what in (("/vel_world", MAX_SPEED, "m/s", "speed"),
+                                          ("/omega_body", MAX_RATE, "rad/s", "body rate")):
+            if not key.endswith(suffix):
+                continue
+            x = np.asarray(series[key], float)
+            size = np.linalg.norm(x, axis=1) if what == "speed" else np.abs(x).max(axis=1)
+            over = np.flatnonzero(~(size <= bound))
+            if over.size:
+                out.append(f"{key[:-len(suffix)]}: its {what} reached {np.nanmax(size):.3g} {unit} "
+                           f"(bound {bound:g}), first at t = {t[over[0]]:g} s")
+    return out
+
+
 def first_difference(a: dict, b: dict) -> str | None:
     """Where two runs' time series first differ (a series and a sample time), or None if they are
     equal bit for bit (NaN equal to NaN)."""
@@ -75,6 +96,9 @@ def check_scenario(path: str | Path, duration: float = DURATION, rerun: bool = T
         return False, f"{first.status} after {s['sim_time']:.3g} s of {seconds:g}: {s['message']}"
     if said:
         return False, f"warnings while running: {'; '.join(said[:3])}"
+    wild = implausible(first.timeseries)
+    if wild:
+        return False, "; ".join(wild)
     what = f"valid; ran {s['sim_time']:g} s of {full.duration:g} ({s['real_time_factor']:.1f}x real time)"
     if not rerun:
         return True, what
