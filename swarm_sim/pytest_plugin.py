@@ -79,7 +79,8 @@ def run_scenario():
 
     def run(scenario, duration: float | None = None, seed: int | None = None, out=None,
             record: bool = False):
-        return execute(prepare(scenario, seed=seed, duration=duration), out, record=record and out is not None)
+        plan = prepare(scenario, seed=seed, duration=duration)
+        return execute(plan, out, record=record and out is not None)
 
     return run
 

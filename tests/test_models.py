@@ -36,30 +36,16 @@ def test_scene_compiles_in_plain_mujoco(name):
     assert np.isfinite(d.qpos).all()
 
 
-def spec_for(name):
-    z = {"quadrotor": 20.0, "usv": None, "cybership2": None, "remus100": -30.0}.get(name, -10.0)
-    key = "hover" if name == "quadrotor" else None
-    return VehicleSpec("v", name, pos=(0.0, 0.0, z), keyframe=key)
-
-
 @pytest.mark.smoke
 @pytest.mark.parametrize("name", MODELS)
-def test_steps_5s_under_random_commands_without_warnings(name):
-    # Menagerie's check, with our physics: random in-range actuator setpoints every 0.1 s
-    world = World([spec_for(name)])
-    v = world.vehicles["v"]
-    rng = np.random.default_rng(7)
-    lo, hi = v.ctrl_range[:, 0], v.ctrl_range[:, 1]
-    if name == "quadrotor":  # stay airborne: around hover
-        lo = np.full(4, 0.8 * v.hover_speed())
-        hi = np.full(4, 1.1 * v.hover_speed())
-    for _ in range(50):
-        world.data.ctrl[v.actuator_ids_arr] = rng.uniform(lo, hi)
-        world.step(50)
-    assert all(world.data.warning[i].number == 0 for i in range(len(world.data.warning)))
-    s = world.state("v")
-    assert np.isfinite(s.position).all() and np.isfinite(s.vel_world).all()
-    assert world.time == pytest.approx(5.0)
+def test_steps_5s_under_random_commands_without_warnings(name, random_command_check):
+    # Menagerie's check, with our physics (swarm_sim.smoke.random_commands, the pytest plugin's
+    # fixture): random in-range actuator setpoints every 0.1 s for 5 s, no MuJoCo or numerical
+    # warning, finite, within 50 m/s and 50 rad/s (the shipped models peak at 15 m/s, 7 rad/s)
+    report = random_command_check(name, seconds=5.0, seed=7)
+    assert report.passed, report.problems
+    assert report.seconds == pytest.approx(5.0)
+    assert report.max_speed > 0.0  # the commands moved it
 
 
 @pytest.mark.parametrize("script,stl,builder", [

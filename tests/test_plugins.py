@@ -113,8 +113,11 @@ def test_a_built_wheel_runs_the_default_scenario_from_another_folder(tmp_path):
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith((".dist-info", ".data"))}
     assert tops == {"swarm_sim"}, tops  # no generic top-level `controllers`, `models`, `scenarios`
     for inside in ("swarm_sim/controllers/los_pid.py", "swarm_sim/models/usv/usv.xml",
-                   "swarm_sim/models/__init__.py", "swarm_sim/scenarios/default.yaml"):
+                   "swarm_sim/models/__init__.py", "swarm_sim/scenarios/default.yaml",
+                   "swarm_sim/smoke/run.py", "swarm_sim/pytest_plugin.py"):
         assert inside in names, inside
+    entry_points = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("entry_points.txt")))
+    assert "[pytest11]\nswarm_sim = swarm_sim.pytest_plugin" in entry_points.decode()  # the fixtures
     site = tmp_path / "site"
     inst = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--target", str(site),
                            str(wheel)], capture_output=True, text=True, timeout=600)

@@ -10,7 +10,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -200,8 +199,8 @@ def test_a_scenario_that_is_not_the_same_twice_fails_naming_the_series(tmp_path)
     assert not passed and "a second run of seed" in message and "differs at t =" in message, message
 
 
-@pytest.mark.parametrize("edit,said", [(stiff, "boat: its speed reached"), (pushy, "boat: its speed reached")])
-def test_a_scenario_whose_vehicle_runs_away_fails_naming_it(tmp_path, edit, said):
+@pytest.mark.parametrize("edit", [stiff, pushy])
+def test_a_scenario_whose_vehicle_runs_away_fails_naming_it(tmp_path, edit):
     # the run itself ends "ok" with the boat at ~5e5 m/s (stiff) or ~1e3 m/s (pushy): finite,
     # so not a divergence to the runtime; the smoke check's bounds catch it
     usv_variant(tmp_path / "models", "bad_usv", edit)
@@ -209,7 +208,8 @@ def test_a_scenario_whose_vehicle_runs_away_fails_naming_it(tmp_path, edit, said
     path.write_text(path.read_text().replace("model: usv", "model: bad_usv"))
     result = smoke.run(smoke.collect([tmp_path / "models", path]), 2.0)
     assert [r.passed for r in result] == [False, False]
-    assert said in result[1].message and "(bound 50), first at t = " in result[1].message, result[1].message
+    said = result[1].message
+    assert "boat: its speed reached" in said and "(bound 50), first at t = " in said, said
 
 
 def test_first_difference_is_none_for_equal_series_with_nan_and_names_the_first_change():

@@ -30,10 +30,12 @@ def user_env() -> dict:
 
 def test_the_page_shows_a_whole_repository(tmp_path):
     files = build(tmp_path)
-    assert set(files) == {"pyproject.toml", "models/heavy_quad/heavy_quad.xml", "models/heavy_quad/scene.xml",
-                          "models/heavy_quad/README.md", "controllers/waypoint_pd.py", "scenarios/patrol.yaml",
+    model = "models/heavy_quad/"
+    assert set(files) == {"pyproject.toml", model + "heavy_quad.xml", model + "scene.xml",
+                          model + "README.md", "controllers/waypoint_pd.py", "scenarios/patrol.yaml",
                           "tests/test_physics.py", ".github/workflows/ci.yml"}
-    steps = [s.get("run", "") for s in yaml.safe_load(files[".github/workflows/ci.yml"])["jobs"]["physics"]["steps"]]
+    workflow = yaml.safe_load(files[".github/workflows/ci.yml"])
+    steps = [s.get("run", "") for s in workflow["jobs"]["physics"]["steps"]]
     assert "swarm-sim smoke --junit smoke.xml" in steps and "python -m pytest -q" in steps
 
 

@@ -10,7 +10,10 @@ model folders, scenario files and controller modules, each checked in seconds.
   (:mod:`.scenario_checks`);
 - a **controller module** (a ``.py`` file or a dotted module name): it imports and registers a
   controller, whose parameters are typed, and whose step on a synthetic observation returns its
-  declared command keywords with finite values (:mod:`.controller_checks`). What a path names is found by :mod:`.discovery`; :mod:`.run` runs the checks, :mod:`.junit` writes their report.
+  declared command keywords with finite values (:mod:`.controller_checks`).
+
+What a path names is found by :mod:`.discovery`; :mod:`.run` runs the checks, :mod:`.junit`
+writes their report.
 
 Typical use::
 

@@ -87,7 +87,8 @@ def _check_batch(name: str, batched, declared: set) -> list[str]:
         law.broadcast(obs.t)
         out = law.step(obs.t, batch, [{neighbour.sender: neighbour}] * 2, TargetBatch.stack([target, target]))
         if set(out) != declared:
-            return [f"{name} as a group of two, step {k}: returned {sorted(out)}, declared {sorted(declared)}"]
+            return [f"{name} as a group of two, step {k}: returned {sorted(out)}, "
+                    f"declared {sorted(declared)}"]
         bad = [key for key, v in out.items()
                if np.shape(v)[:1] != (2,) or not np.isfinite(np.asarray(v, float)).all()]
         if bad:
@@ -114,4 +115,5 @@ def check_module(spec: str) -> tuple[bool, str]:
     names = ", ".join(cls.type_name for cls in found)
     if problems:
         return False, "; ".join(problems)
-    return True, f"{names}: typed parameters; {STEPS} steps on a synthetic observation give the declared keywords, finite"
+    return True, (f"{names}: typed parameters; {STEPS} steps on a synthetic observation give the "
+                  "declared keywords, finite")

@@ -29,8 +29,9 @@ _API_WARNINGS = (DeprecationWarning, PendingDeprecationWarning, ImportWarning)
 @dataclass
 class RandomCommandReport:
     """What :func:`random_commands` saw: ``seconds`` simulated, the largest speed and body rate,
-    MuJoCo's warnings that fired (name -> count), the Python warnings raised while stepping (category: message), the divergence if
-    the physics blew up, and the vehicle's final position (m) and speed (m/s)."""
+    MuJoCo's warnings that fired (name -> count), the Python warnings raised while stepping
+    (category: message), the divergence if the physics blew up, and the vehicle's final position
+    (m) and speed (m/s)."""
 
     vehicle: str
     seconds: float
@@ -149,9 +150,10 @@ def check_model_folder(folder: Path, seconds: float = SECONDS) -> tuple[bool, st
 
     folder = Path(folder).resolve()
     name = folder.name
-    missing = [f.format(name=name) for f in LAYOUT if not (folder / f.format(name=name)).is_file()]
+    layout = [f.format(name=name) for f in LAYOUT]
+    missing = [f for f in layout if not (folder / f).is_file()]
     if missing:
-        return False, f"{folder}: missing {', '.join(missing)} (a model folder holds {', '.join(f.format(name=name) for f in LAYOUT)})"
+        return False, f"{folder}: missing {', '.join(missing)} (a model folder holds {', '.join(layout)})"
     try:
         m = mujoco.MjModel.from_xml_path(str(folder / "scene.xml"))
         d = mujoco.MjData(m)
@@ -166,7 +168,7 @@ def check_model_folder(folder: Path, seconds: float = SECONDS) -> tuple[bool, st
         try:
             world = World([start_spec(name)])
         except Exception as exc:
-            return False, f"{folder / (name + '.xml')}: swarm-sim cannot build it: {type(exc).__name__}: {exc}"
+            return False, f"{folder / layout[0]}: swarm-sim cannot build it: {type(exc).__name__}: {exc}"
         try:
             report = random_commands(world, "v", seconds)
         finally:
