@@ -112,6 +112,7 @@ BUGS = {
              "out"),
     "compare": (lambda p: ["compare", str(p)], "swarm_sim.evaluation.compare.compare", None),
     "list": (lambda p: ["list"], "swarm_sim.catalog.scenarios", None),
+    "smoke": (lambda p: ["smoke", str(p)], "swarm_sim.smoke.collect", None),
 }
 
 

@@ -287,7 +287,8 @@ def test_failures_exit_1_one_line_each_and_the_junit_report_lists_them(tmp_path)
     repo = lab(tmp_path)
     usv_variant(repo / "models", "stiff_usv", stiff)
     law_file(repo / "controllers", "smoke_nan", '{"force_x": math.nan, "torque_z": 0.0}')
-    runs = {jobs: swarm_sim_smoke(".", "--junit", f"reports/smoke{jobs}.xml", "--jobs", str(jobs), cwd=repo)
+    runs = {jobs: swarm_sim_smoke(".", "--junit", f"reports/smoke{jobs}.xml", "--jobs", str(jobs),
+                                  "--duration", "3", cwd=repo)
             for jobs in (1, 2)}
     for jobs, r in runs.items():
         assert r.returncode == 1, r.stdout + r.stderr
@@ -296,6 +297,7 @@ def test_failures_exit_1_one_line_each_and_the_junit_report_lists_them(tmp_path)
         assert marks == ["FAIL controllers/smoke_nan.py:", "FAIL stiff_usv:", "PASS controllers/smoke_ok.py:",
                          "PASS heavy_usv:", "PASS scenarios/patrol.yaml:"], (jobs, r.stdout)
         assert r.stdout.splitlines()[-1].startswith("swarm-sim smoke: 3 passed, 2 failed")
+        assert "scenarios/patrol.yaml: valid; ran 3 s of 20 " in r.stdout  # --duration
         suite = ET.parse(repo / "reports" / f"smoke{jobs}.xml").getroot().find("testsuite")
         assert (suite.get("tests"), suite.get("failures")) == ("5", "2")
         failed = {case.get("name"): case.find("failure").get("message")
