@@ -335,3 +335,13 @@ def test_ctrl_c_exits_130_with_the_items_that_ended_reported(tmp_path):
     suite = ET.parse(tmp_path / "smoke.xml").getroot().find("testsuite")
     assert 1 <= int(suite.get("tests")) < 6 and "interrupted" in suite.find("system-err").text
     assert "Traceback" not in err
+
+
+def test_every_physics_mutation_still_finds_its_line_once():
+    # tests/physics_mutations.py breaks these lines of the native step to measure what the
+    # smoke suite catches (docs/smoke-tests.md); a refactor that moves one must move it too
+    from tests.physics_mutations import MUTATIONS, ROOT
+
+    for name, (_, file, before, after) in MUTATIONS.items():
+        assert (ROOT / file).read_text().count(before) == 1, name
+        assert before != after, name
