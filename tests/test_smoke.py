@@ -237,6 +237,7 @@ def lab(tmp_path: Path) -> Path:
     (repo / "sweeps" / "gains.yaml").write_text("name: gains\nbase: ../scenarios/patrol.yaml\nseeds: 2\n")
     (repo / ".github" / "workflows").mkdir(parents=True)
     (repo / ".github" / "workflows" / "ci.yml").write_text("name: ci\non: [push]\n")
+    (repo / "chart.yaml").write_text("values: {{ .Values }}\n")  # a template, not YAML
     return repo
 
 
@@ -245,6 +246,8 @@ def test_a_folder_is_searched_for_models_scenarios_and_controllers(tmp_path):
     items = smoke.collect([repo])
     assert [(i.kind, Path(i.target).name) for i in items] == [
         ("model", "heavy_usv"), ("scenario", "patrol.yaml"), ("controller", "smoke_ok.py")]
+    (repo / "broken.yaml").write_text("vehicles:\n  a: [unclosed\n")  # a broken scenario is one
+    assert [i.name for i in smoke.collect([repo]) if i.kind == "scenario"][0].endswith("broken.yaml")
     # named directly, and named twice: each once
     items = smoke.collect([repo / "models" / "heavy_usv", repo / "scenarios" / "patrol.yaml",
                            repo / "scenarios"])

@@ -109,11 +109,13 @@ def _walk(folder: Path):
 
 def is_scenario_file(path: Path) -> bool:
     """Whether a YAML file looks like a scenario: a mapping with ``vehicles`` or ``extends`` (a
-    sweep file has ``base``; CI workflows and other YAML have neither)."""
+    sweep file has ``base``; CI workflows and other YAML have neither); YAML that does not parse
+    counts if a line starts with one of those keys."""
+    text = _text(path)
     try:
-        data = yaml.safe_load(_text(path))
-    except yaml.YAMLError:
-        return True  # broken YAML among the scenarios: the check reports where
+        data = yaml.safe_load(text)
+    except yaml.YAMLError:  # a broken scenario (the check reports where), or other broken YAML
+        return re.search(r"^(vehicles|extends):", text, re.M) is not None
     return isinstance(data, dict) and ("vehicles" in data or "extends" in data) and "base" not in data
 
 
