@@ -381,9 +381,11 @@ SMOKE_EPILOG = """\
 what each PATH may be:
   a model folder     NAME/NAME.xml with scene.xml and README.md (the SWARM_SIM_MODELS layout):
                      the scene compiles in MuJoCo; the vehicle steps 5 s under random in-range
-                     commands with no MuJoCo or numerical warning and a finite state
+                     commands with no MuJoCo or numerical warning, a finite state, speed within
+                     50 m/s and body rates within 50 rad/s
   a scenario file    .yaml: it validates, its checks' windows lie inside its duration, it runs
-                     --duration s without diverging, and a second run is the same bit for bit
+                     --duration s without diverging or passing those bounds, and a second run
+                     is the same bit for bit
   a controller       a .py file or a dotted module name: it imports and registers controllers
                      with typed parameters; steps on a synthetic observation return the
                      declared command keywords with finite values
