@@ -16,7 +16,8 @@ with swarm-sim (a ``pytest11`` entry point: nothing to import or configure).
     ``problems`` say why if MuJoCo or numpy warned, the physics diverged or the state is not
     finite.
 
-The ini option ``swarm_sim_models`` (a list of folders, relative to the ini file) puts your model
+It declares the marker ``smoke`` (``@pytest.mark.smoke``, selected with ``pytest -m smoke``), and
+its ini option ``swarm_sim_models`` (a list of folders, relative to the ini file) puts your model
 folders on ``SWARM_SIM_MODELS`` for the whole session::
 
     [tool.pytest.ini_options]
@@ -36,6 +37,7 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
+    config.addinivalue_line("markers", "smoke: a quick physics check (select with pytest -m smoke)")
     roots = [str(p) for p in config.getini("swarm_sim_models")]
     if roots:
         old = os.environ.get("SWARM_SIM_MODELS")

@@ -58,6 +58,10 @@ def test_its_own_pytest_passes_with_the_fixtures(tmp_path):
                        env=user_env(), capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "3 passed" in r.stdout
+    marked = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "smoke",
+                             "-W", "error::pytest.PytestUnknownMarkWarning"], cwd=tmp_path, env=user_env(),
+                            capture_output=True, text=True, timeout=600)
+    assert marked.returncode == 0 and "1 passed, 2 deselected" in marked.stdout, marked.stdout  # the marker
 
 
 def test_its_scenario_runs_from_the_shell_as_the_page_says(tmp_path):
