@@ -86,6 +86,24 @@ def test_mixer_round_trip_and_saturation():
     assert np.all(q.mix(1000.0, [0, 0, 0]) <= 1100.0)  # PX4 max rotor speed
 
 
+@pytest.mark.smoke
+@pytest.mark.parametrize("wind", [(3.0, 0.0, 0.0), (0.0, -5.0, 0.0)])
+def test_drag_of_a_hovering_quadrotor_in_wind_is_the_closed_form(wind):
+    # at rest, level, rotors at hover in a horizontal wind w: rotor drag c_d (sum of omega) w
+    # (PX4's rotorDragCoefficient times the rotor speeds, along the in-plane airspeed) plus body
+    # drag 1/2 rho CdA |w| w, both pushing downwind: a = F / m (quadrotor.xml's coefficients)
+    world = World([VehicleSpec("uav", "quadrotor", pos=(0, 0, 10))],
+                  environment=Environment(wind=Wind(velocity=wind)))
+    q = world.vehicles["uav"]
+    set_rotors(world, [q.hover_speed()] * 4)
+    world.forward()
+    w = np.array(wind)
+    rho = world.environment.air_density
+    force = 1.75e-4 * 4 * q.hover_speed() * w + 0.5 * rho * np.array([0.025, 0.025, 0.05]) * np.abs(w) * w
+    np.testing.assert_allclose(world.data.qacc[:3], force / MASS, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.smoke
 def test_wind_drags_a_hovering_quadrotor_downwind():
     # steady drift: the only horizontal force is drag, which vanishes when the vehicle moves
     # with the air, so the vehicle approaches the wind speed
