@@ -99,7 +99,8 @@ def check_scenario(path: str | Path, duration: float = DURATION, rerun: bool = T
     wild = implausible(first.timeseries)
     if wild:
         return False, "; ".join(wild)
-    what = f"valid; ran {s['sim_time']:g} s of {full.duration:g} ({s['real_time_factor']:.1f}x real time)"
+    rtf = s["real_time_factor"]
+    what = f"valid; ran {s['sim_time']:g} s of {full.duration:g} ({f'{rtf:.1f}' if rtf else '-'}x real time)"
     if not rerun:
         return True, what
     second, _ = run_for(path, seconds)
