@@ -354,7 +354,7 @@ def _cmd_smoke(args) -> int:
         return EXIT_INPUT
     counts = ", ".join(f"{n} {kind}{'s' if n > 1 else ''}" for kind in smoke.KINDS
                        if (n := sum(i.kind == kind for i in items)))
-    print(f"swarm-sim smoke: {len(items)} items ({counts})", flush=True)
+    print(f"swarm-sim smoke: {len(items)} item{'s' if len(items) != 1 else ''} ({counts})", flush=True)
     native_step.load()  # a first run compiles it: say so rather than sit silent
     _raise_if_interrupted()
     results, t0 = [], time.perf_counter()
@@ -366,8 +366,9 @@ def _cmd_smoke(args) -> int:
     interrupted = None
     try:
         smoke.run(items, args.duration or smoke.DURATION, args.jobs, report)
-    except KeyboardInterrupt as exc:
-        interrupted = "SIGTERM" if isinstance(exc, _Terminated) else "SIGINT (Ctrl-C)"
+    except KeyboardInterrupt as exc:  # also one a scenario's run ended on and the check raised again
+        interrupted = _INTERRUPTED[0] if _INTERRUPTED else \
+            "SIGTERM" if isinstance(exc, _Terminated) else "SIGINT (Ctrl-C)"
     failed = sum(not r.passed for r in results)
     if args.junit:
         print(f"JUnit XML -> {junit.write(results, args.junit, interrupted is not None)}")

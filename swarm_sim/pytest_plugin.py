@@ -82,7 +82,10 @@ def run_scenario():
     def run(scenario, duration: float | None = None, seed: int | None = None, out=None,
             record: bool = False):
         plan = prepare(scenario, seed=seed, duration=duration)
-        return execute(plan, out, record=record and out is not None)
+        result = execute(plan, out, record=record and out is not None)
+        if result.status == "interrupted":  # Ctrl-C: stop the test session, as pytest would
+            raise KeyboardInterrupt(result.summary["message"])
+        return result
 
     return run
 

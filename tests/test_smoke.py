@@ -10,6 +10,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -317,26 +318,35 @@ def test_a_bad_path_exits_2_naming_it(tmp_path):
     assert r.returncode == 2 and "--jobs: expected a positive whole number" in r.stderr
 
 
-def test_ctrl_c_exits_130_with_the_items_that_ended_reported(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_exits_130_with_the_items_that_ended_reported(tmp_path, sig):
+    # the signal lands inside the second scenario's run (the default scenario runs ~6x real
+    # time here: each run of 15 s takes seconds); before, the runner ended that run as
+    # "interrupted", the check reported it as not the same when run again, and the command
+    # went on to the next item and exited 1
     folder = tmp_path / "scenarios"
     folder.mkdir()
-    for k in range(6):
-        scenario_file(folder, name=f"case{k}.yaml")
+    for k in range(4):
+        shutil.copy(shipped()["default"], folder / f"case{k}.yaml")
     command = COMMAND + ["smoke", "scenarios", "--duration", "15", "--junit", "smoke.xml"]
     proc = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    first = ""
-    while not first.startswith("PASS"):  # the first item has ended
-        first = proc.stdout.readline()
-        assert first or proc.poll() is None, proc.stderr.read()
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=120)
+    read = [""]
+    while not read[-1].startswith("PASS"):  # the first item has ended
+        read.append(proc.stdout.readline())
+        assert read[-1] or proc.poll() is None, proc.stderr.read()
+    time.sleep(1.0)  # past the second item's validation, into its run
+    proc.send_signal(sig)
+    rest, err = proc.communicate(timeout=120)
+    out = "".join(read) + rest
     assert proc.returncode == 130, out + err
+    assert [line.split()[0] for line in out.splitlines() if line.startswith(("PASS", "FAIL"))] == ["PASS"]
     last = out.splitlines()[-1]
-    assert "interrupted by SIGINT (Ctrl-C) after" in last and "of 6" in last, out
+    how = "SIGINT (Ctrl-C)" if sig == signal.SIGINT else "SIGTERM"
+    assert f"interrupted by {how} after 1 of 4" in last, out
     suite = ET.parse(tmp_path / "smoke.xml").getroot().find("testsuite")
-    assert 1 <= int(suite.get("tests")) < 6 and "interrupted" in suite.find("system-err").text
+    assert suite.get("tests") == "1" and "interrupted" in suite.find("system-err").text
     assert "Traceback" not in err
 
 

@@ -66,12 +66,16 @@ def first_difference(a: dict, b: dict) -> str | None:
 
 def run_for(path: str | Path, duration: float, seed: int | None = None):
     """The :class:`RunResult` of the scenario run for ``duration`` s in memory (no run folder),
-    and the Python warnings it raised about numbers (category: message)."""
+    and the Python warnings it raised about numbers (category: message). An interrupt during
+    the run (which the runner ends as status ``interrupted``) is raised again: the user stopped
+    the smoke checks, the scenario did not fail."""
     from swarm_sim.runtime import execute, prepare
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = execute(prepare(path, seed=seed, duration=duration), None, record=False)
+    if result.status == "interrupted":
+        raise KeyboardInterrupt(result.summary["message"])
     said = [f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
             for w in caught if not issubclass(w.category, _API_WARNINGS)]
     return result, said
