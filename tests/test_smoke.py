@@ -213,6 +213,21 @@ def test_a_scenario_whose_vehicle_runs_away_fails_naming_it(tmp_path, edit):
     assert "boat: its speed reached" in said and "(bound 50), first at t = " in said, said
 
 
+def test_a_scenario_whose_controller_overflows_fails_on_the_warning(tmp_path):
+    # numpy warns "overflow" when 1e308 * 10 becomes inf; the command itself stays finite
+    (tmp_path / "overflowing.py").write_text(
+        "import numpy as np\nfrom swarm_sim.api import Controller, register\n\n"
+        "@register('smoke_overflowing')\nclass Overflowing(Controller):\n"
+        "    outputs = ('force_x', 'torque_z')\n"
+        "    def step(self, t, obs, neighbours, target):\n"
+        "        self.signals = {'huge': float(np.isinf(np.float64(1e308) * 10.0))}\n"
+        "        return {'force_x': 10.0, 'torque_z': 0.0}\n")
+    path = scenario_file(tmp_path, law="smoke_overflowing", extra="controller_modules: [overflowing.py]")
+    passed, message = check_scenario(path, 2.0)
+    assert not passed
+    assert message.startswith("warnings while running: RuntimeWarning: overflow"), message
+
+
 def test_first_difference_is_none_for_equal_series_with_nan_and_names_the_first_change():
     a = {"t": np.arange(4.0), "x": np.array([[0.0, np.nan], [1, 2], [3, 4], [5, 6]])}
     b = {k: v.copy() for k, v in a.items()}

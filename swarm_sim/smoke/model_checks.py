@@ -26,6 +26,12 @@ LAYOUT = ("{name}.xml", "scene.xml", "README.md")
 _API_WARNINGS = (DeprecationWarning, PendingDeprecationWarning, ImportWarning)
 
 
+def numerical_warnings(caught) -> list[str]:
+    """The recorded warnings that are about numbers, not APIs, as ``category: message (file:line)``."""
+    return [f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
+            for w in caught if not issubclass(w.category, _API_WARNINGS)]
+
+
 @dataclass
 class RandomCommandReport:
     """What :func:`random_commands` saw: ``seconds`` simulated, the largest speed and body rate,
@@ -103,8 +109,7 @@ def random_commands(world, vehicle_id: str, seconds: float = SECONDS, seed: int 
     report.seconds = done * world.timestep
     fired = np.array([w.number for w in world.data.warning]) - before
     report.mujoco_warnings = {mujoco.mjtWarning(i).name: int(n) for i, n in enumerate(fired) if n > 0}
-    report.python_warnings = [f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
-                              for w in caught if not issubclass(w.category, _API_WARNINGS)]
+    report.python_warnings = numerical_warnings(caught)
     s = world.state(vehicle_id)
     report.position, report.speed = s.position, s.speed
     return report

@@ -11,7 +11,6 @@ import numpy as np
 
 DURATION = 2.0  # simulated seconds a scenario runs (s)
 _OK_STATUSES = ("ok", "checks_failed")  # checks judged on N seconds of a longer run say nothing
-_API_WARNINGS = (DeprecationWarning, PendingDeprecationWarning, ImportWarning)
 
 
 def window_problems(checks, duration: float) -> list[str]:
@@ -70,14 +69,14 @@ def run_for(path: str | Path, duration: float, seed: int | None = None):
     the run (which the runner ends as status ``interrupted``) is raised again: the user stopped
     the smoke checks, the scenario did not fail."""
     from swarm_sim.runtime import execute, prepare
+    from swarm_sim.smoke.model_checks import numerical_warnings
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = execute(prepare(path, seed=seed, duration=duration), None, record=False)
     if result.status == "interrupted":
         raise KeyboardInterrupt(result.summary["message"])
-    said = [f"{w.category.__name__}: {w.message} ({Path(w.filename).name}:{w.lineno})"
-            for w in caught if not issubclass(w.category, _API_WARNINGS)]
+    said = numerical_warnings(caught)
     return result, said
 
 
