@@ -8,6 +8,8 @@ a ``plots`` page also gets its figures (the sweep's own plots) in docs/images/.
 
     python benchmarks/sweep_reports.py seed000_controllers seed002_sonar_range [--fresh] [--workers 2]
     python benchmarks/sweep_reports.py mission_patterns --workers 2
+    python benchmarks/sweep_reports.py seed000_event_triggered seed002_event_triggered \
+        mission_event_triggered --workers 2
 """
 
 from __future__ import annotations
@@ -29,7 +31,19 @@ ROOT = Path(__file__).resolve().parents[1]
 SWEEPS = {"seed000_controllers": "sweeps.md", "seed002_sonar_range": "sweeps.md",
           "mission_patterns": "mission.md", "seed000_propeller_lost": "faults.md",
           "seed002_sonar_lost": "faults.md", "seed004_rotor_lost": "faults.md",
-          "seed003_blackout": "faults.md"}
+          "seed003_blackout": "faults.md", "seed000_event_triggered": "communication.md",
+          "seed002_event_triggered": "communication.md", "mission_event_triggered": "communication.md"}
+
+# sweeps of broadcasting policies: a row per variant, and where the swarm starts to fail: the value
+# judged, its bound (None: the first variant's value on the same seed), "below" or "above" it,
+# and what the bound is
+POLICY_TABLES = {
+    "seed000_event_triggered": ("max_error_after_20s", 1.0, "below", "the scenario's 1 m tolerance"),
+    "seed002_event_triggered": ("final_distance_error", 3.0, "below",
+                                "the CI scenario's 3 m bound on |p_e - c| after the encounters"),
+    "mission_event_triggered": ("targets_found", None, "above",
+                                "as many as with the shipped links (periodic_ideal) on the same seed"),
+}
 
 
 def _ci(m, lo, hi, spec=".3g") -> str:
@@ -108,6 +122,37 @@ def axis_table(result, sweep) -> str:
     return "\n".join(lines)
 
 
+def policies_table(result, sweep, judged: tuple) -> str:
+    """One row per variant (a broadcasting policy): every chosen value's mean [95 % CI] over
+    the seeds; then which variants keep the judged value within its bound (mean and every
+    seed) and which do not."""
+    values = list(sweep.collect.metrics) + list(sweep.collect.series)
+    stats = {(s["variant"], s["value"]): s for s in result.statistics}
+    lines = ["| variant | " + " | ".join(f"`{v}`" for v in values) + " | runs (not ok) |",
+             "|---|" + "---|" * (len(values) + 1)]
+    for var in sweep.variants:
+        cells = [_ci(*(stats[(var, v)][k] for k in ("mean", "ci_low", "ci_high"))) for v in values]
+        first = stats[(var, values[0])]
+        lines.append(f"| {var} | " + " | ".join(cells) + f" | {first['runs']} ({first['not_ok']}) |")
+    value, bound, sense, what = judged
+    first = list(sweep.variants)[0]
+    seeds = {(r["variant"], r["seed"]): r.get(value) for r in result.rows}
+
+    def holds(var):  # every seed within the bound (or, without one, as good as the first variant's)
+        pairs = [(x, bound if bound is not None else seeds.get((first, seed)))
+                 for (v, seed), x in seeds.items() if v == var]
+        if not pairs or any(x is None or x != x or b is None for x, b in pairs):
+            return False
+        return all(x <= b if sense == "below" else x >= b for x, b in pairs)
+
+    ok = [v for v in sweep.variants if holds(v)]
+    bad = [v for v in sweep.variants if v not in ok]
+    limit = f" ({bound:g})" if bound is not None else ""
+    lines += ["", f"`{value}` within {what}{limit} in every seed: " + (", ".join(ok) or "none")
+              + "; not: " + (", ".join(bad) or "none") + "."]
+    return "\n".join(lines)
+
+
 def runs_table(result, sweep, columns: list[str]) -> str:
     """One row per run (variant and seed): the chosen columns and the run's status."""
     lines = ["| variant | seed | " + " | ".join(f"`{c}`" for c in columns) + " | status |",
@@ -137,7 +182,10 @@ def main(argv=None) -> None:
         path = ROOT / "sweeps" / f"{name}.yaml"
         sweep, base = load_sweep(path)
         result = run_sweep(sweep, base, out, workers=args.workers, source=str(path))
-        table = axis_table(result, sweep) if sweep.axes else variants_table(result, sweep)
+        if name in POLICY_TABLES:
+            table = policies_table(result, sweep, POLICY_TABLES[name])
+        else:
+            table = axis_table(result, sweep) if sweep.axes else variants_table(result, sweep)
         if name in RUN_TABLES:
             table += "\n\nEvery run:\n\n" + runs_table(result, sweep, RUN_TABLES[name])
         write_tables(ROOT / "docs" / SWEEPS[name], {name: table},

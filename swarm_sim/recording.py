@@ -157,12 +157,14 @@ class Recorder:
                                                   radii=rr.Radius.ui_points(0.6),
                                                   colors=[[70, 140, 220]]))
 
-    def layout(self, vehicles: dict[str, dict], center, span: float, mission: list[str] = ()) -> None:
+    def layout(self, vehicles: dict[str, dict], center, span: float, mission: list[str] = (),
+               networks: list[str] = ()) -> None:
         """The blueprint: the 3-D view (eye on the swarm's start), the errors of all vehicles on
         one axis, per vehicle a tab of its actuators (setpoint and state, one axis each) and one
         of its signals (one axis each), the events; the time panel following the end. vehicles:
         id -> {"actuators": [...], "signals": [...]}; center, span: the course the eye frames (m);
-        mission: the domains of a search's coverage maps (a row of them with its progress)."""
+        mission: the domains of a search's coverage maps (a row of them with its progress);
+        networks: the comms networks (a tab each: its messages so far and its bits per second)."""
         rrb = self.rrb
         c = np.asarray(center, float)
         eye = rrb.EyeControls3D(position=(c + np.array([-0.45, -0.75, 0.45]) * span).tolist(),
@@ -191,10 +193,15 @@ class Recorder:
             right.append(rrb.Tabs(*actuators, name="actuators"))
         if signals:
             right.append(rrb.Tabs(*signals, name="signals"))
+        if networks:
+            right.append(rrb.Tabs(*[rrb.Horizontal(
+                series(f"telemetry/comms/{n}/messages", f"{n}: link messages so far"),
+                series(f"telemetry/comms/{n}/bits_per_second", f"{n}: bits/s transmitted"),
+                name=f"comms {n}") for n in networks], name="communication"))
         right.append(rrb.TextLogView(origin="events", name="events"))
         self.blueprint = rrb.Blueprint(
             rrb.Horizontal(rrb.Spatial3DView(origin="world", name="3-D", eye_controls=eye),
-                           rrb.Vertical(*right, row_shares=[2, 3, 3, 3][:len(right) - 1] + [1]),
+                           rrb.Vertical(*right, row_shares=[2, 3, 3, 3, 2][:len(right) - 1] + [1]),
                            column_shares=[3, 2]),
             rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
             rrb.TimePanel(state="collapsed", timeline="sim_time", play_state="following"))

@@ -341,9 +341,9 @@ def test_the_shared_queue_entries_deliver_what_one_entry_per_edge_delivered(smal
     # loss, 0.5 s slots), 8 vehicles broadcasting at jittered times for 30 s; the tables
     # updated in one vectorised pass per instant, or message by message (small deliveries);
     # each inbox lists its senders in the order they were first heard, as the reference's dicts
-    import swarm_sim.comms
+    import swarm_sim.comms.graph
 
-    monkeypatch.setattr(swarm_sim.comms, "SMALL_DELIVERY", small)
+    monkeypatch.setattr(swarm_sim.comms.graph, "SMALL_DELIVERY", small)
     radio = S.NetworkConfig(name="radio", topology="complete", delay=0.05, loss=0.2)
     sonar = S.NetworkConfig(name="acoustic", topology="star", hub="v0", delay=0.1, loss=0.1,
                             sound_speed=1500.0, interval=0.5)

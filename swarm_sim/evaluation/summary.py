@@ -100,7 +100,7 @@ def build_summary(runner, ts: dict, command_stats: dict, status: str, message: s
             "hull_contacts": {vid: int(np.count_nonzero(ts[f"{vid}/contacts"] > 0)) for vid in p.ids},
             "obstacle_clearance": clearance_metrics(ts, obstacles, p.ids),
             "commands": command_stats,
-            "messages": runner.comms.statistics(),
+            "messages": runner.comms.statistics(runner.time),
             "sonar": sonar,
             "crashes": runner.crashes},
         **({"mission": runner.mission.summary()} if runner.mission is not None else {}),

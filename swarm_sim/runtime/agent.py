@@ -128,10 +128,17 @@ class Agent:
             self.sensor_signals["vehicles_near"] = float(len(rel_v))
         return obstacles, near, achieved
 
-    def message(self, t: float, position, velocity, heading: float) -> Message:
+    def relayed(self, t: float) -> dict | None:
+        """The references this vehicle relays at t (s) as a hub (vehicle id -> Target), or None."""
+        return {v: path(t) for v, path in self.relays.items()} if self.relays else None
+
+    def message(self, t: float, position, velocity, heading: float, references=None) -> Message:
         """The vehicle's broadcast at t (s): its observed position (m), velocity (m/s) and
-        heading (rad), with what its hub relays, its law adds and its book knows."""
-        payload = {"references": {v: path(t) for v, path in self.relays.items()}} if self.relays else {}
+        heading (rad), with what its hub relays (``references``, else computed here), its law
+        adds and its book knows."""
+        if references is None:
+            references = self.relayed(t)
+        payload = {"references": references} if references else {}
         if self.controller is not None:
             payload.update(self.controller.broadcast(t))
         elif self.group is not None:

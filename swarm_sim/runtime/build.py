@@ -20,6 +20,7 @@ import numpy as np
 from swarm_sim import models, plugins
 from swarm_sim.api import Controller, ParameterError
 from swarm_sim.comms import CommGraph
+from swarm_sim.comms.policy import policies
 from swarm_sim.disturbances import Disturbances
 from swarm_sim.effects import Effects
 from swarm_sim.mission.camera import Camera
@@ -386,7 +387,7 @@ def instantiate(p: Plan, seed: int, world: World | None = None, batch: bool = Tr
                             proximity, _detectors(p, vid, world, look_rng, targets),
                             ContactBook(vid) if sc.mission else None)
     leader = sc.formation.leader if sc.formation else None
-    comms = CommGraph(sc.communication, p.ids, leader, comms_rng)
+    comms = CommGraph(sc.communication, p.ids, leader, comms_rng, policies(sc))
     mission = None
     if sc.mission is not None:
         sensors = [(vid, kind, sensor.domain) for vid, a in agents.items()

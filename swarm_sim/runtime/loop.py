@@ -225,7 +225,7 @@ class Runner:
                 obs[agent.id] = o = agent.observe(world.state(agent.id))
                 if self.faults is not None:
                     fault_observation(self, agent.id, t, o)
-                comms.broadcast(agent.message(t, o.position, o.velocity, o.heading), true_pos)
+                self._broadcast(agent, t, o.position, o.velocity, o.heading, true_pos)
                 continue
             batch = batches.get(id(group))
             if batch is None:
@@ -233,11 +233,24 @@ class Runner:
                 if self.faults is not None:
                     fault_rows(self, t, batch)
             i = agent.row
-            comms.broadcast(agent.message(t, batch.position[i], batch.velocity[i],
-                                          float(batch.rpy[i, 2])), true_pos)
+            self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
+                            true_pos)
         comms.deliver(t)
         self._batches = batches
         return obs
+
+    def _broadcast(self, agent, t: float, position, velocity, heading: float, true_pos) -> None:
+        """The agent's message at t (s) to the comms, every tick or when its event-triggered
+        policy says so (:mod:`swarm_sim.comms.policy`)."""
+        policy = self.comms.policies.get(agent.id)
+        if policy is None:
+            self.comms.broadcast(agent.message(t, position, velocity, heading), true_pos)
+            return
+        refs = agent.relayed(t)
+        known = len(agent.book.known) if agent.book is not None else 0
+        if policy.due(t, position, velocity, refs, known):
+            if self.comms.broadcast(agent.message(t, position, velocity, heading, refs), true_pos):
+                policy.sent(t, position, velocity, refs, known)
 
     def _act(self, t: float, due: list, obs: dict) -> None:
         """The due agents act in vehicle order; a control group acts whole where its first

@@ -71,6 +71,8 @@ class TimeSeries(Observer):
                 shapes[f"{vid}/{key}"] = shape
         if runner.mission is not None:  # the mission's series, and its coverage maps at the end
             shapes.update({f"mission/{k}": () for k in runner.mission.series()})
+        shapes.update({f"comms/{net}/{k}": () for net in runner.comms.series()
+                       for k in runner.comms.SERIES})
         self.mission = runner.mission
         plan = runner.plan  # a chunk no longer than the run's samples (the buffers are NaN-filled)
         samples = plan.total_steps // plan.sample_every + 2
@@ -106,6 +108,9 @@ class TimeSeries(Observer):
         if self.mission is not None:
             for k, v in self.mission.series().items():
                 row[f"mission/{k}"] = v
+        for net, counts in runner.comms.series().items():
+            for k, v in counts.items():
+                row[f"comms/{net}/{k}"] = v
         row["separation"] = snap.gaps
         for name, d in snap.clearance.items():
             row[f"clearance/{name}"] = d
@@ -209,6 +214,7 @@ class Recording(Observer):
 
         self.recorder = rec = Recorder(self.path, self.recording_id, self.chunk_seconds)
         self._laid_out = False
+        self._bits_at = (None, {})  # (s, network -> bits transmitted) at the last sample
         for i, vid in enumerate(runner.world.vehicles):
             rec.vehicle(vid, _vehicle_mesh(runner.world, vid), vehicle_color(i))
             if self.history is not None:
@@ -237,7 +243,7 @@ class Recording(Observer):
         groups = {vid: {"actuators": list(agent.vehicle.actuator_names), "signals": sorted(agent.signals)}
                   for vid, agent in runner.agents.items()}
         domains = list(runner.mission.maps()) if runner.mission is not None else []
-        self.recorder.layout(groups, self.center, self.span, domains)
+        self.recorder.layout(groups, self.center, self.span, domains, list(runner.comms.series()))
         self._laid_out = True
 
     def ping(self, runner, agent, t, ping) -> None:
@@ -292,12 +298,26 @@ class Recording(Observer):
                 scalars[f"telemetry/{vid}/actuators/{name}/state"] = float(lagged)
         if runner.mission is not None:
             self._mission(runner, snap.t, scalars)
+        self._comms(runner, snap.t, scalars)
         poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
         if self._waves is not None and snap.t >= self._next_sea:
             self.recorder.sea(snap.t, self._waves, np.mean([p for p, _ in poses.values()], 0),
                               sea_patch(self._waves))
             self._next_sea = snap.t + SEA_INTERVAL
         self.recorder.sample(snap.t, poses, snap.slots, scalars)
+
+    def _comms(self, runner, t: float, scalars: dict) -> None:
+        """Per network: link messages sent, delivered, dropped and late so far, and the bits
+        per second transmitted since the last sample."""
+        last_t, last_bits = self._bits_at
+        bits = {}
+        for net, counts in runner.comms.series().items():
+            for k in ("sent", "delivered", "dropped", "late"):
+                scalars[f"telemetry/comms/{net}/messages/{k}"] = counts[k]
+            bits[net] = counts["bits_transmitted"]
+            if last_t is not None and t > last_t:
+                scalars[f"telemetry/comms/{net}/bits_per_second"] = (bits[net] - last_bits[net]) / (t - last_t)
+        self._bits_at = (t, bits)
 
     def event(self, runner, t, text, position, level) -> None:
         self.recorder.event(t, text, position, level)

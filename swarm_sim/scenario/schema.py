@@ -13,6 +13,8 @@ from pydantic import Field, field_validator, model_validator
 
 from swarm_sim.expressions import Expression, ExpressionError
 from swarm_sim.scenario.common import Rect, Strict, Vec3
+from swarm_sim.scenario.comms_schema import (  # noqa: F401 (LinkConfig, NetworkConfig: the schema's names)
+    BroadcastConfig, CommunicationConfig, LinkConfig, NetworkConfig)
 from swarm_sim.scenario.fault_schema import Fault
 from swarm_sim.scenario.fault_schema import check_references as check_fault_references
 
@@ -346,6 +348,7 @@ class VehicleConfig(Strict):
     camera: CameraConfig | None = None  # a downward camera looking for surface targets (mission)
     survey_sonar: SurveySonarConfig | None = None  # a downward multibeam for seabed targets (mission)
     effects: EffectsConfig = EffectsConfig()  # this vehicle's switches (unset: the scenario's)
+    broadcast: BroadcastConfig | None = None  # when it broadcasts (unset: communication.broadcast)
 
     @model_validator(mode="after")
     def _needs(self):
@@ -431,61 +434,6 @@ class SeamountObstacle(_ObstacleBase):
 
 Obstacle = Annotated[SphereObstacle | CylinderObstacle | BoxObstacle | MeshObstacle | SeamountObstacle,
                      Field(discriminator="type")]
-
-
-class LinkConfig(Strict):
-    """Who hears whom over one medium. Named topologies are symmetric unless ``directed``;
-    ``edges`` are [sender, receiver] pairs."""
-
-    topology: Literal["complete", "star", "chain", "ring", "edges"] = "complete"
-    hub: str | None = None  # star centre (default: the formation leader)
-    order: list[str] | None = None  # chain/ring order (default: vehicles in file order)
-    edges: list[tuple[str, str]] | None = None
-    directed: bool = False  # named topologies: only hub->others / along the order
-    delay: float = Field(0.0, ge=0)  # s
-    loss: float = Field(0.0, ge=0, le=1)  # probability a message is dropped
-    # acoustic links: the delay grows by range / sound_speed (m/s, e.g. 1500 in sea water)
-    sound_speed: float | None = Field(None, gt=0)
-    interval: float = Field(0.0, ge=0)  # s: a sender broadcasts at most this often (modem slots)
-
-    @model_validator(mode="after")
-    def _edges(self):
-        if self.topology == "edges" and not self.edges:
-            raise ValueError("topology 'edges' needs a list of [sender, receiver] edges")
-        return self
-
-
-class NetworkConfig(LinkConfig):
-    """One of several networks (a radio net in the air and on the surface, an acoustic one under
-    water): its own members, topology, delay, loss and modem slots."""
-
-    name: str
-    members: list[str] | Literal["all"] = "all"
-
-
-class CommunicationConfig(LinkConfig):
-    """One network over every vehicle (the link keys here), or several (``networks``); a vehicle
-    in several broadcasts on each and hears on each."""
-
-    networks: list[NetworkConfig] = []
-
-    @model_validator(mode="after")
-    def _one_or_several(self):
-        if self.networks:
-            top = sorted(self.model_fields_set - {"networks"})
-            if top:
-                raise ValueError(f"with 'networks', give the link keys in each network, not here "
-                                 f"({', '.join(top)})")
-            names = [n.name for n in self.networks]
-            if len(set(names)) != len(names):
-                raise ValueError("networks: names must be unique")
-        return self
-
-    def all_networks(self) -> list:
-        """The networks, the top-level one named 'comms' when none are listed."""
-        if self.networks:
-            return list(self.networks)
-        return [NetworkConfig(name="comms", **self.model_dump(exclude={"networks"}))]
 
 
 class DisturbanceConfig(Strict):
@@ -637,6 +585,23 @@ class Scenario(Strict):
                 raise ValueError(f"vehicles.{vid}: a vehicle id uses letters, digits, '_' or '-'")
         return v
 
+    def _slots_fit(self) -> None:
+        """Every sender's smallest message fits its TDMA slot at its network's bit rate."""
+        from swarm_sim.comms.medium import slot_misfits
+
+        c = self.communication
+        relays: dict[str, int] = {}
+        for v in self.vehicles.values():
+            if v.reference_via:
+                relays[v.reference_via] = relays.get(v.reference_via, 0) + 1
+        leader = self.formation.leader if self.formation else None
+        where = ["communication"] if not c.networks else [f"communication.networks.{k}"
+                                                          for k in range(len(c.networks))]
+        for key, n in zip(where, c.all_networks()):
+            misfits = slot_misfits(n, list(self.vehicles), leader, relays)
+            if misfits:
+                raise ValueError(f"{key}.bit_rate: " + "; ".join(misfits))
+
     @model_validator(mode="after")
     def _cross_references(self):
         ids = set(self.vehicles)
@@ -706,6 +671,7 @@ class Scenario(Strict):
                 raise ValueError(f"checks.{k}: formation_error needs a 'formation'")
             if chk.obstacle is not None and chk.obstacle not in names:
                 raise ValueError(f"checks.{k}.obstacle: no obstacle {chk.obstacle!r}")
+        self._slots_fit()
         networks = [n.name for n in c.all_networks()]
         check_fault_references(self.faults, self.vehicles, self.obstacles, networks)
         return self

@@ -1,0 +1,348 @@
+"""The communication graph: every vehicle's broadcasts over one network or several (a radio net
+among the drone and the boats, an acoustic one under water), and every vehicle's inbox.
+
+Each vehicle broadcasts its observed state at its control ticks, or on events
+(:mod:`swarm_sim.comms.policy`); each network takes it under its modem interval or TDMA slot, its
+bit rate and its medium's rules (:mod:`swarm_sim.comms.medium`): it is dropped with the
+network's loss probability (drawn from the run's generator; rising with range where a
+``max_range`` is given) or delivered ``delay`` s after its transmission began, plus its airtime
+and, acoustic, range / sound speed (the range between the true positions at sending); acoustic
+arrivals can collide and meet a receiver that is transmitting. A receiver keeps the newest
+delivered message of each neighbour. Every network counts what each link carried
+(:mod:`swarm_sim.comms.counts`), in bits under its encoding (:mod:`swarm_sim.comms.encoding`).
+
+The inboxes are tables, receiver x sender: the newest message's send time, the message, and
+when its sender was first heard (a receiver's inbox lists its senders in that order, as a dict
+filled as messages arrive would). Delivering a message to its receivers is one vectorised
+update of their rows; a receiver's inbox dict is built only when asked for.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from collections.abc import Mapping
+
+import numpy as np
+
+from swarm_sim.api import Message
+from swarm_sim.comms.encoding import message_bytes
+from swarm_sim.comms.medium import EPS, Network, Transmission
+
+ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
+SMALL_DELIVERY = 24  # (receiver, message) pairs: fewer are delivered one by one, more in one update
+
+
+class Inboxes(Mapping):
+    """Every vehicle's inbox, read from the comms' tables: ``inboxes[receiver]`` is a fresh
+    dict sender -> newest Message, in the order the senders were first heard."""
+
+    def __init__(self, graph: CommGraph):
+        self.graph = graph
+
+    def __getitem__(self, receiver: str) -> dict[str, Message]:
+        g = self.graph
+        r = g.index[receiver]
+        ids, row = g.ids, g.newest[r]
+        return {ids[s]: row[s] for s in g.heard_order[r]}
+
+    def __iter__(self):
+        return iter(self.graph.ids)
+
+    def __len__(self) -> int:
+        return len(self.graph.ids)
+
+
+class CommGraph:
+    """The networks of a run (one, or several with their own media), every vehicle's inbox and
+    the event-triggered vehicles' policies (vehicle id -> :class:`EventTriggered`)."""
+
+    def __init__(self, config, ids: list[str], leader: str | None, rng: np.random.Generator,
+                 policies: dict | None = None):
+        self.rng = rng
+        self.networks = [Network(n, ids, leader) for n in config.all_networks()]
+        self.edges = [e for n in self.networks for e in n.edges]
+        self.ids = list(ids)
+        self.index = {vid: i for i, vid in enumerate(self.ids)}
+        self.policies = dict(policies or {})
+        n = len(self.ids)
+        self.sent_at = np.full((n, n), -np.inf)  # s: the newest delivered message's send time
+        self.newest = np.full((n, n), None, object)  # receiver x sender: that Message
+        self.heard = np.zeros((n, n), bool)  # receiver x sender: heard at least once
+        self.heard_order: list[list[int]] = [[] for _ in range(n)]  # senders, first heard first
+        self.inbox = Inboxes(self)
+        # links a fault has cut: (network name or None for all, sender or None, receiver or None)
+        self.blocked: set = set()
+        self.blacked_out = 0  # messages not sent over a cut link
+        self._receivers = {(k, vid): np.array([self.index[r] for r in rs], np.int64)
+                           for k, net in enumerate(self.networks) for vid, rs in net.receivers.items()}
+        self._queue: list = []
+        self._count = itertools.count()
+        self._now = 0.0  # s: the last delivery instant
+        self._table = (None, None)  # (the positions mapping given, its (N, 3) array)
+
+    @property
+    def acoustic(self) -> bool:
+        """Whether a network needs the true positions (acoustic travel time, loss with range)."""
+        return any(n.sound_speed or n.ranged for n in self.networks)
+
+    @property
+    def sent(self) -> int:
+        """Link messages sent, over every network."""
+        return sum(n.counts.totals()["sent"] for n in self.networks)
+
+    @property
+    def dropped(self) -> int:
+        """Link messages dropped (every cause), over every network."""
+        return sum(n.counts.totals()["dropped"] for n in self.networks)
+
+    def broadcast(self, msg: Message, positions=None) -> bool:
+        """Send msg to the sender's receivers on each network that takes it (its modem interval
+        passed, or a TDMA slot to wait for); positions (id -> true position, m) give the
+        acoustic travel time and the ranges. Each network draws its losses from the run's one
+        generator, in network order, one draw per receiver. Returns whether any network took it.
+        The receivers a message reaches at one instant share one queue entry (a constant-delay
+        network's: all of them); it delivers in the same order as one entry per receiver."""
+        s, took, bits_of = self.index[msg.sender], False, {}
+        for k, net in enumerate(self.networks):
+            if not net.take_slot(msg.sender, msg.t_sent):
+                continue
+            took = True
+            receivers = self._receivers[k, msg.sender]
+            if self.blocked:
+                receivers = self._unblocked(net.name, msg.sender, receivers)
+            if not len(receivers):
+                continue
+            enc = net.encoding
+            bits = bits_of.get(enc.name)
+            if bits is None:
+                bits = bits_of[enc.name] = 8 * message_bytes(msg, enc)
+            if net.timed:
+                self._settle(net, s, msg.t_sent)
+                start, end, late = net.schedule(s, msg.sender, msg.t_sent, bits)
+            else:
+                start, end, late = msg.t_sent, msg.t_sent, False
+            tx = Transmission(s, msg.t_sent, start, end, bits, late, receivers)
+            kept = self._losses(net, tx, positions)
+            if start <= msg.t_sent + EPS:
+                self._commit(net, tx)
+            else:
+                net.waiting[s] = tx
+            self._enqueue(k, net, tx, kept, msg, positions)
+        return took
+
+    def _losses(self, net: Network, tx: Transmission, positions) -> np.ndarray:
+        """The receivers loss and range leave; the others are kept in tx.cut by cause."""
+        receivers = tx.receivers
+        if net.ranged:
+            here = self._positions(positions)
+            d = np.linalg.norm(here[receivers] - here[tx.sender], axis=1)
+            beyond = d >= net.max_range
+            lost = (self.rng.random(len(receivers)) < net.loss_probability(d)) & ~beyond
+            tx.cut = (("range", receivers[beyond]), ("loss", receivers[lost]))
+            return receivers[~beyond & ~lost]
+        if net.loss:
+            kept = self.rng.random(len(receivers)) >= net.loss
+            tx.cut = (("loss", receivers[~kept]),)
+            return receivers[kept]
+        return receivers
+
+    def _enqueue(self, k: int, net: Network, tx: Transmission, kept: np.ndarray, msg: Message,
+                 positions) -> None:
+        """Queue the kept receivers' arrivals: one entry per receiver on an acoustic network
+        (each its travel time), one for all on a radio one; keep an interfering transmission."""
+        air = tx.end - tx.start
+        if net.interferes:
+            here = self._positions(positions)
+            d = np.linalg.norm(here - here[tx.sender], axis=1)
+            tx.arrivals = np.where(net.members, tx.start + net.delay + d / net.sound_speed, np.inf)
+            tx.arrivals[tx.sender] = np.inf
+            net.on_air.append(tx)
+            if len(net.on_air) > ON_AIR_TIDY:
+                net.forget(tx.made)
+        if not len(kept):
+            return
+        if net.sound_speed and positions is not None:
+            here = self._positions(positions)
+            for r in kept.tolist():
+                delay = net.delay + float(np.linalg.norm(here[r] - here[tx.sender])) / net.sound_speed
+                tx.pending += 1
+                heapq.heappush(self._queue, (tx.start + delay + air, next(self._count),
+                                             np.array([r], np.int64), msg, k, tx))
+        else:
+            tx.pending += 1
+            heapq.heappush(self._queue, (tx.start + net.delay + air, next(self._count), kept, msg, k, tx))
+
+    def _positions(self, positions) -> np.ndarray:
+        """The true positions (N, 3) in this graph's vehicle order, from a mapping id -> (3,)
+        (converted once per mapping) or an array already in that order."""
+        if isinstance(positions, np.ndarray):
+            return positions
+        given, table = self._table
+        if given is not positions:
+            table = np.array([positions[v] for v in self.ids], float)
+            self._table = (positions, table)
+        return table
+
+    def _commit(self, net: Network, tx: Transmission) -> None:
+        """tx has gone out: count it, its drops, and its modem busy until it ends."""
+        if tx.counted:
+            return
+        tx.counted = True
+        c = net.counts
+        c.transmitted(tx.sender, tx.receivers, tx.bits, tx.end - tx.start)
+        for cause, receivers in tx.cut:
+            c.drop(cause, tx.sender, receivers)
+        net.free[tx.sender] = max(net.free[tx.sender], tx.end)
+        if net.waiting.get(tx.sender) is tx:
+            del net.waiting[tx.sender]
+
+    def _settle(self, net: Network, s: int, t: float) -> None:
+        """Sender s's waiting transmission at t (s): gone out if it started by t, else replaced
+        by the newer message (superseded: never transmitted)."""
+        w = net.waiting.get(s)
+        if w is None:
+            return
+        if w.start <= t + EPS:
+            self._commit(net, w)
+        else:
+            w.cancelled = True
+            net.counts.superseded[s] += 1
+            del net.waiting[s]
+
+    def _arrivals(self, t: float) -> list:
+        """The queue entries due by t (s) that reach their receivers, as (due, count, receivers,
+        message): cancelled transmissions' entries skipped, interfered arrivals dropped, every
+        arrival counted."""
+        self._now = t
+        queue, due = self._queue, []
+        touched = set()
+        while queue and queue[0][0] <= t + 1e-12:
+            when, count, receivers, msg, k, tx = heapq.heappop(queue)
+            tx.pending -= 1
+            if tx.cancelled:
+                continue
+            net = self.networks[k]
+            self._commit(net, tx)
+            if net.interferes:
+                touched.add(k)
+                why = net.interfered(tx, int(receivers[0]))
+                if why is not None:
+                    net.counts.drop(why, tx.sender, receivers)
+                    continue
+            net.counts.arrived(receivers, tx.sender, tx.bits, tx.late)
+            due.append((when, count, receivers, msg))
+        for k in touched:
+            self.networks[k].forget(t)
+        return due
+
+    def _unblocked(self, network: str, sender: str, receivers: np.ndarray) -> np.ndarray:
+        """The receivers a message from sender can still reach on this network."""
+        def cut(receiver: str) -> bool:
+            return any((net is None or net == network) and (s is None or s == sender)
+                       and (r is None or r == receiver) for net, s, r in self.blocked)
+
+        keep = np.array([not cut(self.ids[r]) for r in receivers.tolist()], bool)
+        self.blacked_out += int(len(receivers) - np.count_nonzero(keep))
+        return receivers[keep] if len(receivers) else receivers
+
+    def deliver(self, t: float) -> None:
+        """Move every message due by time t (s) into its receivers' inboxes: per receiver and
+        sender the newest by send time is kept (of equal ones the last due, whichever network
+        brought it), the same as delivering the due messages one by one in queue order."""
+        due = self._arrivals(t)
+        if not due:
+            return
+        index = self.index
+        if sum(len(e[2]) for e in due) <= SMALL_DELIVERY:
+            for _, _, receivers, msg in due:
+                self._deliver_one(receivers.tolist(), index[msg.sender], msg)
+            return
+        rows = np.concatenate([e[2] for e in due])
+        counts = [len(e[2]) for e in due]
+        entry = np.repeat(np.arange(len(due)), counts)
+        senders = np.array([index[e[3].sender] for e in due], np.int64)[entry]
+        sent = np.array([e[3].t_sent for e in due])[entry]
+        pair = rows * len(self.ids) + senders
+        if len(due) > 1:  # per pair, the entry a one-by-one delivery would leave: the last of the newest
+            order = np.lexsort((np.arange(len(pair)), sent, pair))
+            last = np.ones(len(order), bool)
+            last[:-1] = pair[order[1:]] != pair[order[:-1]]
+            keep = order[last]
+        else:
+            keep = np.arange(len(pair))
+        r, s_, st = rows[keep], senders[keep], sent[keep]
+        newer = self.sent_at[r, s_] <= st
+        r, s_, st, k = r[newer], s_[newer], st[newer], entry[keep][newer]
+        if not len(r):
+            return
+        fresh = ~self.heard[rows, senders]
+        if fresh.any():  # first hearings, in queue order (each pair's first entry)
+            _, first = np.unique(pair[fresh], return_index=True)
+            for i in np.sort(first).tolist():
+                rr, ss = int(rows[fresh][i]), int(senders[fresh][i])
+                self.heard_order[rr].append(ss)
+            self.heard[rows[fresh], senders[fresh]] = True
+        self.sent_at[r, s_] = st
+        msgs = np.empty(len(due), object)
+        msgs[:] = [e[3] for e in due]
+        self.newest[r, s_] = msgs[k]
+
+    def _deliver_one(self, receivers: list[int], s: int, msg: Message) -> None:
+        """One message into its receivers' rows (a receiver keeps the newer of what it has)."""
+        sent_at, newest, heard = self.sent_at, self.newest, self.heard
+        sent = msg.t_sent
+        for r in receivers:
+            if sent_at[r, s] <= sent:
+                if not heard[r, s]:
+                    heard[r, s] = True
+                    self.heard_order[r].append(s)
+                sent_at[r, s] = sent
+                newest[r, s] = msg
+
+    SERIES = ("sent", "delivered", "dropped", "late", "bits_transmitted")
+
+    def series(self) -> dict[str, dict[str, int]]:
+        """Per network, the run so far (cumulative): link messages sent, delivered, dropped
+        and late, and the bits transmitted (the time series and the recording sample these)."""
+        out = {}
+        for n in self.networks:
+            c = n.counts
+            c.flush()
+            out[n.name] = {"sent": int(c.sent.sum()), "delivered": int(c.delivered.sum()),
+                           "dropped": int(sum(d.sum() for d in c.dropped.values())),
+                           "late": int(c.late.sum()), "bits_transmitted": int(c.bits_transmitted.sum())}
+        return out
+
+    def statistics(self, duration: float | None = None) -> dict:
+        """Link messages sent, delivered, dropped (by cause) and late, their bits, and the
+        transmissions, in all and per network (with each link); per second over ``duration``
+        (s) where it is given. Transmissions started by the last delivery are counted."""
+        for net in self.networks:
+            for w in list(net.waiting.values()):
+                if w.start <= self._now + EPS:
+                    self._commit(net, w)
+        per = {n.name: self._network_statistics(n, duration) for n in self.networks}
+        keys = ("sent", "delivered", "dropped", "late", "bits_sent", "bits_delivered",
+                "transmissions", "bits_transmitted", "superseded")
+        out = {k: sum(p[k] for p in per.values()) for k in keys}
+        out["networks"] = per
+        if self.blacked_out:  # a fault cut links (the messages not sent over them)
+            out["blacked_out"] = self.blacked_out
+        if self.policies:
+            talks = {v for n in self.networks for v, rs in n.receivers.items() if rs}
+            out["event_triggered"] = {vid: {"messages": p.events, "held": p.held}
+                                      for vid, p in self.policies.items() if vid in talks}
+        return out
+
+    def _network_statistics(self, net: Network, duration: float | None) -> dict:
+        c = net.counts
+        out = c.totals()
+        out.update(medium=net.kind, encoding=net.encoding.name, bit_rate=net.bit_rate)
+        if duration:
+            out["messages_per_second"] = out["transmissions"] / duration
+            out["bits_per_second"] = out["bits_transmitted"] / duration
+            if net.bit_rate:  # the busiest modem's share of time on the air
+                out["busiest_modem_utilisation"] = float(c.airtime.max()) / duration
+        out["links"] = c.links(self.ids, net.edges)
+        return out
