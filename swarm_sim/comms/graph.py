@@ -96,18 +96,25 @@ class CommGraph:
         """Link messages dropped (every cause), over every network."""
         return sum(n.counts.totals()["dropped"] for n in self.networks)
 
-    def broadcast(self, msg: Message, positions=None) -> bool:
-        """Send msg to the sender's receivers on each network that takes it (its modem interval
-        passed, or a TDMA slot to wait for); positions (id -> true position, m) give the
-        acoustic travel time and the ranges. Each network draws its losses from the run's one
-        generator, in network order, one draw per receiver. Returns whether any network took it.
-        The receivers a message reaches at one instant share one queue entry (a constant-delay
-        network's: all of them); it delivers in the same order as one entry per receiver."""
-        s, took, bits_of = self.index[msg.sender], False, {}
+    def talks_on(self, sender: str) -> list[str]:
+        """The networks on which ``sender`` has receivers."""
+        return [n.name for n in self.networks if n.receivers[sender]]
+
+    def broadcast(self, msg: Message, positions=None, networks=None) -> list[str]:
+        """Send msg to the sender's receivers on each network (of ``networks``, names; default
+        all) that takes it (its modem interval passed, or a TDMA slot to wait for); positions
+        (id -> true position, m) give the acoustic travel time and the ranges. Each network
+        draws its losses from the run's one generator, in network order, one draw per receiver.
+        Returns the names of the networks that took it. The receivers a message reaches at one
+        instant share one queue entry (a constant-delay network's: all of them); it delivers in
+        the same order as one entry per receiver."""
+        s, took, bits_of = self.index[msg.sender], [], {}
         for k, net in enumerate(self.networks):
+            if networks is not None and net.name not in networks:
+                continue
             if not net.take_slot(msg.sender, msg.t_sent):
                 continue
-            took = True
+            took.append(net.name)
             receivers = self._receivers[k, msg.sender]
             if self.blocked:
                 receivers = self._unblocked(net.name, msg.sender, receivers)

@@ -13,8 +13,9 @@ vehicles following them do). The vehicle broadcasts again when
 for its own observed state or any relayed reference, or when it knows contacts its last message
 did not carry (a search mission's book: news no receiver can predict), but not before t_k + min_interval (a
 minimum inter-event time, so events cannot accumulate: no Zeno behaviour) and at the latest at
-t_k + max_interval (a heartbeat, if given). A message no network takes (a modem interval not
-yet passed) is not an event: the vehicle tries again at its next tick.
+t_k + max_interval (a heartbeat, if given). The rule is kept per network the vehicle talks on
+(each network's receivers predict from the last message it carried): a network that did not
+take a message (its modem interval not yet passed) is still due at the next tick.
 """
 
 from __future__ import annotations
@@ -25,29 +26,38 @@ EPS = 1e-9  # s
 
 
 class EventTriggered:
-    """One vehicle's event-triggered broadcasting (:class:`BroadcastConfig` keys, m, m/s, s)."""
+    """One vehicle's event-triggered broadcasting (:class:`BroadcastConfig` keys, m, m/s, s).
+    Each network it talks on keeps its own last message (its receivers predict from what they
+    were sent): an event on one network is not one on another whose interval refused it."""
 
     def __init__(self, config):
         self.threshold = config.threshold
         self.velocity_threshold = config.velocity_threshold
         self.min_interval, self.max_interval = config.min_interval, config.max_interval
-        self.last = None  # (t_k, position, velocity, references) of the last message sent
-        self.contacts = 0  # contacts its last message carried
-        self.events = 0  # messages sent
-        self.held = 0  # ticks at which it did not broadcast
+        self.last: dict = {}  # network -> (t_k, position, velocity, references, contacts) last sent
+        self.events = 0  # ticks at which it sent (on one network or more)
+        self.held = 0  # ticks at which it sent on none
 
-    def due(self, t: float, position, velocity, references: dict | None, contacts: int = 0) -> bool:
-        """Whether the vehicle broadcasts at t (s) with this observed state, these relayed
-        references (vehicle id -> Target) and this many contacts in its book."""
-        if self.last is None:
+    def due(self, t: float, position, velocity, references: dict | None, contacts: int = 0,
+            networks=("comms",)) -> list:
+        """The networks on which the vehicle broadcasts at t (s) with this observed state, these
+        relayed references (vehicle id -> Target) and this many contacts in its book."""
+        out = [n for n in networks if self._due(self.last.get(n), t, position, velocity, references,
+                                                contacts)]
+        if not out:
+            self.held += 1
+        return out
+
+    def _due(self, last, t, position, velocity, references, contacts) -> bool:
+        if last is None:
             return True
-        t0, p0, v0, refs0 = self.last
+        t0, p0, v0, refs0, known = last
         age = t - t0
         if age < self.min_interval - EPS:
-            return self._hold()
+            return False
         if self.max_interval is not None and age >= self.max_interval - EPS:
             return True
-        if contacts > self.contacts:
+        if contacts > known:
             return True
         if self._drifted(position, velocity, p0, v0, None, age):
             return True
@@ -56,7 +66,7 @@ class EventTriggered:
             if old is None or self._drifted(np.asarray(ref.position), np.asarray(ref.velocity),
                                             old.position, old.velocity, old.acceleration, age):
                 return True
-        return self._hold()
+        return False
 
     def _drifted(self, p, v, p0, v0, a0, age: float) -> bool:
         """Whether a state (p m, v m/s) has left the prediction from (p0, v0, a0) age s ago."""
@@ -72,14 +82,16 @@ class EventTriggered:
                 return True
         return False
 
-    def _hold(self) -> bool:
-        self.held += 1
-        return False
-
-    def sent(self, t: float, position, velocity, references: dict | None, contacts: int = 0) -> None:
-        """The message at t went out: it is what the receivers now predict from."""
-        self.last = (t, np.array(position, float), np.array(velocity, float), dict(references or {}))
-        self.contacts = contacts
+    def sent(self, t: float, position, velocity, references: dict | None, contacts: int = 0,
+             networks=("comms",)) -> None:
+        """The message at t went out on these networks: what their receivers now predict from."""
+        if not networks:
+            self.held += 1
+            return
+        record = (t, np.array(position, float), np.array(velocity, float), dict(references or {}),
+                  contacts)
+        for n in networks:
+            self.last[n] = record
         self.events += 1
 
 

@@ -248,9 +248,10 @@ class Runner:
             return
         refs = agent.relayed(t)
         known = len(agent.book.known) if agent.book is not None else 0
-        if policy.due(t, position, velocity, refs, known):
-            if self.comms.broadcast(agent.message(t, position, velocity, heading, refs), true_pos):
-                policy.sent(t, position, velocity, refs, known)
+        due = policy.due(t, position, velocity, refs, known, self.comms.talks_on(agent.id))
+        if due:
+            msg = agent.message(t, position, velocity, heading, refs)
+            policy.sent(t, position, velocity, refs, known, self.comms.broadcast(msg, true_pos, due))
 
     def _act(self, t: float, due: list, obs: dict) -> None:
         """The due agents act in vehicle order; a control group acts whole where its first
