@@ -288,3 +288,26 @@ def test_timed_acoustic_links_and_events_go_on_exactly_from_a_checkpoint(tmp_pat
     assert sa == sb and sa["transmissions"] > 0
     for k in a:
         assert np.array_equal(a[k], b[k], equal_nan=True), k
+
+
+def test_event_triggered_heartbeat_and_a_rule_per_network():
+    cfg = S.BroadcastConfig(policy="event_triggered", threshold=0.5, min_interval=0.2, max_interval=2.0)
+    p = EventTriggered(cfg)
+    v, nets, sent = np.array([1.5, 0, 0]), ("radio", "acoustic"), {"radio": [], "acoustic": []}
+    for k in range(61):  # 0.1 s ticks on a straight line: predicted exactly, so only heartbeats
+        t = round(0.1 * k, 10)
+        due = p.due(t, v * t, v, None, 0, nets)
+        took = [n for n in due if n == "radio" or k % 10 == 0]  # acoustic takes one tick a second
+        p.sent(t, v * t, v, None, 0, took)
+        for n in took:
+            sent[n].append(t)
+    assert sent["radio"] == pytest.approx([0.0, 2.0, 4.0, 6.0])
+    assert sent["acoustic"] == pytest.approx([0.0, 2.0, 4.0, 6.0])  # its whole seconds hold them
+    q = EventTriggered(cfg)
+    q.sent(0.0, np.zeros(3), v, None, 0, ["radio", "acoustic"])
+    assert q.due(2.05, v * 2.05, v, None, 0, nets) == ["radio", "acoustic"]
+    q.sent(2.05, v * 2.05, v, None, 0, ["radio"])  # the acoustic modem's interval refused it
+    assert q.due(2.15, v * 2.15, v, None, 0, nets) == ["acoustic"]
+    # three new contacts: the radio not before its minimum 0.2 s after 2.05 s
+    assert q.due(2.15, v * 2.15, v, None, 3, nets) == ["acoustic"]
+    assert q.due(2.3, v * 2.3, v, None, 3, nets) == ["radio", "acoustic"]
