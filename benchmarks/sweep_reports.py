@@ -36,13 +36,14 @@ SWEEPS = {"seed000_controllers": "sweeps.md", "seed002_sonar_range": "sweeps.md"
 
 # sweeps of broadcasting policies: a row per variant, and where the swarm starts to fail: the value
 # judged, its bound (None: the first variant's value on the same seed), "below" or "above" it,
-# and what the bound is
+# a relative margin on that bound, and what the bound is
 POLICY_TABLES = {
-    "seed000_event_triggered": ("max_error_after_20s", 1.0, "below", "the scenario's 1 m tolerance"),
-    "seed002_event_triggered": ("final_distance_error", 3.0, "below",
+    "seed000_event_triggered": ("rms_error_after_20s", None, "below", 0.10,
+                                "10 % of the paper's link's (periodic_ideal, same seed)"),
+    "seed002_event_triggered": ("final_distance_error", 3.0, "below", 0.0,
                                 "the CI scenario's 3 m bound on |p_e - c| after the encounters"),
-    "mission_event_triggered": ("targets_found", None, "above",
-                                "as many as with the shipped links (periodic_ideal) on the same seed"),
+    "mission_event_triggered": ("targets_found", None, "above", 0.0,
+                                "the shipped links' (periodic_ideal, same seed), at least"),
 }
 
 
@@ -124,8 +125,8 @@ def axis_table(result, sweep) -> str:
 
 def policies_table(result, sweep, judged: tuple) -> str:
     """One row per variant (a broadcasting policy): every chosen value's mean [95 % CI] over
-    the seeds; then which variants keep the judged value within its bound (mean and every
-    seed) and which do not."""
+    the seeds; then which variants keep the judged value within its bound in every seed and
+    which do not."""
     values = list(sweep.collect.metrics) + list(sweep.collect.series)
     stats = {(s["variant"], s["value"]): s for s in result.statistics}
     lines = ["| variant | " + " | ".join(f"`{v}`" for v in values) + " | runs (not ok) |",
@@ -134,21 +135,23 @@ def policies_table(result, sweep, judged: tuple) -> str:
         cells = [_ci(*(stats[(var, v)][k] for k in ("mean", "ci_low", "ci_high"))) for v in values]
         first = stats[(var, values[0])]
         lines.append(f"| {var} | " + " | ".join(cells) + f" | {first['runs']} ({first['not_ok']}) |")
-    value, bound, sense, what = judged
+    value, bound, sense, margin, what = judged
     first = list(sweep.variants)[0]
     seeds = {(r["variant"], r["seed"]): r.get(value) for r in result.rows}
 
-    def holds(var):  # every seed within the bound (or, without one, as good as the first variant's)
+    def holds(var):  # every seed within the bound (or, without one, the first variant's)
         pairs = [(x, bound if bound is not None else seeds.get((first, seed)))
                  for (v, seed), x in seeds.items() if v == var]
         if not pairs or any(x is None or x != x or b is None for x, b in pairs):
             return False
-        return all(x <= b if sense == "below" else x >= b for x, b in pairs)
+        if sense == "below":
+            return all(x <= b * (1 + margin) for x, b in pairs)
+        return all(x >= b * (1 - margin) for x, b in pairs)
 
     ok = [v for v in sweep.variants if holds(v)]
     bad = [v for v in sweep.variants if v not in ok]
     limit = f" ({bound:g})" if bound is not None else ""
-    lines += ["", f"`{value}` within {what}{limit} in every seed: " + (", ".join(ok) or "none")
+    lines += ["", f"`{value}` within {what}{limit}, in every seed: " + (", ".join(ok) or "none")
               + "; not: " + (", ".join(bad) or "none") + "."]
     return "\n".join(lines)
 

@@ -4,8 +4,9 @@ description: >
   link without airtime, and the same 250 Hz broadcasts at 9600 bit/s) against event-triggered
   broadcasting at thresholds from 0.1 to 10 m (min 0.1 s, max 5 s between messages), over
   three seeds (the seed draws the sensor noise, the random hull forces and the link's 2 %
-  losses). Messages and bits per second against the boats' formation errors; where does the
-  formation start to fail? Results: docs/communication.md.
+  losses), and at 0.3 m with a velocity threshold too (the boats take the formation's heading
+  from the drone's velocity). Messages and bits per second against the boats' formation errors;
+  where does the formation start to fail? Results: docs/communication.md.
 scenario: seed000_uav_usv_line_disturbed_event_triggered
 seeds: 3
 variants:
@@ -16,6 +17,10 @@ variants:
   event_1m: {set: {communication.broadcast.threshold: 1.0}}
   event_3m: {set: {communication.broadcast.threshold: 3.0}}
   event_10m: {set: {communication.broadcast.threshold: 10.0}}
+  event_0.3m_0.05mps: {set: {communication.broadcast.threshold: 0.3,
+                             communication.broadcast.velocity_threshold: 0.05}}
+  event_0.3m_0.02mps: {set: {communication.broadcast.threshold: 0.3,
+                             communication.broadcast.velocity_threshold: 0.02}}
 collect:
   checks: false
   metrics:
