@@ -196,6 +196,10 @@ def test_compare_builds_a_table_from_run_folders(tmp_path, capsys):
     assert skipped > 0 and all(c["passed"] is None for c in summary["checks"] if not c["evaluated"])
     passed = sum(c["passed"] for c in done)
     assert rows[0]["checks_passed"] == f"{passed}/{len(done)} ({skipped} not evaluated)"
+    # the links' columns, from the summary's counts
+    msgs = summary["metrics"]["messages"]
+    assert rows[0]["messages_per_s"] == msgs["networks"]["comms"]["messages_per_second"] > 0
+    assert rows[0]["delivered_fraction"] == msgs["delivered"] / msgs["sent"]
     # a window that holds samples
     data = load_scenario("default").model_dump()
     data["formation"]["evaluate_after"] = 1.0

@@ -91,7 +91,21 @@ def compare(run_dirs: list[str | Path], settling: tuple[str, ...] = ()) -> list[
     if any("faults" in s for s in summaries):  # runs with and without faults side by side
         for r, s in zip(rows, summaries):
             r.update(fault_columns(s))
+    for r, s in zip(rows, summaries):
+        r.update(link_columns(s))
     return rows
+
+
+def link_columns(summary: dict) -> dict:
+    """What the links carried over the run: messages and bits per second on the air, and the
+    share of link messages delivered (all networks)."""
+    m = summary["metrics"].get("messages", {})
+    nets = m.get("networks", {}).values()
+    rates = [n.get("messages_per_second") for n in nets]
+    bits = [n.get("bits_per_second") for n in nets]
+    return {"messages_per_s": sum(rates) if rates and None not in rates else None,
+            "bits_per_s": sum(bits) if bits and None not in bits else None,
+            "delivered_fraction": m["delivered"] / m["sent"] if m.get("sent") else None}
 
 
 def fault_columns(summary: dict) -> dict:
