@@ -27,15 +27,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+from bench_faults import wall as scenario_wall  # noqa: E402
+from seed_reports import write_tables  # noqa: E402
 
 from swarm_sim.api import Message  # noqa: E402
 from swarm_sim.comms import CommGraph  # noqa: E402
 from swarm_sim.comms.policy import EventTriggered  # noqa: E402
 from swarm_sim.runtime import Runner, prepare  # noqa: E402
 from swarm_sim.runtime.execute import resolve  # noqa: E402
-from swarm_sim.runtime.observers import TimeSeries  # noqa: E402
 from swarm_sim.scenario import schema as S  # noqa: E402
-from seed_reports import write_tables  # noqa: E402
 
 LINKS = {
     "radio star 1 -> 4, no bit rate": ({"topology": "star", "hub": "a", "directed": True}, False),
@@ -82,15 +82,6 @@ def mj_step_time(n: int = 2000) -> float:
     for _ in range(n):
         mujoco.mj_step(m, d)
     return (time.perf_counter() - t0) / n
-
-
-def scenario_wall(data: dict, duration: float) -> float:
-    runner = Runner(prepare({**data, "duration": duration}), observers=[TimeSeries()])
-    runner.reset()
-    t0 = time.perf_counter()
-    while not runner.done:
-        runner.step()
-    return time.perf_counter() - t0
 
 
 def main(argv=None) -> None:

@@ -232,6 +232,7 @@ def _rows(path):
 
 def test_the_event_triggered_scenario_counts_its_link_in_summary_series_and_recording(tmp_path):
     import json
+    import os
     import subprocess
     import sys
 
@@ -239,7 +240,7 @@ def test_the_event_triggered_scenario_counts_its_link_in_summary_series_and_reco
     # as a user runs it, at its defaults but for a shorter horizon
     done = subprocess.run([sys.executable, "-m", "swarm_sim.cli", "run",
                            "seed000_uav_usv_line_event_triggered", "--duration", "20", "--out", str(out)],
-                          capture_output=True, text=True, env={**__import__("os").environ, "MUJOCO_GL": "disable"})
+                          capture_output=True, text=True, env={**os.environ, "MUJOCO_GL": "disable"})
     assert done.returncode in (0, 1), done.stderr
     m = json.loads((out / "summary.json").read_text())["metrics"]["messages"]
     net = m["networks"]["comms"]
