@@ -316,7 +316,8 @@ class Recording(Observer):
                 scalars[f"telemetry/comms/{net}/messages/{k}"] = counts[k]
             bits[net] = counts["bits_transmitted"]
             if last_t is not None and t > last_t:
-                scalars[f"telemetry/comms/{net}/bits_per_second"] = (bits[net] - last_bits[net]) / (t - last_t)
+                rate = (bits[net] - last_bits[net]) / (t - last_t)
+                scalars[f"telemetry/comms/{net}/bits_per_second"] = rate
         self._bits_at = (t, bits)
 
     def event(self, runner, t, text, position, level) -> None:
