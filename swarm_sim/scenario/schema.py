@@ -13,7 +13,12 @@ from pydantic import Field, field_validator, model_validator
 
 from swarm_sim.expressions import Expression, ExpressionError
 from swarm_sim.scenario.common import Rect, Strict, Vec3
-from swarm_sim.scenario.comms_schema import BroadcastConfig, CommunicationConfig, LinkConfig, NetworkConfig  # noqa: F401 (LinkConfig, NetworkConfig: the schema's names)
+from swarm_sim.scenario.comms_schema import (  # noqa: F401 (LinkConfig, NetworkConfig: its names too)
+    BroadcastConfig,
+    CommunicationConfig,
+    LinkConfig,
+    NetworkConfig,
+)
 from swarm_sim.scenario.fault_schema import Fault
 from swarm_sim.scenario.fault_schema import check_references as check_fault_references
 
