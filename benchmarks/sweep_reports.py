@@ -40,8 +40,8 @@ SWEEPS = {"seed000_controllers": "sweeps.md", "seed002_sonar_range": "sweeps.md"
 POLICY_TABLES = {
     "seed000_event_triggered": ("rms_error_after_20s", None, "below", 0.10,
                                 "10 % of the paper's link's (periodic_ideal, same seed)"),
-    "seed002_event_triggered": ("final_distance_error", 3.0, "below", 0.0,
-                                "the CI scenario's 3 m bound on |p_e - c| after the encounters"),
+    "seed002_event_triggered": ("rms_distance_error", None, "below", 0.25,
+                                "25 % of the paper's link's (periodic_ideal, same seed)"),
     "mission_event_triggered": ("targets_found", None, "above", 0.0,
                                 "the shipped links' (periodic_ideal, same seed), at least"),
 }

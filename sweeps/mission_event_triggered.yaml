@@ -37,4 +37,5 @@ collect:
     hub_contacts: mission.contacts_at_hub
   series:
     rms_formation_error: {series: "*/formation_error", reduce: rms, across: max}
+    auv_held_fraction: {series: "auv*/signal/holding", reduce: finite, across: max}
 time_limit: 900

@@ -5,7 +5,9 @@ description: >
   paper's link (1 Hz, no airtime); periodic at 1 Hz at 1200 bit/s without slots; periodic in a
   4 s TDMA frame (a 1 s slot per vehicle); event-triggered at thresholds from 0.5 to 15 m (min
   1 s, max 30 s between messages), over three seeds. Messages and bits per second against the
-  school's distance errors and the seamount clearance. Results: docs/communication.md.
+  school's distance errors, the seamount clearance and the share of the run the worst AUV
+  held without a reference heard (an AUV that never hears one has no distance error at all).
+  Results: docs/communication.md.
 scenario: seed002_remus_school_seamount_ci
 seeds: 3
 variants:
@@ -36,4 +38,5 @@ collect:
     min_clearance: {series: "clearance/seamount", reduce: min, across: min}
     rms_distance_error: {series: "auv*/signal/distance_error", absolute: true, reduce: rms, across: max}
     final_distance_error: {series: "auv*/signal/distance_error", absolute: true, reduce: final, across: max}
+    held_fraction: {series: "auv*/signal/holding", reduce: finite, across: max}
 time_limit: 900

@@ -150,6 +150,15 @@ def test_a_receiver_transmitting_is_deaf_half_duplex():
     c = g.statistics()["networks"]["comms"]
     assert c["dropped_by_cause"]["half_duplex"] == 1 and "a" not in g.inbox["r"]
     assert g.inbox["a"]["r"].t_sent == 1.0  # a was quiet by then
+    # the modems' processing delay comes after the arrival: it does not move the arrival at the
+    # hydrophone (0.5-1.5 s) into r's transmission at 1.6-2.6 s
+    h = acoustic(["r", "a"], delay=0.5)
+    h.broadcast(msg("a", 0.0), pos)
+    h.broadcast(msg("r", 1.6), pos)
+    h.deliver(1.5 + 0.5 - 1e-6)
+    assert "a" not in h.inbox["r"]
+    h.deliver(1.5 + 0.5)
+    assert h.inbox["r"]["a"].t_sent == 0.0
 
 
 # -- loss with range --------------------------------------------------------------------------

@@ -146,6 +146,11 @@ def test_series_reductions():
         math.sqrt(np.mean(t**2)))
     assert reduce_series(ts, SeriesReduction(series="gap", reduce="final")) == 10.0
     assert math.isnan(reduce_series(ts, SeriesReduction(series="nothing/*")))
+    # finite: the share of samples that hold a value (0, 1, 2 and 7 s: 4 of 10; from 5 s: 1 of 5)
+    ts["u1/holding"] = np.where(t < 3.0, 1.0, np.nan)
+    ts["u1/holding"][7] = 1.0
+    assert reduce_series(ts, SeriesReduction(series="u*/holding", reduce="finite")) == pytest.approx(0.4)
+    assert reduce_series(ts, SeriesReduction(series="u*/holding", reduce="finite", after=5.0)) == 0.2
 
 
 # -- whole sweeps ---------------------------------------------------------------------------------

@@ -5,9 +5,9 @@ Each vehicle broadcasts its observed state at its control ticks, or on events
 (:mod:`swarm_sim.comms.policy`); each network takes it under its modem interval or TDMA slot, its
 bit rate and its medium's rules (:mod:`swarm_sim.comms.medium`): it is dropped with the
 network's loss probability (drawn from the run's generator; rising with range where a
-``max_range`` is given) or delivered ``delay`` s after its transmission began, plus its airtime
-and, acoustic, range / sound speed (the range between the true positions at sending); acoustic
-arrivals can collide and meet a receiver that is transmitting. A receiver keeps the newest
+``max_range`` is given) or delivered ``delay`` s after it has arrived: its transmission's start
+plus its airtime and, acoustic, range / sound speed (the range between the true positions at
+sending); acoustic arrivals can collide and meet a receiver that is transmitting. A receiver keeps the newest
 delivered message of each neighbour. Every network counts what each link carried
 (:mod:`swarm_sim.comms.counts`), in bits under its encoding (:mod:`swarm_sim.comms.encoding`).
 
@@ -162,7 +162,7 @@ class CommGraph:
         if net.interferes:
             here = self._positions(positions)
             d = np.linalg.norm(here - here[tx.sender], axis=1)
-            tx.arrivals = np.where(net.members, tx.start + net.delay + d / net.sound_speed, np.inf)
+            tx.arrivals = np.where(net.members, tx.start + d / net.sound_speed, np.inf)  # at the hydrophones
             tx.arrivals[tx.sender] = np.inf
             net.on_air.append(tx)
             if len(net.on_air) > ON_AIR_TIDY:

@@ -10,10 +10,12 @@ sender transmits only from the start of its slot, the newest message it has then
 its modem beyond its own slot (or, without slots, beyond the instant it was made), or when its
 airtime overran its slot.
 
-Arrival at a receiver r of a transmission started at t0: from t0 + delay + d / c (acoustic: d
-the range between the true positions at t0, c the speed of sound; radio: no travel time) for the
-airtime. Acoustic receivers are half duplex (an arrival while r transmits is lost) and hear every
-member's transmissions, addressed to them or not: two arrivals that overlap at r are both lost.
+Arrival at a receiver r of a transmission started at t0: at its hydrophone (antenna) from
+t0 + d / c (acoustic: d the range between the true positions at t0, c the speed of sound;
+radio: no travel time) for the airtime; in its inbox ``delay`` s after that (the modem's
+processing). Acoustic receivers are half duplex (an arrival while r transmits is lost) and
+hear every member's transmissions, addressed to them or not: two arrivals that overlap at r are
+both lost.
 Loss: ``loss`` within ``reliable_range``, rising linearly to 1 at ``max_range``, nothing beyond.
 """
 
@@ -34,8 +36,8 @@ EPS = 1e-9  # s: times this close are the same instant
 @dataclass
 class Transmission:
     """One message on the air: its sender (index), made at ``made``, from ``start`` to ``end``
-    (s), its bits; ``arrivals`` (acoustic): when it begins to arrive at each vehicle (s, inf
-    where it is not heard); ``pending`` its undelivered queue entries."""
+    (s), its bits; ``arrivals`` (acoustic): when it begins to reach each vehicle's hydrophone
+    (s, inf where it is not heard); ``pending`` its undelivered queue entries."""
 
     sender: int
     made: float

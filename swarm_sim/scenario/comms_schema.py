@@ -25,7 +25,7 @@ class LinkConfig(Strict):
     order: list[str] | None = None  # chain/ring order (default: vehicles in file order)
     edges: list[tuple[str, str]] | None = None
     directed: bool = False  # named topologies: only hub->others / along the order
-    delay: float = Field(0.0, ge=0)  # s: the modems' processing latency
+    delay: float = Field(0.0, ge=0)  # s: a modem's processing, from a message's arrival to the inbox
     loss: float = Field(0.0, ge=0, le=1)  # probability a message is dropped (within reliable_range)
     # radio: no travel time, a modem per vehicle; acoustic: travel time range / sound_speed, half
     # duplex, collisions where arrivals overlap at a receiver (default: acoustic if sound_speed)

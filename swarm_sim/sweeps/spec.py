@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from swarm_sim.scenario import ScenarioError, error_from_validation, read_yaml
 
-REDUCTIONS = ("max", "min", "mean", "rms", "final")
+REDUCTIONS = ("max", "min", "mean", "rms", "final", "finite")
 
 
 class Strict(BaseModel):
@@ -103,7 +103,9 @@ class SeriesReduction(Strict):
 
     series: str
     absolute: bool = False  # reduce |x| (a signed error)
-    reduce: Literal["max", "min", "mean", "rms", "final"] = "max"
+    # finite: the fraction of the window's samples that hold a value (a signal that is NaN
+    # except while something holds, e.g. a school's 'holding': the share of time it held)
+    reduce: Literal["max", "min", "mean", "rms", "final", "finite"] = "max"
     after: float = 0.0
     before: float | None = None
     across: Literal["max", "min", "mean"] = "max"

@@ -94,11 +94,18 @@ def _number(x) -> float:
 _ACROSS = {"max": np.max, "min": np.min, "mean": np.mean}
 
 
+def _finite_fraction(t: np.ndarray, x: np.ndarray, after: float, before: float | None) -> float:
+    """The fraction of the samples in [after, before] (s) that are finite; NaN if none lie there."""
+    inside = (t >= after) & (t <= (math.inf if before is None else before))
+    return float(np.isfinite(x[inside]).mean()) if inside.any() else math.nan
+
+
 def reduce_series(ts: dict, red: SeriesReduction) -> float:
     """One number from the arrays matching ``red.series`` (``*`` for a vehicle id): each series
     (a per-vehicle array's columns count as series) reduced over [after, before] by
     :func:`swarm_sim.evaluation.metrics.statistic` (NaNs ignored; ``final``: the last finite
-    sample), optionally of |x|, then across them all."""
+    sample; ``finite``: the fraction of samples that are not NaN), optionally of |x|, then across
+    them all."""
     t = ts.get("t")
     keys = [k for k in ts if k != "t" and fnmatch.fnmatchcase(k, red.series)]
     if t is None:
@@ -110,7 +117,8 @@ def reduce_series(ts: dict, red: SeriesReduction) -> float:
             continue
         x = np.abs(x) if red.absolute else x
         for column in x.reshape(len(t), -1).T:
-            v = statistic(t, column, red.after, red.reduce, red.before)
+            v = (_finite_fraction(t, column, red.after, red.before) if red.reduce == "finite"
+                 else statistic(t, column, red.after, red.reduce, red.before))
             if math.isfinite(v):
                 values.append(v)
     return float(_ACROSS[red.across](np.array(values))) if values else math.nan
