@@ -4,11 +4,11 @@ description: >
   the shipped links (radio every 0.1 s, acoustic every 2 s, no airtime); the same periodic
   broadcasts over a 64 kbit/s radio and a 1200 bit/s acoustic modem (compact encoding, half
   duplex, collisions); event-triggered broadcasting over those modems at 2 and 10 m (and on
-  every new contact; min 0.5 s, max 20 s between messages), over three seeds (the seed draws
+  every new contact; min 0.5 s, max 20 s between messages), over two seeds (the seed draws
   the targets, the sensors' noise and false alarms, the links' losses). Messages and bits per
   second against what the hub learns. Results: docs/communication.md.
 scenario: mission_search_ci
-seeds: [17, 1, 2]
+seeds: [17, 1]
 variants:
   periodic_ideal: {}
   periodic_modems:
