@@ -3,7 +3,7 @@ description: >
   The search mission's CI horizon (720 s, the first 300 m x 300 m) over links you can count:
   the shipped links (radio every 0.1 s, acoustic every 2 s, no airtime); the same periodic
   broadcasts over a 64 kbit/s radio and a 1200 bit/s acoustic modem (compact encoding, half
-  duplex, collisions); event-triggered broadcasting over those modems at 2 and 10 m (and on
+  duplex, collisions); event-triggered broadcasting over those modems at 2 m (and on
   every new contact; min 0.5 s, max 20 s between messages), over two seeds (the seed draws
   the targets, the sensors' noise and false alarms, the links' losses). Messages and bits per
   second against what the hub learns. Results: docs/communication.md.
@@ -22,10 +22,6 @@ variants:
     set:
       communication.networks: *modems
       communication.broadcast: {policy: event_triggered, threshold: 2.0, min_interval: 0.5, max_interval: 20.0}
-  event_10m:
-    set:
-      communication.networks: *modems
-      communication.broadcast: {policy: event_triggered, threshold: 10.0, min_interval: 0.5, max_interval: 20.0}
 collect:
   checks: false
   metrics:
