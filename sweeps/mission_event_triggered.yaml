@@ -5,7 +5,7 @@ description: >
   broadcasts over a 64 kbit/s radio and a 1200 bit/s acoustic modem (compact encoding, half
   duplex, collisions); event-triggered broadcasting over those modems at 2 m (and on
   every new contact; min 0.5 s, max 20 s between messages), over two seeds (the seed draws
-  the targets, the sensors' noise and false alarms, the links' losses). Messages and bits per
+  the sensors' noise and false alarms and the links' losses; the CI scenario places its targets). Messages and bits per
   second against what the hub learns. Results: docs/communication.md.
 scenario: mission_search_ci
 seeds: [17, 1]
