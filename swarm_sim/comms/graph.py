@@ -103,7 +103,8 @@ class CommGraph:
     def broadcast(self, msg: Message, positions=None, networks=None) -> list[str]:
         """Send msg to the sender's receivers on each network (of ``networks``, names; default
         all) that takes it (its modem interval passed, or a TDMA slot to wait for); positions
-        (id -> true position, m) give the acoustic travel time and the ranges. Each network
+        (id -> true position, m; a mapping made anew for each instant) give the acoustic
+        travel time and the ranges. Each network
         draws its losses from the run's one generator, in network order, one draw per receiver.
         Returns the names of the networks that took it. The receivers a message reaches at one
         instant share one queue entry (a constant-delay network's: all of them); it delivers in
