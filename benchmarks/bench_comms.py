@@ -8,9 +8,10 @@ scenarios with their links timed and their broadcasts event-triggered, measured 
    Printed in microseconds and against one bare ``mj_step`` of seed 000's world.
 2. Whole scenarios (no recording, after a 1-s warm-up): seed 000 with its shipped link, at
    9600 bit/s broadcasting every tick, and event-triggered (the shipped `_event_triggered`):
-   simulated over wall time, and each against the shipped link.
+   simulated over wall time, and each against the shipped link; each case run ``--repeats``
+   times in turns, the fastest kept.
 
-Run: python benchmarks/bench_comms.py [--duration S] [--messages N] [--write]
+Run: python benchmarks/bench_comms.py [--duration S] [--messages N] [--repeats K] [--write]
 (``--write``: the tables into docs/communication.md, between its generated markers).
 """
 
@@ -86,8 +87,10 @@ def mj_step_time(n: int = 2000) -> float:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--duration", type=float, default=30.0, help="simulated s per scenario run")
+    ap.add_argument("--duration", type=float, default=20.0, help="simulated s per scenario run")
     ap.add_argument("--messages", type=int, default=20000)
+    ap.add_argument("--repeats", type=int, default=3,
+                    help="scenario runs per case, in turns (the fastest kept)")
     ap.add_argument("--write", action="store_true", help="write the tables into docs/communication.md")
     args = ap.parse_args(argv)
     step = mj_step_time()
@@ -106,7 +109,10 @@ def main(argv=None) -> None:
              "at 9600 bit/s, every tick": periodic,
              "seed000_uav_usv_line_event_triggered": timed}
     scenario_wall(base, 1.0)  # warm-up: the compiled step and laws loaded
-    walls = {name: scenario_wall(data, args.duration) for name, data in cases.items()}
+    walls = {name: float("inf") for name in cases}
+    for _ in range(args.repeats):  # in turns, the fastest of each: the least disturbed by the host
+        for name, data in cases.items():
+            walls[name] = min(walls[name], scenario_wall(data, args.duration))
     first = walls[next(iter(walls))]
     lines += ["", f"| seed 000, {args.duration:g} s | wall (s) | x real time | / shipped link |",
               "|---|---:|---:|---:|"]
