@@ -256,19 +256,20 @@ def test_the_event_triggered_scenario_counts_its_link_in_summary_series_and_reco
     assert net["medium"] == "radio" and net["bit_rate"] == 9600.0 and net["encoding"] == "float32"
     uav = m["event_triggered"]["uav"]
     # the drone's 250 Hz ticks over 20 s: 5001 chances; it spoke at a few of them, each message
-    # 34 bytes to each of the four boats
-    assert uav["messages"] + uav["held"] == 5001 and 1 <= uav["messages"] < 200
+    # 34 bytes to each of the four boats; at least at its 5 s heartbeats (0, 5, 10, 15, 20 s)
+    assert uav["messages"] + uav["held"] == 5001 and 5 <= uav["messages"] < 200
     assert net["transmissions"] == uav["messages"] and net["bits_transmitted"] == 272 * uav["messages"]
     assert net["sent"] == 4 * uav["messages"] == net["delivered"] and net["dropped"] == 0
     for boat in ("usv1", "usv2", "usv3", "usv4"):
         assert net["links"][f"uav->{boat}"]["bits_delivered"] == 272 * uav["messages"]
     assert net["messages_per_second"] == pytest.approx(uav["messages"] / 20.0)
     with np.load(out / "timeseries.npz") as ts:
-        sent = ts["comms/comms/sent"]
-        assert sent[-1] <= net["sent"] and np.all(np.diff(sent) >= 0) and sent[0] == 4  # the first
-        assert ts["comms/comms/bits_transmitted"][-1] <= net["bits_transmitted"]
+        sent = ts["comms/comms/sent"]  # cumulative; the last sample is at the run's end
+        assert sent[-1] == net["sent"] and np.all(np.diff(sent) >= 0) and sent[0] == 4  # the first
+        assert ts["comms/comms/bits_transmitted"][-1] == net["bits_transmitted"]
+        assert ts["comms/comms/delivered"][-1] == net["delivered"]
     rows = _rows(out / "recording.rrd")
-    assert rows["/telemetry/comms/comms/messages/delivered"][-1] <= net["delivered"]
+    assert rows["/telemetry/comms/comms/messages/delivered"][-1] == net["delivered"]
     assert max(rows["/telemetry/comms/comms/bits_per_second"]) > 0
 
 
