@@ -156,6 +156,7 @@ class World:
                              f"it has none of the effects this world uses ({', '.join(in_use)}): "
                              "run it with the native step")
         self.native = NativeBlock(self) if native else None
+        self.control = None  # the runner's native control groups (their ticks run in mj_step)
         if self.native is None:
             passive.register(self.model, self)
         else:
@@ -415,6 +416,7 @@ class World:
         mujoco.mj_getState(m, d, self._saved_state, _STATE)
         saved_group = self.quadrotors.save() if self.quadrotors is not None else None
         saved_sea = self.marine.sea_state() if self.marine is not None else None
+        saved_control = self.control.save() if self.control is not None else None
         native_step.install()
         mujoco.mj_step(m, d, n)
         if native.status[0]:
@@ -423,6 +425,8 @@ class World:
         # the data (so the clock fell behind), or the state is not finite
         if (self._reset_by_mujoco(t0, n) or not math.isfinite(d.qpos[0])
                 or not math.isfinite(d.qacc[0])):
+            if saved_control is not None:  # the native control ticks are replayed too
+                self.control.restore(saved_control)
             self._replay(saved_group, saved_sea, n)
 
     # -- divergence ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@ channel; chattering index: total variation of a command per second of run
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
 def convergence_time(t: np.ndarray, err: np.ndarray, tol: float) -> float | None:
@@ -96,6 +97,23 @@ class GroupCommandStats(CommandStats):
         if t >= self.after - 1e-9:
             self.steady.add(t, flat)
 
+    def add_many(self, times: np.ndarray, command: dict) -> None:
+        """:meth:`add` for T ticks at once (the same sums in the same order): times (T,, s),
+        keyword -> (T, N) or (T, N, k)."""
+        flat = {}
+        for k, v in command.items():
+            v = np.asarray(v, float)
+            if v.ndim == 2:
+                flat[k] = v
+            else:
+                for i in range(v.shape[2]):
+                    flat[f"{k}_{i}"] = np.ascontiguousarray(v[:, :, i])
+        self.whole.add_many(times, flat)
+        steady = np.asarray(times) >= self.after - 1e-9  # the ticks' times increase: a suffix
+        if steady.any():
+            first = int(np.argmax(steady))
+            self.steady.add_many(times[first:], {k: v[first:] for k, v in flat.items()})
+
 
 class _Window:
     """Sums, sums of squares, largest magnitudes and total variation of each channel's values
@@ -120,6 +138,23 @@ class _Window:
                 s[k], sq[k], mx[k], tv[k] = 0.0 + v, 0.0 + v * v, np.maximum(0.0, abs(v)), 0.0 * v
             last[k] = v
 
+    def add_many(self, times: np.ndarray, flat: dict[str, np.ndarray]) -> None:
+        """:meth:`add` of rows of a group's channels at T ticks (name -> (T, N)), in order."""
+        if not len(times):
+            return
+        self.n += len(times)
+        self.t0 = float(times[0]) if self.t0 is None else self.t0
+        self.t1 = float(times[-1])
+        s, sq, mx, tv, last = self.sum, self.sum_sq, self.max_abs, self.tv, self.last
+        for k, values in flat.items():
+            start = 0
+            if k not in last:  # a channel's first value, as add takes it
+                v = values[0].copy()
+                s[k], sq[k], mx[k], tv[k] = 0.0 + v, 0.0 + v * v, np.maximum(0.0, abs(v)), 0.0 * v
+                last[k], start = v, 1
+            last[k] = last[k].copy()
+            _accumulate(values, start, s[k], sq[k], mx[k], tv[k], last[k])
+
     def summary(self, row: int | None = None) -> dict:
         def at(x) -> float:
             return float(x if row is None else x[row])
@@ -128,6 +163,25 @@ class _Window:
         return {k: {"mean": at(self.sum[k]) / self.n, "mean_square": at(self.sum_sq[k]) / self.n,
                     "max_abs": at(self.max_abs[k]),
                     "tv_per_s": at(self.tv[k]) / T if T > 0 else 0.0} for k in self.sum}
+
+
+@njit(cache=True)
+def _accumulate(values, start, total, total_sq, max_abs, tv, last):
+    """:meth:`_Window.add` of rows values[start:] (T, N) in turn, in place, with the same
+    operations in the same order (so the same sums bit for bit): sum, sum of squares,
+    largest magnitude (NaN propagates, as np.maximum), total variation, the last value."""
+    for j in range(start, values.shape[0]):
+        for i in range(values.shape[1]):
+            v = values[j, i]
+            total[i] += v
+            total_sq[i] += v * v
+            a, m = abs(v), max_abs[i]
+            if a != a or m != m:
+                max_abs[i] = np.nan
+            elif a > m:
+                max_abs[i] = a
+            tv[i] += abs(v - last[i])
+            last[i] = v
 
 
 def flatten_rows(command: dict) -> dict[str, np.ndarray]:

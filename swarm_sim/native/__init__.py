@@ -50,11 +50,24 @@ _LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTr
              "UserWideCacheLocator, IPythonCacheLocator, ZipCacheLocator")
 
 
+# controllers' modules whose row kernels native ticks compile in (swarm_sim.native.quadrotor_tick):
+# their sources name the cache folder too, so a change to a law compiles its tick afresh
+COMPILED_IN = ("quadrotor_cascade.py", "row_math.py")
+
+
+def _controllers_dir() -> Path:
+    import importlib.util
+
+    spec = importlib.util.find_spec("swarm_sim.controllers")  # found, not imported
+    return Path(next(iter(spec.submodule_search_locations)))
+
+
 @functools.cache
 def cache_dir() -> str:
     here = Path(__file__).parent
     digest = hashlib.sha256()
-    for path in sorted(here.glob("*.py")):
+    laws = _controllers_dir()
+    for path in sorted(here.glob("*.py")) + [laws / name for name in COMPILED_IN]:
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),

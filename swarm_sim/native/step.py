@@ -33,7 +33,7 @@ from swarm_sim.native import sea
 from swarm_sim.native.layout import layout
 
 MAGIC = 0x53574152_4D53494D  # "SWARMSIM": marks a model's userdata as ours
-USERDATA_SLOTS = 2  # <size nuserdata>: [marker, address of the parameter block]
+USERDATA_SLOTS = 3  # <size nuserdata>: [marker, address of the parameter block, control block]
 
 # header of the parameter block: counts, then one address per array (ARRAYS, in order)
 (H_DATA, H_FACTOR, H_NBODY, H_NV, H_NA, H_NU, H_NM, H_N, H_NMAR, H_NPROP, H_NQUAD, H_NDIST,

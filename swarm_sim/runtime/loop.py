@@ -28,6 +28,8 @@ from swarm_sim.api import wrap
 from swarm_sim.evaluation import metrics as M
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
+from swarm_sim.runtime.native_groups import NativeLoop
+from swarm_sim.runtime.observers import hears_commands
 from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.world import SimulationDiverged
 
@@ -66,13 +68,19 @@ class RunResult:
 
 
 class Runner:
-    def __init__(self, plan: Plan, observers=(), batch: bool = True, per_vehicle=()):
+    def __init__(self, plan: Plan, observers=(), batch: bool = True, per_vehicle=(),
+                 native: bool = True):
         """batch: laws with a batched form run once per tick for their group
         (:mod:`swarm_sim.runtime.groups`); per_vehicle: vehicle ids kept on their own
-        per-vehicle controller even so (a learning environment's agents)."""
+        per-vehicle controller even so (a learning environment's agents); native: groups whose
+        tick is compiled run it inside MuJoCo's step (:mod:`swarm_sim.runtime.native_groups`;
+        False runs every law from Python, with the same results bit for bit)."""
         self.plan = plan
         self.observers = list(observers)
         self.batch, self.per_vehicle = bool(batch), frozenset(per_vehicle)
+        self.native = bool(native)
+        self.native_loop = None  # the groups ticking inside MuJoCo's step, if any
+        self._wake = plan.schedule  # the instants at which the runner itself is needed
         self.world = None
         self.agents: dict = {}
         self.groups: list = []
@@ -98,6 +106,8 @@ class Runner:
         if self.faults is not None and self.world is not None:
             self.faults.restore(self.world)  # the model as compiled, for a reused world
         keep = self.world if reuse_world else None
+        if self.native_loop is not None and self.world is not None:
+            self.native_loop.detach(self.world)
         if self.world is not None and keep is None:
             self.world.close()
         self.world, self.agents, self.comms, self.mission, self.groups = instantiate(
@@ -105,11 +115,26 @@ class Runner:
         self.faults = Faults(self.plan, self.world) if self.plan.scenario.faults else None
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
+        self.native_loop = NativeLoop.build(self) if self.native else None
+        self._attach_native()
         for o in self.observers:
             o.start(self)
 
+    @property
+    def _command_observers(self) -> list:
+        """The observers that take commands (the others are not called per tick)."""
+        return [o for o in self.observers if hears_commands(o)]
+
+    def _attach_native(self) -> None:
+        """The native groups' ticks into the world's control block, and the runner's wake-ups."""
+        if self.native_loop is None:
+            self._wake = self.plan.schedule
+            return
+        self.native_loop.attach(self.world)
+        self._wake = self.native_loop.wake_schedule(self.plan)
+
     _EPISODE = ("agents", "groups", "comms", "mission", "events", "crashes", "faults", "_step",
-                "_finished")
+                "_finished", "native_loop")
 
     def episode_state(self) -> dict:
         """The episode beside the world (agents, control groups, comms, mission, events,
@@ -122,6 +147,7 @@ class Runner:
             setattr(self, k, state.get(k))
         if self.faults is not None:  # the started faults' changes to the rebuilt model
             self.faults.reapply(self)
+        self._attach_native()  # the rebuilt world's control block over the saved groups
 
     @property
     def time(self) -> float:
@@ -155,6 +181,9 @@ class Runner:
             raise RuntimeError("the run is over: reset() starts a new episode")
         p, step = self.plan, self._step
         t = self.world.time
+        if self.native_loop is not None:  # the ticks since the last instant: their messages
+            self._send_native_messages()
+            self.native_loop.prepare(step, t, self.world.timestep, step)
         faults = self.faults
         if faults is not None:
             faults.update(self, t)
@@ -188,17 +217,53 @@ class Runner:
         t = world.time
         if self._due:
             self._act(t, self._due, self.pending_observations)
+        if self.native_loop is not None:
+            self._take_native_commands()
         if step % p.sample_every == 0:
             self._sample(t)
         if step >= p.total_steps:
             self._finished = True
             return
-        nxt = p.schedule.next_step(step, p.total_steps)
+        nxt = self._wake.next_step(step, p.total_steps)
+        if self.native_loop is not None:  # the inputs of the ticks MuJoCo runs until then
+            self.native_loop.prepare(step, t, world.timestep, nxt)
         try:
             world.step(nxt - step)
         finally:  # impacts up to a divergence are reported too
             self._report_impacts()
+        if self.native_loop is not None:
+            self.native_loop.check()
         self._step = nxt
+
+    def _send_native_messages(self) -> None:
+        """The messages of the native ticks done since the last instant, to the comms in the
+        Python path's order, with their send times."""
+        loop, comms = self.native_loop, self.comms
+        last = None
+        for t_sent, group, row, i in loop.pending_messages():
+            if last is not None and t_sent != last:
+                comms.deliver(last)  # as after each of the Python path's instants
+            agent = group.group.agents[i]
+            t, position, velocity, heading = group.message_fields(row, i)
+            comms.broadcast(agent.message(t, position, velocity, heading), None)
+            last = t_sent
+        if last is not None:
+            comms.deliver(last)
+        for group in loop.groups:
+            group.mark_sent()
+
+    def _take_native_commands(self) -> None:
+        """The native ticks' commands since the last instant to the command observers (one
+        batch per group), their newest signals to the agents."""
+        for group in self.native_loop.groups:
+            times, command, signals = group.take_commands()
+            if times is None:
+                continue
+            ids = group.group.ids
+            for o in self._command_observers:
+                o.group_commands(self, ids, times, command)
+            for i, agent in enumerate(group.group.agents):
+                agent.take_group_signals(signals, i)
 
     def _report_impacts(self) -> None:
         """Aerial vehicles that reached the water: an event at the impact time, kept for the
@@ -221,6 +286,13 @@ class Runner:
         obs, batches = {}, {}
         for agent in due:
             group = agent.group
+            if agent.native is not None:  # its tick runs compiled, here at its place in order
+                native = agent.native
+                native.tick_now(t)
+                _, position, velocity, heading = native.message_fields(
+                    (int(native.cursor[1]) - 1) % native.cap, agent.row)
+                self._broadcast(agent, t, position, velocity, heading, true_pos)
+                continue
             if group is None:
                 obs[agent.id] = o = agent.observe(world.state(agent.id))
                 if self.faults is not None:
@@ -235,6 +307,9 @@ class Runner:
             i = agent.row
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
+        if self.native_loop is not None:
+            for native in self.native_loop.groups:
+                native.mark_sent()  # the messages of the ticks run here
         comms.deliver(t)
         self._batches = batches
         return obs
@@ -260,15 +335,17 @@ class Runner:
         acted: set = set()
         for agent in due:
             group = agent.group
+            if agent.native is not None:
+                continue  # acted in its compiled tick
             if group is None:
                 command = agent.act(t, obs[agent.id], inbox[agent.id])
                 if command is not None:
-                    for o in self.observers:
+                    for o in self._command_observers:
                         o.command(self, agent.id, t, command)
             elif id(group) not in acted:
                 acted.add(id(group))
                 command = group.act(t, self._batches[id(group)], inbox)
-                for o in self.observers:
+                for o in self._command_observers:
                     o.group_command(self, group.ids, t, command)
             if self.mission is not None and agent.id == self.mission.hub:
                 for text, pos, level in self.mission.learn(t, agent.book):
@@ -348,6 +425,12 @@ class Runner:
             status, message = "error", f"{type(exc).__name__}: {exc} (at t = {self.time:.3f} s)"
             tb = traceback.format_exc()
         wall = time.perf_counter() - wall0
+        if self.native_loop is not None and not self._finished:
+            try:  # the ticks of an unfinished block of steps are counted too
+                self._send_native_messages()
+                self._take_native_commands()
+            except Exception:  # keep the run's own status; the outputs are still written
+                pass
         for o in self.observers:
             o.finish(self, status, message)
         return status, message, tb, wall

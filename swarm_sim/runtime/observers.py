@@ -40,11 +40,24 @@ class Observer:
         for vid, row in zip(ids, command_rows(command, len(ids))):
             self.command(runner, vid, t, row)
 
+    def group_commands(self, runner, ids: tuple, times, command: dict) -> None:
+        """A native control group's commands at several ticks (times (T,), s): keyword ->
+        (T, N) or (T, N, k). By default :meth:`group_command` for each tick in turn."""
+        for j, t in enumerate(times):
+            self.group_command(runner, ids, float(t), {k: v[j] for k, v in command.items()})
+
     def sample(self, runner, snap) -> None: ...
 
     def event(self, runner, t: float, text: str, position, level: str) -> None: ...
 
     def finish(self, runner, status: str, message: str) -> None: ...
+
+
+def hears_commands(observer) -> bool:
+    """Whether an observer overrides a command hook (the runner calls only those per tick)."""
+    cls = type(observer)
+    return any(getattr(cls, name) is not getattr(Observer, name)
+               for name in ("command", "group_command", "group_commands"))
 
 
 class TimeSeries(Observer):
@@ -182,6 +195,9 @@ class CommandStatistics(Observer):
 
     def group_command(self, runner, ids, t, command) -> None:
         self.stats[ids].add(t, command)
+
+    def group_commands(self, runner, ids, times, command) -> None:
+        self.stats[ids].add_many(times, command)
 
     def summary(self) -> dict:
         out = {vid: s.summary() for vid, s in self.stats.items() if isinstance(vid, str)}

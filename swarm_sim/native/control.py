@@ -1,0 +1,132 @@
+"""MuJoCo's control callback as compiled code: the laws of native control groups tick inside
+``mj_step``, with no Python between two wake-ups of the runner.
+
+How a world's laws are found: the world's ``d->userdata`` holds, beside the passive step's marker
+and block (:mod:`swarm_sim.native.step`), the address of a *control block* in slot 2: an int64
+array ``[data address, number of groups, (tick address, group block address) per group]``. The
+callback (one numba ``cfunc`` for the process, installed as ``mjcb_control``) reads it and calls
+each group's tick function, itself a ``cfunc`` ``void tick(int64 block, double t)`` compiled for
+one law (e.g. :mod:`swarm_sim.native.quadrotor_tick`), through its address. A model without the
+marker, a control slot of 0 or a block made for another ``mjData`` is left alone.
+
+MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast (in
+``mj_forward``, after the passive forces and before the actuation), so a tick sees the state at
+``d->time`` and its controls act from that step on: the zero-order hold of a control tick taken
+before the step. Each group's tick decides itself whether it is due (its block holds the next
+step at which it is, so a second call at the same time, e.g. from ``mj_forward``, does nothing).
+
+Group blocks (:class:`GroupBlock`) are int64 arrays of counts followed by the addresses of the
+arrays a tick reads and writes, in an order the tick's module names; the block keeps a
+reference to each array so none is freed while it is in use.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import mujoco
+import numpy as np
+from llvmlite import ir
+from numba import carray, cfunc, types
+from numba.extending import intrinsic
+
+from swarm_sim.native import step as S
+from swarm_sim.native.layout import layout
+
+CONTROL_SLOT = 2  # d->userdata[2]: the address of the world's control block (0: none)
+MAX_GROUPS = 64
+
+
+@intrinsic
+def _call_tick(typingctx, function, block, t):
+    """Call a ``void f(int64 block, double t)`` at address ``function``."""
+    def codegen(context, builder, signature, args):
+        i64 = ir.IntType(64)
+        fnty = ir.FunctionType(ir.VoidType(), [i64, ir.DoubleType()])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fn, [args[1], args[2]])
+        return context.get_dummy_value()
+    return types.void(types.int64, types.int64, types.float64), codegen
+
+
+@functools.cache
+def callback():
+    """The process's compiled ``mjcb_control`` (made once: it bakes in the struct offsets)."""
+    where = layout()
+    nuser, userdata, time = where.model_nuserdata, where.data_userdata, where.data_time
+
+    from swarm_sim.native import cached_here
+
+    with cached_here():
+        @cfunc(types.void(types.voidptr, types.voidptr), cache=True)
+        def control(m, d):
+            mi, di = S._address(m), S._address(d)
+            if S._load_i64(mi + nuser) <= CONTROL_SLOT:
+                return
+            ud = S._load_i64(di + userdata)
+            if S._load_i64(ud) != S.MAGIC:
+                return
+            block = S._load_i64(ud + 8 * CONTROL_SLOT)
+            if block == 0:
+                return
+            h = carray(S._i64(block), 2 + 2 * MAX_GROUPS)
+            if h[0] != di:
+                return
+            t = S._load_f64(di + time)
+            for g in range(h[1]):
+                _call_tick(h[2 + 2 * g], h[3 + 2 * g], t)
+
+    return control
+
+
+def install() -> None:
+    """Make the compiled callback MuJoCo's ``mjcb_control`` (if another is set, it is replaced).
+    It stays installed: it leaves every model that is not a swarm-sim world with native groups
+    alone."""
+    fn = callback().ctypes
+    if mujoco.get_mjcb_control() is not fn:
+        mujoco.set_mjcb_control(fn)
+
+
+class GroupBlock:
+    """An int64 header: ``counts`` first, then the address of each named array in ``order``."""
+
+    def __init__(self, counts, arrays: dict[str, np.ndarray], order: tuple[str, ...]):
+        self.arrays = {}
+        self.header = np.zeros(len(counts) + len(order), np.int64)
+        self.header[:len(counts)] = counts
+        for k, name in enumerate(order):
+            a = arrays[name]
+            if not a.flags.c_contiguous:
+                raise RuntimeError(f"native control: array {name!r} must be contiguous")
+            self.arrays[name] = a  # kept alive with the block
+            self.header[len(counts) + k] = a.ctypes.data
+
+    @property
+    def address(self) -> int:
+        return int(self.header.ctypes.data)
+
+
+class ControlBlock:
+    """The ticks of one world's native groups, found by the callback through ``d->userdata``."""
+
+    def __init__(self, data, ticks: list[tuple[int, GroupBlock]]):
+        if len(ticks) > MAX_GROUPS:
+            raise ValueError(f"at most {MAX_GROUPS} native control groups in a world")
+        self.data = data
+        self.blocks = [b for _, b in ticks]  # kept alive with the header
+        self.header = np.zeros(2 + 2 * MAX_GROUPS, np.int64)
+        self.header[0], self.header[1] = data._address, len(ticks)
+        for g, (fn, block) in enumerate(ticks):
+            self.header[2 + 2 * g], self.header[3 + 2 * g] = fn, block.address
+
+    def attach(self) -> None:
+        """Write the block's address into ``d->userdata[2]`` and install the callback."""
+        install()
+        self.data.userdata.view(np.int64)[CONTROL_SLOT] = self.header.ctypes.data
+
+    def detach(self) -> None:
+        """No native ticks in this data any more (its laws run in Python, or the run ended)."""
+        ud = self.data.userdata.view(np.int64)
+        if ud[CONTROL_SLOT] == self.header.ctypes.data:
+            ud[CONTROL_SLOT] = 0

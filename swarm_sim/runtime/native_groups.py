@@ -1,0 +1,316 @@
+"""Native control groups: a control group whose whole tick runs in compiled code inside MuJoCo's
+step, so that the runner wakes only where Python is needed.
+
+A group qualifies (:func:`why_not_native` says why one does not) when its law has a compiled
+tick (today ``quadrotor_pid``: :mod:`swarm_sim.native.quadrotor_tick`) and nothing of its tick
+needs Python: every member's target is a path of time alone (its own reference, or none), its
+navigation sensor has no delay, it has no sonar, map, proximity sensor or mission sensor, its
+law adds nothing to its messages, it sends only over networks without a bit rate, TDMA,
+acoustic travel or range (their rules are Python's today) and with no event-triggered policy,
+the scenario has no faults, and the world steps with the native passive step under an
+integrator that calls the control callback once per step (not RK4).
+
+The runner then wakes only for its other tasks (samples, Python controllers, sonars) and for a
+service wake-up at least every ``CAPACITY // 2`` ticks. At each wake-up it *drains* the ticks
+done since the last one (their messages go to the comms in time order, with their send times;
+their commands to the command observers in one batch; the newest signals to the agents) and
+*prepares* the inputs of the ticks until the next one: each member's navigation noise drawn
+from its own sensor's generator in the order the Python path draws it, and its target from its
+path at each tick's exact ``d->time``. A tick due at a wake-up is run by the runner itself at
+the member's place in vehicle order, as the Python path does. The runs are the Python path's
+bit for bit (tested), only faster.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarm_sim.api import BatchController
+from swarm_sim.native import control as native_control
+from swarm_sim.native import quadrotor_tick as QT
+from swarm_sim.runtime.schedule import Schedule, Task
+from swarm_sim.runtime.targets import OwnPath
+
+CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
+
+
+def why_not_native(group, runner) -> str | None:
+    """None if ``group`` (a ControlGroup of ``runner``) can tick natively, else why not."""
+    from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch
+
+    law, world, sc = group.law, runner.world, runner.plan.scenario
+    if type(law) is not QuadrotorCascadePIDBatch:
+        return f"law {type(law).__name__} has no compiled tick yet"
+    if type(law).broadcast is not BatchController.broadcast:
+        return "the law adds to its messages"
+    if world.native is None or world.physics_options.integrator == "rk4":
+        return "the world does not step with the native passive step once per step"
+    if sc.faults or runner.mission is not None:
+        return "faults and missions run in Python"
+    comms = runner.comms
+    if comms.acoustic or any(net.timed for net in comms.networks):
+        return "timed, acoustic or ranged networks run in Python"
+    for agent in group.agents:
+        if agent.target is not None and type(agent.target) is not OwnPath:
+            return f"{agent.id}'s target depends on what it hears"
+        if agent.sensor.delay > 0:
+            return f"{agent.id}'s navigation sensor is delayed"
+        if (agent.sonar or agent.grid or agent.proximity or agent.detectors or agent.book
+                or agent.relays):
+            return f"{agent.id} senses or relays more than its navigation state"
+        if agent.id in comms.policies:
+            return f"{agent.id} broadcasts event-triggered"
+    return None
+
+
+class NativeQuadrotorGroup:
+    """The compiled ticks of one ``quadrotor_pid`` control group (row i: ``group.agents[i]``):
+    its inputs prepared ahead and its outputs drained, in ring buffers of :data:`CAPACITY`."""
+
+    def __init__(self, group, every: int):
+        from swarm_sim.controllers import quadrotor_cascade
+
+        self.group, self.every = group, int(every)
+        self.signal_names = quadrotor_cascade.SIGNALS
+        n, cap = len(group.agents), CAPACITY
+        self.n, self.cap = n, cap
+        self.cursor = np.zeros(5, np.int64)  # quadrotor_tick's CUR_* fields
+        self.tick_time = np.full(cap, np.nan)
+        self.noise = np.zeros((cap, n, 4, 3))
+        self.valid = np.zeros((cap, n), np.uint8)
+        self.tp, self.tv, self.ta = (np.zeros((cap, n, 3)) for _ in range(3))
+        self.th = np.full((cap, n), np.nan)
+        self.out_t = np.full(cap, np.nan)
+        self.out_pos, self.out_vel = np.zeros((cap, n, 3)), np.zeros((cap, n, 3))
+        self.out_heading, self.out_thrust = np.zeros((cap, n)), np.zeros((cap, n))
+        self.out_torque, self.out_speeds = np.zeros((cap, n, 3)), np.zeros((cap, n, 4))
+        self.out_signals = np.zeros((cap, n, len(self.signal_names)))
+        self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
+        self.sent = 0  # ticks whose messages went to the comms
+        self.taken = 0  # ticks whose commands went to the observers
+        self._block = None
+
+    # -- the compiled side -----------------------------------------------------------------------
+    def block(self, world) -> native_control.GroupBlock:
+        """The tick's block over this group's arrays and ``world``'s MuJoCo data (made anew for
+        each world: a checkpoint's group meets a rebuilt world)."""
+        g, law, d, m = self.group, self.group.law, world.data, world.model
+        p, n = law.p, self.n
+        vehicles = [a.vehicle for a in g.agents]
+        quads = list(world.quadrotors.vehicles)
+        nav = g.navigation
+        mixer = law.mixer if law.output == "rotor_speeds" else np.stack([v.mixer for v in vehicles])
+        f = np.ascontiguousarray
+        arrays = {
+            "cursor": self.cursor, "scalars": f([law.dt, m.opt.timestep], float),
+            "qpos": d.qpos, "qvel": d.qvel, "ctrl": d.ctrl,
+            "qpos_adr": f(world._qpos_adr[g.rows], np.int64), "dof_adr": f(world._dof_adr[g.rows], np.int64),
+            "table": np.zeros((n, 31)), "bias": f(nav.bias, float),
+            "heading_bias": f(nav.heading_bias, float),
+            "tick_time": self.tick_time, "noise": self.noise, "valid": self.valid, "tp": self.tp,
+            "tv": self.tv, "ta": self.ta, "th": self.th,
+            "mass": f(p["mass"], float), "gravity": f(p["gravity"], float), "kp": f(law.kp, float),
+            "kd": f(law.kd, float), "ki": f(law.ki, float), "lim": f(p["max_speed_error"], float),
+            "zone": f(p["i_zone"], float), "i_lim": f(p["i_limit"], float), "a_max": f(law.a_max, float),
+            "by_reference": f(law.by_reference, np.uint8), "inertia": f(p["inertia"], float),
+            "k_att": f(p["k_att"], float), "k_rate": f(p["k_rate"], float),
+            "max_rate": f(p["max_rate"], float), "i_pos": law.i_pos, "yaw_hold": law.yaw_hold,
+            "mixer": f(mixer, float), "top": f([v.omega_max ** 2 for v in vehicles], float),
+            "omega_max": f(p["omega_max"], float),
+            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
+            "crashed": world.quadrotors.crashed,
+            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
+            "rpy": np.zeros((n, 3)), "vel_body": np.zeros((n, 3)), "omega": np.zeros((n, 3)),
+            "out_t": self.out_t, "out_pos": self.out_pos, "out_vel": self.out_vel,
+            "out_heading": self.out_heading, "out_thrust": self.out_thrust,
+            "out_torque": self.out_torque, "out_speeds": self.out_speeds,
+            "out_signals": self.out_signals,
+        }
+        for name in ("i_pos", "yaw_hold"):
+            if not (arrays[name].flags.c_contiguous and arrays[name].dtype == np.float64):
+                raise RuntimeError(f"native control: the law's {name} must be a contiguous float array")
+        counts = np.zeros(QT.COUNTS, np.int64)
+        counts[[QT.C_N, QT.C_EVERY, QT.C_CAP, QT.C_NQ, QT.C_NV, QT.C_NU, QT.C_NQUAD, QT.C_OUTPUT,
+                QT.C_NSIG]] = (n, self.every, self.cap, m.nq, m.nv, m.nu, len(quads),
+                               QT.OUTPUT_ROTOR_SPEEDS if law.output == "rotor_speeds"
+                               else QT.OUTPUT_WRENCH, len(self.signal_names))
+        self._block = native_control.GroupBlock(counts, arrays, QT.ORDER)
+        return self._block
+
+    @property
+    def function(self) -> int:
+        """The address of the compiled tick."""
+        return QT.tick()[1]
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_block"] = None  # addresses of this process: made again for the world it meets
+        return state
+
+    def save(self):
+        """What a replayed block of steps must start from again (see ``World._replay``)."""
+        law = self.group.law
+        return self.cursor.copy(), law.i_pos.copy(), law.yaw_hold.copy()
+
+    def restore(self, saved) -> None:
+        law = self.group.law
+        self.cursor[:], law.i_pos[:], law.yaw_hold[:] = saved
+
+    def check(self) -> None:
+        status = int(self.cursor[QT.CUR_STATUS])
+        if status:
+            why = {1: "no inputs were prepared", 2: "the prepared time is not the physics' time",
+                   3: "a due step was missed"}.get(status, f"status {status}")
+            raise RuntimeError(f"native control of {', '.join(self.group.ids)}: {why} (a bug)")
+
+    # -- the runner's side -----------------------------------------------------------------------
+    def due(self, step: int) -> bool:
+        return step % self.every == 0
+
+    def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
+        """The inputs of the ticks at steps up to ``last``, from now (``step`` at time t, s): the
+        time each tick will see (d->time advances by repeated addition of the timestep), each
+        noisy member's navigation noise (its sensor's generator, one draw per tick, in order) and
+        each member's target from its path at that time."""
+        first = max(self.next_prepare, -(-step // self.every) * self.every)
+        steps = range(first, last + 1, self.every)
+        if not len(steps):
+            return
+        cur, cap = self.cursor, self.cap
+        if cur[QT.CUR_PREPARED] + len(steps) - min(self.sent, self.taken) > cap:
+            raise RuntimeError("native control: more ticks prepared than the buffers hold (a bug)")
+        times, s, tt = [], step, t
+        for target_step in steps:
+            while s < target_step:
+                tt += timestep
+                s += 1
+            times.append(tt)
+        rows = (cur[QT.CUR_PREPARED] + np.arange(len(steps))) % cap
+        self.tick_time[rows] = times
+        flat = self.noise.reshape(cap, self.n, 12)
+        for i, rng, (sd, at) in self.group.navigation._noisy:
+            flat[rows[:, None], i, at[None, :]] = sd * rng.standard_normal((len(rows), len(sd)))
+        for i, agent in enumerate(self.group.agents):
+            for k, tt in zip(rows, times):
+                target = agent.target(tt, {}) if agent.target is not None else None
+                if target is None:
+                    self.valid[k, i] = 0
+                    self.tp[k, i] = self.tv[k, i] = self.ta[k, i] = 0.0
+                    self.th[k, i] = np.nan
+                    continue
+                self.valid[k, i] = 1
+                self.tp[k, i], self.tv[k, i], self.ta[k, i] = target.position, target.velocity, \
+                    target.acceleration
+                self.th[k, i] = np.nan if target.heading is None else target.heading
+        cur[QT.CUR_PREPARED] += len(steps)
+        self.next_prepare = steps[-1] + self.every
+
+    def tick_now(self, t: float) -> None:
+        """Run the tick due at t (s) from the runner (once: a second call does nothing)."""
+        self.cursor[QT.CUR_BY_RUNNER] = 1
+        QT.tick()[0].ctypes(self._block.address, t)
+        self.cursor[QT.CUR_BY_RUNNER] = 0
+        self.check()
+
+    def pending_messages(self):
+        """(t, row) of each tick done whose messages are not yet sent."""
+        done = int(self.cursor[QT.CUR_DONE])
+        return [(float(self.out_t[j % self.cap]), j % self.cap) for j in range(self.sent, done)]
+
+    def message_fields(self, row: int, i: int):
+        """Member i's message at ring row ``row``: (t, position, velocity, heading)."""
+        return (float(self.out_t[row]), self.out_pos[row, i].copy(), self.out_vel[row, i].copy(),
+                float(self.out_heading[row, i]))
+
+    def mark_sent(self) -> None:
+        self.sent = int(self.cursor[QT.CUR_DONE])
+
+    def take_commands(self):
+        """(times (T,), command keyword -> (T, N) or (T, N, k)) of the ticks done since the last
+        call, and the newest tick's signals (name -> (N,)) or None without a new tick."""
+        done = int(self.cursor[QT.CUR_DONE])
+        if done == self.taken:
+            return None, None, None
+        rows = np.arange(self.taken, done) % self.cap
+        self.taken = done
+        if self.group.law.output == "rotor_speeds":
+            command = {"rotor_speeds": self.out_speeds[rows]}
+        else:
+            command = {"thrust": self.out_thrust[rows], "torque": self.out_torque[rows]}
+        last = rows[-1]
+        signals = {name: self.out_signals[last, :, j].copy() for j, name in enumerate(self.signal_names)}
+        if self.group.law.output == "rotor_speeds":
+            signals.update({f"rotor_{k}": self.out_speeds[last, :, k].copy() for k in range(4)})
+        return self.out_t[rows].copy(), command, signals
+
+
+class NativeLoop:
+    """A runner's native groups: the control block MuJoCo's callback finds, the schedule of
+    the runner's wake-ups, and the drains and preparations at each wake-up."""
+
+    def __init__(self, groups: list[NativeQuadrotorGroup]):
+        self.groups = groups
+        self.control = None
+
+    @classmethod
+    def build(cls, runner) -> NativeLoop | None:
+        chosen = []
+        for group in runner.groups:
+            if why_not_native(group, runner) is None:
+                every = runner.plan.vehicles[group.ids[0]].control_every
+                chosen.append(NativeQuadrotorGroup(group, every))
+        return cls(chosen) if chosen else None
+
+    @property
+    def ids(self) -> set[str]:
+        return {vid for g in self.groups for vid in g.group.ids}
+
+    def wake_schedule(self, plan) -> Schedule:
+        """The plan's tasks less the native groups' control ticks, plus a service wake-up at
+        least every CAPACITY // 2 ticks of each group."""
+        ids = self.ids
+        tasks = [t for t in plan.schedule.tasks if not (t.kind == "control" and t.vehicle in ids)]
+        tasks += [Task("service", None, (CAPACITY // 2) * g.every) for g in self.groups]
+        return Schedule(tasks)
+
+    def attach(self, world) -> None:
+        """The groups' ticks into ``world``'s control block (MuJoCo then calls them)."""
+        for g in self.groups:
+            for agent in g.group.agents:
+                agent.native = g
+        self.control = native_control.ControlBlock(
+            world.data, [(g.function, g.block(world)) for g in self.groups])
+        self.control.attach()
+        world.control = self
+
+    def detach(self, world) -> None:
+        if self.control is not None:
+            self.control.detach()
+        if getattr(world, "control", None) is self:
+            world.control = None
+
+    def __getstate__(self):
+        return {"groups": self.groups, "control": None}
+
+    def save(self):
+        return [g.save() for g in self.groups]
+
+    def restore(self, saved) -> None:
+        for g, s in zip(self.groups, saved):
+            g.restore(s)
+
+    def check(self) -> None:
+        for g in self.groups:
+            g.check()
+
+    def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
+        for g in self.groups:
+            g.prepare(step, t, timestep, last)
+
+    def pending_messages(self):
+        """The messages of ticks done since the last wake-up, in the Python path's order (time,
+        then vehicle order): (t, group, ring row, member)."""
+        out = [(t, int(g.group.rows[i]), g, row, i) for g in self.groups
+               for t, row in g.pending_messages() for i in range(g.n)]
+        out.sort(key=lambda x: (x[0], x[1]))
+        return [(t, g, row, i) for t, _, g, row, i in out]
