@@ -224,7 +224,9 @@ class Runner:
         if step >= p.total_steps:
             self._finished = True
             return
-        nxt = self._wake.next_step(step, p.total_steps)
+        # a stop asked for now is honoured at the instant the Python path would take next
+        schedule = self._wake if self._stop is None else p.schedule
+        nxt = schedule.next_step(step, p.total_steps)
         if self.native_loop is not None:  # the inputs of the ticks MuJoCo runs until then
             self.native_loop.prepare(step, t, world.timestep, nxt)
         try:

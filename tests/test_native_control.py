@@ -1,0 +1,180 @@
+"""Native control groups: quadrotor_pid groups tick inside MuJoCo's step (the compiled
+``mjcb_control``), the runner waking only for its other tasks.
+
+Reference: the Python path of the same scenario and seed (``Runner(plan, native=False)``), whose
+batched laws are checked against the recorded controller streams: the native runs must equal it
+bit for bit (every sampled series, the command statistics, the comms counts), in the shipped
+scenarios, with the law's own mixer, through a drone's ditching, across a checkpoint and when
+stopped between wake-ups. The batched command statistics are checked against the per-tick ones.
+"""
+
+import mujoco
+import numpy as np
+import pytest
+
+from swarm_sim.evaluation.metrics import GroupCommandStats
+from swarm_sim.native import quadrotor_tick as QT
+from swarm_sim.runtime import Runner, prepare
+from swarm_sim.runtime import checkpoint as C
+from swarm_sim.runtime.execute import resolve
+from swarm_sim.runtime.native_groups import why_not_native
+from swarm_sim.runtime.observers import CommandStatistics, Observer, TimeSeries
+
+
+def _variant(name: str, **changes) -> dict:
+    """A shipped scenario's keys with some replaced (a mapping ``prepare`` takes)."""
+    data = resolve(name).data
+    data.update(changes)
+    return data
+
+
+def _run(plan, native: bool, stop_at: float | None = None):
+    observers = [TimeSeries(), CommandStatistics()]
+    if stop_at is not None:
+        observers.append(StopAt(stop_at))
+    runner = Runner(plan, observers, native=native)
+    runner.reset()
+    status = runner.run()[0]
+    return runner, status, observers[0].arrays(), observers[1].summary()
+
+
+class StopAt(Observer):
+    def __init__(self, t):
+        self.t = t
+
+    def sample(self, runner, snap):
+        if snap.t >= self.t:
+            runner.request_stop("stopped by the test")
+
+
+def _assert_same(a: dict, b: dict) -> None:
+    assert set(a.keys()) == set(b.keys())
+    for k in a.keys():
+        assert np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True), k
+
+
+def _native_and_python(scenario, duration: float, **kw):
+    plan = prepare(scenario, duration=duration)
+    native = _run(plan, True, **kw)
+    python = _run(prepare(scenario, duration=duration), False, **kw)
+    assert native[0].native_loop is not None and python[0].native_loop is None
+    return native, python
+
+
+@pytest.mark.parametrize("name", ["default", "seed000_uav_usv_line_disturbed"])
+def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
+    # the drone's cascade at 250 Hz inside mj_step, its noisy navigation and lossy, delayed
+    # star link (seed 000 disturbed: random hull forces too); the boats' laws in Python
+    (r, status, series, stats), (rp, status_p, series_p, stats_p) = _native_and_python(name, 6.0)
+    assert status == status_p == "ok"
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    assert r.comms.sent == rp.comms.sent > 0
+    # the runner woke far less often than the drone ticked: 250 Hz ticks, samples at the rate
+    group = r.native_loop.groups[0]
+    assert group.cursor[QT.CUR_DONE] == 6.0 * 250 + 1
+
+
+def test_the_laws_own_mixer_and_a_ditching_drone_are_the_python_paths_too():
+    # output: rotor_speeds (the law's nominal Iris mixer) and a line 3 m under the water: the
+    # drone descends, hits the water near 11 s and ditches (rotors off whatever is commanded)
+    scenario = _variant("default", reference={"type": "line", "start": [0.0, 0.0, -3.0],
+                                              "heading_deg": 0.0, "speed": 1.5})
+    scenario["vehicles"]["uav"]["controller"]["params"] = {"output": "rotor_speeds"}
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(scenario, 14.0)
+    _assert_same(series, series_p)  # the commanded speeds too, which the wreck ignores
+    assert stats == stats_p
+    assert "uav" in r.crashes and r.crashes == rp.crashes and series["uav/crashed"][-1] == 1.0
+
+
+def test_a_native_run_goes_on_exactly_from_a_checkpoint(tmp_path):
+    # saved between two wake-ups with the drone's next tick prepared (its noise drawn), loaded
+    # into a new runner (its world and control block made again), run to the end
+    p = prepare("seed000_uav_usv_line", duration=6.0)
+    whole = Runner(p, observers=[TimeSeries()])
+    whole.reset()
+    while not whole.done:
+        whole.step()
+    first = Runner(p, observers=[TimeSeries()])
+    first.reset()
+    while first.time < 2.33:
+        first.step()
+    assert first.native_loop is not None
+    C.save(first, tmp_path / "ck.pkl", first.observers)
+    second = Runner(p)
+    second.observers, _ = C.load(second, tmp_path / "ck.pkl")
+    assert second.native_loop is not None and second.world.control is second.native_loop
+    while not second.done:
+        second.step()
+    _assert_same(whole.observers[0].arrays(), second.observers[0].arrays())
+
+
+def test_a_stopped_native_run_counts_every_tick_it_ran():
+    # stopped at a sample: the run ends at the Python path's next instant, and the command
+    # statistics and comms counts hold every tick done (none is lost in the ring buffers)
+    (r, status, series, stats), (rp, status_p, series_p, stats_p) = \
+        _native_and_python("default", 5.0, stop_at=2.0)
+    assert status == status_p == "interrupted"
+    assert r.time == rp.time
+    _assert_same(series, series_p)
+    assert stats == stats_p and r.comms.sent == rp.comms.sent
+
+
+def test_groups_that_need_python_say_why_and_still_run():
+    plan = prepare(_variant("default", physics={"timestep": 0.002, "integrator": "rk4"}),
+                   duration=0.2)
+    runner = Runner(plan)
+    runner.reset()
+    assert runner.native_loop is None
+    assert "once per step" in why_not_native(runner.groups[0], runner)
+    assert runner.run()[0] == "ok"
+    plan = prepare("quadrotor_circle_wind", duration=0.2)  # the wingman's slot is heard
+    runner = Runner(plan)
+    runner.reset()
+    assert "depends on what it hears" in why_not_native(runner.groups[0], runner)
+
+
+def test_a_tick_without_prepared_inputs_is_a_bug_the_runner_names():
+    plan = prepare("default", duration=1.0)
+    runner = Runner(plan)
+    runner.reset()
+    group = runner.native_loop.groups[0]
+    runner.step()
+    group.cursor[QT.CUR_PREPARED] = group.cursor[QT.CUR_DONE]  # as if nothing were prepared
+    group.next_prepare = 10**9
+    with pytest.raises(RuntimeError, match="no inputs were prepared"):
+        runner.step()
+
+
+def test_models_that_are_not_native_worlds_are_left_alone_by_the_control_callback():
+    # the callback is installed process-wide once a native runner exists: a plain MuJoCo model
+    # (no userdata) still falls freely (reference: z(t) = z0 - g t^2 / 2, to the Euler step's
+    # O(dt) error), and a Python-path runner's world (control slot 0) runs as before
+    native = Runner(prepare("default", duration=0.5))
+    native.reset()
+    assert mujoco.get_mjcb_control() is not None
+    m = mujoco.MjModel.from_xml_string(
+        "<mujoco><worldbody><body pos='0 0 10'><freejoint/><geom size='0.1'/></body></worldbody></mujoco>")
+    d = mujoco.MjData(m)
+    mujoco.mj_step(m, d, 500)
+    assert d.qpos[2] == pytest.approx(10.0 - 0.5 * 9.81 * d.time ** 2, rel=2e-3)
+    plain = Runner(prepare("usv_station_keeping", duration=0.5), [TimeSeries()])
+    plain.reset()
+    assert plain.native_loop is None and plain.run()[0] == "ok"
+
+
+def test_batched_command_statistics_are_the_per_tick_ones():
+    # add_many over T ticks must give add's sums, squares, maxima (NaN propagating) and total
+    # variation bit for bit, the steady window starting at its first tick
+    rng = np.random.default_rng(3)
+    times = np.arange(40) * 0.004
+    thrust = rng.normal(size=(40, 3))
+    torque = rng.normal(size=(40, 3, 3))
+    thrust[17, 1] = np.nan
+    one, many = GroupCommandStats(0.05), GroupCommandStats(0.05)
+    for j, t in enumerate(times):
+        one.add(float(t), {"thrust": thrust[j], "torque": torque[j]})
+    many.add_many(times[:11], {"thrust": thrust[:11], "torque": torque[:11]})
+    many.add_many(times[11:], {"thrust": thrust[11:], "torque": torque[11:]})
+    for row in range(3):
+        assert repr(one.summary(row)) == repr(many.summary(row))
