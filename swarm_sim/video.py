@@ -86,7 +86,7 @@ def render(scenario, out: str | Path, camera_kind: str = "chase", duration: floa
     from swarm_sim.runtime.loop import Runner
 
     plan = prepare(scenario, seed=seed, duration=duration)
-    runner = Runner(plan)
+    runner = Runner(plan, frame_rate=fps)  # an instant at least every frame
     runner.reset()
     world = runner.world
     cam = camera(camera_kind, plan, world)

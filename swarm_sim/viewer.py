@@ -47,13 +47,16 @@ class Pacer:
         return steps
 
 
+REFRESH_HZ = 60.0  # the viewer is shown the world at least this often (simulated time)
+
+
 def view(scenario, speed: float = 1.0, duration: float | None = None, seed: int | None = None) -> int:
     import mujoco.viewer
 
     from swarm_sim.runtime import prepare
     from swarm_sim.runtime.loop import Runner
 
-    runner = Runner(prepare(scenario, seed=seed, duration=duration))
+    runner = Runner(prepare(scenario, seed=seed, duration=duration), frame_rate=REFRESH_HZ)
     runner.reset()
     pacer = Pacer(runner, speed)
     before = set(threading.enumerate())

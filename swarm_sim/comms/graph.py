@@ -313,14 +313,7 @@ class CommGraph:
     def series(self) -> dict[str, dict[str, int]]:
         """Per network, the run so far (cumulative): link messages sent, delivered, dropped
         and late, and the bits transmitted (the time series and the recording sample these)."""
-        out = {}
-        for n in self.networks:
-            c = n.counts
-            c.flush()
-            out[n.name] = {"sent": int(c.sent.sum()), "delivered": int(c.delivered.sum()),
-                           "dropped": int(sum(d.sum() for d in c.dropped.values())),
-                           "late": int(c.late.sum()), "bits_transmitted": int(c.bits_transmitted.sum())}
-        return out
+        return {n.name: dict(n.counts.total) for n in self.networks}
 
     def statistics(self, duration: float | None = None) -> dict:
         """Link messages sent, delivered, dropped (by cause) and late, their bits, and the

@@ -69,18 +69,21 @@ class RunResult:
 
 class Runner:
     def __init__(self, plan: Plan, observers=(), batch: bool = True, per_vehicle=(),
-                 native: bool = True):
+                 native: bool = True, frame_rate: float | None = None):
         """batch: laws with a batched form run once per tick for their group
         (:mod:`swarm_sim.runtime.groups`); per_vehicle: vehicle ids kept on their own
         per-vehicle controller even so (a learning environment's agents); native: groups whose
         tick is compiled run it inside MuJoCo's step (:mod:`swarm_sim.runtime.native_groups`;
-        False runs every law from Python, with the same results bit for bit)."""
+        False runs every law from Python, with the same results bit for bit); frame_rate (Hz):
+        :meth:`step` also returns at least this often in simulated time (a video's frames, a
+        viewer's refresh), where native groups would let it go further."""
         self.plan = plan
         self.observers = list(observers)
         self.batch, self.per_vehicle = bool(batch), frozenset(per_vehicle)
         self.native = bool(native)
         self.native_loop = None  # the groups ticking inside MuJoCo's step, if any
         self._wake = plan.schedule  # the instants at which the runner itself is needed
+        self.frame_rate = frame_rate
         self.world = None
         self.agents: dict = {}
         self.groups: list = []
@@ -131,7 +134,10 @@ class Runner:
             self._wake = self.plan.schedule
             return
         self.native_loop.attach(self.world)
-        self._wake = self.native_loop.wake_schedule(self.plan)
+        frame = None
+        if self.frame_rate:
+            frame = max(1, int(1.0 / (self.frame_rate * self.plan.scenario.physics.timestep)))
+        self._wake = self.native_loop.wake_schedule(self.plan, frame)
 
     _EPISODE = ("agents", "groups", "comms", "mission", "events", "crashes", "faults", "_step",
                 "_finished", "native_loop")

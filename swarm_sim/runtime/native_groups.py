@@ -265,12 +265,14 @@ class NativeLoop:
     def ids(self) -> set[str]:
         return {vid for g in self.groups for vid in g.group.ids}
 
-    def wake_schedule(self, plan) -> Schedule:
+    def wake_schedule(self, plan, frame: int | None = None) -> Schedule:
         """The plan's tasks less the native groups' control ticks, plus a service wake-up at
-        least every CAPACITY // 2 ticks of each group."""
+        least every CAPACITY // 2 ticks of each group (and every ``frame`` steps, if given)."""
         ids = self.ids
         tasks = [t for t in plan.schedule.tasks if not (t.kind == "control" and t.vehicle in ids)]
         tasks += [Task("service", None, (CAPACITY // 2) * g.every) for g in self.groups]
+        if frame:
+            tasks.append(Task("frame", None, frame))
         return Schedule(tasks)
 
     def attach(self, world) -> None:
