@@ -322,3 +322,32 @@ def test_event_triggered_heartbeat_and_a_rule_per_network():
     # three new contacts: the radio not before its minimum 0.2 s after 2.05 s
     assert q.due(2.15, v * 2.15, v, None, 3, nets) == ["acoustic"]
     assert q.due(2.3, v * 2.3, v, None, 3, nets) == ["radio", "acoustic"]
+
+
+def test_a_bulk_broadcast_leaves_the_graph_of_one_broadcast_after_another():
+    # reference: the same messages through broadcast() one by one, on two lossy radio networks
+    # (one with a modem interval) in a complete graph: the same queue entries, losses (the
+    # generator's draws in the same order), counts and, after delivery, inboxes and series
+    def networks():
+        return {"networks": [{"name": "a", "loss": 0.3, "delay": 0.05},
+                             {"name": "b", "loss": 0.1, "delay": 0.01, "interval": 0.05}]}
+
+    ids = ["u", "v", "w"]
+    one, bulk = graph(ids, rng=4, **networks()), graph(ids, rng=4, **networks())
+    rng = np.random.default_rng(1)
+    msgs = [msg(ids[j % 2], 0.02 * (j // 2), pos=rng.normal(size=3), vel=rng.normal(size=3))
+            for j in range(60)]
+    for m in msgs:
+        one.broadcast(m)
+    assert bulk.plain("u")
+    bulk.broadcast_many(msgs)
+    assert len(one._queue) == len(bulk._queue) > 0
+    for e, f in zip(one._queue, bulk._queue):  # (arrival, order, receivers, message, network)
+        assert (e[0], e[1], e[2].tolist(), e[3], e[4]) == (f[0], f[1], f[2].tolist(), f[3], f[4])
+    assert one.rng.random() == bulk.rng.random()
+    for g in (one, bulk):
+        g.deliver(2.0)
+    assert one.series() == bulk.series() and one.statistics(1.2) == bulk.statistics(1.2)
+    for r in ids:
+        assert {k: m.t_sent for k, m in one.inbox[r].items()} == \
+            {k: m.t_sent for k, m in bulk.inbox[r].items()}

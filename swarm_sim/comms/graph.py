@@ -139,6 +139,52 @@ class CommGraph:
             self._enqueue(k, net, tx, kept, msg, positions)
         return took
 
+    def plain(self, sender: str) -> bool:
+        """Whether every network ``sender`` talks on is plain radio: no bit rate, TDMA, travel
+        time or range (what :meth:`broadcast_many` takes in bulk)."""
+        return not any(net.timed or net.ranged or net.sound_speed or net.interferes
+                       for net in self.networks if net.receivers[sender])
+
+    def broadcast_many(self, msgs: list[Message]) -> None:
+        """:meth:`broadcast` of each message in turn (in time order), in bulk: the same queue,
+        counts, losses (the generator's draws in the same order: one ``random`` call for all)
+        and modem intervals. Only for senders on plain networks (:meth:`plain`) with no links
+        cut, messages without a payload; anything else goes through :meth:`broadcast`."""
+        if self.blocked or any(m.payload or not self.plain(m.sender) for m in msgs):
+            for m in msgs:
+                self.broadcast(m)
+            return
+        taken = []  # (message, network index, sender index, receivers) in broadcast's order
+        for msg in msgs:
+            s = self.index[msg.sender]
+            for k, net in enumerate(self.networks):
+                if net.take_slot(msg.sender, msg.t_sent):
+                    receivers = self._receivers[k, msg.sender]
+                    if len(receivers):
+                        taken.append((msg, k, s, receivers))
+        sizes = [len(r) if self.networks[k].loss else 0 for _, k, _, r in taken]
+        draws = self.rng.random(sum(sizes)) if sum(sizes) else None
+        at, bits_of = 0, {}
+        for (msg, k, s, receivers), size in zip(taken, sizes):
+            net = self.networks[k]
+            bits = bits_of.get(net.encoding.name)
+            if bits is None:
+                bits = bits_of[net.encoding.name] = 8 * message_bytes(msg, net.encoding)
+            c = net.counts
+            c.transmitted(s, receivers, bits, 0.0)
+            if size:
+                keep = draws[at:at + size] >= net.loss
+                at += size
+                c.drop("loss", s, receivers[~keep])
+                kept = receivers[keep]
+            else:
+                kept = receivers
+            net.free[s] = max(net.free[s], msg.t_sent)
+            if len(kept):
+                tx = Transmission(s, msg.t_sent, msg.t_sent, msg.t_sent, bits, False, receivers,
+                                  pending=1, counted=True)
+                heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), kept, msg, k, tx))
+
     def _losses(self, net: Network, tx: Transmission, positions) -> np.ndarray:
         """The receivers loss and range leave; the others are kept in tx.cut by cause."""
         receivers = tx.receivers

@@ -247,18 +247,17 @@ class Runner:
         """The messages of the native ticks done since the last instant, to the comms in the
         Python path's order, with their send times."""
         loop, comms = self.native_loop, self.comms
-        last = None
-        for t_sent, group, row, i in loop.pending_messages():
-            if last is not None and t_sent != last:
-                comms.deliver(last)  # as after each of the Python path's instants
-            agent = group.group.agents[i]
+        msgs = []
+        for _, group, row, i in loop.pending_messages():
             t, position, velocity, heading = group.message_fields(row, i)
-            comms.broadcast(agent.message(t, position, velocity, heading), None)
-            last = t_sent
-        if last is not None:
-            comms.deliver(last)
+            msgs.append(group.group.agents[i].message(t, position, velocity, heading))
         for group in loop.groups:
             group.mark_sent()
+        if msgs:
+            comms.broadcast_many(msgs)
+            # delivered as far as the Python path had after its last instant: one delivery up
+            # to then leaves the inboxes and counts its delivery after each instant would
+            comms.deliver(msgs[-1].t_sent)
 
     def _take_native_commands(self) -> None:
         """The native ticks' commands since the last instant to the command observers (one
