@@ -18,6 +18,14 @@ class LinePath:
     def __call__(self, t: float) -> Target:
         return Target(self.p0 + self.v * t, self.v.copy(), self.heading)
 
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The targets at several times (s) at once, as :meth:`__call__` gives them one by one
+        (the same operations): position, velocity, acceleration (T, 3), heading (T,)."""
+        t = np.asarray(times, float)[:, None]
+        n = len(t)
+        return (self.p0 + self.v * t, np.tile(self.v, (n, 1)), np.zeros((n, 3)),
+                np.full(n, self.heading))
+
 
 class CirclePath:
     def __init__(self, cfg):
@@ -70,6 +78,12 @@ class PointPath:
 
     def __call__(self, t: float) -> Target:
         return Target(self.p.copy(), np.zeros(3), self.heading)
+
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of a fixed target."""
+        n = len(times)
+        heading = np.nan if self.heading is None else self.heading
+        return np.tile(self.p, (n, 1)), np.zeros((n, 3)), np.zeros((n, 3)), np.full(n, heading)
 
 
 class ExpressionPath:

@@ -178,3 +178,19 @@ def test_batched_command_statistics_are_the_per_tick_ones():
     many.add_many(times[11:], {"thrust": thrust[11:], "torque": torque[11:]})
     for row in range(3):
         assert repr(one.summary(row)) == repr(many.summary(row))
+
+
+def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
+    # reference: the path called at each tick time (what the Python path does)
+    from swarm_sim.references import LinePath, PointPath
+    from swarm_sim.scenario import schema as S
+
+    times = 0.004 * np.arange(1, 300) + 1e-13 * np.arange(299)
+    for path in (LinePath(S.LineReference(type="line", start=[1.0, -2.0, 20.0], heading_deg=33.0,
+                                    speed=1.7, climb_rate=0.2)),
+                 PointPath(S.PointReference(type="point", position=[3.0, 4.0, 5.0], heading_deg=10.0))):
+        pos, vel, acc, heading = path.rows(times)
+        for j, t in enumerate(times):
+            target = path(float(t))
+            assert np.array_equal(pos[j], target.position) and np.array_equal(vel[j], target.velocity)
+            assert np.array_equal(acc[j], target.acceleration) and heading[j] == target.heading

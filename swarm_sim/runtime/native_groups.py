@@ -191,6 +191,11 @@ class NativeQuadrotorGroup:
         for i, rng, (sd, at) in self.group.navigation._noisy:
             flat[rows[:, None], i, at[None, :]] = sd * rng.standard_normal((len(rows), len(sd)))
         for i, agent in enumerate(self.group.agents):
+            rows_of = getattr(getattr(agent.target, "path", None), "rows", None)
+            if rows_of is not None:  # a path that gives many times at once (the same numbers)
+                self.valid[rows, i] = 1
+                self.tp[rows, i], self.tv[rows, i], self.ta[rows, i], self.th[rows, i] = rows_of(times)
+                continue
             for k, tt in zip(rows, times):
                 target = agent.target(tt, {}) if agent.target is not None else None
                 if target is None:
