@@ -70,7 +70,7 @@ def test_a_rewound_world_runs_the_episode_a_rebuilt_one_runs():
     rebuilt = execute(p, record=False).timeseries
     runner = Runner(p)
     runner.reset(9)
-    for _ in range(200):
+    while runner.time < 2.0:  # part of another episode first
         runner.step()
     runner.reset(p.seed, reuse_world=True)
     series = TimeSeries()

@@ -108,7 +108,8 @@ def test_struct_offsets_read_back_what_the_bindings_wrote():
     d.time = 12.375
     assert ctypes.c_double.from_address(d._address + where.data_time).value == 12.375
     assert ctypes.c_uint64.from_address(d._address + where.data_userdata).value == d.userdata.ctypes.data
-    assert ctypes.c_int64.from_address(m._address + where.model_nuserdata).value == m.nuserdata == 2
+    # three slots: the marker, the passive step's block, the control block
+    assert ctypes.c_int64.from_address(m._address + where.model_nuserdata).value == m.nuserdata == 3
 
 
 def test_vehicle_actuators_transmit_through_the_free_joint_without_force():
