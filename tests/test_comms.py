@@ -351,3 +351,48 @@ def test_a_bulk_broadcast_leaves_the_graph_of_one_broadcast_after_another():
     for r in ids:
         assert {k: m.t_sent for k, m in one.inbox[r].items()} == \
             {k: m.t_sent for k, m in bulk.inbox[r].items()}
+
+
+@pytest.mark.parametrize("compiled", [("u", "v"), ("u",)])
+def test_compiled_senders_lanes_deliver_what_one_broadcast_after_another_delivers(compiled):
+    # reference: every message through broadcast() one by one. The other graph takes two
+    # senders' messages as rows (lanes: no Message each) between a third sender's ordinary
+    # broadcasts, with deliveries in between, on two lossy radio networks (one with a modem
+    # interval): the same losses (generator state), counts, statistics, inboxes (senders in the
+    # order first heard, newest messages' times and fields) at every delivery. One compiled
+    # sender alone is delivered by a path of its own where nothing else is due.
+    def networks():
+        return {"networks": [{"name": "a", "loss": 0.3, "delay": 0.05},
+                             {"name": "b", "loss": 0.1, "delay": 0.01, "interval": 0.05}]}
+
+    ids = ["u", "v", "w", "x"]
+    one, rows = graph(ids, rng=7, **networks()), graph(ids, rng=7, **networks())
+    rng = np.random.default_rng(2)
+
+    def inboxes(g):
+        return [[(k, m.t_sent, m.position.tolist(), m.velocity.tolist(), m.heading)
+                 for k, m in g.inbox[r].items()] for r in ids]
+
+    t = 0.0
+    for wake in range(30):
+        batch = []
+        for _ in range(int(rng.integers(0, 6))):  # compiled ticks since the last wake-up
+            t += 0.004
+            for v in compiled:
+                batch.append((v, t, rng.normal(size=7)))
+        for v, tt, f in batch:
+            one.broadcast(Message(v, tt, f[:3].copy(), f[3:6].copy(), float(f[6])))
+        if batch:
+            rows.broadcast_rows([b[0] for b in batch], np.array([b[1] for b in batch]),
+                                np.array([b[2] for b in batch]))
+        t += 0.004
+        if wake % 3 == 0:  # an ordinary broadcast at some wake-ups
+            w = msg("w", t, pos=rng.normal(size=3))
+            one.broadcast(w)
+            rows.broadcast(w)
+        one.deliver(t)
+        rows.deliver(t)
+        assert inboxes(one) == inboxes(rows)
+        assert one.series() == rows.series()
+    assert rows.lanes and one.rng.random() == rows.rng.random()
+    assert one.statistics(t) == rows.statistics(t)

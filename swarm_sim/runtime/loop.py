@@ -247,17 +247,14 @@ class Runner:
         """The messages of the native ticks done since the last instant, to the comms in the
         Python path's order, with their send times."""
         loop, comms = self.native_loop, self.comms
-        msgs = []
-        for _, group, row, i in loop.pending_messages():
-            t, position, velocity, heading = group.message_fields(row, i)
-            msgs.append(group.group.agents[i].message(t, position, velocity, heading))
+        senders, times, fields = loop.pending_messages()
         for group in loop.groups:
             group.mark_sent()
-        if msgs:
-            comms.broadcast_many(msgs)
+        if len(times):
+            comms.broadcast_rows(senders, times, fields)
             # delivered as far as the Python path had after its last instant: one delivery up
             # to then leaves the inboxes and counts its delivery after each instant would
-            comms.deliver(msgs[-1].t_sent)
+            comms.deliver(float(times[-1]))
 
     def _take_native_commands(self) -> None:
         """The native ticks' commands since the last instant to the command observers (one

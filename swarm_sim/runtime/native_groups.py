@@ -218,9 +218,16 @@ class NativeQuadrotorGroup:
         self.check()
 
     def pending_messages(self):
-        """(t, row) of each tick done whose messages are not yet sent."""
+        """The messages of the ticks done and not yet sent, tick by tick in member order:
+        times (M,), member rows (M,), fields (M, 7: position, velocity, heading)."""
         done = int(self.cursor[QT.CUR_DONE])
-        return [(float(self.out_t[j % self.cap]), j % self.cap) for j in range(self.sent, done)]
+        rows = np.arange(self.sent, done) % self.cap
+        n = self.n
+        times = np.repeat(self.out_t[rows], n)
+        members = np.tile(np.arange(n), len(rows))
+        fields = np.concatenate([self.out_pos[rows], self.out_vel[rows],
+                                 self.out_heading[rows][:, :, None]], axis=2).reshape(-1, 7)
+        return times, members, fields
 
     def message_fields(self, row: int, i: int):
         """Member i's message at ring row ``row``: (t, position, velocity, heading)."""
@@ -315,9 +322,14 @@ class NativeLoop:
             g.prepare(step, t, timestep, last)
 
     def pending_messages(self):
-        """The messages of ticks done since the last wake-up, in the Python path's order (time,
-        then vehicle order): (t, group, ring row, member)."""
-        out = [(t, int(g.group.rows[i]), g, row, i) for g in self.groups
-               for t, row in g.pending_messages() for i in range(g.n)]
-        out.sort(key=lambda x: (x[0], x[1]))
-        return [(t, g, row, i) for t, _, g, row, i in out]
+        """The messages of the ticks done since the last wake-up, in the Python path's order
+        (time, then vehicle order): senders (ids, M), times (M,), fields (M, 7)."""
+        parts = [(g, *g.pending_messages()) for g in self.groups]
+        ids = [g.group.ids[i] for g, _, members, _ in parts for i in members]
+        times = np.concatenate([p[1] for p in parts])
+        where = np.concatenate([g.group.rows[members] for g, _, members, _ in parts])
+        fields = np.concatenate([p[3] for p in parts])
+        if len(parts) > 1:
+            order = np.lexsort((where, times))
+            ids, times, fields = [ids[j] for j in order], times[order], fields[order]
+        return ids, times, fields
