@@ -2,9 +2,11 @@
 
 N USVs (20 unless told otherwise) in a 5 m grid, each with a controller that returns the same
 command at every tick (50 Hz), no sensor noise, no communication delay, no recording. The law is
-written twice: as a batched law (``BatchController``: the runtime's fast path, one call per tick
-for the group) and as a plain per-vehicle ``Controller`` (one call per vehicle). The run is
-timed three ways in one process, on the same compiled world:
+written twice: as a batched law (``BatchController``: one call per tick for the group) and as a
+plain per-vehicle ``Controller`` (one call per vehicle); beside them a shipped law whose tick
+is compiled (``usv_los_pid``, each vessel on a line of its own: the group ticks inside
+MuJoCo's step, :mod:`swarm_sim.runtime.native_groups`). The run is timed three ways in one
+process, on the same compiled world:
 
 - *physics*: the world stepped alone between the same instants, commands held (``World.step``);
 - *runner*: ``Runner.step`` to the end with no observers (observe, broadcast, deliver, control,
@@ -33,7 +35,13 @@ os.environ.setdefault("MUJOCO_GL", "disable")
 from swarm_sim.api import BatchController, Controller, RowView, register  # noqa: E402
 from swarm_sim.runtime import Runner, execute, prepare  # noqa: E402
 
-LAWS = {"batched": "bench_constant_batch", "per-vehicle": "bench_constant_command"}
+LAWS = {"compiled": "usv_los_pid", "batched": "bench_constant_batch",
+        "per-vehicle": "bench_constant_command"}
+
+
+# µs per vehicle-instant beyond the physics (the control loop's issue): a compiled shipped law,
+# a Python BatchController, a per-vehicle Python Controller
+TARGETS = {"compiled": 2.0, "batched": 3.0, "per-vehicle": 10.0}
 
 
 @register("bench_constant_command")
@@ -71,6 +79,10 @@ def scenario(vehicles: int, duration: float, rate: float, law: str = "batched") 
             "controller": {"type": LAWS[law], "rate": rate},
             "radius": 1.1,
         }
+        if law == "compiled":  # a shipped law with a compiled tick, each vessel on its own line
+            fleet[f"usv{k:02d}"]["reference"] = {
+                "type": "line", "start": [5.0 * (k % 5), 5.0 * (k // 5), 0.0], "heading_deg": 0.0,
+                "speed": 1.0}
     return {"name": "bench_overhead", "seed": 0, "duration": duration, "vehicles": fleet}
 
 
@@ -78,6 +90,8 @@ def _physics_alone(runner: Runner) -> float:
     """Wall (s) of the world stepped between the run's instants, after one command each."""
     p = runner.plan
     runner.reset()
+    if runner.native_loop is not None:  # commands held: no compiled ticks either
+        runner.native_loop.detach(runner.world)
     for agent in runner.agents.values():
         agent.act(0.0, agent.observe(runner.world.state(agent.id)), {})
     step, world = 0, runner.world
@@ -151,8 +165,9 @@ def main(argv=None) -> None:
         for row in table_rows(m):
             print(row)
     for m in ms:
-        print(f"{m['law']}: runner / physics {m['runner_s'] / m['physics_s']:.1f}; target: <= 5 µs per "
-              f"vehicle-instant beyond the physics ({m['run_overhead_us'] / 5.0:.1f}x the target)")
+        goal = TARGETS[m["law"]]
+        print(f"{m['law']}: runner / physics {m['runner_s'] / m['physics_s']:.1f}; target: <= {goal:g} µs "
+              f"per vehicle-instant beyond the physics ({m['run_overhead_us'] / goal:.1f}x the target)")
 
 
 if __name__ == "__main__":

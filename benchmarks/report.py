@@ -66,9 +66,12 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
     rows.append(("`seed000_uav_usv_line` wall / (steps x floor step)",
                  scen["seed000_uav_usv_line"]["over_floor"], 4.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
-    rows.append(("runtime cost per vehicle-instant beyond the physics, µs (20 USVs, constant "
-                 "batched command, 50 Hz, `execute` without recording)", overhead["run_overhead_us"], 5.0,
-                 False))
+    for law, what in (("compiled", "a shipped law with a compiled tick (usv_los_pid)"),
+                      ("batched", "a Python BatchController"),
+                      ("per-vehicle", "a per-vehicle Python Controller")):
+        rows.append((f"runtime cost per vehicle-instant beyond the physics, µs (20 USVs, {what}, "
+                     "50 Hz, `execute` without recording)", overhead[law]["run_overhead_us"],
+                     bench_overhead.TARGETS[law], False))
     waves = next(r for r in effects if r["model"] == "usv" and r["effect"] == "waves")
     rows.append(("waves on a USV hull, µs per vehicle-step", (waves["on"] - waves["off"]) / 4, 5.0, False))
     steps = {r["env"].split(",")[0]: r["steps_per_s"] for r in envs if "steps_per_s" in r}
@@ -176,14 +179,17 @@ def main(argv=None) -> None:
                  f"{r['over_floor']:.1f} | "
                  + (f"{before[0]} ({before[1]}) |" if before else "– |"))
     overheads = [bench_overhead.measure(law=law) for law in bench_overhead.LAWS]
-    overhead = overheads[0]  # the batched law: the runtime's fast path
+    overhead = {m["law"]: m for m in overheads}
+    first = overheads[0]
     L += ["", "## The control loop's own cost", "",
-          f"{overhead['vehicles']} USVs whose controller returns the same command at "
-          f"{overhead['rate']:g} Hz, {overhead['duration']:g} s simulated, no noise, no recording "
+          f"{first['vehicles']} USVs at {first['rate']:g} Hz, {first['duration']:g} s simulated, no "
+          "noise, no recording "
           "(`benchmarks/bench_overhead.py`): the world stepped alone between the same instants, "
           "the runner with no observers, and `execute` without recording. *Overhead*: wall time "
-          "beyond the physics per vehicle and control instant. The law as a batched law (one "
-          "call per tick for the group) and as a per-vehicle `Controller`.", "",
+          "beyond the physics per vehicle and control instant. The law: `usv_los_pid`, each vessel "
+          "on a line of its own (*compiled*: its tick runs inside MuJoCo's step), and a law "
+          "returning the same command at every tick as a batched law (one call per tick for the "
+          "group) and as a per-vehicle `Controller`.", "",
           "| law | timed | wall | real time | overhead per vehicle-instant |",
           "|---|---|---:|---:|---:|"]
     for m in overheads:

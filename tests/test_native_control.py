@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from swarm_sim.evaluation.metrics import GroupCommandStats
-from swarm_sim.native import quadrotor_tick as QT
+from swarm_sim.native import tick_common as TC
 from swarm_sim.runtime import Runner, prepare
 from swarm_sim.runtime import checkpoint as C
 from swarm_sim.runtime.execute import resolve
@@ -72,7 +72,7 @@ def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
     assert r.comms.sent == rp.comms.sent > 0
     # the runner woke far less often than the drone ticked: 250 Hz ticks, samples at the rate
     group = r.native_loop.groups[0]
-    assert group.cursor[QT.CUR_DONE] == 6.0 * 250 + 1
+    assert group.cursor[TC.CUR_DONE] == 6.0 * 250 + 1
 
 
 def test_the_laws_own_mixer_and_a_ditching_drone_are_the_python_paths_too():
@@ -140,7 +140,7 @@ def test_a_tick_without_prepared_inputs_is_a_bug_the_runner_names():
     runner.reset()
     group = runner.native_loop.groups[0]
     runner.step()
-    group.cursor[QT.CUR_PREPARED] = group.cursor[QT.CUR_DONE]  # as if nothing were prepared
+    group.cursor[TC.CUR_PREPARED] = group.cursor[TC.CUR_DONE]  # as if nothing were prepared
     group.next_prepare = 10**9
     with pytest.raises(RuntimeError, match="no inputs were prepared"):
         runner.step()
@@ -158,9 +158,10 @@ def test_models_that_are_not_native_worlds_are_left_alone_by_the_control_callbac
     d = mujoco.MjData(m)
     mujoco.mj_step(m, d, 500)
     assert d.qpos[2] == pytest.approx(10.0 - 0.5 * 9.81 * d.time ** 2, rel=2e-3)
-    plain = Runner(prepare("usv_station_keeping", duration=0.5), [TimeSeries()])
+    plain = Runner(prepare("usv_station_keeping", duration=0.5), [TimeSeries()], native=False)
     plain.reset()
-    assert plain.native_loop is None and plain.run()[0] == "ok"
+    assert plain.native_loop is None and plain.world.data.userdata.view(np.int64)[2] == 0
+    assert plain.run()[0] == "ok"
 
 
 def test_batched_command_statistics_are_the_per_tick_ones():
@@ -194,3 +195,31 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
             target = path(float(t))
             assert np.array_equal(pos[j], target.position) and np.array_equal(vel[j], target.velocity)
             assert np.array_equal(acc[j], target.acceleration) and heading[j] == target.heading
+
+
+def _usv_fleet(n: int) -> dict:
+    """Surface vessels each on a line of its own (usv_los_pid at 50 Hz), noisy navigation, all
+    broadcasting over a lossy, delayed complete graph."""
+    fleet = {f"usv{k}": {
+        "model": "usv", "initial": {"pos": [6.0 * k, -3.0 * k, None], "rpy_deg": [0, 0, 20 * k]},
+        "controller": {"type": "usv_los_pid", "rate": 50},
+        "sensors": {"position_noise": 0.1, "velocity_noise": 0.05, "attitude_noise_deg": 0.5},
+        "radius": 1.1,
+        "reference": {"type": "line", "start": [6.0 * k, 4.0, 0.0], "heading_deg": 10.0 * k,
+                      "speed": 1.2}} for k in range(n)}
+    return {"name": "usv_lines", "seed": 3, "duration": 8.0, "vehicles": fleet,
+            "environment": {"current": {"velocity": [0.1, 0.2, 0.0]}},
+            "communication": {"topology": "complete", "delay": 0.1, "loss": 0.2}}
+
+
+def test_native_vessels_on_their_lines_are_the_python_paths_run_bit_for_bit():
+    # three USVs' LOS guidance and PID, their allocation to two propellers each, inside
+    # mj_step; their messages to each other through the lossy, delayed links
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(_usv_fleet(3), 8.0)
+    assert status == "ok" and type(r.native_loop.groups[0]).__name__ == "NativeUSVGroup"
+    _assert_same(series, series_p)
+    assert stats == stats_p and r.comms.sent == rp.comms.sent > 0
+    for vid in ("usv0", "usv1", "usv2"):  # what the allocation achieved, kept on each vessel
+        assert r.agents[vid].vehicle.achieved == rp.agents[vid].vehicle.achieved
+    # the vessels follow their lines (reference: the line itself): within 3 m after 6 s
+    assert np.nanmax(series["usv1/tracking_error"][series["t"] > 6.0]) < 3.0

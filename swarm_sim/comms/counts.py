@@ -60,27 +60,6 @@ class LinkCounts:
         if len(self._arrived) > LOG_LIMIT:
             self.flush()
 
-    def transmitted_many(self, s: int, receivers: np.ndarray, bits: int, m: int) -> None:
-        """m transmissions of ``bits`` by sender s to the same receivers (no airtime): what m
-        calls of :meth:`transmitted` add, added at once."""
-        self.transmissions[s] += m
-        self.bits_transmitted[s] += bits * m
-        self.sent[receivers, s] += m
-        self.bits_sent[receivers, s] += bits * m
-        self.total["sent"] += m * len(receivers)
-        self.total["bits_transmitted"] += bits * m
-
-    def dropped_many(self, cause: str, s: int, receivers: np.ndarray, counts: np.ndarray) -> None:
-        """counts[c] link messages of sender s to receivers[c] dropped for ``cause``."""
-        self.dropped[cause][receivers, s] += counts
-        self.total["dropped"] += int(counts.sum())
-
-    def arrived_many(self, s: int, receivers: np.ndarray, counts: np.ndarray, bits: int) -> None:
-        """counts[c] link messages of sender s delivered to receivers[c], none late."""
-        self.delivered[receivers, s] += counts
-        self.bits_delivered[receivers, s] += bits * counts
-        self.total["delivered"] += int(counts.sum())
-
     def flush(self) -> None:
         """Add what was logged into the tables."""
         if self._sent:

@@ -27,7 +27,6 @@ import numpy as np
 
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
-from swarm_sim.comms.lanes import Block, Lane
 from swarm_sim.comms.medium import EPS, Network, Transmission
 
 ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
@@ -78,8 +77,7 @@ class CommGraph:
         self._receivers = {(k, vid): np.array([self.index[r] for r in rs], np.int64)
                            for k, net in enumerate(self.networks) for vid, rs in net.receivers.items()}
         self._queue: list = []
-        self._count = itertools.count()  # the queue's order of entries with equal arrivals
-        self.lanes: dict[tuple[int, int], Lane] = {}  # (network, sender) -> compiled senders' messages
+        self._count = itertools.count()
         self._now = 0.0  # s: the last delivery instant
         self._table = (None, None)  # (the positions mapping given, its (N, 3) array)
 
@@ -186,108 +184,6 @@ class CommGraph:
                 tx = Transmission(s, msg.t_sent, msg.t_sent, msg.t_sent, bits, False, receivers,
                                   pending=1, counted=True)
                 heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), kept, msg, k, tx))
-
-    def broadcast_rows(self, senders: list[str], times: np.ndarray, fields: np.ndarray) -> None:
-        """:meth:`broadcast` of navigation-only messages in turn (in time order), without a
-        Message each: sender ``senders[j]`` at ``times[j]`` (s) with ``fields[j]`` (position,
-        velocity, heading), into lanes (:mod:`.lanes`). The same modem intervals, losses (the
-        generator's draws in broadcast's order, in one call), counts and queue order as one
-        broadcast after another. Only for senders on plain networks with no links cut; the
-        others are broadcast one by one."""
-        if not len(times):
-            return
-        if self.blocked or not all(self.plain(v) for v in set(senders)):
-            for v, t, f in zip(senders, times, fields):
-                self.broadcast(Message(v, float(t), f[:3].copy(), f[3:6].copy(), float(f[6])))
-            return
-        sender = np.array([self.index[v] for v in senders], np.int64)
-        # per network and sender: the messages its modem interval takes (as take_slot would)
-        taken = np.zeros((len(self.networks), len(times)), bool)
-        for k, net in enumerate(self.networks):
-            for v in dict.fromkeys(senders):
-                if not net.receivers[v]:
-                    continue
-                rows = np.nonzero(sender == self.index[v])[0]
-                if net.interval <= 0:
-                    taken[k, rows] = True
-                    net._last_sent[v] = float(times[rows[-1]])
-                else:
-                    for j in rows:
-                        taken[k, j] = net.take_slot(v, float(times[j]))
-        # the losses in broadcast's order (message by message, network by network)
-        j_of, k_of = np.nonzero(taken.T)  # entries sorted by message, then network
-        width = np.array([len(self._receivers[k, senders[j]]) if self.networks[k].loss else 0
-                          for j, k in zip(j_of, k_of)], np.int64)
-        draws = self.rng.random(int(width.sum())) if width.sum() else np.zeros(0)
-        start = np.cumsum(width) - width
-        reached_of, any_of = [], np.zeros(len(j_of), bool)
-        for e, (j, k) in enumerate(zip(j_of, k_of)):
-            n = len(self._receivers[k, senders[j]])
-            net = self.networks[k]
-            reached = draws[start[e]:start[e] + n] >= net.loss if net.loss else np.ones(n, bool)
-            reached_of.append(reached)
-            any_of[e] = reached.any()
-        tickets = np.full(len(j_of), -1, np.int64)
-        tickets[any_of] = [next(self._count) for _ in range(int(any_of.sum()))]
-        for k, net in enumerate(self.networks):
-            for v in dict.fromkeys(senders):
-                mine = np.nonzero((k_of == k) & (sender[j_of] == self.index[v]))[0]
-                if len(mine):
-                    self._lane_add(k, net, v, mine, j_of, times, fields, tickets,
-                                   np.array([reached_of[e] for e in mine]))
-
-    def _lane_add(self, k: int, net: Network, v: str, entries, j_of, times, fields, tickets,
-                  reached) -> None:
-        """Count a sender's taken messages on network k and keep those that reach someone."""
-        s, receivers = self.index[v], self._receivers[k, v]
-        lane = self.lanes.get((k, s))
-        if lane is None:
-            bits = 8 * message_bytes(Message(v, 0.0, np.zeros(3), np.zeros(3), 0.0), net.encoding)
-            lane = self.lanes[k, s] = Lane(k, s, receivers, bits)
-        rows = j_of[entries]
-        c = net.counts
-        c.transmitted_many(s, receivers, lane.bits, len(rows))
-        lost = (~reached).sum(0)
-        if lost.any():
-            c.dropped_many("loss", s, receivers, lost)
-        net.free[s] = max(net.free[s], float(times[rows[-1]]))
-        keep = reached.any(1)
-        if keep.any():
-            t = np.asarray(times, float)[rows[keep]]
-            lane.blocks.append(Block(t + net.delay, tickets[entries[keep]], t, reached[keep],
-                                     np.asarray(fields, float)[rows[keep]]))
-
-    def _lane_arrivals(self, t: float) -> list[tuple[Lane, Block]]:
-        """The lanes' messages due by t (s), counted as delivered."""
-        out = []
-        for lane in self.lanes.values():
-            block = lane.pop_due(t + 1e-12)
-            if block is not None:
-                self.networks[lane.network].counts.arrived_many(
-                    lane.sender, lane.receivers, block.reached.sum(0), lane.bits)
-                out.append((lane, block))
-        return out
-
-    def _lane_message(self, lane: Lane, block: Block, j: int) -> Message:
-        f = block.fields[j]
-        return Message(self.ids[lane.sender], float(block.t_sent[j]), f[:3].copy(), f[3:6].copy(),
-                       float(f[6]))
-
-    def _deliver_lane(self, lane: Lane, block: Block) -> None:
-        """One lane's due messages alone: each receiver keeps the newest it was reached by."""
-        s = lane.sender
-        for c, r in enumerate(lane.receivers.tolist()):
-            hit = np.nonzero(block.reached[:, c])[0]
-            if not len(hit):
-                continue
-            if not self.heard[r, s]:
-                self.heard[r, s] = True
-                self.heard_order[r].append(s)
-            j = int(hit[-1])
-            sent = float(block.t_sent[j])
-            if self.sent_at[r, s] <= sent:
-                self.sent_at[r, s] = sent
-                self.newest[r, s] = self._lane_message(lane, block, j)
 
     def _losses(self, net: Network, tx: Transmission, positions) -> np.ndarray:
         """The receivers loss and range leave; the others are kept in tx.cut by cause."""
@@ -409,16 +305,6 @@ class CommGraph:
         sender the newest by send time is kept (of equal ones the last due, whichever network
         brought it), the same as delivering the due messages one by one in queue order."""
         due = self._arrivals(t)
-        lanes = self._lane_arrivals(t) if self.lanes else []
-        if lanes and not due and len(lanes) == 1:
-            self._deliver_lane(*lanes[0])
-            return
-        if lanes:  # with the queue's entries, in the queue's order
-            for lane, block in lanes:
-                for j in range(len(block.t_sent)):
-                    due.append((float(block.arrival[j]), int(block.ticket[j]),
-                                lane.receivers[block.reached[j]], self._lane_message(lane, block, j)))
-            due.sort(key=lambda e: (e[0], e[1]))
         if not due:
             return
         index = self.index

@@ -3,129 +3,78 @@ compiled code, called by MuJoCo's control callback (:mod:`swarm_sim.native.contr
 runner at its own instants.
 
 A tick does what the Python path's instant does for the group, in the same order and with the
-same compiled functions, so its results are the Python path's bit for bit: the members' states
-from ``qpos``/``qvel`` (:func:`swarm_sim.native.kinematics.states`), the navigation measurement
-with its biases and the noise the runner drew ahead from each sensor's generator
-(:func:`swarm_sim.native.sensing.measure_rows`), the targets the runner tabulated ahead from
+same compiled functions, so its results are the Python path's bit for bit: the navigation
+measurement (:mod:`swarm_sim.native.tick_common`), the targets the runner tabulated ahead from
 each member's path, the law (:func:`swarm_sim.controllers.quadrotor_cascade.cascade_rows`,
-Mellinger & Kumar 2011, eq. 6-8), the rotor speeds (the vehicles' mixers, or the law's nominal
-one), written into ``ctrl``. What the runner needs afterwards (the messages' fields, the
-commands, the signals) goes into ring buffers of ``capacity`` ticks that it drains at its next
-wake-up.
-
-Inputs and outputs of tick k live in row ``k % capacity`` of each buffer. ``cursor`` is
-[next step due, ticks done, ticks prepared, status, called by the runner (1) or by MuJoCo
-(0)]; status 0 is good, 1 no inputs were prepared, 2 the prepared time is not ``d->time``,
-3 a due step was missed: the runner raises on any of them (a bug, never a user's error).
+Mellinger & Kumar 2011, eq. 6-8), the rotor speeds (the vehicles' mixers on max(T, 0) and the
+torques, or the law's nominal mixer), written into ``ctrl``. The messages' fields, the
+commands and the signals go into ring buffers the runner drains at its next wake-up.
 """
 
 from __future__ import annotations
 
 import functools
-import math
-from collections import namedtuple
 
 from numba import carray, cfunc, njit, types
 
 from swarm_sim.controllers.quadrotor_cascade import cascade_rows, mixed_speeds
-from swarm_sim.native import allocation, kinematics, sensing
+from swarm_sim.native import allocation
+from swarm_sim.native import tick_common as T
 from swarm_sim.native.step import _f64, _i64, _u8
 
-# counts at the head of the block
-C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NQUAD, C_OUTPUT, C_NSIG, COUNTS = range(10)
+C_NQUAD, C_OUTPUT = T.C_LAW, T.C_LAW + 1  # the law's counts: quadrotors in the world, output
 OUTPUT_WRENCH, OUTPUT_ROTOR_SPEEDS = 0, 1
-ORDER = (
-    "cursor", "scalars", "qpos", "qvel", "ctrl", "qpos_adr", "dof_adr", "table", "bias",
-    "heading_bias", "tick_time", "noise", "valid", "tp", "tv", "ta", "th",
-    "mass", "gravity", "kp", "kd", "ki", "lim", "zone", "i_lim", "a_max", "by_reference",
-    "inertia", "k_att", "k_rate", "max_rate", "i_pos", "yaw_hold", "mixer", "top", "omega_max",
-    "ctrl_index", "crashed", "quad_row", "rpy", "vel_body", "omega",
-    "out_t", "out_pos", "out_vel", "out_heading", "out_thrust", "out_torque", "out_speeds",
-    "out_signals",
-)
-A = namedtuple("Slots", ORDER)(*range(COUNTS, COUNTS + len(ORDER)))
-CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER = range(5)
+OWN = ("mass", "gravity", "kp", "kd", "ki", "lim", "zone", "i_lim", "a_max", "by_reference",
+       "inertia", "k_att", "k_rate", "max_rate", "i_pos", "yaw_hold", "mixer", "top", "omega_max",
+       "ctrl_index", "crashed", "quad_row", "out_thrust", "out_torque", "out_speeds")
+ORDER = T.order(OWN)
+(MASS, GRAVITY, KP, KD, KI, LIM, ZONE, I_LIM, A_MAX, BY_REFERENCE, INERTIA, K_ATT, K_RATE,
+ MAX_RATE, I_POS, YAW_HOLD, MIXER, TOP, OMEGA_MAX, CTRL_INDEX, CRASHED, QUAD_ROW, OUT_THRUST,
+ OUT_TORQUE, OUT_SPEEDS) = range(T.LAW, T.LAW + len(OWN))
 
 
 @njit(cache=True)
 def _tick(block, t):
-    h = carray(_i64(block), COUNTS + len(ORDER))
-    n, cap = h[C_N], h[C_CAP]
-    cur = carray(_i64(h[A.cursor]), 5)
-    scalars = carray(_f64(h[A.scalars]), 2)  # law period (s), physics timestep (s)
-    s = int(math.floor(t / scalars[1] + 0.5))
-    if s < cur[CUR_NEXT] or cur[CUR_STATUS] != 0:
+    h = T.header(block, len(OWN))
+    k = T.due_row(h, t)
+    if k < 0:
         return
-    if s > cur[CUR_NEXT]:
-        cur[CUR_STATUS] = 3
-        return
-    if cur[CUR_DONE] >= cur[CUR_PREPARED]:
-        cur[CUR_STATUS] = 1
-        return
-    k = cur[CUR_DONE] % cap
-    if carray(_f64(h[A.tick_time]), cap)[k] != t:
-        cur[CUR_STATUS] = 2
-        return
-    table = carray(_f64(h[A.table]), (n, kinematics.WIDTH))
-    kinematics.states(carray(_f64(h[A.qpos]), h[C_NQ]), carray(_f64(h[A.qvel]), h[C_NV]),
-                      carray(_i64(h[A.qpos_adr]), n), carray(_i64(h[A.dof_adr]), n), table)
-    pos = carray(_f64(h[A.out_pos]), (cap, n, 3))[k]
-    vel = carray(_f64(h[A.out_vel]), (cap, n, 3))[k]
-    rpy = carray(_f64(h[A.rpy]), (n, 3))
-    omega = carray(_f64(h[A.omega]), (n, 3))
-    sensing.measure_rows(table, carray(_f64(h[A.bias]), (n, 3)), carray(_f64(h[A.heading_bias]), n),
-                         carray(_f64(h[A.noise]), (cap, n, 4, 3))[k], pos, vel, rpy,
-                         carray(_f64(h[A.vel_body]), (n, 3)), omega)
-    thrust = carray(_f64(h[A.out_thrust]), (cap, n))[k]
-    torque = carray(_f64(h[A.out_torque]), (cap, n, 3))[k]
-    speeds = carray(_f64(h[A.out_speeds]), (cap, n, 4))[k]
-    _law(h, n, cap, k, pos, vel, rpy, omega, scalars[0], thrust, torque,
-         carray(_f64(h[A.out_signals]), (cap, n, h[C_NSIG]))[k])
-    mixer = carray(_f64(h[A.mixer]), (n, 4, 4))
+    n, cap = h[T.C_N], h[T.C_CAP]
+    T.measure(h, k)
+    pos, vel = T.ring(h, T.OUT_POS, 3)[k], T.ring(h, T.OUT_VEL, 3)[k]
+    rpy, omega = T.rows(h, T.RPY, 3), T.rows(h, T.OMEGA, 3)
+    thrust = carray(_f64(h[OUT_THRUST]), (cap, n))[k]
+    torque = T.ring(h, OUT_TORQUE, 3)[k]
+    speeds = T.ring(h, OUT_SPEEDS, 4)[k]
+    cascade_rows(carray(_f64(h[T.SCALARS]), 2)[0], pos, vel, rpy, omega,
+                 carray(_u8(h[T.VALID]), (cap, n))[k], T.ring(h, T.TP, 3)[k], T.ring(h, T.TV, 3)[k],
+                 T.ring(h, T.TA, 3)[k], carray(_f64(h[T.TH]), (cap, n))[k],
+                 T.column(h, MASS), T.column(h, GRAVITY), T.rows(h, KP, 3), T.rows(h, KD, 3),
+                 T.rows(h, KI, 3), T.column(h, LIM), T.column(h, ZONE), T.column(h, I_LIM),
+                 T.column(h, A_MAX), carray(_u8(h[BY_REFERENCE]), n), T.rows(h, INERTIA, 3),
+                 T.rows(h, K_ATT, 3), T.rows(h, K_RATE, 3), T.rows(h, MAX_RATE, 3),
+                 T.rows(h, I_POS, 3), T.column(h, YAW_HOLD), thrust, torque,
+                 T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k])
+    mixer = carray(_f64(h[MIXER]), (n, 4, 4))
     if h[C_OUTPUT] == OUTPUT_WRENCH:  # the command is max(T, 0) and the torques, mixed by the vehicle
         for i in range(n):
             if thrust[i] < 0.0:
                 thrust[i] = 0.0
-        allocation.rotor_speeds(mixer, thrust, torque, carray(_f64(h[A.top]), n), speeds)
+        allocation.rotor_speeds(mixer, thrust, torque, T.column(h, TOP), speeds)
     else:  # the law's own mixer: the command is the rotor speeds
-        _mixed(mixer, thrust, torque, carray(_f64(h[A.omega_max]), n), speeds)
-    ctrl = carray(_f64(h[A.ctrl]), h[C_NU])
-    index = carray(_i64(h[A.ctrl_index]), (n, 4))
-    crashed = carray(_u8(h[A.crashed]), h[C_NQUAD])
-    row = carray(_i64(h[A.quad_row]), n)
+        mixed_speeds(mixer, thrust, torque, T.column(h, OMEGA_MAX), speeds)
+    ctrl = carray(_f64(h[T.CTRL]), h[T.C_NU])
+    index = carray(_i64(h[CTRL_INDEX]), (n, 4))
+    crashed = carray(_u8(h[CRASHED]), h[C_NQUAD])
+    row = carray(_i64(h[QUAD_ROW]), n)
+    inside = T.by_mujoco(h)
     for i in range(n):
         # inside mj_step the passive forces have already switched a ditched drone's rotors off
         # for this step: keep them off, as a command written before the step would have been
-        off = cur[CUR_BY_RUNNER] == 0 and crashed[row[i]] != 0
+        off = inside and crashed[row[i]] != 0
         for r in range(4):
             ctrl[index[i, r]] = 0.0 if off else speeds[i, r]
-    heading = carray(_f64(h[A.out_heading]), (cap, n))[k]
-    for i in range(n):
-        heading[i] = rpy[i, 2]
-    carray(_f64(h[A.out_t]), cap)[k] = t
-    cur[CUR_NEXT] = s + h[C_EVERY]
-    cur[CUR_DONE] += 1
-
-
-@njit(cache=True)
-def _law(h, n, cap, k, pos, vel, rpy, omega, dt, thrust, torque, signals):
-    cascade_rows(dt, pos, vel, rpy, omega, carray(_u8(h[A.valid]), (cap, n))[k],
-                 carray(_f64(h[A.tp]), (cap, n, 3))[k], carray(_f64(h[A.tv]), (cap, n, 3))[k],
-                 carray(_f64(h[A.ta]), (cap, n, 3))[k], carray(_f64(h[A.th]), (cap, n))[k],
-                 carray(_f64(h[A.mass]), n), carray(_f64(h[A.gravity]), n),
-                 carray(_f64(h[A.kp]), (n, 3)), carray(_f64(h[A.kd]), (n, 3)),
-                 carray(_f64(h[A.ki]), (n, 3)), carray(_f64(h[A.lim]), n),
-                 carray(_f64(h[A.zone]), n), carray(_f64(h[A.i_lim]), n),
-                 carray(_f64(h[A.a_max]), n), carray(_u8(h[A.by_reference]), n),
-                 carray(_f64(h[A.inertia]), (n, 3)), carray(_f64(h[A.k_att]), (n, 3)),
-                 carray(_f64(h[A.k_rate]), (n, 3)), carray(_f64(h[A.max_rate]), (n, 3)),
-                 carray(_f64(h[A.i_pos]), (n, 3)), carray(_f64(h[A.yaw_hold]), n),
-                 thrust, torque, signals)
-
-
-@njit(cache=True)
-def _mixed(mixer, thrust, torque, omega_max, out):
-    mixed_speeds(mixer, thrust, torque, omega_max, out)
+    T.done(h, k, t)
 
 
 @functools.cache

@@ -251,7 +251,9 @@ class Runner:
         for group in loop.groups:
             group.mark_sent()
         if len(times):
-            comms.broadcast_rows(senders, times, fields)
+            agents = self.agents
+            comms.broadcast_many([agents[v].message(float(t), f[:3].copy(), f[3:6].copy(), float(f[6]))
+                                  for v, t, f in zip(senders, times, fields)])
             # delivered as far as the Python path had after its last instant: one delivery up
             # to then leaves the inboxes and counts its delivery after each instant would
             comms.deliver(float(times[-1]))

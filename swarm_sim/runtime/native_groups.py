@@ -27,7 +27,6 @@ import numpy as np
 
 from swarm_sim.api import BatchController
 from swarm_sim.native import control as native_control
-from swarm_sim.native import quadrotor_tick as QT
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import OwnPath
 
@@ -36,10 +35,9 @@ CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY
 
 def why_not_native(group, runner) -> str | None:
     """None if ``group`` (a ControlGroup of ``runner``) can tick natively, else why not."""
-    from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch
-
     law, world, sc = group.law, runner.world, runner.plan.scenario
-    if type(law) is not QuadrotorCascadePIDBatch:
+    kind = native_kind(law)
+    if kind is None:
         return f"law {type(law).__name__} has no compiled tick yet"
     if type(law).broadcast is not BatchController.broadcast:
         return "the law adds to its messages"
@@ -60,21 +58,31 @@ def why_not_native(group, runner) -> str | None:
             return f"{agent.id} senses or relays more than its navigation state"
         if agent.id in comms.policies:
             return f"{agent.id} broadcasts event-triggered"
-    return None
+    return kind.why_not(group)
 
 
-class NativeQuadrotorGroup:
-    """The compiled ticks of one ``quadrotor_pid`` control group (row i: ``group.agents[i]``):
-    its inputs prepared ahead and its outputs drained, in ring buffers of :data:`CAPACITY`."""
+def native_kind(law):
+    """The native group class for a law, or None (a law without a compiled tick)."""
+    from swarm_sim.controllers.los_pid import USVLineOfSightPIDBatch
+    from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch
+
+    return {QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
+            USVLineOfSightPIDBatch: NativeUSVGroup}.get(type(law))
+
+
+class NativeGroup:
+    """The compiled ticks of one control group (row i: ``group.agents[i]``): its inputs
+    prepared ahead and its outputs drained, in ring buffers of :data:`CAPACITY` ticks. A law's
+    subclass names its tick, its own arrays and what its commands and signals are."""
+
+    tick_module = None  # the law's tick (swarm_sim.native.*_tick)
 
     def __init__(self, group, every: int):
-        from swarm_sim.controllers import quadrotor_cascade
-
         self.group, self.every = group, int(every)
-        self.signal_names = quadrotor_cascade.SIGNALS
+        self.signal_names = self.signals_of()
         n, cap = len(group.agents), CAPACITY
         self.n, self.cap = n, cap
-        self.cursor = np.zeros(5, np.int64)  # quadrotor_tick's CUR_* fields
+        self.cursor = np.zeros(5, np.int64)  # tick_common's CUR_* fields
         self.tick_time = np.full(cap, np.nan)
         self.noise = np.zeros((cap, n, 4, 3))
         self.valid = np.zeros((cap, n), np.uint8)
@@ -82,25 +90,48 @@ class NativeQuadrotorGroup:
         self.th = np.full((cap, n), np.nan)
         self.out_t = np.full(cap, np.nan)
         self.out_pos, self.out_vel = np.zeros((cap, n, 3)), np.zeros((cap, n, 3))
-        self.out_heading, self.out_thrust = np.zeros((cap, n)), np.zeros((cap, n))
-        self.out_torque, self.out_speeds = np.zeros((cap, n, 3)), np.zeros((cap, n, 4))
+        self.out_heading = np.zeros((cap, n))
         self.out_signals = np.zeros((cap, n, len(self.signal_names)))
         self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
         self.sent = 0  # ticks whose messages went to the comms
         self.taken = 0  # ticks whose commands went to the observers
         self._block = None
 
+    @classmethod
+    def why_not(cls, group) -> str | None:
+        """What of the group's vehicles keeps it in Python (beyond the common rules)."""
+        return None
+
+    def signals_of(self) -> tuple[str, ...]:  # pragma: no cover - each law's
+        raise NotImplementedError
+
+    def own_arrays(self, world) -> tuple[dict, dict]:  # pragma: no cover - each law's
+        """The law's arrays (name -> array) and its counts (slot -> value)."""
+        raise NotImplementedError
+
+    def state(self) -> list[np.ndarray]:  # pragma: no cover - each law's
+        """The arrays a tick changes beside the cursor (the law's integrators)."""
+        raise NotImplementedError
+
+    def commands(self, rows) -> dict:  # pragma: no cover - each law's
+        """The commands of ring rows ``rows``: keyword -> (T, N) or (T, N, k)."""
+        raise NotImplementedError
+
+    def newest_signals(self, row: int) -> dict:
+        """The signals (name -> (N,)) of the tick at ring row ``row``."""
+        return {name: self.out_signals[row, :, j].copy() for j, name in enumerate(self.signal_names)}
+
+    def after_drain(self, row: int) -> None:
+        """What the vehicles keep of the newest tick (ring row ``row``)."""
+
     # -- the compiled side -----------------------------------------------------------------------
     def block(self, world) -> native_control.GroupBlock:
         """The tick's block over this group's arrays and ``world``'s MuJoCo data (made anew for
         each world: a checkpoint's group meets a rebuilt world)."""
+        from swarm_sim.native import tick_common as TC
+
         g, law, d, m = self.group, self.group.law, world.data, world.model
-        p, n = law.p, self.n
-        vehicles = [a.vehicle for a in g.agents]
-        quads = list(world.quadrotors.vehicles)
-        nav = g.navigation
-        mixer = law.mixer if law.output == "rotor_speeds" else np.stack([v.mixer for v in vehicles])
-        f = np.ascontiguousarray
+        nav, n, f = g.navigation, self.n, np.ascontiguousarray
         arrays = {
             "cursor": self.cursor, "scalars": f([law.dt, m.opt.timestep], float),
             "qpos": d.qpos, "qvel": d.qvel, "ctrl": d.ctrl,
@@ -109,38 +140,28 @@ class NativeQuadrotorGroup:
             "heading_bias": f(nav.heading_bias, float),
             "tick_time": self.tick_time, "noise": self.noise, "valid": self.valid, "tp": self.tp,
             "tv": self.tv, "ta": self.ta, "th": self.th,
-            "mass": f(p["mass"], float), "gravity": f(p["gravity"], float), "kp": f(law.kp, float),
-            "kd": f(law.kd, float), "ki": f(law.ki, float), "lim": f(p["max_speed_error"], float),
-            "zone": f(p["i_zone"], float), "i_lim": f(p["i_limit"], float), "a_max": f(law.a_max, float),
-            "by_reference": f(law.by_reference, np.uint8), "inertia": f(p["inertia"], float),
-            "k_att": f(p["k_att"], float), "k_rate": f(p["k_rate"], float),
-            "max_rate": f(p["max_rate"], float), "i_pos": law.i_pos, "yaw_hold": law.yaw_hold,
-            "mixer": f(mixer, float), "top": f([v.omega_max ** 2 for v in vehicles], float),
-            "omega_max": f(p["omega_max"], float),
-            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
-            "crashed": world.quadrotors.crashed,
-            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
             "rpy": np.zeros((n, 3)), "vel_body": np.zeros((n, 3)), "omega": np.zeros((n, 3)),
             "out_t": self.out_t, "out_pos": self.out_pos, "out_vel": self.out_vel,
-            "out_heading": self.out_heading, "out_thrust": self.out_thrust,
-            "out_torque": self.out_torque, "out_speeds": self.out_speeds,
-            "out_signals": self.out_signals,
+            "out_heading": self.out_heading, "out_signals": self.out_signals,
         }
-        for name in ("i_pos", "yaw_hold"):
-            if not (arrays[name].flags.c_contiguous and arrays[name].dtype == np.float64):
+        own, law_counts = self.own_arrays(world)
+        for name in self.state_names:
+            a = own[name]
+            if not (a.flags.c_contiguous and a.dtype == np.float64):
                 raise RuntimeError(f"native control: the law's {name} must be a contiguous float array")
-        counts = np.zeros(QT.COUNTS, np.int64)
-        counts[[QT.C_N, QT.C_EVERY, QT.C_CAP, QT.C_NQ, QT.C_NV, QT.C_NU, QT.C_NQUAD, QT.C_OUTPUT,
-                QT.C_NSIG]] = (n, self.every, self.cap, m.nq, m.nv, m.nu, len(quads),
-                               QT.OUTPUT_ROTOR_SPEEDS if law.output == "rotor_speeds"
-                               else QT.OUTPUT_WRENCH, len(self.signal_names))
-        self._block = native_control.GroupBlock(counts, arrays, QT.ORDER)
+        arrays.update(own)
+        counts = np.zeros(TC.COUNTS, np.int64)
+        counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG]] = (
+            n, self.every, self.cap, m.nq, m.nv, m.nu, len(self.signal_names))
+        for slot, value in law_counts.items():
+            counts[slot] = value
+        self._block = native_control.GroupBlock(counts, arrays, self.tick_module.ORDER)
         return self._block
 
     @property
     def function(self) -> int:
         """The address of the compiled tick."""
-        return QT.tick()[1]
+        return self.tick_module.tick()[1]
 
     def __getstate__(self):
         state = dict(self.__dict__)
@@ -149,15 +170,16 @@ class NativeQuadrotorGroup:
 
     def save(self):
         """What a replayed block of steps must start from again (see ``World._replay``)."""
-        law = self.group.law
-        return self.cursor.copy(), law.i_pos.copy(), law.yaw_hold.copy()
+        return [self.cursor.copy()] + [a.copy() for a in self.state()]
 
     def restore(self, saved) -> None:
-        law = self.group.law
-        self.cursor[:], law.i_pos[:], law.yaw_hold[:] = saved
+        for target, value in zip([self.cursor] + self.state(), saved):
+            target[:] = value
 
     def check(self) -> None:
-        status = int(self.cursor[QT.CUR_STATUS])
+        from swarm_sim.native import tick_common as TC
+
+        status = int(self.cursor[TC.CUR_STATUS])
         if status:
             why = {1: "no inputs were prepared", 2: "the prepared time is not the physics' time",
                    3: "a due step was missed"}.get(status, f"status {status}")
@@ -172,12 +194,14 @@ class NativeQuadrotorGroup:
         time each tick will see (d->time advances by repeated addition of the timestep), each
         noisy member's navigation noise (its sensor's generator, one draw per tick, in order) and
         each member's target from its path at that time."""
+        from swarm_sim.native import tick_common as TC
+
         first = max(self.next_prepare, -(-step // self.every) * self.every)
         steps = range(first, last + 1, self.every)
         if not len(steps):
             return
         cur, cap = self.cursor, self.cap
-        if cur[QT.CUR_PREPARED] + len(steps) - min(self.sent, self.taken) > cap:
+        if cur[TC.CUR_PREPARED] + len(steps) - min(self.sent, self.taken) > cap:
             raise RuntimeError("native control: more ticks prepared than the buffers hold (a bug)")
         times, s, tt = [], step, t
         for target_step in steps:
@@ -185,7 +209,7 @@ class NativeQuadrotorGroup:
                 tt += timestep
                 s += 1
             times.append(tt)
-        rows = (cur[QT.CUR_PREPARED] + np.arange(len(steps))) % cap
+        rows = (cur[TC.CUR_PREPARED] + np.arange(len(steps))) % cap
         self.tick_time[rows] = times
         flat = self.noise.reshape(cap, self.n, 12)
         for i, rng, (sd, at) in self.group.navigation._noisy:
@@ -207,20 +231,22 @@ class NativeQuadrotorGroup:
                 self.tp[k, i], self.tv[k, i], self.ta[k, i] = target.position, target.velocity, \
                     target.acceleration
                 self.th[k, i] = np.nan if target.heading is None else target.heading
-        cur[QT.CUR_PREPARED] += len(steps)
+        cur[TC.CUR_PREPARED] += len(steps)
         self.next_prepare = steps[-1] + self.every
 
     def tick_now(self, t: float) -> None:
         """Run the tick due at t (s) from the runner (once: a second call does nothing)."""
-        self.cursor[QT.CUR_BY_RUNNER] = 1
-        QT.tick()[0].ctypes(self._block.address, t)
-        self.cursor[QT.CUR_BY_RUNNER] = 0
+        from swarm_sim.native import tick_common as TC
+
+        self.cursor[TC.CUR_BY_RUNNER] = 1
+        self.tick_module.tick()[0].ctypes(self._block.address, t)
+        self.cursor[TC.CUR_BY_RUNNER] = 0
         self.check()
 
     def pending_messages(self):
         """The messages of the ticks done and not yet sent, tick by tick in member order:
         times (M,), member rows (M,), fields (M, 7: position, velocity, heading)."""
-        done = int(self.cursor[QT.CUR_DONE])
+        done = int(self.cursor[1])
         rows = np.arange(self.sent, done) % self.cap
         n = self.n
         times = np.repeat(self.out_t[rows], n)
@@ -235,32 +261,157 @@ class NativeQuadrotorGroup:
                 float(self.out_heading[row, i]))
 
     def mark_sent(self) -> None:
-        self.sent = int(self.cursor[QT.CUR_DONE])
+        self.sent = int(self.cursor[1])
 
     def take_commands(self):
         """(times (T,), command keyword -> (T, N) or (T, N, k)) of the ticks done since the last
-        call, and the newest tick's signals (name -> (N,)) or None without a new tick."""
-        done = int(self.cursor[QT.CUR_DONE])
+        call, and the newest tick's signals (name -> (N,)); Nones without a new tick."""
+        done = int(self.cursor[1])
         if done == self.taken:
             return None, None, None
         rows = np.arange(self.taken, done) % self.cap
         self.taken = done
+        self.after_drain(int(rows[-1]))
+        return self.out_t[rows].copy(), self.commands(rows), self.newest_signals(int(rows[-1]))
+
+
+class NativeQuadrotorGroup(NativeGroup):
+    """``quadrotor_pid`` (:mod:`swarm_sim.native.quadrotor_tick`): thrust and torques mixed by
+    the vehicles, or the law's rotor speeds."""
+
+    state_names = ("i_pos", "yaw_hold")
+
+    @property
+    def tick_module(self):
+        from swarm_sim.native import quadrotor_tick
+
+        return quadrotor_tick
+
+    def __init__(self, group, every: int):
+        super().__init__(group, every)
+        n, cap = self.n, self.cap
+        self.out_thrust, self.out_torque = np.zeros((cap, n)), np.zeros((cap, n, 3))
+        self.out_speeds = np.zeros((cap, n, 4))
+
+    def signals_of(self):
+        from swarm_sim.controllers import quadrotor_cascade
+
+        return quadrotor_cascade.SIGNALS
+
+    def own_arrays(self, world):
+        QT = self.tick_module
+        g, law = self.group, self.group.law
+        p, f = law.p, np.ascontiguousarray
+        vehicles = [a.vehicle for a in g.agents]
+        quads = list(world.quadrotors.vehicles)
+        mixer = law.mixer if law.output == "rotor_speeds" else np.stack([v.mixer for v in vehicles])
+        arrays = {
+            "mass": f(p["mass"], float), "gravity": f(p["gravity"], float), "kp": f(law.kp, float),
+            "kd": f(law.kd, float), "ki": f(law.ki, float), "lim": f(p["max_speed_error"], float),
+            "zone": f(p["i_zone"], float), "i_lim": f(p["i_limit"], float), "a_max": f(law.a_max, float),
+            "by_reference": f(law.by_reference, np.uint8), "inertia": f(p["inertia"], float),
+            "k_att": f(p["k_att"], float), "k_rate": f(p["k_rate"], float),
+            "max_rate": f(p["max_rate"], float), "i_pos": law.i_pos, "yaw_hold": law.yaw_hold,
+            "mixer": f(mixer, float), "top": f([v.omega_max ** 2 for v in vehicles], float),
+            "omega_max": f(p["omega_max"], float),
+            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
+            "crashed": world.quadrotors.crashed,
+            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
+            "out_thrust": self.out_thrust, "out_torque": self.out_torque, "out_speeds": self.out_speeds,
+        }
+        output = QT.OUTPUT_ROTOR_SPEEDS if law.output == "rotor_speeds" else QT.OUTPUT_WRENCH
+        return arrays, {QT.C_NQUAD: len(quads), QT.C_OUTPUT: output}
+
+    def state(self):
+        return [self.group.law.i_pos, self.group.law.yaw_hold]
+
+    def commands(self, rows):
         if self.group.law.output == "rotor_speeds":
-            command = {"rotor_speeds": self.out_speeds[rows]}
-        else:
-            command = {"thrust": self.out_thrust[rows], "torque": self.out_torque[rows]}
-        last = rows[-1]
-        signals = {name: self.out_signals[last, :, j].copy() for j, name in enumerate(self.signal_names)}
+            return {"rotor_speeds": self.out_speeds[rows]}
+        return {"thrust": self.out_thrust[rows], "torque": self.out_torque[rows]}
+
+    def newest_signals(self, row):
+        signals = super().newest_signals(row)
         if self.group.law.output == "rotor_speeds":
-            signals.update({f"rotor_{k}": self.out_speeds[last, :, k].copy() for k in range(4)})
-        return self.out_t[rows].copy(), command, signals
+            signals.update({f"rotor_{k}": self.out_speeds[row, :, k].copy() for k in range(4)})
+        return signals
+
+
+class NativeUSVGroup(NativeGroup):
+    """``usv_los_pid`` (:mod:`swarm_sim.native.usv_tick`): the surge force and yaw moment,
+    allocated to the vessels' propellers."""
+
+    state_names = ("i_speed", "i_heading", "heading_hold")
+
+    @property
+    def tick_module(self):
+        from swarm_sim.native import usv_tick
+
+        return usv_tick
+
+    @classmethod
+    def why_not(cls, group) -> str | None:
+        applier = group.appliers[0][1] if len(group.appliers) == 1 else None
+        if not hasattr(applier, "sets"):
+            return "its vessels are not commanded by one allocation of one adapter"
+        if len(applier.by_inflow) or len(applier.sets) != 1:
+            return "its vessels do not share one allocation without propeller inflow"
+        if not set(applier.keys) <= {"force_x", "force_y", "torque_z"}:
+            return f"its vessels' wrench components {applier.keys} are not the law's"
+        return None
+
+    def __init__(self, group, every: int):
+        super().__init__(group, every)
+        applier = group.appliers[0][1]
+        self.keys = applier.keys
+        self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
+
+    def signals_of(self):
+        from swarm_sim.controllers.los_pid import OUT
+
+        return OUT
+
+    def own_arrays(self, world):
+        UT = self.tick_module
+        from swarm_sim.controllers.los_pid import OUT
+
+        law, f = self.group.law, np.ascontiguousarray
+        rows, (B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi), ctrl_ids = self.group.appliers[0][1].sets[0]
+        if not np.array_equal(rows, np.arange(self.n)):
+            raise RuntimeError("native control: the allocation's rows are not the group's (a bug)")
+        k, m = B.shape
+        arrays = {
+            "gains": f(law.gains, float), "i_speed": law.i_speed, "i_heading": law.i_heading,
+            "heading_hold": law.heading_hold,
+            "wrench_of": f([OUT.index(c) if c in OUT else -1 for c in self.keys], np.int64),
+            "B": f(B, float), "pinv": f(pinv, float), "t_lo": f(t_lo, float), "t_hi": f(t_hi, float),
+            "k_pos": f(k_pos, float), "k_neg": f(k_neg, float), "n_lo": f(lo, float),
+            "n_hi": f(hi, float), "ctrl_index": f(ctrl_ids, np.int64),
+            "wrench": np.zeros((self.n, k)), "thrusts": np.zeros((self.n, m)),
+            "speeds": np.zeros((self.n, m)), "out_achieved": self.out_achieved,
+        }
+        return arrays, {UT.C_NK: k, UT.C_NM: m}
+
+    def state(self):
+        law = self.group.law
+        return [law.i_speed, law.i_heading, law.heading_hold]
+
+    def commands(self, rows):
+        from swarm_sim.controllers.los_pid import OUT
+
+        out = self.out_signals[rows]
+        return {"force_x": out[:, :, OUT.index("force_x")], "torque_z": out[:, :, OUT.index("torque_z")]}
+
+    def after_drain(self, row: int) -> None:
+        for i, agent in enumerate(self.group.agents):  # as the allocation leaves each vessel
+            agent.vehicle.achieved = dict(zip(self.keys, self.out_achieved[row, i].tolist()))
 
 
 class NativeLoop:
     """A runner's native groups: the control block MuJoCo's callback finds, the schedule of
     the runner's wake-ups, and the drains and preparations at each wake-up."""
 
-    def __init__(self, groups: list[NativeQuadrotorGroup]):
+    def __init__(self, groups: list[NativeGroup]):
         self.groups = groups
         self.control = None
 
@@ -270,7 +421,7 @@ class NativeLoop:
         for group in runner.groups:
             if why_not_native(group, runner) is None:
                 every = runner.plan.vehicles[group.ids[0]].control_every
-                chosen.append(NativeQuadrotorGroup(group, every))
+                chosen.append(native_kind(group.law)(group, every))
         return cls(chosen) if chosen else None
 
     @property

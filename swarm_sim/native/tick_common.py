@@ -1,0 +1,124 @@
+"""What every compiled control tick shares (:mod:`swarm_sim.native.quadrotor_tick`,
+:mod:`swarm_sim.native.usv_tick`): the head of its block, whether it is due, the members'
+navigation measurement, and the bookkeeping of a tick done.
+
+A tick's block is ``COUNTS`` counts (the common ones, then up to three of the law's own), then
+the addresses of the :data:`COMMON` arrays, then those of the law's own arrays. Inputs and
+outputs of tick k live in row ``k % capacity`` of each ring buffer. ``cursor`` is [next step
+due, ticks done, ticks prepared, status, called by the runner (1) or by MuJoCo (0)]; status 0
+is good, 1 no inputs were prepared, 2 the prepared time is not ``d->time``, 3 a due step was
+missed: the runner raises on any of them (a bug, never a user's error).
+
+The measurement is the Python path's, with its own compiled functions in its order: the
+members' states from ``qpos``/``qvel`` (:func:`swarm_sim.native.kinematics.states`), then their
+biases and the noise the runner drew ahead from each sensor's generator
+(:func:`swarm_sim.native.sensing.measure_rows`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import carray, njit
+
+from swarm_sim.native import kinematics, sensing
+from swarm_sim.native.step import _f64, _i64
+
+C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NSIG, C_LAW, COUNTS = 0, 1, 2, 3, 4, 5, 6, 7, 10
+COMMON = (
+    "cursor", "scalars", "qpos", "qvel", "ctrl", "qpos_adr", "dof_adr", "table", "bias",
+    "heading_bias", "tick_time", "noise", "valid", "tp", "tv", "ta", "th", "rpy", "vel_body",
+    "omega", "out_t", "out_pos", "out_vel", "out_heading", "out_signals",
+)
+(CURSOR, SCALARS, QPOS, QVEL, CTRL, QPOS_ADR, DOF_ADR, TABLE, BIAS, HEADING_BIAS, TICK_TIME,
+ NOISE, VALID, TP, TV, TA, TH, RPY, VEL_BODY, OMEGA, OUT_T, OUT_POS, OUT_VEL, OUT_HEADING,
+ OUT_SIGNALS) = range(COUNTS, COUNTS + len(COMMON))
+LAW = COUNTS + len(COMMON)  # the first of the law's own arrays
+CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER = range(5)
+
+
+def order(own: tuple[str, ...]) -> tuple[str, ...]:
+    """The names of a tick's arrays in block order: the common ones, then the law's."""
+    return COMMON + own
+
+
+@njit(cache=True)
+def header(block, n_own):
+    return carray(_i64(block), LAW + n_own)
+
+
+@njit(cache=True)
+def due_row(h, t):
+    """The ring row of the tick due at t (s), or -1 (not due, or a status set)."""
+    cur = carray(_i64(h[CURSOR]), 5)
+    scalars = carray(_f64(h[SCALARS]), 2)  # law period (s), physics timestep (s)
+    s = int(math.floor(t / scalars[1] + 0.5))
+    if s < cur[CUR_NEXT] or cur[CUR_STATUS] != 0:
+        return -1
+    if s > cur[CUR_NEXT]:
+        cur[CUR_STATUS] = 3
+        return -1
+    if cur[CUR_DONE] >= cur[CUR_PREPARED]:
+        cur[CUR_STATUS] = 1
+        return -1
+    cap = h[C_CAP]
+    k = cur[CUR_DONE] % cap
+    if carray(_f64(h[TICK_TIME]), cap)[k] != t:
+        cur[CUR_STATUS] = 2
+        return -1
+    return k
+
+
+@njit(cache=True)
+def measure(h, k):
+    """The members' navigation measurement into ring row k (position, velocity) and the
+    scratch rows (rpy, body velocity, body rates)."""
+    n, cap = h[C_N], h[C_CAP]
+    table = carray(_f64(h[TABLE]), (n, kinematics.WIDTH))
+    kinematics.states(carray(_f64(h[QPOS]), h[C_NQ]), carray(_f64(h[QVEL]), h[C_NV]),
+                      carray(_i64(h[QPOS_ADR]), n), carray(_i64(h[DOF_ADR]), n), table)
+    sensing.measure_rows(table, carray(_f64(h[BIAS]), (n, 3)), carray(_f64(h[HEADING_BIAS]), n),
+                         carray(_f64(h[NOISE]), (cap, n, 4, 3))[k],
+                         carray(_f64(h[OUT_POS]), (cap, n, 3))[k],
+                         carray(_f64(h[OUT_VEL]), (cap, n, 3))[k], carray(_f64(h[RPY]), (n, 3)),
+                         carray(_f64(h[VEL_BODY]), (n, 3)), carray(_f64(h[OMEGA]), (n, 3)))
+
+
+@njit(cache=True)
+def done(h, k, t):
+    """Tick k at t (s) is done: its time and the members' observed headings kept for their
+    messages, the next due step set."""
+    n, cap = h[C_N], h[C_CAP]
+    rpy = carray(_f64(h[RPY]), (n, 3))
+    heading = carray(_f64(h[OUT_HEADING]), (cap, n))[k]
+    for i in range(n):
+        heading[i] = rpy[i, 2]
+    carray(_f64(h[OUT_T]), cap)[k] = t
+    cur = carray(_i64(h[CURSOR]), 5)
+    scalars = carray(_f64(h[SCALARS]), 2)
+    cur[CUR_NEXT] = int(math.floor(t / scalars[1] + 0.5)) + h[C_EVERY]
+    cur[CUR_DONE] += 1
+
+
+@njit(cache=True)
+def by_mujoco(h):
+    """Whether MuJoCo's callback runs this tick (not the runner)."""
+    return carray(_i64(h[CURSOR]), 5)[CUR_BY_RUNNER] == 0
+
+
+@njit(cache=True)
+def ring(h, slot, width):
+    """A (capacity, n, width) ring buffer of the block."""
+    return carray(_f64(h[slot]), (h[C_CAP], h[C_N], width))
+
+
+@njit(cache=True)
+def rows(h, slot, width):
+    """An (n, width) array of the block."""
+    return carray(_f64(h[slot]), (h[C_N], width))
+
+
+@njit(cache=True)
+def column(h, slot):
+    """An (n,) array of the block."""
+    return carray(_f64(h[slot]), h[C_N])
