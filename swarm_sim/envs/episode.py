@@ -81,7 +81,7 @@ class Episode:
 
             path = self.record.with_name(f"{self.record.stem}-{self.episodes:04d}{self.record.suffix}")
             self.recording = Recording(path, f"{self.plan.scenario.name}-env-{self.episodes}", 10.0)
-            r.observers.append(self.recording)
+            r.observers = r.observers + [self.recording]
             self.recording.start(r)
         self.episodes += 1
         for a in self.agents:

@@ -120,13 +120,20 @@ class Runner:
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         self.native_loop = NativeLoop.build(self) if self.native else None
         self._attach_native()
+        self.observers = self.observers  # of them, those that take commands (appended ones too)
         for o in self.observers:
             o.start(self)
 
     @property
-    def _command_observers(self) -> list:
-        """The observers that take commands (the others are not called per tick)."""
-        return [o for o in self.observers if hears_commands(o)]
+    def observers(self) -> list:
+        return self._observers
+
+    @observers.setter
+    def observers(self, observers) -> None:
+        """The observers, and of them those that take commands (the others are not called per
+        tick)."""
+        self._observers = list(observers)
+        self._command_observers = [o for o in self._observers if hears_commands(o)]
 
     def _attach_native(self) -> None:
         """The native groups' ticks into the world's control block, and the runner's wake-ups."""
