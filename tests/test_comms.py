@@ -351,3 +351,22 @@ def test_a_bulk_broadcast_leaves_the_graph_of_one_broadcast_after_another():
     for r in ids:
         assert {k: m.t_sent for k, m in one.inbox[r].items()} == \
             {k: m.t_sent for k, m in bulk.inbox[r].items()}
+
+
+def test_the_sampled_totals_are_the_tables_sums():
+    # the series' running totals (kept as events are logged) against the per-link tables
+    # filled from the logs, after lossy broadcasts over two networks and deliveries between
+    g = graph(["a", "b", "c"], rng=5, networks=[{"name": "n1", "loss": 0.4, "delay": 0.02},
+                                                {"name": "n2", "loss": 0.1, "delay": 0.0}])
+    for j in range(50):
+        g.broadcast(msg("abc"[j % 3], 0.01 * j))
+        if j % 7 == 0:
+            g.deliver(0.01 * j)
+    g.deliver(1.0)
+    for net in g.networks:
+        c, total = net.counts, net.counts.total
+        c.flush()
+        assert total == {"sent": c.sent.sum(), "delivered": c.delivered.sum(),
+                         "dropped": sum(d.sum() for d in c.dropped.values()), "late": c.late.sum(),
+                         "bits_transmitted": c.bits_transmitted.sum()}
+        assert total["sent"] > total["delivered"] > 0 and total["dropped"] > 0

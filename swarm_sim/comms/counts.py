@@ -36,29 +36,36 @@ class LinkCounts:
         self._drops: list = []  # (cause, sender, receivers)
         self._arrived: list = []  # (receivers, sender, bits, late)
         # running totals over all links, kept as events are logged (what the series sample)
-        self.total = {"sent": 0, "delivered": 0, "dropped": 0, "late": 0, "bits_transmitted": 0}
+        self.n_sent = self.n_delivered = self.n_dropped = self.n_late = self.n_bits = 0
 
     def transmitted(self, s: int, receivers: np.ndarray, bits: int, airtime: float) -> None:
         """A transmission of ``bits`` by sender s to its receivers (the link messages sent)."""
         self._sent.append((s, receivers, bits, airtime))
-        self.total["sent"] += len(receivers)
-        self.total["bits_transmitted"] += bits
+        self.n_sent += len(receivers)
+        self.n_bits += bits
         if len(self._sent) > LOG_LIMIT:
             self.flush()
 
     def drop(self, cause: str, s: int, receivers: np.ndarray) -> None:
         if len(receivers):
             self._drops.append((cause, s, receivers))
-            self.total["dropped"] += len(receivers)
+            self.n_dropped += len(receivers)
 
     def arrived(self, receivers: np.ndarray, s: int, bits: int, late: bool) -> None:
         """Link messages of sender s delivered to these receivers."""
         self._arrived.append((receivers, s, bits, late))
-        self.total["delivered"] += len(receivers)
+        self.n_delivered += len(receivers)
         if late:
-            self.total["late"] += len(receivers)
+            self.n_late += len(receivers)
         if len(self._arrived) > LOG_LIMIT:
             self.flush()
+
+    @property
+    def total(self) -> dict:
+        """The run so far over all links: messages sent, delivered, dropped and late, bits
+        transmitted (without adding the logs into the tables)."""
+        return {"sent": self.n_sent, "delivered": self.n_delivered, "dropped": self.n_dropped,
+                "late": self.n_late, "bits_transmitted": self.n_bits}
 
     def flush(self) -> None:
         """Add what was logged into the tables."""

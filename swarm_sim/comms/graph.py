@@ -359,7 +359,7 @@ class CommGraph:
     def series(self) -> dict[str, dict[str, int]]:
         """Per network, the run so far (cumulative): link messages sent, delivered, dropped
         and late, and the bits transmitted (the time series and the recording sample these)."""
-        return {n.name: dict(n.counts.total) for n in self.networks}
+        return {n.name: n.counts.total for n in self.networks}
 
     def statistics(self, duration: float | None = None) -> dict:
         """Link messages sent, delivered, dropped (by cause) and late, their bits, and the
