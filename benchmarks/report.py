@@ -45,6 +45,11 @@ from swarm_sim.scenarios import shipped  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 DOC, README = ROOT / "docs" / "benchmarks.md", ROOT / "README.md"
 
+# simulated s of the soak run: 90 min, since the run got fast enough (70x real time) for the
+# resident memory's one early step (it levels off within ~15 simulated minutes) to dominate a
+# slope fitted over 30 min (3.1 % per hour over 1800 s, 0.35 % over 5400 s, measured)
+SOAK_S = 5400.0
+
 # the targets of the speed work (docs/design-notes.md, "The native step" and "The control loop"):
 # (what, value, goal, True if the value must be at least the goal)
 RECORDED_GOALS = (("default", 100), ("seed000_uav_usv_line", 100),
@@ -81,7 +86,7 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
     rows.append(("warm start: the default scenario's tenth instant after the interpreter started, s",
                  startup["warm"]["total_s"], 1.0, False))
     rows.append(("`swarm100`'s world built, warm, s", big["world_s"], 2.0, False))
-    rows.append(("`default`, 1800 s recorded: memory slope after the first minute, % of its RSS "
+    rows.append((f"`default`, {SOAK_S:.0f} s recorded: memory slope after the first minute, % of its RSS "
                  "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
     return rows
 
@@ -253,9 +258,9 @@ def main(argv=None) -> None:
           "| environment | steps per second | with a frame each step |", "|---|---:|---:|"]
     envs = bench_envs.measure_in_subprocess(2000)
     L += bench_envs.table_rows(envs)
-    soak = bench_soak.measure_in_subprocess(1800.0)
+    soak = bench_soak.measure_in_subprocess(SOAK_S)
     L += ["", "## Long runs", "",
-          "The default scenario over 1800 s of simulated time, recorded and checkpointed every "
+          f"The default scenario over {SOAK_S:.0f} s of simulated time, recorded and checkpointed every "
           "300 s, in a process of its own (`benchmarks/bench_soak.py`): its resident memory "
           "sampled every 30 simulated seconds; the slope is the least-squares fit after the first "
           "minute.", "",
@@ -292,7 +297,7 @@ def _readme(phys, remus, headline, startup, soak) -> None:
                      f"{r['recorded']:.0f}x real time |")
     lines.append(f"| start-up, warm / cold numba cache | {startup['warm']['total_s']:.1f} s / "
                  f"{startup['cold']['total_s']:.1f} s |")
-    lines.append(f"| memory of a 1800-s recorded run (`default`): after the first minute / slope | "
+    lines.append(f"| memory of a {SOAK_S:.0f}-s recorded run (`default`): after the first minute / slope | "
                  f"{soak['rss_after_first_minute_mb']:.0f} MB / {soak['slope_mb_per_sim_hour']:.1f} MB "
                  f"per simulated hour |")
     text = README.read_text()
