@@ -18,7 +18,8 @@ from swarm_sim.runtime import Runner, prepare
 from swarm_sim.runtime import checkpoint as C
 from swarm_sim.runtime.execute import resolve
 from swarm_sim.runtime.native_groups import why_not_native
-from swarm_sim.runtime.observers import CommandStatistics, Observer, TimeSeries
+from swarm_sim.runtime.observers import CommandStatistics, TimeSeries
+from tests.test_checkpoint import StopAt
 
 
 def _variant(name: str, **changes) -> dict:
@@ -36,15 +37,6 @@ def _run(plan, native: bool, stop_at: float | None = None):
     runner.reset()
     status = runner.run()[0]
     return runner, status, observers[0].arrays(), observers[1].summary()
-
-
-class StopAt(Observer):
-    def __init__(self, t):
-        self.t = t
-
-    def sample(self, runner, snap):
-        if snap.t >= self.t:
-            runner.request_stop("stopped by the test")
 
 
 def _assert_same(a: dict, b: dict) -> None:
