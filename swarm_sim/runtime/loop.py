@@ -18,6 +18,7 @@ nothing of files or YAML.
 
 from __future__ import annotations
 
+import gc
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -417,6 +418,9 @@ class Runner:
         if self.world is None:
             self.reset()
         status, message, tb = "ok", "", None
+        # what exists now (the world, the plan, the episode) lives as long as the run: kept out of
+        # the collector's full passes, which would rescan it every time (tens of ms a pass)
+        gc.freeze()
         wall0 = time.perf_counter()
         try:
             while not self._finished:
@@ -437,6 +441,8 @@ class Runner:
         except Exception as exc:  # not the user's: report it, keep the outputs
             status, message = "error", f"{type(exc).__name__}: {exc} (at t = {self.time:.3f} s)"
             tb = traceback.format_exc()
+        finally:
+            gc.unfreeze()
         wall = time.perf_counter() - wall0
         if self.native_loop is not None and not self._finished:
             try:  # the ticks of an unfinished block of steps are counted too
