@@ -150,7 +150,8 @@ class CommGraph:
         counts, losses (the generator's draws in the same order: one ``random`` call for all)
         and modem intervals. Only for senders on plain networks (:meth:`plain`) with no links
         cut, messages without a payload; anything else goes through :meth:`broadcast`."""
-        if self.blocked or any(m.payload or not self.plain(m.sender) for m in msgs):
+        if (self.blocked or any(m.payload for m in msgs)
+                or not all(self.plain(v) for v in {m.sender for m in msgs})):
             for m in msgs:
                 self.broadcast(m)
             return

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_sim.api import wrap
+from swarm_sim.api import Message, wrap
 from swarm_sim.evaluation import metrics as M
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
@@ -258,10 +258,9 @@ class Runner:
         senders, times, fields = loop.pending_messages()
         for group in loop.groups:
             group.mark_sent()
-        if len(times):
-            agents = self.agents
-            comms.broadcast_many([agents[v].message(float(t), f[:3].copy(), f[3:6].copy(), float(f[6]))
-                                  for v, t, f in zip(senders, times, fields)])
+        if len(times):  # navigation only: a native law adds no payload (why_not_native)
+            comms.broadcast_many([Message(v, t, f[:3], f[3:6], h) for v, t, f, h in
+                                  zip(senders, times.tolist(), fields, fields[:, 6].tolist())])
             # delivered as far as the Python path had after its last instant: one delivery up
             # to then leaves the inboxes and counts its delivery after each instant would
             comms.deliver(float(times[-1]))
