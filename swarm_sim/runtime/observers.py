@@ -65,6 +65,11 @@ class TimeSeries(Observer):
     (chunks spilled to ``folder`` as the run goes, if given); :meth:`arrays` is the whole run by
     key (see the README's Outputs)."""
 
+    # each vehicle's sampled keys, in the order sample() fills them
+    PER_VEHICLE = ("position", "quat", "vel_world", "vel_body", "omega_body", "rpy", "ctrl", "slot",
+                   "formation_error", "heading_error", "tracking_error", "crashed", "contacts",
+                   "disturbance")
+
     def __init__(self, folder=None):
         self.folder = folder
 
@@ -87,6 +92,8 @@ class TimeSeries(Observer):
         shapes.update({f"comms/{net}/{k}": () for net in runner.comms.series()
                        for k in runner.comms.SERIES})
         self.mission = runner.mission
+        self._keys = {vid: tuple(f"{vid}/{k}" for k in self.PER_VEHICLE) for vid in self.ids}
+        self._signal_keys: dict[tuple[str, str], str] = {}  # (vehicle, signal) -> its key
         plan = runner.plan  # a chunk no longer than the run's samples (the buffers are NaN-filled)
         samples = plan.total_steps // plan.sample_every + 2
         self.store = SeriesStore(shapes, self.folder, rows=min(CHUNK_ROWS, samples))
@@ -97,26 +104,31 @@ class TimeSeries(Observer):
         crashed = runner.world.crashed()
         disturbance = runner.world.disturbance_wrenches(
             snap.t, [snap.states[vid].rotation for vid in self.ids])
+        signal_keys = self._signal_keys
         for i, vid in enumerate(self.ids):
             s = snap.states[vid]
-            row[f"{vid}/position"] = s.position
-            row[f"{vid}/quat"] = s.quat
-            row[f"{vid}/vel_world"] = s.vel_world
-            row[f"{vid}/vel_body"] = s.vel_body
-            row[f"{vid}/omega_body"] = s.omega_body
-            row[f"{vid}/rpy"] = s.rpy
-            row[f"{vid}/ctrl"] = ctrl[runner.agents[vid].vehicle.actuator_ids_arr]
+            (k_pos, k_quat, k_vw, k_vb, k_w, k_rpy, k_ctrl, k_slot, k_ferr, k_herr, k_terr,
+             k_crashed, k_contacts, k_dist) = self._keys[vid]
+            row[k_pos] = s.position
+            row[k_quat] = s.quat
+            row[k_vw] = s.vel_world
+            row[k_vb] = s.vel_body
+            row[k_w] = s.omega_body
+            row[k_rpy] = s.rpy
+            row[k_ctrl] = ctrl[runner.agents[vid].vehicle.actuator_ids_arr]
             if vid in snap.slots:
-                row[f"{vid}/slot"] = snap.slots[vid]
-            row[f"{vid}/formation_error"] = snap.formation_error.get(vid, np.nan)
-            row[f"{vid}/heading_error"] = snap.heading_error.get(vid, np.nan)
-            row[f"{vid}/tracking_error"] = snap.tracking_error.get(vid, np.nan)
-            row[f"{vid}/crashed"] = float(crashed[i])
-            row[f"{vid}/contacts"] = float(snap.contacts[i])
-            row[f"{vid}/disturbance"] = disturbance[i]
+                row[k_slot] = snap.slots[vid]
+            row[k_ferr] = snap.formation_error.get(vid, np.nan)
+            row[k_herr] = snap.heading_error.get(vid, np.nan)
+            row[k_terr] = snap.tracking_error.get(vid, np.nan)
+            row[k_crashed] = float(crashed[i])
+            row[k_contacts] = float(snap.contacts[i])
+            row[k_dist] = disturbance[i]
             for k, v in runner.agents[vid].signals.items():
-                key = f"{vid}/signal/{k}"
-                self.store.add_key(key)
+                key = signal_keys.get((vid, k))
+                if key is None:
+                    key = signal_keys[vid, k] = f"{vid}/signal/{k}"
+                    self.store.add_key(key)
                 row[key] = v
         if self.mission is not None:
             for k, v in self.mission.series().items():
