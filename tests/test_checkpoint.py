@@ -185,9 +185,10 @@ def test_a_vessel_in_a_sea_state_goes_on_exactly_from_a_checkpoint(tmp_path):
         assert np.array_equal(a[k], b[k], equal_nan=True), k
 
 
-def _whole_and_resumed(p, at: float, tmp_path, check=None):
+def _whole_and_resumed(p, at: float, tmp_path, check=None, check_resumed=None):
     """The time series of p run whole, and of p saved at ``at`` s, loaded into a new runner
-    (its world compiled again) and run to the end. check(runner): asserted on the first."""
+    (its world compiled again) and run to the end. check(runner): asserted on the first;
+    check_resumed(runner): on the second, once loaded."""
     whole = Runner(p, observers=[TimeSeries()])
     whole.reset()
     while not whole.done:
@@ -200,6 +201,7 @@ def _whole_and_resumed(p, at: float, tmp_path, check=None):
     C.save(first, tmp_path / "ck.pkl", first.observers)
     second = Runner(p)
     second.observers, _ = C.load(second, tmp_path / "ck.pkl")
+    assert check_resumed is None or check_resumed(second)
     while not second.done:
         second.step()
     return whole.observers[0].arrays(), second.observers[0].arrays()

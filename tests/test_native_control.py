@@ -15,11 +15,10 @@ import pytest
 from swarm_sim.evaluation.metrics import GroupCommandStats
 from swarm_sim.native import tick_common as TC
 from swarm_sim.runtime import Runner, prepare
-from swarm_sim.runtime import checkpoint as C
 from swarm_sim.runtime.execute import resolve
 from swarm_sim.runtime.native_groups import why_not_native
 from swarm_sim.runtime.observers import CommandStatistics, TimeSeries
-from tests.test_checkpoint import StopAt
+from tests.test_checkpoint import StopAt, _whole_and_resumed
 
 
 def _variant(name: str, **changes) -> dict:
@@ -82,23 +81,12 @@ def test_the_laws_own_mixer_and_a_ditching_drone_are_the_python_paths_too():
 def test_a_native_run_goes_on_exactly_from_a_checkpoint(tmp_path):
     # saved between two wake-ups with the drone's next tick prepared (its noise drawn), loaded
     # into a new runner (its world and control block made again), run to the end
-    p = prepare("seed000_uav_usv_line", duration=6.0)
-    whole = Runner(p, observers=[TimeSeries()])
-    whole.reset()
-    while not whole.done:
-        whole.step()
-    first = Runner(p, observers=[TimeSeries()])
-    first.reset()
-    while first.time < 2.33:
-        first.step()
-    assert first.native_loop is not None
-    C.save(first, tmp_path / "ck.pkl", first.observers)
-    second = Runner(p)
-    second.observers, _ = C.load(second, tmp_path / "ck.pkl")
-    assert second.native_loop is not None and second.world.control is second.native_loop
-    while not second.done:
-        second.step()
-    _assert_same(whole.observers[0].arrays(), second.observers[0].arrays())
+    whole, resumed = _whole_and_resumed(
+        prepare("seed000_uav_usv_line", duration=6.0), 2.33, tmp_path,
+        lambda r: r.native_loop is not None,
+        lambda r: r.native_loop is not None and r.world.control is r.native_loop)
+    assert whole["t"][-1] == pytest.approx(6.0)
+    _assert_same(whole, resumed)
 
 
 def test_a_stopped_native_run_counts_every_tick_it_ran():

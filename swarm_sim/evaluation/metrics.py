@@ -100,14 +100,7 @@ class GroupCommandStats(CommandStats):
     def add_many(self, times: np.ndarray, command: dict) -> None:
         """:meth:`add` for T ticks at once (the same sums in the same order): times (T,, s),
         keyword -> (T, N) or (T, N, k)."""
-        flat = {}
-        for k, v in command.items():
-            v = np.asarray(v, float)
-            if v.ndim == 2:
-                flat[k] = v
-            else:
-                for i in range(v.shape[2]):
-                    flat[f"{k}_{i}"] = np.ascontiguousarray(v[:, :, i])
+        flat = flatten_rows(command, lead=2)
         self.whole.add_many(times, flat)
         steady = np.asarray(times) >= self.after - 1e-9  # the ticks' times increase: a suffix
         if steady.any():
@@ -184,17 +177,18 @@ def _accumulate(values, start, total, total_sq, max_abs, tv, last):
             last[i] = v
 
 
-def flatten_rows(command: dict) -> dict[str, np.ndarray]:
+def flatten_rows(command: dict, lead: int = 1) -> dict[str, np.ndarray]:
     """A group's command {'thrust': (N,), 'torque': (N, 3)} -> {'thrust': (N,), 'torque_0':
-    (N,), ...}, as :func:`flatten_command` names a vehicle's."""
+    (N,), ...}, as :func:`flatten_command` names a vehicle's; ``lead``: the axes of rows
+    (2 for T ticks of a group: (T, N) and (T, N, k))."""
     out = {}
     for k, v in command.items():
         v = np.asarray(v, float)
-        if v.ndim == 1:
+        if v.ndim == lead:
             out[k] = v
         else:
-            for i in range(v.shape[1]):
-                out[f"{k}_{i}"] = v[:, i].copy()
+            for i in range(v.shape[-1]):
+                out[f"{k}_{i}"] = v[..., i].copy()
     return out
 
 

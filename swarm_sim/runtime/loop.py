@@ -300,11 +300,8 @@ class Runner:
         for agent in due:
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
-                native = agent.native
-                native.tick_now(t)
-                _, position, velocity, heading = native.message_fields(
-                    (int(native.cursor[1]) - 1) % native.cap, agent.row)
-                self._broadcast(agent, t, position, velocity, heading, true_pos)
+                agent.native.tick_now(t)
+                self._broadcast(agent, t, *agent.native.newest_message(agent.row), true_pos)
                 continue
             if group is None:
                 obs[agent.id] = o = agent.observe(world.state(agent.id))
@@ -447,8 +444,9 @@ class Runner:
             try:  # the ticks of an unfinished block of steps are counted too
                 self._send_native_messages()
                 self._take_native_commands()
-            except Exception:  # keep the run's own status; the outputs are still written
-                pass
+            except Exception as exc:  # a bug: said so, and the outputs so far still written
+                status, message = "error", f"{message}; draining the native ticks: {exc}".lstrip("; ")
+                tb = (tb or "") + traceback.format_exc()
         for o in self.observers:
             o.finish(self, status, message)
         return status, message, tb, wall

@@ -26,7 +26,10 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_sim.api import BatchController
+from swarm_sim.controllers import los_pid, quadrotor_cascade
 from swarm_sim.native import control as native_control
+from swarm_sim.native import quadrotor_tick, usv_tick
+from swarm_sim.native import tick_common as TC
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import OwnPath
 
@@ -63,11 +66,8 @@ def why_not_native(group, runner) -> str | None:
 
 def native_kind(law):
     """The native group class for a law, or None (a law without a compiled tick)."""
-    from swarm_sim.controllers.los_pid import USVLineOfSightPIDBatch
-    from swarm_sim.controllers.quadrotor_cascade import QuadrotorCascadePIDBatch
-
-    return {QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
-            USVLineOfSightPIDBatch: NativeUSVGroup}.get(type(law))
+    return {quadrotor_cascade.QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
+            los_pid.USVLineOfSightPIDBatch: NativeUSVGroup}.get(type(law))
 
 
 class NativeGroup:
@@ -76,10 +76,11 @@ class NativeGroup:
     subclass names its tick, its own arrays and what its commands and signals are."""
 
     tick_module = None  # the law's tick (swarm_sim.native.*_tick)
+    signal_names: tuple[str, ...] = ()  # the columns of the law's signals
+    state_names: tuple[str, ...] = ()  # the law's arrays a tick changes (its integrators)
 
     def __init__(self, group, every: int):
         self.group, self.every = group, int(every)
-        self.signal_names = self.signals_of()
         n, cap = len(group.agents), CAPACITY
         self.n, self.cap = n, cap
         self.cursor = np.zeros(5, np.int64)  # tick_common's CUR_* fields
@@ -102,16 +103,13 @@ class NativeGroup:
         """What of the group's vehicles keeps it in Python (beyond the common rules)."""
         return None
 
-    def signals_of(self) -> tuple[str, ...]:  # pragma: no cover - each law's
-        raise NotImplementedError
-
     def own_arrays(self, world) -> tuple[dict, dict]:  # pragma: no cover - each law's
         """The law's arrays (name -> array) and its counts (slot -> value)."""
         raise NotImplementedError
 
-    def state(self) -> list[np.ndarray]:  # pragma: no cover - each law's
+    def state(self) -> list[np.ndarray]:
         """The arrays a tick changes beside the cursor (the law's integrators)."""
-        raise NotImplementedError
+        return [getattr(self.group.law, name) for name in self.state_names]
 
     def commands(self, rows) -> dict:  # pragma: no cover - each law's
         """The commands of ring rows ``rows``: keyword -> (T, N) or (T, N, k)."""
@@ -128,8 +126,6 @@ class NativeGroup:
     def block(self, world) -> native_control.GroupBlock:
         """The tick's block over this group's arrays and ``world``'s MuJoCo data (made anew for
         each world: a checkpoint's group meets a rebuilt world)."""
-        from swarm_sim.native import tick_common as TC
-
         g, law, d, m = self.group, self.group.law, world.data, world.model
         nav, n, f = g.navigation, self.n, np.ascontiguousarray
         arrays = {
@@ -177,8 +173,6 @@ class NativeGroup:
             target[:] = value
 
     def check(self) -> None:
-        from swarm_sim.native import tick_common as TC
-
         status = int(self.cursor[TC.CUR_STATUS])
         if status:
             why = {1: "no inputs were prepared", 2: "the prepared time is not the physics' time",
@@ -186,16 +180,11 @@ class NativeGroup:
             raise RuntimeError(f"native control of {', '.join(self.group.ids)}: {why} (a bug)")
 
     # -- the runner's side -----------------------------------------------------------------------
-    def due(self, step: int) -> bool:
-        return step % self.every == 0
-
     def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
         """The inputs of the ticks at steps up to ``last``, from now (``step`` at time t, s): the
         time each tick will see (d->time advances by repeated addition of the timestep), each
         noisy member's navigation noise (its sensor's generator, one draw per tick, in order) and
         each member's target from its path at that time."""
-        from swarm_sim.native import tick_common as TC
-
         first = max(self.next_prepare, -(-step // self.every) * self.every)
         steps = range(first, last + 1, self.every)
         if not len(steps):
@@ -236,8 +225,6 @@ class NativeGroup:
 
     def tick_now(self, t: float) -> None:
         """Run the tick due at t (s) from the runner (once: a second call does nothing)."""
-        from swarm_sim.native import tick_common as TC
-
         self.cursor[TC.CUR_BY_RUNNER] = 1
         self.tick_module.tick()[0].ctypes(self._block.address, t)
         self.cursor[TC.CUR_BY_RUNNER] = 0
@@ -246,7 +233,7 @@ class NativeGroup:
     def pending_messages(self):
         """The messages of the ticks done and not yet sent, tick by tick in member order:
         times (M,), member rows (M,), fields (M, 7: position, velocity, heading)."""
-        done = int(self.cursor[1])
+        done = int(self.cursor[TC.CUR_DONE])
         rows = np.arange(self.sent, done) % self.cap
         n = self.n
         times = np.repeat(self.out_t[rows], n)
@@ -255,18 +242,18 @@ class NativeGroup:
                                  self.out_heading[rows][:, :, None]], axis=2).reshape(-1, 7)
         return times, members, fields
 
-    def message_fields(self, row: int, i: int):
-        """Member i's message at ring row ``row``: (t, position, velocity, heading)."""
-        return (float(self.out_t[row]), self.out_pos[row, i].copy(), self.out_vel[row, i].copy(),
-                float(self.out_heading[row, i]))
+    def newest_message(self, i: int):
+        """Member i's message of the newest tick: (position, velocity, heading)."""
+        row = (int(self.cursor[TC.CUR_DONE]) - 1) % self.cap
+        return self.out_pos[row, i].copy(), self.out_vel[row, i].copy(), float(self.out_heading[row, i])
 
     def mark_sent(self) -> None:
-        self.sent = int(self.cursor[1])
+        self.sent = int(self.cursor[TC.CUR_DONE])
 
     def take_commands(self):
         """(times (T,), command keyword -> (T, N) or (T, N, k)) of the ticks done since the last
         call, and the newest tick's signals (name -> (N,)); Nones without a new tick."""
-        done = int(self.cursor[1])
+        done = int(self.cursor[TC.CUR_DONE])
         if done == self.taken:
             return None, None, None
         rows = np.arange(self.taken, done) % self.cap
@@ -279,24 +266,15 @@ class NativeQuadrotorGroup(NativeGroup):
     """``quadrotor_pid`` (:mod:`swarm_sim.native.quadrotor_tick`): thrust and torques mixed by
     the vehicles, or the law's rotor speeds."""
 
+    tick_module = quadrotor_tick
+    signal_names = quadrotor_cascade.SIGNALS
     state_names = ("i_pos", "yaw_hold")
-
-    @property
-    def tick_module(self):
-        from swarm_sim.native import quadrotor_tick
-
-        return quadrotor_tick
 
     def __init__(self, group, every: int):
         super().__init__(group, every)
         n, cap = self.n, self.cap
         self.out_thrust, self.out_torque = np.zeros((cap, n)), np.zeros((cap, n, 3))
         self.out_speeds = np.zeros((cap, n, 4))
-
-    def signals_of(self):
-        from swarm_sim.controllers import quadrotor_cascade
-
-        return quadrotor_cascade.SIGNALS
 
     def own_arrays(self, world):
         QT = self.tick_module
@@ -322,9 +300,6 @@ class NativeQuadrotorGroup(NativeGroup):
         output = QT.OUTPUT_ROTOR_SPEEDS if law.output == "rotor_speeds" else QT.OUTPUT_WRENCH
         return arrays, {QT.C_NQUAD: len(quads), QT.C_OUTPUT: output}
 
-    def state(self):
-        return [self.group.law.i_pos, self.group.law.yaw_hold]
-
     def commands(self, rows):
         if self.group.law.output == "rotor_speeds":
             return {"rotor_speeds": self.out_speeds[rows]}
@@ -341,13 +316,9 @@ class NativeUSVGroup(NativeGroup):
     """``usv_los_pid`` (:mod:`swarm_sim.native.usv_tick`): the surge force and yaw moment,
     allocated to the vessels' propellers."""
 
+    tick_module = usv_tick
+    signal_names = los_pid.OUT
     state_names = ("i_speed", "i_heading", "heading_hold")
-
-    @property
-    def tick_module(self):
-        from swarm_sim.native import usv_tick
-
-        return usv_tick
 
     @classmethod
     def why_not(cls, group) -> str | None:
@@ -366,15 +337,8 @@ class NativeUSVGroup(NativeGroup):
         self.keys = applier.keys
         self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
 
-    def signals_of(self):
-        from swarm_sim.controllers.los_pid import OUT
-
-        return OUT
-
     def own_arrays(self, world):
-        UT = self.tick_module
-        from swarm_sim.controllers.los_pid import OUT
-
+        UT, OUT = self.tick_module, los_pid.OUT
         law, f = self.group.law, np.ascontiguousarray
         rows, (B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi), ctrl_ids = self.group.appliers[0][1].sets[0]
         if not np.array_equal(rows, np.arange(self.n)):
@@ -392,14 +356,8 @@ class NativeUSVGroup(NativeGroup):
         }
         return arrays, {UT.C_NK: k, UT.C_NM: m}
 
-    def state(self):
-        law = self.group.law
-        return [law.i_speed, law.i_heading, law.heading_hold]
-
     def commands(self, rows):
-        from swarm_sim.controllers.los_pid import OUT
-
-        out = self.out_signals[rows]
+        out, OUT = self.out_signals[rows], los_pid.OUT
         return {"force_x": out[:, :, OUT.index("force_x")], "torque_z": out[:, :, OUT.index("torque_z")]}
 
     def after_drain(self, row: int) -> None:
