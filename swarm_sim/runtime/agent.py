@@ -42,7 +42,7 @@ class Agent:
         self._pending = None  # a group law's signals not yet read: (arrays, row, sensors')
         self.group = None  # the ControlGroup evaluating this vehicle's law, if any
         self.row = -1  # this vehicle's row in its group
-        self.native = None  # the NativeQuadrotorGroup ticking its group inside MuJoCo's step, if any
+        self.native = None  # the NativeGroup ticking its group inside MuJoCo's step, if any
 
     @property
     def signals(self) -> dict[str, float]:
