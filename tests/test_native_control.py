@@ -83,7 +83,7 @@ def test_a_native_run_goes_on_exactly_from_a_checkpoint(tmp_path):
     # into a new runner (its world and control block made again), run to the end
     whole, resumed = _whole_and_resumed(
         prepare("seed000_uav_usv_line", duration=6.0), 2.33, tmp_path,
-        lambda r: r.native_loop is not None,
+        lambda r: r.native_loop is not None and r.comms.radio is not None,
         lambda r: r.native_loop is not None and r.world.control is r.native_loop)
     assert whole["t"][-1] == pytest.approx(6.0)
     _assert_same(whole, resumed)

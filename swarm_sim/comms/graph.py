@@ -28,6 +28,7 @@ import numpy as np
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
 from swarm_sim.comms.medium import EPS, Network, Transmission
+from swarm_sim.comms.radio import CompiledRadio, why_not_compiled
 
 ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
 SMALL_DELIVERY = 24  # (receiver, message) pairs: fewer are delivered one by one, more in one update
@@ -43,6 +44,8 @@ class Inboxes(Mapping):
     def __getitem__(self, receiver: str) -> dict[str, Message]:
         g = self.graph
         r = g.index[receiver]
+        if g.radio is not None:
+            return g.radio.inbox(r)
         ids, row = g.ids, g.newest[r]
         return {ids[s]: row[s] for s in g.heard_order[r]}
 
@@ -80,6 +83,15 @@ class CommGraph:
         self._count = itertools.count()
         self._now = 0.0  # s: the last delivery instant
         self._table = (None, None)  # (the positions mapping given, its (N, 3) array)
+        self.radio = None  # the compiled plain radio, when every sender is compiled too
+
+    def compile_radio(self, native_ids: set[str]) -> str | None:
+        """Carry this graph's messages by compiled plain radio (:mod:`swarm_sim.comms.radio`)
+        if it qualifies with these vehicles' laws compiled; else say why not (and stay)."""
+        why = why_not_compiled(self, native_ids)
+        if why is None:
+            self.radio = CompiledRadio(self)
+        return why
 
     @property
     def acoustic(self) -> bool:
@@ -109,6 +121,10 @@ class CommGraph:
         Returns the names of the networks that took it. The receivers a message reaches at one
         instant share one queue entry (a constant-delay network's: all of them); it delivers in
         the same order as one entry per receiver."""
+        if self.radio is not None:  # every sender is compiled: a Python vehicle has no receivers
+            if self.talks_on(msg.sender):
+                raise RuntimeError(f"{msg.sender} broadcasts from Python on compiled radio (a bug)")
+            return []
         s, took, bits_of = self.index[msg.sender], [], {}
         for k, net in enumerate(self.networks):
             if networks is not None and net.name not in networks:
@@ -185,6 +201,11 @@ class CommGraph:
                 tx = Transmission(s, msg.t_sent, msg.t_sent, msg.t_sent, bits, False, receivers,
                                   pending=1, counted=True)
                 heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), kept, msg, k, tx))
+
+    def send_rows(self, senders: np.ndarray, times: np.ndarray, fields: np.ndarray) -> None:
+        """Compiled radio's bulk broadcast (:meth:`CompiledRadio.send`): the navigation
+        messages of senders (M,: indices) at times (M,, s, in order) with fields (M, 7)."""
+        self.radio.send(senders, times, fields, self.rng)
 
     def _losses(self, net: Network, tx: Transmission, positions) -> np.ndarray:
         """The receivers loss and range leave; the others are kept in tx.cut by cause."""
@@ -305,6 +326,10 @@ class CommGraph:
         """Move every message due by time t (s) into its receivers' inboxes: per receiver and
         sender the newest by send time is kept (of equal ones the last due, whichever network
         brought it), the same as delivering the due messages one by one in queue order."""
+        if self.radio is not None:
+            self._now = t
+            self.radio.deliver(t)
+            return
         due = self._arrivals(t)
         if not due:
             return

@@ -120,6 +120,8 @@ class Runner:
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         self.native_loop = NativeLoop.build(self) if self.native else None
+        if self.native_loop is not None:
+            self.comms.compile_radio(self.native_loop.ids)
         self._attach_native()
         self.observers = self.observers  # of them, those that take commands (appended ones too)
         for o in self.observers:
@@ -255,15 +257,20 @@ class Runner:
         """The messages of the native ticks done since the last instant, to the comms in the
         Python path's order, with their send times."""
         loop, comms = self.native_loop, self.comms
-        senders, times, fields = loop.pending_messages()
+        senders, times, fields = loop.pending_messages(comms.index)
         for group in loop.groups:
             group.mark_sent()
-        if len(times):  # navigation only: a native law adds no payload (why_not_native)
-            comms.broadcast_many([Message(v, t, f[:3], f[3:6], h) for v, t, f, h in
-                                  zip(senders, times.tolist(), fields, fields[:, 6].tolist())])
-            # delivered as far as the Python path had after its last instant: one delivery up
-            # to then leaves the inboxes and counts its delivery after each instant would
-            comms.deliver(float(times[-1]))
+        if not len(times):
+            return
+        if comms.radio is not None:  # compiled: the rows as they are
+            comms.send_rows(senders, times, fields)
+        else:  # navigation only: a native law adds no payload (why_not_native)
+            ids = comms.ids
+            comms.broadcast_many([Message(ids[v], t, f[:3], f[3:6], h) for v, t, f, h in
+                                  zip(senders.tolist(), times.tolist(), fields, fields[:, 6].tolist())])
+        # delivered as far as the Python path had after its last instant: one delivery up to
+        # then leaves the inboxes and counts its delivery after each instant would
+        comms.deliver(float(times[-1]))
 
     def _take_native_commands(self) -> None:
         """The native ticks' commands since the last instant to the command observers (one
@@ -301,7 +308,8 @@ class Runner:
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
                 agent.native.tick_now(t)
-                self._broadcast(agent, t, *agent.native.newest_message(agent.row), true_pos)
+                if comms.radio is None:
+                    self._broadcast(agent, t, *agent.native.newest_message(agent.row), true_pos)
                 continue
             if group is None:
                 obs[agent.id] = o = agent.observe(world.state(agent.id))
@@ -318,6 +326,8 @@ class Runner:
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
         if self.native_loop is not None:
+            if comms.radio is not None:  # every sender is native: the ticks run here, in order
+                self._send_native_messages()
             for native in self.native_loop.groups:
                 native.mark_sent()  # the messages of the ticks run here
         comms.deliver(t)

@@ -430,15 +430,17 @@ class NativeLoop:
         for g in self.groups:
             g.prepare(step, t, timestep, last)
 
-    def pending_messages(self):
+    def pending_messages(self, index: dict[str, int]):
         """The messages of the ticks done since the last wake-up, in the Python path's order
-        (time, then vehicle order): senders (ids, M), times (M,), fields (M, 7)."""
+        (time, then vehicle order): senders (M,: their ``index``, the comms' order), times (M,),
+        fields (M, 7)."""
         parts = [(g, *g.pending_messages()) for g in self.groups]
-        ids = [g.group.ids[i] for g, _, members, _ in parts for i in members]
+        senders = np.concatenate([np.array([index[v] for v in g.group.ids], np.int64)[members]
+                                  for g, _, members, _ in parts])
         times = np.concatenate([p[1] for p in parts])
-        where = np.concatenate([g.group.rows[members] for g, _, members, _ in parts])
         fields = np.concatenate([p[3] for p in parts])
         if len(parts) > 1:
+            where = np.concatenate([g.group.rows[members] for g, _, members, _ in parts])
             order = np.lexsort((where, times))
-            ids, times, fields = [ids[j] for j in order], times[order], fields[order]
-        return ids, times, fields
+            senders, times, fields = senders[order], times[order], fields[order]
+        return senders, times, fields
