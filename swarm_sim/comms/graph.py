@@ -14,7 +14,9 @@ delivered message of each neighbour. Every network counts what each link carried
 The inboxes are tables, receiver x sender: the newest message's send time, the message, and
 when its sender was first heard (a receiver's inbox lists its senders in that order, as a dict
 filled as messages arrive would). Delivering a message to its receivers is one vectorised
-update of their rows; a receiver's inbox dict is built only when asked for.
+update of their rows; a receiver's inbox dict is built only when asked for. When every sender
+is a compiled control group and every network plain radio, :mod:`swarm_sim.comms.radio` keeps
+all of this in arrays (:meth:`CommGraph.compile_radio`), by the same rules.
 """
 
 from __future__ import annotations

@@ -257,7 +257,7 @@ class Runner:
         """The messages of the native ticks done since the last instant, to the comms in the
         Python path's order, with their send times."""
         loop, comms = self.native_loop, self.comms
-        senders, times, fields = loop.pending_messages(comms.index)
+        senders, times, fields = loop.pending_messages()
         for group in loop.groups:
             group.mark_sent()
         if not len(times):

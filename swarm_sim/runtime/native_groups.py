@@ -12,7 +12,8 @@ integrator that calls the control callback once per step (not RK4).
 
 The runner then wakes only for its other tasks (samples, Python controllers, sonars) and for a
 service wake-up at least every ``CAPACITY // 2`` ticks. At each wake-up it *drains* the ticks
-done since the last one (their messages go to the comms in time order, with their send times;
+done since the last one (their messages go to the comms in time order, with their send times,
+compiled plain radio's arrays where every sender is native: :mod:`swarm_sim.comms.radio`;
 their commands to the command observers in one batch; the newest signals to the agents) and
 *prepares* the inputs of the ticks until the next one: each member's navigation noise drawn
 from its own sensor's generator in the order the Python path draws it, and its target from its
@@ -24,6 +25,7 @@ bit for bit (tested), only faster.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from swarm_sim.api import BatchController
 from swarm_sim.controllers import los_pid, quadrotor_cascade
@@ -79,8 +81,9 @@ class NativeGroup:
     signal_names: tuple[str, ...] = ()  # the columns of the law's signals
     state_names: tuple[str, ...] = ()  # the law's arrays a tick changes (its integrators)
 
-    def __init__(self, group, every: int):
+    def __init__(self, group, every: int, senders):
         self.group, self.every = group, int(every)
+        self.senders = np.asarray(senders, np.int64)  # the members' indices in the comms
         n, cap = len(group.agents), CAPACITY
         self.n, self.cap = n, cap
         self.cursor = np.zeros(5, np.int64)  # tick_common's CUR_* fields
@@ -117,7 +120,8 @@ class NativeGroup:
 
     def newest_signals(self, row: int) -> dict:
         """The signals (name -> (N,)) of the tick at ring row ``row``."""
-        return {name: self.out_signals[row, :, j].copy() for j, name in enumerate(self.signal_names)}
+        newest = self.out_signals[row].copy()  # one copy; the columns are its views
+        return {name: newest[:, j] for j, name in enumerate(self.signal_names)}
 
     def after_drain(self, row: int) -> None:
         """What the vehicles keep of the newest tick (ring row ``row``)."""
@@ -192,12 +196,7 @@ class NativeGroup:
         cur, cap = self.cursor, self.cap
         if cur[TC.CUR_PREPARED] + len(steps) - min(self.sent, self.taken) > cap:
             raise RuntimeError("native control: more ticks prepared than the buffers hold (a bug)")
-        times, s, tt = [], step, t
-        for target_step in steps:
-            while s < target_step:
-                tt += timestep
-                s += 1
-            times.append(tt)
+        times = _tick_times(step, t, timestep, first, len(steps), self.every)
         rows = (cur[TC.CUR_PREPARED] + np.arange(len(steps))) % cap
         self.tick_time[rows] = times
         flat = self.noise.reshape(cap, self.n, 12)
@@ -209,7 +208,7 @@ class NativeGroup:
                 self.valid[rows, i] = 1
                 self.tp[rows, i], self.tv[rows, i], self.ta[rows, i], self.th[rows, i] = rows_of(times)
                 continue
-            for k, tt in zip(rows, times):
+            for k, tt in zip(rows.tolist(), times.tolist()):
                 target = agent.target(tt, {}) if agent.target is not None else None
                 if target is None:
                     self.valid[k, i] = 0
@@ -232,15 +231,10 @@ class NativeGroup:
 
     def pending_messages(self):
         """The messages of the ticks done and not yet sent, tick by tick in member order:
-        times (M,), member rows (M,), fields (M, 7: position, velocity, heading)."""
-        done = int(self.cursor[TC.CUR_DONE])
-        rows = np.arange(self.sent, done) % self.cap
-        n = self.n
-        times = np.repeat(self.out_t[rows], n)
-        members = np.tile(np.arange(n), len(rows))
-        fields = np.concatenate([self.out_pos[rows], self.out_vel[rows],
-                                 self.out_heading[rows][:, :, None]], axis=2).reshape(-1, 7)
-        return times, members, fields
+        times (M,), senders (M,: the comms' indices), world rows (M,), fields (M, 7: position,
+        velocity, heading)."""
+        return _gather_messages(self.sent, int(self.cursor[TC.CUR_DONE]), self.out_t, self.out_pos,
+                                self.out_vel, self.out_heading, self.senders, self.group.rows)
 
     def newest_message(self, i: int):
         """Member i's message of the newest tick: (position, velocity, heading)."""
@@ -270,8 +264,8 @@ class NativeQuadrotorGroup(NativeGroup):
     signal_names = quadrotor_cascade.SIGNALS
     state_names = ("i_pos", "yaw_hold")
 
-    def __init__(self, group, every: int):
-        super().__init__(group, every)
+    def __init__(self, group, every: int, senders):
+        super().__init__(group, every, senders)
         n, cap = self.n, self.cap
         self.out_thrust, self.out_torque = np.zeros((cap, n)), np.zeros((cap, n, 3))
         self.out_speeds = np.zeros((cap, n, 4))
@@ -308,7 +302,8 @@ class NativeQuadrotorGroup(NativeGroup):
     def newest_signals(self, row):
         signals = super().newest_signals(row)
         if self.group.law.output == "rotor_speeds":
-            signals.update({f"rotor_{k}": self.out_speeds[row, :, k].copy() for k in range(4)})
+            speeds = self.out_speeds[row].copy()
+            signals.update({f"rotor_{k}": speeds[:, k] for k in range(4)})
         return signals
 
 
@@ -331,8 +326,8 @@ class NativeUSVGroup(NativeGroup):
             return f"its vessels' wrench components {applier.keys} are not the law's"
         return None
 
-    def __init__(self, group, every: int):
-        super().__init__(group, every)
+    def __init__(self, group, every: int, senders):
+        super().__init__(group, every, senders)
         applier = group.appliers[0][1]
         self.keys = applier.keys
         self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
@@ -379,7 +374,8 @@ class NativeLoop:
         for group in runner.groups:
             if why_not_native(group, runner) is None:
                 every = runner.plan.vehicles[group.ids[0]].control_every
-                chosen.append(native_kind(group.law)(group, every))
+                senders = [runner.comms.index[v] for v in group.ids]
+                chosen.append(native_kind(group.law)(group, every, senders))
         return cls(chosen) if chosen else None
 
     @property
@@ -430,17 +426,48 @@ class NativeLoop:
         for g in self.groups:
             g.prepare(step, t, timestep, last)
 
-    def pending_messages(self, index: dict[str, int]):
+    def pending_messages(self):
         """The messages of the ticks done since the last wake-up, in the Python path's order
-        (time, then vehicle order): senders (M,: their ``index``, the comms' order), times (M,),
-        fields (M, 7)."""
-        parts = [(g, *g.pending_messages()) for g in self.groups]
-        senders = np.concatenate([np.array([index[v] for v in g.group.ids], np.int64)[members]
-                                  for g, _, members, _ in parts])
-        times = np.concatenate([p[1] for p in parts])
-        fields = np.concatenate([p[3] for p in parts])
-        if len(parts) > 1:
-            where = np.concatenate([g.group.rows[members] for g, _, members, _ in parts])
-            order = np.lexsort((where, times))
-            senders, times, fields = senders[order], times[order], fields[order]
-        return senders, times, fields
+        (time, then vehicle order): senders (M,: the comms' indices), times (M,), fields (M, 7)."""
+        if len(self.groups) == 1:
+            times, senders, _, fields = self.groups[0].pending_messages()
+            return senders, times, fields
+        parts = [g.pending_messages() for g in self.groups]
+        times, senders, where, fields = (np.concatenate([p[j] for p in parts]) for j in range(4))
+        order = np.lexsort((where, times))
+        return senders[order], times[order], fields[order]
+
+
+@njit(cache=True)
+def _gather_messages(first, done, out_t, out_pos, out_vel, out_heading, senders, rows):  # pragma: no cover
+    """The ring rows of ticks ``first`` .. ``done - 1`` as messages, tick by tick in member
+    order: times, senders, world rows, fields (position, velocity, heading)."""
+    cap, n = out_pos.shape[0], out_pos.shape[1]
+    m = (done - first) * n
+    times, who, where = np.empty(m), np.empty(m, np.int64), np.empty(m, np.int64)
+    fields = np.empty((m, 7))
+    j = 0
+    for tick in range(first, done):
+        row = tick % cap
+        for i in range(n):
+            times[j], who[j], where[j] = out_t[row], senders[i], rows[i]
+            fields[j, :3] = out_pos[row, i]
+            fields[j, 3:6] = out_vel[row, i]
+            fields[j, 6] = out_heading[row, i]
+            j += 1
+    return times, who, where, fields
+
+
+@njit(cache=True)
+def _tick_times(step, t, timestep, first, count, every):  # pragma: no cover - compiled
+    """The times (s) MuJoCo's d->time will show at steps first, first + every, ... (count of
+    them) from ``t`` at ``step``: the timestep added once per step, as mj_step adds it."""
+    times = np.empty(count)
+    s, tt = step, t
+    for j in range(count):
+        target = first + j * every
+        while s < target:
+            tt += timestep
+            s += 1
+        times[j] = tt
+    return times
