@@ -1,11 +1,14 @@
-"""Compiled plain radio (swarm_sim.comms.radio): when every sender is a native control group
-and every network is plain radio, the messages, losses, arrivals, inboxes and counts are arrays
-and compiled loops.
+"""Compiled plain radio (swarm_sim.comms.radio, swarm_sim.native.radio): when every sender is
+a native control group and every network is plain radio, the messages, losses, arrivals,
+inboxes and counts are arrays and compiled loops, run inside MuJoCo's step; native followers
+take their formation slots from those inboxes there.
 
 Reference: the Python comms graph of the same scenario and seed (``Runner(plan, native=False)``,
 its queue of Message objects, tested on its own in test_comms.py): the compiled radio must leave
 the same inboxes (sender, send time, every field, the order first heard), the same counts per
-link and network, and the same runs, bit for bit.
+link and network, and the same runs, bit for bit; a native follower's slot is the Python
+FormationSlot's to the last bits (atan2 from the C library, not numpy: see
+tests.test_native_control._assert_same).
 """
 
 import pickle
@@ -14,9 +17,13 @@ import numpy as np
 import pytest
 
 from swarm_sim.comms.radio import why_not_compiled
+from swarm_sim.native import radio as NR
 from swarm_sim.runtime import Runner, prepare
 from swarm_sim.runtime.observers import TimeSeries
+from tests.test_checkpoint import _whole_and_resumed
 from tests.test_native_control import _assert_same, _usv_fleet, _variant
+
+BOATS = ("usv1", "usv2", "usv3")  # default's followers
 
 
 def _run(scenario, native: bool, duration: float):
@@ -60,7 +67,7 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
     native, series = _run(scenario, True, T)
     python, series_p = _run(scenario, False, T)
     _same_comms(native, python, T)
-    _assert_same(series, series_p)
+    _assert_same(series, series_p, BOATS if case == "default" else ())
     stats = native.comms.statistics(T)
     assert stats["delivered"] > 0 and stats["dropped"] > 0  # losses were drawn and applied
     if case != "default":
@@ -70,10 +77,93 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
         assert native.comms.radio.cap > 64  # the chain's pending arrivals outgrew the first ring
 
 
+def test_native_followers_take_their_slots_from_what_they_hear():
+    # default: the boats' LOS/PID ticks inside mj_step too, each slot from the drone's newest
+    # message in the boat's compiled inbox (50 ms delay, 2 % loss); the runner no longer wakes
+    # for their 10 Hz ticks
+    T = 20.0
+    native, series = _run("default", True, T)
+    python, series_p = _run("default", False, T)
+    groups = {type(g).__name__: g for g in native.native_loop.groups}
+    assert groups["NativeUSVGroup"].group.ids == BOATS and groups["NativeUSVGroup"].followers
+    assert not [task for task in native._wake.tasks if task.kind == "control"]
+    _same_comms(native, python, T)
+    _assert_same(series, series_p, BOATS)
+    # and they fly the wedge: within 3 m of their slots from 15 s (reference: the slots)
+    late = series["t"] > 15.0
+    assert max(np.nanmax(series[f"{b}/formation_error"][late]) for b in BOATS) < 3.0
+
+
+@pytest.mark.parametrize("frame", ["leader_heading", "world"])
+def test_a_heard_slot_is_the_python_formation_slots(frame):
+    # the compiled slot from a receiver's inbox tables against FormationSlot called on the same
+    # inbox (reference: its numpy formulas), for leaders moving and nearly still (below 0.3 m/s
+    # the frame follows the leader's yaw), and nothing heard (not valid: hold)
+    scenario = _variant("default")
+    scenario["formation"]["frame"] = frame
+    runner = Runner(prepare(scenario, duration=1.0))
+    runner.reset()
+    radio, index = runner.comms.radio, runner.comms.index
+    rng = np.random.default_rng(7)
+    leader, boats = index["uav"], [index[b] for b in BOATS]
+    modes = np.full(3, 2 if frame == "leader_heading" else 1, np.int64)
+    for trial in range(200):
+        t = 5.0 + trial * 0.01
+        for r in boats:
+            radio.heard[r, leader] = trial > 0  # heard (so in its inbox) from trial 1
+            radio.heard_order[r, 0], radio.n_heard[r] = leader, int(trial > 0)
+            radio.sent_at[r, leader] = t - rng.uniform(0.0, 0.2)
+            speed = rng.choice([0.1, 2.0])
+            course = rng.uniform(-np.pi, np.pi)
+            radio.fields[r, leader] = [*rng.normal(0, 20, 3), speed * np.cos(course),
+                                       speed * np.sin(course), rng.normal(), rng.uniform(-3, 3)]
+        valid, th = np.zeros(3, np.uint8), np.zeros(3)
+        tp, tv, ta = np.zeros((3, 3)), np.zeros((3, 3)), np.ones((3, 3))
+        for i, b in enumerate(BOATS):
+            tp[i], tv[i] = runner.agents[b].target.f.offset_and_rate(b, t)
+        NR.heard_slots(radio._header, np.array(boats, np.int64), np.full(3, leader, np.int64),
+                       modes, t, valid, tp, tv, ta, th)
+        for i, b in enumerate(BOATS):
+            target = runner.agents[b].target(t, radio.inbox(boats[i]))
+            if trial == 0:
+                assert target is None and valid[i] == 0 and not tp[i].any() and np.isnan(th[i])
+                continue
+            assert valid[i] == 1 and not ta[i].any()
+            assert np.allclose(tp[i], target.position, rtol=0, atol=1e-12)
+            assert np.allclose(tv[i], target.velocity, rtol=0, atol=1e-12)
+            if target.heading is None:
+                assert np.isnan(th[i])
+            else:
+                assert abs(th[i] - target.heading) < 1e-15
+
+
+def test_followers_stay_in_python_where_a_message_is_heard_the_instant_it_is_sent():
+    # no delay: a message sent at a tick is due at that tick, so sending and acting within one
+    # step would need the Python path's order; the boats' law stays in Python, the drone native
+    scenario = _variant("default", communication={"topology": "star", "hub": "uav",
+                                                  "directed": True, "loss": 0.02})
+    runner = Runner(prepare(scenario, duration=0.5))
+    runner.reset()
+    assert [g.group.ids for g in runner.native_loop.groups] == [("uav",)]
+    assert runner.comms.radio is not None and runner.run()[0] == "ok"
+
+
+def test_native_followers_go_on_exactly_from_a_checkpoint(tmp_path):
+    # saved with messages pending in the rings and draws left in the stream
+    whole, resumed = _whole_and_resumed(
+        prepare("default", duration=6.0), 2.33, tmp_path,
+        lambda r: r.comms.radio is not None and len(r.native_loop.groups) == 2,
+        lambda r: r.comms.radio is not None and r.world.control is r.native_loop)
+    _assert_same(whole, resumed)
+
+
 def test_a_vehicle_sending_from_python_keeps_the_python_graph():
-    # an undirected star: the boats (Python laws) talk back to the drone
+    # an undirected star: the boats talk back to the drone, and their law stays in Python (its
+    # navigation is delayed)
     scenario = _variant("default", communication={"topology": "star", "hub": "uav",
                                                   "delay": 0.05, "loss": 0.02})
+    for boat in BOATS:
+        scenario["vehicles"][boat]["sensors"]["delay"] = 0.1
     runner = Runner(prepare(scenario, duration=0.5))
     runner.reset()
     assert runner.native_loop is not None and runner.comms.radio is None
@@ -85,6 +175,6 @@ def test_a_pickled_radio_keeps_its_counts_on_the_networks():
     # pickled with a checkpoint: the networks' count tables are views of the radio's again
     runner, _ = _run("default", True, 2.0)
     copy = pickle.loads(pickle.dumps(runner.comms))
-    copy.radio.tables["sent"][0, 1, 0] += 1
+    copy.radio.links[0, 0, 1, 0] += 1  # the sent table of network 0, link uav -> usv1
     assert copy.networks[0].counts.sent[1, 0] == runner.comms.networks[0].counts.sent[1, 0] + 1
     assert copy.series() == runner.comms.series()

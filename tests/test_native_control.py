@@ -38,10 +38,42 @@ def _run(plan, native: bool, stop_at: float | None = None):
     return runner, status, observers[0].arrays(), observers[1].summary()
 
 
-def _assert_same(a: dict, b: dict) -> None:
+FOLLOWER_TOLERANCE = 1e-9  # m, m/s, rad, N: a native follower against the Python path's
+
+
+def _assert_same(a: dict, b: dict, followers=()) -> None:
+    """Every series equal bit for bit, but the followers' (and the separations, which involve
+    them): a native follower's slot takes the heard leader's course from the C library's atan2,
+    the Python path's from numpy's, which differ in the last bit for some arguments (and the
+    offset's rotation is written out where numpy multiplies matrices), so they agree to
+    FOLLOWER_TOLERANCE (measured: 1.4e-14 m over the 90 s of ``default``)."""
     assert set(a.keys()) == set(b.keys())
     for k in a.keys():
-        assert np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True), k
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        if k.split("/")[0] in followers or k == "separation":
+            assert np.allclose(x, y, rtol=0, atol=FOLLOWER_TOLERANCE, equal_nan=True), k
+        else:
+            assert np.array_equal(x, y, equal_nan=True), k
+
+
+def _assert_same_stats(a: dict, b: dict, followers=()) -> None:
+    """The command statistics: equal, the followers' to FOLLOWER_TOLERANCE (relative)."""
+    assert a.keys() == b.keys()
+    for vid in a:
+        if vid in followers:
+            assert _close(a[vid], b[vid]), vid
+        else:
+            assert a[vid] == b[vid], vid
+
+
+def _close(x, y) -> bool:
+    if isinstance(x, dict):
+        return x.keys() == y.keys() and all(_close(x[k], y[k]) for k in x)
+    if isinstance(x, (list, tuple)):
+        return len(x) == len(y) and all(_close(u, v) for u, v in zip(x, y))
+    if isinstance(x, float):
+        return x == pytest.approx(y, rel=FOLLOWER_TOLERANCE, abs=FOLLOWER_TOLERANCE, nan_ok=True)
+    return x == y
 
 
 def _native_and_python(scenario, duration: float, **kw):
@@ -52,10 +84,10 @@ def _native_and_python(scenario, duration: float, **kw):
     return native, python
 
 
-@pytest.mark.parametrize("name", ["default", "seed000_uav_usv_line_disturbed"])
+@pytest.mark.parametrize("name", ["seed000_uav_usv_line", "seed000_uav_usv_line_disturbed"])
 def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
-    # the drone's cascade at 250 Hz inside mj_step, its noisy navigation and lossy, delayed
-    # star link (seed 000 disturbed: random hull forces too); the boats' laws in Python
+    # the drone's cascade at 250 Hz inside mj_step and its star link (seed 000 disturbed:
+    # random hull forces too); the boats' laws (adaptive fixed-time) in Python
     (r, status, series, stats), (rp, status_p, series_p, stats_p) = _native_and_python(name, 6.0)
     assert status == status_p == "ok"
     _assert_same(series, series_p)
@@ -73,8 +105,9 @@ def test_the_laws_own_mixer_and_a_ditching_drone_are_the_python_paths_too():
                                               "heading_deg": 0.0, "speed": 1.5})
     scenario["vehicles"]["uav"]["controller"]["params"] = {"output": "rotor_speeds"}
     (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(scenario, 14.0)
-    _assert_same(series, series_p)  # the commanded speeds too, which the wreck ignores
-    assert stats == stats_p
+    boats = ("usv1", "usv2", "usv3")  # native followers of the wreck's messages
+    _assert_same(series, series_p, boats)  # the commanded speeds too, which the wreck ignores
+    _assert_same_stats(stats, stats_p, boats)
     assert "uav" in r.crashes and r.crashes == rp.crashes and series["uav/crashed"][-1] == 1.0
 
 
@@ -93,7 +126,7 @@ def test_a_stopped_native_run_counts_every_tick_it_ran():
     # stopped at a sample: the run ends at the Python path's next instant, and the command
     # statistics and comms counts hold every tick done (none is lost in the ring buffers)
     (r, status, series, stats), (rp, status_p, series_p, stats_p) = \
-        _native_and_python("default", 5.0, stop_at=2.0)
+        _native_and_python("seed000_uav_usv_line", 5.0, stop_at=2.0)
     assert status == status_p == "interrupted"
     assert r.time == rp.time
     _assert_same(series, series_p)

@@ -204,11 +204,6 @@ class CommGraph:
                                   pending=1, counted=True)
                 heapq.heappush(self._queue, (msg.t_sent + net.delay, next(self._count), kept, msg, k, tx))
 
-    def send_rows(self, senders: np.ndarray, times: np.ndarray, fields: np.ndarray) -> None:
-        """Compiled radio's bulk broadcast (:meth:`CompiledRadio.send`): the navigation
-        messages of senders (M,: indices) at times (M,, s, in order) with fields (M, 7)."""
-        self.radio.send(senders, times, fields, self.rng)
-
     def _losses(self, net: Network, tx: Transmission, positions) -> np.ndarray:
         """The receivers loss and range leave; the others are kept in tx.cut by cause."""
         receivers = tx.receivers
@@ -387,6 +382,8 @@ class CommGraph:
     def series(self) -> dict[str, dict[str, int]]:
         """Per network, the run so far (cumulative): link messages sent, delivered, dropped
         and late, and the bits transmitted (the time series and the recording sample these)."""
+        if self.radio is not None:
+            self.radio.sync()
         return {n.name: n.counts.total for n in self.networks}
 
     def statistics(self, duration: float | None = None) -> dict:

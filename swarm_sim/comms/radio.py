@@ -9,7 +9,10 @@ uniform draw per receiver from the run's comms generator, in the order the broad
 them); a kept copy reaches the inbox ``delay`` s after it was sent; a receiver keeps, per
 sender, the newest delivered message by send time (of equal ones the last delivered). The
 pending arrivals are one ring per network (a constant delay keeps each in time order), merged
-on delivery by (due time, order sent) as the graph's queue is. The inbox tables are receiver x
+on delivery by (due time, order sent) as the graph's queue is. The compiled loops are
+:mod:`swarm_sim.native.radio`'s, over a block of this object's arrays, so MuJoCo's control
+callback sends and delivers between the runner's wake-ups (the losses' uniform draws taken in
+order from a stream filled ahead from the comms generator). The inbox tables are receiver x
 sender arrays: the newest message's send time and its seven navigation fields (position m,
 velocity m/s, heading rad), and the senders in the order first heard; a receiver's inbox dict
 of Messages is made from them when it is read. The counts are the networks' own
@@ -19,13 +22,12 @@ of Messages is made from them when it is read. The counts are the networks' own
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from swarm_sim.api import Message
+from swarm_sim.native import radio as R
 
-EPS = 1e-9  # s: the graph's tolerance on modem intervals
-DUE = 1e-12  # s: the graph's tolerance on arrival times
 FIELDS = 7  # position (3), velocity (3), heading
+MIN_DELAY = 1e-9  # s: a network with a shorter delay delivers a message at the instant it is sent
 
 
 def why_not_compiled(graph, native_ids: set[str]) -> str | None:
@@ -42,12 +44,13 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
 
 
 class CompiledRadio:
-    """The pending arrivals, inbox tables and counts of a graph's plain radio networks."""
+    """The pending arrivals, inbox tables and counts of a graph's plain radio networks, and the
+    block of their addresses the compiled loops work on."""
 
     def __init__(self, graph):
         nets, n = graph.networks, len(graph.ids)
         K = len(nets)
-        self.ids = graph.ids
+        self.ids, self.rng = graph.ids, graph.rng
         self.delay = np.array([net.delay for net in nets], float)
         self.loss = np.array([net.loss for net in nets], float)
         self.interval = np.array([net.interval for net in nets], float)
@@ -61,81 +64,117 @@ class CompiledRadio:
                 rs = [graph.index[r] for r in net.receivers[vid]]
                 self.receivers[k, s, :len(rs)] = rs
                 self.n_receivers[k, s] = len(rs)
-        # counts: the networks' LinkCounts tables, stacked and then viewed back by each
+        # counts: the networks' LinkCounts tables are views of these
         self.counts = [net.counts for net in nets]
-        names = ("sent", "bits_sent", "delivered", "bits_delivered")
-        self.tables = {name: np.stack([getattr(c, name) for c in self.counts]) for name in names}
-        self.tables["lost"] = np.stack([c.dropped["loss"] for c in self.counts])
-        self.tables["transmissions"] = np.stack([c.transmissions for c in self.counts])
-        self.tables["bits_transmitted"] = np.stack([c.bits_transmitted for c in self.counts])
+        self.links = np.zeros((5, K, n, n), np.int64)  # sent, bits sent, lost, delivered, bits
+        self.tx = np.zeros((2, K, n), np.int64)  # transmissions, bits transmitted
         self._view_counts()
         self.totals = np.zeros((K, 4), np.int64)  # sent, delivered, dropped, bits transmitted
-        # the pending arrivals: one ring per network (head, tail: counters, not wrapped)
-        self._rings(64)
+        self.cap = 64
+        self.q_float = np.zeros((K, self.cap, 9))  # due, send time, fields
+        self.q_int = np.zeros((K, self.cap, 3), np.int64)  # order sent, sender, receiver
+        self.ends = np.zeros((K, 2), np.int64)  # each ring's head and tail (counters)
         self.order_sent = np.zeros(1, np.int64)
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
         self.fields = np.zeros((n, n, FIELDS))
         self.heard_order = np.zeros((n, n), np.int64)
         self.n_heard = np.zeros(n, np.int64)
+        self.stream = np.zeros(256)  # uniform draws, filled ahead from the comms generator
+        self.state = np.zeros(4, np.int64)  # stream position, stream filled, status, off
+        self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
+        self._write_header()
 
+    # -- the block -------------------------------------------------------------------------------
     def _view_counts(self) -> None:
         for k, c in enumerate(self.counts):
-            for name in ("sent", "bits_sent", "delivered", "bits_delivered", "transmissions",
-                         "bits_transmitted"):
-                setattr(c, name, self.tables[name][k])
-            c.dropped["loss"] = self.tables["lost"][k]
+            c.sent, c.bits_sent, c.delivered, c.bits_delivered = (
+                self.links[R.L_SENT, k], self.links[R.L_BITS_SENT, k],
+                self.links[R.L_DELIVERED, k], self.links[R.L_BITS_DELIVERED, k])
+            c.dropped["loss"] = self.links[R.L_LOST, k]
+            c.transmissions, c.bits_transmitted = self.tx[0, k], self.tx[1, k]
+
+    def _write_header(self) -> None:
+        """The block: the counts, then each array's address (rewritten in place when an array
+        is replaced, so the control block's pointer to it stays good)."""
+        h = self._header
+        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP]] = (
+            len(self.delay), len(self.ids), self.receivers.shape[2], self.cap, len(self.stream))
+        for j, name in enumerate(R.ARRAYS):
+            a = self.heard.view(np.uint8) if name == "heard" else getattr(self, name)
+            if not a.flags.c_contiguous:
+                raise RuntimeError(f"compiled radio: {name} must be contiguous (a bug)")
+            h[R.R_COUNTS + j] = a.ctypes.data
+
+    @property
+    def address(self) -> int:
+        return int(self._header.ctypes.data)
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        del state["_header"]  # addresses of this process
+        return state
 
     def __setstate__(self, state):
         self.__dict__.update(state)
-        self._view_counts()  # pickling copies the views: the counts read the tables again
+        self._view_counts()  # pickling copies the views: the counts read these arrays again
+        self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
+        self._write_header()
 
-    def _rings(self, cap: int, old: dict | None = None) -> None:
-        K = len(self.delay)
-        ring = {"due": np.zeros((K, cap)), "seq": np.zeros((K, cap), np.int64),
-                "sender": np.zeros((K, cap), np.int64), "receiver": np.zeros((K, cap), np.int64),
-                "sent": np.zeros((K, cap)), "fields": np.zeros((K, cap, FIELDS))}
-        ends = np.zeros((K, 2), np.int64)  # head, tail
-        if old is not None:
-            for k in range(K):
-                head, tail = self.ends[k]
-                at = np.arange(head, tail) % self.cap
-                for name, a in ring.items():
-                    a[k, :len(at)] = old[name][k, at]
-                ends[k] = 0, tail - head
-        self.ring, self.ends, self.cap = ring, ends, cap
-
-    def send(self, senders: np.ndarray, times: np.ndarray, fields: np.ndarray, rng) -> None:
-        """Broadcast M messages, in time order: senders (M,) graph indices, times (M,) s, fields
-        (M, 7); the losses drawn from ``rng`` (the comms generator) as broadcasts would draw them."""
-        if not len(times):
-            return
-        taken = _take(senders, times, self.last_taken, self.interval, self.n_receivers)
-        links = taken * self.n_receivers[:, senders].T  # (M, K): link messages
-        draws = int(links[:, self.loss > 0].sum())
-        uniform = rng.random(draws) if draws else np.zeros(0)
-        need = links.sum(axis=0) + (self.ends[:, 1] - self.ends[:, 0])
+    # -- between two wake-ups ---------------------------------------------------------------------
+    def reserve(self, messages: np.ndarray) -> None:
+        """Room for ``messages`` (n,: how many each vehicle may send until the next wake-up):
+        the rings' places for their kept copies and the stream's draws for their losses."""
+        copies = self.n_receivers @ messages  # (K,): link messages per network at most
+        need = self.ends[:, 1] - self.ends[:, 0] + copies
         if need.max() > self.cap:
-            cap = self.cap
-            while cap < need.max():
-                cap *= 2
-            self._rings(cap, self.ring)
-        t, r = self.tables, self.ring
-        _send(senders, times, fields, taken, uniform, self.loss, self.delay, self.bits,
-              self.receivers, self.n_receivers, t["sent"], t["bits_sent"], t["lost"],
-              t["transmissions"], t["bits_transmitted"], self.totals, r["due"], r["seq"],
-              r["sender"], r["receiver"], r["sent"], r["fields"], self.ends, self.order_sent)
-        self._sync()
+            self._grow_rings(int(need.max()))
+        draws = int(copies[self.loss > 0].sum())
+        at, filled = int(self.state[R.S_AT]), int(self.state[R.S_FILLED])
+        short = draws - (filled - at)
+        if short > 0:  # the draws left, then new ones from the generator, in order
+            left = self.stream[at:filled].copy()
+            if filled - at + short > len(self.stream):
+                self.stream = np.zeros(2 * (filled - at + short))
+            self.stream[:len(left)] = left
+            self.stream[len(left):len(left) + short] = self.rng.random(short)
+            self.state[R.S_AT], self.state[R.S_FILLED] = 0, len(left) + short
+            self._write_header()
+
+    def _grow_rings(self, need: int) -> None:
+        cap = self.cap
+        while cap < need:
+            cap *= 2
+        K = len(self.delay)
+        qf, qi = np.zeros((K, cap, 9)), np.zeros((K, cap, 3), np.int64)
+        for k in range(K):
+            head, tail = self.ends[k]
+            at = np.arange(head, tail) % self.cap
+            qf[k, :len(at)], qi[k, :len(at)] = self.q_float[k, at], self.q_int[k, at]
+            self.ends[k] = 0, tail - head
+        self.q_float, self.q_int, self.cap = qf, qi, cap
+        self._write_header()
+
+    def pump(self, control_address: int, t: float) -> None:
+        """The native ticks' messages not yet sent, on the air; then what is due by t (s)."""
+        R.pump_at(self.address, control_address, t)
+        self.check()
 
     def deliver(self, t: float) -> None:
         """Every arrival due by t (s) into its receiver's inbox tables."""
-        tb, r = self.tables, self.ring
-        _deliver(t, r["due"], r["seq"], r["sender"], r["receiver"], r["sent"], r["fields"],
-                 self.ends, self.bits, tb["delivered"], tb["bits_delivered"], self.totals,
-                 self.sent_at, self.fields, self.heard, self.heard_order, self.n_heard)
-        self._sync()
+        R.deliver_at(self.address, t)
 
-    def _sync(self) -> None:
+    def check(self) -> None:
+        status = int(self.state[R.S_STATUS])
+        if status:
+            why = {1: "its stream of draws ran dry", 2: "a ring of arrivals overflowed"}.get(status, status)
+            raise RuntimeError(f"compiled radio: {why} (a bug)")
+
+    def replaying(self, on: bool) -> None:
+        """While a block of steps is stepped again (to name a divergence), send nothing more."""
+        self.state[R.S_OFF] = int(on)
+
+    def sync(self) -> None:
         """The networks' running totals (what the time series sample) from the compiled ones."""
         for c, (sent, delivered, dropped, bits) in zip(self.counts, self.totals.tolist()):
             c.n_sent, c.n_delivered, c.n_dropped, c.n_bits = sent, delivered, dropped, bits
@@ -148,98 +187,3 @@ class CompiledRadio:
             f = fields[s]
             out[ids[s]] = Message(ids[s], float(sent_at[s]), f[:3].copy(), f[3:6].copy(), float(f[6]))
         return out
-
-
-@njit(cache=True)
-def _take(senders, times, last_taken, interval, n_receivers):  # pragma: no cover - compiled
-    """(M, K) 1 where network k takes message m: its sender has receivers there and the
-    modem interval has passed since the last message taken (which it then becomes)."""
-    M, K = len(senders), len(interval)
-    taken = np.zeros((M, K), np.int64)
-    for m in range(M):
-        s, t = senders[m], times[m]
-        for k in range(K):
-            if n_receivers[k, s] == 0 or t - last_taken[k, s] < interval[k] - EPS:
-                continue
-            last_taken[k, s] = t
-            taken[m, k] = 1
-    return taken
-
-
-@njit(cache=True)
-def _send(senders, times, fields, taken, uniform, loss, delay, bits, receivers, n_receivers,
-          sent, bits_sent, lost, transmissions, bits_transmitted, totals, q_due, q_seq,
-          q_sender, q_receiver, q_sent, q_fields, ends, order_sent):  # pragma: no cover
-    """Each taken (message, network): counted as sent, each receiver's copy lost or queued."""
-    cap = q_due.shape[1]
-    at = 0
-    for m in range(len(senders)):
-        s, t = senders[m], times[m]
-        for k in range(len(loss)):
-            if taken[m, k] == 0:
-                continue
-            nr = n_receivers[k, s]
-            transmissions[k, s] += 1
-            bits_transmitted[k, s] += bits[k]
-            totals[k, 0] += nr
-            totals[k, 3] += bits[k]
-            seq = order_sent[0]
-            order_sent[0] += 1
-            for j in range(nr):
-                r = receivers[k, s, j]
-                sent[k, r, s] += 1
-                bits_sent[k, r, s] += bits[k]
-                if loss[k] > 0.0:
-                    keep = uniform[at] >= loss[k]
-                    at += 1
-                    if not keep:
-                        lost[k, r, s] += 1
-                        totals[k, 2] += 1
-                        continue
-                i = ends[k, 1] % cap
-                ends[k, 1] += 1
-                q_due[k, i] = t + delay[k]
-                q_seq[k, i] = seq
-                q_sender[k, i] = s
-                q_receiver[k, i] = r
-                q_sent[k, i] = t
-                q_fields[k, i] = fields[m]
-
-
-@njit(cache=True)
-def _deliver(t, q_due, q_seq, q_sender, q_receiver, q_sent, q_fields, ends, bits, delivered,
-             bits_delivered, totals, sent_at, table, heard, heard_order, n_heard):  # pragma: no cover
-    """The arrivals due by t in (due, order sent) over the networks' rings, each counted and
-    kept by its receiver where it is not older than what it has."""
-    K, cap = q_due.shape
-    while True:
-        best = -1
-        for k in range(K):
-            if ends[k, 0] == ends[k, 1]:
-                continue
-            i = ends[k, 0] % cap
-            if q_due[k, i] > t + DUE:
-                continue
-            if best < 0:
-                best = k
-                continue
-            j = ends[best, 0] % cap
-            due, other = q_due[k, i], q_due[best, j]
-            if due < other or (due == other and q_seq[k, i] < q_seq[best, j]):
-                best = k
-        if best < 0:
-            return
-        k = best
-        i = ends[k, 0] % cap
-        ends[k, 0] += 1
-        r, s = q_receiver[k, i], q_sender[k, i]
-        delivered[k, r, s] += 1
-        bits_delivered[k, r, s] += bits[k]
-        totals[k, 1] += 1
-        if sent_at[r, s] <= q_sent[k, i]:
-            if not heard[r, s]:
-                heard[r, s] = True
-                heard_order[r, n_heard[r]] = s
-                n_heard[r] += 1
-            sent_at[r, s] = q_sent[k, i]
-            table[r, s] = q_fields[k, i]

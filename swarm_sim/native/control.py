@@ -3,11 +3,13 @@
 
 How a world's laws are found: the world's ``d->userdata`` holds, beside the passive step's marker
 and block (:mod:`swarm_sim.native.step`), the address of a *control block* in slot 2: an int64
-array ``[data address, number of groups, (tick address, group block address) per group]``. The
-callback (one numba ``cfunc`` for the process, installed as ``mjcb_control``) reads it and calls
-each group's tick function, itself a ``cfunc`` ``void tick(int64 block, double t)`` compiled for
-one law (e.g. :mod:`swarm_sim.native.quadrotor_tick`), through its address. A model without the
-marker, a control slot of 0 or a block made for another ``mjData`` is left alone.
+array ``[data address, number of groups, radio block address (0: none), (tick address, group
+block address) per group]``. The callback (one numba ``cfunc`` for the process, installed as
+``mjcb_control``) reads it, delivers what compiled radio (:mod:`swarm_sim.native.radio`) has
+due, calls each group's tick function, itself a ``cfunc`` ``void tick(int64 block, double t)``
+compiled for one law (e.g. :mod:`swarm_sim.native.quadrotor_tick`), through its address, and
+puts the ticks' messages on the air. A model without the marker, a control slot of 0 or a block
+made for another ``mjData`` is left alone.
 
 MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast (in
 ``mj_forward``, after the passive forces and before the actuation), so a tick sees the state at
@@ -30,11 +32,13 @@ from llvmlite import ir
 from numba import carray, cfunc, types
 from numba.extending import intrinsic
 
+from swarm_sim.native import radio as R
 from swarm_sim.native import step as S
+from swarm_sim.native import tick_common as T
 from swarm_sim.native.layout import layout
 
 CONTROL_SLOT = 2  # d->userdata[2]: the address of the world's control block (0: none)
-MAX_GROUPS = 64
+MAX_GROUPS = T.MAX_GROUPS
 
 
 @intrinsic
@@ -69,12 +73,17 @@ def callback():
             block = S._load_i64(ud + 8 * CONTROL_SLOT)
             if block == 0:
                 return
-            h = carray(S._i64(block), 2 + 2 * MAX_GROUPS)
-            if h[0] != di:
+            h = carray(S._i64(block), T.CB_SIZE)
+            if h[T.CB_DATA] != di:
                 return
             t = S._load_f64(di + time)
-            for g in range(h[1]):
-                _call_tick(h[2 + 2 * g], h[3 + 2 * g], t)
+            radio = h[T.CB_RADIO]
+            if radio != 0:  # what is due by now into the inboxes the followers read
+                R.deliver(R.header(radio), t)
+            for g in range(h[T.CB_GROUPS]):
+                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t)
+            if radio != 0:  # the ticks' messages on the air, in the Python path's order
+                R.pump(R.header(radio), h, t)
 
     return control
 
@@ -110,15 +119,20 @@ class GroupBlock:
 class ControlBlock:
     """The ticks of one world's native groups, found by the callback through ``d->userdata``."""
 
-    def __init__(self, data, ticks: list[tuple[int, GroupBlock]]):
+    def __init__(self, data, ticks: list[tuple[int, GroupBlock]], radio: int = 0):
         if len(ticks) > MAX_GROUPS:
             raise ValueError(f"at most {MAX_GROUPS} native control groups in a world")
         self.data = data
         self.blocks = [b for _, b in ticks]  # kept alive with the header
-        self.header = np.zeros(2 + 2 * MAX_GROUPS, np.int64)
-        self.header[0], self.header[1] = data._address, len(ticks)
+        self.header = np.zeros(T.CB_SIZE, np.int64)
+        self.header[[T.CB_DATA, T.CB_GROUPS, T.CB_RADIO]] = data._address, len(ticks), radio
         for g, (fn, block) in enumerate(ticks):
-            self.header[2 + 2 * g], self.header[3 + 2 * g] = fn, block.address
+            at = T.CB_FIRST + 2 * g
+            self.header[at], self.header[at + 1] = fn, block.address
+
+    @property
+    def address(self) -> int:
+        return int(self.header.ctypes.data)
 
     def attach(self) -> None:
         """Write the block's address into ``d->userdata[2]`` and install the callback."""

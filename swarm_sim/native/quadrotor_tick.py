@@ -19,6 +19,7 @@ from numba import carray, cfunc, njit, types
 
 from swarm_sim.controllers.quadrotor_cascade import cascade_rows, mixed_speeds
 from swarm_sim.native import allocation
+from swarm_sim.native import radio as R
 from swarm_sim.native import tick_common as T
 from swarm_sim.native.step import _f64, _i64, _u8
 
@@ -41,6 +42,7 @@ def _tick(block, t):
         return
     n, cap = h[T.C_N], h[T.C_CAP]
     T.measure(h, k)
+    R.heard_targets(h, k, t)  # followers: their slots from what they heard
     pos, vel = T.ring(h, T.OUT_POS, 3)[k], T.ring(h, T.OUT_VEL, 3)[k]
     rpy, omega = T.rows(h, T.RPY, 3), T.rows(h, T.OMEGA, 3)
     thrust = carray(_f64(h[OUT_THRUST]), (cap, n))[k]

@@ -2,10 +2,12 @@
 :mod:`swarm_sim.native.usv_tick`): the head of its block, whether it is due, the members'
 navigation measurement, and the bookkeeping of a tick done.
 
-A tick's block is ``COUNTS`` counts (the common ones, then up to three of the law's own), then
+A tick's block is ``COUNTS`` counts (the common ones, up to three of the law's own, and the
+address of the compiled radio's block, 0 without), then
 the addresses of the :data:`COMMON` arrays, then those of the law's own arrays. Inputs and
 outputs of tick k live in row ``k % capacity`` of each ring buffer. ``cursor`` is [next step
-due, ticks done, ticks prepared, status, called by the runner (1) or by MuJoCo (0)]; status 0
+due, ticks done, ticks prepared, status, called by the runner (1) or by MuJoCo (0), ticks whose
+messages went to compiled radio (:mod:`swarm_sim.native.radio`)]; status 0
 is good, 1 no inputs were prepared, 2 the prepared time is not ``d->time``, 3 a due step was
 missed: the runner raises on any of them (a bug, never a user's error).
 
@@ -24,17 +26,22 @@ from numba import carray, njit
 from swarm_sim.native import kinematics, sensing
 from swarm_sim.native.step import _f64, _i64
 
-C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NSIG, C_LAW, COUNTS = 0, 1, 2, 3, 4, 5, 6, 7, 10
+C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NSIG, C_LAW, C_RADIO, COUNTS = 0, 1, 2, 3, 4, 5, 6, 7, 10, 11
 COMMON = (
     "cursor", "scalars", "qpos", "qvel", "ctrl", "qpos_adr", "dof_adr", "table", "bias",
     "heading_bias", "tick_time", "noise", "valid", "tp", "tv", "ta", "th", "rpy", "vel_body",
-    "omega", "out_t", "out_pos", "out_vel", "out_heading", "out_signals",
+    "omega", "out_t", "out_pos", "out_vel", "out_heading", "out_signals", "senders",
+    "world_rows", "leaders", "slot_modes",
 )
 (CURSOR, SCALARS, QPOS, QVEL, CTRL, QPOS_ADR, DOF_ADR, TABLE, BIAS, HEADING_BIAS, TICK_TIME,
  NOISE, VALID, TP, TV, TA, TH, RPY, VEL_BODY, OMEGA, OUT_T, OUT_POS, OUT_VEL, OUT_HEADING,
- OUT_SIGNALS) = range(COUNTS, COUNTS + len(COMMON))
+ OUT_SIGNALS, SENDERS, WORLD_ROWS, LEADERS, SLOT_MODES) = range(COUNTS, COUNTS + len(COMMON))
 LAW = COUNTS + len(COMMON)  # the first of the law's own arrays
-CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER = range(5)
+CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CURSOR_SIZE = range(7)
+# a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
+# address (0: none), then per group its tick's address and its block's address]
+CB_DATA, CB_GROUPS, CB_RADIO, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 64
+CB_SIZE = CB_FIRST + 2 * MAX_GROUPS
 
 
 def order(own: tuple[str, ...]) -> tuple[str, ...]:
@@ -50,7 +57,7 @@ def header(block, n_own):
 @njit(cache=True)
 def due_row(h, t):
     """The ring row of the tick due at t (s), or -1 (not due, or a status set)."""
-    cur = carray(_i64(h[CURSOR]), 5)
+    cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
     scalars = carray(_f64(h[SCALARS]), 2)  # law period (s), physics timestep (s)
     s = int(math.floor(t / scalars[1] + 0.5))
     if s < cur[CUR_NEXT] or cur[CUR_STATUS] != 0:
@@ -94,7 +101,7 @@ def done(h, k, t):
     for i in range(n):
         heading[i] = rpy[i, 2]
     carray(_f64(h[OUT_T]), cap)[k] = t
-    cur = carray(_i64(h[CURSOR]), 5)
+    cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
     scalars = carray(_f64(h[SCALARS]), 2)
     cur[CUR_NEXT] = int(math.floor(t / scalars[1] + 0.5)) + h[C_EVERY]
     cur[CUR_DONE] += 1
@@ -103,7 +110,7 @@ def done(h, k, t):
 @njit(cache=True)
 def by_mujoco(h):
     """Whether MuJoCo's callback runs this tick (not the runner)."""
-    return carray(_i64(h[CURSOR]), 5)[CUR_BY_RUNNER] == 0
+    return carray(_i64(h[CURSOR]), CURSOR_SIZE)[CUR_BY_RUNNER] == 0
 
 
 @njit(cache=True)

@@ -20,6 +20,7 @@ from numba import carray, cfunc, njit, types
 
 from swarm_sim.controllers.los_pid import GAINS, los_rows
 from swarm_sim.native import allocation
+from swarm_sim.native import radio as R
 from swarm_sim.native import tick_common as T
 from swarm_sim.native.step import _f64, _i64, _u8
 
@@ -40,6 +41,7 @@ def _tick(block, t):
         return
     n, cap, nk, nm = h[T.C_N], h[T.C_CAP], h[C_NK], h[C_NM]
     T.measure(h, k)
+    R.heard_targets(h, k, t)  # followers: their slots from what they heard
     rpy, vel_body, omega = T.rows(h, T.RPY, 3), T.rows(h, T.VEL_BODY, 3), T.rows(h, T.OMEGA, 3)
     out = T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k]
     los_rows(carray(_f64(h[T.SCALARS]), 2)[0], T.ring(h, T.OUT_POS, 3)[k], rpy[:, 2],

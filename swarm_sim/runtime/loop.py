@@ -143,7 +143,7 @@ class Runner:
         if self.native_loop is None:
             self._wake = self.plan.schedule
             return
-        self.native_loop.attach(self.world)
+        self.native_loop.attach(self.world, self.comms.radio)
         frame = None
         if self.frame_rate:
             frame = max(1, int(1.0 / (self.frame_rate * self.plan.scenario.physics.timestep)))
@@ -198,7 +198,7 @@ class Runner:
         p, step = self.plan, self._step
         t = self.world.time
         if self.native_loop is not None:  # the ticks since the last instant: their messages
-            self._send_native_messages()
+            self._send_native_messages(t)
             self.native_loop.prepare(step, t, self.world.timestep, step)
         faults = self.faults
         if faults is not None:
@@ -219,7 +219,11 @@ class Runner:
                 for o in self.observers:
                     o.look(self, agent, t, look)
         self._due = [self.agents[task.vehicle] for task in p.schedule.due(step, "control")]
-        self.pending_observations = self._observe(t, self._due) if self._due else {}
+        if self._due:
+            self.pending_observations = self._observe(t, self._due)
+        else:  # a sample or a sonar alone: what is due by now is in the inboxes (and counted)
+            self.pending_observations = {}
+            self.comms.deliver(t)
         return self._due
 
     @property
@@ -253,24 +257,22 @@ class Runner:
             self.native_loop.check()
         self._step = nxt
 
-    def _send_native_messages(self) -> None:
-        """The messages of the native ticks done since the last instant, to the comms in the
-        Python path's order, with their send times."""
+    def _send_native_messages(self, t: float) -> None:
+        """The messages of the native ticks done since the last instant (now t, s), to the comms
+        in the Python path's order, with their send times."""
         loop, comms = self.native_loop, self.comms
+        if comms.radio is not None:  # compiled: what MuJoCo's callback has not sent yet
+            loop.pump(t)
+            return
         senders, times, fields = loop.pending_messages()
         for group in loop.groups:
             group.mark_sent()
         if not len(times):
             return
-        if comms.radio is not None:  # compiled: the rows as they are
-            comms.send_rows(senders, times, fields)
-        else:  # navigation only: a native law adds no payload (why_not_native)
-            ids = comms.ids
-            comms.broadcast_many([Message(ids[v], t, f[:3], f[3:6], h) for v, t, f, h in
-                                  zip(senders.tolist(), times.tolist(), fields, fields[:, 6].tolist())])
-        # delivered as far as the Python path had after its last instant: one delivery up to
-        # then leaves the inboxes and counts its delivery after each instant would
-        comms.deliver(float(times[-1]))
+        ids = comms.ids  # navigation only: a native law adds no payload (why_not_native)
+        comms.broadcast_many([Message(ids[v], t, f[:3], f[3:6], h) for v, t, f, h in
+                              zip(senders.tolist(), times.tolist(), fields, fields[:, 6].tolist())])
+        comms.deliver(t)  # the same inboxes and counts as a delivery after each of their instants
 
     def _take_native_commands(self) -> None:
         """The native ticks' commands since the last instant to the command observers (one
@@ -327,7 +329,7 @@ class Runner:
                             true_pos)
         if self.native_loop is not None:
             if comms.radio is not None:  # every sender is native: the ticks run here, in order
-                self._send_native_messages()
+                self._send_native_messages(t)
             for native in self.native_loop.groups:
                 native.mark_sent()  # the messages of the ticks run here
         comms.deliver(t)
@@ -452,7 +454,7 @@ class Runner:
         wall = time.perf_counter() - wall0
         if self.native_loop is not None and not self._finished:
             try:  # the ticks of an unfinished block of steps are counted too
-                self._send_native_messages()
+                self._send_native_messages(self.time)
                 self._take_native_commands()
             except Exception as exc:  # a bug: said so, and the outputs so far still written
                 status, message = "error", f"{message}; draining the native ticks: {exc}".lstrip("; ")

@@ -2,24 +2,34 @@
 step, so that the runner wakes only where Python is needed.
 
 A group qualifies (:func:`why_not_native` says why one does not) when its law has a compiled
-tick (today ``quadrotor_pid``: :mod:`swarm_sim.native.quadrotor_tick`) and nothing of its tick
-needs Python: every member's target is a path of time alone (its own reference, or none), its
-navigation sensor has no delay, it has no sonar, map, proximity sensor or mission sensor, its
-law adds nothing to its messages, it sends only over networks without a bit rate, TDMA,
-acoustic travel or range (their rules are Python's today) and with no event-triggered policy,
-the scenario has no faults, and the world steps with the native passive step under an
-integrator that calls the control callback once per step (not RK4).
+tick (today ``quadrotor_pid`` and ``usv_los_pid``: :mod:`swarm_sim.native.quadrotor_tick`,
+:mod:`swarm_sim.native.usv_tick`) and nothing of its tick needs Python: every member's target is
+a path of time alone (its own reference, or none) or a formation slot from its leader's state as
+heard (a *follower*: then only where the run's comms are compiled radio, every sender native,
+and no network delivers a message at the instant it is sent), its navigation sensor has no
+delay, it has no sonar, map, proximity sensor or mission sensor, its law adds nothing to its
+messages, it sends only over networks without a bit rate, TDMA, acoustic travel or range (their
+rules are Python's today) and with no event-triggered policy, the scenario has no faults, and
+the world steps with the native passive step under an integrator that calls the control
+callback once per step (not RK4).
+
+With compiled radio (:mod:`swarm_sim.comms.radio`), MuJoCo's callback delivers what is due,
+runs the ticks and puts their messages on the air at every step, so followers hear their leader
+between two wake-ups as the Python path's instants would.
 
 The runner then wakes only for its other tasks (samples, Python controllers, sonars) and for a
 service wake-up at least every ``CAPACITY // 2`` ticks. At each wake-up it *drains* the ticks
-done since the last one (their messages go to the comms in time order, with their send times,
-compiled plain radio's arrays where every sender is native: :mod:`swarm_sim.comms.radio`;
-their commands to the command observers in one batch; the newest signals to the agents) and
+done since the last one (their messages go to the Python comms in time order, with their
+send times, where the radio is not compiled; their commands to the command observers in
+one batch; the newest signals to the agents) and
 *prepares* the inputs of the ticks until the next one: each member's navigation noise drawn
 from its own sensor's generator in the order the Python path draws it, and its target from its
-path at each tick's exact ``d->time``. A tick due at a wake-up is run by the runner itself at
-the member's place in vehicle order, as the Python path does. The runs are the Python path's
-bit for bit (tested), only faster.
+path at each tick's exact ``d->time`` (a follower's formation offset there; its slot comes
+from its inbox inside the tick: :func:`swarm_sim.native.radio.heard_slots`). A tick due at a
+wake-up is run by the runner itself at the member's place in vehicle order, as the Python path
+does. The runs are the Python path's bit for bit (tested), only faster, but a follower's: its
+slot's heading is the C library's atan2 of the heard velocity, where the Python path's is
+numpy's, and the two differ in the last bit for some arguments (10^-14 m over a run, tested).
 """
 
 from __future__ import annotations
@@ -28,18 +38,29 @@ import numpy as np
 from numba import njit
 
 from swarm_sim.api import BatchController
+from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
 from swarm_sim.controllers import los_pid, quadrotor_cascade
 from swarm_sim.native import control as native_control
 from swarm_sim.native import quadrotor_tick, usv_tick
 from swarm_sim.native import tick_common as TC
 from swarm_sim.runtime.schedule import Schedule, Task
-from swarm_sim.runtime.targets import OwnPath
+from swarm_sim.runtime.targets import FormationSlot, OwnPath
 
 CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
 
 
-def why_not_native(group, runner) -> str | None:
-    """None if ``group`` (a ControlGroup of ``runner``) can tick natively, else why not."""
+def heard_slot(agent, comms) -> bool:
+    """Whether the agent's target is a formation slot from its leader's state as heard (what a
+    native tick computes from compiled radio's inbox tables)."""
+    target = agent.target
+    return (isinstance(target, FormationSlot) and target.mode == "state"
+            and target.f.leader in comms.index)
+
+
+def why_not_native(group, runner, followers: bool = False) -> str | None:
+    """None if ``group`` (a ControlGroup of ``runner``) can tick natively, else why not; with
+    ``followers``, members whose targets are slots from what they hear count as able to (the
+    run's comms decide: :meth:`NativeLoop.build`)."""
     law, world, sc = group.law, runner.world, runner.plan.scenario
     kind = native_kind(law)
     if kind is None:
@@ -54,7 +75,8 @@ def why_not_native(group, runner) -> str | None:
     if comms.acoustic or any(net.timed for net in comms.networks):
         return "timed, acoustic or ranged networks run in Python"
     for agent in group.agents:
-        if agent.target is not None and type(agent.target) is not OwnPath:
+        if agent.target is not None and type(agent.target) is not OwnPath and not (
+                followers and heard_slot(agent, comms)):
             return f"{agent.id}'s target depends on what it hears"
         if agent.sensor.delay > 0:
             return f"{agent.id}'s navigation sensor is delayed"
@@ -81,12 +103,20 @@ class NativeGroup:
     signal_names: tuple[str, ...] = ()  # the columns of the law's signals
     state_names: tuple[str, ...] = ()  # the law's arrays a tick changes (its integrators)
 
-    def __init__(self, group, every: int, senders):
+    def __init__(self, group, every: int, comms):
         self.group, self.every = group, int(every)
-        self.senders = np.asarray(senders, np.int64)  # the members' indices in the comms
+        index = comms.index
+        self.senders = np.array([index[v] for v in group.ids], np.int64)  # in the comms' order
+        # followers (heard_slot): their leader's index and frame (2: the leader's heading, 1:
+        # the world); 0 for a member on its own path
+        heard = [heard_slot(a, comms) for a in group.agents]
+        self.leaders = np.array([index[a.target.f.leader] if h else -1
+                                 for a, h in zip(group.agents, heard)], np.int64)
+        self.slot_modes = np.array([(2 if a.target.f.cfg.frame == "leader_heading" else 1) if h else 0
+                                    for a, h in zip(group.agents, heard)], np.int64)
         n, cap = len(group.agents), CAPACITY
         self.n, self.cap = n, cap
-        self.cursor = np.zeros(5, np.int64)  # tick_common's CUR_* fields
+        self.cursor = np.zeros(TC.CURSOR_SIZE, np.int64)  # tick_common's CUR_* fields
         self.tick_time = np.full(cap, np.nan)
         self.noise = np.zeros((cap, n, 4, 3))
         self.valid = np.zeros((cap, n), np.uint8)
@@ -127,9 +157,15 @@ class NativeGroup:
         """What the vehicles keep of the newest tick (ring row ``row``)."""
 
     # -- the compiled side -----------------------------------------------------------------------
-    def block(self, world) -> native_control.GroupBlock:
+    @property
+    def followers(self) -> bool:
+        """Whether some member's target is a slot from what it hears."""
+        return bool(self.slot_modes.any())
+
+    def block(self, world, radio: int = 0) -> native_control.GroupBlock:
         """The tick's block over this group's arrays and ``world``'s MuJoCo data (made anew for
-        each world: a checkpoint's group meets a rebuilt world)."""
+        each world: a checkpoint's group meets a rebuilt world); ``radio``: the address of the
+        compiled radio's block (0: the comms run in Python)."""
         g, law, d, m = self.group, self.group.law, world.data, world.model
         nav, n, f = g.navigation, self.n, np.ascontiguousarray
         arrays = {
@@ -143,6 +179,8 @@ class NativeGroup:
             "rpy": np.zeros((n, 3)), "vel_body": np.zeros((n, 3)), "omega": np.zeros((n, 3)),
             "out_t": self.out_t, "out_pos": self.out_pos, "out_vel": self.out_vel,
             "out_heading": self.out_heading, "out_signals": self.out_signals,
+            "senders": self.senders, "world_rows": f(g.rows, np.int64), "leaders": self.leaders,
+            "slot_modes": self.slot_modes,
         }
         own, law_counts = self.own_arrays(world)
         for name in self.state_names:
@@ -151,8 +189,8 @@ class NativeGroup:
                 raise RuntimeError(f"native control: the law's {name} must be a contiguous float array")
         arrays.update(own)
         counts = np.zeros(TC.COUNTS, np.int64)
-        counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG]] = (
-            n, self.every, self.cap, m.nq, m.nv, m.nu, len(self.signal_names))
+        counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG, TC.C_RADIO]] = (
+            n, self.every, self.cap, m.nq, m.nv, m.nu, len(self.signal_names), radio)
         for slot, value in law_counts.items():
             counts[slot] = value
         self._block = native_control.GroupBlock(counts, arrays, self.tick_module.ORDER)
@@ -203,6 +241,9 @@ class NativeGroup:
         for i, rng, (sd, at) in self.group.navigation._noisy:
             flat[rows[:, None], i, at[None, :]] = sd * rng.standard_normal((len(rows), len(sd)))
         for i, agent in enumerate(self.group.agents):
+            if self.slot_modes[i]:  # a follower: its offsets here, its slot from its inbox
+                self._offsets(agent, i, rows, times)
+                continue
             rows_of = getattr(getattr(agent.target, "path", None), "rows", None)
             if rows_of is not None:  # a path that gives many times at once (the same numbers)
                 self.valid[rows, i] = 1
@@ -221,6 +262,20 @@ class NativeGroup:
                 self.th[k, i] = np.nan if target.heading is None else target.heading
         cur[TC.CUR_PREPARED] += len(steps)
         self.next_prepare = steps[-1] + self.every
+
+    def _offsets(self, agent, i: int, rows, times) -> None:
+        """A follower's formation offset and its rate at each tick's time (m, m/s), in tp and tv
+        (the tick turns them by the heard leader's heading)."""
+        f = agent.target.f
+        if all(e.constant for e in f.offsets[agent.id]):
+            d, dd = f.offset_and_rate(agent.id, 0.0)
+            self.tp[rows, i], self.tv[rows, i] = d, dd
+        else:
+            for k, tt in zip(rows.tolist(), times.tolist()):
+                self.tp[k, i], self.tv[k, i] = f.offset_and_rate(agent.id, tt)
+        self.valid[rows, i] = 0
+        self.ta[rows, i] = 0.0
+        self.th[rows, i] = np.nan
 
     def tick_now(self, t: float) -> None:
         """Run the tick due at t (s) from the runner (once: a second call does nothing)."""
@@ -264,8 +319,8 @@ class NativeQuadrotorGroup(NativeGroup):
     signal_names = quadrotor_cascade.SIGNALS
     state_names = ("i_pos", "yaw_hold")
 
-    def __init__(self, group, every: int, senders):
-        super().__init__(group, every, senders)
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
         n, cap = self.n, self.cap
         self.out_thrust, self.out_torque = np.zeros((cap, n)), np.zeros((cap, n, 3))
         self.out_speeds = np.zeros((cap, n, 4))
@@ -326,8 +381,8 @@ class NativeUSVGroup(NativeGroup):
             return f"its vessels' wrench components {applier.keys} are not the law's"
         return None
 
-    def __init__(self, group, every: int, senders):
-        super().__init__(group, every, senders)
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
         applier = group.appliers[0][1]
         self.keys = applier.keys
         self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
@@ -370,12 +425,20 @@ class NativeLoop:
 
     @classmethod
     def build(cls, runner) -> NativeLoop | None:
+        comms = runner.comms
         chosen = []
         for group in runner.groups:
-            if why_not_native(group, runner) is None:
+            if why_not_native(group, runner, followers=True) is None:
                 every = runner.plan.vehicles[group.ids[0]].control_every
-                senders = [runner.comms.index[v] for v in group.ids]
-                chosen.append(native_kind(group.law)(group, every, senders))
+                chosen.append(native_kind(group.law)(group, every, comms))
+        # followers read their inboxes inside the step: only from compiled radio, and only where
+        # no message is due at the instant it is sent (else the order of sending and acting
+        # within one step would matter)
+        ids = {v for g in chosen for v in g.group.ids}
+        if any(g.followers for g in chosen) and (
+                why_not_compiled(comms, ids) is not None
+                or min(net.delay for net in comms.networks) < MIN_DELAY):
+            chosen = [g for g in chosen if not g.followers]
         return cls(chosen) if chosen else None
 
     @property
@@ -392,15 +455,23 @@ class NativeLoop:
             tasks.append(Task("frame", None, frame))
         return Schedule(tasks)
 
-    def attach(self, world) -> None:
-        """The groups' ticks into ``world``'s control block (MuJoCo then calls them)."""
+    def attach(self, world, radio=None) -> None:
+        """The groups' ticks into ``world``'s control block (MuJoCo then calls them), with the
+        compiled radio (:class:`swarm_sim.comms.radio.CompiledRadio`) if the comms have one."""
         for g in self.groups:
             for agent in g.group.agents:
                 agent.native = g
+        self.radio = radio
+        address = radio.address if radio is not None else 0
         self.control = native_control.ControlBlock(
-            world.data, [(g.function, g.block(world)) for g in self.groups])
+            world.data, [(g.function, g.block(world, address)) for g in self.groups], address)
         self.control.attach()
         world.control = self
+
+    def pump(self, t: float) -> None:
+        """Compiled radio: the messages of ticks the runner ran, on the air; then what is due by
+        t (s) delivered."""
+        self.radio.pump(self.control.address, t)
 
     def detach(self, world) -> None:
         if self.control is not None:
@@ -409,22 +480,34 @@ class NativeLoop:
             world.control = None
 
     def __getstate__(self):
-        return {"groups": self.groups, "control": None}
+        return {"groups": self.groups, "control": None, "radio": None}
 
     def save(self):
         return [g.save() for g in self.groups]
 
     def restore(self, saved) -> None:
+        """The groups as saved, for a block of steps stepped again to name a divergence: the
+        radio then sends nothing more (its counts keep the block's first pass)."""
         for g, s in zip(self.groups, saved):
             g.restore(s)
+        if self.radio is not None:
+            self.radio.replaying(True)
 
     def check(self) -> None:
         for g in self.groups:
             g.check()
+        if self.radio is not None:
+            self.radio.check()
 
     def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
         for g in self.groups:
             g.prepare(step, t, timestep, last)
+        if self.radio is not None:  # room and draws for every message until then
+            messages = np.zeros(len(self.radio.ids), np.int64)
+            for g in self.groups:
+                cur = g.cursor
+                messages[g.senders] += cur[TC.CUR_PREPARED] - cur[TC.CUR_RADIO]
+            self.radio.reserve(messages)
 
     def pending_messages(self):
         """The messages of the ticks done since the last wake-up, in the Python path's order

@@ -1,0 +1,262 @@
+"""Compiled plain radio over a *radio block*: sending a message, delivering the arrivals due,
+and pumping the native control groups' new messages into it, callable from MuJoCo's control
+callback (between two wake-ups of the runner) and from Python (at its instants) alike.
+
+The rules and the arrays are :mod:`swarm_sim.comms.radio`'s (which builds the block): a network
+takes a sender's message when its modem interval has passed; each receiver's copy is lost when
+its uniform draw is below the network's loss (the draws read in order from a stream the runner
+fills ahead from the comms generator); a kept copy is queued in the network's ring, due
+``delay`` s after sending; delivering pops the due arrivals over all rings in (due, order sent)
+and keeps, per receiver and sender, the newest by send time.
+
+Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` in that order.
+``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
+bug: the runner fills it for every message until its next wake-up), 2: a ring overflowed (a
+bug likewise); off 1: sending does nothing (a block of steps replayed to find a divergence).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import carray, njit
+
+from swarm_sim.native import tick_common as T
+from swarm_sim.native.step import _f64, _i64, _u8
+
+EPS = 1e-9  # s: modem intervals (the comms graph's tolerance)
+DUE = 1e-12  # s: arrival times
+R_K, R_N, R_W, R_CAP, R_SCAP, R_COUNTS = 0, 1, 2, 3, 4, 5
+ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
+          "tx", "totals", "q_float", "q_int", "ends", "order_sent", "sent_at", "fields", "heard",
+          "heard_order", "n_heard", "stream", "state")
+(DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
+ Q_INT, ENDS, ORDER_SENT, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
+ STATE) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
+QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the 7 fields
+QI_SEQ, QI_SENDER, QI_RECEIVER = range(3)
+S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
+
+
+@njit(cache=True)
+def header(address):
+    return carray(_i64(address), R_COUNTS + len(ARRAYS))
+
+
+@njit(cache=True)
+def send(hr, s, t, fields):
+    """Sender s's message at t (s) with its 7 fields, to each network that takes it."""
+    K, n, W, cap = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP]
+    state = carray(_i64(hr[STATE]), 4)
+    if state[S_OFF] != 0:
+        return
+    loss, delay = carray(_f64(hr[LOSS]), K), carray(_f64(hr[DELAY]), K)
+    interval, bits = carray(_f64(hr[INTERVAL]), K), carray(_i64(hr[BITS]), K)
+    last = carray(_f64(hr[LAST_TAKEN]), (K, n))
+    receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
+    links, tx = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TX]), (2, K, n))
+    totals = carray(_i64(hr[TOTALS]), (K, 4))
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 9)), carray(_i64(hr[Q_INT]), (K, cap, 3))
+    ends, order_sent = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[ORDER_SENT]), 1)
+    stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
+    for k in range(K):
+        nr = nrec[k, s]
+        if nr == 0 or t - last[k, s] < interval[k] - EPS:
+            continue
+        last[k, s] = t
+        tx[0, k, s] += 1
+        tx[1, k, s] += bits[k]
+        totals[k, 0] += nr
+        totals[k, 3] += bits[k]
+        seq = order_sent[0]
+        order_sent[0] += 1
+        for j in range(nr):
+            r = receivers[k, s, j]
+            links[L_SENT, k, r, s] += 1
+            links[L_BITS_SENT, k, r, s] += bits[k]
+            if loss[k] > 0.0:
+                if state[S_AT] >= state[S_FILLED]:
+                    state[S_STATUS] = 1
+                    return
+                u = stream[state[S_AT]]
+                state[S_AT] += 1
+                if u < loss[k]:
+                    links[L_LOST, k, r, s] += 1
+                    totals[k, 2] += 1
+                    continue
+            if ends[k, 1] - ends[k, 0] >= cap:
+                state[S_STATUS] = 2
+                return
+            i = ends[k, 1] % cap
+            ends[k, 1] += 1
+            qf[k, i, QF_DUE] = t + delay[k]
+            qf[k, i, QF_SENT] = t
+            for c in range(7):
+                qf[k, i, QF_FIELDS + c] = fields[c]
+            qi[k, i, QI_SEQ], qi[k, i, QI_SENDER], qi[k, i, QI_RECEIVER] = seq, s, r
+
+
+@njit(cache=True)
+def deliver(hr, t):
+    """The arrivals due by t (s), in (due, order sent) over the networks' rings: each counted,
+    and kept by its receiver where it is not older than what that receiver has of its sender."""
+    K, n, cap = hr[R_K], hr[R_N], hr[R_CAP]
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 9)), carray(_i64(hr[Q_INT]), (K, cap, 3))
+    ends, bits = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[BITS]), K)
+    links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
+    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, 7))
+    heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
+    n_heard = carray(_i64(hr[N_HEARD]), n)
+    while True:
+        best, bi = -1, 0
+        for k in range(K):
+            if ends[k, 0] == ends[k, 1]:
+                continue
+            i = ends[k, 0] % cap
+            due = qf[k, i, QF_DUE]
+            if due > t + DUE:
+                continue
+            if best < 0 or due < qf[best, bi, QF_DUE] or (
+                    due == qf[best, bi, QF_DUE] and qi[k, i, QI_SEQ] < qi[best, bi, QI_SEQ]):
+                best, bi = k, i
+        if best < 0:
+            return
+        k, i = best, bi
+        ends[k, 0] += 1
+        r, s = qi[k, i, QI_RECEIVER], qi[k, i, QI_SENDER]
+        links[L_DELIVERED, k, r, s] += 1
+        links[L_BITS_DELIVERED, k, r, s] += bits[k]
+        totals[k, 1] += 1
+        sent = qf[k, i, QF_SENT]
+        if sent_at[r, s] <= sent:
+            if heard[r, s] == 0:
+                heard[r, s] = 1
+                order[r, n_heard[r]] = s
+                n_heard[r] += 1
+            sent_at[r, s] = sent
+            for c in range(7):
+                table[r, s, c] = qf[k, i, QF_FIELDS + c]
+
+
+@njit(cache=True)
+def pump(hr, control, t):
+    """The messages of the native groups' ticks done and not yet sent (``control``: the control
+    block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path sends
+    them: by tick time, then by vehicle (world row) across the groups; then the arrivals due
+    by t (s) delivered."""
+    ng = control[T.CB_GROUPS]
+    heads = np.empty((ng, 2), np.int64)  # per group: the next tick to send, the next member
+    for g in range(ng):
+        h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
+        heads[g, 0] = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_RADIO]
+        heads[g, 1] = 0
+    fields = np.empty(7)
+    while True:
+        best, best_t, best_row = -1, 0.0, 0
+        for g in range(ng):
+            h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
+            cur = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)
+            if heads[g, 0] >= cur[T.CUR_DONE]:
+                continue
+            tick_t = carray(_f64(h[T.OUT_T]), h[T.C_CAP])[heads[g, 0] % h[T.C_CAP]]
+            row = carray(_i64(h[T.WORLD_ROWS]), h[T.C_N])[heads[g, 1]]
+            if best < 0 or tick_t < best_t or (tick_t == best_t and row < best_row):
+                best, best_t, best_row = g, tick_t, row
+        if best < 0:
+            break
+        h = carray(_i64(control[T.CB_FIRST + 2 * best + 1]), T.LAW)
+        n, cap = h[T.C_N], h[T.C_CAP]
+        k, i = heads[best, 0] % cap, heads[best, 1]
+        pos, vel = T.ring(h, T.OUT_POS, 3)[k, i], T.ring(h, T.OUT_VEL, 3)[k, i]
+        for c in range(3):
+            fields[c], fields[3 + c] = pos[c], vel[c]
+        fields[6] = carray(_f64(h[T.OUT_HEADING]), (cap, n))[k, i]
+        send(hr, carray(_i64(h[T.SENDERS]), n)[i], best_t, fields)
+        heads[best, 1] += 1
+        if heads[best, 1] == n:
+            heads[best, 0] += 1
+            heads[best, 1] = 0
+    for g in range(ng):
+        h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
+        carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_RADIO] = heads[g, 0]
+    deliver(hr, t)
+
+
+@njit(cache=True)
+def pump_at(radio_address, control_address, t):
+    """:func:`pump` from Python: the blocks by their addresses."""
+    pump(header(radio_address), carray(_i64(control_address), T.CB_SIZE), t)
+
+
+@njit(cache=True)
+def deliver_at(radio_address, t):
+    """:func:`deliver` from Python."""
+    deliver(header(radio_address), t)
+
+
+@njit(cache=True)
+def send_at(radio_address, senders, times, fields):
+    """:func:`send` of M messages from Python, in order."""
+    hr = header(radio_address)
+    for m in range(len(senders)):
+        send(hr, senders[m], times[m], fields[m])
+
+
+MOVING_SPEED = 0.3  # m/s: the formation frame follows the leader's course above this (targets)
+
+
+@njit(cache=True)
+def heard_slots(hr, receivers, leaders, modes, t, valid, tp, tv, ta, th):
+    """Each follower's formation slot at t (s) from its leader's newest message in its inbox
+    (members whose ``modes`` is 0 keep their own targets): its position dead-reckoned over the
+    message's age, p_L + v_L (t - t_sent); the leader's heading, its course atan2(v_y, v_x)
+    when it moves faster than MOVING_SPEED, else its yaw; the offset and its rate (given in
+    ``tp``, ``tv`` as tabulated for t) turned by that heading (mode 2: the leader's heading
+    frame, the slot without a heading) or not (mode 1: the world frame, the slot with the
+    leader's heading). Nothing heard: not valid (hold)."""
+    n = hr[R_N]
+    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, 7))
+    heard = carray(_u8(hr[HEARD]), (n, n))
+    for i in range(len(modes)):
+        if modes[i] == 0:
+            continue
+        r, lead = receivers[i], leaders[i]
+        if heard[r, lead] == 0:
+            valid[i] = 0
+            for c in range(3):
+                tp[i, c] = tv[i, c] = ta[i, c] = 0.0
+            th[i] = np.nan
+            continue
+        f = table[r, lead]
+        dt = t - sent_at[r, lead]
+        vx, vy = f[3], f[4]
+        heading = math.atan2(vy, vx) if math.sqrt(vx * vx + vy * vy) > MOVING_SPEED else f[6]
+        d0, d1, d2 = tp[i, 0], tp[i, 1], tp[i, 2]
+        e0, e1, e2 = tv[i, 0], tv[i, 1], tv[i, 2]
+        if modes[i] == 2:
+            c, s = math.cos(heading), math.sin(heading)
+            d0, d1 = c * d0 - s * d1, s * d0 + c * d1
+            e0, e1 = c * e0 - s * e1, s * e0 + c * e1
+            th[i] = np.nan
+        else:
+            th[i] = heading
+        tp[i, 0], tp[i, 1], tp[i, 2] = f[0] + f[3] * dt + d0, f[1] + f[4] * dt + d1, f[2] + f[5] * dt + d2
+        tv[i, 0], tv[i, 1], tv[i, 2] = f[3] + e0, f[4] + e1, f[5] + e2
+        for c in range(3):
+            ta[i, c] = 0.0
+        valid[i] = 1
+
+
+@njit(cache=True)
+def heard_targets(h, k, t):
+    """A tick's followers' targets (ring row k of the group block ``h``) from their inboxes at
+    t (s), where the group's block has a radio (:func:`heard_slots`)."""
+    if h[T.C_RADIO] == 0:
+        return
+    n, cap = h[T.C_N], h[T.C_CAP]
+    heard_slots(header(h[T.C_RADIO]), carray(_i64(h[T.SENDERS]), n), carray(_i64(h[T.LEADERS]), n),
+                carray(_i64(h[T.SLOT_MODES]), n), t, carray(_u8(h[T.VALID]), (cap, n))[k],
+                T.ring(h, T.TP, 3)[k], T.ring(h, T.TV, 3)[k], T.ring(h, T.TA, 3)[k],
+                carray(_f64(h[T.TH]), (cap, n))[k])
