@@ -48,7 +48,8 @@ def _swarm_sim(*args, **kw) -> subprocess.Popen:
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_stops_the_run_and_keeps_every_output(tmp_path, sig):
     out = tmp_path / "run"
-    proc = _swarm_sim("run", "default", "--out", str(out), "--duration", "600")
+    # an hour: long enough to be under way when the signal comes (default runs ~100x real time)
+    proc = _swarm_sim("run", "default", "--out", str(out), "--duration", "3600")
     # wait until the run is under way: the recording is opened once the world is built, then
     # the recording's setup (the vehicles' meshes: trimesh is imported then) takes a few seconds
     # on a loaded machine before the first instant
@@ -62,7 +63,7 @@ def test_a_signal_stops_the_run_and_keeps_every_output(tmp_path, sig):
     assert "Traceback" not in stderr
     s = _summary(out)
     assert s["status"] == "interrupted" and signal.Signals(sig).name in s["message"]
-    assert 1.0 < s["sim_time"] < 600.0
+    assert 1.0 < s["sim_time"] < 3600.0
     ts = np.load(out / "timeseries.npz")
     # sampled up to the stop: the stop is honoured at the next instant (a control tick), at most
     # one sample period (1 / 20 Hz) after the last sample

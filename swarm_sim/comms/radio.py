@@ -28,12 +28,15 @@ from swarm_sim.native import radio as R
 
 FIELDS = 7  # position (3), velocity (3), heading
 MIN_DELAY = 1e-9  # s: a network with a shorter delay delivers a message at the instant it is sent
+STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (the same sequence)
 
 
 def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why."""
     if graph.blocked or graph.policies:
         return "links can be cut or vehicles broadcast on events"
+    if not any(rs for net in graph.networks for rs in net.receivers.values()):
+        return "nobody sends"
     for net in graph.networks:
         if net.timed or net.ranged or net.sound_speed or net.interferes:
             return f"network {net.name} is not plain radio"
@@ -83,6 +86,7 @@ class CompiledRadio:
         self.stream = np.zeros(256)  # uniform draws, filled ahead from the comms generator
         self.state = np.zeros(4, np.int64)  # stream position, stream filled, status, off
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
+        self.address = int(self._header.ctypes.data)
         self._write_header()
 
     # -- the block -------------------------------------------------------------------------------
@@ -106,19 +110,16 @@ class CompiledRadio:
                 raise RuntimeError(f"compiled radio: {name} must be contiguous (a bug)")
             h[R.R_COUNTS + j] = a.ctypes.data
 
-    @property
-    def address(self) -> int:
-        return int(self._header.ctypes.data)
-
     def __getstate__(self):
         state = dict(self.__dict__)
-        del state["_header"]  # addresses of this process
+        del state["_header"], state["address"]  # addresses of this process
         return state
 
     def __setstate__(self, state):
         self.__dict__.update(state)
         self._view_counts()  # pickling copies the views: the counts read these arrays again
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
+        self.address = int(self._header.ctypes.data)
         self._write_header()
 
     # -- between two wake-ups ---------------------------------------------------------------------
@@ -126,20 +127,24 @@ class CompiledRadio:
         """Room for ``messages`` (n,: how many each vehicle may send until the next wake-up):
         the rings' places for their kept copies and the stream's draws for their losses."""
         copies = self.n_receivers @ messages  # (K,): link messages per network at most
-        need = self.ends[:, 1] - self.ends[:, 0] + copies
-        if need.max() > self.cap:
-            self._grow_rings(int(need.max()))
-        draws = int(copies[self.loss > 0].sum())
+        if (self.ends[:, 1] - self.ends[:, 0] + copies).max() > self.cap:
+            self._grow_rings(int((self.ends[:, 1] - self.ends[:, 0] + copies).max()))
+        draws = int(copies @ (self.loss > 0))
         at, filled = int(self.state[R.S_AT]), int(self.state[R.S_FILLED])
-        short = draws - (filled - at)
-        if short > 0:  # the draws left, then new ones from the generator, in order
-            left = self.stream[at:filled].copy()
-            if filled - at + short > len(self.stream):
-                self.stream = np.zeros(2 * (filled - at + short))
-            self.stream[:len(left)] = left
-            self.stream[len(left):len(left) + short] = self.rng.random(short)
-            self.state[R.S_AT], self.state[R.S_FILLED] = 0, len(left) + short
+        if draws > filled - at:  # the draws left first, then the generator's next ones in order
+            self._refill(at, filled, max(draws - (filled - at), STREAM_BLOCK))
+
+    def _refill(self, at: int, filled: int, more: int) -> None:
+        left = filled - at
+        if left + more > len(self.stream):
+            stream = np.zeros(left + more)
+            stream[:left] = self.stream[at:filled]
+            self.stream = stream
             self._write_header()
+        else:
+            self.stream[:left] = self.stream[at:filled].copy()
+        self.stream[left:left + more] = self.rng.random(more)
+        self.state[R.S_AT], self.state[R.S_FILLED] = 0, left + more
 
     def _grow_rings(self, need: int) -> None:
         cap = self.cap

@@ -110,10 +110,7 @@ class GroupBlock:
                 raise RuntimeError(f"native control: array {name!r} must be contiguous")
             self.arrays[name] = a  # kept alive with the block
             self.header[len(counts) + k] = a.ctypes.data
-
-    @property
-    def address(self) -> int:
-        return int(self.header.ctypes.data)
+        self.address = int(self.header.ctypes.data)
 
 
 class ControlBlock:
@@ -129,10 +126,7 @@ class ControlBlock:
         for g, (fn, block) in enumerate(ticks):
             at = T.CB_FIRST + 2 * g
             self.header[at], self.header[at + 1] = fn, block.address
-
-    @property
-    def address(self) -> int:
-        return int(self.header.ctypes.data)
+        self.address = int(self.header.ctypes.data)
 
     def attach(self) -> None:
         """Write the block's address into ``d->userdata[2]`` and install the callback."""

@@ -145,8 +145,15 @@ def pump(hr, control, t):
     """The messages of the native groups' ticks done and not yet sent (``control``: the control
     block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path sends
     them: by tick time, then by vehicle (world row) across the groups; then the arrivals due
-    by t (s) delivered."""
+    by t (s) delivered (nothing to send: nothing more is due than was)."""
     ng = control[T.CB_GROUPS]
+    waiting = False  # most steps: no tick, nothing to send (and nothing more due)
+    for g in range(ng):
+        h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
+        cur = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)
+        waiting = waiting or cur[T.CUR_RADIO] < cur[T.CUR_DONE]
+    if not waiting:
+        return
     heads = np.empty((ng, 2), np.int64)  # per group: the next tick to send, the next member
     for g in range(ng):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)

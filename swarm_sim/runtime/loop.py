@@ -19,6 +19,7 @@ nothing of files or YAML.
 from __future__ import annotations
 
 import gc
+import math
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from swarm_sim.api import Message, wrap
 from swarm_sim.evaluation import metrics as M
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
-from swarm_sim.runtime.native_groups import NativeLoop
+from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
 from swarm_sim.runtime.observers import hears_commands
 from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.world import SimulationDiverged
@@ -238,7 +239,7 @@ class Runner:
         if self._due:
             self._act(t, self._due, self.pending_observations)
         if self.native_loop is not None:
-            self._take_native_commands()
+            self._take_native_commands(every_tick=step >= p.total_steps)
         if step % p.sample_every == 0:
             self._sample(t)
         if step >= p.total_steps:
@@ -263,6 +264,8 @@ class Runner:
         loop, comms = self.native_loop, self.comms
         if comms.radio is not None:  # compiled: what MuJoCo's callback has not sent yet
             loop.pump(t)
+            for group in loop.groups:
+                group.mark_sent()
             return
         senders, times, fields = loop.pending_messages()
         for group in loop.groups:
@@ -274,18 +277,19 @@ class Runner:
                               zip(senders.tolist(), times.tolist(), fields, fields[:, 6].tolist())])
         comms.deliver(t)  # the same inboxes and counts as a delivery after each of their instants
 
-    def _take_native_commands(self) -> None:
-        """The native ticks' commands since the last instant to the command observers (one
-        batch per group), their newest signals to the agents."""
+    def _take_native_commands(self, every_tick: bool = False) -> None:
+        """The native ticks' newest signals to the agents; their commands to the command
+        observers, one batch per group once COMMAND_BATCH ticks are waiting (``every_tick``:
+        whatever is waiting, at the run's end)."""
         for group in self.native_loop.groups:
-            times, command, signals = group.take_commands()
-            if times is None:
-                continue
-            ids = group.group.ids
-            for o in self._command_observers:
-                o.group_commands(self, ids, times, command)
-            for i, agent in enumerate(group.group.agents):
-                agent.take_group_signals(signals, i)
+            signals = group.take_newest()
+            if signals is not None:
+                for i, agent in enumerate(group.group.agents):
+                    agent.take_group_signals(signals, i)
+            times, command = group.take_commands(1 if every_tick else COMMAND_BATCH)
+            if times is not None:
+                for o in self._command_observers:
+                    o.group_commands(self, group.group.ids, times, command)
 
     def _report_impacts(self) -> None:
         """Aerial vehicles that reached the water: an event at the impact time, kept for the
@@ -396,11 +400,12 @@ class Runner:
             d = position - s.position
             if self.agents[vid].vehicle.floats:
                 d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
-            ferr[vid] = float(np.linalg.norm(d))
+            ferr[vid] = math.sqrt(d.dot(d))  # np.linalg.norm's own sum, without its checks
             if heading is not None:
                 herr[vid] = wrap(float(s.rpy[2]) - heading)
         for vid in (v for v in p.paths if v not in p.slots):  # a follower's error is its slot's
-            track[vid] = float(np.linalg.norm(p.paths[vid](t).position - states[vid].position))
+            e = p.paths[vid](t).position - states[vid].position
+            track[vid] = math.sqrt(e.dot(e))
         gaps = M.pairwise_gaps(pos[None], self.radii)[0]
         clearance = {o.name: o.distance(pos) - self.radii for o in p.obstacles}
         return Snapshot(t, states, pos, slots, ferr, herr, track, gaps, clearance,
@@ -455,7 +460,7 @@ class Runner:
         if self.native_loop is not None and not self._finished:
             try:  # the ticks of an unfinished block of steps are counted too
                 self._send_native_messages(self.time)
-                self._take_native_commands()
+                self._take_native_commands(every_tick=True)
             except Exception as exc:  # a bug: said so, and the outputs so far still written
                 status, message = "error", f"{message}; draining the native ticks: {exc}".lstrip("; ")
                 tb = (tb or "") + traceback.format_exc()

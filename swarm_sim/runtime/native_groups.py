@@ -47,6 +47,8 @@ from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 
 CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
+PREPARE_AHEAD = CAPACITY // 4  # ticks prepared at once (with at most CAPACITY // 2 undrained)
+COMMAND_BATCH = CAPACITY // 8  # ticks whose commands go to the observers together (or the run's end)
 
 
 def heard_slot(agent, comms) -> bool:
@@ -114,6 +116,7 @@ class NativeGroup:
                                  for a, h in zip(group.agents, heard)], np.int64)
         self.slot_modes = np.array([(2 if a.target.f.cfg.frame == "leader_heading" else 1) if h else 0
                                     for a, h in zip(group.agents, heard)], np.int64)
+        self._constant_offsets: dict[int, tuple] = {}  # a follower's offsets, if they are constant
         n, cap = len(group.agents), CAPACITY
         self.n, self.cap = n, cap
         self.cursor = np.zeros(TC.CURSOR_SIZE, np.int64)  # tick_common's CUR_* fields
@@ -129,6 +132,7 @@ class NativeGroup:
         self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
         self.sent = 0  # ticks whose messages went to the comms
         self.taken = 0  # ticks whose commands went to the observers
+        self.signalled = 0  # ticks done when the agents last took the newest signals
         self._block = None
 
     @classmethod
@@ -267,9 +271,11 @@ class NativeGroup:
         """A follower's formation offset and its rate at each tick's time (m, m/s), in tp and tv
         (the tick turns them by the heard leader's heading)."""
         f = agent.target.f
-        if all(e.constant for e in f.offsets[agent.id]):
-            d, dd = f.offset_and_rate(agent.id, 0.0)
-            self.tp[rows, i], self.tv[rows, i] = d, dd
+        constant = self._constant_offsets.get(i)
+        if constant is None and all(e.constant for e in f.offsets[agent.id]):
+            constant = self._constant_offsets[i] = f.offset_and_rate(agent.id, 0.0)
+        if constant is not None:
+            self.tp[rows, i], self.tv[rows, i] = constant
         else:
             for k, tt in zip(rows.tolist(), times.tolist()):
                 self.tp[k, i], self.tv[k, i] = f.offset_and_rate(agent.id, tt)
@@ -299,16 +305,26 @@ class NativeGroup:
     def mark_sent(self) -> None:
         self.sent = int(self.cursor[TC.CUR_DONE])
 
-    def take_commands(self):
-        """(times (T,), command keyword -> (T, N) or (T, N, k)) of the ticks done since the last
-        call, and the newest tick's signals (name -> (N,)); Nones without a new tick."""
+    def take_newest(self):
+        """The newest tick's signals (name -> (N,)), if a tick was done since the last call
+        (else None), and what the vehicles keep of it (:meth:`after_drain`)."""
         done = int(self.cursor[TC.CUR_DONE])
-        if done == self.taken:
-            return None, None, None
+        if done == self.signalled:
+            return None
+        self.signalled = done
+        row = (done - 1) % self.cap
+        self.after_drain(row)
+        return self.newest_signals(row)
+
+    def take_commands(self, least: int = 1):
+        """(times (T,), command keyword -> (T, N) or (T, N, k)) of the ticks done since the last
+        call, if there are at least ``least`` of them; else (None, None)."""
+        done = int(self.cursor[TC.CUR_DONE])
+        if done - self.taken < max(least, 1):
+            return None, None
         rows = np.arange(self.taken, done) % self.cap
         self.taken = done
-        self.after_drain(int(rows[-1]))
-        return self.out_t[rows].copy(), self.commands(rows), self.newest_signals(int(rows[-1]))
+        return self.out_t[rows].copy(), self.commands(rows)
 
 
 class NativeQuadrotorGroup(NativeGroup):
@@ -500,9 +516,15 @@ class NativeLoop:
             self.radio.check()
 
     def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
+        """Each group's ticks up to step ``last`` prepared; a group that needs some prepares
+        PREPARE_AHEAD ticks at once (its noise streams and paths give the same numbers whenever
+        they are drawn), so most wake-ups prepare nothing."""
+        prepared = False
         for g in self.groups:
-            g.prepare(step, t, timestep, last)
-        if self.radio is not None:  # room and draws for every message until then
+            if g.next_prepare <= last:
+                g.prepare(step, t, timestep, max(last, step + PREPARE_AHEAD * g.every))
+                prepared = True
+        if prepared and self.radio is not None:  # room and draws for every prepared message
             messages = np.zeros(len(self.radio.ids), np.int64)
             for g in self.groups:
                 cur = g.cursor

@@ -130,8 +130,8 @@ class FormationSlotRows:
         """The slots from the leader's true state (:meth:`FormationSlot.true_slot`)."""
         n = len(self.slots)
         s = leader_state
-        return self._rows(t, np.ones(n, bool), np.tile(s.position, (n, 1)),
-                          np.tile(s.vel_world, (n, 1)), np.full(n, float(s.rpy[2])))
+        return self._rows(t, np.ones(n, bool), np.repeat(s.position[None], n, axis=0),
+                          np.repeat(s.vel_world[None], n, axis=0), np.full(n, float(s.rpy[2])))
 
     def _rows(self, t, valid, pos, vel, yaw) -> TargetBatch:
         n = len(valid)
