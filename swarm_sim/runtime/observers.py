@@ -89,57 +89,75 @@ class TimeSeries(Observer):
                 shapes[f"{vid}/{key}"] = shape
         if runner.mission is not None:  # the mission's series, and its coverage maps at the end
             shapes.update({f"mission/{k}": () for k in runner.mission.series()})
-        shapes.update({f"comms/{net}/{k}": () for net in runner.comms.series()
-                       for k in runner.comms.SERIES})
+        self._networks, self._series_keys = list(runner.comms.series()), runner.comms.SERIES
+        self._obstacles = [o.name for o in runner.plan.obstacles]
+        shapes.update({f"comms/{net}/{k}": () for net in self._networks for k in self._series_keys})
         self.mission = runner.mission
-        self._keys = {vid: tuple(f"{vid}/{k}" for k in self.PER_VEHICLE) for vid in self.ids}
         self._signal_keys: dict[tuple[str, str], str] = {}  # (vehicle, signal) -> its key
         plan = runner.plan  # a chunk no longer than the run's samples (the buffers are NaN-filled)
         samples = plan.total_steps // plan.sample_every + 2
         self.store = SeriesStore(shapes, self.folder, rows=min(CHUNK_ROWS, samples))
+        self._buffers()
+
+    def _buffers(self) -> None:
+        """Each key's buffer, looked up once (samples write into them directly)."""
+        buf = self.store.buffer
+        self._bufs = {vid: tuple(buf(f"{vid}/{k}") for k in self.PER_VEHICLE) for vid in self.ids}
+        self._comms = [(buf(f"comms/{net}/{k}"), net, k) for net in self._networks
+                       for k in self._series_keys]
+        self._t, self._separation = buf("t"), buf("separation")
+        self._clearance = {name: buf(f"clearance/{name}") for name in self._obstacles}
+
+    def __setstate__(self, state) -> None:
+        self.__dict__.update(state)
+        self._buffers()  # a checkpoint's store has copies of the arrays: its own again
 
     def sample(self, runner, snap) -> None:
-        row = {"t": snap.t}
+        """One row: written into the store's buffers (looked up at the start), then done."""
+        i = self.store.n
+        self._t[i] = snap.t
         ctrl = runner.world.data.ctrl
         crashed = runner.world.crashed()
         disturbance = runner.world.disturbance_wrenches(
             snap.t, [snap.states[vid].rotation for vid in self.ids])
-        signal_keys = self._signal_keys
-        for i, vid in enumerate(self.ids):
+        signal_keys, buffer = self._signal_keys, self.store.buffer
+        ferr, herr, terr = snap.formation_error, snap.heading_error, snap.tracking_error
+        for j, vid in enumerate(self.ids):
             s = snap.states[vid]
-            (k_pos, k_quat, k_vw, k_vb, k_w, k_rpy, k_ctrl, k_slot, k_ferr, k_herr, k_terr,
-             k_crashed, k_contacts, k_dist) = self._keys[vid]
-            row[k_pos] = s.position
-            row[k_quat] = s.quat
-            row[k_vw] = s.vel_world
-            row[k_vb] = s.vel_body
-            row[k_w] = s.omega_body
-            row[k_rpy] = s.rpy
-            row[k_ctrl] = ctrl[runner.agents[vid].vehicle.actuator_ids_arr]
+            (b_pos, b_quat, b_vw, b_vb, b_w, b_rpy, b_ctrl, b_slot, b_ferr, b_herr, b_terr,
+             b_crashed, b_contacts, b_dist) = self._bufs[vid]
+            b_pos[i] = s.position
+            b_quat[i] = s.quat
+            b_vw[i] = s.vel_world
+            b_vb[i] = s.vel_body
+            b_w[i] = s.omega_body
+            b_rpy[i] = s.rpy
+            agent = runner.agents[vid]
+            b_ctrl[i] = ctrl[agent.vehicle.actuator_ids_arr]
             if vid in snap.slots:
-                row[k_slot] = snap.slots[vid]
-            row[k_ferr] = snap.formation_error.get(vid, np.nan)
-            row[k_herr] = snap.heading_error.get(vid, np.nan)
-            row[k_terr] = snap.tracking_error.get(vid, np.nan)
-            row[k_crashed] = float(crashed[i])
-            row[k_contacts] = float(snap.contacts[i])
-            row[k_dist] = disturbance[i]
-            for k, v in runner.agents[vid].signals.items():
+                b_slot[i] = snap.slots[vid]
+            b_ferr[i] = ferr.get(vid, np.nan)
+            b_herr[i] = herr.get(vid, np.nan)
+            b_terr[i] = terr.get(vid, np.nan)
+            b_crashed[i] = float(crashed[j])
+            b_contacts[i] = float(snap.contacts[j])
+            b_dist[i] = disturbance[j]
+            for k, v in agent.signals.items():
                 key = signal_keys.get((vid, k))
                 if key is None:
                     key = signal_keys[vid, k] = f"{vid}/signal/{k}"
                     self.store.add_key(key)
-                row[key] = v
+                buffer(key)[i] = v
         if self.mission is not None:
             for k, v in self.mission.series().items():
-                row[f"mission/{k}"] = v
-        for net, counts in runner.comms.series().items():
-            for k, v in counts.items():
-                row[f"comms/{net}/{k}"] = v
-        row["separation"] = snap.gaps
+                buffer(f"mission/{k}")[i] = v
+        series = runner.comms.series()
+        for b, net, k in self._comms:
+            b[i] = series[net][k]
+        self._separation[i] = snap.gaps
         for name, d in snap.clearance.items():
-            row[f"clearance/{name}"] = d
-        self.store.append(row)
+            self._clearance[name][i] = d
+        self.store.done_row()
 
     def _maps(self) -> dict:
         """Not time series: (ny, nx) first-seen times (s) per domain of a mission."""
@@ -164,6 +182,7 @@ class Encounters(Observer):
         self.zones: dict = {}
         n = len(runner.plan.ids)
         self.near = np.zeros((n, n), bool)  # vehicle pairs within NEAR_VEHICLE_GAP
+        self.upper = np.triu(np.ones((n, n), bool), 1)  # the pairs i < j
 
     def sample(self, runner, snap) -> None:
         ids, pos, t = runner.plan.ids, snap.positions, snap.t
@@ -179,7 +198,7 @@ class Encounters(Observer):
                                   f"(clearance {d[i]:.2f} m) at t = {t:.2f} s", pos[i],
                                   "WARN" if zone == 2 else "INFO"))
                 self.zones[key] = zone
-        near = np.triu(snap.gaps < NEAR_VEHICLE_GAP, 1)  # pairs i < j, as a matrix
+        near = (snap.gaps < NEAR_VEHICLE_GAP) & self.upper  # pairs i < j, as a matrix
         for i, j in zip(*np.nonzero(near & ~self.near)):  # pairs that just came near
             found.append((f"{ids[i]} and {ids[j]} within {snap.gaps[i, j]:.2f} m at t = {t:.2f} s",
                           0.5 * (pos[i] + pos[j]), "WARN"))

@@ -66,6 +66,15 @@ class SeriesStore:
         i = self.n
         for k, v in row.items():
             self._buffers[k][i] = v
+        self.done_row()
+
+    def buffer(self, key: str) -> np.ndarray:
+        """The key's buffer of the current chunk: a sample writes its value at row :attr:`n`,
+        then calls :meth:`done_row` (the buffers are the same arrays from chunk to chunk)."""
+        return self._buffers[key]
+
+    def done_row(self) -> None:
+        """The sample at row :attr:`n` is written: the next row (a full chunk is spilled)."""
         self.n += 1
         if self.n == self.rows:
             self._spill()
