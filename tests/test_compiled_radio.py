@@ -21,7 +21,7 @@ from swarm_sim.native import radio as NR
 from swarm_sim.runtime import Runner, prepare
 from swarm_sim.runtime.observers import TimeSeries
 from tests.test_checkpoint import _whole_and_resumed
-from tests.test_native_control import _assert_same, _usv_fleet, _variant
+from tests.test_native_control import FOLLOWER_TOLERANCE, _assert_same, _usv_fleet, _variant
 
 BOATS = ("usv1", "usv2", "usv3")  # default's followers
 
@@ -40,11 +40,22 @@ def _inboxes(runner) -> dict:
                 for s, m in runner.comms.inbox[r].items()] for r in runner.comms.ids}
 
 
-def _same_comms(native, python, duration: float) -> None:
+def _same_comms(native, python, duration: float, followers=()) -> None:
+    """The same counts and inboxes; what followers sent (their own state: see _assert_same) to
+    FOLLOWER_TOLERANCE."""
     assert native.comms.radio is not None and python.comms.radio is None
     assert native.comms.statistics(duration) == python.comms.statistics(duration)
     assert native.comms.series() == python.comms.series()
-    assert _inboxes(native) == _inboxes(python)
+    a, b = _inboxes(native), _inboxes(python)
+    assert a.keys() == b.keys()
+    for r in a:
+        assert [m[:2] for m in a[r]] == [m[:2] for m in b[r]]  # who, sent when, in that order
+        for x, y in zip(a[r], b[r]):
+            if x[0] in followers:
+                assert np.allclose(x[2] + x[3] + [x[4]], y[2] + y[3] + [y[4]], rtol=0,
+                                   atol=FOLLOWER_TOLERANCE)
+            else:
+                assert x == y
 
 
 def _two_networks(fleet: dict) -> dict:
@@ -92,6 +103,20 @@ def test_native_followers_take_their_slots_from_what_they_hear():
     # and they fly the wedge: within 3 m of their slots from 15 s (reference: the slots)
     late = series["t"] > 15.0
     assert max(np.nanmax(series[f"{b}/formation_error"][late]) for b in BOATS) < 3.0
+
+
+def test_a_follower_the_runner_ticks_hears_what_arrived_by_then():
+    # quadrotor_circle_wind: the lead's 250 Hz messages reach the wingman 20 ms later, at the
+    # wingman's own ticks, some of which the runner runs itself (at the samples' instants): it
+    # must deliver what is due first, as MuJoCo's callback does (the Python path delivers
+    # before any law acts); without it the wingman's rotor speeds at those ticks were 70 rad/s
+    # off, flown from the message before
+    T = 6.0
+    native, series = _run("quadrotor_circle_wind", True, T)
+    python, series_p = _run("quadrotor_circle_wind", False, T)
+    assert [g.followers for g in native.native_loop.groups] == [True]
+    _same_comms(native, python, T, ("wing",))
+    _assert_same(series, series_p, ("wing",))
 
 
 @pytest.mark.parametrize("frame", ["leader_heading", "world"])

@@ -42,15 +42,16 @@ FOLLOWER_TOLERANCE = 1e-9  # m, m/s, rad, N: a native follower against the Pytho
 
 
 def _assert_same(a: dict, b: dict, followers=()) -> None:
-    """Every series equal bit for bit, but the followers' (and the separations, which involve
-    them): a native follower's slot takes the heard leader's course from the C library's atan2,
+    """Every series equal bit for bit, but the followers' (and the separations and clearances,
+    which involve them): a native follower's slot takes the heard leader's course from the C library's atan2,
     the Python path's from numpy's, which differ in the last bit for some arguments (and the
     offset's rotation is written out where numpy multiplies matrices), so they agree to
     FOLLOWER_TOLERANCE (measured: 1.4e-14 m over the 90 s of ``default``)."""
     assert set(a.keys()) == set(b.keys())
     for k in a.keys():
         x, y = np.asarray(a[k]), np.asarray(b[k])
-        if k.split("/")[0] in followers or k == "separation":
+        if followers and (k.split("/")[0] in followers or k == "separation"
+                          or k.startswith("clearance/")):
             assert np.allclose(x, y, rtol=0, atol=FOLLOWER_TOLERANCE, equal_nan=True), k
         else:
             assert np.array_equal(x, y, equal_nan=True), k

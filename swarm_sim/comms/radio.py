@@ -161,8 +161,10 @@ class CompiledRadio:
         self._write_header()
 
     def pump(self, control_address: int, t: float) -> None:
-        """The native ticks' messages not yet sent, on the air; then what is due by t (s)."""
+        """The native ticks' messages not yet sent, on the air; then what is due by t (s), so
+        the ticks the runner runs at t hear what arrived by t (as the callback's do)."""
         R.pump_at(self.address, control_address, t)
+        R.deliver_at(self.address, t)
         self.check()
 
     def deliver(self, t: float) -> None:
