@@ -343,6 +343,8 @@ class Runner:
     def _broadcast(self, agent, t: float, position, velocity, heading: float, true_pos) -> None:
         """The agent's message at t (s) to the comms, every tick or when its event-triggered
         policy says so (:mod:`swarm_sim.comms.policy`)."""
+        if self.comms.radio is not None:
+            return  # compiled radio: only native groups send, a Python vehicle has no receivers
         policy = self.comms.policies.get(agent.id)
         if policy is None:
             self.comms.broadcast(agent.message(t, position, velocity, heading), true_pos)

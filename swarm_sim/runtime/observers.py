@@ -107,6 +107,7 @@ class TimeSeries(Observer):
                        for k in self._series_keys]
         self._t, self._separation = buf("t"), buf("separation")
         self._clearance = {name: buf(f"clearance/{name}") for name in self._obstacles}
+        self._signal_bufs = {vk: buf(key) for vk, key in self._signal_keys.items()}
 
     def __setstate__(self, state) -> None:
         self.__dict__.update(state)
@@ -120,7 +121,7 @@ class TimeSeries(Observer):
         crashed = runner.world.crashed()
         disturbance = runner.world.disturbance_wrenches(
             snap.t, [snap.states[vid].rotation for vid in self.ids])
-        signal_keys, buffer = self._signal_keys, self.store.buffer
+        signal_bufs, buffer = self._signal_bufs, self.store.buffer
         ferr, herr, terr = snap.formation_error, snap.heading_error, snap.tracking_error
         for j, vid in enumerate(self.ids):
             s = snap.states[vid]
@@ -143,11 +144,12 @@ class TimeSeries(Observer):
             b_contacts[i] = float(snap.contacts[j])
             b_dist[i] = disturbance[j]
             for k, v in agent.signals.items():
-                key = signal_keys.get((vid, k))
-                if key is None:
-                    key = signal_keys[vid, k] = f"{vid}/signal/{k}"
+                b = signal_bufs.get((vid, k))
+                if b is None:  # a signal first set now: its key (NaN before)
+                    key = self._signal_keys[vid, k] = f"{vid}/signal/{k}"
                     self.store.add_key(key)
-                buffer(key)[i] = v
+                    b = signal_bufs[vid, k] = buffer(key)
+                b[i] = v
         if self.mission is not None:
             for k, v in self.mission.series().items():
                 buffer(f"mission/{k}")[i] = v
