@@ -53,14 +53,15 @@ def test_a_killed_run_resumes_to_the_uninterrupted_outputs(tmp_path):
     deadline = time.time() + 120
     while not (killed / "checkpoint.pkl").exists() and time.time() < deadline:
         time.sleep(0.05)
-    time.sleep(0.3)  # past the checkpoint: what follows is lost
+    time.sleep(0.05)  # past the checkpoint: what follows is lost (the run has ~1 s left)
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not (killed / "timeseries.npz").exists() and (killed / "timeseries.parts").is_dir()
     assert _cli("resume", str(killed), "--no-record").wait() == 0
     s = _same_outputs(full, killed, 4001)
-    assert s["resumed_at"] and s["resumed_at"][0] % 50 == pytest.approx(0, abs=1e-6)
+    # resumed at a checkpoint: a multiple of 50 s (to the clock's repeated additions)
+    assert s["resumed_at"] and abs(s["resumed_at"][0] - 50 * round(s["resumed_at"][0] / 50)) < 1e-6
     assert s["source"].endswith("default.yaml")  # the scenario it was started from
 
 
@@ -124,7 +125,7 @@ def test_a_killed_recording_gets_its_footer_when_the_run_is_resumed(tmp_path):
     deadline = time.time() + 120
     while not (run / "checkpoint.pkl").exists() and time.time() < deadline:
         time.sleep(0.05)
-    time.sleep(0.3)
+    time.sleep(0.05)
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
