@@ -127,8 +127,9 @@ class CompiledRadio:
         """Room for ``messages`` (n,: how many each vehicle may send until the next wake-up):
         the rings' places for their kept copies and the stream's draws for their losses."""
         copies = self.n_receivers @ messages  # (K,): link messages per network at most
-        if (self.ends[:, 1] - self.ends[:, 0] + copies).max() > self.cap:
-            self._grow_rings(int((self.ends[:, 1] - self.ends[:, 0] + copies).max()))
+        need = int((self.ends[:, 1] - self.ends[:, 0] + copies).max())
+        if need > self.cap:
+            self._grow_rings(need)
         draws = int(copies @ (self.loss > 0))
         at, filled = int(self.state[R.S_AT]), int(self.state[R.S_FILLED])
         if draws > filled - at:  # the draws left first, then the generator's next ones in order
@@ -163,7 +164,7 @@ class CompiledRadio:
     def pump(self, control_address: int, t: float) -> None:
         """The native ticks' messages not yet sent, on the air; then what is due by t (s), so
         the ticks the runner runs at t hear what arrived by t (as the callback's do)."""
-        R.pump_at(self.address, control_address, t)
+        R.pump_at(self.address, control_address)
         R.deliver_at(self.address, t)
         self.check()
 

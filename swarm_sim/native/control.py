@@ -83,7 +83,7 @@ def callback():
             for g in range(h[T.CB_GROUPS]):
                 _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t)
             if radio != 0:  # the ticks' messages on the air, in the Python path's order
-                R.pump(R.header(radio), h, t)
+                R.pump(R.header(radio), h)
 
     return control
 

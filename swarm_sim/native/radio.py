@@ -1,6 +1,7 @@
 """Compiled plain radio over a *radio block*: sending a message, delivering the arrivals due,
-and pumping the native control groups' new messages into it, callable from MuJoCo's control
-callback (between two wake-ups of the runner) and from Python (at its instants) alike.
+pumping the native control groups' new messages into it, and a follower's slot from its
+inbox, callable from MuJoCo's control callback (between two wake-ups of the runner) and from
+Python (at its instants) alike.
 
 The rules and the arrays are :mod:`swarm_sim.comms.radio`'s (which builds the block): a network
 takes a sender's message when its modem interval has passed; each receiver's copy is lost when
@@ -141,11 +142,11 @@ def deliver(hr, t):
 
 
 @njit(cache=True)
-def pump(hr, control, t):
+def pump(hr, control):
     """The messages of the native groups' ticks done and not yet sent (``control``: the control
     block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path sends
-    them: by tick time, then by vehicle (world row) across the groups; then the arrivals due
-    by t (s) delivered (nothing to send: nothing more is due than was)."""
+    them: by tick time, then by vehicle (world row) across the groups. Delivering is the
+    caller's: MuJoCo's callback delivers at the start of every step, the runner after this."""
     ng = control[T.CB_GROUPS]
     waiting = False  # most steps: no tick, nothing to send (and nothing more due)
     for g in range(ng):
@@ -188,13 +189,12 @@ def pump(hr, control, t):
     for g in range(ng):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
         carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_RADIO] = heads[g, 0]
-    deliver(hr, t)
 
 
 @njit(cache=True)
-def pump_at(radio_address, control_address, t):
+def pump_at(radio_address, control_address):
     """:func:`pump` from Python: the blocks by their addresses."""
-    pump(header(radio_address), carray(_i64(control_address), T.CB_SIZE), t)
+    pump(header(radio_address), carray(_i64(control_address), T.CB_SIZE))
 
 
 @njit(cache=True)
@@ -203,15 +203,8 @@ def deliver_at(radio_address, t):
     deliver(header(radio_address), t)
 
 
-@njit(cache=True)
-def send_at(radio_address, senders, times, fields):
-    """:func:`send` of M messages from Python, in order."""
-    hr = header(radio_address)
-    for m in range(len(senders)):
-        send(hr, senders[m], times[m], fields[m])
-
-
-MOVING_SPEED = 0.3  # m/s: the formation frame follows the leader's course above this (targets)
+MOVING_SPEED = 0.3  # m/s: the formation frame follows the leader's course above this (here and
+# in swarm_sim.runtime.targets, which takes it from here)
 
 
 @njit(cache=True)

@@ -331,11 +331,12 @@ class Runner:
             i = agent.row
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
-        if self.native_loop is not None:
-            if comms.radio is not None:  # every sender is native: the ticks run here, in order
+        if self.native_loop is not None:  # the messages of the ticks run here
+            if comms.radio is not None:  # every sender is native: on the air in their order
                 self._send_native_messages(t)
-            for native in self.native_loop.groups:
-                native.mark_sent()  # the messages of the ticks run here
+            else:  # (broadcast above, at their place)
+                for native in self.native_loop.groups:
+                    native.mark_sent()
         comms.deliver(t)
         self._batches = batches
         return obs

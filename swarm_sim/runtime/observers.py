@@ -65,10 +65,12 @@ class TimeSeries(Observer):
     (chunks spilled to ``folder`` as the run goes, if given); :meth:`arrays` is the whole run by
     key (see the README's Outputs)."""
 
-    # each vehicle's sampled keys, in the order sample() fills them
-    PER_VEHICLE = ("position", "quat", "vel_world", "vel_body", "omega_body", "rpy", "ctrl", "slot",
-                   "formation_error", "heading_error", "tracking_error", "crashed", "contacts",
-                   "disturbance")
+    # each vehicle's sampled keys, in the order sample() fills them, with their sample shapes
+    # ("ctrl": one per actuator)
+    PER_VEHICLE = (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)), ("vel_body", (3,)),
+                   ("omega_body", (3,)), ("rpy", (3,)), ("ctrl", None), ("slot", (3,)),
+                   ("formation_error", ()), ("heading_error", ()), ("tracking_error", ()),
+                   ("crashed", ()), ("contacts", ()), ("disturbance", (6,)))
 
     def __init__(self, folder=None):
         self.folder = folder
@@ -80,13 +82,8 @@ class TimeSeries(Observer):
         shapes = {"t": (), "separation": (n, n),
                   **{f"clearance/{o.name}": (n,) for o in runner.plan.obstacles}}
         for vid, agent in runner.agents.items():
-            for key, shape in (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)),
-                               ("vel_body", (3,)), ("omega_body", (3,)), ("rpy", (3,)),
-                               ("ctrl", (len(agent.vehicle.actuator_ids),)), ("slot", (3,)),
-                               ("formation_error", ()), ("heading_error", ()),
-                               ("tracking_error", ()), ("crashed", ()), ("contacts", ()),
-                               ("disturbance", (6,))):
-                shapes[f"{vid}/{key}"] = shape
+            for key, shape in self.PER_VEHICLE:
+                shapes[f"{vid}/{key}"] = (len(agent.vehicle.actuator_ids),) if shape is None else shape
         if runner.mission is not None:  # the mission's series, and its coverage maps at the end
             shapes.update({f"mission/{k}": () for k in runner.mission.series()})
         self._networks, self._series_keys = list(runner.comms.series()), runner.comms.SERIES
@@ -102,7 +99,7 @@ class TimeSeries(Observer):
     def _buffers(self) -> None:
         """Each key's buffer, looked up once (samples write into them directly)."""
         buf = self.store.buffer
-        self._bufs = {vid: tuple(buf(f"{vid}/{k}") for k in self.PER_VEHICLE) for vid in self.ids}
+        self._bufs = {vid: tuple(buf(f"{vid}/{k}") for k, _ in self.PER_VEHICLE) for vid in self.ids}
         self._comms = [(buf(f"comms/{net}/{k}"), net, k) for net in self._networks
                        for k in self._series_keys]
         self._t, self._separation = buf("t"), buf("separation")

@@ -17,9 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_sim.api import Message, Target, TargetBatch
+from swarm_sim.native.radio import MOVING_SPEED  # m/s: the slots' course or yaw (one value for both)
 from swarm_sim.references import Formation
-
-MOVING_SPEED = 0.3  # m/s: above this the leader's formation frame follows its course, else its yaw
 
 
 def formation_heading(velocity, yaw: float) -> float:
