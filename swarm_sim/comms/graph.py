@@ -160,8 +160,7 @@ class CommGraph:
     def plain(self, sender: str) -> bool:
         """Whether every network ``sender`` talks on is plain radio: no bit rate, TDMA, travel
         time or range (what :meth:`broadcast_many` takes in bulk)."""
-        return not any(net.timed or net.ranged or net.sound_speed or net.interferes
-                       for net in self.networks if net.receivers[sender])
+        return all(net.plain for net in self.networks if net.receivers[sender])
 
     def broadcast_many(self, msgs: list[Message]) -> None:
         """:meth:`broadcast` of each message in turn (in time order), in bulk: the same queue,

@@ -91,6 +91,11 @@ class Network:
     def ranged(self) -> bool:
         return self.max_range is not None
 
+    @property
+    def plain(self) -> bool:
+        """Plain radio: no bit rate, TDMA, acoustic travel time or range."""
+        return not (self.timed or self.ranged or self.sound_speed or self.interferes)
+
     def airtime(self, bits: int) -> float:
         """s on the air for ``bits`` at the modem's bit rate (0 without one)."""
         return bits / self.bit_rate if self.bit_rate else 0.0

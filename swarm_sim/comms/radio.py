@@ -38,7 +38,7 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     if not any(rs for net in graph.networks for rs in net.receivers.values()):
         return "nobody sends"
     for net in graph.networks:
-        if net.timed or net.ranged or net.sound_speed or net.interferes:
+        if not net.plain:
             return f"network {net.name} is not plain radio"
         talkers = [v for v, rs in net.receivers.items() if rs and v not in native_ids]
         if talkers:
