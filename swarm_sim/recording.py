@@ -24,7 +24,6 @@ sends the blueprint.
 
 from __future__ import annotations
 
-import math
 import os
 import warnings
 from collections import defaultdict
@@ -68,6 +67,34 @@ class Trail:
                 self.n += 1
         self.seen += 1
 
+    def extend(self, points) -> None:
+        """:meth:`add` of each of points (k, 3) in turn (the same points kept), a stride's run of
+        them at a time."""
+        pts = np.asarray(points, float)
+        i, k = 0, len(pts)
+        while i < k:
+            j = i + (-self.seen) % self.stride  # the next point whose count the stride divides
+            if j >= k:
+                self.seen += k - i
+                break
+            if self.n == len(self.kept):  # full: every other one kept, the stride doubled
+                half = self.kept[::2].copy()
+                self.n = len(half)
+                self.kept[:self.n] = half
+                self.stride *= 2
+                if (self.seen + j - i) % self.stride:
+                    self.seen += j - i + 1
+                    i = j + 1
+                    continue
+            take = min(len(self.kept) - self.n, (k - 1 - j) // self.stride + 1)
+            self.kept[self.n:self.n + take] = pts[j:j + (take - 1) * self.stride + 1:self.stride]
+            self.n += take
+            end = j + (take - 1) * self.stride + 1
+            self.seen += end - i
+            i = end
+        if k:
+            self.last[:] = pts[-1]
+
     def points(self) -> np.ndarray:
         """(n, 3) m: the kept points, and the newest one if it was not kept."""
         pts = self.kept[:self.n]
@@ -92,7 +119,7 @@ class Recorder:
         self.rrb = rrb
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self.colors: dict[str, list[int]] = {}
-        self._t: list[float] = []
+        self._t: list[np.ndarray] = []  # blocks of sample times (s)
         self._pose: dict[str, list] = defaultdict(list)
         self._slots: dict[str, list] = defaultdict(list)
         self._scalars: dict[str, list] = defaultdict(list)
@@ -116,8 +143,7 @@ class Recorder:
 
     def extend_trail(self, vid: str, points) -> None:
         """Points (n, 3) m a vehicle went through before this recording began (a resumed run)."""
-        for q in np.asarray(points, float):
-            self._trail[vid].add(q)
+        self._trail[vid].extend(points)
 
     def surface(self, center, half_size: float, seabed_depth: float | None, flat: bool = True) -> None:
         """The water surface (z = 0) as a grid of lines, so what is under it stays visible
@@ -217,18 +243,33 @@ class Recorder:
     def sample(self, t: float, poses: dict[str, tuple], slots: dict[str, np.ndarray],
                scalars: dict[str, float]) -> None:
         """poses: id -> (position (3,), quat [w x y z]); slots: id -> position; scalars: path -> value."""
-        self._t.append(t)
+        self.samples(np.array([float(t)]),
+                     {vid: (np.asarray(p, float)[None], np.asarray(q, float)[None])
+                      for vid, (p, q) in poses.items()},
+                     {vid: np.asarray(p, float)[None] for vid, p in slots.items()},
+                     {k: np.array([np.nan if v is None else float(v)]) for k, v in scalars.items()})
+
+    def samples(self, times: np.ndarray, poses: dict[str, tuple], slots: dict[str, np.ndarray],
+                scalars: dict[str, np.ndarray]) -> None:
+        """A block of samples at times (T,) s: poses id -> (positions (T, 3), quats (T, 4) [w x y
+        z]); slots id -> positions (T, 3); scalars path -> values (T,) (the non-finite ones
+        left out)."""
+        self._t.append(np.asarray(times, float))
         for vid, (p, q) in poses.items():
             self._pose[vid].append((p, q))
-            self._trail[vid].add(p)
+            self._trail[vid].extend(p)
         for vid, p in slots.items():
-            self._slots[vid].append((t, p))
-        values, times = self._scalars, self._scalar_t
+            self._slots[vid].append((times, p))
+        values, at = self._scalars, self._scalar_t
         for key, v in scalars.items():
-            if v is not None and math.isfinite(v):
-                values[key].append(float(v))
-                times[key].append(t)
-        if t - self._last_flush >= self.chunk_seconds:
+            keep = np.isfinite(v)
+            if keep.all():
+                values[key].append(v)
+                at[key].append(times)
+            elif keep.any():
+                values[key].append(v[keep])
+                at[key].append(times[keep])
+        if times[-1] - self._last_flush >= self.chunk_seconds:
             self.flush()
 
     def event(self, t: float, text: str, position, level: str = "INFO") -> None:
@@ -310,28 +351,29 @@ class Recorder:
     def flush(self) -> None:
         rr, rec = self.rr, self.rec
         if self._t:
-            times = rr.TimeColumn("sim_time", duration=np.asarray(self._t))
+            t_all = np.concatenate(self._t)
+            times = rr.TimeColumn("sim_time", duration=t_all)
             for vid, rows in self._pose.items():
-                pos = np.array([r[0] for r in rows])
-                quat = np.array([r[1] for r in rows])[:, [1, 2, 3, 0]]  # rerun: x y z w
+                pos = np.concatenate([r[0] for r in rows])
+                quat = np.concatenate([r[1] for r in rows])[:, [1, 2, 3, 0]]  # rerun: x y z w
                 rec.send_columns(f"world/{vid}", indexes=[times],
                                  columns=rr.Transform3D.columns(translation=pos, quaternion=quat))
             for vid, rows in self._slots.items():
                 if rows:
-                    ts = rr.TimeColumn("sim_time", duration=np.array([r[0] for r in rows]))
-                    rec.send_columns(f"world/slots/{vid}", indexes=[ts],
-                                     columns=rr.Points3D.columns(positions=np.array([r[1] for r in rows])))
-
+                    ts = rr.TimeColumn("sim_time", duration=np.concatenate([r[0] for r in rows]))
+                    rec.send_columns(f"world/slots/{vid}", indexes=[ts], columns=rr.Points3D.columns(
+                        positions=np.concatenate([r[1] for r in rows])))
             for key, vals in self._scalars.items():
-                ts = rr.TimeColumn("sim_time", duration=np.asarray(self._scalar_t[key]))
-                rec.send_columns(key, indexes=[ts], columns=rr.Scalars.columns(scalars=np.asarray(vals)))
-            rec.set_time("sim_time", duration=float(self._t[-1]))
+                ts = rr.TimeColumn("sim_time", duration=np.concatenate(self._scalar_t[key]))
+                rec.send_columns(key, indexes=[ts],
+                                 columns=rr.Scalars.columns(scalars=np.concatenate(vals)))
+            rec.set_time("sim_time", duration=float(t_all[-1]))
             for vid, pts in self._trail.items():
                 trail = pts.points()
                 color = self.colors.get(vid, [200, 200, 200])
                 rec.log(f"world/trails/{vid}", rr.LineStrips3D([trail], radii=rr.Radius.ui_points(1.5),
                                                                colors=[color]))
-            self._last_flush = self._t[-1]
+            self._last_flush = float(t_all[-1])
         self._t.clear()
         for buf in (self._pose, self._slots, self._scalars, self._scalar_t):
             buf.clear()

@@ -335,15 +335,16 @@ def test_a_bad_path_exits_2_naming_it(tmp_path):
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_exits_130_with_the_items_that_ended_reported(tmp_path, sig):
-    # the signal lands inside the second scenario's run (each item runs the default scenario's
-    # 90 s twice, seconds even with its drone's law compiled); before, the runner ended that run as
-    # "interrupted", the check reported it as not the same when run again, and the command
+    # the signal lands inside the second scenario's run (each item runs the default scenario
+    # for 600 s twice, seconds with its laws and samples compiled); before, the runner ended
+    # that run as "interrupted", the check reported it as not the same when run again, and the command
     # went on to the next item and exited 1
     folder = tmp_path / "scenarios"
     folder.mkdir()
-    for k in range(4):
-        shutil.copy(shipped()["default"], folder / f"case{k}.yaml")
-    command = COMMAND + ["smoke", "scenarios", "--duration", "90", "--junit", "smoke.xml"]
+    for k in range(4):  # 600 s each: several seconds a run, so the signal lands inside one
+        text = shipped()["default"].read_text().replace("duration: 90.0", "duration: 600.0")
+        (folder / f"case{k}.yaml").write_text(text)
+    command = COMMAND + ["smoke", "scenarios", "--duration", "600", "--junit", "smoke.xml"]
     proc = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))

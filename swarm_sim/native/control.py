@@ -3,13 +3,14 @@
 
 How a world's laws are found: the world's ``d->userdata`` holds, beside the passive step's marker
 and block (:mod:`swarm_sim.native.step`), the address of a *control block* in slot 2: an int64
-array ``[data address, number of groups, radio block address (0: none), (tick address, group
-block address) per group]``. The callback (one numba ``cfunc`` for the process, installed as
-``mjcb_control``) reads it, delivers what compiled radio (:mod:`swarm_sim.native.radio`) has
-due, calls each group's tick function, itself a ``cfunc`` ``void tick(int64 block, double t)``
-compiled for one law (e.g. :mod:`swarm_sim.native.quadrotor_tick`), through its address, and
-puts the ticks' messages on the air. A model without the marker, a control slot of 0 or a block
-made for another ``mjData`` is left alone.
+array ``[data address, number of groups, radio block address (0: none), sampler block address
+(0: none), (tick address, group block address) per group]``. The callback (one numba ``cfunc``
+for the process, installed as ``mjcb_control``) reads it, delivers what compiled radio
+(:mod:`swarm_sim.native.radio`) has due, calls each group's tick function, itself a ``cfunc``
+``void tick(int64 block, double t)`` compiled for one law (e.g.
+:mod:`swarm_sim.native.quadrotor_tick`), through its address, puts the ticks' messages on the
+air and takes the run's sample if one is due (:mod:`swarm_sim.native.sampler`). A model
+without the marker, a control slot of 0 or a block made for another ``mjData`` is left alone.
 
 MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast (in
 ``mj_forward``, after the passive forces and before the actuation), so a tick sees the state at
@@ -33,6 +34,7 @@ from numba import carray, cfunc, types
 from numba.extending import intrinsic
 
 from swarm_sim.native import radio as R
+from swarm_sim.native import sampler as SM
 from swarm_sim.native import step as S
 from swarm_sim.native import tick_common as T
 from swarm_sim.native.layout import layout
@@ -82,8 +84,14 @@ def callback():
                 R.deliver(R.header(radio), t)
             for g in range(h[T.CB_GROUPS]):
                 _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t)
-            if radio != 0:  # the ticks' messages on the air, in the Python path's order
-                R.pump(R.header(radio), h)
+            if radio != 0:  # the ticks' messages on the air, in the Python path's order; what
+                # a network without delay has due at once is delivered now, as the Python path
+                # delivers after its instant's messages
+                if R.pump(R.header(radio), h):
+                    R.deliver(R.header(radio), t)
+            sampler = h[T.CB_SAMPLER]
+            if sampler != 0:  # after the ticks: their controls and messages are in the sample
+                SM.in_step(SM.header(sampler), t)
 
     return control
 
@@ -127,6 +135,11 @@ class ControlBlock:
             at = T.CB_FIRST + 2 * g
             self.header[at], self.header[at + 1] = fn, block.address
         self.address = int(self.header.ctypes.data)
+
+    def take_samples(self, address: int) -> None:
+        """The samples' block (:class:`swarm_sim.runtime.samples.SampleRing`) the callback
+        writes into, or 0: the runner takes every sample itself."""
+        self.header[T.CB_SAMPLER] = address
 
     def attach(self) -> None:
         """Write the block's address into ``d->userdata[2]`` and install the callback."""

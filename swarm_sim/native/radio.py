@@ -145,8 +145,9 @@ def deliver(hr, t):
 def pump(hr, control):
     """The messages of the native groups' ticks done and not yet sent (``control``: the control
     block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path sends
-    them: by tick time, then by vehicle (world row) across the groups. Delivering is the
-    caller's: MuJoCo's callback delivers at the start of every step, the runner after this."""
+    them: by tick time, then by vehicle (world row) across the groups; whether any was sent.
+    Delivering is the caller's: MuJoCo's callback delivers at the start of every step (and
+    after sending, what a network without delay has due at once), the runner after this."""
     ng = control[T.CB_GROUPS]
     waiting = False  # most steps: no tick, nothing to send (and nothing more due)
     for g in range(ng):
@@ -154,7 +155,7 @@ def pump(hr, control):
         cur = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)
         waiting = waiting or cur[T.CUR_RADIO] < cur[T.CUR_DONE]
     if not waiting:
-        return
+        return False
     heads = np.empty((ng, 2), np.int64)  # per group: the next tick to send, the next member
     for g in range(ng):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
@@ -189,6 +190,7 @@ def pump(hr, control):
     for g in range(ng):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
         carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_RADIO] = heads[g, 0]
+    return True
 
 
 @njit(cache=True)
@@ -208,14 +210,30 @@ MOVING_SPEED = 0.3  # m/s: the formation frame follows the leader's course above
 
 
 @njit(cache=True)
+def leader_slot(px, py, pz, vx, vy, vz, yaw, dt, d, dd, mode):
+    """A formation slot from a leader's position p (m), velocity v (m/s) and yaw (rad) of dt s
+    ago: its position p + v dt + R d and velocity v + R dd, R the rotation by the leader's
+    heading (its course atan2(v_y, v_x) when it moves faster than MOVING_SPEED, else its yaw)
+    in the leader's heading frame (mode 2; the slot then has no heading: NaN), the identity in
+    the world frame (mode 1; the slot keeps the leader's heading). The one slot function of the
+    ticks' heard slots and the samples' true ones: (x, y, z, vx, vy, vz, heading)."""
+    heading = math.atan2(vy, vx) if math.sqrt(vx * vx + vy * vy) > MOVING_SPEED else yaw
+    d0, d1, d2, e0, e1, e2 = d[0], d[1], d[2], dd[0], dd[1], dd[2]
+    if mode == 2:
+        c, s = math.cos(heading), math.sin(heading)
+        d0, d1 = c * d0 - s * d1, s * d0 + c * d1
+        e0, e1 = c * e0 - s * e1, s * e0 + c * e1
+        heading = np.nan
+    return (px + vx * dt + d0, py + vy * dt + d1, pz + vz * dt + d2, vx + e0, vy + e1, vz + e2,
+            heading)
+
+
+@njit(cache=True)
 def heard_slots(hr, receivers, leaders, modes, t, valid, tp, tv, ta, th):
     """Each follower's formation slot at t (s) from its leader's newest message in its inbox
-    (members whose ``modes`` is 0 keep their own targets): its position dead-reckoned over the
-    message's age, p_L + v_L (t - t_sent); the leader's heading, its course atan2(v_y, v_x)
-    when it moves faster than MOVING_SPEED, else its yaw; the offset and its rate (given in
-    ``tp``, ``tv`` as tabulated for t) turned by that heading (mode 2: the leader's heading
-    frame, the slot without a heading) or not (mode 1: the world frame, the slot with the
-    leader's heading). Nothing heard: not valid (hold)."""
+    (members whose ``modes`` is 0 keep their own targets), dead-reckoned over the message's
+    age (:func:`leader_slot`, the offset and its rate given in ``tp``, ``tv`` as tabulated for
+    t). Nothing heard: not valid (hold)."""
     n = hr[R_N]
     sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, 7))
     heard = carray(_u8(hr[HEARD]), (n, n))
@@ -230,20 +248,10 @@ def heard_slots(hr, receivers, leaders, modes, t, valid, tp, tv, ta, th):
             th[i] = np.nan
             continue
         f = table[r, lead]
-        dt = t - sent_at[r, lead]
-        vx, vy = f[3], f[4]
-        heading = math.atan2(vy, vx) if math.sqrt(vx * vx + vy * vy) > MOVING_SPEED else f[6]
-        d0, d1, d2 = tp[i, 0], tp[i, 1], tp[i, 2]
-        e0, e1, e2 = tv[i, 0], tv[i, 1], tv[i, 2]
-        if modes[i] == 2:
-            c, s = math.cos(heading), math.sin(heading)
-            d0, d1 = c * d0 - s * d1, s * d0 + c * d1
-            e0, e1 = c * e0 - s * e1, s * e0 + c * e1
-            th[i] = np.nan
-        else:
-            th[i] = heading
-        tp[i, 0], tp[i, 1], tp[i, 2] = f[0] + f[3] * dt + d0, f[1] + f[4] * dt + d1, f[2] + f[5] * dt + d2
-        tv[i, 0], tv[i, 1], tv[i, 2] = f[3] + e0, f[4] + e1, f[5] + e2
+        x, y, z, vx, vy, vz, heading = leader_slot(f[0], f[1], f[2], f[3], f[4], f[5], f[6],
+                                                   t - sent_at[r, lead], tp[i], tv[i], modes[i])
+        tp[i, 0], tp[i, 1], tp[i, 2], tv[i, 0], tv[i, 1], tv[i, 2] = x, y, z, vx, vy, vz
+        th[i] = heading
         for c in range(3):
             ta[i, c] = 0.0
         valid[i] = 1

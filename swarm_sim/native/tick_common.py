@@ -39,8 +39,9 @@ COMMON = (
 LAW = COUNTS + len(COMMON)  # the first of the law's own arrays
 CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CURSOR_SIZE = range(7)
 # a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
-# address (0: none), then per group its tick's address and its block's address]
-CB_DATA, CB_GROUPS, CB_RADIO, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 64
+# address (0: none), sampler block address (0: none), then per group its tick's address and
+# its block's address]
+CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 64
 CB_SIZE = CB_FIRST + 2 * MAX_GROUPS
 
 

@@ -171,9 +171,11 @@ def execute(p: Plan, out_dir: str | Path | None = None, record: bool = True, pro
                     out.rmdir()
                 raise
         after_step = _checkpointer(std, out, std.every, runner.time) if std.every else None
+        runner.wake_every(std.every)  # checkpoints at their times, not at the next wake-up
         status, message, tb, wall = runner.run(progress, after_step)
     finally:
         runner.observers = own
+        runner.wake_every(None)
     resumable = bool(std.every) and status == "interrupted"
     if resumable and runner.stop_requested:
         std.save(runner, out, wall)  # stopped between two instants: resume from here

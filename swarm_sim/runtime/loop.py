@@ -19,38 +19,19 @@ nothing of files or YAML.
 from __future__ import annotations
 
 import gc
-import math
 import time
 import traceback
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_sim.api import Message, wrap
-from swarm_sim.evaluation import metrics as M
+from swarm_sim.api import Message
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
 from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
-from swarm_sim.runtime.observers import hears_commands
-from swarm_sim.runtime.targets import FormationSlotRows
+from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks
+from swarm_sim.runtime.samples import SampleMaker, SampleRing, Snapshot  # noqa: F401 (Snapshot: API)
 from swarm_sim.world import SimulationDiverged
-
-
-@dataclass
-class Snapshot:
-    """What the observers see at a sample instant t (s): true states, slots (m) and errors (m),
-    surface gaps between vehicles (N, N) and clearances to each obstacle (N,)."""
-
-    t: float
-    states: dict
-    positions: np.ndarray
-    slots: dict[str, np.ndarray]
-    formation_error: dict[str, float]
-    heading_error: dict[str, float]  # rad, to the slot's heading where it has one
-    tracking_error: dict[str, float]
-    gaps: np.ndarray
-    clearance: dict[str, np.ndarray]
-    contacts: np.ndarray  # per vehicle: contacts with other vehicles' hulls
 
 
 @dataclass
@@ -86,11 +67,13 @@ class Runner:
         self.native_loop = None  # the groups ticking inside MuJoCo's step, if any
         self._wake = plan.schedule  # the instants at which the runner itself is needed
         self.frame_rate = frame_rate
+        self._also_every: float | None = None  # s: a period at which the runner wakes too
         self.world = None
         self.agents: dict = {}
         self.groups: list = []
-        slots = list(plan.slots.values())  # the metrics' true slots, together where they can be
-        self._true_slots = FormationSlotRows(slots) if FormationSlotRows.applies(slots) else None
+        self._ring = None  # the samples' ring (swarm_sim.runtime.samples), made for each world
+        self._maker = None  # what turns its rows into the observers' Samples
+        self._samples_inside = False  # whether MuJoCo's callback takes the samples
         self.comms = None
         self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
         self.events: list[tuple[float, str]] = []
@@ -135,20 +118,53 @@ class Runner:
     @observers.setter
     def observers(self, observers) -> None:
         """The observers, and of them those that take commands (the others are not called per
-        tick)."""
+        tick); whether the samples can be taken inside MuJoCo's step depends on them too."""
         self._observers = list(observers)
         self._command_observers = [o for o in self._observers if hears_commands(o)]
+        if getattr(self, "_ring", None) is not None:  # (a world is built)
+            self._plan_wakes()
 
     def _attach_native(self) -> None:
-        """The native groups' ticks into the world's control block, and the runner's wake-ups."""
-        if self.native_loop is None:
+        """The samples' ring, the native groups' ticks into the world's control block, and the
+        runner's wake-ups."""
+        loop = self.native_loop
+        if loop is not None:
+            loop.attach(self.world, self.comms.radio)
+        self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
+                                self.plan.sample_every)
+        self._ring.start(self._step)
+        self._maker = SampleMaker(self)
+        self._scratch = None  # a ring of one for snapshot()
+        self._plan_wakes()
+
+    def _plan_wakes(self) -> None:
+        """The runner's wake-ups: the plan's instants, less the native groups' ticks and, where
+        MuJoCo's callback can take them, the samples. It can where a native group ticks, the
+        comms are compiled radio (or none: the Python graph counts only at the runner's
+        instants) and every observer takes its samples in blocks (one with a per-sample hook
+        may look at the runner, which is then at another time)."""
+        loop, comms = self.native_loop, self.comms
+        if loop is None:
             self._wake = self.plan.schedule
             return
-        self.native_loop.attach(self.world, self.comms.radio)
-        frame = None
-        if self.frame_rate:
-            frame = max(1, int(1.0 / (self.frame_rate * self.plan.scenario.physics.timestep)))
-        self._wake = self.native_loop.wake_schedule(self.plan, frame)
+        self._samples_inside = bool(
+            (comms.radio is not None or not comms.networks)
+            and all(takes_sample_blocks(o) for o in self._observers))
+        loop.take_samples(self._ring if self._samples_inside else None)
+        dt = self.plan.scenario.physics.timestep
+        frames = [max(1, int(1.0 / (self.frame_rate * dt)))] if self.frame_rate else []
+        if self._also_every:
+            frames.append(max(1, int(round(self._also_every / dt))))
+        self._wake = loop.wake_schedule(self.plan, frames,
+                                        self._ring.cap if self._samples_inside else 0)
+
+    def wake_every(self, seconds: float | None) -> None:
+        """Wake (return from :meth:`step`) at least at every multiple of this period of
+        simulated time too (s; None: only where something is due), e.g. for checkpoints at
+        their times where native groups would let the runner sleep past them."""
+        self._also_every = seconds
+        if self._ring is not None:
+            self._plan_wakes()
 
     _EPISODE = ("agents", "groups", "comms", "mission", "events", "crashes", "faults", "_step",
                 "_finished", "native_loop")
@@ -241,7 +257,7 @@ class Runner:
         if self.native_loop is not None:
             self._take_native_commands(every_tick=step >= p.total_steps)
         if step % p.sample_every == 0:
-            self._sample(t)
+            self._sample(t, step)
         if step >= p.total_steps:
             self._finished = True
             return
@@ -252,8 +268,14 @@ class Runner:
             self.native_loop.prepare(step, t, world.timestep, nxt)
         try:
             world.step(nxt - step)
-        finally:  # impacts up to a divergence are reported too
-            self._report_impacts()
+        finally:  # samples and impacts up to a divergence are reported too
+            impacts = self._impacts()
+            if self._samples_inside:
+                self._dispatch_samples(impacts[0][1] if impacts else None)
+            for vid, t_hit, v in impacts:
+                self._report_impact(vid, t_hit, v)
+            if self._samples_inside:
+                self._dispatch_samples()
         if self.native_loop is not None:
             self.native_loop.check()
         self._step = nxt
@@ -291,15 +313,19 @@ class Runner:
                 for o in self._command_observers:
                     o.group_commands(self, group.group.ids, times, command)
 
-    def _report_impacts(self) -> None:
-        """Aerial vehicles that reached the water: an event at the impact time, kept for the
+    def _impacts(self) -> list:
+        """(vehicle id, time s, velocity m/s) of the aerial vehicles that reached the water in
+        the last steps, in time order."""
+        return sorted(self.world.new_impacts(), key=lambda hit: hit[1])
+
+    def _report_impact(self, vid: str, t: float, v) -> None:
+        """An aerial vehicle reached the water: an event at the impact time, kept for the
         summary; the vehicle has ditched (rotors off, floating) and the run goes on."""
-        for vid, t, v in self.world.new_impacts():
-            speed = float(np.linalg.norm(v))
-            self.crashes[vid] = {"time": t, "speed": speed, "velocity": v.tolist()}
-            pos = self.world.state(vid).position
-            self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
-                            "rotors off", pos, "WARN")
+        speed = float(np.linalg.norm(v))
+        self.crashes[vid] = {"time": t, "speed": speed, "velocity": v.tolist()}
+        pos = self.world.state(vid).position
+        self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
+                        "rotors off", pos, "WARN")
 
     def _observe(self, t: float, due: list) -> dict:
         """The due agents observe themselves and broadcast, in vehicle order (a control group
@@ -383,41 +409,30 @@ class Runner:
             self.faults.after_act(self.world, t, {a.id for a in due})
 
     # -- samples and events ---------------------------------------------------------------------
-    def snapshot(self, t: float) -> Snapshot:
-        p, world = self.plan, self.world
-        states = world.states()
-        pos = np.array([states[v].position for v in p.ids])
-        slots, ferr, herr, track = {}, {}, {}, {}
-        leader = states[p.formation.leader] if p.formation and p.formation.leader else None
-        rows = self._true_slots.true_slots(t, leader) \
-            if self._true_slots is not None and leader is not None else None
-        for i, (vid, source) in enumerate(p.slots.items()):
-            s = states[vid]
-            if rows is None:
-                slot = source.true_slot(t, leader)
-                position, heading = slot.position, slot.heading
-            else:  # all slots from the leader's state, computed together (bit for bit)
-                position, heading = rows.position[i], rows.heading[i]
-                heading = None if np.isnan(heading) else float(heading)
-            slots[vid] = position
-            d = position - s.position
-            if self.agents[vid].vehicle.floats:
-                d = d[:2]  # surface vessels cannot leave z = 0: horizontal error
-            ferr[vid] = math.sqrt(d.dot(d))  # np.linalg.norm's own sum, without its checks
-            if heading is not None:
-                herr[vid] = wrap(float(s.rpy[2]) - heading)
-        for vid in (v for v in p.paths if v not in p.slots):  # a follower's error is its slot's
-            e = p.paths[vid](t).position - states[vid].position
-            track[vid] = math.sqrt(e.dot(e))
-        gaps = M.pairwise_gaps(pos[None], self.radii)[0]
-        clearance = {o.name: o.distance(pos) - self.radii for o in p.obstacles}
-        return Snapshot(t, states, pos, slots, ferr, herr, track, gaps, clearance,
-                        world.vehicle_contacts())
+    def snapshot(self, t: float | None = None) -> Snapshot:
+        """The sample the runner would take now (t: the world's time, s), as a Snapshot; taken
+        apart from the run's own samples (nothing is recorded)."""
+        if self._scratch is None:
+            self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 1)
+        self._scratch.take_now(self.world.time, self._step)
+        return self._maker.make(self._scratch, np.zeros(1, np.int64)).snapshot(0)
 
-    def _sample(self, t: float) -> None:
-        snap = self.snapshot(t)
+    def _sample(self, t: float, step: int) -> None:
+        """The runner's own sample at its instant (t s, step ``step``), to the observers with
+        any taken inside the step before it."""
+        self._ring.take_now(t, step)
+        self._dispatch_samples()
+
+    def _dispatch_samples(self, before: float | None = None) -> None:
+        """The samples taken since the last dispatch (those before ``before`` s only, if given),
+        to the observers in one block."""
+        ring = self._ring
+        rows = ring.drain() if before is None else ring.drain_before(before)
+        if rows is None:
+            return
+        samples = self._maker.make(ring, rows)
         for o in self.observers:
-            o.sample(self, snap)
+            o.sample_many(self, samples)
 
     def emit_event(self, t: float, text: str, position, level: str = "INFO") -> None:
         """An event (an encounter, a divergence): kept for the summary, sent to the observers."""
@@ -464,6 +479,7 @@ class Runner:
             try:  # the ticks of an unfinished block of steps are counted too
                 self._send_native_messages(self.time)
                 self._take_native_commands(every_tick=True)
+                self._dispatch_samples()
             except Exception as exc:  # a bug: said so, and the outputs so far still written
                 status, message = "error", f"{message}; draining the native ticks: {exc}".lstrip("; ")
                 tb = (tb or "") + traceback.format_exc()

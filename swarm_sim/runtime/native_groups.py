@@ -157,6 +157,14 @@ class NativeGroup:
         newest = self.out_signals[row].copy()  # one copy; the columns are its views
         return {name: newest[:, j] for j, name in enumerate(self.signal_names)}
 
+    def signal_rows(self, done) -> dict:
+        """The signals (name -> (T, N)) of the newest tick when the group had done ``done``
+        (T,) ticks (NaN where it had done none)."""
+        rows = (done - 1) % self.cap
+        values = self.out_signals[rows]  # (T, N, S), a copy
+        values[done == 0] = np.nan
+        return {name: values[:, :, j] for j, name in enumerate(self.signal_names)}
+
     def after_drain(self, row: int) -> None:
         """What the vehicles keep of the newest tick (ring row ``row``)."""
 
@@ -377,6 +385,14 @@ class NativeQuadrotorGroup(NativeGroup):
             signals.update({f"rotor_{k}": speeds[:, k] for k in range(4)})
         return signals
 
+    def signal_rows(self, done):
+        signals = super().signal_rows(done)
+        if self.group.law.output == "rotor_speeds":
+            speeds = self.out_speeds[(done - 1) % self.cap]
+            speeds[done == 0] = np.nan
+            signals.update({f"rotor_{k}": speeds[:, :, k] for k in range(4)})
+        return signals
+
 
 class NativeUSVGroup(NativeGroup):
     """``usv_los_pid`` (:mod:`swarm_sim.native.usv_tick`): the surge force and yaw moment,
@@ -438,6 +454,7 @@ class NativeLoop:
     def __init__(self, groups: list[NativeGroup]):
         self.groups = groups
         self.control = None
+        self.sampler = None  # the run's SampleRing, while the callback takes the samples
 
     @classmethod
     def build(cls, runner) -> NativeLoop | None:
@@ -461,14 +478,18 @@ class NativeLoop:
     def ids(self) -> set[str]:
         return {vid for g in self.groups for vid in g.group.ids}
 
-    def wake_schedule(self, plan, frame: int | None = None) -> Schedule:
+    def wake_schedule(self, plan, frames=(), samples: int = 0) -> Schedule:
         """The plan's tasks less the native groups' control ticks, plus a service wake-up at
-        least every CAPACITY // 2 ticks of each group (and every ``frame`` steps, if given)."""
+        least every CAPACITY // 2 ticks of each group (and every k steps of ``frames``);
+        ``samples``: the callback takes the samples into a ring of this many, so they are no
+        wake-ups either, only a service one every ``samples // 2`` of them."""
         ids = self.ids
-        tasks = [t for t in plan.schedule.tasks if not (t.kind == "control" and t.vehicle in ids)]
+        tasks = [t for t in plan.schedule.tasks if not (t.kind == "control" and t.vehicle in ids)
+                 and not (samples and t.kind == "sample")]
         tasks += [Task("service", None, (CAPACITY // 2) * g.every) for g in self.groups]
-        if frame:
-            tasks.append(Task("frame", None, frame))
+        if samples:
+            tasks.append(Task("service", None, (samples // 2) * plan.sample_every))
+        tasks += [Task("frame", None, k) for k in frames]
         return Schedule(tasks)
 
     def attach(self, world, radio=None) -> None:
@@ -495,17 +516,27 @@ class NativeLoop:
         if getattr(world, "control", None) is self:
             world.control = None
 
+    def take_samples(self, ring) -> None:
+        """The callback takes the run's samples into ``ring`` (a SampleRing), or none (None)."""
+        self.sampler = ring
+        self.control.take_samples(ring.address if ring is not None else 0)
+
     def __getstate__(self):
-        return {"groups": self.groups, "control": None, "radio": None}
+        return {"groups": self.groups, "control": None, "radio": None, "sampler": None}
 
     def save(self):
-        return [g.save() for g in self.groups]
+        return [g.save() for g in self.groups], \
+            self.sampler.save() if self.sampler is not None else None
 
     def restore(self, saved) -> None:
-        """The groups as saved, for a block of steps stepped again to name a divergence: the
-        radio then sends nothing more (its counts keep the block's first pass)."""
-        for g, s in zip(self.groups, saved):
+        """The groups (and the samples' cursor) as saved, for a block of steps stepped again to
+        name a divergence: the radio then sends nothing more (its counts keep the block's first
+        pass)."""
+        groups, sampler = saved
+        for g, s in zip(self.groups, groups):
             g.restore(s)
+        if sampler is not None:
+            self.sampler.restore(sampler)
         if self.radio is not None:
             self.radio.replaying(True)
 
@@ -514,6 +545,8 @@ class NativeLoop:
             g.check()
         if self.radio is not None:
             self.radio.check()
+        if self.sampler is not None:
+            self.sampler.check()
 
     def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
         """Each group's ticks up to step ``last`` prepared; a group that needs some prepares

@@ -14,6 +14,7 @@ import io
 import numpy as np
 
 from swarm_sim.evaluation.metrics import CommandStats, GroupCommandStats
+from swarm_sim.native import kinematics as K
 from swarm_sim.runtime.build import course_extent
 from swarm_sim.runtime.series_store import CHUNK_ROWS, SeriesStore
 
@@ -46,11 +47,27 @@ class Observer:
         for j, t in enumerate(times):
             self.group_command(runner, ids, float(t), {k: v[j] for k, v in command.items()})
 
-    def sample(self, runner, snap) -> None: ...
+    def sample(self, runner, snap) -> None:
+        """One sample (a :class:`swarm_sim.runtime.samples.Snapshot`). An observer with only
+        this hook keeps the runner waking at every sample, so ``runner`` is then at snap.t."""
+
+    def sample_many(self, runner, samples) -> None:
+        """A block of samples (:class:`swarm_sim.runtime.samples.Samples`, taken since the last
+        block; ``runner`` is at or after their times). By default :meth:`sample` for each."""
+        if type(self).sample is not Observer.sample:
+            for j in range(len(samples)):
+                self.sample(runner, samples.snapshot(j))
 
     def event(self, runner, t: float, text: str, position, level: str) -> None: ...
 
     def finish(self, runner, status: str, message: str) -> None: ...
+
+
+def takes_sample_blocks(observer) -> bool:
+    """Whether an observer takes its samples in blocks (it has :meth:`Observer.sample_many` of
+    its own, or no per-sample hook), so the runner need not wake at each sample for it."""
+    cls = type(observer)
+    return cls.sample is Observer.sample or cls.sample_many is not Observer.sample_many
 
 
 def hears_commands(observer) -> bool:
@@ -110,53 +127,59 @@ class TimeSeries(Observer):
         self.__dict__.update(state)
         self._buffers()  # a checkpoint's store has copies of the arrays: its own again
 
-    def sample(self, runner, snap) -> None:
-        """One row: written into the store's buffers (looked up at the start), then done."""
-        i = self.store.n
-        self._t[i] = snap.t
-        ctrl = runner.world.data.ctrl
-        crashed = runner.world.crashed()
-        disturbance = runner.world.disturbance_wrenches(
-            snap.t, [snap.states[vid].rotation for vid in self.ids])
+    def sample_many(self, runner, samples) -> None:
+        """A block of rows, written into the store's buffers (looked up at the start) a chunk's
+        room at a time."""
+        done = 0
+        while done < len(samples):
+            m = min(len(samples) - done, self.store.rows - self.store.n)
+            self._write(runner, samples, done, done + m, self.store.n)
+            self.store.done_rows(m)
+            done += m
+
+    def _write(self, runner, S, a: int, b: int, i: int) -> None:
+        """Rows a..b-1 of the block S into the buffers' rows i.. ."""
+        j = i + b - a
+        self._t[i:j] = S.t[a:b]
+        table = S.table[a:b]
         signal_bufs, buffer = self._signal_bufs, self.store.buffer
-        ferr, herr, terr = snap.formation_error, snap.heading_error, snap.tracking_error
-        for j, vid in enumerate(self.ids):
-            s = snap.states[vid]
+        for w, vid in enumerate(self.ids):
             (b_pos, b_quat, b_vw, b_vb, b_w, b_rpy, b_ctrl, b_slot, b_ferr, b_herr, b_terr,
              b_crashed, b_contacts, b_dist) = self._bufs[vid]
-            b_pos[i] = s.position
-            b_quat[i] = s.quat
-            b_vw[i] = s.vel_world
-            b_vb[i] = s.vel_body
-            b_w[i] = s.omega_body
-            b_rpy[i] = s.rpy
+            row = table[:, w]
+            b_pos[i:j] = row[:, K.POS:K.POS + 3]
+            b_quat[i:j] = row[:, K.QUAT:K.QUAT + 4]
+            b_vw[i:j] = row[:, K.V_WORLD:K.V_WORLD + 3]
+            b_vb[i:j] = row[:, K.V_BODY:K.V_BODY + 3]
+            b_w[i:j] = row[:, K.W_BODY:K.W_BODY + 3]
+            b_rpy[i:j] = row[:, K.RPY:K.RPY + 3]
             agent = runner.agents[vid]
-            b_ctrl[i] = ctrl[agent.vehicle.actuator_ids_arr]
-            if vid in snap.slots:
-                b_slot[i] = snap.slots[vid]
-            b_ferr[i] = ferr.get(vid, np.nan)
-            b_herr[i] = herr.get(vid, np.nan)
-            b_terr[i] = terr.get(vid, np.nan)
-            b_crashed[i] = float(crashed[j])
-            b_contacts[i] = float(snap.contacts[j])
-            b_dist[i] = disturbance[j]
-            for k, v in agent.signals.items():
-                b = signal_bufs.get((vid, k))
-                if b is None:  # a signal first set now: its key (NaN before)
+            b_ctrl[i:j] = S.ctrl[a:b, agent.vehicle.actuator_ids_arr]
+            b_slot[i:j] = S.slots[a:b, w]
+            b_ferr[i:j] = S.formation_error[a:b, w]
+            b_herr[i:j] = S.heading_error[a:b, w]
+            b_terr[i:j] = S.tracking_error[a:b, w]
+            b_crashed[i:j] = S.crashed[a:b, w]
+            b_contacts[i:j] = S.contacts[a:b, w]
+            b_dist[i:j] = S.disturbance[a:b, w]
+            for k, v in S.signals[vid].items():
+                if not isinstance(v, float):
+                    v = v[a:b]
+                bf = signal_bufs.get((vid, k))
+                if bf is None:  # a signal first reported now: its key (NaN before)
+                    if not np.any(v == v):
+                        continue
                     key = self._signal_keys[vid, k] = f"{vid}/signal/{k}"
                     self.store.add_key(key)
-                    b = signal_bufs[vid, k] = buffer(key)
-                b[i] = v
-        if self.mission is not None:
-            for k, v in self.mission.series().items():
-                buffer(f"mission/{k}")[i] = v
-        series = runner.comms.series()
-        for b, net, k in self._comms:
-            b[i] = series[net][k]
-        self._separation[i] = snap.gaps
-        for name, d in snap.clearance.items():
-            self._clearance[name][i] = d
-        self.store.done_row()
+                    bf = signal_bufs[vid, k] = buffer(key)
+                bf[i:j] = v
+        for k, v in S.mission.items():
+            buffer(f"mission/{k}")[i:j] = v
+        for bf, net, k in self._comms:
+            bf[i:j] = S.comms[net][a:b, self._series_keys.index(k)]
+        self._separation[i:j] = S.gaps[a:b]
+        for name, d in S.clearance.items():
+            self._clearance[name][i:j] = d[a:b]
 
     def _maps(self) -> dict:
         """Not time series: (ny, nx) first-seen times (s) per domain of a mission."""
@@ -183,11 +206,16 @@ class Encounters(Observer):
         self.near = np.zeros((n, n), bool)  # vehicle pairs within NEAR_VEHICLE_GAP
         self.upper = np.triu(np.ones((n, n), bool), 1)  # the pairs i < j
 
-    def sample(self, runner, snap) -> None:
-        ids, pos, t = runner.plan.ids, snap.positions, snap.t
+    def sample_many(self, runner, samples) -> None:
+        for j in range(len(samples)):
+            self._sample(runner, float(samples.t[j]), samples.positions[j], samples.gaps[j],
+                         {k: c[j] for k, c in samples.clearance.items()})
+
+    def _sample(self, runner, t: float, pos, gaps, clearance) -> None:
+        ids = runner.plan.ids
         found = []
         for o in runner.plan.obstacles:
-            d = snap.clearance[o.name]
+            d = clearance[o.name]
             for i, vid in enumerate(ids):
                 zone = 2 if d[i] < o.safety_radius else 1 if d[i] < o.detection_radius else 0
                 key = (vid, o.name)
@@ -197,10 +225,11 @@ class Encounters(Observer):
                                   f"(clearance {d[i]:.2f} m) at t = {t:.2f} s", pos[i],
                                   "WARN" if zone == 2 else "INFO"))
                 self.zones[key] = zone
-        near = (snap.gaps < NEAR_VEHICLE_GAP) & self.upper  # pairs i < j, as a matrix
-        for i, j in zip(*np.nonzero(near & ~self.near)):  # pairs that just came near
-            found.append((f"{ids[i]} and {ids[j]} within {snap.gaps[i, j]:.2f} m at t = {t:.2f} s",
-                          0.5 * (pos[i] + pos[j]), "WARN"))
+        near = (gaps < NEAR_VEHICLE_GAP) & self.upper  # pairs i < j, as a matrix
+        if near.any() or self.near.any():
+            for i, j in zip(*np.nonzero(near & ~self.near)):  # pairs that just came near
+                found.append((f"{ids[i]} and {ids[j]} within {gaps[i, j]:.2f} m at t = {t:.2f} s",
+                              0.5 * (pos[i] + pos[j]), "WARN"))
         self.near = near
         for text, p, level in found:
             runner.emit_event(t, text, p, level)
@@ -322,49 +351,62 @@ class Recording(Observer):
                 self.recorder.coverage(t, dom, first, grid.extent, m.targets, found)
             self._next_map = t + MAP_INTERVAL
 
-    def sample(self, runner, snap) -> None:
+    def sample_many(self, runner, samples) -> None:
+        """A block of samples as columns (a value array per scalar, per vehicle its poses)."""
         if not self._laid_out:
             self._layout(runner)
-        ctrl = runner.world.data.ctrl
+        S, ids = samples, samples.maker.ids
+        t, table = S.t, S.table
+        n_t = len(t)
         scalars = {}
-        for vid, agent in runner.agents.items():
-            for k, val in agent.signals.items():
-                scalars[f"telemetry/{vid}/signals/{k}"] = val
-            if vid in snap.formation_error:
-                scalars[f"telemetry/errors/{vid}/formation"] = snap.formation_error[vid]
-            if vid in snap.tracking_error:
-                scalars[f"telemetry/errors/{vid}/tracking"] = snap.tracking_error[vid]
-            if vid in snap.heading_error:
-                scalars[f"telemetry/heading_errors/{vid}"] = snap.heading_error[vid]
-            state = snap.states[vid]
-            scalars[f"telemetry/{vid}/speed"] = float(np.linalg.norm(state.vel_world))
+        for w, vid in enumerate(ids):
+            agent = runner.agents[vid]
+            for k, val in S.signals[vid].items():
+                scalars[f"telemetry/{vid}/signals/{k}"] = np.full(n_t, val) if isinstance(val, float) \
+                    else val
+            scalars[f"telemetry/errors/{vid}/formation"] = S.formation_error[:, w]
+            scalars[f"telemetry/errors/{vid}/tracking"] = S.tracking_error[:, w]
+            scalars[f"telemetry/heading_errors/{vid}"] = S.heading_error[:, w]
+            v_world = table[:, w, K.V_WORLD:K.V_WORLD + 3]
+            scalars[f"telemetry/{vid}/speed"] = np.sqrt(np.einsum("ti,ti->t", v_world, v_world))
             v = agent.vehicle
-            for name, j, lagged in zip(v.actuator_names, v.actuator_ids, state.actuator_states):
-                scalars[f"telemetry/{vid}/actuators/{name}/setpoint"] = float(ctrl[j])
-                scalars[f"telemetry/{vid}/actuators/{name}/state"] = float(lagged)
-        if runner.mission is not None:
-            self._mission(runner, snap.t, scalars)
-        self._comms(runner, snap.t, scalars)
-        poses = {vid: (s.position, s.quat) for vid, s in snap.states.items()}
-        if self._waves is not None and snap.t >= self._next_sea:
-            self.recorder.sea(snap.t, self._waves, np.mean([p for p, _ in poses.values()], 0),
-                              sea_patch(self._waves))
-            self._next_sea = snap.t + SEA_INTERVAL
-        self.recorder.sample(snap.t, poses, snap.slots, scalars)
+            lagged = S.act[:, v.act_adr]
+            for a, (name, c) in enumerate(zip(v.actuator_names, v.actuator_ids)):
+                scalars[f"telemetry/{vid}/actuators/{name}/setpoint"] = S.ctrl[:, c]
+                scalars[f"telemetry/{vid}/actuators/{name}/state"] = lagged[:, a]
+        if runner.mission is not None:  # (held over the block: it changes at the runner's instants)
+            held = {}
+            self._mission(runner, float(t[-1]), held)
+            scalars.update({k: np.full(n_t, v) for k, v in held.items()})
+        self._comms(S, scalars)
+        if self._waves is not None:
+            for j in range(n_t):
+                if t[j] >= self._next_sea:
+                    pos = table[j, :, K.POS:K.POS + 3]
+                    self.recorder.sea(float(t[j]), self._waves, pos.mean(0), sea_patch(self._waves))
+                    self._next_sea = float(t[j]) + SEA_INTERVAL
+        poses = {vid: (table[:, w, K.POS:K.POS + 3], table[:, w, K.QUAT:K.QUAT + 4])
+                 for w, vid in enumerate(ids)}
+        slots = {ids[w]: S.slots[:, w] for w in S.maker.slot_rows}
+        self.recorder.samples(t, poses, slots, scalars)
 
-    def _comms(self, runner, t: float, scalars: dict) -> None:
+    def _comms(self, S, scalars: dict) -> None:
         """Per network: link messages sent, delivered, dropped and late so far, and the bits
-        per second transmitted since the last sample."""
+        per second transmitted since the sample before (the block S's columns)."""
         last_t, last_bits = self._bits_at
+        t = S.t
         bits = {}
-        for net, counts in runner.comms.series().items():
-            for k in ("sent", "delivered", "dropped", "late"):
-                scalars[f"telemetry/comms/{net}/messages/{k}"] = counts[k]
-            bits[net] = counts["bits_transmitted"]
-            if last_t is not None and t > last_t:
-                rate = (bits[net] - last_bits[net]) / (t - last_t)
-                scalars[f"telemetry/comms/{net}/bits_per_second"] = rate
-        self._bits_at = (t, bits)
+        for net, rows in S.comms.items():
+            for c, k in enumerate(("sent", "delivered", "dropped", "late")):
+                scalars[f"telemetry/comms/{net}/messages/{k}"] = rows[:, c]
+            b = rows[:, 4]
+            bits[net] = float(b[-1])
+            prev_t = np.concatenate([[np.nan if last_t is None else last_t], t[:-1]])
+            prev_b = np.concatenate([[last_bits.get(net, np.nan)], b[:-1]])
+            with np.errstate(invalid="ignore", divide="ignore"):
+                rate = np.where(t > prev_t, (b - prev_b) / (t - prev_t), np.nan)
+            scalars[f"telemetry/comms/{net}/bits_per_second"] = rate
+        self._bits_at = (float(t[-1]), bits)
 
     def event(self, runner, t, text, position, level) -> None:
         self.recorder.event(t, text, position, level)

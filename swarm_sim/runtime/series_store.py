@@ -75,7 +75,13 @@ class SeriesStore:
 
     def done_row(self) -> None:
         """The sample at row :attr:`n` is written: the next row (a full chunk is spilled)."""
-        self.n += 1
+        self.done_rows(1)
+
+    def done_rows(self, k: int) -> None:
+        """The k samples from row :attr:`n` on are written (at most the chunk's room)."""
+        if self.n + k > self.rows:
+            raise ValueError(f"{k} rows do not fit the chunk's {self.rows - self.n} left")
+        self.n += k
         if self.n == self.rows:
             self._spill()
 

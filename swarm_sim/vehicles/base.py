@@ -193,16 +193,22 @@ class Vehicle:
         kinematics.states(d.qpos, d.qvel, self._qpos_adr, self._dof_adr, out)
         return self.state_from(out[0])
 
-    def state_from(self, row: np.ndarray) -> VehicleState:
-        """The state of one row of :func:`swarm_sim.native.kinematics.states` (views into it)."""
+    def state_from(self, row: np.ndarray, time: float | None = None, act=None,
+                   ctrl=None) -> VehicleState:
+        """The state of one row of :func:`swarm_sim.native.kinematics.states` (views into it) at
+        ``time`` (s), with the model's actuator states ``act`` and controls ``ctrl`` (default:
+        the data's now)."""
         d, K = self.data, kinematics
+        act = d.act if act is None else act
+        ctrl = d.ctrl if ctrl is None else ctrl
         return VehicleState(
-            time=float(d.time), position=row[K.POS:K.POS + 3], quat=row[K.QUAT:K.QUAT + 4],
-            rotation=row[K.ROT:K.ROT + 9].reshape(3, 3), rpy=row[K.RPY:K.RPY + 3],
-            vel_world=row[K.V_WORLD:K.V_WORLD + 3], vel_body=row[K.V_BODY:K.V_BODY + 3],
-            omega_body=row[K.W_BODY:K.W_BODY + 3], omega_world=row[K.W_WORLD:K.W_WORLD + 3],
-            depth=float(-row[K.POS + 2]), actuator_names=self.actuator_names,
-            actuator_states=d.act[self.act_adr], actuator_commands=d.ctrl[self.actuator_ids_arr])
+            time=float(d.time if time is None else time), position=row[K.POS:K.POS + 3],
+            quat=row[K.QUAT:K.QUAT + 4], rotation=row[K.ROT:K.ROT + 9].reshape(3, 3),
+            rpy=row[K.RPY:K.RPY + 3], vel_world=row[K.V_WORLD:K.V_WORLD + 3],
+            vel_body=row[K.V_BODY:K.V_BODY + 3], omega_body=row[K.W_BODY:K.W_BODY + 3],
+            omega_world=row[K.W_WORLD:K.W_WORLD + 3], depth=float(-row[K.POS + 2]),
+            actuator_names=self.actuator_names, actuator_states=act[self.act_adr],
+            actuator_commands=ctrl[self.actuator_ids_arr])
 
     def initial_height(self, world) -> float:
         """Height of the body origin when ``pos`` gives ``z = None``; families override."""

@@ -1,0 +1,141 @@
+"""The run's samples: taken by compiled code inside MuJoCo's step (between the runner's
+wake-ups) or by the runner at its instants, into one ring, and handed to the observers in blocks.
+
+References: the Python path of the same run (``Runner(plan, native=False)``, which takes every
+sample at its own instants), the world's own numpy count of hull contacts
+(``World.vehicle_contacts``), the recording trail's point-by-point rule, and the closed forms of
+a slot error and a clearance.
+"""
+
+import numpy as np
+import pytest
+
+from swarm_sim.recording import Trail
+from swarm_sim.runtime import Runner, prepare
+from swarm_sim.runtime.execute import resolve
+from swarm_sim.runtime.observers import Encounters, Observer, TimeSeries
+from tests.test_native_control import _assert_same
+
+
+def _two_boats_touching() -> dict:
+    """Two USVs of ``usv_station_keeping`` steering for the same point with their compiled
+    LOS/PID, the second from 3 m north: their hulls meet again and again; a buoy near the
+    second's start."""
+    data = resolve("usv_station_keeping").data
+    u1 = data["vehicles"]["usv1"]
+    u1["initial"] = {"pos": [0.0, 0.0, None], "rpy_deg": [0, 0, 0]}
+    u2 = {**u1, "initial": {"pos": [0.0, 3.0, None], "rpy_deg": [0, 0, -90]}}
+    data["vehicles"]["usv2"] = u2
+    data["obstacles"] = [{"name": "buoy", "type": "sphere", "pos": [0.0, 6.0, 0.0], "radius": 0.5,
+                          "detection_radius": 3.0, "safety_radius": 1.0}]
+    data["duration"] = 20.0
+    return data
+
+
+class WorldContacts(Observer):
+    """At each sample, the world's own count of hull contacts (the runner is then at snap.t)."""
+
+    def start(self, runner):
+        self.t, self.counts = [], []
+
+    def sample(self, runner, snap):
+        assert runner.time == snap.t
+        self.t.append(snap.t)
+        self.counts.append(runner.world.vehicle_contacts().copy())
+
+
+def _runs(data, observers=()):
+    out = []
+    for native in (True, False):
+        series, enc = TimeSeries(), Encounters()
+        runner = Runner(prepare(data), [series, enc, *observers] if not native else [series, enc],
+                        native=native)
+        runner.reset()
+        assert runner.run()[0] == "ok"
+        out.append((runner, series.arrays()))
+    return out
+
+
+def test_samples_inside_the_step_are_the_runners_own():
+    # the native run's samples (taken by MuJoCo's callback between wake-ups) equal the Python
+    # path's (each taken by the runner at its instant): states, controls, contacts of hulls
+    # touching at the start, clearances to a buoy, the encounters they make
+    counter = WorldContacts()
+    (native, a), (python, b) = _runs(_two_boats_touching(), [counter])
+    assert native._samples_inside and native.native_loop is not None
+    assert not python._samples_inside
+    _assert_same(a, b)
+    assert native.events == python.events and any("buoy" in text for _, text in native.events)
+    # the contacts against the world's own numpy count at each sample
+    contacts = np.stack([b["usv1/contacts"], b["usv2/contacts"]], 1)
+    assert np.array_equal(contacts, np.array(counter.counts)[:, :2])
+    inside = ~np.isin(b["t"], [0.0, b["t"][-1]])  # (most samples are taken inside the step)
+    assert contacts[inside].max() > 0 and (contacts[inside] > 0).sum() > 10
+    # clearance: the distance to the sphere's surface less the vehicle's radius (1.1 m)
+    d = np.linalg.norm(a["usv1/position"] - [0.0, 6.0, 0.0], axis=1) - 0.5 - 1.1
+    assert np.allclose(a["clearance/buoy"][:, 0], d, rtol=0, atol=1e-12)
+
+
+def test_the_runner_wakes_for_samples_only_when_it_must():
+    # with the samples inside the step, the runner wakes for its service every 128 samples
+    # (and the ticks' rings), not at each sample; a per-sample observer brings every wake-up back
+    data = _two_boats_touching()
+    counts = {}
+    for name, observers in (("blocks", [TimeSeries()]), ("per sample", [TimeSeries(), WorldContacts()])):
+        runner = Runner(prepare(data), observers)
+        runner.reset()
+        n = 0
+        while not runner.done:
+            runner.step()
+            n += 1
+        counts[name] = n
+    samples = 20.0 * 20 + 1
+    assert counts["blocks"] < samples / 20 and counts["per sample"] >= samples
+
+
+def test_a_trail_extended_in_blocks_keeps_the_points_added_one_by_one():
+    rng = np.random.default_rng(3)
+    points = rng.normal(size=(1000, 3))
+    one, many = Trail(16), Trail(16)
+    for p in points:
+        one.add(p)
+    i = 0
+    while i < len(points):
+        k = int(rng.integers(1, 40))
+        many.extend(points[i:i + k])
+        i += k
+    assert (one.stride, one.seen, one.n) == (many.stride, many.seen, many.n)
+    assert np.array_equal(one.points(), many.points())
+
+
+def test_the_formation_errors_are_the_slot_distances():
+    # default's boats: the slot from the drone's true state (its course above 0.3 m/s, the
+    # offset turned by it), the error horizontal (a boat stays at z = 0)
+    runner = Runner(prepare("default", duration=6.0), [series := TimeSeries()])
+    runner.reset()
+    runner.run()
+    a = series.arrays()
+    v = a["uav/vel_world"]
+    heading = np.where(np.hypot(v[:, 0], v[:, 1]) > 0.3, np.arctan2(v[:, 1], v[:, 0]),
+                       a["uav/rpy"][:, 2])
+    c, s = np.cos(heading), np.sin(heading)
+    d = np.array([-10.0, 8.0])  # usv1's offset in the leader's heading frame
+    slot = a["uav/position"][:, :2] + np.stack([c * d[0] - s * d[1], s * d[0] + c * d[1]], 1)
+    err = np.linalg.norm(slot - a["usv1/position"][:, :2], axis=1)
+    assert np.allclose(a["usv1/formation_error"], err, rtol=0, atol=1e-12)
+    assert np.isnan(a["uav/formation_error"]).all() and np.isfinite(a["uav/tracking_error"]).all()
+
+
+@pytest.mark.parametrize("name", ["default", "usv_station_keeping"])
+def test_a_snapshot_is_the_sample_of_now(name):
+    # Runner.snapshot (the learning environments' info) gives the sample the run takes then
+    runner = Runner(prepare(name, duration=2.0), [series := TimeSeries()])
+    runner.reset()
+    runner.run()
+    snap = runner.snapshot()
+    a = series.arrays()
+    assert snap.t == a["t"][-1]
+    for vid, state in snap.states.items():
+        assert np.array_equal(state.position, a[f"{vid}/position"][-1])
+    for vid, e in snap.formation_error.items():
+        assert e == a[f"{vid}/formation_error"][-1]
