@@ -378,6 +378,11 @@ class CommGraph:
 
     SERIES = ("sent", "delivered", "dropped", "late", "bits_transmitted")
 
+    @property
+    def silent(self) -> bool:
+        """Whether no vehicle has anyone to send to (the counts stay 0 for the whole run)."""
+        return not any(rs for net in self.networks for rs in net.receivers.values())
+
     def series(self) -> dict[str, dict[str, int]]:
         """Per network, the run so far (cumulative): link messages sent, delivered, dropped
         and late, and the bits transmitted (the time series and the recording sample these)."""

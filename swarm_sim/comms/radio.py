@@ -35,7 +35,7 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why."""
     if graph.blocked or graph.policies:
         return "links can be cut or vehicles broadcast on events"
-    if not any(rs for net in graph.networks for rs in net.receivers.values()):
+    if graph.silent:
         return "nobody sends"
     for net in graph.networks:
         if not net.plain:

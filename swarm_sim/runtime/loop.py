@@ -140,7 +140,7 @@ class Runner:
     def _plan_wakes(self) -> None:
         """The runner's wake-ups: the plan's instants, less the native groups' ticks and, where
         MuJoCo's callback can take them, the samples. It can where a native group ticks, the
-        comms are compiled radio (or none: the Python graph counts only at the runner's
+        comms are compiled radio (or silent: the Python graph counts only at the runner's
         instants) and every observer takes its samples in blocks (one with a per-sample hook
         may look at the runner, which is then at another time)."""
         loop, comms = self.native_loop, self.comms
@@ -148,7 +148,7 @@ class Runner:
             self._wake = self.plan.schedule
             return
         self._samples_inside = bool(
-            (comms.radio is not None or not comms.networks)
+            (comms.radio is not None or comms.silent)
             and all(takes_sample_blocks(o) for o in self._observers))
         loop.take_samples(self._ring if self._samples_inside else None)
         dt = self.plan.scenario.physics.timestep

@@ -111,12 +111,35 @@ class TimeSeries(Observer):
         plan = runner.plan  # a chunk no longer than the run's samples (the buffers are NaN-filled)
         samples = plan.total_steps // plan.sample_every + 2
         self.store = SeriesStore(shapes, self.folder, rows=min(CHUNK_ROWS, samples))
+        self._share()
         self._buffers()
+
+    # the per-vehicle keys that are columns of the samples' kinematic rows, and those that are
+    # columns of their (T, N) arrays: each vehicle's buffers are views of one shared buffer
+    KINEMATIC = {"position": (K.POS, 3), "quat": (K.QUAT, 4), "vel_world": (K.V_WORLD, 3),
+                 "vel_body": (K.V_BODY, 3), "omega_body": (K.W_BODY, 3), "rpy": (K.RPY, 3)}
+    PER_SAMPLE = ("formation_error", "heading_error", "tracking_error", "crashed", "contacts")
+
+    def _share(self) -> None:
+        """The shared buffers: the kinematic rows (N, 31), the (N, 5) scalars, the slots and
+        the disturbances (the store's buffers of those keys are views of them)."""
+        store, ids = self.store, self.ids
+        store.share("kinematics", (len(ids), K.WIDTH), {
+            f"{vid}/{k}": (w, slice(c, c + n)) for w, vid in enumerate(ids)
+            for k, (c, n) in self.KINEMATIC.items()})
+        store.share("per_sample", (len(ids), len(self.PER_SAMPLE)), {
+            f"{vid}/{k}": (w, c) for w, vid in enumerate(ids) for c, k in enumerate(self.PER_SAMPLE)})
+        store.share("slots", (len(ids), 3), {f"{vid}/slot": (w,) for w, vid in enumerate(ids)})
+        store.share("disturbance", (len(ids), 6),
+                    {f"{vid}/disturbance": (w,) for w, vid in enumerate(ids)})
 
     def _buffers(self) -> None:
         """Each key's buffer, looked up once (samples write into them directly)."""
-        buf = self.store.buffer
-        self._bufs = {vid: tuple(buf(f"{vid}/{k}") for k, _ in self.PER_VEHICLE) for vid in self.ids}
+        store = self.store
+        buf = store.buffer
+        self._kin, self._per = store.block("kinematics"), store.block("per_sample")
+        self._slots, self._dist = store.block("slots"), store.block("disturbance")
+        self._ctrl = {vid: buf(f"{vid}/ctrl") for vid in self.ids}
         self._comms = [(buf(f"comms/{net}/{k}"), net, k) for net in self._networks
                        for k in self._series_keys]
         self._t, self._separation = buf("t"), buf("separation")
@@ -141,27 +164,19 @@ class TimeSeries(Observer):
         """Rows a..b-1 of the block S into the buffers' rows i.. ."""
         j = i + b - a
         self._t[i:j] = S.t[a:b]
-        table = S.table[a:b]
+        self._kin[i:j] = S.table[a:b]
+        per = self._per[i:j]
+        per[:, :, 0] = S.formation_error[a:b]
+        per[:, :, 1] = S.heading_error[a:b]
+        per[:, :, 2] = S.tracking_error[a:b]
+        per[:, :, 3] = S.crashed[a:b]
+        per[:, :, 4] = S.contacts[a:b]
+        self._slots[i:j] = S.slots[a:b]
+        self._dist[i:j] = S.disturbance[a:b]
+        ctrl = S.ctrl[a:b]
         signal_bufs, buffer = self._signal_bufs, self.store.buffer
-        for w, vid in enumerate(self.ids):
-            (b_pos, b_quat, b_vw, b_vb, b_w, b_rpy, b_ctrl, b_slot, b_ferr, b_herr, b_terr,
-             b_crashed, b_contacts, b_dist) = self._bufs[vid]
-            row = table[:, w]
-            b_pos[i:j] = row[:, K.POS:K.POS + 3]
-            b_quat[i:j] = row[:, K.QUAT:K.QUAT + 4]
-            b_vw[i:j] = row[:, K.V_WORLD:K.V_WORLD + 3]
-            b_vb[i:j] = row[:, K.V_BODY:K.V_BODY + 3]
-            b_w[i:j] = row[:, K.W_BODY:K.W_BODY + 3]
-            b_rpy[i:j] = row[:, K.RPY:K.RPY + 3]
-            agent = runner.agents[vid]
-            b_ctrl[i:j] = S.ctrl[a:b, agent.vehicle.actuator_ids_arr]
-            b_slot[i:j] = S.slots[a:b, w]
-            b_ferr[i:j] = S.formation_error[a:b, w]
-            b_herr[i:j] = S.heading_error[a:b, w]
-            b_terr[i:j] = S.tracking_error[a:b, w]
-            b_crashed[i:j] = S.crashed[a:b, w]
-            b_contacts[i:j] = S.contacts[a:b, w]
-            b_dist[i:j] = S.disturbance[a:b, w]
+        for vid in self.ids:
+            self._ctrl[vid][i:j] = ctrl[:, runner.agents[vid].vehicle.actuator_ids_arr]
             for k, v in S.signals[vid].items():
                 if not isinstance(v, float):
                     v = v[a:b]

@@ -21,7 +21,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from swarm_sim.evaluation import metrics as M
 from swarm_sim.native import control as native_control
 from swarm_sim.native import kinematics as K
 from swarm_sim.native import sampler as S
@@ -241,6 +240,7 @@ class SampleMaker:
         self.tracks = [(index[v], path) for v, path in p.paths.items() if v not in p.slots]
         self.obstacles = list(p.obstacles)
         self.networks = list(runner.comms.series())
+        self._held = None  # the disturbances set by hand, repeated for a block
 
     # -- the block ------------------------------------------------------------------------------
     def make(self, ring: SampleRing, rows: np.ndarray) -> Samples:
@@ -253,7 +253,7 @@ class SampleMaker:
         return Samples(
             t, table, ring.out_ctrl[rows], ring.out_act[rows], ring.out_crashed[rows],
             ring.out_contacts[rows], slots, heading, ferr, herr, terr,
-            M.pairwise_gaps(pos, self.radii),
+            _gaps(table, self.radii),
             {o.name: _distances(o, pos) - self.radii for o in self.obstacles},
             self._disturbances(t, table),
             {net: ring.out_comms[rows, j] for j, net in enumerate(self.networks)},
@@ -298,8 +298,7 @@ class SampleMaker:
                 target = rows_of(t)[0]
             else:
                 target = np.array([path(tt).position for tt in t.tolist()])
-            e = target - table[:, i, K.POS:K.POS + 3]
-            out[:, i] = np.sqrt(np.einsum("ti,ti->t", e, e))
+            _distances_to(table, i, np.ascontiguousarray(target, float), out)
         return out
 
     def _disturbances(self, t, table):
@@ -307,7 +306,10 @@ class SampleMaker:
         w = self.world
         n_t, n = table.shape[:2]
         if w.disturbances is None and not w.disturbance_world.any():
-            return np.broadcast_to(w.disturbance_body, (n_t, n, 6))
+            held = self._held
+            if held is None or held.shape[0] < n_t or not np.array_equal(held[0], w.disturbance_body):
+                held = self._held = np.repeat(w.disturbance_body[None], max(n_t, 16), axis=0)
+            return held[:n_t]
         out = np.empty((n_t, n, 6))
         for j, tt in enumerate(t.tolist()):
             rotations = table[j, :, K.ROT:K.ROT + 9].reshape(n, 3, 3)
@@ -335,6 +337,34 @@ def _distances(obstacle, pos) -> np.ndarray:
     if isinstance(obstacle, Box):
         return np.array([obstacle.distance(pos[j]) for j in range(n_t)]).reshape(n_t, n)
     return np.asarray(obstacle.distance(pos.reshape(-1, 3))).reshape(n_t, n)
+
+
+@njit(cache=True)
+def _gaps(table, radii):  # pragma: no cover - compiled
+    """(T, N, N) m: the surface gaps between all vehicles, |p_i - p_j| - r_i - r_j (inf on the
+    diagonal), from the kinematic rows (T, N, 31) and the radii (N,)."""
+    n_t, n = table.shape[0], table.shape[1]
+    out = np.empty((n_t, n, n))
+    for j in range(n_t):
+        for a in range(n):
+            out[j, a, a] = np.inf
+            for b in range(a + 1, n):
+                dx = table[j, a, K.POS] - table[j, b, K.POS]
+                dy = table[j, a, K.POS + 1] - table[j, b, K.POS + 1]
+                dz = table[j, a, K.POS + 2] - table[j, b, K.POS + 2]
+                g = math.sqrt(dx * dx + dy * dy + dz * dz) - radii[a] - radii[b]
+                out[j, a, b] = out[j, b, a] = g
+    return out
+
+
+@njit(cache=True)
+def _distances_to(table, i, target, out):  # pragma: no cover - compiled
+    """out[:, i] = |target - p_i| (m) at each of T rows (target (T, 3))."""
+    for j in range(table.shape[0]):
+        dx = target[j, 0] - table[j, i, K.POS]
+        dy = target[j, 1] - table[j, i, K.POS + 1]
+        dz = target[j, 2] - table[j, i, K.POS + 2]
+        out[j, i] = math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 @njit(cache=True)

@@ -42,11 +42,38 @@ class SeriesStore:
         self.n = 0  # rows in the current chunk
         self.written: Path | None = None  # the timeseries.npz the parts went into
         self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
+        self._blocks: dict[str, tuple[np.ndarray, dict]] = {}  # name -> (buffer, key -> index)
+
+    def share(self, name: str, shape: tuple, views: dict[str, tuple]) -> np.ndarray:
+        """One buffer of rows x ``shape`` whose parts are the buffers of several keys (``views``:
+        key -> its index into one row, e.g. ``(vehicle, slice(0, 3))``), so a block of samples
+        is written to all of them at once; returns it (the same array from chunk to chunk)."""
+        block = self._new(shape)
+        self._blocks[name] = (block, dict(views))
+        self._view(name)
+        return block
+
+    def block(self, name: str) -> np.ndarray:
+        return self._blocks[name][0]
+
+    def _view(self, name: str) -> None:
+        block, views = self._blocks[name]
+        for key, index in views.items():
+            self._buffers[key] = block[(slice(None),) + tuple(index)]
+
+    def __getstate__(self):
+        state = dict(self.__dict__)  # the keys of blocks are views: made again when loaded
+        shared = {k for _, views in self._blocks.values() for k in views}
+        state["_buffers"] = {k: b for k, b in self._buffers.items() if k not in shared}
+        return state
 
     def __setstate__(self, state) -> None:
         """Back from a checkpoint: part files written after it (by the run that was stopped)
         are removed, so the series goes on from the checkpoint's rows."""
+        state.setdefault("_blocks", {})
         self.__dict__.update(state)
+        for name in self._blocks:
+            self._view(name)
         if self.folder is not None:
             self.folder.mkdir(parents=True, exist_ok=True)
             for f in self.folder.glob("part-*.npz"):
@@ -97,6 +124,8 @@ class SeriesStore:
         self.n = 0
         for b in self._buffers.values():
             b.fill(np.nan)
+        for block, _ in self._blocks.values():
+            block.fill(np.nan)
 
     def column(self, key: str) -> np.ndarray:
         """One key's whole series (spilled chunks and the current one; once
