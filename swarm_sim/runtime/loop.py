@@ -136,6 +136,7 @@ class Runner:
         self._maker = SampleMaker(self)
         self._scratch = None  # a ring of one for snapshot()
         self._plan_wakes()
+        self.snapshot()  # the samples' compiled code loaded now, not in the run's first sample
 
     def _plan_wakes(self) -> None:
         """The runner's wake-ups: the plan's instants, less the native groups' ticks and, where
