@@ -139,3 +139,27 @@ def test_a_snapshot_is_the_sample_of_now(name):
         assert np.array_equal(state.position, a[f"{vid}/position"][-1])
     for vid, e in snap.formation_error.items():
         assert e == a[f"{vid}/formation_error"][-1]
+
+
+@pytest.mark.parametrize("name", ["seed003_remus_line", "usv_column_obstacles"])
+def test_samples_sent_in_blocks_are_those_sent_one_by_one(name):
+    # Runner.run keeps the runner's own samples (a Python-path run) to send 64 at a time, with
+    # each one's signals as they were then; stepping by hand sends each at once: the same
+    # series, and the same events in the same order (encounters among the others)
+    plan = prepare(name, duration=12.0)
+    out = []
+    for by_run in (True, False):
+        series, enc = TimeSeries(), Encounters()
+        runner = Runner(plan, [series, enc])
+        runner.reset()
+        if by_run:
+            assert runner.run()[0] == "ok"
+        else:
+            while not runner.done:
+                runner.step()
+        out.append((series.arrays(), runner.events))
+    (a, events_a), (b, events_b) = out
+    assert not runner._samples_inside
+    _assert_same(a, b)
+    assert any(k.split("/")[1] == "signal" for k in a.keys() if k.count("/") >= 2)
+    assert events_a == events_b

@@ -92,6 +92,7 @@ class _Standard:
         return [self.series, self.encounters, self.stats]
 
     def save(self, runner, out: Path, wall_now: float) -> None:
+        runner.flush_samples()  # the samples so far in the series the checkpoint keeps
         checkpoint.save(runner, out / CHECKPOINT, self.observers,
                         {"wall": self.wall_before + wall_now, "resumed_at": list(self.resumed_at),
                          "every": self.every, "source": list(self.source)})

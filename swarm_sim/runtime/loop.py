@@ -33,6 +33,8 @@ from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks
 from swarm_sim.runtime.samples import SampleMaker, SampleRing, Snapshot  # noqa: F401 (Snapshot: API)
 from swarm_sim.world import SimulationDiverged
 
+DEFERRED = 64  # of the runner's own samples at most wait to go to the observers together
+
 
 @dataclass
 class RunResult:
@@ -74,6 +76,9 @@ class Runner:
         self._ring = None  # the samples' ring (swarm_sim.runtime.samples), made for each world
         self._maker = None  # what turns its rows into the observers' Samples
         self._samples_inside = False  # whether MuJoCo's callback takes the samples
+        self._defer = False  # whether the runner's own samples wait to go out in blocks
+        self._held: list = []  # per deferred sample: the Python vehicles' signals then
+        self._dispatching = False
         self.comms = None
         self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
         self.events: list[tuple[float, str]] = []
@@ -136,7 +141,7 @@ class Runner:
         self._maker = SampleMaker(self)
         self._scratch = None  # a ring of one for snapshot()
         self._plan_wakes()
-        self.snapshot()  # the samples' compiled code loaded now, not in the run's first sample
+        self._warm_samples()
 
     def _plan_wakes(self) -> None:
         """The runner's wake-ups: the plan's instants, less the native groups' ticks and, where
@@ -414,15 +419,38 @@ class Runner:
         """The sample the runner would take now (t: the world's time, s), as a Snapshot; taken
         apart from the run's own samples (nothing is recorded)."""
         if self._scratch is None:
-            self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 1)
+            self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 2)
+        scratch = self._scratch
+        scratch.take_now(self.world.time, self._step)
+        row = np.array([scratch.waiting - 1 + scratch.drained], np.int64) % scratch.cap
+        scratch.drain()
+        return self._maker.make(scratch, row).snapshot(0)
+
+    def _warm_samples(self) -> None:
+        """The samples' compiled code loaded now, for one sample and for a block (not in the
+        run's first ones)."""
+        self.snapshot()
         self._scratch.take_now(self.world.time, self._step)
-        return self._maker.make(self._scratch, np.zeros(1, np.int64)).snapshot(0)
+        self._scratch.take_now(self.world.time, self._step)
+        self._maker.make(self._scratch, self._scratch.drain())
 
     def _sample(self, t: float, step: int) -> None:
         """The runner's own sample at its instant (t s, step ``step``), to the observers with
-        any taken inside the step before it."""
+        any taken inside the step before it; within :meth:`run`, where no native group takes
+        samples and every observer takes blocks, up to DEFERRED of them wait to go together
+        (with each one's signals of the Python vehicles kept: they change at the next tick)."""
         self._ring.take_now(t, step)
-        self._dispatch_samples()
+        if not self._defer:
+            self._dispatch_samples()
+            return
+        self._held.append(self._maker.held_signals())
+        if len(self._held) >= DEFERRED:
+            self.flush_samples()
+
+    def flush_samples(self) -> None:
+        """Every sample taken so far to the observers (before an event, a checkpoint, the end)."""
+        if not self._dispatching:
+            self._dispatch_samples()
 
     def _dispatch_samples(self, before: float | None = None) -> None:
         """The samples taken since the last dispatch (those before ``before`` s only, if given),
@@ -431,12 +459,19 @@ class Runner:
         rows = ring.drain() if before is None else ring.drain_before(before)
         if rows is None:
             return
-        samples = self._maker.make(ring, rows)
-        for o in self.observers:
-            o.sample_many(self, samples)
+        held, self._held = (self._held or None), []
+        samples = self._maker.make(ring, rows, held)
+        self._dispatching = True
+        try:
+            for o in self.observers:
+                o.sample_many(self, samples)
+        finally:
+            self._dispatching = False
 
     def emit_event(self, t: float, text: str, position, level: str = "INFO") -> None:
-        """An event (an encounter, a divergence): kept for the summary, sent to the observers."""
+        """An event (an encounter, a divergence): kept for the summary, sent to the observers
+        (after the samples before it)."""
+        self.flush_samples()
         self.events.append((t, text))
         for o in self.observers:
             o.event(self, t, text, position, level)
@@ -454,6 +489,8 @@ class Runner:
         # the collector's full passes, which would rescan it every time (tens of ms a pass)
         gc.freeze()
         wall0 = time.perf_counter()
+        self._defer = (not self._samples_inside and self.mission is None
+                       and all(takes_sample_blocks(o) for o in self._observers))
         try:
             while not self._finished:
                 if self._stop is not None:
@@ -465,6 +502,7 @@ class Runner:
                     progress(self.time - before)
                 if after_step is not None and not self._finished:
                     after_step(self)
+            self.flush_samples()
         except SimulationDiverged as exc:
             status, message = "diverged", str(exc)
             self.emit_event(self.time, message, np.zeros(3), "ERROR")
@@ -475,7 +513,14 @@ class Runner:
             tb = traceback.format_exc()
         finally:
             gc.unfreeze()
+            self._defer = False
         wall = time.perf_counter() - wall0
+        try:
+            self.flush_samples()  # (those of a run that ended early)
+        except Exception as exc:  # a bug: said so, and the outputs so far still written
+            if status != "error":
+                status, message = "error", f"{type(exc).__name__}: {exc} (at t = {self.time:.3f} s)"
+            tb = (tb or "") + traceback.format_exc()
         if self.native_loop is not None and not self._finished:
             try:  # the ticks of an unfinished block of steps are counted too
                 self._send_native_messages(self.time)

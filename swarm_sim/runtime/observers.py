@@ -175,11 +175,12 @@ class TimeSeries(Observer):
         self._dist[i:j] = S.disturbance[a:b]
         ctrl = S.ctrl[a:b]
         signal_bufs, buffer = self._signal_bufs, self.store.buffer
+        one = j - i == 1
         for vid in self.ids:
             self._ctrl[vid][i:j] = ctrl[:, runner.agents[vid].vehicle.actuator_ids_arr]
             for k, v in S.signals[vid].items():
-                if not isinstance(v, float):
-                    v = v[a:b]
+                if isinstance(v, np.ndarray):
+                    v = v[a] if one else v[a:b]
                 bf = signal_bufs.get((vid, k))
                 if bf is None:  # a signal first reported now: its key (NaN before)
                     if not np.any(v == v):
@@ -187,7 +188,10 @@ class TimeSeries(Observer):
                     key = self._signal_keys[vid, k] = f"{vid}/signal/{k}"
                     self.store.add_key(key)
                     bf = signal_bufs[vid, k] = buffer(key)
-                bf[i:j] = v
+                if one:
+                    bf[i] = v
+                else:
+                    bf[i:j] = v
         for k, v in S.mission.items():
             buffer(f"mission/{k}")[i:j] = v
         for bf, net, k in self._comms:
@@ -377,8 +381,8 @@ class Recording(Observer):
         for w, vid in enumerate(ids):
             agent = runner.agents[vid]
             for k, val in S.signals[vid].items():
-                scalars[f"telemetry/{vid}/signals/{k}"] = np.full(n_t, val) if isinstance(val, float) \
-                    else val
+                held = not isinstance(val, np.ndarray)
+                scalars[f"telemetry/{vid}/signals/{k}"] = np.full(n_t, float(val)) if held else val
             scalars[f"telemetry/errors/{vid}/formation"] = S.formation_error[:, w]
             scalars[f"telemetry/errors/{vid}/tracking"] = S.tracking_error[:, w]
             scalars[f"telemetry/heading_errors/{vid}"] = S.heading_error[:, w]

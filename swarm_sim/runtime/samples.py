@@ -60,7 +60,7 @@ class Samples:
     formation, heading (rad) and tracking errors (T, N: NaN where they do not apply), gaps
     (T, N, N), clearances (name -> (T, N)), disturbances (T, N, 6: body frame, N and N m), per
     network its counts so far (name -> (T, 5): the comms' SERIES), per vehicle its signals (name
-    -> a float held over the block or a (T,) array: NaN where nothing was reported) and the
+    -> a number held over the block or a (T,) array: NaN where nothing was reported) and the
     mission's series (name -> value, held over the block)."""
 
     t: np.ndarray
@@ -93,7 +93,7 @@ class Samples:
     def signal(self, vid: str, name: str, j: int) -> float:
         """Vehicle ``vid``'s signal ``name`` at row j (NaN where it has none)."""
         v = self.signals[vid].get(name, math.nan)
-        return float(v) if isinstance(v, float) else float(v[j])
+        return float(v[j]) if isinstance(v, np.ndarray) else float(v)
 
     def snapshot(self, j: int) -> Snapshot:
         """Row j as a :class:`Snapshot`."""
@@ -109,8 +109,8 @@ class Samples:
                 herr[vid] = float(self.heading_error[j, i])
         for i, _ in mk.tracks:
             track[mk.ids[i]] = float(self.tracking_error[j, i])
-        signals = {vid: {k: (v if isinstance(v, float) else float(v[j])) for k, v in sig.items()}
-                   for vid, sig in self.signals.items()}
+        signals = {vid: {k: (float(v[j]) if isinstance(v, np.ndarray) else v)
+                         for k, v in sig.items()} for vid, sig in self.signals.items()}
         signals = {vid: {k: v for k, v in sig.items() if v == v} for vid, sig in signals.items()}
         return Snapshot(t, states, self.positions[j], slots, ferr, herr, track, self.gaps[j],
                         {k: c[j] for k, c in self.clearance.items()}, self.contacts[j], signals)
@@ -243,7 +243,15 @@ class SampleMaker:
         self._held = None  # the disturbances set by hand, repeated for a block
 
     # -- the block ------------------------------------------------------------------------------
-    def make(self, ring: SampleRing, rows: np.ndarray) -> Samples:
+    def held_signals(self) -> dict:
+        """The Python vehicles' signals now (vehicle id -> name -> value), for a sample that
+        goes to the observers later."""
+        return {vid: dict(agent.signals) for vid, agent in self.runner.agents.items()
+                if agent.native is None}
+
+    def make(self, ring: SampleRing, rows: np.ndarray, held: list | None = None) -> Samples:
+        """The block of ring ``rows``; ``held``: per row the Python vehicles' signals then
+        (:meth:`held_signals`; default: theirs now, for every row)."""
         t, table = ring.out_t[rows], ring.out_table[rows]
         slots, heading = self._slots(t, table)
         ferr, herr = _slot_errors(table, slots, heading, self.floats)
@@ -257,7 +265,8 @@ class SampleMaker:
             {o.name: _distances(o, pos) - self.radii for o in self.obstacles},
             self._disturbances(t, table),
             {net: ring.out_comms[rows, j] for j, net in enumerate(self.networks)},
-            self._signals(ring, rows), runner.mission.series() if runner.mission is not None else {},
+            self._signals(ring, rows, held),
+            runner.mission.series() if runner.mission is not None else {},
             self)
 
     def _slots(self, t, table):
@@ -316,13 +325,22 @@ class SampleMaker:
             out[j] = w.disturbance_wrenches(tt, rotations)
         return out
 
-    def _signals(self, ring: SampleRing, rows) -> dict:
+    def _signals(self, ring: SampleRing, rows, held) -> dict:
         """Per vehicle its signals: a native group's member's from its group's tick at each
-        sample ((T,) arrays), another's as its law left them (held over the block)."""
+        sample ((T,) arrays), another's as its law left them (held over the block) or as kept
+        at each sample (``held``)."""
         out = {}
-        for vid, agent in self.runner.agents.items():
-            if agent.native is None:
-                out[vid] = agent.signals
+        if held is not None and len(held) == 1:
+            out.update(held[0])
+        elif held is not None:
+            for vid in held[0]:
+                rows_of = [h[vid] for h in held]
+                names = dict.fromkeys(k for r in rows_of for k in r)
+                out[vid] = {k: np.array([r.get(k, np.nan) for r in rows_of]) for k in names}
+        else:
+            for vid, agent in self.runner.agents.items():
+                if agent.native is None:
+                    out[vid] = agent.signals
         for g, group in enumerate(ring.groups):
             per = group.signal_rows(ring.out_done[rows, g])
             for i, vid in enumerate(group.group.ids):
