@@ -261,14 +261,18 @@ class Recorder:
         for vid, p in slots.items():
             self._slots[vid].append((times, p))
         values, at = self._scalars, self._scalar_t
-        for key, v in scalars.items():
-            keep = np.isfinite(v)
-            if keep.all():
-                values[key].append(v)
-                at[key].append(times)
-            elif keep.any():
-                values[key].append(v[keep])
-                at[key].append(times[keep])
+        keys = list(scalars)
+        if keys:
+            block = np.array([scalars[k] for k in keys], float).reshape(len(keys), len(times))
+            finite = np.isfinite(block)
+            whole, some = finite.all(axis=1).tolist(), finite.any(axis=1).tolist()
+            for r, key in enumerate(keys):
+                if whole[r]:
+                    values[key].append(block[r])
+                    at[key].append(times)
+                elif some[r]:
+                    values[key].append(block[r][finite[r]])
+                    at[key].append(times[finite[r]])
         if times[-1] - self._last_flush >= self.chunk_seconds:
             self.flush()
 

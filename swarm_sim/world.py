@@ -148,6 +148,7 @@ class World:
         self._qpos_adr = np.array([v.qpos_adr for v in self._vlist], np.int64)
         self._dof_adr = np.array([v.dof_adr for v in self._vlist], np.int64)
         self.disturbance_body = np.zeros((len(self._vlist), 6))  # N, N m (body FLU)
+        self.disturbances_set = 0  # counts the changes of the disturbances set by hand
         self.disturbance_world = np.zeros((len(self._vlist), 3))  # N (world ENU)
         self._setup_vehicles(vehicle_roots)
         in_use = self.effects_in_use()
@@ -322,6 +323,7 @@ class World:
                 self.native.set_waves(waves)
         mujoco.mj_setState(self.model, self.data, self._initial, _STATE)
         self.disturbance_body[:] = 0.0
+        self.disturbances_set += 1
         self.disturbance_world[:] = 0.0
         self.disturbances = disturbances if disturbances else None
         if self.quadrotors is not None:
@@ -354,6 +356,7 @@ class World:
         and seed); MuJoCo's warning counters start again from this data's own."""
         mujoco.mj_setState(self.model, self.data, s["mujoco"], _CHECKPOINT_STATE)
         self.disturbance_body[:] = s["disturbance_body"]
+        self.disturbances_set += 1
         self.disturbance_world[:] = s["disturbance_world"]
         if self.quadrotors is not None:
             self.quadrotors.set_episode_state(s["quadrotors"])
@@ -517,6 +520,7 @@ class World:
                         force_world=(0, 0, 0)) -> None:
         """Constant external wrench until changed: body force and torque (N, N m), world force (N)."""
         i = self.vehicle(vehicle_id).index
+        self.disturbances_set += 1
         self.disturbance_body[i] = np.concatenate([np.asarray(force_body, float),
                                                    np.asarray(torque_body, float)])
         self.disturbance_world[i] = np.asarray(force_world, float)

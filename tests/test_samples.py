@@ -163,3 +163,18 @@ def test_samples_sent_in_blocks_are_those_sent_one_by_one(name):
     _assert_same(a, b)
     assert any(k.split("/")[1] == "signal" for k in a.keys() if k.count("/") >= 2)
     assert events_a == events_b
+
+
+def test_held_signals_are_taken_row_for_row():
+    # segments of kept signals (a number held over its rows, or an array per row), taken a
+    # number of rows at a time: a segment cut where it has more, its rest taken next
+    from swarm_sim.runtime.samples import HeldSignals
+
+    held = HeldSignals()
+    held.add(3, {"a": {"x": np.array([1.0, 2.0, 3.0]), "y": 7.0}})
+    held.add(2, {"a": {"x": np.array([4.0, 5.0])}})
+    first = held.take(2)
+    assert [n for n, _ in first] == [2] and np.array_equal(first[0][1]["a"]["x"], [1.0, 2.0])
+    rest = held.take(3)
+    assert [n for n, _ in rest] == [1, 2] and rest[0][1]["a"] == {"x": np.array([3.0]), "y": 7.0}
+    assert held.rows == 0 and held.take(1) is None

@@ -5,10 +5,11 @@ One :meth:`Runner.step` is one scheduled instant: sonars due ping (into their gr
 mission's cameras and multibeams due look (their contacts into the vehicles' books, the look
 into the mission's coverage), vehicles due observe themselves and broadcast, due messages are
 delivered, due controllers command their vehicles (held until their next tick: zero-order hold),
-a sample is taken if due; then the world advances to the next instant at which anything is due.
-Observers (time series, encounters, command statistics, the rerun recording) hang on the hooks
-``start``, ``ping``, ``look``, ``command``, ``sample``, ``event`` and ``finish``; the runner knows
-nothing of files or YAML.
+a sample is taken if due (or, between the runner's instants, by MuJoCo's callback:
+:mod:`swarm_sim.runtime.samples`); then the world advances to the next instant at which
+anything is due. Observers (time series, encounters, command statistics, the rerun recording)
+hang on the hooks ``start``, ``ping``, ``look``, ``command``, ``sample`` / ``sample_many``,
+``event`` and ``finish``; the runner knows nothing of files or YAML.
 
 :meth:`Runner.run` turns every way a run can end into a status, and the outputs so far are kept:
 ``ok``, ``diverged`` (the message names the vehicle and the last good time), ``interrupted``
@@ -29,11 +30,11 @@ from swarm_sim.api import Message
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
 from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
-from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks
-from swarm_sim.runtime.samples import SampleMaker, SampleRing, Snapshot  # noqa: F401 (Snapshot: API)
+from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks, takes_samples
+from swarm_sim.runtime.samples import HeldSignals, SampleMaker, SampleRing, Snapshot  # noqa: F401
 from swarm_sim.world import SimulationDiverged
 
-DEFERRED = 64  # of the runner's own samples at most wait to go to the observers together
+DEFERRED = 64  # samples waiting (within Runner.run) go to the observers together
 
 
 @dataclass
@@ -77,7 +78,7 @@ class Runner:
         self._maker = None  # what turns its rows into the observers' Samples
         self._samples_inside = False  # whether MuJoCo's callback takes the samples
         self._defer = False  # whether the runner's own samples wait to go out in blocks
-        self._held: list = []  # per deferred sample: the Python vehicles' signals then
+        self._held = HeldSignals()  # the signals of the samples waiting, as they were
         self._dispatching = False
         self.comms = None
         self.mission = None  # a search mission's state (swarm_sim.mission.state.Mission)
@@ -126,6 +127,7 @@ class Runner:
         tick); whether the samples can be taken inside MuJoCo's step depends on them too."""
         self._observers = list(observers)
         self._command_observers = [o for o in self._observers if hears_commands(o)]
+        self._sample_observers = [o for o in self._observers if takes_samples(o)]
         if getattr(self, "_ring", None) is not None:  # (a world is built)
             self._plan_wakes()
 
@@ -275,13 +277,7 @@ class Runner:
         try:
             world.step(nxt - step)
         finally:  # samples and impacts up to a divergence are reported too
-            impacts = self._impacts()
-            if self._samples_inside:
-                self._dispatch_samples(impacts[0][1] if impacts else None)
-            for vid, t_hit, v in impacts:
-                self._report_impact(vid, t_hit, v)
-            if self._samples_inside:
-                self._dispatch_samples()
+            self._after_steps()
         if self.native_loop is not None:
             self.native_loop.check()
         self._step = nxt
@@ -319,6 +315,23 @@ class Runner:
                 for o in self._command_observers:
                     o.group_commands(self, group.group.ids, times, command)
 
+    def _after_steps(self) -> None:
+        """After a block of steps: the samples MuJoCo's callback took in it (sent on now, or
+        kept with the Python vehicles' signals, which did not change in it, to go with the
+        next ones), the impacts among them at their times."""
+        impacts = self._impacts()
+        ring = self._ring
+        if self._samples_inside and self._defer:  # their signals now, before the rings turn over
+            new = ring.waiting - self._held.rows
+            if new > 0:
+                rows = np.arange(ring.drained + self._held.rows, ring.drained + ring.waiting) % ring.cap
+                self._held.add(new, self._maker.signals_of(ring, rows))
+        for vid, t_hit, v in impacts:
+            self._dispatch_samples(t_hit)
+            self._report_impact(vid, t_hit, v)
+        if self._samples_inside and (not self._defer or self._held.rows >= DEFERRED):
+            self._dispatch_samples()
+
     def _impacts(self) -> list:
         """(vehicle id, time s, velocity m/s) of the aerial vehicles that reached the water in
         the last steps, in time order."""
@@ -331,7 +344,7 @@ class Runner:
         self.crashes[vid] = {"time": t, "speed": speed, "velocity": v.tolist()}
         pos = self.world.state(vid).position
         self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
-                        "rotors off", pos, "WARN")
+                        "rotors off", pos, "WARN", flush=False)  # (the samples before it are out)
 
     def _observe(self, t: float, due: list) -> dict:
         """The due agents observe themselves and broadcast, in vehicle order (a control group
@@ -436,15 +449,17 @@ class Runner:
 
     def _sample(self, t: float, step: int) -> None:
         """The runner's own sample at its instant (t s, step ``step``), to the observers with
-        any taken inside the step before it; within :meth:`run`, where no native group takes
-        samples and every observer takes blocks, up to DEFERRED of them wait to go together
-        (with each one's signals of the Python vehicles kept: they change at the next tick)."""
+        any taken inside the step before it; within :meth:`run`, where every observer takes
+        blocks (and no mission runs), the samples wait until DEFERRED of them go together (each
+        with the Python vehicles' signals as they were: they change at the next tick)."""
         self._ring.take_now(t, step)
         if not self._defer:
             self._dispatch_samples()
             return
-        self._held.append(self._maker.held_signals())
-        if len(self._held) >= DEFERRED:
+        ring = self._ring
+        self._held.add(1, self._maker.signals_of(ring, np.array([(ring.drained + ring.waiting - 1)
+                                                                  % ring.cap])))
+        if self._held.rows >= DEFERRED:
             self.flush_samples()
 
     def flush_samples(self) -> None:
@@ -459,19 +474,23 @@ class Runner:
         rows = ring.drain() if before is None else ring.drain_before(before)
         if rows is None:
             return
-        held, self._held = (self._held or None), []
+        held = self._held.take(len(rows))
+        if not self._sample_observers:
+            return
         samples = self._maker.make(ring, rows, held)
         self._dispatching = True
         try:
-            for o in self.observers:
+            for o in self._sample_observers:
                 o.sample_many(self, samples)
         finally:
             self._dispatching = False
 
-    def emit_event(self, t: float, text: str, position, level: str = "INFO") -> None:
+    def emit_event(self, t: float, text: str, position, level: str = "INFO",
+                   flush: bool = True) -> None:
         """An event (an encounter, a divergence): kept for the summary, sent to the observers
-        (after the samples before it)."""
-        self.flush_samples()
+        (after the samples taken so far, unless not ``flush``)."""
+        if flush:
+            self.flush_samples()
         self.events.append((t, text))
         for o in self.observers:
             o.event(self, t, text, position, level)
@@ -489,7 +508,7 @@ class Runner:
         # the collector's full passes, which would rescan it every time (tens of ms a pass)
         gc.freeze()
         wall0 = time.perf_counter()
-        self._defer = (not self._samples_inside and self.mission is None
+        self._defer = (self.mission is None
                        and all(takes_sample_blocks(o) for o in self._observers))
         try:
             while not self._finished:

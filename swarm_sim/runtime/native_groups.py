@@ -17,8 +17,9 @@ With compiled radio (:mod:`swarm_sim.comms.radio`), MuJoCo's callback delivers w
 runs the ticks and puts their messages on the air at every step, so followers hear their leader
 between two wake-ups as the Python path's instants would.
 
-The runner then wakes only for its other tasks (samples, Python controllers, sonars) and for a
-service wake-up at least every ``CAPACITY // 2`` ticks. At each wake-up it *drains* the ticks
+The runner then wakes only for its other tasks (Python controllers, sonars, and the samples
+unless the callback takes them too: :mod:`swarm_sim.runtime.samples`) and for a service wake-up
+at least every ``CAPACITY // 2`` ticks. At each wake-up it *drains* the ticks
 done since the last one (their messages go to the Python comms in time order, with their
 send times, where the radio is not compiled; their commands to the command observers in
 one batch; the newest signals to the agents) and

@@ -63,6 +63,12 @@ class Observer:
     def finish(self, runner, status: str, message: str) -> None: ...
 
 
+def takes_samples(observer) -> bool:
+    """Whether an observer has a sample hook at all (the runner makes no block for the others)."""
+    cls = type(observer)
+    return cls.sample is not Observer.sample or cls.sample_many is not Observer.sample_many
+
+
 def takes_sample_blocks(observer) -> bool:
     """Whether an observer takes its samples in blocks (it has :meth:`Observer.sample_many` of
     its own, or no per-sample hook), so the runner need not wake at each sample for it."""

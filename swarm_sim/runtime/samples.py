@@ -240,28 +240,41 @@ class SampleMaker:
         self.tracks = [(index[v], path) for v, path in p.paths.items() if v not in p.slots]
         self.obstacles = list(p.obstacles)
         self.networks = list(runner.comms.series())
-        self._held = None  # the disturbances set by hand, repeated for a block
+        self._held, self._held_set = None, -1  # the disturbances set by hand, for a block
+        self._slot_index = np.array(self.slot_rows, np.int64)
+        self._track_index = np.array([i for i, _ in self.tracks], np.int64)
+        self._no_leader = np.zeros((CAPACITY, K.WIDTH))
+        self._no_offsets = np.zeros((CAPACITY, 1, 3))
 
     # -- the block ------------------------------------------------------------------------------
-    def held_signals(self) -> dict:
-        """The Python vehicles' signals now (vehicle id -> name -> value), for a sample that
-        goes to the observers later."""
-        return {vid: dict(agent.signals) for vid, agent in self.runner.agents.items()
-                if agent.native is None}
+    def signals_of(self, ring: SampleRing, rows) -> dict:
+        """The signals of ring ``rows`` as they are now (vehicle id -> name -> a number held
+        over the rows, or a (T,) array), kept for samples that go to the observers later: a
+        Python vehicle's as its law left them, a native member's from its group's ring (which
+        later ticks overwrite)."""
+        out = {vid: dict(agent.signals) for vid, agent in self.runner.agents.items()
+               if agent.native is None}
+        for g, group in enumerate(ring.groups):
+            per = group.signal_rows(ring.out_done[rows, g])
+            for i, vid in enumerate(group.group.ids):
+                out[vid] = {name: a[:, i] for name, a in per.items()}
+        return out
 
     def make(self, ring: SampleRing, rows: np.ndarray, held: list | None = None) -> Samples:
-        """The block of ring ``rows``; ``held``: per row the Python vehicles' signals then
-        (:meth:`held_signals`; default: theirs now, for every row)."""
+        """The block of ring ``rows``; ``held``: their signals as kept when they were taken
+        (segments (rows, :meth:`signals_of`) in order; default: as they are now)."""
         t, table = ring.out_t[rows], ring.out_table[rows]
-        slots, heading = self._slots(t, table)
-        ferr, herr = _slot_errors(table, slots, heading, self.floats)
-        terr = self._tracking(t, table)
+        n_t, n = table.shape[:2]
+        slots, heading = np.full((n_t, n, 3), np.nan), np.full((n_t, n), np.nan)
+        leader, d, dd, mode = self._slot_inputs(t, table, slots, heading)
+        ferr, herr, terr, gaps = _derive(table, leader, d, dd, mode, self._slot_index, slots,
+                                         heading, self.floats, self.radii, self._targets(t),
+                                         self._track_index)
         pos = table[:, :, K.POS:K.POS + 3]
         runner = self.runner
         return Samples(
             t, table, ring.out_ctrl[rows], ring.out_act[rows], ring.out_crashed[rows],
-            ring.out_contacts[rows], slots, heading, ferr, herr, terr,
-            _gaps(table, self.radii),
+            ring.out_contacts[rows], slots, heading, ferr, herr, terr, gaps,
             {o.name: _distances(o, pos) - self.radii for o in self.obstacles},
             self._disturbances(t, table),
             {net: ring.out_comms[rows, j] for j, net in enumerate(self.networks)},
@@ -269,12 +282,14 @@ class SampleMaker:
             runner.mission.series() if runner.mission is not None else {},
             self)
 
-    def _slots(self, t, table):
-        """True slots (T, N, 3) and their headings (T, N) from the leader's true state."""
-        n_t, n = table.shape[:2]
-        slots, heading = np.full((n_t, n, 3), np.nan), np.full((n_t, n), np.nan)
+    def _slot_inputs(self, t, table, slots, heading):
+        """What the compiled slots need: the leader's kinematic rows (T, 31), the offsets and
+        their rates (T, n, 3) and the frame (1: world, 2: the leader's heading; 0: none, the
+        slots then written here, row by row, by each source's ``true_slot``)."""
+        n_t = len(t)
+        none = (self._no_leader[:n_t], self._no_offsets[:, :0], self._no_offsets[:, :0], 0)
         if not self.slot_rows:
-            return slots, heading
+            return none
         if self.rows is not None and self.leader is not None:
             f = self.rows
             if f._constant is not None:
@@ -284,9 +299,8 @@ class SampleMaker:
                 pairs = [f._offsets(float(tt)) for tt in t]
                 d, dd = np.array([a for a, _ in pairs]), np.array([b for _, b in pairs])
             mode = 2 if f.f.cfg.frame == "leader_heading" else 1
-            _true_slots(table[:, self.leader], np.ascontiguousarray(d), np.ascontiguousarray(dd),
-                        mode, np.array(self.slot_rows, np.int64), slots, heading)
-            return slots, heading
+            return (np.ascontiguousarray(table[:, self.leader]), np.ascontiguousarray(d, float),
+                    np.ascontiguousarray(dd, float), mode)
         sources = list(self.plan.slots.values())
         for j, tt in enumerate(t.tolist()):
             leader = (self.vehicles[self.leader].state_from(table[j, self.leader], tt)
@@ -296,29 +310,29 @@ class SampleMaker:
                 slots[j, i] = slot.position
                 if slot.heading is not None:
                     heading[j, i] = slot.heading
-        return slots, heading
+        return none
 
-    def _tracking(self, t, table):
-        """(T, N) m: each vehicle's distance to its own path (NaN for followers and others)."""
-        out = np.full(table.shape[:2], np.nan)
-        for i, path in self.tracks:
+    def _targets(self, t):
+        """(T, m, 3) m: the m tracking vehicles' own paths at each sample's time."""
+        out = np.empty((len(t), len(self.tracks), 3))
+        for a, (_, path) in enumerate(self.tracks):
             rows_of = getattr(path, "rows", None)
             if rows_of is not None:
-                target = rows_of(t)[0]
+                out[:, a] = rows_of(t)[0]
             else:
-                target = np.array([path(tt).position for tt in t.tolist()])
-            _distances_to(table, i, np.ascontiguousarray(target, float), out)
+                out[:, a] = [path(tt).position for tt in t.tolist()]
         return out
 
     def _disturbances(self, t, table):
         """(T, N, 6) the external disturbance on each vehicle (``World.disturbance_wrenches``)."""
         w = self.world
         n_t, n = table.shape[:2]
+        if w.disturbances is None and self._held_set == w.disturbances_set:
+            return self._held[:n_t]
         if w.disturbances is None and not w.disturbance_world.any():
-            held = self._held
-            if held is None or held.shape[0] < n_t or not np.array_equal(held[0], w.disturbance_body):
-                held = self._held = np.repeat(w.disturbance_body[None], max(n_t, 16), axis=0)
-            return held[:n_t]
+            self._held_set = w.disturbances_set  # (until they are set again)
+            self._held = np.repeat(w.disturbance_body[None], CAPACITY, axis=0)
+            return self._held[:n_t]
         out = np.empty((n_t, n, 6))
         for j, tt in enumerate(t.tolist()):
             rotations = table[j, :, K.ROT:K.ROT + 9].reshape(n, 3, 3)
@@ -326,26 +340,57 @@ class SampleMaker:
         return out
 
     def _signals(self, ring: SampleRing, rows, held) -> dict:
-        """Per vehicle its signals: a native group's member's from its group's tick at each
-        sample ((T,) arrays), another's as its law left them (held over the block) or as kept
-        at each sample (``held``)."""
+        """Per vehicle its signals, as kept (``held``) or as they are now."""
+        if held is None:
+            return self.signals_of(ring, rows)
+        if len(held) == 1:
+            return held[0][1]
         out = {}
-        if held is not None and len(held) == 1:
-            out.update(held[0])
-        elif held is not None:
-            for vid in held[0]:
-                rows_of = [h[vid] for h in held]
-                names = dict.fromkeys(k for r in rows_of for k in r)
-                out[vid] = {k: np.array([r.get(k, np.nan) for r in rows_of]) for k in names}
-        else:
-            for vid, agent in self.runner.agents.items():
-                if agent.native is None:
-                    out[vid] = agent.signals
-        for g, group in enumerate(ring.groups):
-            per = group.signal_rows(ring.out_done[rows, g])
-            for i, vid in enumerate(group.group.ids):
-                out[vid] = {name: a[:, i] for name, a in per.items()}
+        for vid in held[0][1]:
+            parts = [(n, sig[vid]) for n, sig in held]
+            names = dict.fromkeys(k for _, sig in parts for k in sig)
+            out[vid] = {k: np.concatenate([_column(sig.get(k, np.nan), n) for n, sig in parts])
+                        for k in names}
         return out
+
+
+class HeldSignals:
+    """The signals of the samples waiting to go to the observers, in segments of consecutive
+    rows (n, signals) as :meth:`SampleMaker.signals_of` kept them."""
+
+    def __init__(self):
+        self.segments: list = []
+        self.rows = 0
+
+    def add(self, n: int, signals: dict) -> None:
+        if n > 0:
+            self.segments.append((n, signals))
+            self.rows += n
+
+    def take(self, k: int) -> list | None:
+        """The segments of the first k rows (the last one cut where it has more), or None if
+        none are held."""
+        if not self.segments:
+            return None
+        out, left = [], k
+        while left > 0 and self.segments:
+            n, sig = self.segments.pop(0)
+            if n > left:  # cut: its first rows go, the rest stays first
+                head = {v: {name: (x[:left] if isinstance(x, np.ndarray) else x)
+                            for name, x in d.items()} for v, d in sig.items()}
+                tail = {v: {name: (x[left:] if isinstance(x, np.ndarray) else x)
+                            for name, x in d.items()} for v, d in sig.items()}
+                self.segments.insert(0, (n - left, tail))
+                n, sig = left, head
+            out.append((n, sig))
+            left -= n
+        self.rows -= k - left
+        return out
+
+
+def _column(x, n: int) -> np.ndarray:
+    """A signal over n rows: its (n,) array, or a number held over them."""
+    return x if isinstance(x, np.ndarray) else np.full(n, float(x))
 
 
 def _distances(obstacle, pos) -> np.ndarray:
@@ -358,67 +403,58 @@ def _distances(obstacle, pos) -> np.ndarray:
 
 
 @njit(cache=True)
-def _gaps(table, radii):  # pragma: no cover - compiled
-    """(T, N, N) m: the surface gaps between all vehicles, |p_i - p_j| - r_i - r_j (inf on the
-    diagonal), from the kinematic rows (T, N, 31) and the radii (N,)."""
-    n_t, n = table.shape[0], table.shape[1]
-    out = np.empty((n_t, n, n))
-    for j in range(n_t):
-        for a in range(n):
-            out[j, a, a] = np.inf
-            for b in range(a + 1, n):
-                dx = table[j, a, K.POS] - table[j, b, K.POS]
-                dy = table[j, a, K.POS + 1] - table[j, b, K.POS + 1]
-                dz = table[j, a, K.POS + 2] - table[j, b, K.POS + 2]
-                g = math.sqrt(dx * dx + dy * dy + dz * dz) - radii[a] - radii[b]
-                out[j, a, b] = out[j, b, a] = g
-    return out
+def _derive(table, leader, d, dd, mode, slot_rows, slots, heading, floats, radii, targets,
+            track_rows):  # pragma: no cover - compiled
+    """What the metrics need of a block of T kinematic rows (T, N, 31), row by row:
 
+    - the followers' slots (``slot_rows``) from the leader's true rows (T, 31) with their
+      offsets d and rates dd (T, n, 3): :func:`swarm_sim.native.radio.leader_slot` with no
+      age (``mode`` 1: world frame, 2: the leader's heading; 0: ``slots`` and ``heading`` are
+      given);
+    - each follower's distance to its slot (m; horizontal for a surface vessel, which cannot
+      leave z = 0) and its yaw's error to the slot's heading wrapped to (-pi, pi] (rad, as
+      ``swarm_sim.api.wrap``; NaN where the slot has none);
+    - each tracking vehicle's (``track_rows``) distance to its path's point ``targets`` (T, m,
+      3);
+    - the surface gaps between all vehicles, |p_i - p_j| - r_i - r_j (inf on the diagonal).
 
-@njit(cache=True)
-def _distances_to(table, i, target, out):  # pragma: no cover - compiled
-    """out[:, i] = |target - p_i| (m) at each of T rows (target (T, 3))."""
-    for j in range(table.shape[0]):
-        dx = target[j, 0] - table[j, i, K.POS]
-        dy = target[j, 1] - table[j, i, K.POS + 1]
-        dz = target[j, 2] - table[j, i, K.POS + 2]
-        out[j, i] = math.sqrt(dx * dx + dy * dy + dz * dz)
-
-
-@njit(cache=True)
-def _true_slots(leader, d, dd, mode, rows, slots, heading):  # pragma: no cover - compiled
-    """Row by row, the followers' slots from the leader's true kinematic rows (T, 31) and
-    their offsets d and rates dd (T, n, 3): :func:`swarm_sim.native.radio.leader_slot` with
-    no age."""
-    for j in range(leader.shape[0]):
-        L = leader[j]
-        for a in range(rows.shape[0]):
-            x, y, z, _, _, _, h = leader_slot(
-                L[K.POS], L[K.POS + 1], L[K.POS + 2], L[K.V_WORLD], L[K.V_WORLD + 1],
-                L[K.V_WORLD + 2], L[K.RPY + 2], 0.0, d[j, a], dd[j, a], mode)
-            i = rows[a]
-            slots[j, i, 0], slots[j, i, 1], slots[j, i, 2] = x, y, z
-            heading[j, i] = h
-
-
-@njit(cache=True)
-def _slot_errors(table, slots, heading, floats):  # pragma: no cover - compiled
-    """(T, N) each the distance to the slot (m; horizontal for a surface vessel, which cannot
-    leave z = 0) and the yaw's error to the slot's heading wrapped to (-pi, pi] (rad; NaN
-    where the slot has none), as ``swarm_sim.api.wrap``."""
+    Returns the formation, heading and tracking errors (T, N: NaN where they do not apply) and
+    the gaps (T, N, N)."""
     n_t, n = table.shape[0], table.shape[1]
     ferr, herr = np.full((n_t, n), np.nan), np.full((n_t, n), np.nan)
+    terr, gaps = np.full((n_t, n), np.nan), np.empty((n_t, n, n))
     two_pi = 2.0 * math.pi
     for j in range(n_t):
-        for i in range(n):
+        row = table[j]
+        if mode != 0:
+            L = leader[j]
+            for a in range(slot_rows.shape[0]):
+                x, y, z, _, _, _, h = leader_slot(
+                    L[K.POS], L[K.POS + 1], L[K.POS + 2], L[K.V_WORLD], L[K.V_WORLD + 1],
+                    L[K.V_WORLD + 2], L[K.RPY + 2], 0.0, d[j, a], dd[j, a], mode)
+                i = slot_rows[a]
+                slots[j, i, 0], slots[j, i, 1], slots[j, i, 2] = x, y, z
+                heading[j, i] = h
+        for a in range(slot_rows.shape[0]):
+            i = slot_rows[a]
             s = slots[j, i]
-            if s[0] != s[0]:
-                continue
-            dx, dy = s[0] - table[j, i, K.POS], s[1] - table[j, i, K.POS + 1]
-            dz = 0.0 if floats[i] else s[2] - table[j, i, K.POS + 2]
+            dx, dy = s[0] - row[i, K.POS], s[1] - row[i, K.POS + 1]
+            dz = 0.0 if floats[i] else s[2] - row[i, K.POS + 2]
             ferr[j, i] = math.sqrt(dx * dx + dy * dy + dz * dz)
             h = heading[j, i]
             if h == h:
-                a = table[j, i, K.RPY + 2] - h
-                herr[j, i] = math.pi - (math.pi - a) % two_pi
-    return ferr, herr
+                herr[j, i] = math.pi - (math.pi - (row[i, K.RPY + 2] - h)) % two_pi
+        for a in range(track_rows.shape[0]):
+            i = track_rows[a]
+            dx = targets[j, a, 0] - row[i, K.POS]
+            dy = targets[j, a, 1] - row[i, K.POS + 1]
+            dz = targets[j, a, 2] - row[i, K.POS + 2]
+            terr[j, i] = math.sqrt(dx * dx + dy * dy + dz * dz)
+        for a in range(n):
+            gaps[j, a, a] = np.inf
+            for b in range(a + 1, n):
+                dx = row[a, K.POS] - row[b, K.POS]
+                dy = row[a, K.POS + 1] - row[b, K.POS + 1]
+                dz = row[a, K.POS + 2] - row[b, K.POS + 2]
+                gaps[j, a, b] = gaps[j, b, a] = math.sqrt(dx * dx + dy * dy + dz * dz) - radii[a] - radii[b]
+    return ferr, herr, terr, gaps
