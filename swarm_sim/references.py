@@ -41,6 +41,17 @@ class CirclePath:
         acc = -self.r * self.w**2 * np.array([np.cos(a), np.sin(a), 0.0])
         return Target(p, v, float(np.arctan2(v[1], v[0])), acc)
 
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of the circle: the same operations as :meth:`__call__`, element
+        by element (numpy's cos, sin and arctan2 give an array's elements as they give each)."""
+        a = self.a0 + self.w * np.asarray(times, float)
+        cos, sin, zero = np.cos(a), np.sin(a), np.zeros(len(a))
+        p = self.c + self.r * np.stack([cos, sin, zero], axis=1)
+        rw, rww = self.r * self.w, -self.r * self.w**2
+        v = rw * np.stack([-sin, cos, zero], axis=1)
+        acc = rww * np.stack([cos, sin, zero], axis=1)
+        return p, v, acc, np.arctan2(v[:, 1], v[:, 0])
+
 
 class WaypointPath:
     """Constant speed along straight legs; holds at the last point unless ``loop``."""

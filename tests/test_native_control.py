@@ -197,13 +197,16 @@ def test_batched_command_statistics_are_the_per_tick_ones():
 
 def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     # reference: the path called at each tick time (what the Python path does)
-    from swarm_sim.references import LinePath, PointPath
+    from swarm_sim.references import CirclePath, LinePath, PointPath
     from swarm_sim.scenario import schema as S
 
-    times = 0.004 * np.arange(1, 300) + 1e-13 * np.arange(299)
+    times = 0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)
+    circle = S.CircleReference(type="circle", center=[2.0, 1.0, 15.0], radius=12.0, speed=2.5,
+                               clockwise=True, phase_deg=40.0)
     for path in (LinePath(S.LineReference(type="line", start=[1.0, -2.0, 20.0], heading_deg=33.0,
                                     speed=1.7, climb_rate=0.2)),
-                 PointPath(S.PointReference(type="point", position=[3.0, 4.0, 5.0], heading_deg=10.0))):
+                 PointPath(S.PointReference(type="point", position=[3.0, 4.0, 5.0], heading_deg=10.0)),
+                 CirclePath(circle)):
         pos, vel, acc, heading = path.rows(times)
         for j, t in enumerate(times):
             target = path(float(t))
