@@ -177,16 +177,31 @@ def test_a_groups_formation_slots_are_each_followers_own_bit_for_bit(frame, offs
             np.testing.assert_array_equal(got.velocity[i], want.velocity)
             np.testing.assert_array_equal(got.acceleration[i], want.acceleration)
             assert (np.isnan(got.heading[i]) if want.heading is None else got.heading[i] == want.heading)
-        # the metrics' slots from the leader's true state (FormationSlot.true_slot)
+        # the metrics' slots from the leader's true state (FormationSlot.true_slot), as the
+        # samples compute them (one compiled pass, the ticks' slot function: the C library's
+        # atan2, cos and sin where numpy's are used here, so to 1e-12, not bit for bit)
         from types import SimpleNamespace
+
+        from swarm_sim.native import kinematics as K
+        from swarm_sim.runtime.samples import _derive
 
         leader = SimpleNamespace(position=rng.normal(size=3) * 50, rpy=rng.normal(size=3),
                                  vel_world=np.array([*rng.choice([0.1, 1.5]) * rng.normal(size=2), 0.2]))
-        true = rows.true_slots(t, leader)
+        n = len(ids) + 1  # the followers, then the leader
+        table = np.zeros((1, n, K.WIDTH))
+        table[0, -1, K.POS:K.POS + 3] = leader.position
+        table[0, -1, K.V_WORLD:K.V_WORLD + 3] = leader.vel_world
+        table[0, -1, K.RPY:K.RPY + 3] = leader.rpy
+        d, dd = rows.offsets_at(np.array([t]))
+        true, heading = np.full((1, n, 3), np.nan), np.full((1, n), np.nan)
+        _derive(table, np.ascontiguousarray(table[:, -1]), d, dd, rows.frame_mode,
+                np.arange(len(ids)), true, heading, np.zeros(n, bool), np.ones(n),
+                np.zeros((1, 0, 3)), np.zeros(0, np.int64))
         for i, slot in enumerate(slots):
             want = slot.true_slot(t, leader)
-            np.testing.assert_array_equal(true.position[i], want.position)
-            assert (np.isnan(true.heading[i]) if want.heading is None else true.heading[i] == want.heading)
+            np.testing.assert_allclose(true[0, i], want.position, rtol=0, atol=1e-12)
+            assert (np.isnan(heading[0, i]) if want.heading is None
+                    else abs(heading[0, i] - want.heading) < 1e-12)
 
 
 def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():

@@ -135,8 +135,12 @@ def test_a_snapshot_is_the_sample_of_now(name):
     snap = runner.snapshot()
     a = series.arrays()
     assert snap.t == a["t"][-1]
-    for vid, state in snap.states.items():
+    qpos = runner.world.data.qpos
+    for vid, state in snap.states.items():  # the run's last sample, and MuJoCo's state now
         assert np.array_equal(state.position, a[f"{vid}/position"][-1])
+        adr = runner.world.vehicles[vid].qpos_adr
+        assert np.array_equal(state.position, qpos[adr:adr + 3])
+        assert np.array_equal(state.quat, qpos[adr + 3:adr + 7])
     for vid, e in snap.formation_error.items():
         assert e == a[f"{vid}/formation_error"][-1]
 

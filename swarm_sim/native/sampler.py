@@ -14,9 +14,10 @@ from the group's ring). The contacts and ditchings are those of the
 at step s - 1 (after that step's collisions and passive forces) and keeps them for the sample.
 
 Block layout (int64): :data:`COUNTS` counts, then the addresses of :data:`ARRAYS`. ``cursor``
-is [next sample step, samples taken, status, the step whose contacts are held]; status 1: the
-ring overflowed, 2: a sample step found no contacts held (both bugs: the runner drains at least
-every ``capacity // 2`` samples and the callback runs at every step).
+is [next sample step, samples taken, status, the step whose contacts are held]; status 1: a
+sample step found no contacts held (a bug: the callback runs at every step). The ring is not
+checked here: the runner drains it at least every ``capacity // 2`` samples and checks that
+none was overwritten.
 """
 
 from __future__ import annotations
@@ -128,7 +129,7 @@ def in_step(h, t):
     nxt = cur[CUR_NEXT]
     if s == nxt:
         if cur[CUR_HELD] != nxt:
-            cur[CUR_STATUS] = 2
+            cur[CUR_STATUS] = 1
             return
         n = h[S_N]
         _row(h, t, carray(_f64(h[HELD_CRASHED]), n), carray(_f64(h[HELD_CONTACTS]), n))

@@ -319,15 +319,10 @@ class Runner:
         """After a block of steps: the samples MuJoCo's callback took in it (sent on now, or
         kept with the Python vehicles' signals, which did not change in it, to go with the
         next ones), the impacts among them at their times."""
-        impacts = self._impacts()
-        ring = self._ring
         if self._samples_inside and self._defer:  # their signals now, before the rings turn over
-            new = ring.waiting - self._held.rows
-            if new > 0:
-                rows = np.arange(ring.drained + self._held.rows, ring.drained + ring.waiting) % ring.cap
-                self._held.add(new, self._maker.signals_of(ring, rows))
-        for vid, t_hit, v in impacts:
-            self._dispatch_samples(t_hit)
+            rows = self._ring.waiting_rows(skip=self._held.rows)
+            self._held.add(len(rows), self._maker.signals_of(self._ring, rows))
+        for vid, t_hit, v in self._impacts():  # (each after the samples before it)
             self._report_impact(vid, t_hit, v)
         if self._samples_inside and (not self._defer or self._held.rows >= DEFERRED):
             self._dispatch_samples()
@@ -344,7 +339,7 @@ class Runner:
         self.crashes[vid] = {"time": t, "speed": speed, "velocity": v.tolist()}
         pos = self.world.state(vid).position
         self.emit_event(t, f"{vid} hit the water at {speed:.1f} m/s at t = {t:.2f} s: ditched, "
-                        "rotors off", pos, "WARN", flush=False)  # (the samples before it are out)
+                        "rotors off", pos, "WARN")
 
     def _observe(self, t: float, due: list) -> dict:
         """The due agents observe themselves and broadcast, in vehicle order (a control group
@@ -433,11 +428,9 @@ class Runner:
         apart from the run's own samples (nothing is recorded)."""
         if self._scratch is None:
             self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 2)
-        scratch = self._scratch
-        scratch.take_now(self.world.time, self._step)
-        row = np.array([scratch.waiting - 1 + scratch.drained], np.int64) % scratch.cap
-        scratch.drain()
-        return self._maker.make(scratch, row).snapshot(0)
+        row = self._scratch.take_now(self.world.time, self._step)
+        self._scratch.drain()
+        return self._maker.make(self._scratch, np.array([row])).snapshot(0)
 
     def _warm_samples(self) -> None:
         """The samples' compiled code loaded now, for one sample and for a block (not in the
@@ -452,26 +445,25 @@ class Runner:
         any taken inside the step before it; within :meth:`run`, where every observer takes
         blocks (and no mission runs), the samples wait until DEFERRED of them go together (each
         with the Python vehicles' signals as they were: they change at the next tick)."""
-        self._ring.take_now(t, step)
+        row = self._ring.take_now(t, step)
         if not self._defer:
             self._dispatch_samples()
             return
-        ring = self._ring
-        self._held.add(1, self._maker.signals_of(ring, np.array([(ring.drained + ring.waiting - 1)
-                                                                  % ring.cap])))
+        self._held.add(1, self._maker.signals_of(self._ring, np.array([row])))
         if self._held.rows >= DEFERRED:
             self.flush_samples()
 
-    def flush_samples(self) -> None:
-        """Every sample taken so far to the observers (before an event, a checkpoint, the end)."""
+    def flush_samples(self, until: float = np.inf) -> None:
+        """The samples taken so far (at or before ``until`` s) to the observers: before an event
+        (of ``until`` s), a checkpoint, the end; not from within a block being sent."""
         if not self._dispatching:
-            self._dispatch_samples()
+            self._dispatch_samples(until)
 
-    def _dispatch_samples(self, before: float | None = None) -> None:
-        """The samples taken since the last dispatch (those before ``before`` s only, if given),
-        to the observers in one block."""
+    def _dispatch_samples(self, until: float = np.inf) -> None:
+        """The samples taken since the last dispatch (those at or before ``until`` s) to the
+        observers in one block."""
         ring = self._ring
-        rows = ring.drain() if before is None else ring.drain_before(before)
+        rows = ring.drain(until)
         if rows is None:
             return
         held = self._held.take(len(rows))
@@ -485,12 +477,10 @@ class Runner:
         finally:
             self._dispatching = False
 
-    def emit_event(self, t: float, text: str, position, level: str = "INFO",
-                   flush: bool = True) -> None:
+    def emit_event(self, t: float, text: str, position, level: str = "INFO") -> None:
         """An event (an encounter, a divergence): kept for the summary, sent to the observers
-        (after the samples taken so far, unless not ``flush``)."""
-        if flush:
-            self.flush_samples()
+        after the samples taken at or before its time t (s)."""
+        self.flush_samples(t)
         self.events.append((t, text))
         for o in self.observers:
             o.event(self, t, text, position, level)
@@ -544,7 +534,6 @@ class Runner:
             try:  # the ticks of an unfinished block of steps are counted too
                 self._send_native_messages(self.time)
                 self._take_native_commands(every_tick=True)
-                self._dispatch_samples()
             except Exception as exc:  # a bug: said so, and the outputs so far still written
                 status, message = "error", f"{message}; draining the native ticks: {exc}".lstrip("; ")
                 tb = (tb or "") + traceback.format_exc()

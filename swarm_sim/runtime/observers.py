@@ -88,8 +88,7 @@ class TimeSeries(Observer):
     (chunks spilled to ``folder`` as the run goes, if given); :meth:`arrays` is the whole run by
     key (see the README's Outputs)."""
 
-    # each vehicle's sampled keys, in the order sample() fills them, with their sample shapes
-    # ("ctrl": one per actuator)
+    # each vehicle's sampled keys with their sample shapes ("ctrl": one per actuator)
     PER_VEHICLE = (("position", (3,)), ("quat", (4,)), ("vel_world", (3,)), ("vel_body", (3,)),
                    ("omega_body", (3,)), ("rpy", (3,)), ("ctrl", None), ("slot", (3,)),
                    ("formation_error", ()), ("heading_error", ()), ("tracking_error", ()),
@@ -146,8 +145,8 @@ class TimeSeries(Observer):
         self._kin, self._per = store.block("kinematics"), store.block("per_sample")
         self._slots, self._dist = store.block("slots"), store.block("disturbance")
         self._ctrl = {vid: buf(f"{vid}/ctrl") for vid in self.ids}
-        self._comms = [(buf(f"comms/{net}/{k}"), net, k) for net in self._networks
-                       for k in self._series_keys]
+        self._comms = [(buf(f"comms/{net}/{k}"), net, c) for net in self._networks
+                       for c, k in enumerate(self._series_keys)]
         self._t, self._separation = buf("t"), buf("separation")
         self._clearance = {name: buf(f"clearance/{name}") for name in self._obstacles}
         self._signal_bufs = {vk: buf(key) for vk, key in self._signal_keys.items()}
@@ -200,8 +199,8 @@ class TimeSeries(Observer):
                     bf[i:j] = v
         for k, v in S.mission.items():
             buffer(f"mission/{k}")[i:j] = v
-        for bf, net, k in self._comms:
-            bf[i:j] = S.comms[net][a:b, self._series_keys.index(k)]
+        for bf, net, c in self._comms:
+            bf[i:j] = S.comms[net][a:b, c]
         self._separation[i:j] = S.gaps[a:b]
         for name, d in S.clearance.items():
             self._clearance[name][i:j] = d[a:b]

@@ -168,27 +168,26 @@ class SampleRing:
         self.cursor[S.CUR_NEXT] = -(-step // self.every) * self.every
         self.cursor[S.CUR_HELD] = -1
 
-    def take_now(self, t: float, step: int) -> None:
-        """The runner's sample at its instant (t s, step ``step``)."""
+    def take_now(self, t: float, step: int) -> int:
+        """The runner's sample at its instant (t s, step ``step``); returns its ring row."""
         k = _now(self.block.header, t, step)
         comms = self._python_comms
         if comms is not None:  # counts kept by the Python graph
             for j, counts in enumerate(comms.series().values()):
                 self.out_comms[k, j] = [counts[key] for key in comms.SERIES]
+        return k
 
-    def drain(self):
-        """The ring rows of the samples taken since the last drain (an index array), or None."""
-        taken = int(self.cursor[S.CUR_TAKEN])
-        if taken == self.drained:
-            return None
-        rows = np.arange(self.drained, taken) % self.cap
-        self.drained = taken
-        return rows
+    def waiting_rows(self, skip: int = 0) -> np.ndarray:
+        """The ring rows of the samples waiting to be drained, but the first ``skip``."""
+        return np.arange(self.drained + skip, int(self.cursor[S.CUR_TAKEN])) % self.cap
 
-    def drain_before(self, t: float):
-        """:meth:`drain` of the samples at or before t (s) only."""
+    def drain(self, until: float = np.inf):
+        """The ring rows of the samples taken since the last drain (an index array; only those
+        at or before ``until`` s), or None."""
         taken, k = int(self.cursor[S.CUR_TAKEN]), self.drained
-        while k < taken and self.out_t[k % self.cap] <= t:
+        if until == np.inf:
+            k = taken
+        while k < taken and self.out_t[k % self.cap] <= until:
             k += 1
         if k == self.drained:
             return None
@@ -207,11 +206,10 @@ class SampleRing:
         self.cursor[:], self.held_crashed[:], self.held_contacts[:] = saved
 
     def check(self) -> None:
-        status = int(self.cursor[S.CUR_STATUS])
-        if status or self.waiting > self.cap:
-            why = {1: "the ring overflowed", 2: "no contacts were held for a sample"}.get(
-                status, "the ring overflowed")
-            raise RuntimeError(f"compiled samples: {why} (a bug)")
+        if self.cursor[S.CUR_STATUS]:
+            raise RuntimeError("compiled samples: no contacts were held for a sample (a bug)")
+        if self.waiting > self.cap:
+            raise RuntimeError("compiled samples: the ring overflowed (a bug)")
 
 
 @njit(cache=True)
@@ -240,7 +238,7 @@ class SampleMaker:
         self.tracks = [(index[v], path) for v, path in p.paths.items() if v not in p.slots]
         self.obstacles = list(p.obstacles)
         self.networks = list(runner.comms.series())
-        self._held, self._held_set = None, -1  # the disturbances set by hand, for a block
+        self._by_hand, self._by_hand_set = None, -1  # the disturbances set by hand, for a block
         self._slot_index = np.array(self.slot_rows, np.int64)
         self._track_index = np.array([i for i, _ in self.tracks], np.int64)
         self._no_leader = np.zeros((CAPACITY, K.WIDTH))
@@ -291,16 +289,8 @@ class SampleMaker:
         if not self.slot_rows:
             return none
         if self.rows is not None and self.leader is not None:
-            f = self.rows
-            if f._constant is not None:
-                d = np.broadcast_to(f._constant[0], (n_t,) + f._constant[0].shape)
-                dd = np.broadcast_to(f._constant[1], d.shape)
-            else:
-                pairs = [f._offsets(float(tt)) for tt in t]
-                d, dd = np.array([a for a, _ in pairs]), np.array([b for _, b in pairs])
-            mode = 2 if f.f.cfg.frame == "leader_heading" else 1
-            return (np.ascontiguousarray(table[:, self.leader]), np.ascontiguousarray(d, float),
-                    np.ascontiguousarray(dd, float), mode)
+            d, dd = self.rows.offsets_at(t)
+            return np.ascontiguousarray(table[:, self.leader]), d, dd, self.rows.frame_mode
         sources = list(self.plan.slots.values())
         for j, tt in enumerate(t.tolist()):
             leader = (self.vehicles[self.leader].state_from(table[j, self.leader], tt)
@@ -327,12 +317,12 @@ class SampleMaker:
         """(T, N, 6) the external disturbance on each vehicle (``World.disturbance_wrenches``)."""
         w = self.world
         n_t, n = table.shape[:2]
-        if w.disturbances is None and self._held_set == w.disturbances_set:
-            return self._held[:n_t]
+        if w.disturbances is None and self._by_hand_set == w.disturbances_set:
+            return self._by_hand[:n_t]
         if w.disturbances is None and not w.disturbance_world.any():
-            self._held_set = w.disturbances_set  # (until they are set again)
-            self._held = np.repeat(w.disturbance_body[None], CAPACITY, axis=0)
-            return self._held[:n_t]
+            self._by_hand_set = w.disturbances_set  # (until they are set again)
+            self._by_hand = np.repeat(w.disturbance_body[None], CAPACITY, axis=0)
+            return self._by_hand[:n_t]
         out = np.empty((n_t, n, 6))
         for j, tt in enumerate(t.tolist()):
             rotations = table[j, :, K.ROT:K.ROT + 9].reshape(n, 3, 3)
@@ -376,16 +366,18 @@ class HeldSignals:
         while left > 0 and self.segments:
             n, sig = self.segments.pop(0)
             if n > left:  # cut: its first rows go, the rest stays first
-                head = {v: {name: (x[:left] if isinstance(x, np.ndarray) else x)
-                            for name, x in d.items()} for v, d in sig.items()}
-                tail = {v: {name: (x[left:] if isinstance(x, np.ndarray) else x)
-                            for name, x in d.items()} for v, d in sig.items()}
-                self.segments.insert(0, (n - left, tail))
-                n, sig = left, head
+                self.segments.insert(0, (n - left, _rows(sig, slice(left, None))))
+                n, sig = left, _rows(sig, slice(None, left))
             out.append((n, sig))
             left -= n
         self.rows -= k - left
         return out
+
+
+def _rows(signals: dict, rows: slice) -> dict:
+    """The signals (vehicle -> name -> number or array) of some of their rows."""
+    return {v: {name: (x[rows] if isinstance(x, np.ndarray) else x) for name, x in d.items()}
+            for v, d in signals.items()}
 
 
 def _column(x, n: int) -> np.ndarray:

@@ -125,12 +125,19 @@ class FormationSlotRows:
         pos += vel * (t - sent)[:, None]
         return self._rows(t, valid, pos, vel, yaw)
 
-    def true_slots(self, t: float, leader_state) -> TargetBatch:
-        """The slots from the leader's true state (:meth:`FormationSlot.true_slot`)."""
-        n = len(self.slots)
-        s = leader_state
-        return self._rows(t, np.ones(n, bool), np.repeat(s.position[None], n, axis=0),
-                          np.repeat(s.vel_world[None], n, axis=0), np.full(n, float(s.rpy[2])))
+    @property
+    def frame_mode(self) -> int:
+        """1: the slots in the world frame; 2: in the leader's heading frame
+        (:func:`swarm_sim.native.radio.leader_slot`'s modes)."""
+        return 2 if self.f.cfg.frame == "leader_heading" else 1
+
+    def offsets_at(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """The offsets and their rates at each of T times (s): (T, N, 3) each, contiguous."""
+        if self._constant is not None:
+            d, dd = self._constant
+            return np.repeat(d[None], len(times), axis=0), np.repeat(dd[None], len(times), axis=0)
+        pairs = [self._offsets(float(t)) for t in times]
+        return np.array([d for d, _ in pairs]), np.array([dd for _, dd in pairs])
 
     def _rows(self, t, valid, pos, vel, yaw) -> TargetBatch:
         n = len(valid)
