@@ -16,7 +16,6 @@ class CoverageGrid:
         self.nx = max(1, int(np.ceil((x1 - x0) / cell - 1e-9)))
         self.ny = max(1, int(np.ceil((y1 - y0) / cell - 1e-9)))
         self.first = np.full((self.ny, self.nx), np.inf)  # rows along y
-        self.marks = 0  # how many times cells were marked (what was computed of them holds till then)
         xs = self.x0 + (np.arange(self.nx) + 0.5) * cell
         ys = self.y0 + (np.arange(self.ny) + 0.5) * cell
         self.centres = np.stack(np.meshgrid(xs, ys, indexing="xy"), axis=-1)  # (ny, nx, 2)
@@ -35,7 +34,6 @@ class CoverageGrid:
 
     def mark_polygon(self, t: float, poly: np.ndarray) -> None:
         """The cells whose centres lie in the convex polygon (k, 2) are seen at t (s)."""
-        self.marks += 1
         i0, i1, j0, j1 = self._index_box(poly.min(0), poly.max(0))
         if i1 <= i0 or j1 <= j0:
             return
@@ -46,7 +44,6 @@ class CoverageGrid:
 
     def mark_points(self, t: float, points: np.ndarray) -> None:
         """The cells the points (k, 2) fall in are seen at t (s)."""
-        self.marks += 1
         if len(points) == 0:
             return
         i = np.floor((points[:, 0] - self.x0) / self.cell).astype(int)

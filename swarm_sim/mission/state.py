@@ -102,20 +102,10 @@ class Mission:
         out = {"targets_found": float(n), "targets_found_fraction": n / max(len(self.found), 1),
                "contacts_at_hub": float(len(self.at_hub)),
                "false_contacts": float(sum(v["target"] is None for v in self.at_hub.values()))}
-        out.update(self._coverages())
-        return out
-
-    def _coverages(self) -> dict[str, float]:
-        """The coverage fractions, per domain and per grid, computed again only after a grid
-        was marked (a sample reads them far more often than a camera looks)."""
-        marks = tuple(getattr(g, "marks", None) for g in self.grids.values())
-        cached = getattr(self, "_coverage_cache", None)
-        if cached is not None and cached[0] == marks and None not in marks:
-            return cached[1]
-        out = {f"coverage_{dom}": self.coverage(dom) for dom in DOMAINS}
+        for dom in DOMAINS:
+            out[f"coverage_{dom}"] = self.coverage(dom)
         for (vid, kind), g in self.grids.items():
             out[f"coverage/{vid}/{kind}"] = g.fraction()
-        self._coverage_cache = (marks, out)
         return out
 
     def maps(self) -> dict[str, np.ndarray]:
