@@ -162,15 +162,22 @@ def test_a_heard_slot_is_the_python_formation_slots(frame):
                 assert abs(th[i] - target.heading) < 1e-15
 
 
-def test_followers_stay_in_python_where_a_message_is_heard_the_instant_it_is_sent():
-    # no delay: a message sent at a tick is due at that tick, so sending and acting within one
-    # step would need the Python path's order; the boats' law stays in Python, the drone native
+def test_followers_hear_a_message_the_instant_it_is_sent_as_the_python_path_does():
+    # no delay: a message sent at a tick is due at that tick, and the Python path's vehicles
+    # broadcast while observing, so a follower acts on its leader's message of the same
+    # instant; the native ticks observe, send and deliver, then act, inside the step and at the
+    # runner's instants alike (the boats tick natively, 2 % loss)
+    T = 8.0
     scenario = _variant("default", communication={"topology": "star", "hub": "uav",
                                                   "directed": True, "loss": 0.02})
-    runner = Runner(prepare(scenario, duration=0.5))
-    runner.reset()
-    assert [g.group.ids for g in runner.native_loop.groups] == [("uav",)]
-    assert runner.comms.radio is not None and runner.run()[0] == "ok"
+    native, series = _run(scenario, True, T)
+    python, series_p = _run(scenario, False, T)
+    assert [g.group.ids for g in native.native_loop.groups] == [("uav",), BOATS]
+    assert native.comms.radio is not None
+    _same_comms(native, python, T)
+    _assert_same(series, series_p, BOATS)
+    # the inboxes hold the drone's messages of the very instant the boats last ticked (10 Hz)
+    assert {m.t_sent for r in BOATS for m in native.comms.inbox[r].values()} == {native.world.time}
 
 
 def test_native_followers_go_on_exactly_from_a_checkpoint(tmp_path):

@@ -240,3 +240,38 @@ def test_native_vessels_on_their_lines_are_the_python_paths_run_bit_for_bit():
         assert r.agents[vid].vehicle.achieved == rp.agents[vid].vehicle.achieved
     # the vessels follow their lines (reference: the line itself): within 3 m after 6 s
     assert np.nanmax(series["usv1/tracking_error"][series["t"] > 6.0]) < 3.0
+
+
+def test_seed004s_swarm_flies_natively_as_the_python_path_does():
+    # pigeon_swarm (ACSL + FTFCP + PHOAP) for all six drones inside mj_step: their proximity
+    # sensors, their inboxes (the neighbours' payloads: acceleration, offset, the leader's
+    # acceleration as estimated) and the law compiled; 30 s, through both pillars; bit for bit
+    # (the law's own compiled rows, the sensors' operations in the Python sensor's order)
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "seed004_quadrotor_swarm", 30.0)
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativePigeonGroup"]
+    assert r.comms.radio is not None and status == "ok"
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    assert r.comms.series() == rp.comms.series()  # the payload's bits counted as the graph does
+    assert max(series["f1/signal/obstacles_near"]) >= 1  # it sensed the pillars
+    for vid in r.comms.ids:  # the inboxes, payloads and all, as the Python graph's
+        a, b = r.comms.inbox[vid], rp.comms.inbox[vid]
+        assert list(a) == list(b)
+        for s in a:
+            assert a[s].payload == b[s].payload and a[s].t_sent == b[s].t_sent
+
+
+def test_a_native_pigeon_swarm_goes_on_exactly_from_a_checkpoint(tmp_path):
+    whole, resumed = _whole_and_resumed(
+        prepare("seed004_quadrotor_swarm", duration=4.0), 1.37, tmp_path,
+        lambda r: r.native_loop is not None and r.comms.radio is not None,
+        lambda r: r.native_loop is not None and r.world.control is r.native_loop)
+    _assert_same(whole, resumed)
+
+
+def test_noisy_proximity_sensors_keep_seed004_in_python():
+    runner = Runner(prepare("seed004_quadrotor_swarm_disturbed", duration=0.5))
+    runner.reset()
+    assert runner.native_loop is None
+    assert "noisy" in why_not_native(runner.groups[0], runner, followers=True)

@@ -57,3 +57,35 @@ def test_noise_is_gaussian_with_the_given_deviation():
     samples = np.array([sensor.nearest_points(p)[0] for _ in range(4000)]) - exact
     assert np.abs(samples.mean(axis=0)).max() < 0.01
     assert samples.std(axis=0) == pytest.approx([0.1, 0.1, 0.1], rel=0.05)
+
+
+def test_the_compiled_sensor_gives_the_python_sensors_numbers():
+    # swarm_sim.native.proximity (what seed 004's native tick senses with) against
+    # sense_rows, bit for bit, at random positions around a sphere and a cylinder (inside,
+    # outside, above, beside), with other vehicles near and far
+    from swarm_sim.native import proximity as NP
+    from swarm_sim.sensors.proximity import sense_rows
+
+    class Others:  # OtherVehicles' interface over fixed positions
+        def __init__(self, pos, radii, index):
+            self._pos, self.radii, self.index = pos, radii, index
+
+        def positions(self):
+            return self._pos
+
+    rng = np.random.default_rng(7)
+    obstacles = _obstacles()[:2]
+    table = NP.obstacle_table(obstacles)
+    assert NP.obstacle_table(_obstacles()) is None  # a box's distance stays Python's
+    everyone = rng.uniform(-12.0, 12.0, (6, 3))
+    radii = rng.uniform(0.2, 0.5, 6)
+    for trial in range(200):
+        p = rng.uniform(-12.0, 14.0, 3)
+        everyone[2] = p  # the sensing vehicle is row 2
+        sensor = ProximitySensor(obstacles, range_m=float(rng.uniform(1.0, 12.0)),
+                                 others=Others(everyone, radii, 2))
+        points, near = sense_rows([sensor], p[None, :].copy())[0]
+        out_p, out_v = np.empty((2, 3)), np.empty((6, 3))
+        k = NP.nearest_points(table, p, sensor.range, out_p)
+        j = NP.nearest_vehicles(everyone, radii, 2, p, sensor.range, out_v)
+        assert np.array_equal(out_p[:k], points) and np.array_equal(out_v[:j], near), trial

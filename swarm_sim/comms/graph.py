@@ -87,12 +87,14 @@ class CommGraph:
         self._table = (None, None)  # (the positions mapping given, its (N, 3) array)
         self.radio = None  # the compiled plain radio, when every sender is compiled too
 
-    def compile_radio(self, native_ids: set[str]) -> str | None:
+    def compile_radio(self, native_ids: set[str], payloads: dict | None = None) -> str | None:
         """Carry this graph's messages by compiled plain radio (:mod:`swarm_sim.comms.radio`)
-        if it qualifies with these vehicles' laws compiled; else say why not (and stay)."""
+        if it qualifies with these vehicles' laws compiled (``payloads``: what their laws add to
+        their messages, :class:`~swarm_sim.comms.radio.CompiledRadio`); else say why not (and
+        stay)."""
         why = why_not_compiled(self, native_ids)
         if why is None:
-            self.radio = CompiledRadio(self)
+            self.radio = CompiledRadio(self, payloads)
         return why
 
     @property

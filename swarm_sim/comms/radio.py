@@ -13,9 +13,12 @@ on delivery by (due time, order sent) as the graph's queue is. The compiled loop
 :mod:`swarm_sim.native.radio`'s, over a block of this object's arrays, so MuJoCo's control
 callback sends and delivers between the runner's wake-ups (the losses' uniform draws taken in
 order from a stream filled ahead from the comms generator). The inbox tables are receiver x
-sender arrays: the newest message's send time and its seven navigation fields (position m,
-velocity m/s, heading rad), and the senders in the order first heard; a receiver's inbox dict
-of Messages is made from them when it is read. The counts are the networks' own
+sender arrays: the newest message's send time, its seven navigation fields (position m,
+velocity m/s, heading rad) and the numbers its sender's law adds (a fixed width per law, with
+a function that makes them the law's payload dict again), and the senders in the order first
+heard; a receiver's inbox dict of Messages is made from them when it is read. A message's size
+is its sender's: the navigation fields and the payload under each network's encoding
+(:func:`~swarm_sim.comms.encoding.message_bytes` of the payload the law would send). The counts are the networks' own
 :class:`~swarm_sim.comms.counts.LinkCounts` tables, written in place.
 """
 
@@ -24,10 +27,10 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_sim.api import Message
+from swarm_sim.comms.encoding import message_bytes
 from swarm_sim.native import radio as R
 
-FIELDS = 7  # position (3), velocity (3), heading
-MIN_DELAY = 1e-9  # s: a network with a shorter delay delivers a message at the instant it is sent
+FIELDS = R.NAV  # position (3), velocity (3), heading
 STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (the same sequence)
 
 
@@ -48,16 +51,21 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
 
 class CompiledRadio:
     """The pending arrivals, inbox tables and counts of a graph's plain radio networks, and the
-    block of their addresses the compiled loops work on."""
+    block of their addresses the compiled loops work on. ``payloads``: sender id -> (width,
+    decode) of what its law adds to its messages, ``decode(values)`` the payload dict of
+    ``width`` numbers."""
 
-    def __init__(self, graph):
+    def __init__(self, graph, payloads: dict | None = None):
         nets, n = graph.networks, len(graph.ids)
         K = len(nets)
         self.ids, self.rng = graph.ids, graph.rng
+        self.decoders = {graph.index[v]: (width, decode) for v, (width, decode) in (payloads or {}).items()}
+        self.width = FIELDS + max([0] + [w for w, _ in self.decoders.values()])
         self.delay = np.array([net.delay for net in nets], float)
         self.loss = np.array([net.loss for net in nets], float)
         self.interval = np.array([net.interval for net in nets], float)
-        self.bits = np.array([8 * net.encoding.navigation for net in nets], np.int64)
+        self.bits = np.array([[8 * self._bytes(s, net.encoding) for s in range(n)] for net in nets],
+                             np.int64)
         self.last_taken = np.full((K, n), -np.inf)  # s: each modem's last message taken
         width = max([1] + [len(rs) for net in nets for rs in net.receivers.values()])
         self.receivers = np.full((K, n, width), -1, np.int64)  # (network, sender): receivers
@@ -74,13 +82,13 @@ class CompiledRadio:
         self._view_counts()
         self.totals = np.zeros((K, 4), np.int64)  # sent, delivered, dropped, bits transmitted
         self.cap = 64
-        self.q_float = np.zeros((K, self.cap, 9))  # due, send time, fields
+        self.q_float = np.zeros((K, self.cap, 2 + self.width))  # due, send time, fields
         self.q_int = np.zeros((K, self.cap, 3), np.int64)  # order sent, sender, receiver
         self.ends = np.zeros((K, 2), np.int64)  # each ring's head and tail (counters)
         self.order_sent = np.zeros(1, np.int64)
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
-        self.fields = np.zeros((n, n, FIELDS))
+        self.fields = np.zeros((n, n, self.width))
         self.heard_order = np.zeros((n, n), np.int64)
         self.n_heard = np.zeros(n, np.int64)
         self.stream = np.zeros(256)  # uniform draws, filled ahead from the comms generator
@@ -88,6 +96,12 @@ class CompiledRadio:
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
         self.address = int(self._header.ctypes.data)
         self._write_header()
+
+    def _bytes(self, s: int, encoding) -> int:
+        """Sender s's message size (bytes) under ``encoding``."""
+        width, decode = self.decoders.get(s, (0, None))
+        payload = decode(np.zeros(width)) if decode is not None else {}
+        return message_bytes(Message(self.ids[s], 0.0, np.zeros(3), np.zeros(3), 0.0, payload), encoding)
 
     # -- the block -------------------------------------------------------------------------------
     def _view_counts(self) -> None:
@@ -102,8 +116,9 @@ class CompiledRadio:
         """The block: the counts, then each array's address (rewritten in place when an array
         is replaced, so the control block's pointer to it stays good)."""
         h = self._header
-        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP]] = (
-            len(self.delay), len(self.ids), self.receivers.shape[2], self.cap, len(self.stream))
+        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP, R.R_F]] = (
+            len(self.delay), len(self.ids), self.receivers.shape[2], self.cap, len(self.stream),
+            self.width)
         for j, name in enumerate(R.ARRAYS):
             a = self.heard.view(np.uint8) if name == "heard" else getattr(self, name)
             if not a.flags.c_contiguous:
@@ -152,7 +167,7 @@ class CompiledRadio:
         while cap < need:
             cap *= 2
         K = len(self.delay)
-        qf, qi = np.zeros((K, cap, 9)), np.zeros((K, cap, 3), np.int64)
+        qf, qi = np.zeros((K, cap, 2 + self.width)), np.zeros((K, cap, 3), np.int64)
         for k in range(K):
             head, tail = self.ends[k]
             at = np.arange(head, tail) % self.cap
@@ -193,5 +208,8 @@ class CompiledRadio:
         out = {}
         for s in self.heard_order[r, :self.n_heard[r]].tolist():
             f = fields[s]
-            out[ids[s]] = Message(ids[s], float(sent_at[s]), f[:3].copy(), f[3:6].copy(), float(f[6]))
+            width, decode = self.decoders.get(s, (0, None))
+            payload = decode(f[FIELDS:FIELDS + width].copy()) if decode is not None else {}
+            out[ids[s]] = Message(ids[s], float(sent_at[s]), f[:3].copy(), f[3:6].copy(), float(f[6]),
+                                  payload)
         return out

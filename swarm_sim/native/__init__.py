@@ -52,7 +52,7 @@ _LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTr
 
 # controllers' modules whose row kernels native ticks compile in (swarm_sim.native.quadrotor_tick):
 # their sources name the cache folder too, so a change to a law compiles its tick afresh
-COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py")
+COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py", "pigeon_kernels.py")
 
 
 def _controllers_dir() -> Path:
@@ -87,5 +87,18 @@ def cached_here():
         numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES = previous
 
 
-with cached_here():  # the modules' functions are decorated as they are imported
+def cached_njit(fn):
+    """``numba.njit(cache=True)`` for a function outside this folder that calls the native
+    modules' compiled code: cached in :func:`cache_dir` (named by their sources), so a change to
+    them compiles it afresh (its own file's cache key would not see that change)."""
+    with cached_here():
+        return numba.njit(cache=True)(fn)
+
+
+with cached_here():  # the modules' functions are decorated as they are imported (all of them:
+    # one imported later would cache beside its own file, keyed on that file alone, and keep the
+    # constants of the others it was compiled with, e.g. a block layout's offsets)
     from swarm_sim.native import allocation, effects, kernels, kinematics, sea, sensing, step  # noqa: E402, F401
+    from swarm_sim.native import (  # noqa: E402, F401
+        control, layout, pigeon_tick, proximity, quadrotor_tick, radio, sampler, tick_common,
+        usv_tick)

@@ -7,9 +7,12 @@ array ``[data address, number of groups, radio block address (0: none), sampler 
 (0: none), (tick address, group block address) per group]``. The callback (one numba ``cfunc``
 for the process, installed as ``mjcb_control``) reads it, delivers what compiled radio
 (:mod:`swarm_sim.native.radio`) has due, calls each group's tick function, itself a ``cfunc``
-``void tick(int64 block, double t)`` compiled for one law (e.g.
-:mod:`swarm_sim.native.quadrotor_tick`), through its address, puts the ticks' messages on the
-air and takes the run's sample if one is due (:mod:`swarm_sim.native.sampler`). A model
+``void tick(int64 block, double t, int64 phase)`` compiled for one law (e.g.
+:mod:`swarm_sim.native.quadrotor_tick`), through its address: every group's observe phase,
+then the ticks' messages on the air and what is due at once delivered, then every group's act
+phase (:mod:`swarm_sim.native.tick_common`: the Python path's instant, whose vehicles broadcast
+while observing and act on what was delivered after); last it takes the run's sample if one is
+due (:mod:`swarm_sim.native.sampler`). A model
 without the marker, a control slot of 0 or a block made for another ``mjData`` is left alone.
 
 MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast (in
@@ -44,15 +47,15 @@ MAX_GROUPS = T.MAX_GROUPS
 
 
 @intrinsic
-def _call_tick(typingctx, function, block, t):
-    """Call a ``void f(int64 block, double t)`` at address ``function``."""
+def _call_tick(typingctx, function, block, t, phase):
+    """Call a ``void f(int64 block, double t, int64 phase)`` at address ``function``."""
     def codegen(context, builder, signature, args):
         i64 = ir.IntType(64)
-        fnty = ir.FunctionType(ir.VoidType(), [i64, ir.DoubleType()])
+        fnty = ir.FunctionType(ir.VoidType(), [i64, ir.DoubleType(), i64])
         fn = builder.inttoptr(args[0], fnty.as_pointer())
-        builder.call(fn, [args[1], args[2]])
+        builder.call(fn, [args[1], args[2], args[3]])
         return context.get_dummy_value()
-    return types.void(types.int64, types.int64, types.float64), codegen
+    return types.void(types.int64, types.int64, types.float64, types.int64), codegen
 
 
 @functools.cache
@@ -82,13 +85,16 @@ def callback():
             radio = h[T.CB_RADIO]
             if radio != 0:  # what is due by now into the inboxes the followers read
                 R.deliver(R.header(radio), t)
-            for g in range(h[T.CB_GROUPS]):
-                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t)
+            ng = h[T.CB_GROUPS]
+            for g in range(ng):
+                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE)
             if radio != 0:  # the ticks' messages on the air, in the Python path's order; what
-                # a network without delay has due at once is delivered now, as the Python path
-                # delivers after its instant's messages
+                # a network without delay has due at once is delivered before the laws act,
+                # as the Python path delivers after its instant's messages
                 if R.pump(R.header(radio), h):
                     R.deliver(R.header(radio), t)
+            for g in range(ng):
+                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.ACT)
             sampler = h[T.CB_SAMPLER]
             if sampler != 0:  # after the ticks: their controls and messages are in the sample
                 SM.in_step(SM.header(sampler), t)

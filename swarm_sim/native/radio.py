@@ -10,6 +10,11 @@ fills ahead from the comms generator); a kept copy is queued in the network's ri
 ``delay`` s after sending; delivering pops the due arrivals over all rings in (due, order sent)
 and keeps, per receiver and sender, the newest by send time.
 
+A message is ``R_F`` numbers: the seven navigation fields (position, velocity, heading), then
+the payload its sender's law adds (a fixed width per law, zeros past a sender's own), and its
+size in bits is per network and sender (``bits``: the encoding's navigation fields and the
+sender's payload).
+
 Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` in that order.
 ``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
 bug: the runner fills it for every message until its next wake-up), 2: a ring overflowed (a
@@ -28,7 +33,7 @@ from swarm_sim.native.step import _f64, _i64, _u8
 
 EPS = 1e-9  # s: modem intervals (the comms graph's tolerance)
 DUE = 1e-12  # s: arrival times
-R_K, R_N, R_W, R_CAP, R_SCAP, R_COUNTS = 0, 1, 2, 3, 4, 5
+R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_COUNTS = 0, 1, 2, 3, 4, 5, 6
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
           "tx", "totals", "q_float", "q_int", "ends", "order_sent", "sent_at", "fields", "heard",
           "heard_order", "n_heard", "stream", "state")
@@ -36,7 +41,8 @@ ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_rec
  Q_INT, ENDS, ORDER_SENT, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
  STATE) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
-QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the 7 fields
+QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
+NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
 QI_SEQ, QI_SENDER, QI_RECEIVER = range(3)
 S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
 
@@ -48,18 +54,18 @@ def header(address):
 
 @njit(cache=True)
 def send(hr, s, t, fields):
-    """Sender s's message at t (s) with its 7 fields, to each network that takes it."""
-    K, n, W, cap = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP]
+    """Sender s's message at t (s) with its R_F fields, to each network that takes it."""
+    K, n, W, cap, nf = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP], hr[R_F]
     state = carray(_i64(hr[STATE]), 4)
     if state[S_OFF] != 0:
         return
     loss, delay = carray(_f64(hr[LOSS]), K), carray(_f64(hr[DELAY]), K)
-    interval, bits = carray(_f64(hr[INTERVAL]), K), carray(_i64(hr[BITS]), K)
+    interval, bits = carray(_f64(hr[INTERVAL]), K), carray(_i64(hr[BITS]), (K, n))
     last = carray(_f64(hr[LAST_TAKEN]), (K, n))
     receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
     links, tx = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TX]), (2, K, n))
     totals = carray(_i64(hr[TOTALS]), (K, 4))
-    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 9)), carray(_i64(hr[Q_INT]), (K, cap, 3))
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 2 + nf)), carray(_i64(hr[Q_INT]), (K, cap, 3))
     ends, order_sent = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[ORDER_SENT]), 1)
     stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
     for k in range(K):
@@ -68,15 +74,15 @@ def send(hr, s, t, fields):
             continue
         last[k, s] = t
         tx[0, k, s] += 1
-        tx[1, k, s] += bits[k]
+        tx[1, k, s] += bits[k, s]
         totals[k, 0] += nr
-        totals[k, 3] += bits[k]
+        totals[k, 3] += bits[k, s]
         seq = order_sent[0]
         order_sent[0] += 1
         for j in range(nr):
             r = receivers[k, s, j]
             links[L_SENT, k, r, s] += 1
-            links[L_BITS_SENT, k, r, s] += bits[k]
+            links[L_BITS_SENT, k, r, s] += bits[k, s]
             if loss[k] > 0.0:
                 if state[S_AT] >= state[S_FILLED]:
                     state[S_STATUS] = 1
@@ -94,7 +100,7 @@ def send(hr, s, t, fields):
             ends[k, 1] += 1
             qf[k, i, QF_DUE] = t + delay[k]
             qf[k, i, QF_SENT] = t
-            for c in range(7):
+            for c in range(nf):
                 qf[k, i, QF_FIELDS + c] = fields[c]
             qi[k, i, QI_SEQ], qi[k, i, QI_SENDER], qi[k, i, QI_RECEIVER] = seq, s, r
 
@@ -103,11 +109,11 @@ def send(hr, s, t, fields):
 def deliver(hr, t):
     """The arrivals due by t (s), in (due, order sent) over the networks' rings: each counted,
     and kept by its receiver where it is not older than what that receiver has of its sender."""
-    K, n, cap = hr[R_K], hr[R_N], hr[R_CAP]
-    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 9)), carray(_i64(hr[Q_INT]), (K, cap, 3))
-    ends, bits = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[BITS]), K)
+    K, n, cap, nf = hr[R_K], hr[R_N], hr[R_CAP], hr[R_F]
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 2 + nf)), carray(_i64(hr[Q_INT]), (K, cap, 3))
+    ends, bits = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[BITS]), (K, n))
     links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
-    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, 7))
+    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, nf))
     heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
     n_heard = carray(_i64(hr[N_HEARD]), n)
     while True:
@@ -128,7 +134,7 @@ def deliver(hr, t):
         ends[k, 0] += 1
         r, s = qi[k, i, QI_RECEIVER], qi[k, i, QI_SENDER]
         links[L_DELIVERED, k, r, s] += 1
-        links[L_BITS_DELIVERED, k, r, s] += bits[k]
+        links[L_BITS_DELIVERED, k, r, s] += bits[k, s]
         totals[k, 1] += 1
         sent = qf[k, i, QF_SENT]
         if sent_at[r, s] <= sent:
@@ -137,15 +143,16 @@ def deliver(hr, t):
                 order[r, n_heard[r]] = s
                 n_heard[r] += 1
             sent_at[r, s] = sent
-            for c in range(7):
+            for c in range(nf):
                 table[r, s, c] = qf[k, i, QF_FIELDS + c]
 
 
 @njit(cache=True)
 def pump(hr, control):
-    """The messages of the native groups' ticks done and not yet sent (``control``: the control
-    block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path sends
-    them: by tick time, then by vehicle (world row) across the groups; whether any was sent.
+    """The messages of the native groups' ticks observed and not yet sent (``control``: the
+    control block's header, :mod:`swarm_sim.native.control`), sent in the order the Python path
+    sends them: by tick time, then by vehicle (world row) across the groups; whether any was
+    sent.
     Delivering is the caller's: MuJoCo's callback delivers at the start of every step (and
     after sending, what a network without delay has due at once), the runner after this."""
     ng = control[T.CB_GROUPS]
@@ -153,7 +160,7 @@ def pump(hr, control):
     for g in range(ng):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
         cur = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)
-        waiting = waiting or cur[T.CUR_RADIO] < cur[T.CUR_DONE]
+        waiting = waiting or cur[T.CUR_RADIO] < cur[T.CUR_OBSERVED]
     if not waiting:
         return False
     heads = np.empty((ng, 2), np.int64)  # per group: the next tick to send, the next member
@@ -161,13 +168,13 @@ def pump(hr, control):
         h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
         heads[g, 0] = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_RADIO]
         heads[g, 1] = 0
-    fields = np.empty(7)
+    fields = np.zeros(hr[R_F])
     while True:
         best, best_t, best_row = -1, 0.0, 0
         for g in range(ng):
             h = carray(_i64(control[T.CB_FIRST + 2 * g + 1]), T.LAW)
             cur = carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)
-            if heads[g, 0] >= cur[T.CUR_DONE]:
+            if heads[g, 0] >= cur[T.CUR_OBSERVED]:
                 continue
             tick_t = carray(_f64(h[T.OUT_T]), h[T.C_CAP])[heads[g, 0] % h[T.C_CAP]]
             row = carray(_i64(h[T.WORLD_ROWS]), h[T.C_N])[heads[g, 1]]
@@ -182,6 +189,13 @@ def pump(hr, control):
         for c in range(3):
             fields[c], fields[3 + c] = pos[c], vel[c]
         fields[6] = carray(_f64(h[T.OUT_HEADING]), (cap, n))[k, i]
+        width = h[T.C_PAYLOAD]
+        if width:
+            extra = T.payload(h, k)[i]
+            for c in range(width):
+                fields[NAV + c] = extra[c]
+        for c in range(NAV + width, hr[R_F]):  # past the sender's own payload
+            fields[c] = 0.0
         send(hr, carray(_i64(h[T.SENDERS]), n)[i], best_t, fields)
         heads[best, 1] += 1
         if heads[best, 1] == n:
@@ -235,7 +249,7 @@ def heard_slots(hr, receivers, leaders, modes, t, valid, tp, tv, ta, th):
     age (:func:`leader_slot`, the offset and its rate given in ``tp``, ``tv`` as tabulated for
     t). Nothing heard: not valid (hold)."""
     n = hr[R_N]
-    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, 7))
+    sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, hr[R_F]))
     heard = carray(_u8(hr[HEARD]), (n, n))
     for i in range(len(modes)):
         if modes[i] == 0:

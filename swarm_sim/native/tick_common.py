@@ -2,12 +2,19 @@
 :mod:`swarm_sim.native.usv_tick`): the head of its block, whether it is due, the members'
 navigation measurement, and the bookkeeping of a tick done.
 
-A tick's block is ``COUNTS`` counts (the common ones, up to three of the law's own, and the
-address of the compiled radio's block, 0 without), then
+A tick runs in two phases, as the Python path's instant does: *observe* (the members measure
+themselves; their messages' fields, and what the law adds to them from its state before this
+tick, are written for the radio) and *act* (the law, its command into ``ctrl``). Between the
+two, the caller puts the messages on the air and delivers what is due (MuJoCo's callback and
+the runner alike), so a follower acts on what its leader sent at the same instant where the
+network has no delay, as the Python path's vehicles do (they broadcast while observing).
+
+A tick's block is ``COUNTS`` counts (the common ones, up to three of the law's own, the
+address of the compiled radio's block, 0 without, and the width of the law's payload), then
 the addresses of the :data:`COMMON` arrays, then those of the law's own arrays. Inputs and
 outputs of tick k live in row ``k % capacity`` of each ring buffer. ``cursor`` is [next step
 due, ticks done, ticks prepared, status, called by the runner (1) or by MuJoCo (0), ticks whose
-messages went to compiled radio (:mod:`swarm_sim.native.radio`)]; status 0
+messages went to compiled radio (:mod:`swarm_sim.native.radio`), ticks observed]; status 0
 is good, 1 no inputs were prepared, 2 the prepared time is not ``d->time``, 3 a due step was
 missed: the runner raises on any of them (a bug, never a user's error).
 
@@ -26,18 +33,21 @@ from numba import carray, njit
 from swarm_sim.native import kinematics, sensing
 from swarm_sim.native.step import _f64, _i64
 
-C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NSIG, C_LAW, C_RADIO, COUNTS = 0, 1, 2, 3, 4, 5, 6, 7, 10, 11
+C_N, C_EVERY, C_CAP, C_NQ, C_NV, C_NU, C_NSIG, C_LAW, C_RADIO, C_PAYLOAD, COUNTS = (
+    0, 1, 2, 3, 4, 5, 6, 7, 10, 11, 12)
 COMMON = (
     "cursor", "scalars", "qpos", "qvel", "ctrl", "qpos_adr", "dof_adr", "table", "bias",
     "heading_bias", "tick_time", "noise", "valid", "tp", "tv", "ta", "th", "rpy", "vel_body",
     "omega", "out_t", "out_pos", "out_vel", "out_heading", "out_signals", "senders",
-    "world_rows", "leaders", "slot_modes",
+    "world_rows", "leaders", "slot_modes", "out_payload",
 )
 (CURSOR, SCALARS, QPOS, QVEL, CTRL, QPOS_ADR, DOF_ADR, TABLE, BIAS, HEADING_BIAS, TICK_TIME,
  NOISE, VALID, TP, TV, TA, TH, RPY, VEL_BODY, OMEGA, OUT_T, OUT_POS, OUT_VEL, OUT_HEADING,
- OUT_SIGNALS, SENDERS, WORLD_ROWS, LEADERS, SLOT_MODES) = range(COUNTS, COUNTS + len(COMMON))
+ OUT_SIGNALS, SENDERS, WORLD_ROWS, LEADERS, SLOT_MODES, OUT_PAYLOAD) = range(COUNTS, COUNTS + len(COMMON))
 LAW = COUNTS + len(COMMON)  # the first of the law's own arrays
-CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CURSOR_SIZE = range(7)
+CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CUR_OBSERVED, CURSOR_SIZE = (
+    range(8))
+OBSERVE, ACT = 0, 1  # a tick's phases
 # a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
 # address (0: none), sampler block address (0: none), then per group its tick's address and
 # its block's address]
@@ -56,12 +66,14 @@ def header(block, n_own):
 
 
 @njit(cache=True)
-def due_row(h, t):
-    """The ring row of the tick due at t (s), or -1 (not due, or a status set)."""
+def observed_row(h, t):
+    """The observe phase of the tick due at t (s): its ring row with the members measured and
+    its messages' time and headings written (the law adds its payload), or -1 (not due, already
+    observed, or a status set)."""
     cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
     scalars = carray(_f64(h[SCALARS]), 2)  # law period (s), physics timestep (s)
     s = int(math.floor(t / scalars[1] + 0.5))
-    if s < cur[CUR_NEXT] or cur[CUR_STATUS] != 0:
+    if s < cur[CUR_NEXT] or cur[CUR_STATUS] != 0 or cur[CUR_OBSERVED] > cur[CUR_DONE]:
         return -1
     if s > cur[CUR_NEXT]:
         cur[CUR_STATUS] = 3
@@ -74,7 +86,34 @@ def due_row(h, t):
     if carray(_f64(h[TICK_TIME]), cap)[k] != t:
         cur[CUR_STATUS] = 2
         return -1
+    measure(h, k)
+    n = h[C_N]
+    rpy = carray(_f64(h[RPY]), (n, 3))
+    heading = carray(_f64(h[OUT_HEADING]), (cap, n))[k]
+    for i in range(n):
+        heading[i] = rpy[i, 2]
+    carray(_f64(h[OUT_T]), cap)[k] = t
+    cur[CUR_OBSERVED] += 1
     return k
+
+
+@njit(cache=True)
+def acting_row(h, t):
+    """The ring row of the tick observed at t (s) and not yet acted on, or -1."""
+    cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
+    if cur[CUR_OBSERVED] != cur[CUR_DONE] + 1 or cur[CUR_STATUS] != 0:
+        return -1
+    cap = h[C_CAP]
+    k = cur[CUR_DONE] % cap
+    if carray(_f64(h[OUT_T]), cap)[k] != t:
+        return -1
+    return k
+
+
+@njit(cache=True)
+def payload(h, k):
+    """The (n, width) payload rows of tick k's messages (what the law adds)."""
+    return carray(_f64(h[OUT_PAYLOAD]), (h[C_CAP], h[C_N], max(h[C_PAYLOAD], 1)))[k]
 
 
 @njit(cache=True)
@@ -94,14 +133,7 @@ def measure(h, k):
 
 @njit(cache=True)
 def done(h, k, t):
-    """Tick k at t (s) is done: its time and the members' observed headings kept for their
-    messages, the next due step set."""
-    n, cap = h[C_N], h[C_CAP]
-    rpy = carray(_f64(h[RPY]), (n, 3))
-    heading = carray(_f64(h[OUT_HEADING]), (cap, n))[k]
-    for i in range(n):
-        heading[i] = rpy[i, 2]
-    carray(_f64(h[OUT_T]), cap)[k] = t
+    """Tick k at t (s) has acted: the next due step set."""
     cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
     scalars = carray(_f64(h[SCALARS]), 2)
     cur[CUR_NEXT] = int(math.floor(t / scalars[1] + 0.5)) + h[C_EVERY]

@@ -34,13 +34,15 @@ ORDER = T.order(OWN)
 
 
 @njit(cache=True)
-def _tick(block, t):
+def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    k = T.due_row(h, t)
+    if phase == T.OBSERVE:  # measured; the messages carry the navigation fields only
+        T.observed_row(h, t)
+        return
+    k = T.acting_row(h, t)
     if k < 0:
         return
     n, cap, nk, nm = h[T.C_N], h[T.C_CAP], h[C_NK], h[C_NM]
-    T.measure(h, k)
     R.heard_targets(h, k, t)  # followers: their slots from what they heard
     rpy, vel_body, omega = T.rows(h, T.RPY, 3), T.rows(h, T.VEL_BODY, 3), T.rows(h, T.OMEGA, 3)
     out = T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k]
@@ -71,12 +73,13 @@ def _tick(block, t):
 
 @functools.cache
 def tick():
-    """The compiled tick, ``void tick(int64 block, double t)``: (cfunc, its address)."""
+    """The compiled tick, ``void tick(int64 block, double t, int64 phase)``: (cfunc, its
+    address)."""
     from swarm_sim.native import cached_here
 
     with cached_here():
-        @cfunc(types.void(types.int64, types.float64), cache=True)
-        def usv_tick(block, t):
-            _tick(block, t)
+        @cfunc(types.void(types.int64, types.float64, types.int64), cache=True)
+        def usv_tick(block, t, phase):
+            _tick(block, t, phase)
 
     return usv_tick, usv_tick.address

@@ -111,7 +111,7 @@ class Runner:
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         self.native_loop = NativeLoop.build(self) if self.native else None
         if self.native_loop is not None:
-            self.comms.compile_radio(self.native_loop.ids)
+            self.comms.compile_radio(self.native_loop.ids, self.native_loop.payloads())
         self._attach_native()
         self.observers = self.observers  # of them, those that take commands (appended ones too)
         for o in self.observers:
@@ -353,7 +353,7 @@ class Runner:
         for agent in due:
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
-                agent.native.tick_now(t)
+                agent.native.observe_now(t)
                 if comms.radio is None:
                     self._broadcast(agent, t, *agent.native.newest_message(agent.row), true_pos)
                 continue
@@ -405,7 +405,8 @@ class Runner:
         for agent in due:
             group = agent.group
             if agent.native is not None:
-                continue  # acted in its compiled tick
+                agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
+                continue
             if group is None:
                 command = agent.act(t, obs[agent.id], inbox[agent.id])
                 if command is not None:

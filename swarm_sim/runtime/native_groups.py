@@ -2,16 +2,22 @@
 step, so that the runner wakes only where Python is needed.
 
 A group qualifies (:func:`why_not_native` says why one does not) when its law has a compiled
-tick (today ``quadrotor_pid`` and ``usv_los_pid``: :mod:`swarm_sim.native.quadrotor_tick`,
-:mod:`swarm_sim.native.usv_tick`) and nothing of its tick needs Python: every member's target is
-a path of time alone (its own reference, or none) or a formation slot from its leader's state as
-heard (a *follower*: then only where the run's comms are compiled radio, every sender native,
-and no network delivers a message at the instant it is sent), its navigation sensor has no
-delay, it has no sonar, map, proximity sensor or mission sensor, its law adds nothing to its
-messages, it sends only over networks without a bit rate, TDMA, acoustic travel or range (their
-rules are Python's today) and with no event-triggered policy, the scenario has no faults, and
-the world steps with the native passive step under an integrator that calls the control
-callback once per step (not RK4).
+tick (today ``quadrotor_pid``, ``usv_los_pid`` and seed 004's ``pigeon_swarm``:
+:mod:`swarm_sim.native.quadrotor_tick`, :mod:`swarm_sim.native.usv_tick`,
+:mod:`swarm_sim.native.pigeon_tick`) and nothing of its tick needs Python: every member's target
+is a path of time alone (its own reference, or none) or a formation slot from its leader's state
+as heard (a *follower*: then only where the run's comms are compiled radio and every sender
+native; so too a law that reads its inbox itself or adds a payload to its messages), its
+navigation sensor has no delay, it has no sonar, map or mission sensor (a proximity sensor only
+for a law whose tick senses it, without noise, among spheres and cylinders), it sends only over
+networks without a bit rate, TDMA, acoustic travel or range (their rules are Python's today) and
+with no event-triggered policy, the scenario has no faults, and the world steps with the native
+passive step under an integrator that calls the control callback once per step (not RK4).
+
+A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
+every due group observes (its messages written), the messages go on the air and what is due is
+delivered, then every due group acts; so a follower hears its leader's message of the same
+instant where a network has no delay, as the Python path's vehicles do.
 
 With compiled radio (:mod:`swarm_sim.comms.radio`), MuJoCo's callback delivers what is due,
 runs the ticks and puts their messages on the air at every step, so followers hear their leader
@@ -36,13 +42,14 @@ numpy's, and the two differ in the last bit for some arguments (10^-14 m over a 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from swarm_sim.api import BatchController
-from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
-from swarm_sim.controllers import los_pid, quadrotor_cascade
+from swarm_sim.comms.radio import why_not_compiled
+from swarm_sim.controllers import los_pid, pigeon_kernels, pigeon_swarm, quadrotor_cascade
+from swarm_sim.native import cached_njit
 from swarm_sim.native import control as native_control
-from swarm_sim.native import quadrotor_tick, usv_tick
+from swarm_sim.native import pigeon_tick, quadrotor_tick, usv_tick
+from swarm_sim.native.proximity import obstacle_table
 from swarm_sim.native import tick_common as TC
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
@@ -68,7 +75,7 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
     kind = native_kind(law)
     if kind is None:
         return f"law {type(law).__name__} has no compiled tick yet"
-    if type(law).broadcast is not BatchController.broadcast:
+    if type(law).broadcast is not BatchController.broadcast and not kind.payload_width:
         return "the law adds to its messages"
     if world.native is None or world.physics_options.integrator == "rk4":
         return "the world does not step with the native passive step once per step"
@@ -83,8 +90,8 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
             return f"{agent.id}'s target depends on what it hears"
         if agent.sensor.delay > 0:
             return f"{agent.id}'s navigation sensor is delayed"
-        if (agent.sonar or agent.grid or agent.proximity or agent.detectors or agent.book
-                or agent.relays):
+        if (agent.sonar or agent.grid or (agent.proximity and not kind.senses_proximity)
+                or agent.detectors or agent.book or agent.relays):
             return f"{agent.id} senses or relays more than its navigation state"
         if agent.id in comms.policies:
             return f"{agent.id} broadcasts event-triggered"
@@ -94,7 +101,8 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
 def native_kind(law):
     """The native group class for a law, or None (a law without a compiled tick)."""
     return {quadrotor_cascade.QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
-            los_pid.USVLineOfSightPIDBatch: NativeUSVGroup}.get(type(law))
+            los_pid.USVLineOfSightPIDBatch: NativeUSVGroup,
+            pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup}.get(type(law))
 
 
 class NativeGroup:
@@ -105,6 +113,9 @@ class NativeGroup:
     tick_module = None  # the law's tick (swarm_sim.native.*_tick)
     signal_names: tuple[str, ...] = ()  # the columns of the law's signals
     state_names: tuple[str, ...] = ()  # the law's arrays a tick changes (its integrators)
+    payload_width = 0  # the numbers the law adds to each message (decode_payload: their dict)
+    reads_inbox = False  # whether the law reads its inbox itself (then only from compiled radio)
+    senses_proximity = False  # whether the tick senses its members' proximity sensors
 
     def __init__(self, group, every: int, comms):
         self.group, self.every = group, int(every)
@@ -130,6 +141,7 @@ class NativeGroup:
         self.out_pos, self.out_vel = np.zeros((cap, n, 3)), np.zeros((cap, n, 3))
         self.out_heading = np.zeros((cap, n))
         self.out_signals = np.zeros((cap, n, len(self.signal_names)))
+        self.out_payload = np.zeros((cap, n, max(self.payload_width, 1)))
         self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
         self.sent = 0  # ticks whose messages went to the comms
         self.taken = 0  # ticks whose commands went to the observers
@@ -140,6 +152,12 @@ class NativeGroup:
     def why_not(cls, group) -> str | None:
         """What of the group's vehicles keeps it in Python (beyond the common rules)."""
         return None
+
+    @staticmethod
+    def decode_payload(values) -> dict:  # pragma: no cover - a law with a payload's
+        """The payload dict of a message's ``payload_width`` numbers (as the law's
+        ``broadcast`` gives it)."""
+        raise NotImplementedError
 
     def own_arrays(self, world) -> tuple[dict, dict]:  # pragma: no cover - each law's
         """The law's arrays (name -> array) and its counts (slot -> value)."""
@@ -175,6 +193,12 @@ class NativeGroup:
         """Whether some member's target is a slot from what it hears."""
         return bool(self.slot_modes.any())
 
+    @property
+    def needs_radio(self) -> bool:
+        """Whether the group ticks natively only with compiled radio: its members hear inside
+        the step (followers, a law reading its inbox) or its messages carry a payload."""
+        return self.followers or self.reads_inbox or self.payload_width > 0
+
     def block(self, world, radio: int = 0) -> native_control.GroupBlock:
         """The tick's block over this group's arrays and ``world``'s MuJoCo data (made anew for
         each world: a checkpoint's group meets a rebuilt world); ``radio``: the address of the
@@ -193,7 +217,7 @@ class NativeGroup:
             "out_t": self.out_t, "out_pos": self.out_pos, "out_vel": self.out_vel,
             "out_heading": self.out_heading, "out_signals": self.out_signals,
             "senders": self.senders, "world_rows": f(g.rows, np.int64), "leaders": self.leaders,
-            "slot_modes": self.slot_modes,
+            "slot_modes": self.slot_modes, "out_payload": self.out_payload,
         }
         own, law_counts = self.own_arrays(world)
         for name in self.state_names:
@@ -202,8 +226,9 @@ class NativeGroup:
                 raise RuntimeError(f"native control: the law's {name} must be a contiguous float array")
         arrays.update(own)
         counts = np.zeros(TC.COUNTS, np.int64)
-        counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG, TC.C_RADIO]] = (
-            n, self.every, self.cap, m.nq, m.nv, m.nu, len(self.signal_names), radio)
+        counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG, TC.C_RADIO,
+                TC.C_PAYLOAD]] = (n, self.every, self.cap, m.nq, m.nv, m.nu,
+                                  len(self.signal_names), radio, self.payload_width)
         for slot, value in law_counts.items():
             counts[slot] = value
         self._block = native_control.GroupBlock(counts, arrays, self.tick_module.ORDER)
@@ -292,27 +317,42 @@ class NativeGroup:
         self.ta[rows, i] = 0.0
         self.th[rows, i] = np.nan
 
+    def observe_now(self, t: float) -> None:
+        """The observe phase of the tick due at t (s), run by the runner (once: a second call
+        does nothing)."""
+        self._run_phase(t, TC.OBSERVE)
+
+    def act_now(self, t: float) -> None:
+        """The act phase of the tick observed at t (s), run by the runner (once likewise)."""
+        self._run_phase(t, TC.ACT)
+
     def tick_now(self, t: float) -> None:
-        """Run the tick due at t (s) from the runner (once: a second call does nothing)."""
+        """The whole tick due at t (s) from the runner: observe, then act (nothing in between
+        to send or deliver)."""
+        self.observe_now(t)
+        self.act_now(t)
+
+    def _run_phase(self, t: float, phase: int) -> None:
         self.cursor[TC.CUR_BY_RUNNER] = 1
-        self.tick_module.tick()[0].ctypes(self._block.address, t)
+        self.tick_module.tick()[0].ctypes(self._block.address, t, phase)
         self.cursor[TC.CUR_BY_RUNNER] = 0
         self.check()
 
     def pending_messages(self):
-        """The messages of the ticks done and not yet sent, tick by tick in member order:
+        """The messages of the ticks observed and not yet sent, tick by tick in member order:
         times (M,), senders (M,: the comms' indices), world rows (M,), fields (M, 7: position,
         velocity, heading)."""
-        return _gather_messages(self.sent, int(self.cursor[TC.CUR_DONE]), self.out_t, self.out_pos,
-                                self.out_vel, self.out_heading, self.senders, self.group.rows)
+        return _gather_messages(self.sent, int(self.cursor[TC.CUR_OBSERVED]), self.out_t,
+                                self.out_pos, self.out_vel, self.out_heading, self.senders,
+                                self.group.rows)
 
     def newest_message(self, i: int):
-        """Member i's message of the newest tick: (position, velocity, heading)."""
-        row = (int(self.cursor[TC.CUR_DONE]) - 1) % self.cap
+        """Member i's message of the newest tick observed: (position, velocity, heading)."""
+        row = (int(self.cursor[TC.CUR_OBSERVED]) - 1) % self.cap
         return self.out_pos[row, i].copy(), self.out_vel[row, i].copy(), float(self.out_heading[row, i])
 
     def mark_sent(self) -> None:
-        self.sent = int(self.cursor[TC.CUR_DONE])
+        self.sent = int(self.cursor[TC.CUR_OBSERVED])
 
     def take_newest(self):
         """The newest tick's signals (name -> (N,)), if a tick was done since the last call
@@ -448,6 +488,78 @@ class NativeUSVGroup(NativeGroup):
             agent.vehicle.achieved = dict(zip(self.keys, self.out_achieved[row, i].tolist()))
 
 
+class NativePigeonGroup(NativeGroup):
+    """``pigeon_swarm``, seed 004's law (:mod:`swarm_sim.native.pigeon_tick`): its members'
+    proximity sensors, their inboxes and the law's payload (acceleration, offset, the leader's
+    acceleration as estimated) compiled; the rotor speeds through the law's own mixer."""
+
+    tick_module = pigeon_tick
+    signal_names = pigeon_kernels.SIGNALS + ("obstacles_near", "vehicles_near")
+    state_names = ("acc", "nb_filtered", "leader_acc", "k_hat", "z0", "z1")
+    payload_width = pigeon_tick.PAYLOAD
+    reads_inbox = True
+    senses_proximity = True
+
+    @classmethod
+    def why_not(cls, group) -> str | None:
+        sensors = [a.proximity for a in group.agents if a.proximity is not None]
+        if any(s.noise for s in sensors):
+            return "its proximity sensors are noisy (their draws are Python's)"
+        if sensors and obstacle_table(sensors[0].obstacles) is None:
+            return "an obstacle's distance is not compiled (spheres and cylinders are)"
+        return None
+
+    @staticmethod
+    def decode_payload(values) -> dict:
+        v = np.asarray(values, float).tolist()
+        return {pigeon_swarm.PAYLOAD_KEY: {"acc": v[0:3], "offset": v[3:6], "leader_acc": v[6:9]}}
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        self.out_speeds = np.zeros((self.cap, self.n, 4))
+        index = comms.index
+        self.law_leader = np.array([index.get(c["leader"], -1) if c["leader"] else -1
+                                    for c in group.law.params], np.int64)
+        self.heard_most = len(comms.ids)  # the senders an inbox can hold
+
+    def own_arrays(self, world):
+        PT, g, law, f = self.tick_module, self.group, self.group.law, np.ascontiguousarray
+        n, comms_n, nw = self.n, self.heard_most, len(world.vehicles)
+        vehicles = [a.vehicle for a in g.agents]
+        quads = list(world.quadrotors.vehicles)
+        sensors = [a.proximity for a in g.agents]
+        first = next((s for s in sensors if s is not None), None)
+        table = obstacle_table(first.obstacles) if first is not None else np.zeros((0, 7))
+        radii = first.others.radii if first is not None else np.zeros(nw)
+        arrays = {
+            "leader_row": f(law.leader_row, np.uint8), "gains": f(law.gains, float),
+            "offset": f(law.p["offset"], float), "inertia": f(law.p["inertia"], float),
+            "mixer": f(law.mixer, float), "acc": law.acc, "nb_filtered": law.nb_filtered,
+            "leader_acc": law.leader_acc, "k_hat": law.k_hat, "z0": law.z0, "z1": law.z1,
+            "law_leader": self.law_leader,
+            "has_prox": f([s is not None for s in sensors], np.uint8),
+            "prox_range": f([s.range if s is not None else 0.0 for s in sensors], float),
+            "obstacles": f(table if len(table) else np.zeros((1, 7)), float),
+            "world_adr": f(world._qpos_adr, np.int64), "radii": f(radii, float),
+            "everyone": np.zeros((nw, 3)), "points": np.zeros((n, max(len(table), 1), 3)),
+            "counts": np.zeros(n, np.int64), "near": np.zeros((n, nw, 3)),
+            "near_counts": np.zeros(n, np.int64),
+            "m_pos": np.zeros((n, comms_n, 3)), "m_vel": np.zeros((n, comms_n, 3)),
+            "m_acc": np.zeros((n, comms_n, 3)), "m_off": np.zeros((n, comms_n, 3)),
+            "m_est": np.zeros((n, comms_n, 3)), "m_weight": np.zeros((n, comms_n)),
+            "m_lead": np.zeros((n, comms_n), np.uint8), "m_count": np.zeros(n, np.int64),
+            "hears_leader": np.zeros(n, np.uint8),
+            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
+            "crashed": world.quadrotors.crashed,
+            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
+            "out_speeds": self.out_speeds,
+        }
+        return arrays, {PT.C_NQUAD: len(quads), PT.C_NOBS: len(table), PT.C_NWORLD: nw}
+
+    def commands(self, rows):
+        return {"rotor_speeds": self.out_speeds[rows]}
+
+
 class NativeLoop:
     """A runner's native groups: the control block MuJoCo's callback finds, the schedule of
     the runner's wake-ups, and the drains and preparations at each wake-up."""
@@ -465,15 +577,17 @@ class NativeLoop:
             if why_not_native(group, runner, followers=True) is None:
                 every = runner.plan.vehicles[group.ids[0]].control_every
                 chosen.append(native_kind(group.law)(group, every, comms))
-        # followers read their inboxes inside the step: only from compiled radio, and only where
-        # no message is due at the instant it is sent (else the order of sending and acting
-        # within one step would matter)
+        # followers read their inboxes inside the step, and a payload lives only in the compiled
+        # inbox tables: such groups only with compiled radio
         ids = {v for g in chosen for v in g.group.ids}
-        if any(g.followers for g in chosen) and (
-                why_not_compiled(comms, ids) is not None
-                or min(net.delay for net in comms.networks) < MIN_DELAY):
-            chosen = [g for g in chosen if not g.followers]
+        if any(g.needs_radio for g in chosen) and why_not_compiled(comms, ids) is not None:
+            chosen = [g for g in chosen if not g.needs_radio]
         return cls(chosen) if chosen else None
+
+    def payloads(self) -> dict:
+        """Sender id -> (width, decode) of what each native law adds to its messages."""
+        return {vid: (g.payload_width, g.decode_payload) for g in self.groups if g.payload_width
+                for vid in g.group.ids}
 
     @property
     def ids(self) -> set[str]:
@@ -577,7 +691,7 @@ class NativeLoop:
         return senders[order], times[order], fields[order]
 
 
-@njit(cache=True)
+@cached_njit
 def _gather_messages(first, done, out_t, out_pos, out_vel, out_heading, senders, rows):  # pragma: no cover
     """The ring rows of ticks ``first`` .. ``done - 1`` as messages, tick by tick in member
     order: times, senders, world rows, fields (position, velocity, heading)."""
@@ -597,7 +711,7 @@ def _gather_messages(first, done, out_t, out_pos, out_vel, out_heading, senders,
     return times, who, where, fields
 
 
-@njit(cache=True)
+@cached_njit
 def _tick_times(step, t, timestep, first, count, every):  # pragma: no cover - compiled
     """The times (s) MuJoCo's d->time will show at steps first, first + every, ... (count of
     them) from ``t`` at ``step``: the timestep added once per step, as mj_step adds it."""

@@ -19,8 +19,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
+from swarm_sim.native import cached_njit
 from swarm_sim.native import control as native_control
 from swarm_sim.native import kinematics as K
 from swarm_sim.native import sampler as S
@@ -212,7 +212,7 @@ class SampleRing:
             raise RuntimeError("compiled samples: the ring overflowed (a bug)")
 
 
-@njit(cache=True)
+@cached_njit
 def _now(header, t, step):  # pragma: no cover - compiled
     return S.now(header, t, step)
 
@@ -394,7 +394,7 @@ def _distances(obstacle, pos) -> np.ndarray:
     return np.asarray(obstacle.distance(pos.reshape(-1, 3))).reshape(n_t, n)
 
 
-@njit(cache=True)
+@cached_njit
 def _derive(table, leader, d, dd, mode, slot_rows, slots, heading, floats, radii, targets,
             track_rows):  # pragma: no cover - compiled
     """What the metrics need of a block of T kinematic rows (T, N, 31), row by row:
