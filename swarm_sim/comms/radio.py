@@ -18,8 +18,9 @@ velocity m/s, heading rad) and the numbers its sender's law adds (a fixed width 
 a function that makes them the law's payload dict again), and the senders in the order first
 heard; a receiver's inbox dict of Messages is made from them when it is read. A message's size
 is its sender's: the navigation fields and the payload under each network's encoding
-(:func:`~swarm_sim.comms.encoding.message_bytes` of the payload the law would send). The counts are the networks' own
-:class:`~swarm_sim.comms.counts.LinkCounts` tables, written in place.
+(:func:`~swarm_sim.comms.encoding.message_bytes` of the payload the law would send). The
+counts are the networks' own :class:`~swarm_sim.comms.counts.LinkCounts` tables, written in
+place.
 """
 
 from __future__ import annotations

@@ -98,7 +98,21 @@ def cached_njit(fn):
 with cached_here():  # the modules' functions are decorated as they are imported (all of them:
     # one imported later would cache beside its own file, keyed on that file alone, and keep the
     # constants of the others it was compiled with, e.g. a block layout's offsets)
-    from swarm_sim.native import allocation, effects, kernels, kinematics, sea, sensing, step  # noqa: E402, F401
-    from swarm_sim.native import (  # noqa: E402, F401
-        control, layout, pigeon_tick, proximity, quadrotor_tick, radio, sampler, tick_common,
-        usv_tick)
+    from swarm_sim.native import (  # noqa: E402, F401  # noqa: E402, F401
+        allocation,
+        control,
+        effects,
+        kernels,
+        kinematics,
+        layout,
+        pigeon_tick,
+        proximity,
+        quadrotor_tick,
+        radio,
+        sampler,
+        sea,
+        sensing,
+        step,
+        tick_common,
+        usv_tick,
+    )

@@ -161,24 +161,16 @@ def _tick(block, t, phase):
                 carray(_u8(h[HEARS_LEADER]), n), T.rows(h, ACC, 3), T.rows(h, NB_FILTERED, 3),
                 T.rows(h, LEADER_ACC, 3), T.column(h, K_HAT), T.rows(h, Z0, 3), T.rows(h, Z1, 3),
                 speeds, T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k])
-    ctrl = carray(_f64(h[T.CTRL]), h[T.C_NU])
-    index = carray(_i64(h[CTRL_INDEX]), (n, 4))
-    crashed = carray(_u8(h[CRASHED]), h[C_NQUAD])
-    row = carray(_i64(h[QUAD_ROW]), n)
-    inside = T.by_mujoco(h)
-    for i in range(n):
-        # inside mj_step the passive forces have already switched a ditched drone's rotors off
-        # for this step: keep them off, as a command written before the step would have been
-        off = inside and crashed[row[i]] != 0
-        for r in range(4):
-            ctrl[index[i, r]] = 0.0 if off else speeds[i, r]
+    T.rotors_into_ctrl(h, speeds, carray(_i64(h[CTRL_INDEX]), (n, 4)),
+                       carray(_u8(h[CRASHED]), h[C_NQUAD]), carray(_i64(h[QUAD_ROW]), n))
     T.done(h, k, t)
 
 
 @functools.cache
 def tick():
     """The compiled tick, ``void tick(int64 block, double t, int64 phase)``: (cfunc, its
-    address)."""
+    address). (Each law's module defines its own: numba files a cached function under its
+    module and name, so one factory shared by the laws would cache them over each other.)"""
     from swarm_sim.native import cached_here
 
     with cached_here():

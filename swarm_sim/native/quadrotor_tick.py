@@ -67,17 +67,8 @@ def _tick(block, t, phase):
         allocation.rotor_speeds(mixer, thrust, torque, T.column(h, TOP), speeds)
     else:  # the law's own mixer: the command is the rotor speeds
         mixed_speeds(mixer, thrust, torque, T.column(h, OMEGA_MAX), speeds)
-    ctrl = carray(_f64(h[T.CTRL]), h[T.C_NU])
-    index = carray(_i64(h[CTRL_INDEX]), (n, 4))
-    crashed = carray(_u8(h[CRASHED]), h[C_NQUAD])
-    row = carray(_i64(h[QUAD_ROW]), n)
-    inside = T.by_mujoco(h)
-    for i in range(n):
-        # inside mj_step the passive forces have already switched a ditched drone's rotors off
-        # for this step: keep them off, as a command written before the step would have been
-        off = inside and crashed[row[i]] != 0
-        for r in range(4):
-            ctrl[index[i, r]] = 0.0 if off else speeds[i, r]
+    T.rotors_into_ctrl(h, speeds, carray(_i64(h[CTRL_INDEX]), (n, 4)),
+                       carray(_u8(h[CRASHED]), h[C_NQUAD]), carray(_i64(h[QUAD_ROW]), n))
     T.done(h, k, t)
 
 

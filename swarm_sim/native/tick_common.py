@@ -141,6 +141,20 @@ def done(h, k, t):
 
 
 @njit(cache=True)
+def rotors_into_ctrl(h, speeds, index, crashed, row):
+    """A quadrotor group's rotor speeds (n, 4, rad/s) into ``ctrl`` at ``index`` (n, 4); inside
+    mj_step the passive forces have already switched a ditched drone's rotors off for this step
+    (``crashed`` by quadrotor, ``row``: each member's): they stay off, as a command written
+    before the step would have left them."""
+    ctrl = carray(_f64(h[CTRL]), h[C_NU])
+    inside = by_mujoco(h)
+    for i in range(h[C_N]):
+        off = inside and crashed[row[i]] != 0
+        for r in range(4):
+            ctrl[index[i, r]] = 0.0 if off else speeds[i, r]
+
+
+@njit(cache=True)
 def by_mujoco(h):
     """Whether MuJoCo's callback runs this tick (not the runner)."""
     return carray(_i64(h[CURSOR]), CURSOR_SIZE)[CUR_BY_RUNNER] == 0

@@ -46,11 +46,10 @@ import numpy as np
 from swarm_sim.api import BatchController
 from swarm_sim.comms.radio import why_not_compiled
 from swarm_sim.controllers import los_pid, pigeon_kernels, pigeon_swarm, quadrotor_cascade
-from swarm_sim.native import cached_njit
+from swarm_sim.native import cached_njit, pigeon_tick, quadrotor_tick, usv_tick
 from swarm_sim.native import control as native_control
-from swarm_sim.native import pigeon_tick, quadrotor_tick, usv_tick
-from swarm_sim.native.proximity import obstacle_table
 from swarm_sim.native import tick_common as TC
+from swarm_sim.native.proximity import obstacle_table
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 
