@@ -87,14 +87,16 @@ def callback():
                 R.deliver(R.header(radio), t)
             ng = h[T.CB_GROUPS]
             for g in range(ng):
-                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE)
+                if T.wants(h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE):
+                    _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE)
             if radio != 0:  # the ticks' messages on the air, in the Python path's order; what
                 # a network without delay has due at once is delivered before the laws act,
                 # as the Python path delivers after its instant's messages
                 if R.pump(R.header(radio), h):
                     R.deliver(R.header(radio), t)
             for g in range(ng):
-                _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.ACT)
+                if T.wants(h[T.CB_FIRST + 2 * g + 1], t, T.ACT):
+                    _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.ACT)
             sampler = h[T.CB_SAMPLER]
             if sampler != 0:  # after the ticks: their controls and messages are in the sample
                 SM.in_step(SM.header(sampler), t)

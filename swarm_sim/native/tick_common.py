@@ -66,6 +66,20 @@ def header(block, n_own):
 
 
 @njit(cache=True)
+def wants(block, t, phase):
+    """Whether the group's tick (its block's address) has something to do at t (s) in this
+    phase: its due step reached (observe: the tick itself then says whether it is due, or
+    missed), or an observed tick waiting to act. MuJoCo's callback asks before calling, so
+    most steps call no tick at all."""
+    h = carray(_i64(block), LAW)
+    cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)
+    if phase == ACT:
+        return cur[CUR_OBSERVED] > cur[CUR_DONE]
+    scalars = carray(_f64(h[SCALARS]), 2)
+    return int(math.floor(t / scalars[1] + 0.5)) >= cur[CUR_NEXT]
+
+
+@njit(cache=True)
 def observed_row(h, t):
     """The observe phase of the tick due at t (s): its ring row with the members measured and
     its messages' time and headings written (the law adds its payload), or -1 (not due, already
