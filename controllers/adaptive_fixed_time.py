@@ -36,7 +36,10 @@ boundary: NED (x fwd, y right) [d sin b, d cos b] is FLU [d sin b, -d cos b]).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from swarm_sim.api import (
     BatchController,
@@ -48,25 +51,105 @@ from swarm_sim.api import (
     register,
 )
 
+# the columns of aft_rows' gains, in this order (beta, epsilon, K1-K4 per input, gamma and the
+# update law's kappas, the virtual velocities' limits, sway compensation, d and beta_i (rad))
+GAINS = ("beta", "epsilon", "K1_u", "K1_r", "K2_u", "K2_r", "K3_u", "K3_r", "K4_u", "K4_r",
+         "gamma_0", "gamma_1", "gamma_2", "kappa1", "kappa2", "u_min", "u_max", "r_max",
+         "compensate_sway", "d", "beta_i")
+(BETA, EPS, K1U, K1R, K2U, K2R, K3U, K3R, K4U, K4R, GAMMA0, GAMMA1, GAMMA2, KAPPA1, KAPPA2,
+ U_MIN, U_MAX, R_MAX, SWAY, D, BETA_I) = range(len(GAINS))
+SIGNALS = ("z1_x", "z1_y", "z2_u", "z2_r", "u_d", "r_d", "l0", "l1", "l2", "sigma", "tau_u", "tau_r")
+MOVING_SPEED = 0.3  # m/s: the leader's course replaces its heading above this (eq. 16's frame)
+
 
 def sig(x: np.ndarray, power: float) -> np.ndarray:
     """|x|^power sgn(x), elementwise."""
     return np.abs(x) ** power * np.sign(x)
 
 
+@njit(cache=True)
+def _sig(x, power):
+    """|x|^power sgn(x)."""
+    return abs(x) ** power * (1.0 if x > 0 else (-1.0 if x < 0 else 0.0))
+
+
+@njit(cache=True)
+def leader_point(px, py, heading, d, beta_i):
+    """eta_id = eta_l - J1(psi_l) rho_i (eq. 16) in ENU (x, y, m), rho_i = [d sin b, d cos b]
+    (NED, x fwd, y right) = [d sin b, -d cos b] in the leader's FLU heading frame."""
+    c, s = math.cos(heading), math.sin(heading)
+    r0, r1 = d * math.sin(beta_i), -d * math.cos(beta_i)
+    return px - (c * r0 - s * r1), py - (s * r0 + c * r1)
+
+
 def virtual_leader(leader_pos, leader_heading, d: float, beta_i: float) -> np.ndarray:
-    """eta_id = eta_l - J1(psi_l) rho_i (eq. 16) in ENU, rho_i = [d sin b, d cos b] (NED, x fwd,
-    y right) = [d sin b, -d cos b] in the leader's FLU heading frame."""
-    c, s = np.cos(leader_heading), np.sin(leader_heading)
-    rho = np.array([d * np.sin(beta_i), -d * np.cos(beta_i)])
-    offset = np.array([c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]])
-    return np.asarray(leader_pos, float)[:2] - offset
+    """:func:`leader_point` of a leader position (m) and heading (rad): eta_id (2,)."""
+    return np.array(leader_point(float(leader_pos[0]), float(leader_pos[1]),
+                                 float(leader_heading), float(d), float(beta_i)))
+
+
+@njit(cache=True)
+def aft_rows(dt, on_board, gains, pos, rpy, vel_body, omega, valid, tp, tv, heard, m_pos, m_vel,
+             m_heading, age, l, signals, command):
+    """One tick for every row i (module docstring: eqs. 16, 20, 30 and the update law on the
+    hand position): the virtual leader from the leader's message (rows ``on_board``: heard[i],
+    its position m_pos, velocity m_vel (N, 3) and heading m_heading carried over ``age`` s,
+    eq. 16) or the target (valid, tp, tv); updates the adaptive gains l (N, 3) in place; writes
+    the SIGNALS (N, 12; NaN for a row with nothing to follow) and the command (N, 2: force_x N,
+    torque_z N m; 0 without)."""
+    for i in range(pos.shape[0]):
+        g = gains[i]
+        if on_board[i]:
+            have = heard[i] != 0
+            e0 = e1 = vd0 = vd1 = 0.0
+            if have:
+                px, py = m_pos[i, 0] + m_vel[i, 0] * age[i], m_pos[i, 1] + m_vel[i, 1] * age[i]
+                heading = m_heading[i]
+                if math.sqrt(m_vel[i, 0] * m_vel[i, 0] + m_vel[i, 1] * m_vel[i, 1]) > MOVING_SPEED:
+                    heading = math.atan2(m_vel[i, 1], m_vel[i, 0])
+                e0, e1 = leader_point(px, py, heading, g[D], g[BETA_I])
+                vd0, vd1 = m_vel[i, 0], m_vel[i, 1]
+        else:
+            have = valid[i] != 0
+            e0, e1, vd0, vd1 = tp[i, 0], tp[i, 1], tv[i, 0], tv[i, 1]
+        beta, eps, psi = g[BETA], g[EPS], rpy[i, 2]
+        c, s = math.cos(psi), math.sin(psi)
+        chi = math.atan2(vd1, vd0) if math.sqrt(vd0 * vd0 + vd1 * vd1) > 0.05 else psi
+        d0 = (e0 + eps * math.cos(chi)) - (pos[i, 0] + eps * c)  # p_hd - p_h
+        d1 = (e1 + eps * math.sin(chi)) - (pos[i, 1] + eps * s)
+        z0, z1 = c * d0 + s * d1, -s * d0 + c * d1  # R^T (p_hd - p_h)
+        f0, f1 = c * vd0 + s * vd1, -s * vd0 + c * vd1
+        u, v, r = vel_body[i, 0], vel_body[i, 1], omega[i, 2]
+        a0 = g[K1U] * math.tanh(z0) + g[K2U] * _sig(z0, beta - 1) + f0
+        a1 = g[K1R] * math.tanh(z1) + g[K2R] * _sig(z1, beta - 1) + f1
+        if g[SWAY] != 0.0:
+            a1 = a1 - v
+        ud = min(max(a0, g[U_MIN]), g[U_MAX])
+        rd = min(max(a1 / eps, -g[R_MAX]), g[R_MAX])
+        w0, w1 = ud - u, rd - r  # z2
+        speed = math.sqrt(u * u + v * v + r * r)
+        sigma = l[i, 0] + l[i, 1] * speed + l[i, 2] * speed ** 2
+        tau_u = z0 + g[K3U] * math.tanh(w0) + g[K4U] * _sig(w0, beta - 1) + sigma * w0
+        tau_r = eps * z1 + g[K3R] * math.tanh(w1) + g[K4R] * _sig(w1, beta - 1) + sigma * w1
+        nz2 = math.sqrt(w0 * w0 + w1 * w1)
+        if have:
+            for k, gamma in enumerate((g[GAMMA0], g[GAMMA1], g[GAMMA2])):
+                dl = gamma * nz2 ** (2 - beta) - g[KAPPA1] * l[i, k] - g[KAPPA2] * l[i, k] ** beta
+                l[i, k] = max(l[i, k] + dl * dt, 0.0)
+        out = signals[i]
+        out[0], out[1], out[2], out[3], out[4], out[5] = z0, z1, w0, w1, ud, rd
+        out[6], out[7], out[8], out[9], out[10], out[11] = l[i, 0], l[i, 1], l[i, 2], sigma, tau_u, tau_r
+        if not have:
+            for k in range(12):
+                out[k] = np.nan
+        command[i, 0] = tau_u if have else 0.0
+        command[i, 1] = tau_r if have else 0.0
 
 
 class AdaptiveFixedTimeUSVBatch(BatchController):
     """Seed 000: adaptive fixed-time backstepping on the hand positions of a group of USVs
     (force_x, torque_z per row), row i for vehicle ``ids[i]``: eqs. 16, 20, 30 and the update
-    law on the hand position, in arrays."""
+    law on the hand position, in one compiled row loop (:func:`aft_rows`)."""
 
     outputs = ("force_x", "torque_z")
     param_types = {"leader": str | None, "d": Number | None, "beta_i_deg": Number | None}
@@ -98,65 +181,45 @@ class AdaptiveFixedTimeUSVBatch(BatchController):
                                  "leader, d and beta_i_deg")
         return p
 
-
-
     def reset(self) -> None:
-        self.l = np.array(self.p["l_init"], float).reshape(len(self.ids), 3)
+        self.l = np.array(self.p["l_init"], float).reshape(len(self.ids), 3).copy()
         self.on_board = np.array([c["leader"] is not None and c["d"] is not None for c in self.params])
-        self.sway = np.array([bool(c["compensate_sway"]) for c in self.params])
+        p = self.p
+        rows = {"beta": p["beta"], "epsilon": p["epsilon"], "kappa1": p["kappa1"],
+                "kappa2": p["kappa2"], "u_min": p["u_min"], "u_max": p["u_max"], "r_max": p["r_max"],
+                "compensate_sway": [float(bool(c["compensate_sway"])) for c in self.params],
+                "d": [float(c["d"] or 0.0) for c in self.params],
+                "beta_i": [np.deg2rad(c["beta_i_deg"] or 0.0) for c in self.params]}
+        for name, key in (("K1", "K1"), ("K2", "K2"), ("K3", "K3"), ("K4", "K4")):
+            k = np.asarray(p[key], float).reshape(len(self.ids), 2)
+            rows[f"{name}_u"], rows[f"{name}_r"] = k[:, 0], k[:, 1]
+        gamma = np.asarray(p["gamma"], float).reshape(len(self.ids), 3)
+        for j in range(3):
+            rows[f"gamma_{j}"] = gamma[:, j]
+        self.gains = np.ascontiguousarray(
+            np.column_stack([np.broadcast_to(np.asarray(rows[k], float), len(self.ids)) for k in GAINS]))
 
-    def _desired(self, obs: ObservationBatch, inbox, targets: TargetBatch):
-        """Virtual leader position and velocity per row (N, 2 each; m, m/s) and which rows have
-        one: from the leader's message (eq. 16, on board) or the target."""
-        eta, v_d = targets.position[:, :2].copy(), targets.velocity[:, :2].copy()
-        have = targets.valid.copy()
+    def _messages(self, obs: ObservationBatch, inbox):
+        """The leader's newest message per on-board row: heard (N,), position, velocity (N, 3),
+        heading (N,) and age at the observation (N, s)."""
+        n = len(self.ids)
+        heard, m_pos, m_vel = np.zeros(n, np.uint8), np.zeros((n, 3)), np.zeros((n, 3))
+        m_heading, age = np.zeros(n), np.zeros(n)
         for i in np.flatnonzero(self.on_board):  # the few vehicles that place their own slot
-            c = self.params[i]
-            msg = inbox[i].get(c["leader"])
-            have[i] = msg is not None
-            if msg is None:
-                continue
-            pos = msg.position + msg.velocity * (obs.measured[i] - msg.t_sent)
-            heading = msg.heading
-            if np.linalg.norm(msg.velocity[:2]) > 0.3:
-                heading = float(np.arctan2(msg.velocity[1], msg.velocity[0]))
-            eta[i] = virtual_leader(pos, heading, c["d"], np.deg2rad(c["beta_i_deg"]))
-            v_d[i] = msg.velocity[:2]
-        return eta, v_d, have
+            msg = inbox[i].get(self.params[i]["leader"])
+            if msg is not None:
+                heard[i], m_pos[i], m_vel[i] = 1, msg.position, msg.velocity
+                m_heading[i], age[i] = msg.heading, obs.measured[i] - msg.t_sent
+        return heard, m_pos, m_vel, m_heading, age
 
     def step(self, t, obs: ObservationBatch, inbox, targets: TargetBatch) -> dict:
-        p = self.p
-        eta_d, v_d, have = self._desired(obs, inbox, targets)
-        beta, eps = p["beta"][:, None], p["epsilon"]
-        psi = obs.heading
-        c, s = np.cos(psi), np.sin(psi)
-        speed_d = np.sqrt(v_d[:, 0] ** 2 + v_d[:, 1] ** 2)
-        chi = np.where(speed_d > 0.05, np.arctan2(v_d[:, 1], v_d[:, 0]), psi)
-        p_hd = eta_d + eps[:, None] * np.column_stack([np.cos(chi), np.sin(chi)])
-        p_h = obs.position[:, :2] + eps[:, None] * np.column_stack([c, s])
-        d = p_hd - p_h
-        z1 = np.column_stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]])  # R^T d
-        ff = np.column_stack([c * v_d[:, 0] + s * v_d[:, 1], -s * v_d[:, 0] + c * v_d[:, 1]])
-        u, v, r = obs.vel_body[:, 0], obs.vel_body[:, 1], obs.omega_body[:, 2]
-        a = p["K1"] * np.tanh(z1) + p["K2"] * sig(z1, beta - 1) + ff
-        a[:, 1] = np.where(self.sway, a[:, 1] - v, a[:, 1])
-        nu_d = np.column_stack([np.minimum(np.maximum(a[:, 0], p["u_min"]), p["u_max"]),
-                                np.minimum(np.maximum(a[:, 1] / eps, -p["r_max"]), p["r_max"])])
-        z2 = nu_d - np.column_stack([u, r])
-        speed = np.sqrt(u * u + v * v + r * r)
-        sigma = self.l[:, 0] + self.l[:, 1] * speed + self.l[:, 2] * speed**2
-        P = np.column_stack([np.ones(len(eps)), eps])
-        tau = P * z1 + p["K3"] * np.tanh(z2) + p["K4"] * sig(z2, beta - 1) + sigma[:, None] * z2
-        nz2 = np.sqrt(z2[:, 0] ** 2 + z2[:, 1] ** 2)
-        dl = (p["gamma"] * (nz2 ** (2 - p["beta"]))[:, None] - p["kappa1"][:, None] * self.l
-              - p["kappa2"][:, None] * self.l ** beta)
-        self.l = np.where(have[:, None], np.maximum(self.l + dl * self.dt, 0.0), self.l)
-        nan = np.where(have, 0.0, np.nan)  # rows with nothing to follow report no signals
-        self.signals = {"z1_x": z1[:, 0] + nan, "z1_y": z1[:, 1] + nan, "z2_u": z2[:, 0] + nan,
-                        "z2_r": z2[:, 1] + nan, "u_d": nu_d[:, 0] + nan, "r_d": nu_d[:, 1] + nan,
-                        "l0": self.l[:, 0] + nan, "l1": self.l[:, 1] + nan, "l2": self.l[:, 2] + nan,
-                        "sigma": sigma + nan, "tau_u": tau[:, 0] + nan, "tau_r": tau[:, 1] + nan}
-        return {"force_x": np.where(have, tau[:, 0], 0.0), "torque_z": np.where(have, tau[:, 1], 0.0)}
+        n = len(self.ids)
+        signals, command = np.empty((n, len(SIGNALS))), np.empty((n, 2))
+        aft_rows(self.dt, self.on_board, self.gains, obs.position, obs.rpy, obs.vel_body,
+                 obs.omega_body, targets.valid, targets.position, targets.velocity,
+                 *self._messages(obs, inbox), self.l, signals, command)
+        self.signals = dict(zip(SIGNALS, signals.T))
+        return {"force_x": command[:, 0], "torque_z": command[:, 1]}
 
 
 @register("adaptive_fixed_time")

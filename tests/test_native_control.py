@@ -88,9 +88,12 @@ def _native_and_python(scenario, duration: float, **kw):
 @pytest.mark.parametrize("name", ["seed000_uav_usv_line", "seed000_uav_usv_line_disturbed"])
 def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
     # the drone's cascade at 250 Hz inside mj_step and its star link (seed 000 disturbed:
-    # random hull forces too); the boats' laws (adaptive fixed-time) in Python
+    # random hull forces too); the boats' adaptive fixed-time law there too, each placing its
+    # virtual leader from the drone's message of the same instant (no delay: eq. 16)
     (r, status, series, stats), (rp, status_p, series_p, stats_p) = _native_and_python(name, 6.0)
     assert status == status_p == "ok"
+    assert [type(g).__name__ for g in r.native_loop.groups] == [
+        "NativeQuadrotorGroup", "NativeAdaptiveFixedTimeGroup"]
     _assert_same(series, series_p)
     assert stats == stats_p
     assert r.comms.sent == rp.comms.sent > 0

@@ -52,7 +52,8 @@ _LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTr
 
 # controllers' modules whose row kernels native ticks compile in (swarm_sim.native.quadrotor_tick):
 # their sources name the cache folder too, so a change to a law compiles its tick afresh
-COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py", "pigeon_kernels.py")
+COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py", "pigeon_kernels.py",
+               "adaptive_fixed_time.py")
 
 
 def _controllers_dir() -> Path:

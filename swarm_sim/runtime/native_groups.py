@@ -45,8 +45,14 @@ import numpy as np
 
 from swarm_sim.api import BatchController
 from swarm_sim.comms.radio import why_not_compiled
-from swarm_sim.controllers import los_pid, pigeon_kernels, pigeon_swarm, quadrotor_cascade
-from swarm_sim.native import cached_njit, pigeon_tick, quadrotor_tick, usv_tick
+from swarm_sim.controllers import (
+    adaptive_fixed_time,
+    los_pid,
+    pigeon_kernels,
+    pigeon_swarm,
+    quadrotor_cascade,
+)
+from swarm_sim.native import aft_tick, cached_njit, pigeon_tick, quadrotor_tick, usv_tick
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
@@ -101,6 +107,7 @@ def native_kind(law):
     """The native group class for a law, or None (a law without a compiled tick)."""
     return {quadrotor_cascade.QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
             los_pid.USVLineOfSightPIDBatch: NativeUSVGroup,
+            adaptive_fixed_time.AdaptiveFixedTimeUSVBatch: NativeAdaptiveFixedTimeGroup,
             pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup}.get(type(law))
 
 
@@ -434,13 +441,13 @@ class NativeQuadrotorGroup(NativeGroup):
         return signals
 
 
-class NativeUSVGroup(NativeGroup):
-    """``usv_los_pid`` (:mod:`swarm_sim.native.usv_tick`): the surge force and yaw moment,
-    allocated to the vessels' propellers."""
+class NativeVesselGroup(NativeGroup):
+    """A law commanding the surge force and yaw moment of vessels that share one allocation
+    (:func:`swarm_sim.native.usv_tick.allocate`: to their propellers, as the adapter would):
+    the allocation's arrays, the wrench the thrusts achieve. A law's subclass names the columns
+    of its command (``command_columns``: the array and its columns of force_x, torque_z)."""
 
-    tick_module = usv_tick
-    signal_names = los_pid.OUT
-    state_names = ("i_speed", "i_heading", "heading_hold")
+    command_names = ("force_x", "torque_z")
 
     @classmethod
     def why_not(cls, group) -> str | None:
@@ -459,32 +466,89 @@ class NativeUSVGroup(NativeGroup):
         self.keys = applier.keys
         self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
 
-    def own_arrays(self, world):
-        UT, OUT = self.tick_module, los_pid.OUT
-        law, f = self.group.law, np.ascontiguousarray
+    def command_columns(self) -> tuple[np.ndarray, list[str]]:  # pragma: no cover - each law's
+        """The ring (cap, n, C) the law writes its command into and its columns' names."""
+        raise NotImplementedError
+
+    def vessel_arrays(self) -> tuple[dict, dict]:
+        """The allocation's arrays (usv_tick.VESSEL) and counts."""
+        f, columns = np.ascontiguousarray, self.command_columns()[1]
         rows, (B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi), ctrl_ids = self.group.appliers[0][1].sets[0]
         if not np.array_equal(rows, np.arange(self.n)):
             raise RuntimeError("native control: the allocation's rows are not the group's (a bug)")
         k, m = B.shape
         arrays = {
-            "gains": f(law.gains, float), "i_speed": law.i_speed, "i_heading": law.i_heading,
-            "heading_hold": law.heading_hold,
-            "wrench_of": f([OUT.index(c) if c in OUT else -1 for c in self.keys], np.int64),
+            "wrench_of": f([columns.index(c) if c in columns else -1 for c in self.keys], np.int64),
             "B": f(B, float), "pinv": f(pinv, float), "t_lo": f(t_lo, float), "t_hi": f(t_hi, float),
             "k_pos": f(k_pos, float), "k_neg": f(k_neg, float), "n_lo": f(lo, float),
             "n_hi": f(hi, float), "ctrl_index": f(ctrl_ids, np.int64),
             "wrench": np.zeros((self.n, k)), "thrusts": np.zeros((self.n, m)),
             "speeds": np.zeros((self.n, m)), "out_achieved": self.out_achieved,
         }
-        return arrays, {UT.C_NK: k, UT.C_NM: m}
+        return arrays, {usv_tick.C_NK: k, usv_tick.C_NM: m}
 
     def commands(self, rows):
-        out, OUT = self.out_signals[rows], los_pid.OUT
-        return {"force_x": out[:, :, OUT.index("force_x")], "torque_z": out[:, :, OUT.index("torque_z")]}
+        ring, columns = self.command_columns()
+        out = ring[rows]
+        return {name: out[:, :, columns.index(name)] for name in self.command_names}
 
     def after_drain(self, row: int) -> None:
         for i, agent in enumerate(self.group.agents):  # as the allocation leaves each vessel
             agent.vehicle.achieved = dict(zip(self.keys, self.out_achieved[row, i].tolist()))
+
+
+class NativeUSVGroup(NativeVesselGroup):
+    """``usv_los_pid`` (:mod:`swarm_sim.native.usv_tick`): the surge force and yaw moment of
+    the law's columns, allocated to the vessels' propellers."""
+
+    tick_module = usv_tick
+    signal_names = los_pid.OUT
+    state_names = ("i_speed", "i_heading", "heading_hold")
+
+    def command_columns(self):
+        return self.out_signals, list(los_pid.OUT)
+
+    def own_arrays(self, world):
+        law, f = self.group.law, np.ascontiguousarray
+        arrays, counts = self.vessel_arrays()
+        arrays.update({"gains": f(law.gains, float), "i_speed": law.i_speed,
+                       "i_heading": law.i_heading, "heading_hold": law.heading_hold})
+        return arrays, counts
+
+
+class NativeAdaptiveFixedTimeGroup(NativeVesselGroup):
+    """``adaptive_fixed_time``, seed 000's law (:mod:`swarm_sim.native.aft_tick`): each vessel's
+    virtual leader from its leader's message in compiled radio's inbox (or its target), the
+    law's rows, its force and moment allocated to the propellers."""
+
+    tick_module = aft_tick
+    signal_names = adaptive_fixed_time.SIGNALS
+    state_names = ("l",)
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        law, index = group.law, comms.index
+        self.on_board = np.ascontiguousarray(law.on_board, np.uint8)
+        self.leader_of = np.array([index.get(c["leader"], -1) if on else -1
+                                   for c, on in zip(law.params, law.on_board)], np.int64)
+        self.out_command = np.zeros((self.cap, self.n, 2))
+
+    @property
+    def needs_radio(self) -> bool:
+        return super().needs_radio or bool(self.on_board.any())
+
+    def command_columns(self):
+        return self.out_command, list(self.command_names)
+
+    def own_arrays(self, world):
+        law, n, f = self.group.law, self.n, np.ascontiguousarray
+        arrays, counts = self.vessel_arrays()
+        arrays.update({"on_board": self.on_board, "gains": f(law.gains, float), "l": law.l,
+                       "leader_of": self.leader_of, "heard": np.zeros(n, np.uint8),
+                       "m_pos": np.zeros((n, 3)), "m_vel": np.zeros((n, 3)),
+                       "m_heading": np.zeros(n), "age": np.zeros(n),
+                       "out_command": self.out_command})
+        return arrays, counts
 
 
 class NativePigeonGroup(NativeGroup):
