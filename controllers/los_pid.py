@@ -88,6 +88,26 @@ def los_rows(dt, pos, heading, u, r, valid, tp, tv, th, gains, i_speed, i_headin
         o[4], o[5], o[6] = clamp(X, -g[MAX_FORCE_X], g[MAX_FORCE_X]), N, e_psi
 
 
+# the columns of auv_depth_rows' gains and output
+DEPTH_GAINS = ("k_z", "max_pitch", "k_theta", "k_q", "pitch_inertia")
+DEPTH_OUT = ("depth_error", "theta_d", "torque_y")
+
+
+@njit(cache=True)
+def auv_depth_rows(z, valid, tz, pitch, q, gains, out):
+    """The AUVs' depth loop for every row i: the pitch command theta_d = -clamp(atan(k_z e_z),
+    +-max_pitch) from the depth error e_z = z_target - z (m; 0 without a target, ENU: up is
+    +z, and nose down is +pitch), and the pitch moment M = I (k_theta (theta_d - theta) - k_q q)
+    (N m) from pitch theta (rad) and its rate q (rad/s); writes DEPTH_OUT (N, 3: -e_z, theta_d,
+    M)."""
+    for i in range(z.shape[0]):
+        g = gains[i]
+        e_z = (tz[i] if valid[i] else z[i]) - z[i]
+        theta_d = -clamp(math.atan(g[0] * e_z), -g[1], g[1])
+        out[i, 0], out[i, 1] = -e_z, theta_d
+        out[i, 2] = g[4] * (g[2] * (theta_d - pitch[i]) - g[3] * q[i])
+
+
 _COMMON = {
     "lookahead": 8.0, "k_x": 0.2, "u_max": 2.0, "min_path_speed": 0.05, "hold_radius": 1.0,
     "k_u": 1.0, "k_ui": 0.1, "i_limit_u": 5.0,
@@ -149,16 +169,20 @@ class AUVLineOfSightPIDBatch(_LOSGuidanceBatch):
                 "k_z": 0.15, "max_pitch_deg": 20.0, "k_theta": 2.4, "k_q": 1.2,
                 "max_force_x": 4.0, "u_max": 1.6, "lookahead": 10.0}
 
-    def step(self, t, obs, inbox, targets) -> dict:
+    def reset(self) -> None:
+        super().reset()
         p = self.p
+        self.depth_gains = np.column_stack([p["k_z"], np.radians(p["max_pitch_deg"]), p["k_theta"],
+                                            p["k_q"], p["pitch_inertia"]])
+
+    def step(self, t, obs, inbox, targets) -> dict:
         s = self.guide(obs, targets)
-        z = obs.position[:, 2]
-        e_z = np.where(targets.valid, targets.position[:, 2], z) - z
-        theta_max = np.radians(p["max_pitch_deg"])
-        theta_d = -np.minimum(np.maximum(np.arctan(p["k_z"] * e_z), -theta_max), theta_max)
-        M = p["pitch_inertia"] * (p["k_theta"] * (theta_d - obs.rpy[:, 1]) - p["k_q"] * obs.omega_body[:, 1])
-        self.signals = {**s, "depth_error": -e_z, "theta_d": theta_d, "torque_y": M}
-        return {"force_x": s["force_x"], "torque_y": M, "torque_z": s["torque_z"]}
+        depth = np.empty((len(self.ids), len(DEPTH_OUT)))
+        auv_depth_rows(obs.position[:, 2], targets.valid, targets.position[:, 2], obs.rpy[:, 1],
+                       obs.omega_body[:, 1], self.depth_gains, depth)
+        self.signals = {**s, **dict(zip(DEPTH_OUT, depth.T))}
+        return {"force_x": s["force_x"], "torque_y": self.signals["torque_y"],
+                "torque_z": s["torque_z"]}
 
 
 @register("usv_los_pid")

@@ -278,3 +278,37 @@ def test_noisy_proximity_sensors_keep_seed004_in_python():
     runner.reset()
     assert runner.native_loop is None
     assert "noisy" in why_not_native(runner.groups[0], runner, followers=True)
+
+
+def test_native_auvs_map_their_commands_as_the_adapter_does():
+    # remus_pair_seamount: auv_los_pid for both REMUS (depth loop too) inside mj_step, their
+    # force and moments mapped onto propeller, stern planes and rudder at the surge speed
+    # through a depth-varying current (the passive step's current function); the leader bit for
+    # bit, the follower (on a slot from what it hears) to the followers' tolerance
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "remus_pair_seamount", 30.0)
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativeAUVGroup"]
+    assert status == "ok" and r.native_loop.groups[0].followers
+    _assert_same(series, series_p, ("follower",))
+    _assert_same_stats(stats, stats_p, ("follower",))
+    assert r.agents["leader"].vehicle.achieved == rp.agents["leader"].vehicle.achieved
+
+
+def test_the_ticks_current_is_the_environments():
+    # the current an AUV tick reads (swarm_sim.native.kernels._current_at) against the
+    # environment's own (np.interp in a depth table), bit for bit at random depths in and
+    # beyond the table
+    from swarm_sim.native.kernels import _current_at
+    from swarm_sim.physics.environment import Current
+
+    current = Current(depths=[0.0, 25.0, 60.0, 120.0],
+                      velocities=[[0.15, 0.05, 0.0], [0.12, -0.02, 0.01], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    d, v = current._table
+    rng = np.random.default_rng(3)
+    z = -rng.uniform(-10.0, 140.0, 500)  # m, ENU: up is +z
+    expected = current.velocity_at(np.column_stack([np.zeros((500, 2)), z]))
+    got, out = np.empty((500, 3)), np.empty(3)
+    for i, zi in enumerate(z):
+        _current_at(-zi, current._uniform, d, v, out)
+        got[i] = out
+    assert np.array_equal(got, expected)

@@ -52,12 +52,13 @@ from swarm_sim.controllers import (
     pigeon_swarm,
     quadrotor_cascade,
 )
-from swarm_sim.native import aft_tick, cached_njit, pigeon_tick, quadrotor_tick, usv_tick
+from swarm_sim.native import aft_tick, auv_tick, cached_njit, pigeon_tick, quadrotor_tick, usv_tick
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
+from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
 
 CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
 PREPARE_AHEAD = CAPACITY // 4  # ticks prepared at once (with at most CAPACITY // 2 undrained)
@@ -108,6 +109,7 @@ def native_kind(law):
     return {quadrotor_cascade.QuadrotorCascadePIDBatch: NativeQuadrotorGroup,
             los_pid.USVLineOfSightPIDBatch: NativeUSVGroup,
             adaptive_fixed_time.AdaptiveFixedTimeUSVBatch: NativeAdaptiveFixedTimeGroup,
+            los_pid.AUVLineOfSightPIDBatch: NativeAUVGroup,
             pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup}.get(type(law))
 
 
@@ -514,6 +516,60 @@ class NativeUSVGroup(NativeVesselGroup):
         arrays.update({"gains": f(law.gains, float), "i_speed": law.i_speed,
                        "i_heading": law.i_heading, "heading_hold": law.heading_hold})
         return arrays, counts
+
+
+class NativeAUVGroup(NativeGroup):
+    """``auv_los_pid`` (:mod:`swarm_sim.native.auv_tick`): the surge force and the pitch and yaw
+    moments mapped onto each AUV's propeller, stern planes and rudder, as its adapter does."""
+
+    tick_module = auv_tick
+    signal_names = los_pid.OUT + los_pid.DEPTH_OUT
+    state_names = ("i_speed", "i_heading", "heading_hold")
+    command_names = ("force_x", "torque_y", "torque_z")
+
+    @classmethod
+    def why_not(cls, group) -> str | None:
+        applier = group.appliers[0][1] if len(group.appliers) == 1 else None
+        if not isinstance(applier, TorpedoCommands):
+            return "its vehicles are not torpedo AUVs of one adapter"
+        if applier.slow:
+            return "a propeller sees the inflow (its thrust is Python's)"
+        if TorpedoAUV.MIN_FIN_SPEED != auv_tick.MIN_FIN_SPEED:  # pragma: no cover - a guard
+            return "the fins' least speed is not the tick's"
+        return None
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        self.command = np.zeros((self.cap, self.n, 3))
+        self.out_achieved = np.zeros((self.cap, self.n, 3))
+
+    def own_arrays(self, world):
+        law, f, n = self.group.law, np.ascontiguousarray, self.n
+        applier = self.group.appliers[0][1]
+        current = world.environment.current
+        depths, velocities = current._table if current._table is not None else (np.zeros(0), np.zeros((0, 3)))
+        arrays = {
+            "gains": f(law.gains, float), "i_speed": law.i_speed, "i_heading": law.i_heading,
+            "heading_hold": law.heading_hold, "depth_gains": f(law.depth_gains, float),
+            "kt_pos": f(applier.propellers["kT_pos"], float),
+            "kt_neg": f(applier.propellers["kT_neg"], float),
+            "lo": f(applier.lo, float), "hi": f(applier.hi, float),
+            "fin_moment": f(applier.fin_moment, float), "ctrl_index": f(applier.ctrl, np.int64),
+            "current_uniform": f(current._uniform, float),
+            "current_depths": f(depths if len(depths) else np.zeros(1), float),
+            "current_velocities": f(velocities if len(depths) else np.zeros((1, 3)), float),
+            "surge": np.zeros(n), "current": np.zeros(3), "command": self.command,
+            "setpoints": np.zeros((n, 3)), "out_achieved": self.out_achieved,
+        }
+        return arrays, {auv_tick.C_NDEPTHS: len(depths)}
+
+    def commands(self, rows):
+        out = self.command[rows]
+        return {name: out[:, :, j] for j, name in enumerate(self.command_names)}
+
+    def after_drain(self, row: int) -> None:
+        for i, agent in enumerate(self.group.agents):  # as the adapter leaves each AUV
+            agent.vehicle.achieved = dict(zip(self.command_names, self.out_achieved[row, i].tolist()))
 
 
 class NativeAdaptiveFixedTimeGroup(NativeVesselGroup):
