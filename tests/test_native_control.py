@@ -273,11 +273,21 @@ def test_a_native_pigeon_swarm_goes_on_exactly_from_a_checkpoint(tmp_path):
     _assert_same(whole, resumed)
 
 
-def test_noisy_proximity_sensors_keep_seed004_in_python():
-    runner = Runner(prepare("seed004_quadrotor_swarm_disturbed", duration=0.5))
-    runner.reset()
-    assert runner.native_loop is None
-    assert "noisy" in why_not_native(runner.groups[0], runner, followers=True)
+def test_noisy_proximity_sensors_draw_as_the_python_sensor_does(tmp_path):
+    # seed 004 disturbed: 5 cm of noise on every point the sensors find (and wind): the draws
+    # come from a stream filled ahead from each sensor's generator, three per point in the
+    # Python sensor's order, so the run is the Python path's bit for bit (20 s, through the
+    # first pillar), and across a checkpoint (the streams and their cursors saved)
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "seed004_quadrotor_swarm_disturbed", 20.0)
+    group = r.native_loop.groups[0]
+    assert status == "ok" and group.prox_noise.all() and group.noise_cursor[:, 0].any()
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    whole, resumed = _whole_and_resumed(
+        prepare("seed004_quadrotor_swarm_disturbed", duration=3.0), 1.21, tmp_path,
+        lambda r: r.native_loop is not None, lambda r: r.native_loop is not None)
+    _assert_same(whole, resumed)
 
 
 def test_native_auvs_map_their_commands_as_the_adapter_does():

@@ -11,7 +11,8 @@ with its compiled functions in its order:
   ``broadcast``);
 - *act*: the proximity sensors (:mod:`swarm_sim.native.proximity`: the obstacles' closest
   points and the other drones' near sides, sensed at the true position and placed at the
-  estimate), the inbox read from compiled radio's tables in the order first heard, each
+  estimate, with each sensor's noise drawn in the Python sensor's order from a stream filled
+  ahead), the inbox read from compiled radio's tables in the order first heard, each
   neighbour's state carried to now over its message's age (p + v a + acc a^2 / 2, v + acc a),
   then the law's row loop (:func:`swarm_sim.controllers.pigeon_kernels.pigeon_rows`) and the
   rotor speeds into ``ctrl``.
@@ -37,12 +38,15 @@ OWN = ("leader_row", "gains", "offset", "inertia", "mixer", "acc", "nb_filtered"
        "k_hat", "z0", "z1", "law_leader", "has_prox", "prox_range", "obstacles", "world_adr",
        "radii", "everyone", "points", "counts", "near", "near_counts", "m_pos", "m_vel", "m_acc",
        "m_off", "m_est", "m_weight", "m_lead", "m_count", "hears_leader", "ctrl_index", "crashed",
-       "quad_row", "out_speeds")
+       "quad_row", "out_speeds", "prox_noise", "noise_stream", "noise_cursor")
 ORDER = T.order(OWN)
 (LEADER_ROW, GAINS, OFFSET, INERTIA, MIXER, ACC, NB_FILTERED, LEADER_ACC, K_HAT, Z0, Z1,
  LAW_LEADER, HAS_PROX, PROX_RANGE, OBSTACLES, WORLD_ADR, RADII, EVERYONE, POINTS, COUNTS, NEAR,
  NEAR_COUNTS, M_POS, M_VEL, M_ACC, M_OFF, M_EST, M_WEIGHT, M_LEAD, M_COUNT, HEARS_LEADER,
- CTRL_INDEX, CRASHED, QUAD_ROW, OUT_SPEEDS) = range(T.LAW, T.LAW + len(OWN))
+ CTRL_INDEX, CRASHED, QUAD_ROW, OUT_SPEEDS, PROX_NOISE, NOISE_STREAM,
+ NOISE_CURSOR) = range(T.LAW, T.LAW + len(OWN))
+NC_AT, NC_FILLED, NC_WIDTH = range(3)  # a member's noise_cursor: next draw, draws filled, width
+STATUS_DRY = 4  # the group cursor's status: a sensor's stream of noise draws ran dry (a bug)
 N_GAINS, N_SIGNALS = len(K.GAINS), len(K.SIGNALS)  # the signals: then obstacles_near, vehicles_near
 
 
@@ -58,6 +62,28 @@ def _payload(h, k):
             out[i, c] = acc[i, c]
             out[i, 3 + c] = off[i, c]
             out[i, 6 + c] = acc[i, c] if leader[i] else est[i, c]
+
+
+@njit(cache=True)
+def _noisy(h, i, points, count):
+    """The sensor's Gaussian noise on the first ``count`` points of member i (m), as the Python
+    sensor adds it (point + (0 + sd z), z the sensor's standard normal draws in order, from the
+    stream the runner filled ahead from its generator); False if the stream ran dry."""
+    sd = T.column(h, PROX_NOISE)[i]
+    if sd == 0.0 or count == 0:
+        return True
+    cursor = carray(_f64(h[NOISE_CURSOR]), (h[T.C_N], 3))
+    width = int(cursor[0, NC_WIDTH])
+    stream = carray(_f64(h[NOISE_STREAM]), (h[T.C_N], width))[i]
+    at = int(cursor[i, NC_AT])
+    if at + 3 * count > int(cursor[i, NC_FILLED]):
+        return False
+    for j in range(count):
+        for c in range(3):
+            points[j, c] = points[j, c] + (0.0 + sd * stream[at])
+            at += 1
+    cursor[i, NC_AT] = at
+    return True
 
 
 @njit(cache=True)
@@ -87,6 +113,8 @@ def _sense(h, k):
         p = table[i, 0:3]
         counts[i] = P.nearest_points(obstacles, p, ranges[i], points[i])
         near_counts[i] = P.nearest_vehicles(everyone, radii, rows[i], p, ranges[i], near[i])
+        if not (_noisy(h, i, points[i], counts[i]) and _noisy(h, i, near[i], near_counts[i])):
+            carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_STATUS] = STATUS_DRY
         P.placed(points[i], counts[i], p, estimate[i])
         P.placed(near[i], near_counts[i], p, estimate[i])
         sig[i, N_SIGNALS], sig[i, N_SIGNALS + 1] = float(counts[i]), float(near_counts[i])

@@ -2,9 +2,11 @@
 step, so that the runner wakes only where Python is needed.
 
 A group qualifies (:func:`why_not_native` says why one does not) when its law has a compiled
-tick (today ``quadrotor_pid``, ``usv_los_pid`` and seed 004's ``pigeon_swarm``:
-:mod:`swarm_sim.native.quadrotor_tick`, :mod:`swarm_sim.native.usv_tick`,
-:mod:`swarm_sim.native.pigeon_tick`) and nothing of its tick needs Python: every member's target
+tick (today ``quadrotor_pid``, ``usv_los_pid``, ``auv_los_pid``, seed 000's
+``adaptive_fixed_time`` and seed 004's ``pigeon_swarm``: :mod:`swarm_sim.native.quadrotor_tick`,
+:mod:`swarm_sim.native.usv_tick`, :mod:`swarm_sim.native.auv_tick`,
+:mod:`swarm_sim.native.aft_tick`, :mod:`swarm_sim.native.pigeon_tick`) and nothing of its tick
+needs Python: every member's target
 is a path of time alone (its own reference, or none) or a formation slot from its leader's state
 as heard (a *follower*: then only where the run's comms are compiled radio and every sender
 native; so too a law that reads its inbox itself or adds a payload to its messages), its
@@ -172,8 +174,11 @@ class NativeGroup:
         raise NotImplementedError
 
     def state(self) -> list[np.ndarray]:
-        """The arrays a tick changes beside the cursor (the law's integrators)."""
-        return [getattr(self.group.law, name) for name in self.state_names]
+        """The arrays a tick changes beside the cursor (the law's integrators, or the group's
+        own where the law has no such array)."""
+        law = self.group.law
+        return [getattr(law, name) if hasattr(law, name) else getattr(self, name)
+                for name in self.state_names]
 
     def commands(self, rows) -> dict:  # pragma: no cover - each law's
         """The commands of ring rows ``rows``: keyword -> (T, N) or (T, N, k)."""
@@ -264,7 +269,8 @@ class NativeGroup:
         status = int(self.cursor[TC.CUR_STATUS])
         if status:
             why = {1: "no inputs were prepared", 2: "the prepared time is not the physics' time",
-                   3: "a due step was missed"}.get(status, f"status {status}")
+                   3: "a due step was missed",
+                   4: "a proximity sensor's noise draws ran dry"}.get(status, f"status {status}")
             raise RuntimeError(f"native control of {', '.join(self.group.ids)}: {why} (a bug)")
 
     # -- the runner's side -----------------------------------------------------------------------
@@ -614,7 +620,7 @@ class NativePigeonGroup(NativeGroup):
 
     tick_module = pigeon_tick
     signal_names = pigeon_kernels.SIGNALS + ("obstacles_near", "vehicles_near")
-    state_names = ("acc", "nb_filtered", "leader_acc", "k_hat", "z0", "z1")
+    state_names = ("acc", "nb_filtered", "leader_acc", "k_hat", "z0", "z1", "noise_cursor")
     payload_width = pigeon_tick.PAYLOAD
     reads_inbox = True
     senses_proximity = True
@@ -622,8 +628,6 @@ class NativePigeonGroup(NativeGroup):
     @classmethod
     def why_not(cls, group) -> str | None:
         sensors = [a.proximity for a in group.agents if a.proximity is not None]
-        if any(s.noise for s in sensors):
-            return "its proximity sensors are noisy (their draws are Python's)"
         if sensors and obstacle_table(sensors[0].obstacles) is None:
             return "an obstacle's distance is not compiled (spheres and cylinders are)"
         return None
@@ -640,6 +644,18 @@ class NativePigeonGroup(NativeGroup):
         self.law_leader = np.array([index.get(c["leader"], -1) if c["leader"] else -1
                                     for c in group.law.params], np.int64)
         self.heard_most = len(comms.ids)  # the senders an inbox can hold
+        # the proximity sensors' noise: each noisy sensor's standard normal draws, filled ahead
+        # from its generator (three per point found, obstacles' then vehicles', as the sensor
+        # draws them), enough for every tick the buffers can hold
+        sensors = [a.proximity for a in group.agents]
+        first = next((x for x in sensors if x is not None), None)
+        points = (len(first.obstacles) + len(first.others.radii) - 1) if first is not None else 0
+        self.noise_per_tick = 3 * points
+        self.prox_noise = np.array([x.noise if x is not None else 0.0 for x in sensors], float)
+        width = CAPACITY * self.noise_per_tick + 4096 if self.prox_noise.any() else 1
+        self.noise_stream = np.zeros((self.n, width))
+        self.noise_cursor = np.zeros((self.n, 3))  # next draw, draws filled, the stream's width
+        self.noise_cursor[:, 2] = width
 
     def own_arrays(self, world):
         PT, g, law, f = self.tick_module, self.group, self.group.law, np.ascontiguousarray
@@ -671,12 +687,29 @@ class NativePigeonGroup(NativeGroup):
             "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
             "crashed": world.quadrotors.crashed,
             "quad_row": f([quads.index(v) for v in vehicles], np.int64),
-            "out_speeds": self.out_speeds,
+            "out_speeds": self.out_speeds, "prox_noise": self.prox_noise,
+            "noise_stream": self.noise_stream, "noise_cursor": self.noise_cursor,
         }
         return arrays, {PT.C_NQUAD: len(quads), PT.C_NOBS: len(table), PT.C_NWORLD: nw}
 
     def commands(self, rows):
         return {"rotor_speeds": self.out_speeds[rows]}
+
+    def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
+        super().prepare(step, t, timestep, last)
+        if not self.prox_noise.any():
+            return
+        waiting = int(self.cursor[TC.CUR_PREPARED] - self.cursor[TC.CUR_DONE])
+        need = waiting * self.noise_per_tick
+        width = self.noise_stream.shape[1]
+        for i in np.flatnonzero(self.prox_noise):
+            at, filled = int(self.noise_cursor[i, 0]), int(self.noise_cursor[i, 1])
+            if filled - at >= need:
+                continue
+            left = filled - at  # the draws not yet used first, then the generator's next ones
+            self.noise_stream[i, :left] = self.noise_stream[i, at:filled].copy()
+            self.noise_stream[i, left:] = self.group.agents[i].proximity.rng.standard_normal(width - left)
+            self.noise_cursor[i, :2] = 0, width
 
 
 class NativeLoop:
