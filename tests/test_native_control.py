@@ -322,3 +322,18 @@ def test_the_ticks_current_is_the_environments():
         _current_at(-zi, current._uniform, d, v, out)
         got[i] = out
     assert np.array_equal(got, expected)
+
+
+@pytest.mark.parametrize("name, duration, fault_at", [
+    ("seed004_quadrotor_swarm_rotor_lost", 28.0, 25.0),  # f3's rotor 2 stops (its range [0, 0])
+    ("seed000_uav_usv_line_propeller_lost", 62.0, 60.0),  # usv2's left propeller pushes nothing
+])
+def test_faults_of_the_model_at_their_times_keep_the_ticks_native(name, duration, fault_at):
+    # a thruster lost changes only the model the physics reads: the ticks go on inside the
+    # step, the runner waking at the Python path's instant of the fault's time to start it
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(name, duration)
+    assert status == "ok" and r.faults.items[0].onset == rp.faults.items[0].onset
+    assert abs(r.faults.items[0].onset - fault_at) < 0.01
+    assert [e for e in r.events if "fault" in e[1]] == [e for e in rp.events if "fault" in e[1]]
+    _assert_same(series, series_p)
+    assert stats == stats_p

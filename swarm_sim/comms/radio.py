@@ -32,6 +32,7 @@ from swarm_sim.comms.encoding import message_bytes
 from swarm_sim.native import radio as R
 
 FIELDS = R.NAV  # position (3), velocity (3), heading
+MIN_DELAY = 1e-9  # s: a network with a shorter delay delivers a message at the step it is sent
 STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (the same sequence)
 
 

@@ -63,9 +63,10 @@ def _leader_messages(h, t):
 @njit(cache=True)
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    if phase == T.OBSERVE:  # measured; the messages carry the navigation fields only
+    if phase != T.ACT:  # measured; the messages carry the navigation fields only
         T.observed_row(h, t)
-        return
+        if phase == T.OBSERVE:
+            return
     k = T.acting_row(h, t)
     if k < 0:
         return

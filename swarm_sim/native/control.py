@@ -11,8 +11,9 @@ for the process, installed as ``mjcb_control``) reads it, delivers what compiled
 :mod:`swarm_sim.native.quadrotor_tick`), through its address: every group's observe phase,
 then the ticks' messages on the air and what is due at once delivered, then every group's act
 phase (:mod:`swarm_sim.native.tick_common`: the Python path's instant, whose vehicles broadcast
-while observing and act on what was delivered after); last it takes the run's sample if one is
-due (:mod:`swarm_sim.native.sampler`). A model
+while observing and act on what was delivered after; where no network delivers at the instant
+of sending, each tick whole, then the messages); last it takes the run's sample if one is due
+(:mod:`swarm_sim.native.sampler`). A model
 without the marker, a control slot of 0 or a block made for another ``mjData`` is left alone.
 
 MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast (in
@@ -85,18 +86,20 @@ def callback():
             radio = h[T.CB_RADIO]
             if radio != 0:  # what is due by now into the inboxes the followers read
                 R.deliver(R.header(radio), t)
-            ng = h[T.CB_GROUPS]
+            ng, split = h[T.CB_GROUPS], h[T.CB_SPLIT] != 0
+            first = T.OBSERVE if split else T.WHOLE
             for g in range(ng):
                 if T.wants(h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE):
-                    _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.OBSERVE)
+                    _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, first)
             if radio != 0:  # the ticks' messages on the air, in the Python path's order; what
                 # a network without delay has due at once is delivered before the laws act,
                 # as the Python path delivers after its instant's messages
                 if R.pump(R.header(radio), h):
                     R.deliver(R.header(radio), t)
-            for g in range(ng):
-                if T.wants(h[T.CB_FIRST + 2 * g + 1], t, T.ACT):
-                    _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.ACT)
+            if split:
+                for g in range(ng):
+                    if T.wants(h[T.CB_FIRST + 2 * g + 1], t, T.ACT):
+                        _call_tick(h[T.CB_FIRST + 2 * g], h[T.CB_FIRST + 2 * g + 1], t, T.ACT)
             sampler = h[T.CB_SAMPLER]
             if sampler != 0:  # after the ticks: their controls and messages are in the sample
                 SM.in_step(SM.header(sampler), t)
@@ -132,13 +135,15 @@ class GroupBlock:
 class ControlBlock:
     """The ticks of one world's native groups, found by the callback through ``d->userdata``."""
 
-    def __init__(self, data, ticks: list[tuple[int, GroupBlock]], radio: int = 0):
+    def __init__(self, data, ticks: list[tuple[int, GroupBlock]], radio: int = 0,
+                 split: bool = False):
         if len(ticks) > MAX_GROUPS:
             raise ValueError(f"at most {MAX_GROUPS} native control groups in a world")
         self.data = data
         self.blocks = [b for _, b in ticks]  # kept alive with the header
         self.header = np.zeros(T.CB_SIZE, np.int64)
-        self.header[[T.CB_DATA, T.CB_GROUPS, T.CB_RADIO]] = data._address, len(ticks), radio
+        self.header[[T.CB_DATA, T.CB_GROUPS, T.CB_RADIO, T.CB_SPLIT]] = (
+            data._address, len(ticks), radio, int(split))
         for g, (fn, block) in enumerate(ticks):
             at = T.CB_FIRST + 2 * g
             self.header[at], self.header[at + 1] = fn, block.address

@@ -161,11 +161,12 @@ def _inbox(h, k, t):
 @njit(cache=True)
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    if phase == T.OBSERVE:
+    if phase != T.ACT:
         k = T.observed_row(h, t)
         if k >= 0:
             _payload(h, k)
-        return
+        if phase == T.OBSERVE:
+            return
     k = T.acting_row(h, t)
     if k < 0:
         return

@@ -7,7 +7,9 @@ themselves; their messages' fields, and what the law adds to them from its state
 tick, are written for the radio) and *act* (the law, its command into ``ctrl``). Between the
 two, the caller puts the messages on the air and delivers what is due (MuJoCo's callback and
 the runner alike), so a follower acts on what its leader sent at the same instant where the
-network has no delay, as the Python path's vehicles do (they broadcast while observing).
+network has no delay, as the Python path's vehicles do (they broadcast while observing). Where
+every network delays its messages, nothing sent at a step is due at it, and MuJoCo's callback
+runs each tick whole (``WHOLE``: one call), with the same results.
 
 A tick's block is ``COUNTS`` counts (the common ones, up to three of the law's own, the
 address of the compiled radio's block, 0 without, and the width of the law's payload), then
@@ -47,11 +49,12 @@ COMMON = (
 LAW = COUNTS + len(COMMON)  # the first of the law's own arrays
 CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CUR_OBSERVED, CURSOR_SIZE = (
     range(8))
-OBSERVE, ACT = 0, 1  # a tick's phases
+OBSERVE, ACT, WHOLE = 0, 1, 2  # a tick's phases, or both at once
 # a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
-# address (0: none), sampler block address (0: none), then per group its tick's address and
-# its block's address]
-CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 64
+# address (0: none), sampler block address (0: none), whether the ticks run in two phases
+# (a network delivers at the instant of sending), then per group its tick's address and its
+# block's address]
+CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_SPLIT, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 5, 64
 CB_SIZE = CB_FIRST + 2 * MAX_GROUPS
 
 

@@ -22,6 +22,7 @@ Model changes are undone at the next reset and done again after a resume
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,6 +77,16 @@ CHANNELS = ("position", "velocity", "attitude", "rates")
 FIELD = {"position": "position", "velocity": "velocity", "attitude": "rpy", "rates": "omega_body"}
 
 
+WORLD_ONLY = ("thruster", "fin_stuck")  # faults that change only the model the physics reads
+
+
+def world_only(faults) -> bool:
+    """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck) and
+    starts and clears by its time alone (no condition): a run's native ticks go on through
+    them, the runner waking at their instants (:meth:`Faults.next_change`)."""
+    return all(c.type in WORLD_ONLY and c.when is None for c in faults)
+
+
 class Faults:
     """The faults of one episode (built at every reset; pickled with a checkpoint)."""
 
@@ -97,6 +108,24 @@ class Faults:
         self.ids = list(plan.ids)
 
     # -- onsets and clears ----------------------------------------------------------------------
+    def next_change(self, plan, step: int) -> int | None:
+        """The first of the plan's instants after ``step`` at which :meth:`update` would start or
+        clear a fault by its time (None: none is left), for a runner that sleeps between its
+        instants (native ticks): it wakes there, as the Python path is there."""
+        dt, total, best = plan.scenario.physics.timestep, plan.total_steps, None
+        for f in self.items:
+            if f.onset is None:
+                when = f.cfg.at
+            elif f.cleared is None and math.isfinite(self._end(f)):
+                when = self._end(f)
+            else:
+                continue
+            first = max(int(math.ceil((when - 1e-9) / dt)), 0)  # the first step at that time
+            at = plan.schedule.next_step(first - 1, total) if first > 0 else 0
+            if at > step and (best is None or at < best):
+                best = at
+        return best
+
     def update(self, runner, t: float) -> None:
         """Start the faults due at t (s) and clear those whose time has come; each an event."""
         for f in self.items:

@@ -272,6 +272,9 @@ class Runner:
         # a stop asked for now is honoured at the instant the Python path would take next
         schedule = self._wake if self._stop is None else p.schedule
         nxt = schedule.next_step(step, p.total_steps)
+        if self.faults is not None and schedule is not p.schedule:  # a fault's instant
+            change = self.faults.next_change(p, step)
+            nxt = nxt if change is None else min(nxt, change)
         if self.native_loop is not None:  # the inputs of the ticks MuJoCo runs until then
             self.native_loop.prepare(step, t, world.timestep, nxt)
         try:

@@ -11,10 +11,12 @@ is a path of time alone (its own reference, or none) or a formation slot from it
 as heard (a *follower*: then only where the run's comms are compiled radio and every sender
 native; so too a law that reads its inbox itself or adds a payload to its messages), its
 navigation sensor has no delay, it has no sonar, map or mission sensor (a proximity sensor only
-for a law whose tick senses it, without noise, among spheres and cylinders), it sends only over
-networks without a bit rate, TDMA, acoustic travel or range (their rules are Python's today) and
-with no event-triggered policy, the scenario has no faults, and the world steps with the native
-passive step under an integrator that calls the control callback once per step (not RK4).
+for a law whose tick senses it, among spheres and cylinders), it sends only over networks
+without a bit rate, TDMA, acoustic travel or range (their rules are Python's today) and with no
+event-triggered policy, the scenario's faults (if any) only change the world's model at their
+times (a thruster's thrust, a stuck fin: the runner wakes at their instants), and the world
+steps with the native passive step under an integrator that calls the control callback once per
+step (not RK4).
 
 A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
 every due group observes (its messages written), the messages go on the air and what is due is
@@ -46,7 +48,7 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_sim.api import BatchController
-from swarm_sim.comms.radio import why_not_compiled
+from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
 from swarm_sim.controllers import (
     adaptive_fixed_time,
     los_pid,
@@ -58,6 +60,7 @@ from swarm_sim.native import aft_tick, auv_tick, cached_njit, pigeon_tick, quadr
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
+from swarm_sim.runtime.faults import world_only
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
@@ -87,8 +90,10 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "the law adds to its messages"
     if world.native is None or world.physics_options.integrator == "rk4":
         return "the world does not step with the native passive step once per step"
-    if sc.faults or runner.mission is not None:
-        return "faults and missions run in Python"
+    if runner.mission is not None:
+        return "missions run in Python"
+    if sc.faults and not world_only(sc.faults):
+        return "faults other than thrusters and stuck fins at their times run in Python"
     comms = runner.comms
     if comms.acoustic or any(net.timed for net in comms.networks):
         return "timed, acoustic or ranged networks run in Python"
@@ -767,8 +772,11 @@ class NativeLoop:
                 agent.native = g
         self.radio = radio
         address = radio.address if radio is not None else 0
+        # two phases only where a message can be due at the step it is sent
+        split = radio is not None and bool((radio.delay < MIN_DELAY).any())
         self.control = native_control.ControlBlock(
-            world.data, [(g.function, g.block(world, address)) for g in self.groups], address)
+            world.data, [(g.function, g.block(world, address)) for g in self.groups], address,
+            split)
         self.control.attach()
         world.control = self
 
