@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import functools
 
-import numpy as np
 from numba import carray, cfunc, njit, types
 
 from swarm_sim.controllers import pigeon_kernels as K
@@ -32,21 +31,16 @@ from swarm_sim.native import radio as R
 from swarm_sim.native import tick_common as T
 from swarm_sim.native.step import _f64, _i64, _u8
 
-C_NQUAD, C_NOBS, C_NWORLD = T.C_LAW, T.C_LAW + 1, T.C_LAW + 2  # quadrotors, obstacles, vehicles
+C_NQUAD = T.C_LAW  # quadrotors in the world
 PAYLOAD = 9  # acc (3), offset (3), the leader's acceleration as estimated (3)
-OWN = ("leader_row", "gains", "offset", "inertia", "mixer", "acc", "nb_filtered", "leader_acc",
-       "k_hat", "z0", "z1", "law_leader", "has_prox", "prox_range", "obstacles", "world_adr",
-       "radii", "everyone", "points", "counts", "near", "near_counts", "m_pos", "m_vel", "m_acc",
-       "m_off", "m_est", "m_weight", "m_lead", "m_count", "hears_leader", "ctrl_index", "crashed",
-       "quad_row", "out_speeds", "prox_noise", "noise_stream", "noise_cursor")
+OWN = P.SENSING + (
+    "leader_row", "gains", "offset", "inertia", "mixer", "acc", "nb_filtered", "leader_acc",
+    "k_hat", "z0", "z1", "law_leader", "m_pos", "m_vel", "m_acc", "m_off", "m_est", "m_weight",
+    "m_lead", "m_count", "hears_leader", "ctrl_index", "crashed", "quad_row", "out_speeds")
 ORDER = T.order(OWN)
 (LEADER_ROW, GAINS, OFFSET, INERTIA, MIXER, ACC, NB_FILTERED, LEADER_ACC, K_HAT, Z0, Z1,
- LAW_LEADER, HAS_PROX, PROX_RANGE, OBSTACLES, WORLD_ADR, RADII, EVERYONE, POINTS, COUNTS, NEAR,
- NEAR_COUNTS, M_POS, M_VEL, M_ACC, M_OFF, M_EST, M_WEIGHT, M_LEAD, M_COUNT, HEARS_LEADER,
- CTRL_INDEX, CRASHED, QUAD_ROW, OUT_SPEEDS, PROX_NOISE, NOISE_STREAM,
- NOISE_CURSOR) = range(T.LAW, T.LAW + len(OWN))
-NC_AT, NC_FILLED, NC_WIDTH = range(3)  # a member's noise_cursor: next draw, draws filled, width
-STATUS_DRY = 4  # the group cursor's status: a sensor's stream of noise draws ran dry (a bug)
+ LAW_LEADER, M_POS, M_VEL, M_ACC, M_OFF, M_EST, M_WEIGHT, M_LEAD, M_COUNT, HEARS_LEADER,
+ CTRL_INDEX, CRASHED, QUAD_ROW, OUT_SPEEDS) = range(T.LAW + len(P.SENSING), T.LAW + len(OWN))
 N_GAINS, N_SIGNALS = len(K.GAINS), len(K.SIGNALS)  # the signals: then obstacles_near, vehicles_near
 
 
@@ -62,62 +56,6 @@ def _payload(h, k):
             out[i, c] = acc[i, c]
             out[i, 3 + c] = off[i, c]
             out[i, 6 + c] = acc[i, c] if leader[i] else est[i, c]
-
-
-@njit(cache=True)
-def _noisy(h, i, points, count):
-    """The sensor's Gaussian noise on the first ``count`` points of member i (m), as the Python
-    sensor adds it (point + (0 + sd z), z the sensor's standard normal draws in order, from the
-    stream the runner filled ahead from its generator); False if the stream ran dry."""
-    sd = T.column(h, PROX_NOISE)[i]
-    if sd == 0.0 or count == 0:
-        return True
-    cursor = carray(_f64(h[NOISE_CURSOR]), (h[T.C_N], 3))
-    width = int(cursor[0, NC_WIDTH])
-    stream = carray(_f64(h[NOISE_STREAM]), (h[T.C_N], width))[i]
-    at = int(cursor[i, NC_AT])
-    if at + 3 * count > int(cursor[i, NC_FILLED]):
-        return False
-    for j in range(count):
-        for c in range(3):
-            points[j, c] = points[j, c] + (0.0 + sd * stream[at])
-            at += 1
-    cursor[i, NC_AT] = at
-    return True
-
-
-@njit(cache=True)
-def _sense(h, k):
-    """The members' proximity sensors: points and near sides (placed at the estimates), their
-    counts; the sensors' signals into the tick's signal row."""
-    n, nobs, nw = h[T.C_N], h[C_NOBS], h[C_NWORLD]
-    table = carray(_f64(h[T.TABLE]), (n, 31))
-    estimate = T.ring(h, T.OUT_POS, 3)[k]
-    sig = T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k]
-    qpos, adr = carray(_f64(h[T.QPOS]), h[T.C_NQ]), carray(_i64(h[WORLD_ADR]), nw)
-    everyone = carray(_f64(h[EVERYONE]), (nw, 3))
-    for j in range(nw):
-        for c in range(3):
-            everyone[j, c] = qpos[adr[j] + c]
-    has, ranges = carray(_u8(h[HAS_PROX]), n), T.column(h, PROX_RANGE)
-    obstacles = carray(_f64(h[OBSTACLES]), (max(nobs, 1), P.WIDTH))[:nobs]
-    points = carray(_f64(h[POINTS]), (n, max(nobs, 1), 3))
-    near = carray(_f64(h[NEAR]), (n, nw, 3))
-    counts, near_counts = carray(_i64(h[COUNTS]), n), carray(_i64(h[NEAR_COUNTS]), n)
-    radii, rows = carray(_f64(h[RADII]), nw), carray(_i64(h[T.WORLD_ROWS]), n)
-    for i in range(n):
-        if not has[i]:
-            counts[i] = near_counts[i] = 0
-            sig[i, N_SIGNALS] = sig[i, N_SIGNALS + 1] = np.nan
-            continue
-        p = table[i, 0:3]
-        counts[i] = P.nearest_points(obstacles, p, ranges[i], points[i])
-        near_counts[i] = P.nearest_vehicles(everyone, radii, rows[i], p, ranges[i], near[i])
-        if not (_noisy(h, i, points[i], counts[i]) and _noisy(h, i, near[i], near_counts[i])):
-            carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_STATUS] = STATUS_DRY
-        P.placed(points[i], counts[i], p, estimate[i])
-        P.placed(near[i], near_counts[i], p, estimate[i])
-        sig[i, N_SIGNALS], sig[i, N_SIGNALS + 1] = float(counts[i]), float(near_counts[i])
 
 
 @njit(cache=True)
@@ -170,10 +108,11 @@ def _tick(block, t, phase):
     k = T.acting_row(h, t)
     if k < 0:
         return
-    n, cap, nobs, nw = h[T.C_N], h[T.C_CAP], h[C_NOBS], h[C_NWORLD]
+    n, cap = h[T.C_N], h[T.C_CAP]
     m = R.header(h[T.C_RADIO])[R.R_N]
-    _sense(h, k)
+    P.sense(h, k, N_SIGNALS)
     _inbox(h, k, t)
+    points, counts, near, near_counts = P.sensed(h)
     speeds = T.ring(h, OUT_SPEEDS, 4)[k]
     pigeon_rows(carray(_f64(h[T.SCALARS]), 2)[0], carray(_u8(h[LEADER_ROW]), n),
                 T.rows(h, GAINS, N_GAINS), T.rows(h, OFFSET, 3), T.rows(h, INERTIA, 3),
@@ -181,8 +120,7 @@ def _tick(block, t, phase):
                 T.ring(h, T.OUT_VEL, 3)[k], T.rows(h, T.RPY, 3), T.rows(h, T.OMEGA, 3),
                 carray(_u8(h[T.VALID]), (cap, n))[k], T.ring(h, T.TP, 3)[k],
                 T.ring(h, T.TV, 3)[k], T.ring(h, T.TA, 3)[k],
-                carray(_f64(h[POINTS]), (n, max(nobs, 1), 3)), carray(_i64(h[COUNTS]), n),
-                carray(_f64(h[NEAR]), (n, nw, 3)), carray(_i64(h[NEAR_COUNTS]), n),
+                points, counts, near, near_counts,
                 carray(_f64(h[M_POS]), (n, m, 3)), carray(_f64(h[M_VEL]), (n, m, 3)),
                 carray(_f64(h[M_ACC]), (n, m, 3)), carray(_f64(h[M_OFF]), (n, m, 3)),
                 carray(_f64(h[M_EST]), (n, m, 3)), carray(_f64(h[M_WEIGHT]), (n, m)),

@@ -618,16 +618,13 @@ class NativeAdaptiveFixedTimeGroup(NativeVesselGroup):
         return arrays, counts
 
 
-class NativePigeonGroup(NativeGroup):
-    """``pigeon_swarm``, seed 004's law (:mod:`swarm_sim.native.pigeon_tick`): its members'
-    proximity sensors, their inboxes and the law's payload (acceleration, offset, the leader's
-    acceleration as estimated) compiled; the rotor speeds through the law's own mixer."""
+class SensingGroup(NativeGroup):
+    """A native group whose tick senses its members' proximity sensors
+    (:func:`swarm_sim.native.proximity.sense`): the sensing arrays its block starts with, and
+    each noisy sensor's standard normal draws filled ahead from its generator (three per point
+    found, obstacles' then vehicles', as the sensor draws them), enough for every tick the
+    buffers can hold."""
 
-    tick_module = pigeon_tick
-    signal_names = pigeon_kernels.SIGNALS + ("obstacles_near", "vehicles_near")
-    state_names = ("acc", "nb_filtered", "leader_acc", "k_hat", "z0", "z1", "noise_cursor")
-    payload_width = pigeon_tick.PAYLOAD
-    reads_inbox = True
     senses_proximity = True
 
     @classmethod
@@ -637,21 +634,8 @@ class NativePigeonGroup(NativeGroup):
             return "an obstacle's distance is not compiled (spheres and cylinders are)"
         return None
 
-    @staticmethod
-    def decode_payload(values) -> dict:
-        v = np.asarray(values, float).tolist()
-        return {pigeon_swarm.PAYLOAD_KEY: {"acc": v[0:3], "offset": v[3:6], "leader_acc": v[6:9]}}
-
     def __init__(self, group, every: int, comms):
         super().__init__(group, every, comms)
-        self.out_speeds = np.zeros((self.cap, self.n, 4))
-        index = comms.index
-        self.law_leader = np.array([index.get(c["leader"], -1) if c["leader"] else -1
-                                    for c in group.law.params], np.int64)
-        self.heard_most = len(comms.ids)  # the senders an inbox can hold
-        # the proximity sensors' noise: each noisy sensor's standard normal draws, filled ahead
-        # from its generator (three per point found, obstacles' then vehicles', as the sensor
-        # draws them), enough for every tick the buffers can hold
         sensors = [a.proximity for a in group.agents]
         first = next((x for x in sensors if x is not None), None)
         points = (len(first.obstacles) + len(first.others.radii) - 1) if first is not None else 0
@@ -662,43 +646,24 @@ class NativePigeonGroup(NativeGroup):
         self.noise_cursor = np.zeros((self.n, 3))  # next draw, draws filled, the stream's width
         self.noise_cursor[:, 2] = width
 
-    def own_arrays(self, world):
-        PT, g, law, f = self.tick_module, self.group, self.group.law, np.ascontiguousarray
-        n, comms_n, nw = self.n, self.heard_most, len(world.vehicles)
-        vehicles = [a.vehicle for a in g.agents]
-        quads = list(world.quadrotors.vehicles)
-        sensors = [a.proximity for a in g.agents]
+    def sensing_arrays(self, world) -> dict:
+        """The arrays of swarm_sim.native.proximity.SENSING."""
+        f, n, nw = np.ascontiguousarray, self.n, len(world.vehicles)
+        sensors = [a.proximity for a in self.group.agents]
         first = next((s for s in sensors if s is not None), None)
         table = obstacle_table(first.obstacles) if first is not None else np.zeros((0, 7))
         radii = first.others.radii if first is not None else np.zeros(nw)
-        arrays = {
-            "leader_row": f(law.leader_row, np.uint8), "gains": f(law.gains, float),
-            "offset": f(law.p["offset"], float), "inertia": f(law.p["inertia"], float),
-            "mixer": f(law.mixer, float), "acc": law.acc, "nb_filtered": law.nb_filtered,
-            "leader_acc": law.leader_acc, "k_hat": law.k_hat, "z0": law.z0, "z1": law.z1,
-            "law_leader": self.law_leader,
+        return {
+            "sense_counts": np.array([len(table), nw], np.int64),
             "has_prox": f([s is not None for s in sensors], np.uint8),
             "prox_range": f([s.range if s is not None else 0.0 for s in sensors], float),
             "obstacles": f(table if len(table) else np.zeros((1, 7)), float),
             "world_adr": f(world._qpos_adr, np.int64), "radii": f(radii, float),
             "everyone": np.zeros((nw, 3)), "points": np.zeros((n, max(len(table), 1), 3)),
             "counts": np.zeros(n, np.int64), "near": np.zeros((n, nw, 3)),
-            "near_counts": np.zeros(n, np.int64),
-            "m_pos": np.zeros((n, comms_n, 3)), "m_vel": np.zeros((n, comms_n, 3)),
-            "m_acc": np.zeros((n, comms_n, 3)), "m_off": np.zeros((n, comms_n, 3)),
-            "m_est": np.zeros((n, comms_n, 3)), "m_weight": np.zeros((n, comms_n)),
-            "m_lead": np.zeros((n, comms_n), np.uint8), "m_count": np.zeros(n, np.int64),
-            "hears_leader": np.zeros(n, np.uint8),
-            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
-            "crashed": world.quadrotors.crashed,
-            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
-            "out_speeds": self.out_speeds, "prox_noise": self.prox_noise,
+            "near_counts": np.zeros(n, np.int64), "prox_noise": self.prox_noise,
             "noise_stream": self.noise_stream, "noise_cursor": self.noise_cursor,
         }
-        return arrays, {PT.C_NQUAD: len(quads), PT.C_NOBS: len(table), PT.C_NWORLD: nw}
-
-    def commands(self, rows):
-        return {"rotor_speeds": self.out_speeds[rows]}
 
     def prepare(self, step: int, t: float, timestep: float, last: int) -> None:
         super().prepare(step, t, timestep, last)
@@ -715,6 +680,58 @@ class NativePigeonGroup(NativeGroup):
             self.noise_stream[i, :left] = self.noise_stream[i, at:filled].copy()
             self.noise_stream[i, left:] = self.group.agents[i].proximity.rng.standard_normal(width - left)
             self.noise_cursor[i, :2] = 0, width
+
+
+class NativePigeonGroup(SensingGroup):
+    """``pigeon_swarm``, seed 004's law (:mod:`swarm_sim.native.pigeon_tick`): its members'
+    proximity sensors, their inboxes and the law's payload (acceleration, offset, the leader's
+    acceleration as estimated) compiled; the rotor speeds through the law's own mixer."""
+
+    tick_module = pigeon_tick
+    signal_names = pigeon_kernels.SIGNALS + ("obstacles_near", "vehicles_near")
+    state_names = ("acc", "nb_filtered", "leader_acc", "k_hat", "z0", "z1", "noise_cursor")
+    payload_width = pigeon_tick.PAYLOAD
+    reads_inbox = True
+
+    @staticmethod
+    def decode_payload(values) -> dict:
+        v = np.asarray(values, float).tolist()
+        return {pigeon_swarm.PAYLOAD_KEY: {"acc": v[0:3], "offset": v[3:6], "leader_acc": v[6:9]}}
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        self.out_speeds = np.zeros((self.cap, self.n, 4))
+        index = comms.index
+        self.law_leader = np.array([index.get(c["leader"], -1) if c["leader"] else -1
+                                    for c in group.law.params], np.int64)
+        self.heard_most = len(comms.ids)  # the senders an inbox can hold
+
+    def own_arrays(self, world):
+        PT, g, law, f = self.tick_module, self.group, self.group.law, np.ascontiguousarray
+        n, comms_n = self.n, self.heard_most
+        vehicles = [a.vehicle for a in g.agents]
+        quads = list(world.quadrotors.vehicles)
+        arrays = self.sensing_arrays(world)
+        arrays.update({
+            "leader_row": f(law.leader_row, np.uint8), "gains": f(law.gains, float),
+            "offset": f(law.p["offset"], float), "inertia": f(law.p["inertia"], float),
+            "mixer": f(law.mixer, float), "acc": law.acc, "nb_filtered": law.nb_filtered,
+            "leader_acc": law.leader_acc, "k_hat": law.k_hat, "z0": law.z0, "z1": law.z1,
+            "law_leader": self.law_leader,
+            "m_pos": np.zeros((n, comms_n, 3)), "m_vel": np.zeros((n, comms_n, 3)),
+            "m_acc": np.zeros((n, comms_n, 3)), "m_off": np.zeros((n, comms_n, 3)),
+            "m_est": np.zeros((n, comms_n, 3)), "m_weight": np.zeros((n, comms_n)),
+            "m_lead": np.zeros((n, comms_n), np.uint8), "m_count": np.zeros(n, np.int64),
+            "hears_leader": np.zeros(n, np.uint8),
+            "ctrl_index": f([v.rotor_ctrl for v in vehicles], np.int64),
+            "crashed": world.quadrotors.crashed,
+            "quad_row": f([quads.index(v) for v in vehicles], np.int64),
+            "out_speeds": self.out_speeds,
+        })
+        return arrays, {PT.C_NQUAD: len(quads)}
+
+    def commands(self, rows):
+        return {"rotor_speeds": self.out_speeds[rows]}
 
 
 class NativeLoop:
