@@ -314,3 +314,49 @@ def pigeon_rows(dt, leader_row, gains, offset, inertia, mixer, pos, vel, rpy, om
         sig[0] = 2.0 * math.asin(min(_norm3(qev[0], qev[1], qev[2]), 1.0))
         sig[1], sig[2], sig[3] = s_norm, _norm3(a[0], a[1], a[2]), k_hat[i]
         sig[4], sig[5] = thrust, float(counts[i])
+
+
+# the columns of potential_rows' gains (seed 004's potential-field baseline), in this order
+POTENTIAL_GAINS = ("detection_radius", "eta", "safety_radius", "eta_neighbour", "repulsion_max",
+                   "body_radius")
+
+
+@njit(cache=True)
+def potential_rows(obstacles, counts, near, near_counts, pos, valid, ta, gains, out):
+    """The baseline's commanded acceleration per row i (m/s^2): the target's ta plus the push of
+    every obstacle point within detection_radius and of every neighbour within safety_radius
+    (:func:`push`, each term capped at repulsion_max; the obstacles' sum and the neighbours'
+    added), for rows with a target; ta itself for the others."""
+    for i in range(pos.shape[0]):
+        g = gains[i]
+        a, b = np.zeros(3), np.zeros(3)
+        push(obstacles[i], counts[i], pos[i], g[0], g[1], g[4], g[5], a)
+        push(near[i], near_counts[i], pos[i], g[2], g[3], g[4], g[5], b)
+        for c in range(3):
+            out[i, c] = ta[i, c] + (a[c] + b[c]) if valid[i] else ta[i, c]
+
+
+@njit(cache=True)
+def _quat(roll, pitch, yaw):
+    """zyx Euler angles (rad) -> quaternion [w, x, y, z], w >= 0."""
+    cf, sf = math.cos(roll / 2), math.sin(roll / 2)
+    ct, st = math.cos(pitch / 2), math.sin(pitch / 2)
+    cp, sp = math.cos(yaw / 2), math.sin(yaw / 2)
+    w, x = cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp
+    y, z = cf * st * cp + sf * ct * sp, cf * ct * sp - sf * st * cp
+    s = -1.0 if w < 0 else 1.0
+    return w * s, x * s, y * s, z * s
+
+
+@njit(cache=True)
+def attitude_errors(roll_cmd, pitch_cmd, yaw_cmd, rpy, out):
+    """The angle (rad) of the rotation from each row's commanded attitude to its attitude rpy
+    (N, 3): 2 asin |vec(q_c^* (x) q)|, capped at pi."""
+    for i in range(rpy.shape[0]):
+        aw, ax, ay, az = _quat(roll_cmd[i], pitch_cmd[i], yaw_cmd[i])
+        ax, ay, az = -ax, -ay, -az  # q_c^*
+        bw, bx, by, bz = _quat(rpy[i, 0], rpy[i, 1], rpy[i, 2])
+        ex = aw * bx + ax * bw + ay * bz - az * by
+        ey = aw * by - ax * bz + ay * bw + az * bx
+        ez = aw * bz + ax * by - ay * bx + az * bw
+        out[i] = 2.0 * math.asin(min(_norm3(ex, ey, ez), 1.0))

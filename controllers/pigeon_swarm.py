@@ -49,7 +49,6 @@ from swarm_sim.controllers.quadrotor_cascade import (
     QuadrotorCascadePIDBatch,
     nominal_mixer,
 )
-from swarm_sim.frames import euler_to_quat
 
 PAYLOAD_KEY = "swarm"
 
@@ -167,27 +166,6 @@ class TerminalSlidingFormation:
         return self._components(e, v, degree, neighbour_acc)[:, 1]
 
 
-def repulsion_rows(points, position, radius, eta, a_max, body) -> np.ndarray:
-    """:func:`repulsion` for a group: points (N, K, 3) padded with NaN rows (or None), position
-    (N, 3), the parameters (N,); returns (N, 3) m/s^2, each row the sum over its points."""
-    n = len(position)
-    if points is None or points.shape[1] == 0:
-        return np.zeros((n, 3))
-    r = position[:, None, :] - points
-    dist = np.sqrt((r * r).sum(2))
-    d = dist - body[:, None]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        used = (d < radius[:, None]) & (dist >= 1e-9)  # NaN rows compare False
-        mag = np.where(d <= 1e-3, a_max[:, None],
-                       np.minimum(eta[:, None] * (1.0 / d - 1.0 / radius[:, None]) / (d * d),
-                                  a_max[:, None]))
-        terms = np.where(used[..., None], mag[..., None] * r / dist[..., None], 0.0)
-    out = np.zeros((n, 3))
-    for k in range(terms.shape[1]):  # in the points' order, as the per-vehicle sum
-        out += terms[:, k]
-    return out
-
-
 class PotentialFieldPIDBatch(QuadrotorCascadePIDBatch):
     """Seed 004's baseline: the cascaded PID on the formation slot (or the vehicle's own path)
     with a plain potential field added to the commanded acceleration: every obstacle point
@@ -198,24 +176,23 @@ class PotentialFieldPIDBatch(QuadrotorCascadePIDBatch):
                 "detection_radius": 5.0, "eta": 30.0, "safety_radius": 2.5, "eta_neighbour": 30.0,
                 "repulsion_max": 10.0, "body_radius": 0.35}
 
+    def reset(self) -> None:
+        super().reset()
+        self.potential_gains = np.column_stack([self.p[k] for k in K.POTENTIAL_GAINS])
+
     def step(self, t, obs, inbox, targets) -> dict:
-        p = self.p
-        push = (repulsion_rows(obs.obstacles, obs.position, p["detection_radius"], p["eta"],
-                               p["repulsion_max"], p["body_radius"])
-                + repulsion_rows(obs.vehicles_near, obs.position, p["safety_radius"],
-                                 p["eta_neighbour"], p["repulsion_max"], p["body_radius"]))
+        n = len(self.ids)
+        obstacles, counts = _points(obs.obstacles, n)
+        near, near_counts = _points(obs.vehicles_near, n)
+        acceleration = np.empty((n, 3))
+        K.potential_rows(obstacles, counts, near, near_counts, obs.position, targets.valid,
+                         targets.acceleration, self.potential_gains, acceleration)
         pushed = TargetBatch(targets.valid, targets.position, targets.velocity, targets.heading,
-                             np.where(targets.valid[:, None], targets.acceleration + push,
-                                      targets.acceleration))
+                             acceleration)
         command = super().step(t, obs, inbox, pushed)
         s = self.signals
-        q_c = euler_to_quat(s["roll_cmd"], s["pitch_cmd"], s["yaw_cmd"])
-        q = euler_to_quat(obs.rpy[:, 0], obs.rpy[:, 1], obs.rpy[:, 2])
-        w, x, y, z = q_c[:, 0], -q_c[:, 1], -q_c[:, 2], -q_c[:, 3]  # q_c^*
-        bw, bx, by, bz = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-        e = np.column_stack([w * bx + x * bw + y * bz - z * by, w * by - x * bz + y * bw + z * bx,
-                             w * bz + x * by - y * bx + z * bw])  # the vector part of q_c^* (x) q
-        s["attitude_error"] = 2.0 * np.arcsin(np.minimum(np.sqrt((e * e).sum(1)), 1.0))
+        s["attitude_error"] = np.empty(n)
+        K.attitude_errors(s["roll_cmd"], s["pitch_cmd"], s["yaw_cmd"], obs.rpy, s["attitude_error"])
         return command
 
 

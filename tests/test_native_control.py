@@ -337,3 +337,16 @@ def test_faults_of_the_model_at_their_times_keep_the_ticks_native(name, duration
     assert [e for e in r.events if "fault" in e[1]] == [e for e in rp.events if "fault" in e[1]]
     _assert_same(series, series_p)
     assert stats == stats_p
+
+
+def test_seed004s_potential_field_baseline_flies_natively_as_the_python_path_does():
+    # the cascade on targets pushed by the proximity sensors' points (pillars, neighbours) and
+    # the attitude error signal, inside mj_step: the leader bit for bit, the followers (their
+    # slots from what they hear) to the followers' tolerance; 20 s, to the first pillar
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "seed004_quadrotor_swarm_baseline", 20.0)
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativePotentialGroup"]
+    followers = ("f1", "f2", "f3", "f4", "f5")
+    _assert_same(series, series_p, followers)
+    _assert_same_stats(stats, stats_p, followers)
+    assert max(series["leader/signal/obstacles_near"]) >= 1

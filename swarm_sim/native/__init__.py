@@ -99,14 +99,17 @@ def cached_njit(fn):
 with cached_here():  # the modules' functions are decorated as they are imported (all of them:
     # one imported later would cache beside its own file, keyed on that file alone, and keep the
     # constants of the others it was compiled with, e.g. a block layout's offsets)
-    from swarm_sim.native import (  # noqa: E402, F401  # noqa: E402, F401
+    from swarm_sim.native import (  # noqa: E402, F401
+        aft_tick,
         allocation,
+        auv_tick,
         control,
         effects,
         kernels,
         kinematics,
         layout,
         pigeon_tick,
+        potential_tick,
         proximity,
         quadrotor_tick,
         radio,

@@ -110,9 +110,9 @@ def _tick(block, t, phase):
         return
     n, cap = h[T.C_N], h[T.C_CAP]
     m = R.header(h[T.C_RADIO])[R.R_N]
-    P.sense(h, k, N_SIGNALS)
+    P.sense(h, k, N_SIGNALS, T.LAW)
     _inbox(h, k, t)
-    points, counts, near, near_counts = P.sensed(h)
+    points, counts, near, near_counts = P.sensed(h, T.LAW)
     speeds = T.ring(h, OUT_SPEEDS, 4)[k]
     pigeon_rows(carray(_f64(h[T.SCALARS]), 2)[0], carray(_u8(h[LEADER_ROW]), n),
                 T.rows(h, GAINS, N_GAINS), T.rows(h, OFFSET, 3), T.rows(h, INERTIA, 3),

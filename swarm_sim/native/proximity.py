@@ -22,13 +22,14 @@ from swarm_sim.native.step import _f64, _i64, _u8
 H = 1e-4  # m, the central differences' step (the Python sensor's)
 SPHERE, CYLINDER = 0.0, 1.0
 KIND, X, Y, Z, RADIUS, HEIGHT, WIDTH = range(7)
-# a tick that senses its members' proximity sensors starts its own arrays with these, so one
-# function senses for all of them (sense); sense_counts: [obstacles, vehicles in the world];
+# a tick that senses its members' proximity sensors has these among its own arrays, in this
+# order, so one function senses for all of them (sense); sense_counts: [obstacles, vehicles in the world];
 # noise_cursor per member: [next draw, draws filled, the stream's width]
 SENSING = ("sense_counts", "has_prox", "prox_range", "obstacles", "world_adr", "radii", "everyone",
            "points", "counts", "near", "near_counts", "prox_noise", "noise_stream", "noise_cursor")
+# their offsets from the first of them (a tick passes that slot as ``base``)
 (SENSE_COUNTS, HAS_PROX, PROX_RANGE, OBSTACLES, WORLD_ADR, RADII, EVERYONE, POINTS, COUNTS, NEAR,
- NEAR_COUNTS, PROX_NOISE, NOISE_STREAM, NOISE_CURSOR) = range(T.LAW, T.LAW + len(SENSING))
+ NEAR_COUNTS, PROX_NOISE, NOISE_STREAM, NOISE_CURSOR) = range(len(SENSING))
 NC_AT, NC_FILLED, NC_WIDTH = range(3)
 STATUS_DRY = 4  # the group cursor's status: a sensor's stream of noise draws ran dry (a bug)
 
@@ -118,16 +119,16 @@ def placed(points, count, true_p, estimate):
 
 
 @njit(cache=True)
-def _noisy(h, i, points, count):
+def _noisy(h, base, i, points, count):
     """The sensor's Gaussian noise on the first ``count`` points of member i (m), as the Python
     sensor adds it (point + (0 + sd z), z the sensor's standard normal draws in order, from the
     stream the runner filled ahead from its generator); False if the stream ran dry."""
-    sd = T.column(h, PROX_NOISE)[i]
+    sd = T.column(h, base + PROX_NOISE)[i]
     if sd == 0.0 or count == 0:
         return True
-    cursor = carray(_f64(h[NOISE_CURSOR]), (h[T.C_N], 3))
+    cursor = carray(_f64(h[base + NOISE_CURSOR]), (h[T.C_N], 3))
     width = int(cursor[0, NC_WIDTH])
-    stream = carray(_f64(h[NOISE_STREAM]), (h[T.C_N], width))[i]
+    stream = carray(_f64(h[base + NOISE_STREAM]), (h[T.C_N], width))[i]
     at = int(cursor[i, NC_AT])
     if at + 3 * count > int(cursor[i, NC_FILLED]):
         return False
@@ -140,34 +141,36 @@ def _noisy(h, i, points, count):
 
 
 @njit(cache=True)
-def sensed(h):
+def sensed(h, base):
     """The sensed points (n, K, 3), their counts, the near sides (n, M, 3) and theirs."""
     n = h[T.C_N]
-    sc = carray(_i64(h[SENSE_COUNTS]), 2)
-    return (carray(_f64(h[POINTS]), (n, max(sc[0], 1), 3)), carray(_i64(h[COUNTS]), n),
-            carray(_f64(h[NEAR]), (n, sc[1], 3)), carray(_i64(h[NEAR_COUNTS]), n))
+    sc = carray(_i64(h[base + SENSE_COUNTS]), 2)
+    return (carray(_f64(h[base + POINTS]), (n, max(sc[0], 1), 3)),
+            carray(_i64(h[base + COUNTS]), n), carray(_f64(h[base + NEAR]), (n, sc[1], 3)),
+            carray(_i64(h[base + NEAR_COUNTS]), n))
 
 
 @njit(cache=True)
-def sense(h, k, col):
+def sense(h, k, col, base):
     """The members' proximity sensors at tick k: points and near sides (placed at the
     estimates), their counts; how many of each into the tick's signal row at columns col and
-    col + 1 (NaN for a member without a sensor: the Python sensor reports nothing)."""
+    col + 1 (NaN for a member without a sensor: the Python sensor reports nothing); ``base``:
+    the slot of the block's first SENSING array."""
     n = h[T.C_N]
-    sc = carray(_i64(h[SENSE_COUNTS]), 2)
+    sc = carray(_i64(h[base + SENSE_COUNTS]), 2)
     nobs, nw = sc[0], sc[1]
     table = carray(_f64(h[T.TABLE]), (n, 31))
     estimate = T.ring(h, T.OUT_POS, 3)[k]
     sig = T.ring(h, T.OUT_SIGNALS, h[T.C_NSIG])[k]
-    qpos, adr = carray(_f64(h[T.QPOS]), h[T.C_NQ]), carray(_i64(h[WORLD_ADR]), nw)
-    everyone = carray(_f64(h[EVERYONE]), (nw, 3))
+    qpos, adr = carray(_f64(h[T.QPOS]), h[T.C_NQ]), carray(_i64(h[base + WORLD_ADR]), nw)
+    everyone = carray(_f64(h[base + EVERYONE]), (nw, 3))
     for j in range(nw):
         for c in range(3):
             everyone[j, c] = qpos[adr[j] + c]
-    has, ranges = carray(_u8(h[HAS_PROX]), n), T.column(h, PROX_RANGE)
-    obstacles = carray(_f64(h[OBSTACLES]), (max(nobs, 1), WIDTH))[:nobs]
-    points, counts, near, near_counts = sensed(h)
-    radii, rows = carray(_f64(h[RADII]), nw), carray(_i64(h[T.WORLD_ROWS]), n)
+    has, ranges = carray(_u8(h[base + HAS_PROX]), n), T.column(h, base + PROX_RANGE)
+    obstacles = carray(_f64(h[base + OBSTACLES]), (max(nobs, 1), WIDTH))[:nobs]
+    points, counts, near, near_counts = sensed(h, base)
+    radii, rows = carray(_f64(h[base + RADII]), nw), carray(_i64(h[T.WORLD_ROWS]), n)
     for i in range(n):
         if not has[i]:
             counts[i] = near_counts[i] = 0
@@ -176,7 +179,8 @@ def sense(h, k, col):
         p = table[i, 0:3]
         counts[i] = nearest_points(obstacles, p, ranges[i], points[i])
         near_counts[i] = nearest_vehicles(everyone, radii, rows[i], p, ranges[i], near[i])
-        if not (_noisy(h, i, points[i], counts[i]) and _noisy(h, i, near[i], near_counts[i])):
+        if not (_noisy(h, base, i, points[i], counts[i])
+                and _noisy(h, base, i, near[i], near_counts[i])):
             carray(_i64(h[T.CURSOR]), T.CURSOR_SIZE)[T.CUR_STATUS] = STATUS_DRY
         placed(points[i], counts[i], p, estimate[i])
         placed(near[i], near_counts[i], p, estimate[i])

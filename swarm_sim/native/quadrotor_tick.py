@@ -35,17 +35,10 @@ ORDER = T.order(OWN)
 
 
 @njit(cache=True)
-def _tick(block, t, phase):
-    h = T.header(block, len(OWN))
-    if phase != T.ACT:  # measured; the messages carry the navigation fields only
-        T.observed_row(h, t)
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
-    if k < 0:
-        return
+def cascade_act(h, k):
+    """The act phase of tick k from its targets: the cascade, the rotor speeds, ``ctrl`` (a
+    tick whose own arrays start with :data:`OWN` calls it too)."""
     n, cap = h[T.C_N], h[T.C_CAP]
-    R.heard_targets(h, k, t)  # followers: their slots from what they heard
     pos, vel = T.ring(h, T.OUT_POS, 3)[k], T.ring(h, T.OUT_VEL, 3)[k]
     rpy, omega = T.rows(h, T.RPY, 3), T.rows(h, T.OMEGA, 3)
     thrust = carray(_f64(h[OUT_THRUST]), (cap, n))[k]
@@ -70,6 +63,20 @@ def _tick(block, t, phase):
         mixed_speeds(mixer, thrust, torque, T.column(h, OMEGA_MAX), speeds)
     T.rotors_into_ctrl(h, speeds, carray(_i64(h[CTRL_INDEX]), (n, 4)),
                        carray(_u8(h[CRASHED]), h[C_NQUAD]), carray(_i64(h[QUAD_ROW]), n))
+
+
+@njit(cache=True)
+def _tick(block, t, phase):
+    h = T.header(block, len(OWN))
+    if phase != T.ACT:  # measured; the messages carry the navigation fields only
+        T.observed_row(h, t)
+        if phase == T.OBSERVE:
+            return
+    k = T.acting_row(h, t)
+    if k < 0:
+        return
+    R.heard_targets(h, k, t)  # followers: their slots from what they heard
+    cascade_act(h, k)
     T.done(h, k, t)
 
 

@@ -56,7 +56,15 @@ from swarm_sim.controllers import (
     pigeon_swarm,
     quadrotor_cascade,
 )
-from swarm_sim.native import aft_tick, auv_tick, cached_njit, pigeon_tick, quadrotor_tick, usv_tick
+from swarm_sim.native import (
+    aft_tick,
+    auv_tick,
+    cached_njit,
+    pigeon_tick,
+    potential_tick,
+    quadrotor_tick,
+    usv_tick,
+)
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
@@ -117,7 +125,8 @@ def native_kind(law):
             los_pid.USVLineOfSightPIDBatch: NativeUSVGroup,
             adaptive_fixed_time.AdaptiveFixedTimeUSVBatch: NativeAdaptiveFixedTimeGroup,
             los_pid.AUVLineOfSightPIDBatch: NativeAUVGroup,
-            pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup}.get(type(law))
+            pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup,
+            pigeon_swarm.PotentialFieldPIDBatch: NativePotentialGroup}.get(type(law))
 
 
 class NativeGroup:
@@ -410,7 +419,7 @@ class NativeQuadrotorGroup(NativeGroup):
         self.out_speeds = np.zeros((cap, n, 4))
 
     def own_arrays(self, world):
-        QT = self.tick_module
+        QT = quadrotor_tick  # (a tick whose arrays start with this one's uses these too)
         g, law = self.group, self.group.law
         p, f = law.p, np.ascontiguousarray
         vehicles = [a.vehicle for a in g.agents]
@@ -732,6 +741,21 @@ class NativePigeonGroup(SensingGroup):
 
     def commands(self, rows):
         return {"rotor_speeds": self.out_speeds[rows]}
+
+
+class NativePotentialGroup(SensingGroup, NativeQuadrotorGroup):
+    """``quadrotor_pid_potential``, seed 004's baseline (:mod:`swarm_sim.native.potential_tick`):
+    the cascade of ``quadrotor_pid`` on targets pushed by what the proximity sensors find."""
+
+    tick_module = potential_tick
+    signal_names = quadrotor_cascade.SIGNALS + ("attitude_error", "obstacles_near", "vehicles_near")
+    state_names = NativeQuadrotorGroup.state_names + ("noise_cursor",)
+
+    def own_arrays(self, world):
+        arrays, counts = NativeQuadrotorGroup.own_arrays(self, world)
+        arrays.update(self.sensing_arrays(world))
+        arrays["potential_gains"] = np.ascontiguousarray(self.group.law.potential_gains, float)
+        return arrays, counts
 
 
 class NativeLoop:
