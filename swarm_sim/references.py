@@ -354,6 +354,14 @@ class Formation:
         h = 1e-3
         return d, (self.offset(vid, t + h) - d) / h
 
+    def offsets_and_rates(self, vid: str, times: list[float]) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`offset_and_rate` at each of T times (s), (T, 3) each: the same numbers (each
+        expression called at each time, the difference taken element by element)."""
+        exprs, h = self.offsets[vid], 1e-3
+        d = np.array([[f(t) for f in exprs] for t in times]).reshape(len(times), 3)
+        ahead = np.array([[f(t + h) for f in exprs] for t in times]).reshape(len(times), 3)
+        return d, (ahead - d) / h
+
     def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:
         """The slot's position and velocity; in the 'world' frame it keeps the leader's heading
         (every follower heads as the leader does), in the leader's heading frame none."""

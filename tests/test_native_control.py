@@ -217,6 +217,21 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
             assert np.array_equal(acc[j], target.acceleration) and heading[j] == target.heading
 
 
+def test_offsets_tabulated_for_the_ticks_are_the_offsets_at_each_time():
+    # quadrotor_circle_wind's wingman: its offsets are expressions of t, tabulated for the
+    # ticks at once; reference: Formation.offset_and_rate at each tick time (the Python path)
+    runner = Runner(prepare("quadrotor_circle_wind", duration=0.5))
+    runner.reset()
+    wing = runner.agents["wing"]
+    f = wing.target.f
+    assert not all(e.constant for e in f.offsets["wing"])
+    times = (0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)).tolist()
+    d, dd = f.offsets_and_rates("wing", times)
+    for j, t in enumerate(times):
+        d_j, dd_j = f.offset_and_rate("wing", t)
+        assert np.array_equal(d[j], d_j) and np.array_equal(dd[j], dd_j)
+
+
 def _usv_fleet(n: int) -> dict:
     """Surface vessels each on a line of its own (usv_los_pid at 50 Hz), noisy navigation, all
     broadcasting over a lossy, delayed complete graph."""

@@ -338,9 +338,8 @@ class NativeGroup:
             constant = self._constant_offsets[i] = f.offset_and_rate(agent.id, 0.0)
         if constant is not None:
             self.tp[rows, i], self.tv[rows, i] = constant
-        else:
-            for k, tt in zip(rows.tolist(), times.tolist()):
-                self.tp[k, i], self.tv[k, i] = f.offset_and_rate(agent.id, tt)
+        else:  # expressions of t: called at each tick's time, all the times at once
+            self.tp[rows, i], self.tv[rows, i] = f.offsets_and_rates(agent.id, times.tolist())
         self.valid[rows, i] = 0
         self.ta[rows, i] = 0.0
         self.th[rows, i] = np.nan
