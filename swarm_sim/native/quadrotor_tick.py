@@ -68,11 +68,7 @@ def cascade_act(h, k):
 @njit(cache=True)
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    if phase != T.ACT:  # measured; the messages carry the navigation fields only
-        T.observed_row(h, t)
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
+    k = T.phase_row(h, t, phase)  # (the messages carry the navigation fields only)
     if k < 0:
         return
     R.heard_targets(h, k, t)  # followers: their slots from what they heard

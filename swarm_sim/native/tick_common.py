@@ -115,6 +115,18 @@ def observed_row(h, t):
 
 
 @njit(cache=True)
+def phase_row(h, t, phase):
+    """A tick's phase at t (s) for a law that adds nothing to its messages: the observe phase
+    where asked, then the ring row of the tick to act on (-1: nothing to act on in this
+    phase)."""
+    if phase != ACT:
+        observed_row(h, t)
+        if phase == OBSERVE:
+            return -1
+    return acting_row(h, t)
+
+
+@njit(cache=True)
 def acting_row(h, t):
     """The ring row of the tick observed at t (s) and not yet acted on, or -1."""
     cur = carray(_i64(h[CURSOR]), CURSOR_SIZE)

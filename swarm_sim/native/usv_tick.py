@@ -65,11 +65,7 @@ def allocate(h, k, command):
 @njit(cache=True)
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    if phase != T.ACT:  # measured; the messages carry the navigation fields only
-        T.observed_row(h, t)
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
+    k = T.phase_row(h, t, phase)  # (the messages carry the navigation fields only)
     if k < 0:
         return
     n, cap = h[T.C_N], h[T.C_CAP]
