@@ -62,11 +62,6 @@ SIGNALS = ("z1_x", "z1_y", "z2_u", "z2_r", "u_d", "r_d", "l0", "l1", "l2", "sigm
 MOVING_SPEED = 0.3  # m/s: the leader's course replaces its heading above this (eq. 16's frame)
 
 
-def sig(x: np.ndarray, power: float) -> np.ndarray:
-    """|x|^power sgn(x), elementwise."""
-    return np.abs(x) ** power * np.sign(x)
-
-
 @njit(cache=True)
 def _sig(x, power):
     """|x|^power sgn(x)."""
@@ -190,8 +185,8 @@ class AdaptiveFixedTimeUSVBatch(BatchController):
                 "compensate_sway": [float(bool(c["compensate_sway"])) for c in self.params],
                 "d": [float(c["d"] or 0.0) for c in self.params],
                 "beta_i": [np.deg2rad(c["beta_i_deg"] or 0.0) for c in self.params]}
-        for name, key in (("K1", "K1"), ("K2", "K2"), ("K3", "K3"), ("K4", "K4")):
-            k = np.asarray(p[key], float).reshape(len(self.ids), 2)
+        for name in ("K1", "K2", "K3", "K4"):
+            k = np.asarray(p[name], float).reshape(len(self.ids), 2)
             rows[f"{name}_u"], rows[f"{name}_r"] = k[:, 0], k[:, 1]
         gamma = np.asarray(p["gamma"], float).reshape(len(self.ids), 3)
         for j in range(3):

@@ -25,15 +25,14 @@ from swarm_sim.native.kernels import _current_at
 from swarm_sim.native.step import _f64, _i64, _u8
 
 C_NDEPTHS = T.C_LAW  # the current's depth table (0: uniform)
-MIN_FIN_SPEED = 0.2  # m/s: TorpedoAUV.MIN_FIN_SPEED (the adapter checks they agree)
 N_GAINS, N_DEPTH = len(los_pid.GAINS), len(los_pid.DEPTH_GAINS)
 N_OUT = len(los_pid.OUT)
 OWN = ("gains", "i_speed", "i_heading", "heading_hold", "depth_gains", "kt_pos", "kt_neg", "lo",
-       "hi", "fin_moment", "ctrl_index", "current_uniform", "current_depths", "current_velocities",
-       "surge", "current", "command", "setpoints", "out_achieved")
+       "hi", "fin_moment", "ctrl_index", "min_fin_speed", "current_uniform", "current_depths",
+       "current_velocities", "surge", "current", "command", "setpoints", "out_achieved")
 ORDER = T.order(OWN)
 (GAINS, I_SPEED, I_HEADING, HEADING_HOLD, DEPTH_GAINS, KT_POS, KT_NEG, LO, HI, FIN_MOMENT,
- CTRL_INDEX, CURRENT_UNIFORM, CURRENT_DEPTHS, CURRENT_VELOCITIES, SURGE, CURRENT, COMMAND,
+ CTRL_INDEX, MIN_FIN_SPEED, CURRENT_UNIFORM, CURRENT_DEPTHS, CURRENT_VELOCITIES, SURGE, CURRENT, COMMAND,
  SETPOINTS, OUT_ACHIEVED) = range(T.LAW, T.LAW + len(OWN))
 FORCE_X, TORQUE_Z = los_pid.OUT.index("force_x"), los_pid.OUT.index("torque_z")
 
@@ -81,7 +80,8 @@ def _tick(block, t, phase):
     setpoints = T.rows(h, SETPOINTS, 3)
     allocation.torpedo_rows(command[:, 0], command[:, 1], command[:, 2], T.column(h, SURGE),
                             T.column(h, KT_POS), T.column(h, KT_NEG), T.rows(h, LO, 3),
-                            T.rows(h, HI, 3), T.rows(h, FIN_MOMENT, 2), MIN_FIN_SPEED, setpoints,
+                            T.rows(h, HI, 3), T.rows(h, FIN_MOMENT, 2),
+                            carray(_f64(h[MIN_FIN_SPEED]), 1)[0], setpoints,
                             T.ring(h, OUT_ACHIEVED, 3)[k])
     ctrl = carray(_f64(h[T.CTRL]), h[T.C_NU])
     index = carray(_i64(h[CTRL_INDEX]), (n, 3))

@@ -353,12 +353,6 @@ class NativeGroup:
         """The act phase of the tick observed at t (s), run by the runner (once likewise)."""
         self._run_phase(t, TC.ACT)
 
-    def tick_now(self, t: float) -> None:
-        """The whole tick due at t (s) from the runner: observe, then act (nothing in between
-        to send or deliver)."""
-        self.observe_now(t)
-        self.act_now(t)
-
     def _run_phase(self, t: float, phase: int) -> None:
         self.cursor[TC.CUR_BY_RUNNER] = 1
         self.tick_module.tick()[0].ctypes(self._block.address, t, phase)
@@ -462,11 +456,31 @@ class NativeQuadrotorGroup(NativeGroup):
         return signals
 
 
-class NativeVesselGroup(NativeGroup):
+class AchievingGroup(NativeGroup):
+    """A native group whose vehicles' adapters report what their last command achieved (the
+    force and moments the thrusts or fins give): its command ring and names, and the achieved
+    values kept by each vehicle after a drain, as its adapter leaves them. A subclass gives
+    ``command_columns`` (the ring (cap, n, C) and its columns' names) and ``achieved_names``."""
+
+    command_names: tuple[str, ...] = ()
+
+    def command_columns(self) -> tuple[np.ndarray, list[str]]:  # pragma: no cover - each law's
+        raise NotImplementedError
+
+    def commands(self, rows):
+        ring, columns = self.command_columns()
+        out = ring[rows]
+        return {name: out[:, :, columns.index(name)] for name in self.command_names}
+
+    def after_drain(self, row: int) -> None:
+        for i, agent in enumerate(self.group.agents):
+            agent.vehicle.achieved = dict(zip(self.achieved_names, self.out_achieved[row, i].tolist()))
+
+
+class NativeVesselGroup(AchievingGroup):
     """A law commanding the surge force and yaw moment of vessels that share one allocation
     (:func:`swarm_sim.native.usv_tick.allocate`: to their propellers, as the adapter would):
-    the allocation's arrays, the wrench the thrusts achieve. A law's subclass names the columns
-    of its command (``command_columns``: the array and its columns of force_x, torque_z)."""
+    the allocation's arrays, the wrench the thrusts achieve."""
 
     command_names = ("force_x", "torque_z")
 
@@ -483,13 +497,8 @@ class NativeVesselGroup(NativeGroup):
 
     def __init__(self, group, every: int, comms):
         super().__init__(group, every, comms)
-        applier = group.appliers[0][1]
-        self.keys = applier.keys
-        self.out_achieved = np.zeros((self.cap, self.n, len(self.keys)))
-
-    def command_columns(self) -> tuple[np.ndarray, list[str]]:  # pragma: no cover - each law's
-        """The ring (cap, n, C) the law writes its command into and its columns' names."""
-        raise NotImplementedError
+        self.achieved_names = group.appliers[0][1].keys
+        self.out_achieved = np.zeros((self.cap, self.n, len(self.achieved_names)))
 
     def vessel_arrays(self) -> tuple[dict, dict]:
         """The allocation's arrays (usv_tick.VESSEL) and counts."""
@@ -499,7 +508,8 @@ class NativeVesselGroup(NativeGroup):
             raise RuntimeError("native control: the allocation's rows are not the group's (a bug)")
         k, m = B.shape
         arrays = {
-            "wrench_of": f([columns.index(c) if c in columns else -1 for c in self.keys], np.int64),
+            "wrench_of": f([columns.index(c) if c in columns else -1 for c in self.achieved_names],
+                           np.int64),
             "B": f(B, float), "pinv": f(pinv, float), "t_lo": f(t_lo, float), "t_hi": f(t_hi, float),
             "k_pos": f(k_pos, float), "k_neg": f(k_neg, float), "n_lo": f(lo, float),
             "n_hi": f(hi, float), "ctrl_index": f(ctrl_ids, np.int64),
@@ -507,15 +517,6 @@ class NativeVesselGroup(NativeGroup):
             "speeds": np.zeros((self.n, m)), "out_achieved": self.out_achieved,
         }
         return arrays, {usv_tick.C_NK: k, usv_tick.C_NM: m}
-
-    def commands(self, rows):
-        ring, columns = self.command_columns()
-        out = ring[rows]
-        return {name: out[:, :, columns.index(name)] for name in self.command_names}
-
-    def after_drain(self, row: int) -> None:
-        for i, agent in enumerate(self.group.agents):  # as the allocation leaves each vessel
-            agent.vehicle.achieved = dict(zip(self.keys, self.out_achieved[row, i].tolist()))
 
 
 class NativeUSVGroup(NativeVesselGroup):
@@ -537,14 +538,14 @@ class NativeUSVGroup(NativeVesselGroup):
         return arrays, counts
 
 
-class NativeAUVGroup(NativeGroup):
+class NativeAUVGroup(AchievingGroup):
     """``auv_los_pid`` (:mod:`swarm_sim.native.auv_tick`): the surge force and the pitch and yaw
     moments mapped onto each AUV's propeller, stern planes and rudder, as its adapter does."""
 
     tick_module = auv_tick
     signal_names = los_pid.OUT + los_pid.DEPTH_OUT
     state_names = ("i_speed", "i_heading", "heading_hold")
-    command_names = ("force_x", "torque_y", "torque_z")
+    command_names = achieved_names = ("force_x", "torque_y", "torque_z")
 
     @classmethod
     def why_not(cls, group) -> str | None:
@@ -553,14 +554,15 @@ class NativeAUVGroup(NativeGroup):
             return "its vehicles are not torpedo AUVs of one adapter"
         if applier.slow:
             return "a propeller sees the inflow (its thrust is Python's)"
-        if TorpedoAUV.MIN_FIN_SPEED != auv_tick.MIN_FIN_SPEED:  # pragma: no cover - a guard
-            return "the fins' least speed is not the tick's"
         return None
 
     def __init__(self, group, every: int, comms):
         super().__init__(group, every, comms)
         self.command = np.zeros((self.cap, self.n, 3))
         self.out_achieved = np.zeros((self.cap, self.n, 3))
+
+    def command_columns(self):
+        return self.command, list(self.command_names)
 
     def own_arrays(self, world):
         law, f, n = self.group.law, np.ascontiguousarray, self.n
@@ -574,6 +576,7 @@ class NativeAUVGroup(NativeGroup):
             "kt_neg": f(applier.propellers["kT_neg"], float),
             "lo": f(applier.lo, float), "hi": f(applier.hi, float),
             "fin_moment": f(applier.fin_moment, float), "ctrl_index": f(applier.ctrl, np.int64),
+            "min_fin_speed": np.array([TorpedoAUV.MIN_FIN_SPEED], float),
             "current_uniform": f(current._uniform, float),
             "current_depths": f(depths if len(depths) else np.zeros(1), float),
             "current_velocities": f(velocities if len(depths) else np.zeros((1, 3)), float),
@@ -581,14 +584,6 @@ class NativeAUVGroup(NativeGroup):
             "setpoints": np.zeros((n, 3)), "out_achieved": self.out_achieved,
         }
         return arrays, {auv_tick.C_NDEPTHS: len(depths)}
-
-    def commands(self, rows):
-        out = self.command[rows]
-        return {name: out[:, :, j] for j, name in enumerate(self.command_names)}
-
-    def after_drain(self, row: int) -> None:
-        for i, agent in enumerate(self.group.agents):  # as the adapter leaves each AUV
-            agent.vehicle.achieved = dict(zip(self.command_names, self.out_achieved[row, i].tolist()))
 
 
 class NativeAdaptiveFixedTimeGroup(NativeVesselGroup):
