@@ -35,6 +35,31 @@ class Disturbances:
             self._cache[key] = draw
         return self._cache[key]
 
+    def rows(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`__call__` at several times (s) at once, the same operations element by
+        element: body wrenches (T, N, 6), world forces (T, N, 3)."""
+        times = np.asarray(times, float)
+        body, world = np.zeros((len(times), self.n, 6)), np.zeros((len(times), self.n, 3))
+        for k, c, mask, amp in self.items:
+            on = ~((times < c.start) | ((times > c.end) if c.end is not None else False))
+            if not on.any():
+                continue
+            if c.type == "constant":
+                w = np.broadcast_to(amp, (len(times), 1, 6))
+            elif c.type == "sinusoidal":
+                phase = np.sin(2 * np.pi * times / c.period + np.deg2rad(c.phase_deg))
+                w = (amp[None, :] * phase[:, None])[:, None, :]
+            else:
+                w = np.stack([amp * self._random(k, c, int((t - c.start) // c.interval)) if live
+                              else np.zeros((self.n, 6)) for t, live in zip(times.tolist(), on)])
+            w = np.where(on[:, None, None], w * mask, 0.0)
+            if c.frame == "world":
+                world += w[:, :, :3]
+                body[:, :, 3:] += w[:, :, 3:]
+            else:
+                body += w
+        return body, world
+
     def __call__(self, t: float):
         """(body wrench (N, 6) in N and N m, world force (N, 3) in N) at time t."""
         body = np.zeros((self.n, 6))

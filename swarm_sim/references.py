@@ -152,6 +152,33 @@ class SegmentsPath:
         p, psi, v, a = self._at(p0, psi0, seg, t - t0)
         return Target(p, v, float(np.arctan2(np.sin(psi), np.cos(psi))), a)
 
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of the legs: :meth:`_at`'s operations element by element, each
+        time on the leg :meth:`__call__` finds for it."""
+        t = np.maximum(0.0, np.asarray(times, float) + self.offset)
+        n = len(t)
+        p, v, a, heading = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3)), np.empty(n)
+        leg = np.full(n, len(self.legs) - 1)
+        for k in range(len(self.legs) - 1, -1, -1):  # the first leg whose end is after t
+            leg[t < self.legs[k][1]] = k
+        for k in np.unique(leg).tolist():
+            at = leg == k
+            t0, _, p0, psi0, seg = self.legs[k]
+            tau = t[at] - t0
+            vh, vz, w = seg.speed * np.cos(seg.pitch), seg.speed * np.sin(seg.pitch), seg.yaw_rate
+            psi = psi0 + w * tau
+            sin, cos = np.sin(psi), np.cos(psi)
+            if abs(w) > 1e-12:
+                dx = vh * (sin - np.sin(psi0)) / w
+                dy = -vh * (cos - np.cos(psi0)) / w
+            else:
+                dx, dy = vh * np.cos(psi0) * tau, vh * np.sin(psi0) * tau
+            p[at] = p0 + np.stack([dx, dy, vz * tau], axis=1)
+            v[at] = np.stack([vh * cos, vh * sin, np.full(len(tau), vz)], axis=1)
+            a[at] = np.stack([-vh * w * sin, vh * w * cos, np.zeros(len(tau))], axis=1)
+            heading[at] = np.arctan2(sin, cos)
+        return p, v, a, heading
+
 
 class LinearSystemPath:
     """kappa(t) = expm(A t) kappa(0), kappa = [x, y, psi]: position [x, y, z], velocity and

@@ -85,7 +85,34 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
         wide = stats["networks"]["wide"]
         # the interval: each vessel ticks at 50 Hz and its modem takes every third tick (0.06 s)
         assert wide["transmissions"] == 4 * len(np.arange(0.0, T + 1e-9, 0.06))
-        assert native.comms.radio.cap > 64  # the chain's pending arrivals outgrew the first ring
+        assert native.comms.radio.cap > 64  # the chain's pending arrivals outgrew the first heap
+
+
+def test_acoustic_links_arrive_after_their_travel_times_as_the_python_graph_has_them():
+    # the fleet on an acoustic network (no bit rate): each copy is due delay + range / c after
+    # sending, the range between the true positions then; with c = 50 m/s the travel times
+    # (the vessels some 7-20 m apart: 0.13-0.4 s) exceed the ticks, so copies of one message
+    # arrive at different receivers at different steps and later messages overtake earlier
+    # ones on the shorter links: the heap must pop them as the Python graph's queue does
+    fleet = _usv_fleet(4)
+    fleet["communication"] = {"networks": [
+        {"name": "sea", "topology": "complete", "delay": 0.02, "loss": 0.2, "interval": 0.04,
+         "medium": "acoustic", "sound_speed": 50.0}]}
+    T = 6.0
+    native, series = _run(fleet, True, T)
+    python, series_p = _run(fleet, False, T)
+    assert native.native_loop is not None and native.comms.acoustic
+    _same_comms(native, python, T)
+    _assert_same(series, series_p)
+    stats = native.comms.statistics(T)["networks"]["sea"]
+    assert stats["delivered"] > 0 and stats["dropped"] > 0
+    # the last arrival's age at a receiver: at least the delay plus its range over c
+    here = native.world.state_table()[:, :3]
+    index = native.comms.index
+    for r in native.comms.ids:
+        for s_id, m in native.comms.inbox[r].items():
+            d = float(np.linalg.norm(here[index[r]] - here[index[s_id]]))
+            assert T - m.t_sent >= 0.02 + 0.8 * d / 50.0  # (they move < 20 % of the range meanwhile)
 
 
 def test_native_followers_take_their_slots_from_what_they_hear():

@@ -257,6 +257,15 @@ def test_disturbances():
     assert np.all(np.abs(b1[:, 5]) <= 1.0)
     again = Disturbances(cfgs, ["a", "b"], seed=9)
     assert again(6.1)[0][0, 5] == b3[0, 5]  # stateless per interval: same seed, same forces
+    # many times at once (the samples' record of them): each time as called alone, bit for bit
+    cfgs.append(S.DisturbanceConfig(type="sinusoidal", vehicles=["a"], torque=(0.0, 0.3, 0.5),
+                                    period=12.566, phase_deg=30.0, start=2.0, end=9.0))
+    d = Disturbances(cfgs, ["a", "b"], seed=9)
+    times = np.concatenate([0.01 * np.arange(1200), [2.0, 9.0, 5.0]])
+    body, world = d.rows(times)
+    for j, t in enumerate(times.tolist()):
+        b, w = d(t)
+        assert np.array_equal(body[j], b) and np.array_equal(world[j], w), t
 
 
 def test_seamount_is_a_closed_solid_with_the_cosine_profile():

@@ -200,7 +200,7 @@ def test_batched_command_statistics_are_the_per_tick_ones():
 
 def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     # reference: the path called at each tick time (what the Python path does)
-    from swarm_sim.references import CirclePath, LinePath, PointPath
+    from swarm_sim.references import CirclePath, LinePath, PointPath, SegmentsPath
     from swarm_sim.scenario import schema as S
 
     times = 0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)
@@ -209,7 +209,12 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     for path in (LinePath(S.LineReference(type="line", start=[1.0, -2.0, 20.0], heading_deg=33.0,
                                     speed=1.7, climb_rate=0.2)),
                  PointPath(S.PointReference(type="point", position=[3.0, 4.0, 5.0], heading_deg=10.0)),
-                 CirclePath(circle)):
+                 CirclePath(circle),
+                 SegmentsPath(S.SegmentsReference(  # a straight leg, a climbing turn, a right turn
+                     type="segments", start=[0.0, 0.0, -10.0], heading_deg=45.0, time_offset=-0.5,
+                     segments=[S.Segment(until=3.0, speed=2.0),
+                               S.Segment(until=7.5, speed=1.5, pitch=0.1, yaw_rate=0.2),
+                               S.Segment(speed=2.5, yaw_rate=-0.05)]))):
         pos, vel, acc, heading = path.rows(times)
         for j, t in enumerate(times):
             target = path(float(t))
@@ -317,6 +322,27 @@ def test_native_auvs_map_their_commands_as_the_adapter_does():
     _assert_same(series, series_p, ("follower",))
     _assert_same_stats(stats, stats_p, ("follower",))
     assert r.agents["leader"].vehicle.achieved == rp.agents["leader"].vehicle.achieved
+
+
+@pytest.mark.parametrize("name", ["seed003_remus_line", "seed003_remus_circle_no_observer"])
+def test_seed003s_auvs_fly_natively_over_their_acoustic_link_as_the_python_path_does(name, tmp_path):
+    # cascade_backstepping for the three REMUS inside mj_step: the disturbance observers, the
+    # followers' slots on the leader's messages (its yaw rate their payload) heard over the
+    # acoustic star (0.1 s plus range / 1500 m/s, 0.5 s modem interval, 5 % loss) through
+    # compiled radio, the torpedo mapping; bit for bit, and across a checkpoint
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(name, 40.0)
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativeBacksteppingGroup"]
+    assert status == "ok" and r.comms.radio is not None and r.comms.acoustic
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    assert r.comms.statistics(40.0) == rp.comms.statistics(40.0)
+    for vid in ("leader", "follower1", "follower2"):
+        assert r.agents[vid].vehicle.achieved == rp.agents[vid].vehicle.achieved
+    assert not [task for task in r._wake.tasks if task.kind == "control"]
+    whole, resumed = _whole_and_resumed(prepare(name, duration=4.0), 2.13, tmp_path,
+                                        lambda r: r.native_loop is not None,
+                                        lambda r: r.native_loop is not None)
+    _assert_same(whole, resumed)
 
 
 def test_the_ticks_current_is_the_environments():

@@ -15,7 +15,8 @@ The inboxes are tables, receiver x sender: the newest message's send time, the m
 when its sender was first heard (a receiver's inbox lists its senders in that order, as a dict
 filled as messages arrive would). Delivering a message to its receivers is one vectorised
 update of their rows; a receiver's inbox dict is built only when asked for. When every sender
-is a compiled control group and every network plain radio, :mod:`swarm_sim.comms.radio` keeps
+is a compiled control group and no network has a bit rate, TDMA or range,
+:mod:`swarm_sim.comms.radio` keeps
 all of this in arrays (:meth:`CommGraph.compile_radio`), by the same rules.
 """
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
-from swarm_sim.comms.medium import EPS, Network, Transmission
+from swarm_sim.comms.medium import EPS, Network, Transmission, distance
 from swarm_sim.comms.radio import CompiledRadio, why_not_compiled
 
 ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
@@ -239,7 +240,7 @@ class CommGraph:
         if net.sound_speed and positions is not None:
             here = self._positions(positions)
             for r in kept.tolist():
-                delay = net.delay + float(np.linalg.norm(here[r] - here[tx.sender])) / net.sound_speed
+                delay = net.delay + distance(here[tx.sender], here[r]) / net.sound_speed
                 tx.pending += 1
                 heapq.heappush(self._queue, (tx.start + delay + air, next(self._count),
                                              np.array([r], np.int64), msg, k, tx))

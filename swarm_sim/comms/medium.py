@@ -33,6 +33,13 @@ from swarm_sim.comms.topology import edges_for
 EPS = 1e-9  # s: times this close are the same instant
 
 
+def distance(a, b) -> float:
+    """The range (m) between points a and b (3,), in the operations of compiled radio's
+    (:func:`swarm_sim.native.radio.distance`), so both give the same travel times."""
+    dx, dy, dz = float(b[0]) - float(a[0]), float(b[1]) - float(a[1]), float(b[2]) - float(a[2])
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
 @dataclass
 class Transmission:
     """One message on the air: its sender (index), made at ``made``, from ``start`` to ``end``
@@ -90,6 +97,12 @@ class Network:
     @property
     def ranged(self) -> bool:
         return self.max_range is not None
+
+    @property
+    def compiles(self) -> bool:
+        """What compiled radio carries (:mod:`swarm_sim.comms.radio`): no bit rate, TDMA or
+        range (plain radio, or acoustic with its travel time)."""
+        return not (self.timed or self.ranged)
 
     @property
     def plain(self) -> bool:

@@ -1,15 +1,17 @@
-"""Plain radio compiled: the comms of a run whose every sender is a compiled (native) control
-group and whose every network is plain radio (no bit rate, TDMA, travel time or range), as
-arrays and compiled loops instead of queue entries and Message objects.
+"""Radio and acoustic links without a bit rate compiled: the comms of a run whose every sender
+is a compiled (native) control group and whose every network has no bit rate, TDMA or range
+(plain radio, or acoustic with its travel time), as arrays and compiled loops instead of queue
+entries and Message objects.
 
 The rules are :class:`~swarm_sim.comms.graph.CommGraph`'s for such networks, step for step:
 a sender's message is taken by each network whose modem ``interval`` has passed since the last
 message it took; each receiver's copy is lost with the network's ``loss`` probability (one
 uniform draw per receiver from the run's comms generator, in the order the broadcasts made
-them); a kept copy reaches the inbox ``delay`` s after it was sent; a receiver keeps, per
+them); a kept copy reaches the inbox ``delay`` s after it was sent, plus on an acoustic network
+the range between the true positions at sending over the speed of sound; a receiver keeps, per
 sender, the newest delivered message by send time (of equal ones the last delivered). The
-pending arrivals are one ring per network (a constant delay keeps each in time order), merged
-on delivery by (due time, order sent) as the graph's queue is. The compiled loops are
+pending arrivals of all networks are one heap, popped by (due time, order queued) as the
+graph's queue is. The compiled loops are
 :mod:`swarm_sim.native.radio`'s, over a block of this object's arrays, so MuJoCo's control
 callback sends and delivers between the runner's wake-ups (the losses' uniform draws taken in
 order from a stream filled ahead from the comms generator). The inbox tables are receiver x
@@ -43,8 +45,8 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     if graph.silent:
         return "nobody sends"
     for net in graph.networks:
-        if not net.plain:
-            return f"network {net.name} is not plain radio"
+        if not net.compiles:
+            return f"network {net.name} has a bit rate, TDMA or a range"
         talkers = [v for v, rs in net.receivers.items() if rs and v not in native_ids]
         if talkers:
             return f"{talkers[0]} sends on {net.name} from Python"
@@ -52,7 +54,7 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
 
 
 class CompiledRadio:
-    """The pending arrivals, inbox tables and counts of a graph's plain radio networks, and the
+    """The pending arrivals, inbox tables and counts of a graph's networks, and the
     block of their addresses the compiled loops work on. ``payloads``: sender id -> (width,
     decode) of what its law adds to its messages, ``decode(values)`` the payload dict of
     ``width`` numbers."""
@@ -83,11 +85,17 @@ class CompiledRadio:
         self.tx = np.zeros((2, K, n), np.int64)  # transmissions, bits transmitted
         self._view_counts()
         self.totals = np.zeros((K, 4), np.int64)  # sent, delivered, dropped, bits transmitted
+        # the pending arrivals of every network: one heap of entries keyed on (due, order queued)
         self.cap = 64
-        self.q_float = np.zeros((K, self.cap, 2 + self.width))  # due, send time, fields
-        self.q_int = np.zeros((K, self.cap, 3), np.int64)  # order sent, sender, receiver
-        self.ends = np.zeros((K, 2), np.int64)  # each ring's head and tail (counters)
-        self.order_sent = np.zeros(1, np.int64)
+        self.q_float = np.zeros((self.cap, 2 + self.width))  # due, send time, fields
+        self.q_int = np.zeros((self.cap, R.QI_SIZE), np.int64)  # order queued, sender, receiver, network
+        self.heap = np.zeros(self.cap, np.int64)  # entries' places in heap order
+        self.free = np.arange(self.cap)[::-1].copy()  # free places (a stack)
+        self.pool = np.array([0, 0, self.cap], np.int64)  # entries, queued so far, free places
+        # acoustic networks: sound speed (m/s; 0 for radio), the true positions at their free
+        # joints (the world's qpos, bound when the loop attaches to it)
+        self.sound_speed = np.array([net.sound_speed or 0.0 for net in nets], float)
+        self.qpos, self.qpos_adr = np.zeros(3), np.zeros(n, np.int64)
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
         self.fields = np.zeros((n, n, self.width))
@@ -118,18 +126,26 @@ class CompiledRadio:
         """The block: the counts, then each array's address (rewritten in place when an array
         is replaced, so the control block's pointer to it stays good)."""
         h = self._header
-        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP, R.R_F]] = (
+        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP, R.R_F, R.R_NQ]] = (
             len(self.delay), len(self.ids), self.receivers.shape[2], self.cap, len(self.stream),
-            self.width)
+            self.width, len(self.qpos))
         for j, name in enumerate(R.ARRAYS):
             a = self.heard.view(np.uint8) if name == "heard" else getattr(self, name)
             if not a.flags.c_contiguous:
                 raise RuntimeError(f"compiled radio: {name} must be contiguous (a bug)")
             h[R.R_COUNTS + j] = a.ctypes.data
 
+    def bind(self, world) -> None:
+        """Read the true positions (acoustic travel times) from ``world``'s MuJoCo data."""
+        rows = [world.vehicle(v).index for v in self.ids]
+        self.qpos = world.data.qpos
+        self.qpos_adr = np.ascontiguousarray(world._qpos_adr[rows], np.int64)
+        self._write_header()
+
     def __getstate__(self):
         state = dict(self.__dict__)
         del state["_header"], state["address"]  # addresses of this process
+        state["qpos"] = np.zeros(3)  # the world's: bound again to the world it meets
         return state
 
     def __setstate__(self, state):
@@ -144,9 +160,9 @@ class CompiledRadio:
         """Room for ``messages`` (n,: how many each vehicle may send until the next wake-up):
         the rings' places for their kept copies and the stream's draws for their losses."""
         copies = self.n_receivers @ messages  # (K,): link messages per network at most
-        need = int((self.ends[:, 1] - self.ends[:, 0] + copies).max())
+        need = int(self.pool[R.P_SIZE] + copies.sum())
         if need > self.cap:
-            self._grow_rings(need)
+            self._grow(need)
         draws = int(copies @ (self.loss > 0))
         at, filled = int(self.state[R.S_AT]), int(self.state[R.S_FILLED])
         if draws > filled - at:  # the draws left first, then the generator's next ones in order
@@ -164,18 +180,21 @@ class CompiledRadio:
         self.stream[left:left + more] = self.rng.random(more)
         self.state[R.S_AT], self.state[R.S_FILLED] = 0, left + more
 
-    def _grow_rings(self, need: int) -> None:
+    def _grow(self, need: int) -> None:
+        """Room for ``need`` pending arrivals: the entries keep their places, the new places
+        are free."""
         cap = self.cap
         while cap < need:
             cap *= 2
-        K = len(self.delay)
-        qf, qi = np.zeros((K, cap, 2 + self.width)), np.zeros((K, cap, 3), np.int64)
-        for k in range(K):
-            head, tail = self.ends[k]
-            at = np.arange(head, tail) % self.cap
-            qf[k, :len(at)], qi[k, :len(at)] = self.q_float[k, at], self.q_int[k, at]
-            self.ends[k] = 0, tail - head
-        self.q_float, self.q_int, self.cap = qf, qi, cap
+        qf, qi = np.zeros((cap, self.q_float.shape[1])), np.zeros((cap, R.QI_SIZE), np.int64)
+        qf[:self.cap], qi[:self.cap] = self.q_float, self.q_int
+        heap, free = np.zeros(cap, np.int64), np.zeros(cap, np.int64)
+        heap[:self.cap] = self.heap
+        n_free = int(self.pool[R.P_FREE])
+        free[:n_free] = self.free[:n_free]
+        free[n_free:n_free + cap - self.cap] = np.arange(cap - 1, self.cap - 1, -1)
+        self.pool[R.P_FREE] = n_free + cap - self.cap
+        self.q_float, self.q_int, self.heap, self.free, self.cap = qf, qi, heap, free, cap
         self._write_header()
 
     def pump(self, control_address: int, t: float) -> None:
@@ -192,7 +211,7 @@ class CompiledRadio:
     def check(self) -> None:
         status = int(self.state[R.S_STATUS])
         if status:
-            why = {1: "its stream of draws ran dry", 2: "a ring of arrivals overflowed"}.get(status, status)
+            why = {1: "its stream of draws ran dry", 2: "its heap of arrivals overflowed"}.get(status, status)
             raise RuntimeError(f"compiled radio: {why} (a bug)")
 
     def replaying(self, on: bool) -> None:

@@ -53,7 +53,7 @@ _LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTr
 # controllers' modules whose row kernels native ticks compile in (swarm_sim.native.quadrotor_tick):
 # their sources name the cache folder too, so a change to a law compiles its tick afresh
 COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py", "pigeon_kernels.py",
-               "adaptive_fixed_time.py")
+               "adaptive_fixed_time.py", "cascade_backstepping.py")
 
 
 def _controllers_dir() -> Path:
@@ -103,6 +103,7 @@ with cached_here():  # the modules' functions are decorated as they are imported
         aft_tick,
         allocation,
         auv_tick,
+        backstepping_tick,
         control,
         effects,
         kernels,

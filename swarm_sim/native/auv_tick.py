@@ -27,13 +27,16 @@ from swarm_sim.native.step import _f64, _i64, _u8
 C_NDEPTHS = T.C_LAW  # the current's depth table (0: uniform)
 N_GAINS, N_DEPTH = len(los_pid.GAINS), len(los_pid.DEPTH_GAINS)
 N_OUT = len(los_pid.OUT)
-OWN = ("gains", "i_speed", "i_heading", "heading_hold", "depth_gains", "kt_pos", "kt_neg", "lo",
-       "hi", "fin_moment", "ctrl_index", "min_fin_speed", "current_uniform", "current_depths",
-       "current_velocities", "surge", "current", "command", "setpoints", "out_achieved")
+# the torpedo mapping's arrays, first of every AUV law's own (swarm_sim.native.backstepping_tick
+# too): the command ring (force_x, torque_y, torque_z) and what the vehicles achieve
+TORPEDO = ("kt_pos", "kt_neg", "lo", "hi", "fin_moment", "ctrl_index", "min_fin_speed",
+           "current_uniform", "current_depths", "current_velocities", "surge", "current", "command",
+           "setpoints", "out_achieved")
+(KT_POS, KT_NEG, LO, HI, FIN_MOMENT, CTRL_INDEX, MIN_FIN_SPEED, CURRENT_UNIFORM, CURRENT_DEPTHS,
+ CURRENT_VELOCITIES, SURGE, CURRENT, COMMAND, SETPOINTS, OUT_ACHIEVED) = range(T.LAW, T.LAW + len(TORPEDO))
+OWN = TORPEDO + ("gains", "i_speed", "i_heading", "heading_hold", "depth_gains")
 ORDER = T.order(OWN)
-(GAINS, I_SPEED, I_HEADING, HEADING_HOLD, DEPTH_GAINS, KT_POS, KT_NEG, LO, HI, FIN_MOMENT,
- CTRL_INDEX, MIN_FIN_SPEED, CURRENT_UNIFORM, CURRENT_DEPTHS, CURRENT_VELOCITIES, SURGE, CURRENT, COMMAND,
- SETPOINTS, OUT_ACHIEVED) = range(T.LAW, T.LAW + len(OWN))
+GAINS, I_SPEED, I_HEADING, HEADING_HOLD, DEPTH_GAINS = range(T.LAW + len(TORPEDO), T.LAW + len(OWN))
 FORCE_X, TORQUE_Z = los_pid.OUT.index("force_x"), los_pid.OUT.index("torque_z")
 
 
@@ -76,6 +79,17 @@ def _tick(block, t, phase):
     command = T.ring(h, COMMAND, 3)[k]  # force_x, torque_y, torque_z
     for i in range(n):
         command[i, 0], command[i, 1], command[i, 2] = out[i, FORCE_X], depth[i, 2], out[i, TORQUE_Z]
+    drive(h, k)
+    T.done(h, k, t)
+
+
+@njit(cache=True)
+def drive(h, k):
+    """Tick k's commands (its ``command`` ring row: force_x N, torque_y and torque_z N m) onto
+    each AUV's propeller speed, stern planes and rudder at its surge speed through the water,
+    into ``ctrl``; what they achieve into ``out_achieved``."""
+    n = h[T.C_N]
+    command = T.ring(h, COMMAND, 3)[k]
     _surge_through_water(h)
     setpoints = T.rows(h, SETPOINTS, 3)
     allocation.torpedo_rows(command[:, 0], command[:, 1], command[:, 2], T.column(h, SURGE),
@@ -88,7 +102,6 @@ def _tick(block, t, phase):
     for i in range(n):
         for j in range(3):
             ctrl[index[i, j]] = setpoints[i, j]
-    T.done(h, k, t)
 
 
 @functools.cache

@@ -1,14 +1,17 @@
-"""Compiled plain radio over a *radio block*: sending a message, delivering the arrivals due,
-pumping the native control groups' new messages into it, and a follower's slot from its
-inbox, callable from MuJoCo's control callback (between two wake-ups of the runner) and from
-Python (at its instants) alike.
+"""Compiled radio (and acoustic links without a bit rate) over a *radio block*: sending a
+message, delivering the arrivals due, pumping the native control groups' new messages into it,
+and a follower's slot from its inbox, callable from MuJoCo's control callback (between two
+wake-ups of the runner) and from Python (at its instants) alike.
 
 The rules and the arrays are :mod:`swarm_sim.comms.radio`'s (which builds the block): a network
 takes a sender's message when its modem interval has passed; each receiver's copy is lost when
 its uniform draw is below the network's loss (the draws read in order from a stream the runner
-fills ahead from the comms generator); a kept copy is queued in the network's ring, due
-``delay`` s after sending; delivering pops the due arrivals over all rings in (due, order sent)
-and keeps, per receiver and sender, the newest by send time.
+fills ahead from the comms generator); a kept copy is due ``delay`` s after sending, plus, on
+an acoustic network (a ``sound_speed`` c > 0), the travel time d / c over the range d between
+the sender's and the receiver's true positions at sending (``qpos`` at their free joints).
+The pending arrivals of every network are one binary heap keyed on (due, order queued), so
+delivering pops them in the order the comms graph's queue does and keeps, per receiver and
+sender, the newest by send time.
 
 A message is ``R_F`` numbers: the seven navigation fields (position, velocity, heading), then
 the payload its sender's law adds (a fixed width per law, zeros past a sender's own), and its
@@ -17,8 +20,9 @@ sender's payload).
 
 Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` in that order.
 ``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
-bug: the runner fills it for every message until its next wake-up), 2: a ring overflowed (a
+bug: the runner fills it for every message until its next wake-up), 2: the heap overflowed (a
 bug likewise); off 1: sending does nothing (a block of steps replayed to find a divergence).
+``pool`` is [entries in the heap, entries queued so far, free places].
 """
 
 from __future__ import annotations
@@ -33,23 +37,81 @@ from swarm_sim.native.step import _f64, _i64, _u8
 
 EPS = 1e-9  # s: modem intervals (the comms graph's tolerance)
 DUE = 1e-12  # s: arrival times
-R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_COUNTS = 0, 1, 2, 3, 4, 5, 6
+R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
-          "tx", "totals", "q_float", "q_int", "ends", "order_sent", "sent_at", "fields", "heard",
-          "heard_order", "n_heard", "stream", "state")
+          "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "sent_at", "fields",
+          "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
+          "qpos_adr")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
- Q_INT, ENDS, ORDER_SENT, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
- STATE) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+ Q_INT, HEAP, FREE, POOL, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
+ STATE, SOUND_SPEED, QPOS, QPOS_ADR) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
-QI_SEQ, QI_SENDER, QI_RECEIVER = range(3)
+QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_SIZE = range(5)  # q_int columns
 S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
+P_SIZE, P_QUEUED, P_FREE = range(3)
 
 
 @njit(cache=True)
 def header(address):
     return carray(_i64(address), R_COUNTS + len(ARRAYS))
+
+
+@njit(cache=True)
+def _earlier(qf, qi, a, b):
+    """Whether queue entry a is due before entry b: by due time, then by the order queued."""
+    return qf[a, QF_DUE] < qf[b, QF_DUE] or (qf[a, QF_DUE] == qf[b, QF_DUE]
+                                             and qi[a, QI_ORDER] < qi[b, QI_ORDER])
+
+
+@njit(cache=True)
+def _push(heap, pool, free, qf, qi):
+    """Add the entry at place free[pool[P_FREE] - 1] (just filled) to the heap."""
+    pool[P_FREE] -= 1
+    e = free[pool[P_FREE]]
+    j = pool[P_SIZE]
+    pool[P_SIZE] += 1
+    while j > 0:  # sift up
+        parent = (j - 1) // 2
+        if not _earlier(qf, qi, e, heap[parent]):
+            break
+        heap[j] = heap[parent]
+        j = parent
+    heap[j] = e
+
+
+@njit(cache=True)
+def _pop(heap, pool, free, qf, qi):
+    """Take the earliest entry off the heap (its place freed, its contents left for the
+    caller to read before the next push)."""
+    top = heap[0]
+    pool[P_SIZE] -= 1
+    size = pool[P_SIZE]
+    if size > 0:
+        e, j = heap[size], 0
+        while True:  # sift down
+            c = 2 * j + 1
+            if c >= size:
+                break
+            if c + 1 < size and _earlier(qf, qi, heap[c + 1], heap[c]):
+                c += 1
+            if not _earlier(qf, qi, heap[c], e):
+                break
+            heap[j] = heap[c]
+            j = c
+        heap[j] = e
+    free[pool[P_FREE]] = top
+    pool[P_FREE] += 1
+    return top
+
+
+@njit(cache=True)
+def distance(ax, ay, az, bx, by, bz):
+    """The range (m) between two points, in the comms graph's operations
+    (:func:`swarm_sim.comms.medium.distance`)."""
+    dx, dy, dz = bx - ax, by - ay, bz - az
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 @njit(cache=True)
@@ -61,12 +123,15 @@ def send(hr, s, t, fields):
         return
     loss, delay = carray(_f64(hr[LOSS]), K), carray(_f64(hr[DELAY]), K)
     interval, bits = carray(_f64(hr[INTERVAL]), K), carray(_i64(hr[BITS]), (K, n))
+    c_sound = carray(_f64(hr[SOUND_SPEED]), K)
     last = carray(_f64(hr[LAST_TAKEN]), (K, n))
     receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
     links, tx = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TX]), (2, K, n))
     totals = carray(_i64(hr[TOTALS]), (K, 4))
-    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 2 + nf)), carray(_i64(hr[Q_INT]), (K, cap, 3))
-    ends, order_sent = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[ORDER_SENT]), 1)
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
+    heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
+    pool = carray(_i64(hr[POOL]), 3)
+    qpos, adr = carray(_f64(hr[QPOS]), hr[R_NQ]), carray(_i64(hr[QPOS_ADR]), n)
     stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
     for k in range(K):
         nr = nrec[k, s]
@@ -77,8 +142,6 @@ def send(hr, s, t, fields):
         tx[1, k, s] += bits[k, s]
         totals[k, 0] += nr
         totals[k, 3] += bits[k, s]
-        seq = order_sent[0]
-        order_sent[0] += 1
         for j in range(nr):
             r = receivers[k, s, j]
             links[L_SENT, k, r, s] += 1
@@ -93,50 +156,47 @@ def send(hr, s, t, fields):
                     links[L_LOST, k, r, s] += 1
                     totals[k, 2] += 1
                     continue
-            if ends[k, 1] - ends[k, 0] >= cap:
+            if pool[P_FREE] == 0:
                 state[S_STATUS] = 2
                 return
-            i = ends[k, 1] % cap
-            ends[k, 1] += 1
-            qf[k, i, QF_DUE] = t + delay[k]
-            qf[k, i, QF_SENT] = t
+            lag = delay[k]
+            if c_sound[k] > 0.0:  # acoustic: the travel time between the true positions now
+                a, b = adr[s], adr[r]
+                lag = lag + distance(qpos[a], qpos[a + 1], qpos[a + 2], qpos[b], qpos[b + 1],
+                                     qpos[b + 2]) / c_sound[k]
+            e = free[pool[P_FREE] - 1]
+            qf[e, QF_DUE] = t + lag
+            qf[e, QF_SENT] = t
             for c in range(nf):
-                qf[k, i, QF_FIELDS + c] = fields[c]
-            qi[k, i, QI_SEQ], qi[k, i, QI_SENDER], qi[k, i, QI_RECEIVER] = seq, s, r
+                qf[e, QF_FIELDS + c] = fields[c]
+            qi[e, QI_ORDER], qi[e, QI_SENDER], qi[e, QI_RECEIVER], qi[e, QI_NETWORK] = (
+                pool[P_QUEUED], s, r, k)
+            pool[P_QUEUED] += 1
+            _push(heap, pool, free, qf, qi)
 
 
 @njit(cache=True)
 def deliver(hr, t):
-    """The arrivals due by t (s), in (due, order sent) over the networks' rings: each counted,
-    and kept by its receiver where it is not older than what that receiver has of its sender."""
+    """The arrivals due by t (s), in (due, order queued): each counted, and kept by its
+    receiver where it is not older than what that receiver has of its sender."""
     K, n, cap, nf = hr[R_K], hr[R_N], hr[R_CAP], hr[R_F]
-    qf, qi = carray(_f64(hr[Q_FLOAT]), (K, cap, 2 + nf)), carray(_i64(hr[Q_INT]), (K, cap, 3))
-    ends, bits = carray(_i64(hr[ENDS]), (K, 2)), carray(_i64(hr[BITS]), (K, n))
+    pool = carray(_i64(hr[POOL]), 3)
+    if pool[P_SIZE] == 0:
+        return
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
+    heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
+    bits = carray(_i64(hr[BITS]), (K, n))
     links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
     sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, nf))
     heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
     n_heard = carray(_i64(hr[N_HEARD]), n)
-    while True:
-        best, bi = -1, 0
-        for k in range(K):
-            if ends[k, 0] == ends[k, 1]:
-                continue
-            i = ends[k, 0] % cap
-            due = qf[k, i, QF_DUE]
-            if due > t + DUE:
-                continue
-            if best < 0 or due < qf[best, bi, QF_DUE] or (
-                    due == qf[best, bi, QF_DUE] and qi[k, i, QI_SEQ] < qi[best, bi, QI_SEQ]):
-                best, bi = k, i
-        if best < 0:
-            return
-        k, i = best, bi
-        ends[k, 0] += 1
-        r, s = qi[k, i, QI_RECEIVER], qi[k, i, QI_SENDER]
+    while pool[P_SIZE] > 0 and qf[heap[0], QF_DUE] <= t + DUE:
+        e = _pop(heap, pool, free, qf, qi)
+        r, s, k = qi[e, QI_RECEIVER], qi[e, QI_SENDER], qi[e, QI_NETWORK]
         links[L_DELIVERED, k, r, s] += 1
         links[L_BITS_DELIVERED, k, r, s] += bits[k, s]
         totals[k, 1] += 1
-        sent = qf[k, i, QF_SENT]
+        sent = qf[e, QF_SENT]
         if sent_at[r, s] <= sent:
             if heard[r, s] == 0:
                 heard[r, s] = 1
@@ -144,7 +204,7 @@ def deliver(hr, t):
                 n_heard[r] += 1
             sent_at[r, s] = sent
             for c in range(nf):
-                table[r, s, c] = qf[k, i, QF_FIELDS + c]
+                table[r, s, c] = qf[e, QF_FIELDS + c]
 
 
 @njit(cache=True)

@@ -51,6 +51,7 @@ from swarm_sim.api import BatchController
 from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
 from swarm_sim.controllers import (
     adaptive_fixed_time,
+    cascade_backstepping,
     los_pid,
     pigeon_kernels,
     pigeon_swarm,
@@ -59,6 +60,7 @@ from swarm_sim.controllers import (
 from swarm_sim.native import (
     aft_tick,
     auv_tick,
+    backstepping_tick,
     cached_njit,
     pigeon_tick,
     potential_tick,
@@ -103,8 +105,8 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
     if sc.faults and not world_only(sc.faults):
         return "faults other than thrusters and stuck fins at their times run in Python"
     comms = runner.comms
-    if comms.acoustic or any(net.timed for net in comms.networks):
-        return "timed, acoustic or ranged networks run in Python"
+    if not all(net.compiles for net in comms.networks):
+        return "networks with a bit rate, TDMA or a range run in Python"
     for agent in group.agents:
         if agent.target is not None and type(agent.target) is not OwnPath and not (
                 followers and heard_slot(agent, comms)):
@@ -125,6 +127,7 @@ def native_kind(law):
             los_pid.USVLineOfSightPIDBatch: NativeUSVGroup,
             adaptive_fixed_time.AdaptiveFixedTimeUSVBatch: NativeAdaptiveFixedTimeGroup,
             los_pid.AUVLineOfSightPIDBatch: NativeAUVGroup,
+            cascade_backstepping.CascadeBacksteppingBatch: NativeBacksteppingGroup,
             pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup,
             pigeon_swarm.PotentialFieldPIDBatch: NativePotentialGroup}.get(type(law))
 
@@ -249,8 +252,9 @@ class NativeGroup:
         own, law_counts = self.own_arrays(world)
         for name in self.state_names:
             a = own[name]
-            if not (a.flags.c_contiguous and a.dtype == np.float64):
-                raise RuntimeError(f"native control: the law's {name} must be a contiguous float array")
+            if not (a.flags.c_contiguous and a.dtype in (np.float64, np.uint8)):
+                raise RuntimeError(f"native control: the law's {name} must be a contiguous array "
+                                   "of floats or flags")
         arrays.update(own)
         counts = np.zeros(TC.COUNTS, np.int64)
         counts[[TC.C_N, TC.C_EVERY, TC.C_CAP, TC.C_NQ, TC.C_NV, TC.C_NU, TC.C_NSIG, TC.C_RADIO,
@@ -565,13 +569,20 @@ class NativeAUVGroup(AchievingGroup):
         return self.command, list(self.command_names)
 
     def own_arrays(self, world):
-        law, f, n = self.group.law, np.ascontiguousarray, self.n
+        law, f = self.group.law, np.ascontiguousarray
+        arrays, counts = self.torpedo_arrays(world)
+        arrays.update({"gains": f(law.gains, float), "i_speed": law.i_speed,
+                       "i_heading": law.i_heading, "heading_hold": law.heading_hold,
+                       "depth_gains": f(law.depth_gains, float)})
+        return arrays, counts
+
+    def torpedo_arrays(self, world) -> tuple[dict, dict]:
+        """The torpedo mapping's arrays (auv_tick.TORPEDO) and counts."""
+        f, n = np.ascontiguousarray, self.n
         applier = self.group.appliers[0][1]
         current = world.environment.current
         depths, velocities = current._table if current._table is not None else (np.zeros(0), np.zeros((0, 3)))
         arrays = {
-            "gains": f(law.gains, float), "i_speed": law.i_speed, "i_heading": law.i_heading,
-            "heading_hold": law.heading_hold, "depth_gains": f(law.depth_gains, float),
             "kt_pos": f(applier.propellers["kT_pos"], float),
             "kt_neg": f(applier.propellers["kT_neg"], float),
             "lo": f(applier.lo, float), "hi": f(applier.hi, float),
@@ -584,6 +595,42 @@ class NativeAUVGroup(AchievingGroup):
             "setpoints": np.zeros((n, 3)), "out_achieved": self.out_achieved,
         }
         return arrays, {auv_tick.C_NDEPTHS: len(depths)}
+
+
+class NativeBacksteppingGroup(NativeAUVGroup):
+    """``cascade_backstepping``, seed 003's law (:mod:`swarm_sim.native.backstepping_tick`):
+    each follower's newest message from its leader read from compiled radio's inbox (the
+    leader's yaw rate its payload), the law's rows with their disturbance observers, the
+    torpedo mapping of its AUV sibling."""
+
+    tick_module = backstepping_tick
+    signal_names = cascade_backstepping.SIGNALS
+    state_names = ("zeta", "started", "prev", "has_prev", "tau", "given", "rate")
+    payload_width = backstepping_tick.PAYLOAD
+    reads_inbox = True
+
+    @staticmethod
+    def decode_payload(values) -> dict:
+        return {cascade_backstepping.PAYLOAD_KEY: float(values[0])}
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        self.law_leader = np.array([comms.index.get(name, -1) if name else -1
+                                    for name in group.law.leaders], np.int64)
+
+    def own_arrays(self, world):
+        law, f, n = self.group.law, np.ascontiguousarray, self.n
+        arrays, counts = self.torpedo_arrays(world)
+        flags = {name: getattr(law, name).view(np.uint8) for name in ("started", "has_prev")}
+        arrays.update(flags)
+        arrays.update({
+            "gains": f(law.gains, float), "offset": f(law.offset, float),
+            "from_leader": f(law.from_leader, np.uint8), "zeta": law.zeta, "prev": law.prev,
+            "tau": law.tau, "given": law.given, "rate": law.rate, "law_leader": self.law_leader,
+            "achieved": np.zeros((n, 2)), "heard": np.zeros(n, np.uint8),
+            "msg": np.zeros((n, len(cascade_backstepping.MSG))),
+        })
+        return arrays, counts
 
 
 class NativeAdaptiveFixedTimeGroup(NativeVesselGroup):
@@ -770,10 +817,11 @@ class NativeLoop:
                 every = runner.plan.vehicles[group.ids[0]].control_every
                 chosen.append(native_kind(group.law)(group, every, comms))
         # followers read their inboxes inside the step, and a payload lives only in the compiled
-        # inbox tables: such groups only with compiled radio
+        # inbox tables: such groups only with compiled radio; so too every group's messages
+        # over an acoustic network (their travel times from the true positions at sending)
         ids = {v for g in chosen for v in g.group.ids}
-        if any(g.needs_radio for g in chosen) and why_not_compiled(comms, ids) is not None:
-            chosen = [g for g in chosen if not g.needs_radio]
+        if why_not_compiled(comms, ids) is not None:
+            chosen = [g for g in chosen if not (g.needs_radio or comms.acoustic)]
         return cls(chosen) if chosen else None
 
     def payloads(self) -> dict:
@@ -806,6 +854,8 @@ class NativeLoop:
             for agent in g.group.agents:
                 agent.native = g
         self.radio = radio
+        if radio is not None:
+            radio.bind(world)
         address = radio.address if radio is not None else 0
         # two phases only where a message can be due at the step it is sent
         split = radio is not None and bool((radio.delay < MIN_DELAY).any())

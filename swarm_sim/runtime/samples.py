@@ -323,6 +323,10 @@ class SampleMaker:
             self._by_hand_set = w.disturbances_set  # (until they are set again)
             self._by_hand = np.repeat(w.disturbance_body[None], CAPACITY, axis=0)
             return self._by_hand[:n_t]
+        if w.disturbances is not None:  # all the times at once where no force is in the world frame
+            body, world = w.disturbances.rows(t)
+            if not (world.any() or w.disturbance_world.any()):
+                return w.disturbance_body[None] + body
         out = np.empty((n_t, n, 6))
         for j, tt in enumerate(t.tolist()):
             rotations = table[j, :, K.ROT:K.ROT + 9].reshape(n, 3, 3)
