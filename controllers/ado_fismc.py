@@ -17,7 +17,7 @@ Per control tick of follower i (world ENU x, y, psi; body FLU u, v, r):
    with the controller's own model M, C, D (``model``: named coefficients, CyberShip II by
    default) and the disturbance estimate pi_w_hat of the ADO (eqs. 21-24).
 3. Switching gain k(S): ``fuzzy`` (FISMC: k = k_max F(S / surface_scale), the 7-set Gaussian
-   system of eqs. 32-34, :class:`controllers.sliding_mode.FuzzyGain`) or ``fixed`` (k = k_max);
+   system of eqs. 32-34, :func:`controllers.ado_kernels.fuzzy_gain`) or ``fixed`` (k = k_max);
    sw = tanh (the paper's eq. 28) or sign (the conventional SMC).
 4. What the thrusters gave: the ADO compares the motion with the force the vessel's allocation
    reports it achieved of the last command (``obs.achieved``; else the command), through the
@@ -26,9 +26,10 @@ Per control tick of follower i (world ENU x, y, psi; body FLU u, v, r):
 
 Commands: body-frame force_x, force_y (N) and torque_z (N m) for a fully actuated vessel.
 
-One implementation: :class:`AdoFismcBatch` takes a group's rows, the ADO, the surface and the
-control law as (N, 3) arrays and each follower's observer (its own RK4 sub-steps) row by row;
-:class:`AdoFismc` and :class:`ConventionalSmc` are its row views.
+One implementation: :class:`AdoFismcBatch` gathers a group's observations and what each
+follower heard into arrays and calls the compiled row loop of :mod:`controllers.ado_kernels`
+(the native tick calls the same); :class:`AdoFismc` and :class:`ConventionalSmc` are its row
+views.
 """
 
 from __future__ import annotations
@@ -38,24 +39,13 @@ from typing import Literal
 import numpy as np
 
 from swarm_sim.api import BatchController, Number, ParameterError, RowView, register
-from swarm_sim.controllers.formation_observer import FormationObserver
-from swarm_sim.controllers.sliding_mode import (
-    MODEL_DEFAULTS,
-    DisturbanceObserver,
-    FuzzyGain,
-    IntegralSlidingSurface,
-    PlanarModel,
-    _mv,
-    rotation,
-)
+from swarm_sim.controllers import ado_kernels as K
+from swarm_sim.controllers.ado_kernels import SIGNALS
+from swarm_sim.controllers.sliding_mode import MODEL_DEFAULTS, PlanarModel
 from swarm_sim.expressions import Expression, ExpressionError
 
 Scalar = Number | str  # a number or an expression of t (s)
 PAYLOAD_KEY = "formation_estimate"
-_H = 1e-4  # s: central difference for dz/dt
-SIGNALS = ("s", "delta_norm", "e_x", "e_y", "e_psi", "S_x", "S_y", "S_psi", "k_x", "k_y", "k_psi",
-           "pi_w_x", "pi_w_y", "pi_w_n", "tau0_norm", "saturated", "pi_given_x", "pi_given_y",
-           "pi_given_n", "kappa_hat_x", "kappa_hat_y", "kappa_hat_psi")
 
 
 class AdoFismcBatch(BatchController):
@@ -111,9 +101,13 @@ class AdoFismcBatch(BatchController):
                                  f"known: {', '.join(MODEL_DEFAULTS)}")
         for k, c in enumerate(p["offset"]):
             try:
-                Expression(c)
+                e = Expression(c)
             except ExpressionError as exc:
                 raise ParameterError(f"offset.{k}", str(exc)) from None
+            if e.program() is None:
+                raise ParameterError(f"offset.{k}", f"{c!r}: the law's compiled observer evaluates "
+                                     "arithmetic of t and the functions only (no comparisons or "
+                                     "conditions)")
         A = np.asarray(p["A"], float)
         if A.shape != (3, 3):
             raise ParameterError("A", f"expected a 3x3 matrix, got shape {A.shape}")
@@ -121,143 +115,102 @@ class AdoFismcBatch(BatchController):
 
     def reset(self) -> None:
         n, rows = len(self.ids), self.params
-        self.model = PlanarModel({k: np.array([{**MODEL_DEFAULTS, **c["model"]}[k] for c in rows])
-                                  for k in MODEL_DEFAULTS})
+        coefficients = [{**MODEL_DEFAULTS, **c["model"]} for c in rows]
+        self.model = PlanarModel({k: np.array([c[k] for c in coefficients]) for k in MODEL_DEFAULTS})
+        self.coefficients = np.array([[c[k] for k in K.MODEL] for c in coefficients], float)
+        self.M, self.M_inv = np.ascontiguousarray(self.model.M), np.ascontiguousarray(self.model.M_inv)
+        self.A = np.array([c["A"] for c in rows], float).reshape(n, 3, 3)
+        self.gains = np.array([_gains(c) for c in rows], float)
         self.z = [[Expression(x) for x in c["offset"]] for c in rows]
-        self._offsets: list[dict] = [{} for _ in rows]  # t -> (z, dz/dt) per row
-        self.surface = IntegralSlidingSurface(np.array([c["chi"] for c in rows], float))
-        self.fuzzy = FuzzyGain(np.array([c["fuzzy_sigma"] for c in rows], float)[:, None, None])
-        self.k_max = np.array([c["k_max"] for c in rows], float)
-        self.scale = np.array([c["surface_scale"] for c in rows], float)
-        self.fuzzy_rows = np.array([c["gain_schedule"] == "fuzzy" for c in rows])
-        self.tanh_rows = np.array([c["switching"] == "tanh" for c in rows])
-        self.ado_rows = np.array([bool(c["disturbance_observer"]) for c in rows])
-        self.limit = np.array([c["tau_max"] if c["tau_max"] is not None else [np.inf] * 3
-                               for c in rows], float)
-        self.lag = np.array([c["actuator_time_constant"] for c in rows], float)
-        self.observers: list[FormationObserver | None] = [None] * n
-        self.ado = DisturbanceObserver(self.model, np.array([c["ado_gamma"] for c in rows], float),
-                                       np.array([c["ado_lambda"] for c in rows], float),
-                                       np.zeros((n, 3)))
-        self.kd_dot_prev, self.has_prev = np.zeros((n, 3)), np.zeros(n, bool)
-        self.pi = np.zeros((n, 3))
+        self.ops, self.args, self.lens, self.constant = _programs(self.z)
+        # the states of each row (the law's arrays: a native tick changes them in place)
+        self.started = np.zeros(n, np.uint8)  # whether its observer has started
+        self.kappa_hat, self.s = np.zeros((n, 3)), np.ones((n, 1))  # the observer's (eq. 12)
+        self.sigma, self.estimate = np.zeros((n, 3)), np.zeros((n, 3))  # the ADO's (eqs. 21-24)
+        self.integral = np.zeros((n, 3))  # the surface's integral of e (eq. 25)
+        self.kd_prev, self.has_prev = np.zeros((n, 3)), np.zeros(n, np.uint8)  # d kappa_hat/dt
+        self.pi = np.zeros((n, 3))  # the last command (N, N, N m)
         self.pi_applied = np.zeros((n, 3))  # the command through the thrusters' lag
-        self.saturated = np.zeros(n, bool)
+        self.saturated = np.zeros(n, np.uint8)
+        self.memo_tau, self.memo_phi = np.zeros((n, K.MEMO)), np.zeros((n, K.MEMO, 3, 3))
+        self.memo_n = np.zeros((n, 1), np.int64)  # each row's exponentials made (a memo only)
 
     def offset(self, i: int, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Row i's z_i(t) and dz_i/dt (central difference of the expressions; 0 for a
-        number), kept for the few latest t (the broadcast and the observer's first stage ask
-        at the same instant, a sub-step's end is the next one's start)."""
-        cache = self._offsets[i]
-        hit = cache.get(t)
-        if hit is not None:
-            return hit
-        z = np.array([f(t) for f in self.z[i]])
-        zdot = np.array([0.0 if f.constant else (f(t + _H) - f(t - _H)) / (2 * _H)
-                         for f in self.z[i]])
-        if len(cache) >= 8:
-            cache.clear()
-        cache[t] = (z, zdot)
+        """Row i's z_i(t) and dz_i/dt (central difference of the expressions over
+        ``ado_kernels.H``; 0 for a number)."""
+        z, zdot = np.empty(3), np.empty(3)
+        K.offset_at(self.ops[i], self.args[i], self.lens[i], self.constant[i], float(t), z, zdot)
         return z, zdot
 
     def broadcast(self, t: float) -> list[dict]:
         """xi_i = kappa_hat_i - z_i(t): each follower's estimate of the leader's state."""
-        return [{} if o is None else {PAYLOAD_KEY: o.kappa_hat - self.offset(i, t)[0]}
-                for i, o in enumerate(self.observers)]
+        return [{PAYLOAD_KEY: self.kappa_hat[i] - self.offset(i, t)[0]} if self.started[i] else {}
+                for i in range(len(self.ids))]
 
-    def _start(self, i: int, kappa, nu) -> None:
-        c = self.params[i]
-        init = kappa if c["observer_init"] is None else c["observer_init"]
-        self.observers[i] = FormationObserver(c["A"], init, c["s0"], c["max_substep"])
-        self.ado.sigma[i], self.ado.estimate[i] = nu, 0.0
-        self.saturated[i] = False
-
-    def _reported(self, obs) -> tuple[np.ndarray, np.ndarray]:
-        """(rows that report what their thrusters achieved (N,), that force (N, 3), 0 for a
-        keyword a reporting row lacks)."""
+    def _heard(self, inbox):
+        """Per row the estimates its neighbours sent: counts (N,), gains (N, W), estimates
+        (N, W, 3) and send times (N, W), in the order first heard."""
         n = len(self.ids)
-        if obs.achieved is None:
-            return np.zeros(n, bool), np.zeros((n, 3))
-        got = np.column_stack([obs.achieved.get(k, np.full(n, np.nan)) for k in self.outputs])
-        return ~np.isnan(got).all(axis=1), np.where(np.isnan(got), 0.0, got)
-
-    def _force_given(self, reported, got, rows) -> np.ndarray:
-        """The force (N, N, N m) the thrusters gave since the last tick, updated in ``rows``:
-        what the allocation realised of the last command (where the vessel reports it, else
-        the command) through the thrusters' lag. Notes which last commands were cut short."""
-        given = np.where(reported[:, None], got, self.pi)
-        cut = np.any(np.abs(given - self.pi) > 1e-6 * (1 + np.abs(self.pi)), axis=1)
-        self.saturated |= reported & cut & rows
-        a = np.ones(len(self.ids))
-        lagged = self.lag > 0
-        a[lagged] = 1.0 - np.exp(-self.dt / self.lag[lagged])
-        applied = self.pi_applied + a[:, None] * (given - self.pi_applied)  # exact, held command
-        self.pi_applied = np.where(rows[:, None], applied, self.pi_applied)
-        return self.pi_applied
-
-    def _observers(self, t: float, inbox, targets):
-        """Each row's observer advanced over the tick (eq. 12) from what it heard: the estimates
-        before (N, 3), the coupling gains s then (N,), delta and d kappa_hat/dt at t (N, 3)."""
-        n = len(self.ids)
-        kappa_d, s_now = np.empty((n, 3)), np.empty(n)
-        delta, kd_dot = np.empty((n, 3)), np.empty((n, 3))
-        for i, obs_i in enumerate(self.observers):
-            c = self.params[i]
-            heard = [(c["neighbour_gain"], np.asarray(msg.payload[PAYLOAD_KEY], float), msg.t_sent)
-                     for msg in inbox[i].values() if PAYLOAD_KEY in msg.payload]
-            leader = None
-            if c["leader_gain"] > 0 and targets.valid[i] and not np.isnan(targets.heading[i]):
-                leader = (c["leader_gain"], np.array([targets.position[i, 0],
-                                                      targets.position[i, 1], targets.heading[i]]))
-            kappa_d[i], s_now[i] = obs_i.kappa_hat, obs_i.s
-            delta[i], kd_dot[i] = obs_i.advance(t, self.dt, lambda tt, i=i: self.offset(i, tt),
-                                                heard, leader)
-        return kappa_d, s_now, delta, kd_dot
-
-    def _switching(self, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(k(S), sw(S)) per row: the fuzzy or fixed gain and tanh or sign."""
-        k = np.where(self.fuzzy_rows[:, None], self.k_max * self.fuzzy(S / self.scale), self.k_max)
-        return k, np.where(self.tanh_rows[:, None], np.tanh(S), np.sign(S))
+        lists = [[(np.asarray(m.payload[PAYLOAD_KEY], float), m.t_sent)
+                  for m in inbox[i].values() if PAYLOAD_KEY in m.payload] for i in range(n)]
+        W = max([1] + [len(h) for h in lists])
+        count, b = np.zeros(n, np.int64), np.zeros((n, W))
+        xi, ts = np.zeros((n, W, 3)), np.zeros((n, W))
+        for i, heard in enumerate(lists):
+            count[i] = len(heard)
+            b[i, :len(heard)] = self.gains[i, K.G_NEIGHBOUR]
+            for j, (x, t_sent) in enumerate(heard):
+                xi[i, j], ts[i, j] = x, t_sent
+        return count, b, xi, ts
 
     def step(self, t, obs, inbox, targets) -> dict:
-        m, dt = self.model, self.dt
-        kappa = np.column_stack([obs.position[:, 0], obs.position[:, 1], obs.heading])
-        nu = np.column_stack([obs.vel_body[:, 0], obs.vel_body[:, 1], obs.omega_body[:, 2]])
-        for i in (i for i, o in enumerate(self.observers) if o is None):
-            self._start(i, kappa[i], nu[i])
-        # the ADO over the last tick, from the force the thrusters gave
-        reported, got = self._reported(obs)
-        given = self._force_given(reported, got, self.ado_rows | reported)
-        tau0 = np.zeros((len(self.ids), 3))
-        if self.ado_rows.any():
-            tau0 = np.where(self.ado_rows[:, None], self.ado.update(nu, given, dt, self.ado_rows), 0.0)
-        # the formation observers (eq. 12) from what each follower heard
-        kappa_d, s_now, delta, kd_dot = self._observers(t, inbox, targets)
-        kd_ddot = np.where(self.has_prev[:, None], (kd_dot - self.kd_dot_prev) / dt, 0.0)
-        self.kd_dot_prev, self.has_prev[:] = kd_dot, True
-        # the integral sliding surface and the control (eqs. 25-29); its integral holds while
-        # the thrusters cannot give what is asked (anti-windup)
-        J = rotation(obs.heading)
-        e = kappa_d - kappa
-        e[:, 2] = np.pi - (np.pi - e[:, 2]) % (2 * np.pi)
-        e_dot = kd_dot - _mv(J, nu)
-        self.surface.advance(e, dt, where=~self.saturated)
-        S = self.surface.value(e, e_dot)
-        k, sw = self._switching(S)
-        chi = self.surface.chi
-        kappa_dd = kd_ddot + 2 * chi * e_dot + chi**2 * e + k * sw
-        J_dot_nu = nu[:, 2:3] * _mv(J, np.column_stack([-nu[:, 1], nu[:, 0], np.zeros(len(nu))]))
-        pi_w = np.where(self.ado_rows[:, None], self.ado.estimate, 0.0)
-        JT = J.transpose(0, 2, 1)
-        pi = _mv(m.M, _mv(JT, kappa_dd - J_dot_nu)) + m.coriolis(nu) + m.damping(nu) - pi_w
-        self.saturated = np.any(np.abs(pi) > self.limit, axis=1)
-        pi = np.minimum(np.maximum(pi, -self.limit), self.limit)
-        self.pi = pi
-        columns = (s_now, np.linalg.norm(delta, axis=1), *e.T, *S.T, *k.T, *pi_w.T,
-                   np.linalg.norm(tau0, axis=1), self.saturated.astype(float), *self.pi_applied.T,
-                   *kappa_d.T)
-        self.signals = dict(zip(SIGNALS, (np.asarray(c, float) for c in columns)))
-        return {"force_x": pi[:, 0], "force_y": pi[:, 1], "torque_z": pi[:, 2]}
+        n = len(self.ids)
+        achieved = np.full((n, 3), np.nan)
+        for c, key in enumerate(self.outputs):
+            if obs.achieved is not None and key in obs.achieved:
+                achieved[:, c] = obs.achieved[key]
+        count, b, xi, ts = self._heard(inbox)
+        leader_on = (targets.valid & ~np.isnan(targets.heading)).astype(np.uint8)
+        leader_k = np.column_stack([targets.position[:, 0], targets.position[:, 1],
+                                    np.nan_to_num(targets.heading)])
+        out, sig = np.empty((n, 3)), np.empty((n, len(SIGNALS)))
+        stiff = K.ado_fismc_rows(
+            self.dt, float(t), np.ascontiguousarray(obs.position), np.ascontiguousarray(obs.heading),
+            np.ascontiguousarray(obs.vel_body), np.ascontiguousarray(obs.omega_body), achieved,
+            count, b, xi, ts, leader_on, leader_k, self.ops, self.args, self.lens, self.constant,
+            self.A, self.gains, self.coefficients, self.M, self.M_inv, self.started, self.kappa_hat,
+            self.s, self.sigma, self.estimate, self.integral, self.kd_prev, self.has_prev, self.pi,
+            self.pi_applied, self.saturated, self.memo_tau, self.memo_phi, self.memo_n, out, sig)
+        if stiff >= 0:
+            raise RuntimeError(f"formation observer of {self.ids[stiff]}: more than "
+                               f"{K.MAX_SUBSTEPS} sub-steps in one {self.dt} s tick")
+        self.signals = dict(zip(SIGNALS, sig.T))
+        return {"force_x": out[:, 0], "force_y": out[:, 1], "torque_z": out[:, 2]}
+
+
+def _gains(c: dict) -> list[float]:
+    """A row's parameters in the order of ``ado_kernels.GAINS``."""
+    limit = c["tau_max"] if c["tau_max"] is not None else [np.inf] * 3
+    init = c["observer_init"] if c["observer_init"] is not None else [np.nan] * 3
+    return [c["s0"], c["max_substep"], *c["chi"], *c["k_max"], *c["surface_scale"],
+            c["fuzzy_sigma"], c["gain_schedule"] == "fuzzy", c["switching"] == "tanh",
+            bool(c["disturbance_observer"]), *limit, c["actuator_time_constant"], *c["ado_gamma"],
+            *c["ado_lambda"], c["leader_gain"], c["neighbour_gain"], *init]
+
+
+def _programs(z: list[list[Expression]]):
+    """The rows' offset expressions as programs: ops, args (N, 3, L), lengths (N, 3) and
+    whether each is a number (N, 3)."""
+    progs = [[e.program() for e in row] for row in z]
+    L = max(len(p[0]) for row in progs for p in row)
+    n = len(z)
+    ops, args = np.zeros((n, 3, L), np.int64), np.zeros((n, 3, L))
+    lens, constant = np.zeros((n, 3), np.int64), np.zeros((n, 3), np.uint8)
+    for i, row in enumerate(progs):
+        for c, (o, a) in enumerate(row):
+            ops[i, c, :len(o)], args[i, c, :len(a)], lens[i, c] = o, a, len(o)
+            constant[i, c] = z[i][c].constant
+    return ops, args, lens, constant
 
 
 class ConventionalSmcBatch(AdoFismcBatch):

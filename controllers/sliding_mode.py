@@ -11,15 +11,16 @@ C = C_RB + C_A, and D(nu) the CyberShip II polynomial (d11 = -X_u - X_|u|u |u| -
 Published coefficients are FRD-signed; the model is mirror-symmetric (every sway and yaw term is
 odd in (v, r) together), so the same numbers hold in FLU.
 
-Every part works on one vehicle's 3-vectors or on a group's rows (N, 3): a model's
-coefficients may be (N,) arrays, one per row (then M is (N, 3, 3)).
+The forces, the fuzzy gain and the observer's step are the compiled row functions of
+:mod:`controllers.ado_kernels` (what the law runs); these classes are them on one vehicle's
+3-vectors, for use and testing on their own.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from swarm_sim.controllers import ado_kernels as K
 
 # the model's named parameters (kg, kg m^2, m, and the CyberShip II damping names) with
 # CyberShip II's values (Skjetne, Fossen and Kokotovic 2005)
@@ -33,14 +34,9 @@ MODEL_DEFAULTS = {
 }
 
 
-def _mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """A x for one matrix (3, 3) and vector (3,), or row by row for (N, 3, 3) and (N, 3)."""
-    return A @ x if A.ndim == 2 else np.einsum("nij,nj->ni", A, x)
-
-
 class PlanarModel:
     """M, C(nu) nu and D(nu) nu of the 3-DOF model from named coefficients (FRD names): numbers,
-    or (N,) arrays for a group's rows."""
+    or (N,) arrays for a group's rows (then M is (N, 3, 3))."""
 
     def __init__(self, c: dict):
         self.c = {k: np.asarray(c[k], float) if np.ndim(c[k]) else float(c[k])
@@ -54,37 +50,20 @@ class PlanarModel:
         self.M = M if M.ndim == 2 else np.moveaxis(M, -1, 0)  # (3, 3) or (N, 3, 3)
         self.M_inv = np.linalg.inv(self.M)
 
-    def coriolis(self, nu) -> np.ndarray:
-        """C(nu) nu = C_RB(nu) nu + C_A(nu) nu (N, N, N m), Fossen 2021 eqs. 6.99 and 6.100."""
-        c = self.c
+    def forces(self, nu) -> np.ndarray:
+        """C(nu) nu + D(nu) nu (N, N, N m) of one vehicle (a model of numbers): Fossen 2021,
+        eqs. 6.99-6.100, and the CyberShip II damping (:func:`controllers.ado_kernels.coriolis_damping`)."""
+        out = np.empty(3)
         nu = np.asarray(nu, float)
-        u, v, r = nu[..., 0], nu[..., 1], nu[..., 2]
-        m, xg = c["m"], c["x_g"]
-        a1 = -c["X_udot"] * u
-        a2 = -c["Y_vdot"] * v - 0.5 * (c["Y_rdot"] + c["N_vdot"]) * r
-        return np.stack([-m * (xg * r + v) * r - a2 * r,
-                         m * u * r + a1 * r,
-                         m * xg * u * r + a2 * u - a1 * v], axis=-1)
-
-    def damping(self, nu) -> np.ndarray:
-        """D(nu) nu (N, N, N m): the CyberShip II polynomial (Skjetne et al. 2004, eq. 8)."""
-        c = self.c
-        nu = np.asarray(nu, float)
-        u, v, r = nu[..., 0], nu[..., 1], nu[..., 2]
-        au, av, ar = np.abs(u), np.abs(v), np.abs(r)
-        d11 = -c["X_u"] - c["X_u|u|"] * au - c["X_uuu"] * u * u
-        d22 = -c["Y_v"] - c["Y_v|v|"] * av - c["Y_|r|v"] * ar
-        d23 = -c["Y_r"] - c["Y_|v|r"] * av - c["Y_|r|r"] * ar
-        d32 = -c["N_v"] - c["N_v|v|"] * av - c["N_|r|v"] * ar
-        d33 = -c["N_r"] - c["N_|v|r"] * av - c["N_|r|r"] * ar
-        return np.stack([d11 * u, d22 * v + d23 * r, d32 * v + d33 * r], axis=-1)
+        K.coriolis_damping(np.array([self.c[k] for k in K.MODEL], float), nu[0], nu[1], nu[2], out)
+        return out
 
     def acceleration(self, nu, pi, pi_w=None) -> np.ndarray:
-        """nu_dot = M^-1 (pi + pi_w - C(nu) nu - D(nu) nu)."""
-        f = np.asarray(pi, float) - self.coriolis(nu) - self.damping(nu)
+        """nu_dot = M^-1 (pi + pi_w - C(nu) nu - D(nu) nu) of one vehicle."""
+        f = np.asarray(pi, float) - self.forces(nu)
         if pi_w is not None:
             f = f + pi_w
-        return _mv(self.M_inv, f)
+        return self.M_inv @ f
 
 
 class FuzzyGain:
@@ -92,37 +71,15 @@ class FuzzyGain:
     input domain [-2, 2] (centres -2, -4/3, ..., 2, width sigma), singleton outputs on [-1, 1], and
     the weighted average of the fired rules. The rule base maps |S| to the gain (NB -> PB,
     NM -> PM, NS -> PS, ZE -> ZE, PS -> PS, ...), so the output lies in [0, 1]: large far from the
-    surface, near zero on it."""
-
-    CENTRES = np.linspace(-2.0, 2.0, 7)
-    RULES = np.abs(np.linspace(-1.0, 1.0, 7))  # output singleton of each input set
+    surface, near zero on it (:func:`controllers.ado_kernels.fuzzy_gain`)."""
 
     def __init__(self, sigma=0.5):
-        self.sigma = float(sigma) if np.ndim(sigma) == 0 else np.asarray(sigma, float)
+        self.sigma = float(sigma)
 
     def __call__(self, x) -> np.ndarray:
-        """F(x) per entry of x (a vector, or rows (N, 3) with sigma (N, 1, 1) per row)."""
-        x = np.clip(np.atleast_1d(np.asarray(x, float)), -2.0, 2.0)
-        mu = np.exp(-(((x[..., None] - self.CENTRES) / self.sigma) ** 2))
-        return (mu @ self.RULES) / mu.sum(axis=-1)
-
-
-class IntegralSlidingSurface:
-    """S = e_dot + 2 chi e + chi^2 int e (seed 001, eq. 25: (d/dt + chi)^2 int e, Slotine and Li
-    1991, eq. 7.3 with n = 2) on the pose error e = kappa_d - kappa (m, m, rad; world frame)."""
-
-    def __init__(self, chi):
-        self.chi = np.asarray(chi, float)
-        self.integral = np.zeros(3)
-
-    def value(self, e, e_dot) -> np.ndarray:
-        return e_dot + 2 * self.chi * e + self.chi**2 * self.integral
-
-    def advance(self, e, dt: float, where=None) -> None:
-        """int e += e dt (only the rows ``where`` is True, if given: (N,) for rows (N, 3))."""
-        new = self.integral + np.asarray(e, float) * dt
-        self.integral = new if where is None else np.where(np.asarray(where)[..., None], new,
-                                                           self.integral)
+        """F(x) per entry of x."""
+        x = np.atleast_1d(np.asarray(x, float))
+        return np.array([K.fuzzy_gain(v, self.sigma) for v in x.ravel().tolist()]).reshape(x.shape)
 
 
 class DisturbanceObserver:
@@ -135,41 +92,23 @@ class DisturbanceObserver:
     tau0_dot = -lam tau0 - M^-1 (pi_w - pi_w_hat), so pi_w_hat is driven to the disturbance
     (per channel a second-order loop s^2 + lam s + gamma; lam is this reconstruction's damping,
     without which the printed law leaves that loop undamped). Integrated with forward Euler
-    over each control period, the applied pi held.
+    over each control period, the applied pi held (:func:`controllers.ado_kernels.ado_update`).
+    One vehicle (a model of numbers).
     """
 
     def __init__(self, model: PlanarModel, gamma, lam, nu0):
         self.model = model
+        self._c = np.array([model.c[k] for k in K.MODEL], float)
         self.gamma = np.asarray(gamma, float)
         self.lam = np.asarray(lam, float)
         self.sigma = np.asarray(nu0, float).copy()
         self.estimate = np.zeros_like(self.sigma)
 
-    def update(self, nu, pi_applied, dt: float, where=None) -> np.ndarray:
-        """One forward-Euler step; returns tau0. For rows, only those ``where`` is True (if
-        given) move."""
+    def update(self, nu, pi_applied, dt: float) -> np.ndarray:
+        """One forward-Euler step; returns tau0."""
         nu = np.asarray(nu, float)
-        tau0 = self.sigma - nu
-        pred = self.model.acceleration(nu, pi_applied, self.estimate)
-        alpha = np.linalg.norm(tau0, axis=-1, keepdims=True)
-        sigma = self.sigma + dt * (pred - self.lam * tau0)
-        estimate = self.estimate - dt * self.gamma * _mv(self.model.M, alpha * np.sign(tau0))
-        if where is None:
-            self.sigma, self.estimate = sigma, estimate
-        else:
-            moving = np.asarray(where)[..., None]
-            self.sigma = np.where(moving, sigma, self.sigma)
-            self.estimate = np.where(moving, estimate, self.estimate)
+        tau0 = np.empty(3)
+        K.ado_update(self._c, self.model.M, self.model.M_inv, self.gamma, self.lam, self.sigma,
+                     self.estimate, nu[0], nu[1], nu[2], np.asarray(pi_applied, float), float(dt),
+                     tau0, np.empty((4, 3)))
         return tau0
-
-
-def rotation(psi) -> np.ndarray:
-    """J(psi): body (u, v, r) -> world (x_dot, y_dot, psi_dot) (seed 001, eq. 1): (3, 3) for
-    one heading (rad), (N, 3, 3) for (N,)."""
-    if np.ndim(psi) == 0:
-        c, s = math.cos(psi), math.sin(psi)
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    c, s = np.cos(psi), np.sin(psi)
-    J = np.zeros((len(c), 3, 3))
-    J[:, 0, 0], J[:, 0, 1], J[:, 1, 0], J[:, 1, 1], J[:, 2, 2] = c, -s, s, c, 1.0
-    return J

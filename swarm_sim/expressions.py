@@ -16,6 +16,7 @@ import ast
 import math
 import operator
 
+import numpy as np
 from simpleeval import SimpleEval, safe_power
 
 FUNCTIONS = {
@@ -69,6 +70,57 @@ def _closure(node):
     return None
 
 
+def _program(node, ops: list, args: list) -> bool:
+    """Append the postfix program of an arithmetic tree (the nodes :func:`_closure` takes) to
+    ops/args (:mod:`swarm_sim.compiled_math`'s codes); False if the tree has anything else."""
+    from swarm_sim import compiled_math as CM
+
+    if isinstance(node, (ast.Expression, ast.Expr)):
+        return _program(node.body if isinstance(node, ast.Expression) else node.value, ops, args)
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        ops.append(CM.OP_CONST)
+        args.append(float(node.value))
+        return True
+    if isinstance(node, ast.Name):
+        if node.id == "t":
+            ops.append(CM.OP_T)
+        elif node.id in CONSTANTS:
+            ops.append(CM.OP_CONST)
+            args.append(CONSTANTS[node.id])
+            return True
+        else:
+            return False
+        args.append(0.0)
+        return True
+    binary = {ast.Add: CM.OP_ADD, ast.Sub: CM.OP_SUB, ast.Mult: CM.OP_MUL, ast.Div: CM.OP_DIV,
+              ast.Mod: CM.OP_MOD, ast.FloorDiv: CM.OP_FLOORDIV, ast.Pow: CM.OP_POW}
+    if isinstance(node, ast.BinOp) and type(node.op) in binary:
+        if not (_program(node.left, ops, args) and _program(node.right, ops, args)):
+            return False
+        ops.append(binary[type(node.op)])
+        args.append(0.0)
+        return True
+    unary = {ast.UAdd: CM.OP_POS, ast.USub: CM.OP_NEG}
+    if isinstance(node, ast.UnaryOp) and type(node.op) in unary:
+        if not _program(node.operand, ops, args):
+            return False
+        ops.append(unary[type(node.op)])
+        args.append(0.0)
+        return True
+    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            and node.func.id in FUNCTIONS and not node.keywords):
+        name, n = node.func.id, len(node.args)
+        arity = {"atan2": 2, "clip": 3}.get(name, 1)
+        if (name in ("min", "max") and n < 2) or (name not in ("min", "max") and n != arity):
+            return False
+        if not all(_program(a, ops, args) for a in node.args):
+            return False
+        ops.append(getattr(CM, f"OP_{name.upper()}"))
+        args.append(float(n))
+        return True
+    return False
+
+
 class Expression:
     """A scalar function of time parsed once; a plain number is a constant expression."""
 
@@ -91,6 +143,42 @@ class Expression:
             raise ExpressionError(f"cannot evaluate {source!r}: {exc}") from None
         if not math.isfinite(value):
             raise ExpressionError(f"{source!r} is not finite at t = 0")
+
+    def program(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The expression as a program for :func:`swarm_sim.compiled_math.evaluate` (op codes,
+        arguments), or None if compiled code cannot evaluate it (a construct beyond arithmetic
+        and the functions, or nested deeper than its stack)."""
+        from swarm_sim import compiled_math as CM
+
+        ops, args = [], []
+        if self._const is not None:
+            ops, args = [CM.OP_CONST], [self._const]
+        elif self._fast is None or not _program(self._parsed, ops, args):
+            return None
+        depth = top = 0
+        for op, arg in zip(ops, args):
+            top += 1 if op in (CM.OP_CONST, CM.OP_T) else -1 if op <= CM.OP_POW or op == CM.OP_ATAN2 \
+                else -2 if op == CM.OP_CLIP else 1 - int(arg) if op in (CM.OP_MIN, CM.OP_MAX) else 0
+            depth = max(depth, top)
+        if depth > CM.STACK:
+            return None
+        return np.array(ops, np.int64), np.array(args, float)
+
+    def at_times(self, times) -> np.ndarray:
+        """The values at several times (s), as calling it at each gives them: its compiled
+        program where it has one (:meth:`program`), else one call per time."""
+        times = np.ascontiguousarray(times, float)
+        if self._const is not None:
+            return np.full(len(times), self._const)
+        if not hasattr(self, "_program"):
+            self._program = self.program()
+        if self._program is None:
+            return np.array([self(t) for t in times.tolist()])
+        from swarm_sim.compiled_math import evaluate_times
+
+        out = np.empty(len(times))
+        evaluate_times(*self._program, times, out)
+        return out
 
     @property
     def constant(self) -> bool:

@@ -182,34 +182,38 @@ class SegmentsPath:
 
 class LinearSystemPath:
     """kappa(t) = expm(A t) kappa(0), kappa = [x, y, psi]: position [x, y, z], velocity and
-    acceleration from A kappa and A^2 kappa, heading psi (wrapped to (-pi, pi])."""
+    acceleration from A kappa and A^2 kappa, heading psi (wrapped to (-pi, pi]). The matrix
+    exponential is :func:`swarm_sim.compiled_math.expm3` (Higham 2005)."""
 
     def __init__(self, cfg):
-        from scipy.linalg import expm
-
         self.A = np.asarray(cfg.A, float)
         self.k0 = np.asarray(cfg.initial, float)
         self.z = float(cfg.z)
-        self._expm = expm
-        self._recent: dict[float, np.ndarray] = {}  # t -> kappa(t): the vehicles of a tick share t
 
     def state(self, t: float) -> np.ndarray:
-        """kappa(t) (m, m, rad; the heading unwrapped); the last few times asked are kept (a
-        3 x 3 matrix exponential costs ~1 ms, and every vehicle of a tick asks for the same t)."""
-        k = self._recent.get(t)
-        if k is None:
-            if len(self._recent) >= 8:
-                self._recent.clear()
-            k = self._recent[t] = self._expm(self.A * t) @ self.k0
-        return k.copy()
+        """kappa(t) (m, m, rad; the heading unwrapped)."""
+        return self._rows(np.array([float(t)]))[0][0]
+
+    def _rows(self, times: np.ndarray):
+        from swarm_sim.compiled_math import linear_system_rows
+
+        n = len(times)
+        k, dk, ddk = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+        linear_system_rows(self.A, self.k0, np.ascontiguousarray(times, float), k, dk, ddk)
+        return k, dk, ddk
+
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of the linear system (what :meth:`__call__` gives, at once)."""
+        k, dk, ddk = self._rows(np.asarray(times, float))
+        zero = np.zeros(len(k))
+        pos = np.column_stack([k[:, 0], k[:, 1], np.full(len(k), self.z)])
+        return (pos, np.column_stack([dk[:, 0], dk[:, 1], zero]),
+                np.column_stack([ddk[:, 0], ddk[:, 1], zero]),
+                np.arctan2(np.sin(k[:, 2]), np.cos(k[:, 2])))
 
     def __call__(self, t: float) -> Target:
-        k = self.state(t)
-        dk = self.A @ k
-        ddk = self.A @ dk
-        psi = float(np.arctan2(np.sin(k[2]), np.cos(k[2])))
-        return Target(np.array([k[0], k[1], self.z]), np.array([dk[0], dk[1], 0.0]), psi,
-                      np.array([ddk[0], ddk[1], 0.0]))
+        pos, vel, acc, heading = self.rows(np.array([float(t)]))
+        return Target(pos[0], vel[0], float(heading[0]), acc[0])
 
 
 def lawnmower_corners(area, spacing: float, legs_heading_deg: float = 0.0) -> np.ndarray:
@@ -385,8 +389,9 @@ class Formation:
         """:meth:`offset_and_rate` at each of T times (s), (T, 3) each: the same numbers (each
         expression called at each time, the difference taken element by element)."""
         exprs, h = self.offsets[vid], 1e-3
-        d = np.array([[f(t) for f in exprs] for t in times]).reshape(len(times), 3)
-        ahead = np.array([[f(t + h) for f in exprs] for t in times]).reshape(len(times), 3)
+        t = np.asarray(times, float)
+        d = np.column_stack([f.at_times(t) for f in exprs]).reshape(len(t), 3)
+        ahead = np.column_stack([f.at_times(t + h) for f in exprs]).reshape(len(t), 3)
         return d, (ahead - d) / h
 
     def slot(self, vid: str, t: float, leader_pos, leader_vel, leader_heading) -> Target:

@@ -105,6 +105,13 @@ def _transmit_through(actuators, joint: str) -> None:
         actuator.target = joint
 
 
+def to_body(rotations: np.ndarray, world: np.ndarray) -> np.ndarray:
+    """World vectors (..., 3) in the body frames of ``rotations`` (..., 3, 3, body -> world):
+    R^T w, summed in a fixed order (so one vehicle or many at once give the same numbers)."""
+    return (rotations[..., 0, :] * world[..., 0:1] + rotations[..., 1, :] * world[..., 1:2]
+            + rotations[..., 2, :] * world[..., 2:3])
+
+
 class World:
     """A compiled MuJoCo world of vehicles, stepping with swarm-sim's physics."""
 
@@ -563,7 +570,7 @@ class World:
         if world.any():
             if rotations is None:
                 rotations = [s.rotation for s in self.states().values()]
-            body[:, :3] += np.einsum("nji,nj->ni", np.asarray(rotations), world)
+            body[:, :3] += to_body(np.asarray(rotations), world)
         return body
 
     def vehicle_contacts(self) -> np.ndarray:

@@ -37,7 +37,7 @@ def test_controllers_import_only_the_api_and_pure_helpers():
     from pathlib import Path
 
     allowed = {"swarm_sim.api", "swarm_sim.frames", "swarm_sim.physics.aerodynamics",
-               "swarm_sim.expressions"}
+               "swarm_sim.expressions", "swarm_sim.compiled_math"}
     for path in sorted((Path(__file__).resolve().parents[1] / "controllers").glob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             names = [node.module] if isinstance(node, ast.ImportFrom) and node.module else \

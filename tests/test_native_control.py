@@ -200,7 +200,7 @@ def test_batched_command_statistics_are_the_per_tick_ones():
 
 def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     # reference: the path called at each tick time (what the Python path does)
-    from swarm_sim.references import CirclePath, LinePath, PointPath, SegmentsPath
+    from swarm_sim.references import CirclePath, LinearSystemPath, LinePath, PointPath, SegmentsPath
     from swarm_sim.scenario import schema as S
 
     times = 0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)
@@ -214,7 +214,10 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
                      type="segments", start=[0.0, 0.0, -10.0], heading_deg=45.0, time_offset=-0.5,
                      segments=[S.Segment(until=3.0, speed=2.0),
                                S.Segment(until=7.5, speed=1.5, pitch=0.1, yaw_rate=0.2),
-                               S.Segment(speed=2.5, yaw_rate=-0.05)]))):
+                               S.Segment(speed=2.5, yaw_rate=-0.05)])),
+                 LinearSystemPath(S.LinearSystemReference(  # seed 001's virtual leader
+                     type="linear_system", A=[[0, 1, 0], [-1, 0, 0], [1, 0, 0]],
+                     initial=[0.1, 1.0, 0.1]))):
         pos, vel, acc, heading = path.rows(times)
         for j, t in enumerate(times):
             target = path(float(t))

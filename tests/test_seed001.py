@@ -63,6 +63,13 @@ def test_the_closed_form_leader_is_the_linear_system():
         assert target.heading == pytest.approx(np.arctan2(np.sin(k[2]), np.cos(k[2])), abs=1e-12)
 
 
+def _observers():
+    """The four followers' compiled observers, their offsets as the scenario writes them."""
+    return [FormationObserver(A, START[i], offset=[f"{0.2 * SIGN[i, 0]} + 0.1*cos(t)",
+                                                   f"{0.2 * SIGN[i, 1]} + 0.1*cos(t)", 0.0])
+            for i in range(4)]
+
+
 def run_observers(obs, dt, t0, t1):
     """Each follower's eq. 12 between ticks of dt from its neighbours' messages at the tick."""
     for n in range(int(round((t1 - t0) / dt))):
@@ -71,7 +78,7 @@ def run_observers(obs, dt, t0, t1):
         for i, o in enumerate(obs):
             heard = [(1.0, sent[j], t) for j in RING[i]]
             lead = (HEARS[i], leader(t)) if i in HEARS else None
-            o.advance(t, dt, lambda tt, i=i: offset(i, tt), heard, lead)
+            o.advance(t, dt, heard, lead)
 
 
 @pytest.mark.parametrize("dt,tol_kappa,tol_s", [(0.01, 6e-4, 1.5e-2), (0.002, 1.2e-4, 5e-4)])
@@ -80,7 +87,7 @@ def test_distributed_observers_match_the_centralised_network(dt, tol_kappa, tol_
     # (carried over the tick by the leader's dynamics); the reference integrates all four at
     # once (scipy, rtol 1e-9). The sampled exchange departs from it in proportion to the tick:
     # measured 4.5e-4 / 1.1e-2 in kappa_hat / s at 10 ms, 8e-5 / 3e-4 at 2 ms, after 8 s
-    obs = [FormationObserver(A, START[i]) for i in range(4)]
+    obs = _observers()
     T = 8.0
     ref = solve_ivp(network_rhs, (0, T), np.concatenate([START.ravel(), np.ones(4)]),
                     rtol=1e-9, atol=1e-11)
@@ -97,7 +104,7 @@ def test_observers_reach_the_formation_at_the_graphs_rate():
     # eigenvalue of L + B_0 of this graph: from 0.4-1.0 at t = 0 to below 1e-3 by 20 s
     H = np.array([[2, 0, 0, -1], [-1, 1, 0, 0], [0, -1, 2, 0], [0, 0, -1, 1]], float)
     assert min(np.linalg.eigvals(H).real) == pytest.approx((3 - np.sqrt(5)) / 2, abs=1e-12)
-    obs = [FormationObserver(A, START[i]) for i in range(4)]
+    obs = _observers()
     run_observers(obs, 0.01, 0.0, 3.0)
     s3 = [o.s for o in obs]
     run_observers(obs, 0.01, 3.0, 20.0)

@@ -70,6 +70,8 @@ class CompiledRadio:
         self.interval = np.array([net.interval for net in nets], float)
         self.bits = np.array([[8 * self._bytes(s, net.encoding) for s in range(n)] for net in nets],
                              np.int64)
+        self.bits_bare = np.array([[8 * self._bytes(s, net.encoding, bare=True) for s in range(n)]
+                                   for net in nets], np.int64)  # a message without its payload
         self.last_taken = np.full((K, n), -np.inf)  # s: each modem's last message taken
         width = max([1] + [len(rs) for net in nets for rs in net.receivers.values()])
         self.receivers = np.full((K, n, width), -1, np.int64)  # (network, sender): receivers
@@ -107,10 +109,10 @@ class CompiledRadio:
         self.address = int(self._header.ctypes.data)
         self._write_header()
 
-    def _bytes(self, s: int, encoding) -> int:
-        """Sender s's message size (bytes) under ``encoding``."""
+    def _bytes(self, s: int, encoding, bare: bool = False) -> int:
+        """Sender s's message size (bytes) under ``encoding`` (``bare``: without a payload)."""
         width, decode = self.decoders.get(s, (0, None))
-        payload = decode(np.zeros(width)) if decode is not None else {}
+        payload = decode(np.zeros(width)) if decode is not None and not bare else {}
         return message_bytes(Message(self.ids[s], 0.0, np.zeros(3), np.zeros(3), 0.0, payload), encoding)
 
     # -- the block -------------------------------------------------------------------------------
@@ -230,7 +232,8 @@ class CompiledRadio:
         for s in self.heard_order[r, :self.n_heard[r]].tolist():
             f = fields[s]
             width, decode = self.decoders.get(s, (0, None))
-            payload = decode(f[FIELDS:FIELDS + width].copy()) if decode is not None else {}
+            payload = (decode(f[FIELDS:FIELDS + width].copy())
+                       if decode is not None and not np.isnan(f[FIELDS]) else {})
             out[ids[s]] = Message(ids[s], float(sent_at[s]), f[:3].copy(), f[3:6].copy(), float(f[6]),
                                   payload)
         return out

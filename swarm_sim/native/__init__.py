@@ -53,7 +53,8 @@ _LOCATORS = ("swarm_sim.native.SourceHashLocator, UserProvidedCacheLocator, InTr
 # controllers' modules whose row kernels native ticks compile in (swarm_sim.native.quadrotor_tick):
 # their sources name the cache folder too, so a change to a law compiles its tick afresh
 COMPILED_IN = ("quadrotor_cascade.py", "los_pid.py", "row_math.py", "pigeon_kernels.py",
-               "adaptive_fixed_time.py", "cascade_backstepping.py")
+               "adaptive_fixed_time.py", "cascade_backstepping.py", "ado_kernels.py")
+SHARED_IN = ("compiled_math.py",)  # swarm_sim's own modules compiled into the ticks likewise
 
 
 def _controllers_dir() -> Path:
@@ -68,7 +69,8 @@ def cache_dir() -> str:
     here = Path(__file__).parent
     digest = hashlib.sha256()
     laws = _controllers_dir()
-    for path in sorted(here.glob("*.py")) + [laws / name for name in COMPILED_IN]:
+    shared = [here.parent / name for name in SHARED_IN]
+    for path in sorted(here.glob("*.py")) + [laws / name for name in COMPILED_IN] + shared:
         digest.update(path.name.encode() + b"\0" + path.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
@@ -100,6 +102,7 @@ with cached_here():  # the modules' functions are decorated as they are imported
     # one imported later would cache beside its own file, keyed on that file alone, and keep the
     # constants of the others it was compiled with, e.g. a block layout's offsets)
     from swarm_sim.native import (  # noqa: E402, F401
+        ado_tick,
         aft_tick,
         allocation,
         auv_tick,

@@ -16,7 +16,8 @@ sender, the newest by send time.
 A message is ``R_F`` numbers: the seven navigation fields (position, velocity, heading), then
 the payload its sender's law adds (a fixed width per law, zeros past a sender's own), and its
 size in bits is per network and sender (``bits``: the encoding's navigation fields and the
-sender's payload).
+sender's payload). A payload whose first number is NaN is none (a law with nothing to add yet):
+such a message has the size of the navigation fields alone (``bits_bare``).
 
 Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` in that order.
 ``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
@@ -41,14 +42,14 @@ R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
           "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "sent_at", "fields",
           "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
-          "qpos_adr")
+          "qpos_adr", "bits_bare")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
  Q_INT, HEAP, FREE, POOL, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
- STATE, SOUND_SPEED, QPOS, QPOS_ADR) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+ STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
-QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_SIZE = range(5)  # q_int columns
+QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_BITS, QI_SIZE = range(6)  # q_int columns
 S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
 P_SIZE, P_QUEUED, P_FREE = range(3)
 
@@ -123,6 +124,8 @@ def send(hr, s, t, fields):
         return
     loss, delay = carray(_f64(hr[LOSS]), K), carray(_f64(hr[DELAY]), K)
     interval, bits = carray(_f64(hr[INTERVAL]), K), carray(_i64(hr[BITS]), (K, n))
+    if nf > NAV and math.isnan(fields[NAV]):  # no payload
+        bits = carray(_i64(hr[BITS_BARE]), (K, n))
     c_sound = carray(_f64(hr[SOUND_SPEED]), K)
     last = carray(_f64(hr[LAST_TAKEN]), (K, n))
     receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
@@ -171,6 +174,7 @@ def send(hr, s, t, fields):
                 qf[e, QF_FIELDS + c] = fields[c]
             qi[e, QI_ORDER], qi[e, QI_SENDER], qi[e, QI_RECEIVER], qi[e, QI_NETWORK] = (
                 pool[P_QUEUED], s, r, k)
+            qi[e, QI_BITS] = bits[k, s]
             pool[P_QUEUED] += 1
             _push(heap, pool, free, qf, qi)
 
@@ -185,7 +189,6 @@ def deliver(hr, t):
         return
     qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
     heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
-    bits = carray(_i64(hr[BITS]), (K, n))
     links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
     sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, nf))
     heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
@@ -194,7 +197,7 @@ def deliver(hr, t):
         e = _pop(heap, pool, free, qf, qi)
         r, s, k = qi[e, QI_RECEIVER], qi[e, QI_SENDER], qi[e, QI_NETWORK]
         links[L_DELIVERED, k, r, s] += 1
-        links[L_BITS_DELIVERED, k, r, s] += bits[k, s]
+        links[L_BITS_DELIVERED, k, r, s] += qi[e, QI_BITS]
         totals[k, 1] += 1
         sent = qf[e, QF_SENT]
         if sent_at[r, s] <= sent:

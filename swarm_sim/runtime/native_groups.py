@@ -51,6 +51,8 @@ from swarm_sim.api import BatchController
 from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
 from swarm_sim.controllers import (
     adaptive_fixed_time,
+    ado_fismc,
+    ado_kernels,
     cascade_backstepping,
     los_pid,
     pigeon_kernels,
@@ -58,6 +60,7 @@ from swarm_sim.controllers import (
     quadrotor_cascade,
 )
 from swarm_sim.native import (
+    ado_tick,
     aft_tick,
     auv_tick,
     backstepping_tick,
@@ -88,6 +91,12 @@ def heard_slot(agent, comms) -> bool:
             and target.f.leader in comms.index)
 
 
+def time_only(target) -> bool:
+    """Whether a target is a function of time alone (its own path, or a formation slot on the
+    scenario's reference): what a native group prepares ahead."""
+    return type(target) is OwnPath or (isinstance(target, FormationSlot) and target.mode != "state")
+
+
 def why_not_native(group, runner, followers: bool = False) -> str | None:
     """None if ``group`` (a ControlGroup of ``runner``) can tick natively, else why not; with
     ``followers``, members whose targets are slots from what they hear count as able to (the
@@ -108,7 +117,7 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
     if not all(net.compiles for net in comms.networks):
         return "networks with a bit rate, TDMA or a range run in Python"
     for agent in group.agents:
-        if agent.target is not None and type(agent.target) is not OwnPath and not (
+        if agent.target is not None and not time_only(agent.target) and not (
                 followers and heard_slot(agent, comms)):
             return f"{agent.id}'s target depends on what it hears"
         if agent.sensor.delay > 0:
@@ -129,7 +138,9 @@ def native_kind(law):
             los_pid.AUVLineOfSightPIDBatch: NativeAUVGroup,
             cascade_backstepping.CascadeBacksteppingBatch: NativeBacksteppingGroup,
             pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup,
-            pigeon_swarm.PotentialFieldPIDBatch: NativePotentialGroup}.get(type(law))
+            pigeon_swarm.PotentialFieldPIDBatch: NativePotentialGroup,
+            ado_fismc.AdoFismcBatch: NativeAdoFismcGroup,
+            ado_fismc.ConventionalSmcBatch: NativeAdoFismcGroup}.get(type(law))
 
 
 class NativeGroup:
@@ -179,6 +190,10 @@ class NativeGroup:
     def why_not(cls, group) -> str | None:
         """What of the group's vehicles keeps it in Python (beyond the common rules)."""
         return None
+
+    def uses_target(self, i: int) -> bool:
+        """Whether the law reads member i's target (one it ignores is not prepared)."""
+        return True
 
     @staticmethod
     def decode_payload(values) -> dict:  # pragma: no cover - a law with a payload's
@@ -288,7 +303,9 @@ class NativeGroup:
         if status:
             why = {1: "no inputs were prepared", 2: "the prepared time is not the physics' time",
                    3: "a due step was missed",
-                   4: "a proximity sensor's noise draws ran dry"}.get(status, f"status {status}")
+                   4: "a proximity sensor's noise draws ran dry",
+                   5: "a formation observer needed more sub-steps than it has (stiff)"}.get(
+                       status, f"status {status}")
             raise RuntimeError(f"native control of {', '.join(self.group.ids)}: {why} (a bug)")
 
     # -- the runner's side -----------------------------------------------------------------------
@@ -313,6 +330,10 @@ class NativeGroup:
         for i, agent in enumerate(self.group.agents):
             if self.slot_modes[i]:  # a follower: its offsets here, its slot from its inbox
                 self._offsets(agent, i, rows, times)
+                continue
+            if not self.uses_target(i):
+                self.valid[rows, i] = 0
+                self.th[rows, i] = np.nan
                 continue
             rows_of = getattr(getattr(agent.target, "path", None), "rows", None)
             if rows_of is not None:  # a path that gives many times at once (the same numbers)
@@ -630,6 +651,58 @@ class NativeBacksteppingGroup(NativeAUVGroup):
             "achieved": np.zeros((n, 2)), "heard": np.zeros(n, np.uint8),
             "msg": np.zeros((n, len(cascade_backstepping.MSG))),
         })
+        return arrays, counts
+
+
+class NativeAdoFismcGroup(NativeVesselGroup):
+    """``ado_fismc`` and ``conventional_smc``, seed 001's laws (:mod:`swarm_sim.native.ado_tick`):
+    each vessel's formation observer from its neighbours' estimates in compiled radio's inbox
+    (its own estimate its payload), the leader's state from its target where it hears the
+    leader, the sliding-mode rows with the disturbance observer, the force and moment
+    allocated to its thrusters."""
+
+    tick_module = ado_tick
+    signal_names = ado_kernels.SIGNALS
+    state_names = ("started", "kappa_hat", "s", "sigma", "estimate", "integral", "kd_prev",
+                   "has_prev", "pi", "pi_applied", "saturated")
+    command_names = ado_fismc.AdoFismcBatch.outputs
+    payload_width = ado_tick.PAYLOAD
+    reads_inbox = True
+
+    @staticmethod
+    def decode_payload(values) -> dict:
+        values = np.asarray(values, float)
+        return {} if np.isnan(values[0]) else {ado_fismc.PAYLOAD_KEY: values[:3].copy()}
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        self.command = np.zeros((self.cap, self.n, 3))
+        self.heard_most = len(comms.ids)  # the senders an inbox can hold
+
+    def uses_target(self, i: int) -> bool:
+        return self.group.law.gains[i, ado_kernels.G_LEADER] > 0  # it hears the leader
+
+    def command_columns(self):
+        return self.command, list(self.command_names)
+
+    def own_arrays(self, world):
+        law, f, n, W = self.group.law, np.ascontiguousarray, self.n, self.heard_most
+        arrays, counts = self.vessel_arrays()
+        arrays.update({name: getattr(law, name) for name in self.state_names})
+        arrays.update({
+            "gains": f(law.gains, float), "model": f(law.coefficients, float), "M": law.M,
+            "M_inv": law.M_inv, "A": f(law.A, float), "ops": law.ops, "args": law.args,
+            "lens": law.lens, "constant": law.constant,
+            "program_length": np.array([law.ops.shape[2]], np.int64),
+            "achieved_of": np.array([self.achieved_names.index(k) if k in self.achieved_names else -1
+                                     for k in self.command_names], np.int64),
+            "achieved": np.zeros((n, 3)), "nb_count": np.zeros(n, np.int64),
+            "nb_b": np.zeros((n, W)), "nb_xi": np.zeros((n, W, 3)), "nb_ts": np.zeros((n, W)),
+            "leader_on": np.zeros(n, np.uint8), "leader_k": np.zeros((n, 3)),
+            "command": self.command, "z": np.zeros(3), "zdot": np.zeros(3),
+            "memo_tau": law.memo_tau, "memo_phi": law.memo_phi, "memo_n": law.memo_n,
+        })
+        counts[ado_tick.C_NW] = W
         return arrays, counts
 
 

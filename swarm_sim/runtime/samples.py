@@ -28,6 +28,7 @@ from swarm_sim.native.layout import contact_layout
 from swarm_sim.native.radio import leader_slot
 from swarm_sim.obstacles import Box
 from swarm_sim.runtime.targets import FormationSlotRows
+from swarm_sim.world import to_body
 
 CAPACITY = 256  # samples the ring holds; the runner drains it every CAPACITY // 2 or sooner
 
@@ -291,11 +292,19 @@ class SampleMaker:
         if self.rows is not None and self.leader is not None:
             d, dd = self.rows.offsets_at(t)
             return np.ascontiguousarray(table[:, self.leader]), d, dd, self.rows.frame_mode
-        sources = list(self.plan.slots.values())
+        sources = []
+        for i, source in zip(self.slot_rows, self.plan.slots.values()):
+            many = source.true_slots(t)  # all the times at once where the source can
+            if many is None:
+                sources.append((i, source))
+                continue
+            slots[:, i], heading[:, i] = many
         for j, tt in enumerate(t.tolist()):
+            if not sources:
+                break
             leader = (self.vehicles[self.leader].state_from(table[j, self.leader], tt)
                       if self.leader is not None else None)
-            for i, source in zip(self.slot_rows, sources):
+            for i, source in sources:
                 slot = source.true_slot(tt, leader)
                 slots[j, i] = slot.position
                 if slot.heading is not None:
@@ -323,10 +332,15 @@ class SampleMaker:
             self._by_hand_set = w.disturbances_set  # (until they are set again)
             self._by_hand = np.repeat(w.disturbance_body[None], CAPACITY, axis=0)
             return self._by_hand[:n_t]
-        if w.disturbances is not None:  # all the times at once where no force is in the world frame
+        if w.disturbances is not None:  # all the times at once, as World.disturbance_wrenches
             body, world = w.disturbances.rows(t)
-            if not (world.any() or w.disturbance_world.any()):
-                return w.disturbance_body[None] + body
+            body = w.disturbance_body[None] + body
+            world = w.disturbance_world[None] + world
+            turned = world.any(axis=(1, 2))  # the times with a force in the world frame
+            if turned.any():
+                rotations = table[turned, :, K.ROT:K.ROT + 9].reshape(-1, n, 3, 3)
+                body[turned, :, :3] += to_body(rotations, world[turned])
+            return body
         out = np.empty((n_t, n, 6))
         for j, tt in enumerate(t.tolist()):
             rotations = table[j, :, K.ROT:K.ROT + 9].reshape(n, 3, 3)

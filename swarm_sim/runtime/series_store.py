@@ -150,12 +150,13 @@ class SeriesStore:
         return LazySeries(self, extra or {})
 
     def write_npz(self, path: Path, extra: dict | None = None, keep_parts: bool = False) -> None:
-        """``timeseries.npz`` (compressed) one key at a time, under a temporary name renamed when
-        whole; then the parts are removed unless ``keep_parts`` (a checkpoint still needs them:
-        the run may be resumed)."""
+        """``timeseries.npz`` (compressed, zlib's fastest level: measured as small as its default
+        on these floats, in 70 % of its time) one key at a time, under a temporary name renamed
+        when whole; then the parts are removed unless ``keep_parts`` (a checkpoint still needs
+        them: the run may be resumed)."""
         path = Path(path)
         tmp = path.with_name(path.name + ".tmp")
-        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
             for key in list(self.shapes) + list(extra or {}):
                 value = self.column(key) if key in self.shapes else np.asarray(extra[key])
                 buf = io.BytesIO()

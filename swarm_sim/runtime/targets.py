@@ -71,6 +71,17 @@ class FormationSlot:
         return self.f.slot(self.vehicle_id, t, pos, msg.velocity,
                            formation_heading(msg.velocity, msg.heading))
 
+    def true_slots(self, times: np.ndarray):
+        """The slots (T, 3, m) and headings (T,, rad, NaN for none) at several times at once,
+        as :meth:`true_slot` gives them one by one, where the slot is on the scenario's
+        reference in the world frame and the reference gives many times at once; else None."""
+        rows_of = getattr(self.leader_path, "rows", None)
+        if self.mode != "reference" or self.f.cfg.frame != "world" or rows_of is None:
+            return None
+        position, _, _, heading = rows_of(times)
+        d, _ = self.f.offsets_and_rates(self.vehicle_id, times.tolist())
+        return position + d, heading
+
     def true_slot(self, t: float, leader_state) -> Target:
         """The slot (m, m/s; heading rad or None) from the leader's true state at t (None for a
         virtual leader, whose reference is its true state)."""
