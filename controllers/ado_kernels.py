@@ -25,7 +25,7 @@ from swarm_sim.controllers.row_math import wrap
 H = 1e-4  # s: central difference for dz/dt
 MAX_SUBSTEPS = 100000  # RK4 sub-steps of one tick before the observer gives up (stiff)
 MEMO = 8  # exp(A tau) kept per row: a tick's stages carry messages over the same few ages
-AGE_QUANTUM = 1e-9  # s: a message's age is rounded to this before it is carried
+AGE_STEPS = 1e9  # per s: a message's age is rounded to whole ns before it is carried
 # the planar model's coefficients (controllers.sliding_mode.MODEL_DEFAULTS), in this order
 MODEL = ("m", "I_z", "x_g", "X_udot", "Y_vdot", "Y_rdot", "N_vdot", "N_rdot", "X_u", "X_u|u|",
          "X_uuu", "Y_v", "Y_v|v|", "Y_|r|v", "Y_r", "Y_|v|r", "Y_|r|r", "N_v", "N_v|v|",
@@ -42,8 +42,8 @@ GAINS = ("s0", "max_substep", "chi_x", "chi_y", "chi_psi", "k_max_x", "k_max_y",
 SIGNALS = ("s", "delta_norm", "e_x", "e_y", "e_psi", "S_x", "S_y", "S_psi", "k_x", "k_y", "k_psi",
            "pi_w_x", "pi_w_y", "pi_w_n", "tau0_norm", "saturated", "pi_given_x", "pi_given_y",
            "pi_given_n", "kappa_hat_x", "kappa_hat_y", "kappa_hat_psi")
-CENTRES = (-2.0, -4.0 / 3.0, -2.0 / 3.0, 0.0, 2.0 / 3.0, 4.0 / 3.0, 2.0)  # the fuzzy sets'
-RULES = (1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0)  # their output singletons
+CENTRES = tuple(np.linspace(-2.0, 2.0, 7).tolist())  # the fuzzy sets' centres
+RULES = tuple(np.abs(np.linspace(-1.0, 1.0, 7)).tolist())  # their output singletons
 
 
 @njit(cache=True)
@@ -87,17 +87,17 @@ def _rates(A, k, s, z, zdot, nb_b, nb_xi, n_nb, b0, k0, dk, d):
     for i in range(3):
         ak = A[i, 0] * k[0] + A[i, 1] * k[1] + A[i, 2] * k[2]
         az = A[i, 0] * z[0] + A[i, 1] * z[1] + A[i, 2] * z[2]
-        dk[i] = ak - gain * d[i] - az + zdot[i]
+        dk[i] = (ak - gain * d[i]) + (-az + zdot[i])  # A k - s (1 + d'd)^3 d + phi
     return dd
 
 
 @njit(cache=True)
 def carried(A, tau, x, out, memo_tau, memo_phi, memo_n, work):
-    """out = exp(A tau') x, tau' = tau rounded to AGE_QUANTUM (the ages of one tick's stages
+    """out = exp(A tau') x, tau' = tau rounded to whole ns (AGE_STEPS) (the ages of one tick's stages
     recur tick after tick but for their last bits); exp(A tau') looked up in the row's memo of
     the last MEMO ages (memo_tau, memo_phi (MEMO, 3, 3), memo_n (1,): how many were made),
     else made (in the scratch ``work``) and kept."""
-    tau = math.floor(tau / AGE_QUANTUM + 0.5) * AGE_QUANTUM
+    tau = math.floor(tau * AGE_STEPS + 0.5) / AGE_STEPS  # the double nearest a whole ns
     phi = memo_phi[0]
     found = False
     for m in range(min(memo_n[0], MEMO)):
@@ -193,7 +193,17 @@ def observer_scratch(neighbours):
 
 @njit(cache=True)
 def coriolis_damping(c, u, v, r, out):
-    """C(nu) nu + D(nu) nu (N, N, N m) of the planar model with coefficients c (MODEL order):
+    """C(nu) nu + D(nu) nu (N, N, N m) of the planar model with coefficients c (MODEL order)
+    (:func:`coriolis_and_damping`)."""
+    cor, damp = np.empty(3), np.empty(3)
+    coriolis_and_damping(c, u, v, r, cor, damp)
+    for k in range(3):
+        out[k] = cor[k] + damp[k]
+
+
+@njit(cache=True)
+def coriolis_and_damping(c, u, v, r, cor, damp):
+    """C(nu) nu and D(nu) nu (N, N, N m) of the planar model with coefficients c (MODEL order):
     Fossen 2021, eqs. 6.99-6.100, and the CyberShip II damping polynomial (Skjetne et al. 2004,
     eq. 8)."""
     m, xg = c[C_M], c[C_XG]
@@ -205,9 +215,9 @@ def coriolis_damping(c, u, v, r, out):
     d23 = -c[C_YR] - c[C_YVR] * av - c[C_YRR] * ar
     d32 = -c[C_NV] - c[C_NVV] * av - c[C_NRV] * ar
     d33 = -c[C_NR] - c[C_NVR] * av - c[C_NRR] * ar
-    out[0] = (-m * (xg * r + v) * r - a2 * r) + d11 * u
-    out[1] = (m * u * r + a1 * r) + (d22 * v + d23 * r)
-    out[2] = (m * xg * u * r + a2 * u - a1 * v) + (d32 * v + d33 * r)
+    cor[0], damp[0] = -m * (xg * r + v) * r - a2 * r, d11 * u
+    cor[1], damp[1] = m * u * r + a1 * r, d22 * v + d23 * r
+    cor[2], damp[2] = m * xg * u * r + a2 * u - a1 * v, d32 * v + d33 * r
 
 
 @njit(cache=True)
@@ -227,13 +237,13 @@ def fuzzy_gain(x, sigma):
 @njit(cache=True)
 def ado_update(c, M, M_inv, gamma, lam, sigma, estimate, u, v, r, given, dt, tau0, vecs):
     """One forward-Euler step of the ADO (eqs. 21-24) for one row: sigma and estimate (3,) in
-    place; tau0 (3,) = sigma - nu before the step (vecs: four scratch 3-vectors)."""
+    place; tau0 (3,) = sigma - nu before the step (vecs: five scratch 3-vectors)."""
     nu = (u, v, r)
-    cd, f, pred, push = vecs[0], vecs[1], vecs[2], vecs[3]
-    coriolis_damping(c, u, v, r, cd)
+    cor, damp, f, pred, push = vecs[0], vecs[1], vecs[2], vecs[3], vecs[4]
+    coriolis_and_damping(c, u, v, r, cor, damp)
     for k in range(3):
         tau0[k] = sigma[k] - nu[k]
-        f[k] = given[k] - cd[k] + estimate[k]
+        f[k] = ((given[k] - cor[k]) - damp[k]) + estimate[k]
     _mv(M_inv, f, pred)
     alpha = math.sqrt(tau0[0] * tau0[0] + tau0[1] * tau0[1] + tau0[2] * tau0[2])
     for k in range(3):
@@ -264,7 +274,7 @@ def ado_fismc_rows(dt, t, pos, heading, vel_body, omega, achieved, nb_count, nb_
     first = np.empty((2, 3))
     tau0, given, e, e_dot, S, kk, sw = vecs[0], vecs[1], vecs[2], vecs[3], vecs[4], vecs[5], vecs[6]
     kdd, jdn, acc, body, cd, piv = vecs[7], vecs[8], vecs[9], vecs[10], vecs[11], vecs[12]
-    ado_vecs = vecs[13:17]
+    ado_vecs, damp = vecs[13:18], vecs[18]
     scratch = observer_scratch(nb_b.shape[1])
     for i in range(pos.shape[0]):
         g = gains[i]
@@ -338,11 +348,11 @@ def ado_fismc_rows(dt, t, pos, heading, vel_body, omega, achieved, nb_count, nb_
         body[1] = -sn * acc[0] + cs * acc[1]
         body[2] = acc[2]
         _mv(M[i], body, piv)
-        coriolis_damping(model[i], u, v, r, cd)
+        coriolis_and_damping(model[i], u, v, r, cd, damp)
         cut = False
         for c in range(3):
             pw = estimate[i, c] if g[G_ADO] != 0.0 else 0.0
-            value = piv[c] + cd[c] - pw
+            value = ((piv[c] + cd[c]) + damp[c]) - pw
             lim = g[G_LIMIT + c]
             cut = cut or abs(value) > lim
             pi[i, c] = min(max(value, -lim), lim)

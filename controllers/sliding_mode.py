@@ -110,5 +110,5 @@ class DisturbanceObserver:
         tau0 = np.empty(3)
         K.ado_update(self._c, self.model.M, self.model.M_inv, self.gamma, self.lam, self.sigma,
                      self.estimate, nu[0], nu[1], nu[2], np.asarray(pi_applied, float), float(dt),
-                     tau0, np.empty((4, 3)))
+                     tau0, np.empty((5, 3)))
         return tau0

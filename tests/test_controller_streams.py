@@ -2,7 +2,16 @@
 (tests/controller_streams.py): built anew from the recorded parameters and fed the recorded
 inputs in order, every law gives the recorded command, signals and broadcast payload to 1e-12
 relative (1e-12 absolute near zero). Reference: the streams themselves, written by the laws'
-per-vehicle implementation before they were batched."""
+per-vehicle implementation before they were batched.
+
+One exception, derived, not fitted: seed 001's laws differentiate their observer's rate over
+one tick (kd_ddot = (d kappa_hat/dt - its last value) / dt, eq. 27) and multiply it by the mass
+matrix, so a difference of a few units in the last place of kappa_hat's rate (the matrix
+exponential that carries the neighbours' estimates is compiled now, not SciPy's: both exact to
+the last bits, not in the same bits) reaches the forces as M delta / dt: with delta <= 8 ulp of
+|d kappa_hat/dt| <= 2 m/s (3.5e-15), M <= 67 kg (the heaviest row's m - Y_vdot) and dt =
+0.01 s, 2.4e-11 N. Their values are compared to that absolute bound (measured: 3.4e-12 N, on
+one tick of the no-ADO case; 1e-15 relative elsewhere)."""
 
 from __future__ import annotations
 
@@ -14,6 +23,7 @@ import pytest
 from tests import controller_streams
 
 STREAMS = controller_streams.load() if controller_streams.STREAMS.exists() else {}
+DIFFERENTIATING = {"ado_fismc": 2.4e-11, "conventional_smc": 2.4e-11}  # law -> absolute bound
 
 
 def _flatten(x, where: str, numbers: list, paths: list, exact: list) -> None:
@@ -40,15 +50,15 @@ def _flatten(x, where: str, numbers: list, paths: list, exact: list) -> None:
         paths.extend([where] * a.size)
 
 
-def assert_same(got, want, where: str = "") -> None:
-    """Nested dicts, sequences, dataclasses, arrays and numbers equal to 1e-12 relative (1e-12
+def assert_same(got, want, where: str = "", atol: float = 1e-12) -> None:
+    """Nested dicts, sequences, dataclasses, arrays and numbers equal to 1e-12 relative (``atol``
     absolute near zero); the structure, strings and flags exactly."""
     g, w = ([], [], []), ([], [], [])
     _flatten(got, where, *g)
     _flatten(want, where, *w)
     assert g[2] == w[2], next((a, b) for a, b in zip(g[2] + [None], w[2] + [None]) if a != b)
     a, b = np.array(g[0]), np.array(w[0])
-    close = np.isclose(a, b, rtol=1e-12, atol=1e-12) | (np.isnan(a) & np.isnan(b))
+    close = np.isclose(a, b, rtol=1e-12, atol=atol) | (np.isnan(a) & np.isnan(b))
     if not close.all():
         k = int(np.argmin(close))
         raise AssertionError(f"{w[1][k]}: {a[k]!r} != {b[k]!r} (1e-12 relative)")
@@ -63,12 +73,13 @@ def replay(stream: dict) -> int:
     steps = 0
     for kind, vid, t, given, out in stream["calls"]:
         c, want = controllers[vid], out
+        atol = DIFFERENTIATING.get(stream["controllers"][vid][0], 1e-12)
         if kind == "broadcast":
-            assert_same(c.broadcast(t), want, f"{vid} broadcast at t = {t}")
+            assert_same(c.broadcast(t), want, f"{vid} broadcast at t = {t}", atol)
             continue
         obs, neighbours, target = given
         command = c.step(t, obs, neighbours, target)
-        assert_same((command, c.signals), want, f"{vid} at t = {t}")
+        assert_same((command, c.signals), want, f"{vid} at t = {t}", atol)
         steps += 1
     return steps
 
@@ -120,9 +131,10 @@ def replay_batched(stream: dict) -> int:
                 continue
             assert all(c is not None for c in calls), f"{key}: not all of {ids} due together"
             t = calls[0][0]
+            atol = DIFFERENTIATING.get(key[0], 1e-12)
             if any(v in broadcasts for v in ids):  # what the group sent before it acted
                 for vid, got in zip(ids, built[key].broadcast(t)):
-                    assert_same(got, broadcasts[vid], f"{vid} broadcast (batched) at t = {t}")
+                    assert_same(got, broadcasts[vid], f"{vid} broadcast (batched) at t = {t}", atol)
             obs = ObservationBatch.stack(ids, [c[1][0] for c in calls])
             targets = TargetBatch.stack([c[1][2] for c in calls])
             law = built[key]
@@ -132,7 +144,7 @@ def replay_batched(stream: dict) -> int:
                 got = ({k: float(v[i]) if v.ndim == 1 else tuple(v[i].tolist())
                         for k, v in command.items()},
                        {k: float(v[i]) for k, v in law.signals.items() if not np.isnan(v[i])})
-                assert_same(got, (want_command, want_signals), f"{vid} (batched) at t = {t}")
+                assert_same(got, (want_command, want_signals), f"{vid} (batched) at t = {t}", atol)
                 rows += 1
 
     pending, broadcasts = {}, {}

@@ -348,6 +348,27 @@ def test_seed003s_auvs_fly_natively_over_their_acoustic_link_as_the_python_path_
     _assert_same(whole, resumed)
 
 
+@pytest.mark.parametrize("name", ["seed001_cs2_formation_scaled", "seed001_cs2_formation_smc"])
+def test_seed001s_vessels_fly_natively_as_the_python_path_does(name, tmp_path):
+    # ado_fismc (or the conventional SMC) for the four CyberShip II inside mj_step: each
+    # observer's RK4 sub-steps on its compiled offsets, its neighbours' estimates (their
+    # payloads, none before an observer starts) heard over the ring without delay (two phases:
+    # what was sent at this instant is heard), the ADO, surface and allocation; bit for bit
+    # with the Python path (which runs the same rows), and across a checkpoint
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(name, 20.0)
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativeAdoFismcGroup"]
+    assert status == "ok" and r.comms.radio is not None
+    assert r.native_loop.control.header[TC.CB_SPLIT] == 1  # two phases: no delay
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    assert r.comms.statistics(20.0) == rp.comms.statistics(20.0)
+    assert not [task for task in r._wake.tasks if task.kind == "control"]
+    whole, resumed = _whole_and_resumed(prepare(name, duration=2.0), 1.07, tmp_path,
+                                        lambda r: r.native_loop is not None,
+                                        lambda r: r.native_loop is not None)
+    _assert_same(whole, resumed)
+
+
 def test_the_ticks_current_is_the_environments():
     # the current an AUV tick reads (swarm_sim.native.kernels._current_at) against the
     # environment's own (np.interp in a depth table), bit for bit at random depths in and

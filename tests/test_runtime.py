@@ -130,7 +130,7 @@ def test_resolved_yaml_reproduces_the_run_bit_for_bit(tmp_path):
 def test_stepping_the_runner_is_the_same_run(tmp_path):
     plan = prepare("usv_column_obstacles", duration=4.0)
     whole = execute(plan, record=False).timeseries
-    runner = Runner(plan)
+    runner = Runner(plan, native=False)  # the Python path's instants (the run native: the same)
     runner.reset()
     instants = 0
     while not runner.done:

@@ -145,7 +145,7 @@ def test_a_snapshot_is_the_sample_of_now(name):
         assert e == a[f"{vid}/formation_error"][-1]
 
 
-@pytest.mark.parametrize("name", ["seed002_remus_school_seamount_ci", "usv_column_obstacles"])
+@pytest.mark.parametrize("name", ["seed002_remus_school_seamount_ci", "mission_search_ci"])
 def test_samples_sent_in_blocks_are_those_sent_one_by_one(name):
     # Runner.run keeps the runner's own samples (a Python-path run) to send 64 at a time, with
     # each one's signals as they were then; stepping by hand sends each at once: the same

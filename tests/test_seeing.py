@@ -131,9 +131,11 @@ class _Viewer:
 def test_the_viewer_runs_at_the_asked_speed_and_pauses():
     from swarm_sim.runtime import prepare
     from swarm_sim.runtime.loop import Runner
-    from swarm_sim.viewer import Pacer
+    from swarm_sim.viewer import REFRESH_HZ, Pacer
 
-    runner = Runner(prepare("usv_column_obstacles", duration=5.0))
+    # as swarm_sim.viewer.view builds it: the runner returns at least at the refresh rate (its
+    # vessels tick natively, inside MuJoCo's step, and would let it sleep to the run's end)
+    runner = Runner(prepare("usv_column_obstacles", duration=5.0), frame_rate=REFRESH_HZ)
     runner.reset()
     now = [0.0]
     slept = []
@@ -152,7 +154,7 @@ def test_the_viewer_runs_at_the_asked_speed_and_pauses():
     assert pacer.paused
     pacer.key(Pacer.RIGHT)  # one instant while paused
     pacer.run(_Viewer(50), clock=lambda: now[0], sleep=sleep)  # paused: one instant, then waits
-    assert runner.time == pytest.approx(0.05)  # one instant: the next 20 Hz sample
+    assert 0.0 < runner.time <= 1.0 / REFRESH_HZ + 1e-9  # one instant: the next refresh at most
 
 
 @pytest.mark.parametrize("n", [1, 999, 1000, 1001, 36001])

@@ -3,20 +3,20 @@ step, so that the runner wakes only where Python is needed.
 
 A group qualifies (:func:`why_not_native` says why one does not) when its law has a compiled
 tick (today ``quadrotor_pid``, ``usv_los_pid``, ``auv_los_pid``, seed 000's
-``adaptive_fixed_time`` and seed 004's ``pigeon_swarm``: :mod:`swarm_sim.native.quadrotor_tick`,
-:mod:`swarm_sim.native.usv_tick`, :mod:`swarm_sim.native.auv_tick`,
-:mod:`swarm_sim.native.aft_tick`, :mod:`swarm_sim.native.pigeon_tick`) and nothing of its tick
-needs Python: every member's target
-is a path of time alone (its own reference, or none) or a formation slot from its leader's state
-as heard (a *follower*: then only where the run's comms are compiled radio and every sender
-native; so too a law that reads its inbox itself or adds a payload to its messages), its
-navigation sensor has no delay, it has no sonar, map or mission sensor (a proximity sensor only
-for a law whose tick senses it, among spheres and cylinders), it sends only over networks
-without a bit rate, TDMA, acoustic travel or range (their rules are Python's today) and with no
-event-triggered policy, the scenario's faults (if any) only change the world's model at their
-times (a thruster's thrust, a stuck fin: the runner wakes at their instants), and the world
-steps with the native passive step under an integrator that calls the control callback once per
-step (not RK4).
+``adaptive_fixed_time``, seed 001's ``ado_fismc`` and ``conventional_smc``, seed 003's
+``cascade_backstepping`` and seed 004's ``pigeon_swarm`` and its potential-field baseline:
+the ``*_tick`` modules of :mod:`swarm_sim.native`) and nothing of its tick needs Python: every
+member's target is a function of time alone (its own reference, a formation slot on the
+scenario's reference, or none) or a formation slot from its leader's state as heard (a
+*follower*: then only where the run's comms are compiled radio and every sender native; so
+too a law that reads its inbox itself or adds a payload to its messages, and every group
+whose messages go over an acoustic network), its navigation sensor has no delay, it has no
+sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
+spheres and cylinders), it sends only over networks without a bit rate, TDMA or range (their
+rules are Python's today) and with no event-triggered policy, the scenario's faults (if any)
+only change the world's model at their times (a thruster's thrust, a stuck fin: the runner
+wakes at their instants), and the world steps with the native passive step under an
+integrator that calls the control callback once per step (not RK4).
 
 A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
 every due group observes (its messages written), the messages go on the air and what is due is
