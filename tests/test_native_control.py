@@ -348,6 +348,26 @@ def test_seed003s_auvs_fly_natively_over_their_acoustic_link_as_the_python_path_
     _assert_same(whole, resumed)
 
 
+def test_a_blackout_cuts_the_compiled_links_at_its_times(tmp_path):
+    # seed 003 on its circle with the acoustic star cut from 40 s for 30 s: the runner wakes at
+    # the blackout's start and clear, compiled radio sends nothing over the cut links meanwhile
+    # (counted as blacked out) and the followers carry their last messages on; bit for bit with
+    # the Python path, and resumed from a checkpoint taken during the blackout
+    name = "seed003_remus_circle_blackout"
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(name, 75.0)
+    assert r.comms.radio is not None and status == "ok"
+    _assert_same(series, series_p)
+    assert stats == stats_p
+    assert r.comms.statistics(75.0) == rp.comms.statistics(75.0)
+    assert r.comms.blacked_out == rp.comms.blacked_out > 0
+    cuts = [e for e in r.events if "blackout" in e[1]]
+    assert len(cuts) == 2 and cuts == [e for e in rp.events if "blackout" in e[1]]
+    whole, resumed = _whole_and_resumed(prepare(name, duration=75.0), 45.3, tmp_path,
+                                        lambda r: r.native_loop is not None,
+                                        lambda r: r.native_loop is not None)
+    _assert_same(whole, resumed)
+
+
 @pytest.mark.parametrize("name", ["seed001_cs2_formation_scaled", "seed001_cs2_formation_smc"])
 def test_seed001s_vessels_fly_natively_as_the_python_path_does(name, tmp_path):
     # ado_fismc (or the conventional SMC) for the four CyberShip II inside mj_step: each

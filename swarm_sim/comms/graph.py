@@ -78,8 +78,8 @@ class CommGraph:
         self.heard_order: list[list[int]] = [[] for _ in range(n)]  # senders, first heard first
         self.inbox = Inboxes(self)
         # links a fault has cut: (network name or None for all, sender or None, receiver or None)
-        self.blocked: set = set()
-        self.blacked_out = 0  # messages not sent over a cut link
+        self._blocked: set = set()
+        self._blacked_out = 0  # messages not sent over a cut link
         self._receivers = {(k, vid): np.array([self.index[r] for r in rs], np.int64)
                            for k, net in enumerate(self.networks) for vid, rs in net.receivers.items()}
         self._queue: list = []
@@ -97,6 +97,23 @@ class CommGraph:
         if why is None:
             self.radio = CompiledRadio(self, payloads)
         return why
+
+    @property
+    def blocked(self) -> set:
+        """The links a fault has cut: (network name or None for all, sender or None, receiver
+        or None) triples."""
+        return self._blocked
+
+    @blocked.setter
+    def blocked(self, links: set) -> None:
+        self._blocked = set(links)
+        if self.radio is not None:
+            self.radio.block(self._blocked)
+
+    @property
+    def blacked_out(self) -> int:
+        """Link messages not sent over a cut link."""
+        return self._blacked_out + (int(self.radio.blacked_out[0]) if self.radio is not None else 0)
 
     @property
     def acoustic(self) -> bool:
@@ -318,7 +335,7 @@ class CommGraph:
                        and (r is None or r == receiver) for net, s, r in self.blocked)
 
         keep = np.array([not cut(self.ids[r]) for r in receivers.tolist()], bool)
-        self.blacked_out += int(len(receivers) - np.count_nonzero(keep))
+        self._blacked_out += int(len(receivers) - np.count_nonzero(keep))
         return receivers[keep] if len(receivers) else receivers
 
     def deliver(self, t: float) -> None:

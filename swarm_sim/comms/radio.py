@@ -40,8 +40,8 @@ STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (t
 
 def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why."""
-    if graph.blocked or graph.policies:
-        return "links can be cut or vehicles broadcast on events"
+    if graph.policies:
+        return "vehicles broadcast on events"
     if graph.silent:
         return "nobody sends"
     for net in graph.networks:
@@ -98,6 +98,9 @@ class CompiledRadio:
         # joints (the world's qpos, bound when the loop attaches to it)
         self.sound_speed = np.array([net.sound_speed or 0.0 for net in nets], float)
         self.qpos, self.qpos_adr = np.zeros(3), np.zeros(n, np.int64)
+        self.net_names = [net.name for net in nets]
+        self.cut = np.zeros((K, n, n), np.uint8)  # (network, sender, receiver): links a fault cut
+        self.blacked_out = np.zeros(1, np.int64)  # link messages not sent over them
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
         self.fields = np.zeros((n, n, self.width))
@@ -136,6 +139,16 @@ class CompiledRadio:
             if not a.flags.c_contiguous:
                 raise RuntimeError(f"compiled radio: {name} must be contiguous (a bug)")
             h[R.R_COUNTS + j] = a.ctypes.data
+
+    def block(self, blocked: set) -> None:
+        """The links cut (the comms graph's ``blocked``: (network or None, sender or None,
+        receiver or None) triples, None for any)."""
+        self.cut[:] = 0
+        for net, sender, receiver in blocked:
+            ks = [k for k, name in enumerate(self.net_names) if net is None or name == net]
+            ss = [self.ids.index(sender)] if sender is not None else range(len(self.ids))
+            rs = [self.ids.index(receiver)] if receiver is not None else range(len(self.ids))
+            self.cut[np.ix_(ks, list(ss), list(rs))] = 1
 
     def bind(self, world) -> None:
         """Read the true positions (acoustic travel times) from ``world``'s MuJoCo data."""

@@ -23,7 +23,9 @@ Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` 
 ``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
 bug: the runner fills it for every message until its next wake-up), 2: the heap overflowed (a
 bug likewise); off 1: sending does nothing (a block of steps replayed to find a divergence).
-``pool`` is [entries in the heap, entries queued so far, free places].
+``pool`` is [entries in the heap, entries queued so far, free places]. ``cut`` (network,
+sender, receiver) marks the links a fault has cut (a blackout): a message is not sent over
+them, and ``blacked_out`` counts the link messages not sent, as the comms graph does.
 """
 
 from __future__ import annotations
@@ -42,10 +44,10 @@ R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
           "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "sent_at", "fields",
           "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
-          "qpos_adr", "bits_bare")
+          "qpos_adr", "bits_bare", "cut", "blacked_out")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
  Q_INT, HEAP, FREE, POOL, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
- STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+ STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE, CUT, BLACKED_OUT) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
@@ -136,17 +138,26 @@ def send(hr, s, t, fields):
     pool = carray(_i64(hr[POOL]), 3)
     qpos, adr = carray(_f64(hr[QPOS]), hr[R_NQ]), carray(_i64(hr[QPOS_ADR]), n)
     stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
+    cut, blacked = carray(_u8(hr[CUT]), (K, n, n)), carray(_i64(hr[BLACKED_OUT]), 1)
     for k in range(K):
         nr = nrec[k, s]
         if nr == 0 or t - last[k, s] < interval[k] - EPS:
             continue
         last[k, s] = t
+        live = 0
+        for j in range(nr):
+            live += 1 - cut[k, s, receivers[k, s, j]]
+        blacked[0] += nr - live
+        if live == 0:  # every link cut: nothing goes out
+            continue
         tx[0, k, s] += 1
         tx[1, k, s] += bits[k, s]
-        totals[k, 0] += nr
+        totals[k, 0] += live
         totals[k, 3] += bits[k, s]
         for j in range(nr):
             r = receivers[k, s, j]
+            if cut[k, s, r]:
+                continue
             links[L_SENT, k, r, s] += 1
             links[L_BITS_SENT, k, r, s] += bits[k, s]
             if loss[k] > 0.0:

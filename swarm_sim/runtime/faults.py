@@ -77,14 +77,17 @@ CHANNELS = ("position", "velocity", "attitude", "rates")
 FIELD = {"position": "position", "velocity": "velocity", "attitude": "rpy", "rates": "omega_body"}
 
 
-WORLD_ONLY = ("thruster", "fin_stuck")  # faults that change only the model the physics reads
+# faults a native run goes on through: they change only the model the physics reads, or the
+# links compiled radio carries
+TIMED_ONLY = ("thruster", "fin_stuck", "comms_blackout")
 
 
-def world_only(faults) -> bool:
-    """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck) and
-    starts and clears by its time alone (no condition): a run's native ticks go on through
-    them, the runner waking at their instants (:meth:`Faults.next_change`)."""
-    return all(c.type in WORLD_ONLY and c.when is None for c in faults)
+def timed_only(faults) -> bool:
+    """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck) or
+    cuts links (a comms blackout), and starts and clears by its time alone (no condition): a
+    run's native ticks go on through them, the runner waking at their instants
+    (:meth:`Faults.next_change`) to start and clear them."""
+    return all(c.type in TIMED_ONLY and c.when is None for c in faults)
 
 
 class Faults:

@@ -14,8 +14,8 @@ whose messages go over an acoustic network), its navigation sensor has no delay,
 sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
 spheres and cylinders), it sends only over networks without a bit rate, TDMA or range (their
 rules are Python's today) and with no event-triggered policy, the scenario's faults (if any)
-only change the world's model at their times (a thruster's thrust, a stuck fin: the runner
-wakes at their instants), and the world steps with the native passive step under an
+only change the world's model or cut links at their times (a thruster's thrust, a stuck fin, a
+blackout over compiled radio: the runner wakes at their instants), and the world steps with the native passive step under an
 integrator that calls the control callback once per step (not RK4).
 
 A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
@@ -73,7 +73,7 @@ from swarm_sim.native import (
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
-from swarm_sim.runtime.faults import world_only
+from swarm_sim.runtime.faults import timed_only
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
@@ -111,8 +111,8 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "the world does not step with the native passive step once per step"
     if runner.mission is not None:
         return "missions run in Python"
-    if sc.faults and not world_only(sc.faults):
-        return "faults other than thrusters and stuck fins at their times run in Python"
+    if sc.faults and not timed_only(sc.faults):
+        return "faults other than thrusters, stuck fins and blackouts at their times run in Python"
     comms = runner.comms
     if not all(net.compiles for net in comms.networks):
         return "networks with a bit rate, TDMA or a range run in Python"
@@ -891,10 +891,12 @@ class NativeLoop:
                 chosen.append(native_kind(group.law)(group, every, comms))
         # followers read their inboxes inside the step, and a payload lives only in the compiled
         # inbox tables: such groups only with compiled radio; so too every group's messages
-        # over an acoustic network (their travel times from the true positions at sending)
+        # over an acoustic network (their travel times from the true positions at sending), and
+        # where a blackout cuts links (compiled radio cuts them at the instants they are sent)
         ids = {v for g in chosen for v in g.group.ids}
+        cuts = any(c.type == "comms_blackout" for c in runner.plan.scenario.faults)
         if why_not_compiled(comms, ids) is not None:
-            chosen = [g for g in chosen if not (g.needs_radio or comms.acoustic)]
+            chosen = [g for g in chosen if not (g.needs_radio or comms.acoustic or cuts)]
         return cls(chosen) if chosen else None
 
     def payloads(self) -> dict:
