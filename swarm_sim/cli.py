@@ -715,6 +715,19 @@ def _error_log(args) -> Path:
     return candidates[-1]
 
 
+def _interrupted(argv) -> int:
+    """EXIT_INTERRUPTED; as the command itself (no ``argv``), the process ends here: an
+    interrupt can land inside numba's compiler, whose state the interpreter's teardown then
+    crashed on (seen: SIGSEGV after the message, under load), and nothing is written yet."""
+    if argv is None:
+        import os
+
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)
+    return EXIT_INTERRUPTED
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -738,12 +751,12 @@ def main(argv: list[str] | None = None) -> int:
             how = "SIGTERM" if isinstance(exc, _Terminated) else "SIGINT (Ctrl-C)"
             print(f"swarm-sim {args.command}: interrupted by {how} before it had written anything",
                   file=sys.stderr)
-            return EXIT_INTERRUPTED
+            return _interrupted(argv)
         except Exception as exc:  # not the user's fault: say so in one line, keep the traceback
             if _INTERRUPTED:  # an interrupt swallowed in a library callback, resurfacing as its error
                 print(f"swarm-sim {args.command}: interrupted by {_INTERRUPTED[0]} before it had "
                       "written anything", file=sys.stderr)
-                return EXIT_INTERRUPTED
+                return _interrupted(argv)
             log = _error_log(args)
             print(f"error: {type(exc).__name__}: {exc}\n"
                   f"swarm-sim {args.command}: this is a bug in swarm-sim, not a problem with your input; "

@@ -164,6 +164,12 @@ class Expression:
             return None
         return np.array(ops, np.int64), np.array(args, float)
 
+    def __getstate__(self):
+        return {"source": self.source}  # parsed again on loading (its closures do not pickle)
+
+    def __setstate__(self, state):
+        self.__init__(state["source"])
+
     def at_times(self, times) -> np.ndarray:
         """The values at several times (s), as calling it at each gives them: its compiled
         program where it has one (:meth:`program`), else one call per time."""

@@ -14,9 +14,10 @@ whose messages go over an acoustic network), its navigation sensor has no delay,
 sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
 spheres and cylinders), it sends only over networks without a bit rate, TDMA or range (their
 rules are Python's today) and with no event-triggered policy, the scenario's faults (if any)
-only change the world's model or cut links at their times (a thruster's thrust, a stuck fin, a
-blackout over compiled radio: the runner wakes at their instants), and the world steps with the native passive step under an
-integrator that calls the control callback once per step (not RK4).
+only change the world's model or cut links at their times (a thruster's thrust, a stuck fin,
+a blackout over compiled radio: the runner wakes at their instants), and the world steps with
+the native passive step under an integrator that calls the control callback once per step (not
+RK4).
 
 A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
 every due group observes (its messages written), the messages go on the air and what is due is
