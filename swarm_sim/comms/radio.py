@@ -10,8 +10,9 @@ uniform draw per receiver from the run's comms generator, in the order the broad
 them); a kept copy reaches the inbox ``delay`` s after it was sent, plus on an acoustic network
 the range between the true positions at sending over the speed of sound; a receiver keeps, per
 sender, the newest delivered message by send time (of equal ones the last delivered). The
-pending arrivals of all networks are one heap, popped by (due time, order queued) as the
-graph's queue is. The compiled loops are
+pending arrivals are a ring per radio network (a constant delay keeps each in time order) and
+one heap for the acoustic ones, merged on delivery by (due time, order queued) as the graph's
+queue is. The compiled loops are
 :mod:`swarm_sim.native.radio`'s, over a block of this object's arrays, so MuJoCo's control
 callback sends and delivers between the runner's wake-ups (the losses' uniform draws taken in
 order from a stream filled ahead from the comms generator). The inbox tables are receiver x
@@ -87,13 +88,17 @@ class CompiledRadio:
         self.tx = np.zeros((2, K, n), np.int64)  # transmissions, bits transmitted
         self._view_counts()
         self.totals = np.zeros((K, 4), np.int64)  # sent, delivered, dropped, bits transmitted
-        # the pending arrivals of every network: one heap of entries keyed on (due, order queued)
+        # the pending arrivals: entries of one pool, in a ring per radio network and in one heap
+        # keyed on (due, order queued) for the acoustic ones
         self.cap = 64
         self.q_float = np.zeros((self.cap, 2 + self.width))  # due, send time, fields
         self.q_int = np.zeros((self.cap, R.QI_SIZE), np.int64)  # order queued, sender, receiver, network
-        self.heap = np.zeros(self.cap, np.int64)  # entries' places in heap order
+        self.heap = np.zeros(self.cap, np.int64)  # acoustic entries' places in heap order
+        self.fifo = np.zeros((K, self.cap), np.int64)  # radio entries' places, per network in order
+        self.ends = np.zeros((K, 2), np.int64)  # each ring's head and tail (counters)
         self.free = np.arange(self.cap)[::-1].copy()  # free places (a stack)
-        self.pool = np.array([0, 0, self.cap], np.int64)  # entries, queued so far, free places
+        # entries pending, queued so far, free places, in the heap, links cut
+        self.pool = np.array([0, 0, self.cap, 0, 0], np.int64)
         # acoustic networks: sound speed (m/s; 0 for radio), the true positions at their free
         # joints (the world's qpos, bound when the loop attaches to it)
         self.sound_speed = np.array([net.sound_speed or 0.0 for net in nets], float)
@@ -149,6 +154,7 @@ class CompiledRadio:
             ss = [self.ids.index(sender)] if sender is not None else range(len(self.ids))
             rs = [self.ids.index(receiver)] if receiver is not None else range(len(self.ids))
             self.cut[np.ix_(ks, list(ss), list(rs))] = 1
+        self.pool[R.P_CUT] = int(self.cut.sum())
 
     def bind(self, world) -> None:
         """Read the true positions (acoustic travel times) from ``world``'s MuJoCo data."""
@@ -205,11 +211,15 @@ class CompiledRadio:
         qf[:self.cap], qi[:self.cap] = self.q_float, self.q_int
         heap, free = np.zeros(cap, np.int64), np.zeros(cap, np.int64)
         heap[:self.cap] = self.heap
+        fifo = np.zeros((len(self.delay), cap), np.int64)  # each ring from its head, in order
+        for k, (head, tail) in enumerate(self.ends.tolist()):
+            fifo[k, :tail - head] = self.fifo[k, np.arange(head, tail) % self.cap]
+            self.ends[k] = 0, tail - head
         n_free = int(self.pool[R.P_FREE])
         free[:n_free] = self.free[:n_free]
         free[n_free:n_free + cap - self.cap] = np.arange(cap - 1, self.cap - 1, -1)
         self.pool[R.P_FREE] = n_free + cap - self.cap
-        self.q_float, self.q_int, self.heap, self.free, self.cap = qf, qi, heap, free, cap
+        self.q_float, self.q_int, self.heap, self.free, self.fifo, self.cap = qf, qi, heap, free, fifo, cap
         self._write_header()
 
     def pump(self, control_address: int, t: float) -> None:

@@ -9,9 +9,11 @@ its uniform draw is below the network's loss (the draws read in order from a str
 fills ahead from the comms generator); a kept copy is due ``delay`` s after sending, plus, on
 an acoustic network (a ``sound_speed`` c > 0), the travel time d / c over the range d between
 the sender's and the receiver's true positions at sending (``qpos`` at their free joints).
-The pending arrivals of every network are one binary heap keyed on (due, order queued), so
-delivering pops them in the order the comms graph's queue does and keeps, per receiver and
-sender, the newest by send time.
+The pending arrivals are entries of one pool, in a first-in first-out ring per radio network
+(a constant delay keeps them in time order) and in one binary heap keyed on (due, order queued)
+for the acoustic ones (their travel times differ per receiver); delivering takes the earliest
+of the rings' heads and the heap's top by (due, order queued), the order the comms graph's
+queue pops them in, and keeps, per receiver and sender, the newest by send time.
 
 A message is ``R_F`` numbers: the seven navigation fields (position, velocity, heading), then
 the payload its sender's law adds (a fixed width per law, zeros past a sender's own), and its
@@ -23,7 +25,8 @@ Block layout (int64): ``R_COUNTS`` counts, then the addresses of :data:`ARRAYS` 
 ``state`` is [stream position, stream filled, status, off]; status 1: the stream ran dry (a
 bug: the runner fills it for every message until its next wake-up), 2: the heap overflowed (a
 bug likewise); off 1: sending does nothing (a block of steps replayed to find a divergence).
-``pool`` is [entries in the heap, entries queued so far, free places]. ``cut`` (network,
+``pool`` is [entries pending, entries queued so far, free places, entries in the heap, links
+cut]. ``cut`` (network,
 sender, receiver) marks the links a fault has cut (a blackout): a message is not sent over
 them, and ``blacked_out`` counts the link messages not sent, as the comms graph does.
 """
@@ -42,18 +45,18 @@ EPS = 1e-9  # s: modem intervals (the comms graph's tolerance)
 DUE = 1e-12  # s: arrival times
 R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
-          "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "sent_at", "fields",
+          "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "fifo", "ends", "sent_at", "fields",
           "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
           "qpos_adr", "bits_bare", "cut", "blacked_out")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
- Q_INT, HEAP, FREE, POOL, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
+ Q_INT, HEAP, FREE, POOL, FIFO, ENDS, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
  STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE, CUT, BLACKED_OUT) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
 QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_BITS, QI_SIZE = range(6)  # q_int columns
 S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
-P_SIZE, P_QUEUED, P_FREE = range(3)
+P_SIZE, P_QUEUED, P_FREE, P_HEAP, P_CUT = range(5)
 
 
 @njit(cache=True)
@@ -73,7 +76,8 @@ def _push(heap, pool, free, qf, qi):
     """Add the entry at place free[pool[P_FREE] - 1] (just filled) to the heap."""
     pool[P_FREE] -= 1
     e = free[pool[P_FREE]]
-    j = pool[P_SIZE]
+    j = pool[P_HEAP]
+    pool[P_HEAP] += 1
     pool[P_SIZE] += 1
     while j > 0:  # sift up
         parent = (j - 1) // 2
@@ -89,8 +93,9 @@ def _pop(heap, pool, free, qf, qi):
     """Take the earliest entry off the heap (its place freed, its contents left for the
     caller to read before the next push)."""
     top = heap[0]
+    pool[P_HEAP] -= 1
     pool[P_SIZE] -= 1
-    size = pool[P_SIZE]
+    size = pool[P_HEAP]
     if size > 0:
         e, j = heap[size], 0
         while True:  # sift down
@@ -135,7 +140,8 @@ def send(hr, s, t, fields):
     totals = carray(_i64(hr[TOTALS]), (K, 4))
     qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
     heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
-    pool = carray(_i64(hr[POOL]), 3)
+    pool = carray(_i64(hr[POOL]), 5)
+    fifo, ends = carray(_i64(hr[FIFO]), (K, cap)), carray(_i64(hr[ENDS]), (K, 2))
     qpos, adr = carray(_f64(hr[QPOS]), hr[R_NQ]), carray(_i64(hr[QPOS_ADR]), n)
     stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
     cut, blacked = carray(_u8(hr[CUT]), (K, n, n)), carray(_i64(hr[BLACKED_OUT]), 1)
@@ -144,19 +150,20 @@ def send(hr, s, t, fields):
         if nr == 0 or t - last[k, s] < interval[k] - EPS:
             continue
         last[k, s] = t
-        live = 0
-        for j in range(nr):
-            live += 1 - cut[k, s, receivers[k, s, j]]
-        blacked[0] += nr - live
-        if live == 0:  # every link cut: nothing goes out
-            continue
+        live = nr
+        if pool[P_CUT] != 0:
+            for j in range(nr):
+                live -= cut[k, s, receivers[k, s, j]]
+            blacked[0] += nr - live
+            if live == 0:  # every link cut: nothing goes out
+                continue
         tx[0, k, s] += 1
         tx[1, k, s] += bits[k, s]
         totals[k, 0] += live
         totals[k, 3] += bits[k, s]
         for j in range(nr):
             r = receivers[k, s, j]
-            if cut[k, s, r]:
+            if pool[P_CUT] != 0 and cut[k, s, r]:
                 continue
             links[L_SENT, k, r, s] += 1
             links[L_BITS_SENT, k, r, s] += bits[k, s]
@@ -187,7 +194,13 @@ def send(hr, s, t, fields):
                 pool[P_QUEUED], s, r, k)
             qi[e, QI_BITS] = bits[k, s]
             pool[P_QUEUED] += 1
-            _push(heap, pool, free, qf, qi)
+            if c_sound[k] > 0.0:
+                _push(heap, pool, free, qf, qi)
+            else:  # at the tail of the network's ring: due after everything in it
+                pool[P_FREE] -= 1
+                pool[P_SIZE] += 1
+                fifo[k, ends[k, 1] % cap] = e
+                ends[k, 1] += 1
 
 
 @njit(cache=True)
@@ -195,17 +208,35 @@ def deliver(hr, t):
     """The arrivals due by t (s), in (due, order queued): each counted, and kept by its
     receiver where it is not older than what that receiver has of its sender."""
     K, n, cap, nf = hr[R_K], hr[R_N], hr[R_CAP], hr[R_F]
-    pool = carray(_i64(hr[POOL]), 3)
+    pool = carray(_i64(hr[POOL]), 5)
     if pool[P_SIZE] == 0:
         return
     qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
     heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
+    fifo, ends = carray(_i64(hr[FIFO]), (K, cap)), carray(_i64(hr[ENDS]), (K, 2))
     links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
     sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, nf))
     heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
     n_heard = carray(_i64(hr[N_HEARD]), n)
-    while pool[P_SIZE] > 0 and qf[heap[0], QF_DUE] <= t + DUE:
-        e = _pop(heap, pool, free, qf, qi)
+    while pool[P_SIZE] > 0:
+        e, ring = -1, -1  # the earliest due entry: a ring's head or the heap's top
+        if pool[P_HEAP] > 0 and qf[heap[0], QF_DUE] <= t + DUE:
+            e = heap[0]
+        for k in range(K):
+            if ends[k, 0] == ends[k, 1]:
+                continue
+            head = fifo[k, ends[k, 0] % cap]
+            if qf[head, QF_DUE] <= t + DUE and (e < 0 or _earlier(qf, qi, head, e)):
+                e, ring = head, k
+        if e < 0:
+            return
+        if ring < 0:
+            _pop(heap, pool, free, qf, qi)
+        else:
+            ends[ring, 0] += 1
+            pool[P_SIZE] -= 1
+            free[pool[P_FREE]] = e
+            pool[P_FREE] += 1
         r, s, k = qi[e, QI_RECEIVER], qi[e, QI_SENDER], qi[e, QI_NETWORK]
         links[L_DELIVERED, k, r, s] += 1
         links[L_BITS_DELIVERED, k, r, s] += qi[e, QI_BITS]
