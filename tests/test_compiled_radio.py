@@ -88,6 +88,29 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
         assert native.comms.radio.cap > 64  # the chain's pending arrivals outgrew the first heap
 
 
+def test_event_triggered_senders_broadcast_when_the_python_graph_has_them_broadcast():
+    # the fleet broadcasting on events (its receivers predict each sender's position from its
+    # last message; a new one when it has drifted 0.3 m or its velocity 0.2 m/s, not within
+    # 0.1 s of the last, at the latest after 2 s) over a lossy, delayed complete graph: the
+    # rule runs in compiled radio's send, per network, with the Python policy's operations
+    fleet = _usv_fleet(4)
+    fleet["communication"]["broadcast"] = {"policy": "event_triggered", "threshold": 0.3,
+                                           "velocity_threshold": 0.2, "min_interval": 0.1,
+                                           "max_interval": 2.0}
+    T = 8.0
+    native, series = _run(fleet, True, T)
+    python, series_p = _run(fleet, False, T)
+    assert native.native_loop is not None and native.comms.policies
+    _same_comms(native, python, T)
+    _assert_same(series, series_p)
+    events = native.comms.statistics(T)["event_triggered"]
+    assert events == python.comms.statistics(T)["event_triggered"]
+    ticks = int(T * 50) + 1
+    for vid, counts in events.items():  # every tick either sent or held, and most held
+        assert vid in native.comms.ids
+        assert counts["messages"] + counts["held"] == ticks and counts["held"] > counts["messages"] > 4
+
+
 def test_acoustic_links_arrive_after_their_travel_times_as_the_python_graph_has_them():
     # the fleet on an acoustic network (no bit rate): each copy is due delay + range / c after
     # sending, the range between the true positions then; with c = 50 m/s the travel times

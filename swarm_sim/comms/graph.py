@@ -426,6 +426,8 @@ class CommGraph:
         if self.blacked_out:  # a fault cut links (the messages not sent over them)
             out["blacked_out"] = self.blacked_out
         if self.policies:
+            if self.radio is not None:
+                self.radio.sync_policies(self.policies)
             talks = {v for n in self.networks for v, rs in n.receivers.items() if rs}
             out["event_triggered"] = {vid: {"messages": p.events, "held": p.held}
                                       for vid, p in self.policies.items() if vid in talks}

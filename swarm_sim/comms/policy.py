@@ -74,11 +74,11 @@ class EventTriggered:
             d = p - p0 - v0 * age
             if a0 is not None:
                 d = d - 0.5 * a0 * age * age
-            if d @ d > self.threshold * self.threshold:
+            if _square(d) > self.threshold * self.threshold:
                 return True
         if self.velocity_threshold is not None:
             dv = v - v0 if a0 is None else v - v0 - a0 * age
-            if dv @ dv > self.velocity_threshold * self.velocity_threshold:
+            if _square(dv) > self.velocity_threshold * self.velocity_threshold:
                 return True
         return False
 
@@ -93,6 +93,11 @@ class EventTriggered:
         for n in networks:
             self.last[n] = record
         self.events += 1
+
+
+def _square(d) -> float:
+    """d^T d of a 3-vector, summed in compiled radio's order (swarm_sim.native.radio)."""
+    return float(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
 
 
 def policies(scenario) -> dict:

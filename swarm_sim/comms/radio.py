@@ -41,8 +41,6 @@ STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (t
 
 def why_not_compiled(graph, native_ids: set[str]) -> str | None:
     """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why."""
-    if graph.policies:
-        return "vehicles broadcast on events"
     if graph.silent:
         return "nobody sends"
     for net in graph.networks:
@@ -52,6 +50,10 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
         if talkers:
             return f"{talkers[0]} sends on {net.name} from Python"
     return None
+
+
+def _or_nan(x) -> float:
+    return np.nan if x is None else float(x)
 
 
 class CompiledRadio:
@@ -106,6 +108,15 @@ class CompiledRadio:
         self.net_names = [net.name for net in nets]
         self.cut = np.zeros((K, n, n), np.uint8)  # (network, sender, receiver): links a fault cut
         self.blacked_out = np.zeros(1, np.int64)  # link messages not sent over them
+        # event-triggered senders: their rules, each network's last message, their counts
+        self.policy = np.full((n, 5), np.nan)
+        self.policy[:, 0] = 0.0
+        for vid, p in graph.policies.items():
+            self.policy[graph.index[vid]] = (1.0, _or_nan(p.threshold), _or_nan(p.velocity_threshold),
+                                             p.min_interval, _or_nan(p.max_interval))
+        self.policy_last = np.zeros((K, n, 7))
+        self.policy_last[:, :, 0] = -np.inf
+        self.policy_counts = np.zeros((n, 2), np.int64)
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
         self.fields = np.zeros((n, n, self.width))
@@ -242,6 +253,12 @@ class CompiledRadio:
     def replaying(self, on: bool) -> None:
         """While a block of steps is stepped again (to name a divergence), send nothing more."""
         self.state[R.S_OFF] = int(on)
+
+    def sync_policies(self, policies: dict) -> None:
+        """The event-triggered senders' counts (ticks that sent, and that sent on none) from the
+        compiled ones."""
+        for vid, p in policies.items():
+            p.events, p.held = (int(x) for x in self.policy_counts[self.ids.index(vid)])
 
     def sync(self) -> None:
         """The networks' running totals (what the time series sample) from the compiled ones."""

@@ -29,6 +29,12 @@ bug likewise); off 1: sending does nothing (a block of steps replayed to find a 
 cut]. ``cut`` (network,
 sender, receiver) marks the links a fault has cut (a blackout): a message is not sent over
 them, and ``blacked_out`` counts the link messages not sent, as the comms graph does.
+
+Event-triggered senders (:mod:`swarm_sim.comms.policy`: the rule of Seyboth, Dimarogonas and
+Johansson 2013 with the state predicted from the last message): ``policy`` (n, 5) per sender
+[on, threshold, velocity threshold, least interval, longest interval] (NaN: none),
+``policy_last`` (K, n, 7) per network the last message it carried [t, position, velocity]
+(t = -inf: none yet), ``policy_counts`` (n, 2) [ticks that sent, ticks that sent on none].
 """
 
 from __future__ import annotations
@@ -47,10 +53,11 @@ R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
           "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "fifo", "ends", "sent_at", "fields",
           "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
-          "qpos_adr", "bits_bare", "cut", "blacked_out")
+          "qpos_adr", "bits_bare", "cut", "blacked_out", "policy", "policy_last", "policy_counts")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
  Q_INT, HEAP, FREE, POOL, FIFO, ENDS, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
- STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE, CUT, BLACKED_OUT) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+ STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE, CUT, BLACKED_OUT, POLICY, POLICY_LAST,
+ POLICY_COUNTS) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
@@ -123,6 +130,31 @@ def distance(ax, ay, az, bx, by, bz):
 
 
 @njit(cache=True)
+def _event_due(rule, last, t, fields):
+    """Whether an event-triggered sender broadcasts at t (s) on a network whose last message it
+    carried is ``last`` [t, p, v]: not before the least interval, at the longest, else when
+    its observed position left p + v age by the threshold or its velocity left v by its own."""
+    if last[0] == -np.inf:
+        return True
+    age = t - last[0]
+    if age < rule[3] - EPS:
+        return False
+    if not math.isnan(rule[4]) and age >= rule[4] - EPS:
+        return True
+    if not math.isnan(rule[1]):
+        d0 = (fields[0] - last[1]) - last[4] * age
+        d1 = (fields[1] - last[2]) - last[5] * age
+        d2 = (fields[2] - last[3]) - last[6] * age
+        if d0 * d0 + d1 * d1 + d2 * d2 > rule[1] * rule[1]:
+            return True
+    if not math.isnan(rule[2]):
+        e0, e1, e2 = fields[3] - last[4], fields[4] - last[5], fields[5] - last[6]
+        if e0 * e0 + e1 * e1 + e2 * e2 > rule[2] * rule[2]:
+            return True
+    return False
+
+
+@njit(cache=True)
 def send(hr, s, t, fields):
     """Sender s's message at t (s) with its R_F fields, to each network that takes it."""
     K, n, W, cap, nf = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP], hr[R_F]
@@ -145,11 +177,26 @@ def send(hr, s, t, fields):
     qpos, adr = carray(_f64(hr[QPOS]), hr[R_NQ]), carray(_i64(hr[QPOS_ADR]), n)
     stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
     cut, blacked = carray(_u8(hr[CUT]), (K, n, n)), carray(_i64(hr[BLACKED_OUT]), 1)
+    rule = carray(_f64(hr[POLICY]), (n, 5))[s]
+    p_last = carray(_f64(hr[POLICY_LAST]), (K, n, 7))
+    on_events = rule[0] != 0.0
+    due_any = took_any = False
     for k in range(K):
         nr = nrec[k, s]
-        if nr == 0 or t - last[k, s] < interval[k] - EPS:
+        if nr == 0:
+            continue
+        if on_events:
+            if not _event_due(rule, p_last[k, s], t, fields):
+                continue
+            due_any = True
+        if t - last[k, s] < interval[k] - EPS:
             continue
         last[k, s] = t
+        if on_events:  # what this network's receivers now predict from
+            took_any = True
+            p_last[k, s, 0] = t
+            for c in range(6):
+                p_last[k, s, 1 + c] = fields[c]
         live = nr
         if pool[P_CUT] != 0:
             for j in range(nr):
@@ -201,6 +248,9 @@ def send(hr, s, t, fields):
                 pool[P_SIZE] += 1
                 fifo[k, ends[k, 1] % cap] = e
                 ends[k, 1] += 1
+    if on_events:  # the tick sent on some network, or on none
+        counts = carray(_i64(hr[POLICY_COUNTS]), (n, 2))
+        counts[s, 0 if due_any and took_any else 1] += 1
 
 
 @njit(cache=True)

@@ -13,7 +13,8 @@ too a law that reads its inbox itself or adds a payload to its messages, and eve
 whose messages go over an acoustic network), its navigation sensor has no delay, it has no
 sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
 spheres and cylinders), it sends only over networks without a bit rate, TDMA or range (their
-rules are Python's today) and with no event-triggered policy, the scenario's faults (if any)
+rules are Python's today; an event-triggered sender only with compiled radio), the scenario's
+faults (if any)
 only change the world's model or cut links at their times (a thruster's thrust, a stuck fin,
 a blackout over compiled radio: the runner wakes at their instants), and the world steps with
 the native passive step under an integrator that calls the control callback once per step (not
@@ -126,8 +127,6 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         if (agent.sonar or agent.grid or (agent.proximity and not kind.senses_proximity)
                 or agent.detectors or agent.book or agent.relays):
             return f"{agent.id} senses or relays more than its navigation state"
-        if agent.id in comms.policies:
-            return f"{agent.id} broadcasts event-triggered"
     return kind.why_not(group)
 
 
@@ -895,9 +894,11 @@ class NativeLoop:
         # over an acoustic network (their travel times from the true positions at sending), and
         # where a blackout cuts links (compiled radio cuts them at the instants they are sent)
         ids = {v for g in chosen for v in g.group.ids}
+        # and where vehicles broadcast on events (their rule runs in compiled radio's send)
         cuts = any(c.type == "comms_blackout" for c in runner.plan.scenario.faults)
         if why_not_compiled(comms, ids) is not None:
-            chosen = [g for g in chosen if not (g.needs_radio or comms.acoustic or cuts)]
+            chosen = [g for g in chosen
+                      if not (g.needs_radio or comms.acoustic or cuts or comms.policies)]
         return cls(chosen) if chosen else None
 
     def payloads(self) -> dict:
