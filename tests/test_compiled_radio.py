@@ -88,6 +88,32 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
         assert native.comms.radio.cap > 64  # the chain's pending arrivals outgrew the first heap
 
 
+def test_busy_modems_and_tdma_slots_carry_what_the_python_graph_carries():
+    # the fleet's 50 Hz messages over two timed networks: a TDMA frame of 0.2 s (a 0.05 s slot
+    # per sender, 17 ms on the air at 19.2 kbit/s: each message waits for its slot and most are
+    # replaced by a newer one first) and a modem at 4.8 kbit/s without slots (67 ms on the air:
+    # busy for three ticks, the waiting message replaced, the rest late); losses on both.
+    # Every count (superseded, late, airtime, the busiest modem's share) and inbox as the
+    # Python graph's, the runs bit for bit
+    fleet = _usv_fleet(4)
+    fleet["communication"] = {"networks": [
+        {"name": "slots", "topology": "complete", "delay": 0.01, "loss": 0.1, "bit_rate": 19200.0,
+         "tdma": True, "interval": 0.2},
+        {"name": "busy", "topology": "chain", "delay": 0.02, "loss": 0.1, "bit_rate": 4800.0}]}
+    T = 6.0
+    native, series = _run(fleet, True, T)
+    python, series_p = _run(fleet, False, T)
+    assert native.native_loop is not None
+    _same_comms(native, python, T)
+    _assert_same(series, series_p)
+    stats = native.comms.statistics(T)["networks"]
+    for name in ("slots", "busy"):
+        assert stats[name]["superseded"] > 0 and stats[name]["delivered"] > 0
+    # (its utilisation, 1.001 here, counts time on the air past the run's end: issue 42's item 4,
+    # the Python graph's rule, which compiled radio keeps)
+    assert stats["busy"]["late"] > 0 and stats["busy"]["busiest_modem_utilisation"] > 0.5
+
+
 def test_event_triggered_senders_broadcast_when_the_python_graph_has_them_broadcast():
     # the fleet broadcasting on events (its receivers predict each sender's position from its
     # last message; a new one when it has drifted 0.3 m or its velocity 0.2 m/s, not within

@@ -85,11 +85,13 @@ def _native_and_python(scenario, duration: float, **kw):
     return native, python
 
 
-@pytest.mark.parametrize("name", ["seed000_uav_usv_line", "seed000_uav_usv_line_disturbed"])
+@pytest.mark.parametrize("name", ["seed000_uav_usv_line", "seed000_uav_usv_line_disturbed",
+                                  "seed000_uav_usv_line_event_triggered"])
 def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
     # the drone's cascade at 250 Hz inside mj_step and its star link (seed 000 disturbed:
-    # random hull forces too); the boats' adaptive fixed-time law there too, each placing its
-    # virtual leader from the drone's message of the same instant (no delay: eq. 16)
+    # random hull forces too; event-triggered: the drone broadcasts on events over a 9.6 kbit/s
+    # modem); the boats' adaptive fixed-time law there too, each placing its virtual leader
+    # from the drone's newest message (no delay: eq. 16)
     (r, status, series, stats), (rp, status_p, series_p, stats_p) = _native_and_python(name, 6.0)
     assert status == status_p == "ok"
     assert [type(g).__name__ for g in r.native_loop.groups] == [
@@ -97,6 +99,7 @@ def test_a_native_drone_flies_the_python_paths_run_bit_for_bit(name):
     _assert_same(series, series_p)
     assert stats == stats_p
     assert r.comms.sent == rp.comms.sent > 0
+    assert r.comms.statistics(6.0) == rp.comms.statistics(6.0)
     # the runner woke far less often than the drone ticked: 250 Hz ticks, samples at the rate
     group = r.native_loop.groups[0]
     assert group.cursor[TC.CUR_DONE] == 6.0 * 250 + 1

@@ -414,6 +414,8 @@ class CommGraph:
         """Link messages sent, delivered, dropped (by cause) and late, their bits, and the
         transmissions, in all and per network (with each link); per second over ``duration``
         (s) where it is given. Transmissions started by the last delivery are counted."""
+        if self.radio is not None:
+            self.radio.settle(self._now)
         for net in self.networks:
             for w in list(net.waiting.values()):
                 if w.start <= self._now + EPS:

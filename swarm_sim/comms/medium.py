@@ -100,9 +100,10 @@ class Network:
 
     @property
     def compiles(self) -> bool:
-        """What compiled radio carries (:mod:`swarm_sim.comms.radio`): no bit rate, TDMA or
-        range (plain radio, or acoustic with its travel time)."""
-        return not (self.timed or self.ranged)
+        """What compiled radio carries (:mod:`swarm_sim.comms.radio`): no range, and no
+        collisions or half duplex (an acoustic network with a bit rate): plain radio, modems
+        with a bit rate and TDMA slots, acoustic links with their travel times."""
+        return not (self.ranged or self.interferes)
 
     @property
     def plain(self) -> bool:

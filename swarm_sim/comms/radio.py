@@ -1,7 +1,7 @@
-"""Radio and acoustic links without a bit rate compiled: the comms of a run whose every sender
-is a compiled (native) control group and whose every network has no bit rate, TDMA or range
-(plain radio, or acoustic with its travel time), as arrays and compiled loops instead of queue
-entries and Message objects.
+"""The comms compiled: the comms of a run whose every sender is a compiled (native) control
+group and whose every network has no range and no collisions (plain radio, modems with a bit
+rate and TDMA slots, acoustic links with their travel times), as arrays and compiled loops
+instead of queue entries and Message objects.
 
 The rules are :class:`~swarm_sim.comms.graph.CommGraph`'s for such networks, step for step:
 a sender's message is taken by each network whose modem ``interval`` has passed since the last
@@ -45,7 +45,7 @@ def why_not_compiled(graph, native_ids: set[str]) -> str | None:
         return "nobody sends"
     for net in graph.networks:
         if not net.compiles:
-            return f"network {net.name} has a bit rate, TDMA or a range"
+            return f"network {net.name} has a range, or collisions (acoustic with a bit rate)"
         talkers = [v for v, rs in net.receivers.items() if rs and v not in native_ids]
         if talkers:
             return f"{talkers[0]} sends on {net.name} from Python"
@@ -88,8 +88,11 @@ class CompiledRadio:
         self.counts = [net.counts for net in nets]
         self.links = np.zeros((5, K, n, n), np.int64)  # sent, bits sent, lost, delivered, bits
         self.tx = np.zeros((2, K, n), np.int64)  # transmissions, bits transmitted
+        self.late = np.zeros((K, n, n), np.int64)  # link messages delivered late
+        self.airtime = np.zeros((K, n))  # s on the air per modem
+        self.superseded = np.zeros((K, n), np.int64)  # messages replaced before they went out
         self._view_counts()
-        self.totals = np.zeros((K, 4), np.int64)  # sent, delivered, dropped, bits transmitted
+        self.totals = np.zeros((K, 5), np.int64)  # sent, delivered, dropped, bits transmitted, late
         # the pending arrivals: entries of one pool, in a ring per radio network and in one heap
         # keyed on (due, order queued) for the acoustic ones
         self.cap = 64
@@ -117,6 +120,14 @@ class CompiledRadio:
         self.policy_last = np.zeros((K, n, 7))
         self.policy_last[:, :, 0] = -np.inf
         self.policy_counts = np.zeros((n, 2), np.int64)
+        # timed networks (a bit rate, TDMA): each modem's rate, slots and state, and the
+        # transmissions not yet settled (waiting for their modem or slot, or with copies pending)
+        self.modem = np.array([[net.bit_rate or 0.0, float(net.tdma), net.slot] for net in nets], float)
+        self.slot_offset = np.array([[net.slot_offset.get(v, 0.0) for v in self.ids] for net in nets],
+                                    float).reshape(K, n)
+        self.free_at = np.zeros((K, n))  # s: when each modem finishes its last transmission
+        self.waiting = np.full((K, n), -1, np.int64)  # each modem's transmission not started
+        self._new_transmissions(self.cap + K * n)
         # the inbox tables (the graph's own send times and heard flags)
         self.sent_at, self.heard = graph.sent_at, graph.heard
         self.fields = np.zeros((n, n, self.width))
@@ -127,6 +138,24 @@ class CompiledRadio:
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
         self.address = int(self._header.ctypes.data)
         self._write_header()
+
+    def _new_transmissions(self, tcap: int, keep: int = 0) -> None:
+        """The transmissions' tables with room for ``tcap`` (the first ``keep`` kept)."""
+        W = self.receivers.shape[2]
+        old = (self.tx_f, self.tx_i, self.tx_recv, self.tx_lost, self.tx_free) if keep else None
+        self.tx_f, self.tx_i = np.zeros((tcap, 2)), np.zeros((tcap, 7), np.int64)
+        self.tx_recv, self.tx_lost = np.zeros((tcap, W), np.int64), np.zeros((tcap, W), np.uint8)
+        self.tx_free = np.zeros(tcap + 1, np.int64)  # [free places, the places (a stack)]
+        if old is None:
+            self.tx_free[0] = tcap
+            self.tx_free[1:] = np.arange(tcap)[::-1]
+            return
+        f, i, r, lost, free = old
+        self.tx_f[:keep], self.tx_i[:keep], self.tx_recv[:keep], self.tx_lost[:keep] = f, i, r, lost
+        n_free = int(free[0])
+        self.tx_free[1:1 + n_free] = free[1:1 + n_free]
+        self.tx_free[1 + n_free:1 + n_free + tcap - keep] = np.arange(tcap - 1, keep - 1, -1)
+        self.tx_free[0] = n_free + tcap - keep
 
     def _bytes(self, s: int, encoding, bare: bool = False) -> int:
         """Sender s's message size (bytes) under ``encoding`` (``bare``: without a payload)."""
@@ -142,14 +171,15 @@ class CompiledRadio:
                 self.links[R.L_DELIVERED, k], self.links[R.L_BITS_DELIVERED, k])
             c.dropped["loss"] = self.links[R.L_LOST, k]
             c.transmissions, c.bits_transmitted = self.tx[0, k], self.tx[1, k]
+            c.late, c.airtime, c.superseded = self.late[k], self.airtime[k], self.superseded[k]
 
     def _write_header(self) -> None:
         """The block: the counts, then each array's address (rewritten in place when an array
         is replaced, so the control block's pointer to it stays good)."""
         h = self._header
-        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP, R.R_F, R.R_NQ]] = (
+        h[[R.R_K, R.R_N, R.R_W, R.R_CAP, R.R_SCAP, R.R_F, R.R_NQ, R.R_TCAP]] = (
             len(self.delay), len(self.ids), self.receivers.shape[2], self.cap, len(self.stream),
-            self.width, len(self.qpos))
+            self.width, len(self.qpos), len(self.tx_f))
         for j, name in enumerate(R.ARRAYS):
             a = self.heard.view(np.uint8) if name == "heard" else getattr(self, name)
             if not a.flags.c_contiguous:
@@ -231,6 +261,8 @@ class CompiledRadio:
         free[n_free:n_free + cap - self.cap] = np.arange(cap - 1, self.cap - 1, -1)
         self.pool[R.P_FREE] = n_free + cap - self.cap
         self.q_float, self.q_int, self.heap, self.free, self.fifo, self.cap = qf, qi, heap, free, fifo, cap
+        K, n = self.n_receivers.shape
+        self._new_transmissions(cap + K * n, keep=len(self.tx_f))
         self._write_header()
 
     def pump(self, control_address: int, t: float) -> None:
@@ -262,8 +294,13 @@ class CompiledRadio:
 
     def sync(self) -> None:
         """The networks' running totals (what the time series sample) from the compiled ones."""
-        for c, (sent, delivered, dropped, bits) in zip(self.counts, self.totals.tolist()):
-            c.n_sent, c.n_delivered, c.n_dropped, c.n_bits = sent, delivered, dropped, bits
+        for c, (sent, delivered, dropped, bits, late) in zip(self.counts, self.totals.tolist()):
+            c.n_sent, c.n_delivered, c.n_dropped, c.n_bits, c.n_late = sent, delivered, dropped, bits, late
+
+    def settle(self, now: float) -> None:
+        """Every transmission waiting for its modem or slot that started by ``now`` (s) counted
+        as gone out (what the graph's statistics count)."""
+        R.settle_started_at(self.address, now)
 
     def inbox(self, r: int) -> dict[str, Message]:
         """Receiver r's inbox: sender id -> its newest Message, in the order first heard."""

@@ -1,4 +1,5 @@
-"""Compiled radio (and acoustic links without a bit rate) over a *radio block*: sending a
+"""Compiled radio (modems with a bit rate and TDMA slots, acoustic links without collisions)
+over a *radio block*: sending a
 message, delivering the arrivals due, pumping the native control groups' new messages into it,
 and a follower's slot from its inbox, callable from MuJoCo's control callback (between two
 wake-ups of the runner) and from Python (at its instants) alike.
@@ -49,19 +50,29 @@ from swarm_sim.native.step import _f64, _i64, _u8
 
 EPS = 1e-9  # s: modem intervals (the comms graph's tolerance)
 DUE = 1e-12  # s: arrival times
-R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7
+R_K, R_N, R_W, R_CAP, R_SCAP, R_F, R_NQ, R_TCAP, R_COUNTS = 0, 1, 2, 3, 4, 5, 6, 7, 8
 ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_receivers", "links",
           "tx", "totals", "q_float", "q_int", "heap", "free", "pool", "fifo", "ends", "sent_at", "fields",
           "heard", "heard_order", "n_heard", "stream", "state", "sound_speed", "qpos",
-          "qpos_adr", "bits_bare", "cut", "blacked_out", "policy", "policy_last", "policy_counts")
+          "qpos_adr", "bits_bare", "cut", "blacked_out", "policy", "policy_last", "policy_counts",
+          "modem", "slot_offset", "free_at", "waiting", "tx_f", "tx_i", "tx_recv", "tx_lost",
+          "tx_free", "late", "airtime", "superseded")
 (DELAY, LOSS, INTERVAL, BITS, LAST_TAKEN, RECEIVERS, N_RECEIVERS, LINKS, TX, TOTALS, Q_FLOAT,
  Q_INT, HEAP, FREE, POOL, FIFO, ENDS, SENT_AT, FIELDS, HEARD, HEARD_ORDER, N_HEARD, STREAM,
  STATE, SOUND_SPEED, QPOS, QPOS_ADR, BITS_BARE, CUT, BLACKED_OUT, POLICY, POLICY_LAST,
- POLICY_COUNTS) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
+ POLICY_COUNTS, MODEM, SLOT_OFFSET, FREE_AT, WAITING, TX_F, TX_I, TX_RECV, TX_LOST, TX_FREE, LATE,
+ AIRTIME, SUPERSEDED) = range(R_COUNTS, R_COUNTS + len(ARRAYS))
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
-QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_BITS, QI_SIZE = range(6)  # q_int columns
+QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_BITS, QI_TX, QI_SIZE = range(7)  # q_int columns
+# a timed network's transmissions (tx_f: start, end; tx_i: sender, network, bits, late, state,
+# receivers, entries pending), their states, and a modem's columns (modem: bit rate (0: none),
+# TDMA (1/0), slot length)
+TF_START, TF_END = range(2)
+TI_SENDER, TI_NETWORK, TI_BITS, TI_LATE, TI_STATE, TI_NR, TI_PENDING = range(7)
+TX_IDLE, TX_WAITING, TX_SENT, TX_CANCELLED = range(4)
+M_RATE, M_TDMA, M_SLOT = range(3)
 S_AT, S_FILLED, S_STATUS, S_OFF = range(4)
 P_SIZE, P_QUEUED, P_FREE, P_HEAP, P_CUT = range(5)
 
@@ -155,6 +166,160 @@ def _event_due(rule, last, t, fields):
 
 
 @njit(cache=True)
+def _next_slot(off, interval, t):
+    """The start (s) of a sender's first TDMA slot at or after t (``Network.next_slot``)."""
+    return off + math.ceil((t - off) / interval - EPS) * interval
+
+
+@njit(cache=True)
+def _commit(hr, x):
+    """Timed transmission x has gone out: its link messages and drops counted, its modem busy
+    until it ends (``CommGraph._commit``)."""
+    K, n, W, tcap = hr[R_K], hr[R_N], hr[R_W], hr[R_TCAP]
+    tx_f, tx_i = carray(_f64(hr[TX_F]), (tcap, 2)), carray(_i64(hr[TX_I]), (tcap, 7))
+    if tx_i[x, TI_STATE] != TX_WAITING:
+        return
+    tx_i[x, TI_STATE] = TX_SENT
+    s, k, b = tx_i[x, TI_SENDER], tx_i[x, TI_NETWORK], tx_i[x, TI_BITS]
+    recv, lost = carray(_i64(hr[TX_RECV]), (tcap, W)), carray(_u8(hr[TX_LOST]), (tcap, W))
+    links, tx = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TX]), (2, K, n))
+    totals = carray(_i64(hr[TOTALS]), (K, 5))
+    airtime = carray(_f64(hr[AIRTIME]), (K, n))
+    tx[0, k, s] += 1
+    tx[1, k, s] += b
+    airtime[k, s] += tx_f[x, TF_END] - tx_f[x, TF_START]
+    nr = tx_i[x, TI_NR]
+    totals[k, 0] += nr
+    totals[k, 3] += b
+    for j in range(nr):
+        r = recv[x, j]
+        links[L_SENT, k, r, s] += 1
+        links[L_BITS_SENT, k, r, s] += b
+        if lost[x, j]:
+            links[L_LOST, k, r, s] += 1
+            totals[k, 2] += 1
+    free_at, waiting = carray(_f64(hr[FREE_AT]), (K, n)), carray(_i64(hr[WAITING]), (K, n))
+    free_at[k, s] = max(free_at[k, s], tx_f[x, TF_END])
+    if waiting[k, s] == x:
+        waiting[k, s] = -1
+
+
+@njit(cache=True)
+def _release(hr, x):
+    """Transmission x's place back to the free ones once it is settled and nothing of it is
+    pending."""
+    tcap = hr[R_TCAP]
+    tx_i = carray(_i64(hr[TX_I]), (tcap, 7))
+    if tx_i[x, TI_PENDING] == 0 and tx_i[x, TI_STATE] in (TX_SENT, TX_CANCELLED):
+        tx_i[x, TI_STATE] = TX_IDLE
+        tfree = carray(_i64(hr[TX_FREE]), tcap + 1)
+        tfree[1 + tfree[0]] = x
+        tfree[0] += 1
+
+
+@njit(cache=True)
+def settle_started(hr, now):
+    """Every waiting transmission that started by ``now`` (s) gone out (``statistics`` counts
+    them)."""
+    K, n = hr[R_K], hr[R_N]
+    tx_f = carray(_f64(hr[TX_F]), (hr[R_TCAP], 2))
+    waiting = carray(_i64(hr[WAITING]), (K, n))
+    for k in range(K):
+        for s in range(n):
+            x = waiting[k, s]
+            if x >= 0 and tx_f[x, TF_START] <= now + EPS:
+                _commit(hr, x)
+                _release(hr, x)
+
+
+@njit(cache=True)
+def _send_timed(hr, k, s, t, fields, b):
+    """Sender s's message at t (s) of b bits on timed network k (a bit rate, TDMA or both): the
+    waiting one it replaces settled, its transmission scheduled after its modem's last and at
+    its slot, its losses drawn now, the kept copies queued due delay after it ends
+    (``CommGraph.broadcast`` with ``Network.schedule``); False if the stream or a table ran
+    dry (a bug: the state's status says which)."""
+    K, n, W, cap, nf, tcap = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP], hr[R_F], hr[R_TCAP]
+    state = carray(_i64(hr[STATE]), 4)
+    modem = carray(_f64(hr[MODEM]), (K, 3))
+    loss, delay = carray(_f64(hr[LOSS]), K), carray(_f64(hr[DELAY]), K)
+    receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
+    cut, pool = carray(_u8(hr[CUT]), (K, n, n)), carray(_i64(hr[POOL]), 5)
+    free_at, waiting = carray(_f64(hr[FREE_AT]), (K, n)), carray(_i64(hr[WAITING]), (K, n))
+    tx_f, tx_i = carray(_f64(hr[TX_F]), (tcap, 2)), carray(_i64(hr[TX_I]), (tcap, 7))
+    recv, lost = carray(_i64(hr[TX_RECV]), (tcap, W)), carray(_u8(hr[TX_LOST]), (tcap, W))
+    tfree = carray(_i64(hr[TX_FREE]), tcap + 1)
+    stream = carray(_f64(hr[STREAM]), hr[R_SCAP])
+    superseded = carray(_i64(hr[SUPERSEDED]), (K, n))
+    w = waiting[k, s]  # the message waiting for the modem or the slot: gone out, or replaced
+    if w >= 0:
+        if tx_f[w, TF_START] <= t + EPS:
+            _commit(hr, w)
+        else:
+            tx_i[w, TI_STATE] = TX_CANCELLED
+            superseded[k, s] += 1
+            waiting[k, s] = -1
+        _release(hr, w)
+    air = b / modem[k, M_RATE] if modem[k, M_RATE] > 0.0 else 0.0
+    start = max(t, free_at[k, s])
+    if modem[k, M_TDMA] != 0.0:
+        off = carray(_f64(hr[SLOT_OFFSET]), (K, n))[k, s]
+        own = _next_slot(off, carray(_f64(hr[INTERVAL]), K)[k], t)
+        start = _next_slot(off, carray(_f64(hr[INTERVAL]), K)[k], start)
+        late = start > own + EPS or air > modem[k, M_SLOT] + EPS
+    else:
+        late = start > t + EPS
+    if tfree[0] == 0:
+        state[S_STATUS] = 2
+        return False
+    tfree[0] -= 1
+    x = tfree[1 + tfree[0]]
+    tx_f[x, TF_START], tx_f[x, TF_END] = start, start + air
+    tx_i[x, TI_SENDER], tx_i[x, TI_NETWORK], tx_i[x, TI_BITS] = s, k, b
+    tx_i[x, TI_LATE], tx_i[x, TI_STATE], tx_i[x, TI_PENDING] = 1 if late else 0, TX_WAITING, 0
+    nr = 0
+    for j in range(nrec[k, s]):
+        r = receivers[k, s, j]
+        if pool[P_CUT] != 0 and cut[k, s, r]:
+            continue
+        recv[x, nr], lost[x, nr] = r, 0
+        if loss[k] > 0.0:
+            if state[S_AT] >= state[S_FILLED]:
+                state[S_STATUS] = 1
+                return False
+            u = stream[state[S_AT]]
+            state[S_AT] += 1
+            lost[x, nr] = 1 if u < loss[k] else 0
+        nr += 1
+    tx_i[x, TI_NR] = nr
+    if start <= t + EPS:
+        _commit(hr, x)
+    else:
+        waiting[k, s] = x
+    qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
+    heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
+    due = start + delay[k] + air
+    for j in range(nr):
+        if lost[x, j]:
+            continue
+        if pool[P_FREE] == 0:
+            state[S_STATUS] = 2
+            return False
+        e = free[pool[P_FREE] - 1]
+        qf[e, QF_DUE], qf[e, QF_SENT] = due, t
+        for c in range(nf):
+            qf[e, QF_FIELDS + c] = fields[c]
+        qi[e, QI_ORDER], qi[e, QI_SENDER], qi[e, QI_RECEIVER], qi[e, QI_NETWORK] = (
+            pool[P_QUEUED], s, recv[x, j], k)
+        qi[e, QI_BITS], qi[e, QI_TX] = b, x
+        pool[P_QUEUED] += 1
+        tx_i[x, TI_PENDING] += 1
+        _push(heap, pool, free, qf, qi)
+    _release(hr, x)
+    return True
+
+
+@njit(cache=True)
 def send(hr, s, t, fields):
     """Sender s's message at t (s) with its R_F fields, to each network that takes it."""
     K, n, W, cap, nf = hr[R_K], hr[R_N], hr[R_W], hr[R_CAP], hr[R_F]
@@ -169,7 +334,7 @@ def send(hr, s, t, fields):
     last = carray(_f64(hr[LAST_TAKEN]), (K, n))
     receivers, nrec = carray(_i64(hr[RECEIVERS]), (K, n, W)), carray(_i64(hr[N_RECEIVERS]), (K, n))
     links, tx = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TX]), (2, K, n))
-    totals = carray(_i64(hr[TOTALS]), (K, 4))
+    totals = carray(_i64(hr[TOTALS]), (K, 5))
     qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
     heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
     pool = carray(_i64(hr[POOL]), 5)
@@ -181,6 +346,7 @@ def send(hr, s, t, fields):
     p_last = carray(_f64(hr[POLICY_LAST]), (K, n, 7))
     on_events = rule[0] != 0.0
     due_any = took_any = False
+    modem = carray(_f64(hr[MODEM]), (K, 3))
     for k in range(K):
         nr = nrec[k, s]
         if nr == 0:
@@ -189,9 +355,11 @@ def send(hr, s, t, fields):
             if not _event_due(rule, p_last[k, s], t, fields):
                 continue
             due_any = True
-        if t - last[k, s] < interval[k] - EPS:
-            continue
-        last[k, s] = t
+        timed = modem[k, M_RATE] > 0.0 or modem[k, M_TDMA] != 0.0
+        if modem[k, M_TDMA] == 0.0:  # (with TDMA every message is taken: it waits for its slot)
+            if t - last[k, s] < interval[k] - EPS:
+                continue
+            last[k, s] = t
         if on_events:  # what this network's receivers now predict from
             took_any = True
             p_last[k, s, 0] = t
@@ -204,6 +372,10 @@ def send(hr, s, t, fields):
             blacked[0] += nr - live
             if live == 0:  # every link cut: nothing goes out
                 continue
+        if timed:
+            if not _send_timed(hr, k, s, t, fields, bits[k, s]):
+                return
+            continue
         tx[0, k, s] += 1
         tx[1, k, s] += bits[k, s]
         totals[k, 0] += live
@@ -239,7 +411,7 @@ def send(hr, s, t, fields):
                 qf[e, QF_FIELDS + c] = fields[c]
             qi[e, QI_ORDER], qi[e, QI_SENDER], qi[e, QI_RECEIVER], qi[e, QI_NETWORK] = (
                 pool[P_QUEUED], s, r, k)
-            qi[e, QI_BITS] = bits[k, s]
+            qi[e, QI_BITS], qi[e, QI_TX] = bits[k, s], -1
             pool[P_QUEUED] += 1
             if c_sound[k] > 0.0:
                 _push(heap, pool, free, qf, qi)
@@ -264,7 +436,7 @@ def deliver(hr, t):
     qf, qi = carray(_f64(hr[Q_FLOAT]), (cap, 2 + nf)), carray(_i64(hr[Q_INT]), (cap, QI_SIZE))
     heap, free = carray(_i64(hr[HEAP]), cap), carray(_i64(hr[FREE]), cap)
     fifo, ends = carray(_i64(hr[FIFO]), (K, cap)), carray(_i64(hr[ENDS]), (K, 2))
-    links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 4))
+    links, totals = carray(_i64(hr[LINKS]), (5, K, n, n)), carray(_i64(hr[TOTALS]), (K, 5))
     sent_at, table = carray(_f64(hr[SENT_AT]), (n, n)), carray(_f64(hr[FIELDS]), (n, n, nf))
     heard, order = carray(_u8(hr[HEARD]), (n, n)), carray(_i64(hr[HEARD_ORDER]), (n, n))
     n_heard = carray(_i64(hr[N_HEARD]), n)
@@ -288,6 +460,18 @@ def deliver(hr, t):
             free[pool[P_FREE]] = e
             pool[P_FREE] += 1
         r, s, k = qi[e, QI_RECEIVER], qi[e, QI_SENDER], qi[e, QI_NETWORK]
+        x = qi[e, QI_TX]
+        if x >= 0:  # a timed network's: skipped if replaced before it went out, else it went out
+            tx_i = carray(_i64(hr[TX_I]), (hr[R_TCAP], 7))
+            tx_i[x, TI_PENDING] -= 1
+            if tx_i[x, TI_STATE] == TX_CANCELLED:
+                _release(hr, x)
+                continue
+            _commit(hr, x)
+            if tx_i[x, TI_LATE]:
+                carray(_i64(hr[LATE]), (K, n, n))[k, r, s] += 1
+                totals[k, 4] += 1
+            _release(hr, x)
         links[L_DELIVERED, k, r, s] += 1
         links[L_BITS_DELIVERED, k, r, s] += qi[e, QI_BITS]
         totals[k, 1] += 1
@@ -366,6 +550,12 @@ def pump(hr, control):
 def pump_at(radio_address, control_address):
     """:func:`pump` from Python: the blocks by their addresses."""
     pump(header(radio_address), carray(_i64(control_address), T.CB_SIZE))
+
+
+@njit(cache=True)
+def settle_started_at(radio_address, now):
+    """:func:`settle_started` from Python."""
+    settle_started(header(radio_address), now)
 
 
 @njit(cache=True)

@@ -43,7 +43,7 @@ ARRAYS = ("cursor", "scalars", "qpos", "qvel", "ctrl", "act", "qpos_adr", "dof_a
  OUT_CONTACTS, OUT_COMMS, OUT_DONE) = range(COUNTS, COUNTS + len(ARRAYS))
 CUR_NEXT, CUR_TAKEN, CUR_STATUS, CUR_HELD, CURSOR_SIZE = range(5)
 COMMS = 5  # per network: sent, delivered, dropped, late, bits transmitted (the comms' SERIES)
-TOTALS = 4  # the compiled radio's running totals per network: sent, delivered, dropped, bits
+TOTALS = 5  # the compiled radio's running totals per network: sent, delivered, dropped, bits, late
 GROUP_DONE = 1  # a native group's cursor field of the ticks it has done (tick_common.CUR_DONE)
 
 
@@ -108,7 +108,7 @@ def _row(h, t, crashed, contacts):
         comms = carray(_f64(h[OUT_COMMS]), (cap, K, COMMS))[k]
         for net in range(K):
             comms[net, 0], comms[net, 1] = totals[net, 0], totals[net, 1]
-            comms[net, 2], comms[net, 3], comms[net, 4] = totals[net, 2], 0.0, totals[net, 3]
+            comms[net, 2], comms[net, 3], comms[net, 4] = totals[net, 2], totals[net, 4], totals[net, 3]
     ng = h[S_NG]
     if ng:
         cursors, done = carray(_i64(h[GROUP_CURSORS]), ng), carray(_i64(h[OUT_DONE]), (cap, ng))[k]

@@ -12,7 +12,7 @@ scenario's reference, or none) or a formation slot from its leader's state as he
 too a law that reads its inbox itself or adds a payload to its messages, and every group
 whose messages go over an acoustic network), its navigation sensor has no delay, it has no
 sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
-spheres and cylinders), it sends only over networks without a bit rate, TDMA or range (their
+spheres and cylinders), it sends only over networks without a range or collisions (their
 rules are Python's today; an event-triggered sender only with compiled radio), the scenario's
 faults (if any)
 only change the world's model or cut links at their times (a thruster's thrust, a stuck fin,
@@ -117,7 +117,7 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "faults other than thrusters, stuck fins and blackouts at their times run in Python"
     comms = runner.comms
     if not all(net.compiles for net in comms.networks):
-        return "networks with a bit rate, TDMA or a range run in Python"
+        return "networks with a range or with collisions (acoustic with a bit rate) run in Python"
     for agent in group.agents:
         if agent.target is not None and not time_only(agent.target) and not (
                 followers and heard_slot(agent, comms)):
