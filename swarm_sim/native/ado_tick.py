@@ -114,13 +114,9 @@ def _inputs(h, k):
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
     n, W = h[T.C_N], h[C_NW]
-    if phase != T.ACT:
-        k = T.observed_row(h, t)
-        if k >= 0:
-            _payload(h, k, t)
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
+    observed, k = T.phase_rows(h, t, phase)
+    if observed >= 0:
+        _payload(h, observed, t)
     if k < 0:
         return
     _inputs(h, k)

@@ -80,15 +80,11 @@ def _leaders_messages(h):
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
     n, cap = h[T.C_N], h[T.C_CAP]
-    if phase != T.ACT:
-        k = T.observed_row(h, t)
-        if k >= 0:  # the payload: the yaw rate of the law's last tick
-            rate, out = T.column(h, RATE), T.payload(h, k)
-            for i in range(n):
-                out[i, 0] = rate[i]
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
+    observed, k = T.phase_rows(h, t, phase)
+    if observed >= 0:  # the payload: the yaw rate of the law's last tick
+        rate, out = T.column(h, RATE), T.payload(h, observed)
+        for i in range(n):
+            out[i, 0] = rate[i]
     if k < 0:
         return
     _achieved(h)

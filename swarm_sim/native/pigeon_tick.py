@@ -99,13 +99,9 @@ def _inbox(h, k, t):
 @njit(cache=True)
 def _tick(block, t, phase):
     h = T.header(block, len(OWN))
-    if phase != T.ACT:
-        k = T.observed_row(h, t)
-        if k >= 0:
-            _payload(h, k)
-        if phase == T.OBSERVE:
-            return
-    k = T.acting_row(h, t)
+    observed, k = T.phase_rows(h, t, phase)
+    if observed >= 0:
+        _payload(h, observed)
     if k < 0:
         return
     n, cap = h[T.C_N], h[T.C_CAP]

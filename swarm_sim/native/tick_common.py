@@ -115,15 +115,22 @@ def observed_row(h, t):
 
 
 @njit(cache=True)
-def phase_row(h, t, phase):
-    """A tick's phase at t (s) for a law that adds nothing to its messages: the observe phase
-    where asked, then the ring row of the tick to act on (-1: nothing to act on in this
-    phase)."""
+def phase_rows(h, t, phase):
+    """A tick's phase at t (s): the observe phase where asked, then (the ring row just observed
+    or -1, the ring row of the tick to act on or -1: nothing to act on in this phase). A law
+    that adds a payload to its messages writes it into the observed row before it acts."""
+    observed = -1
     if phase != ACT:
-        observed_row(h, t)
+        observed = observed_row(h, t)
         if phase == OBSERVE:
-            return -1
-    return acting_row(h, t)
+            return observed, -1
+    return observed, acting_row(h, t)
+
+
+@njit(cache=True)
+def phase_row(h, t, phase):
+    """:func:`phase_rows`' row to act on, for a law that adds nothing to its messages."""
+    return phase_rows(h, t, phase)[1]
 
 
 @njit(cache=True)
