@@ -34,12 +34,10 @@ start at W_a0 = 0.5 W_a as in the paper.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from swarm_sim.api import BatchController, RowView, register
-from swarm_sim.frames import ENU_TO_NED, wrap_angle, yaw_enu_to_ned
+from swarm_sim.controllers import school_kernels as K
 
 # Prestero (2001), App. B, REMUS 100, about the centre of buoyancy, FRD (SI). The controller's
 # prior model: what a designer would write down from the published table.
@@ -71,41 +69,33 @@ def basis_weights(c: dict = PRESTERO) -> dict[str, np.ndarray]:
 def basis(u, v, w, q, r, theta, ds, dr, theta_a, psi_a) -> dict[str, np.ndarray]:
     """phi_ul (20), phi_q (7), phi_r (5): Prestero's surge, sway, heave terms projected on the
     velocity direction as in eq. 3 (f_ul = f_u cos th_a cos ps_a + f_v sin ps_a + f_w sin th_a cos ps_a),
-    and the pitch and yaw terms; each with a constant (bias) term. FRD, SI; ds, dr the fin angles."""
-    uu = u * abs(u)
-    fu = np.array([uu, w * q, q * q, v * r, r * r, math.sin(theta), 1.0])
-    fv = np.array([v * abs(v), r * abs(r), u * v, u * r, uu * dr, 1.0])
-    fw = np.array([w * abs(w), q * abs(q), u * w, u * q, math.cos(theta), uu * ds, 1.0])
-    ca, sa = math.cos(psi_a), math.sin(psi_a)
-    ul = np.concatenate([fu * math.cos(theta_a) * ca, fv * sa, fw * math.sin(theta_a) * ca])
-    fq = np.array([w * abs(w), q * abs(q), u * w, u * q, math.sin(theta), math.cos(theta), 1.0])
-    fr = np.array([v * abs(v), r * abs(r), u * v, u * r, 1.0])
-    return {"ul": ul, "q": fq, "r": fr}
+    and the pitch and yaw terms; each with a constant (bias) term. FRD, SI; ds, dr the fin angles
+    (:func:`controllers.school_kernels.basis_into`)."""
+    out = {"ul": np.empty(K.N_UL), "q": np.empty(K.N_Q), "r": np.empty(K.N_R)}
+    K.basis_into(*(float(x) for x in (u, v, w, q, r, theta, ds, dr, theta_a, psi_a)),
+                 out["ul"], out["q"], out["r"])
+    return out
 
 
 def bump(xi, h: float):
     """rho(xi) of eq. 19: 1 on [0, h), exp(-(xi - h)^2 / (xi - 1)^2) on [h, 1], 0 beyond."""
     xi = np.asarray(xi, float)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        mid = np.exp(-((xi - h) ** 2) / (xi - 1.0) ** 2)
-    return np.where(xi < h, 1.0, np.where(xi <= 1.0, np.nan_to_num(mid), 0.0))
+    return np.array([K.bump_at(x, float(h)) for x in xi.ravel()]).reshape(xi.shape)
 
 
 def potential_slope(zeta, a: float, c_o: float, h: float):
     """df_p/dzeta = -c_o (a / zeta^2 - 1 / zeta) rho(zeta / a) (<= 0, eq. 18)."""
-    zeta = np.maximum(np.asarray(zeta, float), 1e-3)
-    return -c_o * (a / zeta**2 - 1.0 / zeta) * bump(zeta / a, h)
+    zeta = np.asarray(zeta, float)
+    return np.array([K.slope_at(z, float(a), float(c_o), float(h))
+                     for z in zeta.ravel()]).reshape(zeta.shape)
 
 
-def potential(zeta, a: float, c_o: float, h: float, n: int = 400):
-    """f_p(zeta, a) of eq. 18 by the trapezoidal rule on a log-spaced grid (for the recording)."""
-    zeta = np.atleast_1d(np.maximum(np.asarray(zeta, float), 1e-3))
-    out = np.zeros_like(zeta)
-    for k, z in enumerate(zeta):
-        if z < a:
-            tau = np.geomspace(z, a, n)
-            out[k] = -np.trapezoid(potential_slope(tau, a, c_o, h), tau)
-    return out
+def potential(zeta, a: float, c_o: float, h: float):
+    """f_p(zeta, a) of eq. 18 by the trapezoidal rule on a log-spaced grid (the recorded
+    ``potential_nearest``)."""
+    tau, terms = np.empty(K.POTENTIAL_POINTS), np.empty(K.POTENTIAL_POINTS)
+    return np.array([K.potential_at(z, float(a), float(c_o), float(h), tau, terms)
+                     for z in np.atleast_1d(np.asarray(zeta, float))])
 
 
 def spherical(u: float, v: float, w: float, theta: float, psi: float):
@@ -113,44 +103,15 @@ def spherical(u: float, v: float, w: float, theta: float, psi: float):
     (m/s), the attack and sideslip-like angles theta_a = atan(w / u), psi_a = atan(v / sqrt(u^2 + w^2)),
     and the velocity's polar angle theta_l (positive climbs, NED) and azimuth psi_l (rad), for
     FRD body velocities and NED pitch / yaw with roll neglected (5-DOF). Needs u > 0."""
-    ul = float(math.sqrt(u * u + v * v + w * w))
-    th_a = math.atan(w / u)
-    ps_a = math.atan(v / math.sqrt(u * u + w * w))
-    th_l = math.asin(math.cos(ps_a) * math.sin(theta - th_a))
-    ps_l = psi + math.atan(math.tan(ps_a) / math.cos(theta - th_a))
-    return ul, th_a, ps_a, th_l, ps_l
-
-
-def _sinc_half(x):
-    """sin(x / 2) / (x / 2), 1 at 0."""
-    return math.sin(x / 2) / (x / 2) if x != 0.0 else 1.0
-
-
-def _eta(xi, eps: float, kappa: float = 0.2785):
-    """eta(xi) = tanh(kappa xi / eps), |xi| - xi eta(xi) <= eps (Proposition 2, Remark 7)."""
-    return math.tanh(kappa * xi / eps)
-
-
-def basis_rows(u, v, w, q, r, theta, ds, dr, theta_a, psi_a) -> dict[str, np.ndarray]:
-    """:func:`basis` for rows (each argument (N,)): phi_ul (N, 20), phi_q (N, 7), phi_r (N, 5)."""
-    one = np.ones_like(u)
-    uu = u * np.abs(u)
-    fu = np.column_stack([uu, w * q, q * q, v * r, r * r, np.sin(theta), one])
-    fv = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, uu * dr, one])
-    fw = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.cos(theta), uu * ds, one])
-    ca, sa = np.cos(psi_a), np.sin(psi_a)
-    ul = np.concatenate([fu * (np.cos(theta_a) * ca)[:, None], fv * sa[:, None],
-                         fw * (np.sin(theta_a) * ca)[:, None]], axis=1)
-    fq = np.column_stack([w * np.abs(w), q * np.abs(q), u * w, u * q, np.sin(theta), np.cos(theta), one])
-    fr = np.column_stack([v * np.abs(v), r * np.abs(r), u * v, u * r, one])
-    return {"ul": ul, "q": fq, "r": fr}
+    return K.spherical_of(float(u), float(v), float(w), float(theta), float(psi))
 
 
 class VirtualSchoolBatch(BatchController):
     """Propeller thrust, rudder and stern plane for a group of REMUS following their virtual
     leaders (the targets) with the obstacle potential over each row's ``obs.obstacles``
     (occupied grid cells), row i for vehicle ``ids[i]``: the backstepping and adaptation of
-    eqs. 11-39 in arrays. Rows without a target hold (propeller stopped, fins centred) and keep
+    eqs. 11-39, one compiled loop over the rows (:func:`controllers.school_kernels.school_rows`).
+    Rows without a target hold (propeller stopped, fins centred) and keep
     their state."""
 
     outputs = ("force_x", "rudder", "stern")
@@ -174,158 +135,35 @@ class VirtualSchoolBatch(BatchController):
         "fin_limit_deg": 15.0, "max_thrust": 10.72,
         "min_fin_speed": 0.5,  # m/s: g_q, g_r use at least this speed
     }
-    _SIGNALS = ("th_a", "ps_a", "u_ld_A_ld", "alpha_q", "alpha_r")
 
     def reset(self) -> None:
         n = len(self.ids)
         w0 = basis_weights()
         self.W0 = {k: self.p["W0_scale"][:, None] * w[None, :] for k, w in w0.items()}
         self.W = {k: w.copy() for k, w in self.W0.items()}
-        self._prev = {k: np.full(n, np.nan) for k in self._SIGNALS}
-        self._rate = {k: np.zeros(n) for k in self._SIGNALS}
+        self.prev = np.full((n, len(K.DIFFERENTIATED)), np.nan)  # the differentiated signals
+        self.rate = np.zeros((n, len(K.DIFFERENTIATED)))  # their filtered rates (per s)
         self.fins = np.zeros((n, 2))
-
-    def _ddt(self, name: str, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """VirtualSchool._ddt per row, updating only ``rows`` (those with a target)."""
-        prev, rate = self._prev[name], self._rate[name]
-        first = np.isnan(prev)
-        k = self.dt / (self.p["derivative_filter"] + self.dt)
-        new = np.where(first, 0.0, rate + k * ((x - prev) / self.dt - rate))
-        self._rate[name] = np.where(rows, new, rate)
-        self._prev[name] = np.where(rows, x, prev)
-        return self._rate[name]
+        self.gains = np.ascontiguousarray(np.column_stack([self.p[k] for k in K.GAINS]), float)
+        self.model = np.array([PRESTERO[k] for k in K.MODEL])
 
     def step(self, t, obs, inbox, targets) -> dict:
-        p, go = self.p, targets.valid
-        pos, vel = obs.position @ ENU_TO_NED.T, obs.velocity @ ENU_TO_NED.T
-        u, v, w = obs.vel_body[:, 0], -obs.vel_body[:, 1], -obs.vel_body[:, 2]
-        q, r = -obs.omega_body[:, 1], -obs.omega_body[:, 2]
-        theta, psi = -obs.rpy[:, 1], yaw_enu_to_ned(obs.rpy[:, 2])
-        pd, vd = targets.position @ ENU_TO_NED.T, targets.velocity @ ENU_TO_NED.T
-        with np.errstate(all="ignore"):  # rows without a target compute on zeros, unused
-            return self._step(p, go, pos, vel, u, v, w, q, r, theta, psi, pd, vd, obs)
-
-    def _step(self, p, go, pos, vel, u, v, w, q, r, theta, psi, pd, vd, obs) -> dict:
-        # -- spherical coordinates of the velocity (eqs. 3-6)
-        uc = np.maximum(u, 1e-3)
-        ul = np.sqrt(uc * uc + v * v + w * w)
-        th_a = np.arctan(w / uc)
-        ps_a = np.arctan(v / np.sqrt(uc * uc + w * w))
-        th_l = np.arcsin(np.cos(ps_a) * np.sin(theta - th_a))
-        ps_l = psi + np.arctan(np.tan(ps_a) / np.cos(theta - th_a))
-        s = theta - th_a
-        D = 1.0 - np.cos(ps_a) ** 2 * np.sin(s) ** 2
-        th_a_dot, ps_a_dot = self._ddt("th_a", th_a, go), self._ddt("ps_a", ps_a, go)
-        g_th = np.cos(ps_a) * np.cos(s) / np.sqrt(D)
-        f_th = -(th_a_dot * np.cos(ps_a) * np.cos(s) + ps_a_dot * np.sin(ps_a) * np.sin(s)) / np.sqrt(D)
-        g_ps = 1.0 / np.cos(theta)
-        f_ps = (ps_a_dot * np.cos(s) + (q - th_a_dot) * np.sin(ps_a) * np.cos(ps_a) * np.sin(s)) / D
-        # -- the line of sight to the virtual leader (eqs. 11-14)
-        d, dd = pd - pos, vd - vel
-        pe = np.maximum(np.sqrt((d * d).sum(1)), 1e-6)
-        hor = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-6)
-        th_b, ps_b = np.arctan2(-d[:, 2], hor), np.arctan2(d[:, 1], d[:, 0])
-        hor_dot = (d[:, 0] * dd[:, 0] + d[:, 1] * dd[:, 1]) / hor
-        th_b_dot = (-dd[:, 2] * hor + d[:, 2] * hor_dot) / (hor * hor + d[:, 2] ** 2)
-        ps_b_dot = (d[:, 0] * dd[:, 1] - d[:, 1] * dd[:, 0]) / (hor * hor)
-        uld = np.sqrt((vd * vd).sum(1))
-        th_ld = np.where(uld > 1e-9, np.arcsin(np.clip(-vd[:, 2] / uld, -1.0, 1.0)), 0.0)
-        ps_ld = np.arctan2(vd[:, 1], vd[:, 0])
-        A_ld = np.cos(th_ld) * np.cos(th_b) * np.cos(ps_ld - ps_b) + np.sin(th_ld) * np.sin(th_b)
-        th_le, ps_le = th_b - th_l, wrap_angle(ps_b - ps_l)
-        # -- the obstacle potential's gradient (eq. 21), per row over its cells
-        B, n_cells, f_nearest = self._obstacles(obs, pos, go)
-        g_ob = p["gamma_ob"]
-        # -- step 1 (eqs. 17, 23, 24)
-        c_ = p["c"]
-        u_R_free = uld * A_ld + p["k_p"] * (pe - c_)
-        u_R = np.minimum(np.maximum(u_R_free, p["u_min"]), p["u_max"])
-        e_l = np.column_stack([np.cos(th_l) * np.cos(ps_l), np.cos(th_l) * np.sin(ps_l), -np.sin(th_l)])
-        th_m, ps_m = 0.5 * (th_l + th_b), ps_b - 0.5 * ps_le
-        S_th = np.where(th_le != 0.0, np.sin(th_le / 2) / (th_le / 2), 1.0)
-        S_ps = np.where(ps_le != 0.0, np.sin(ps_le / 2) / (ps_le / 2), 1.0)
-        m_th = np.column_stack([np.sin(th_m) * np.cos(ps_b), np.sin(th_m) * np.sin(ps_b), np.cos(th_m)])
-        m_ps = np.column_stack([np.sin(ps_m), -np.cos(ps_m), np.zeros_like(ps_m)])
-        lam_th = ((pe - c_) * ul * S_th * np.sin(th_le / 2) + g_ob * u_R * S_th * (B * m_th).sum(1))
-        lam_ps = ((pe - c_) * ul * np.cos(th_l) * np.cos(th_b) * S_ps * np.sin(ps_le / 2)
-                  + g_ob * u_R * np.cos(th_l) * S_ps * (B * m_ps).sum(1))
-        lam_ul = (pe - c_) - g_ob * (B * e_l).sum(1)
-        e_b = np.column_stack([np.cos(th_b) * np.cos(ps_b), np.cos(th_b) * np.sin(ps_b), -np.sin(th_b)])
-        lam_ob = g_ob * u_R * (B * e_b).sum(1)
-        alpha_q = (th_b_dot - f_th + (lam_th + p["k_theta"] * th_le) / p["gamma_theta"]) / g_th
-        alpha_r = (ps_b_dot - f_ps + (lam_ps + p["k_psi"] * ps_le) / p["gamma_psi"]) / g_ps
-        u_le, e_q, e_r = u_R - ul, alpha_q - q, alpha_r - r
-        # -- step 2 (eqs. 29-31)
-        phi = basis_rows(u, v, w, q, r, theta, self.fins[:, 0], self.fins[:, 1], th_a, ps_a)
-        c = PRESTERO
-        g_u = np.cos(th_a) * np.cos(ps_a) / (c["m"] - c["X_udot"])
-        uf = np.maximum(np.abs(u), p["min_fin_speed"])
-        g_q = c["M_uuds"] * uf * uf / (c["I_yy"] - c["M_qdot"])
-        g_r = c["N_uudr"] * uf * uf / (c["I_zz"] - c["N_rdot"])
-        eps = p["epsilon"]
-        pe_dot = (dd * d).sum(1) / pe
-        free = (p["u_min"] < u_R_free) & (u_R_free < p["u_max"])
-        ld = self._ddt("u_ld_A_ld", uld * A_ld, go & free)
-        u_R_dot = np.where(free, ld + p["k_p"] * pe_dot, 0.0)
-        Wphi = {k: (self.W[k] * phi[k]).sum(1) for k in phi}
-        tau_u = (u_R_dot - Wphi["ul"] + p["d_uM"] * np.tanh(0.2785 * (p["gamma_u"] * u_le * p["d_uM"]) / eps)
-                 + (p["k_u"] * u_le + lam_ul) / p["gamma_u"]) / g_u
-        tau_q = (self._ddt("alpha_q", alpha_q, go) - Wphi["q"]
-                 + p["d_qM"] * np.tanh(0.2785 * (p["gamma_q"] * e_q * p["d_qM"]) / eps)
-                 + (p["k_q"] * e_q + p["gamma_theta"] * th_le * g_th) / p["gamma_q"]) / g_q
-        tau_r = (self._ddt("alpha_r", alpha_r, go) - Wphi["r"]
-                 + p["d_rM"] * np.tanh(0.2785 * (p["gamma_r"] * e_r * p["d_rM"]) / eps)
-                 + (p["k_r"] * e_r + p["gamma_psi"] * ps_le * g_ps) / p["gamma_r"]) / g_r
-        fin = np.radians(p["fin_limit_deg"])
-        stern = np.where(go, np.minimum(np.maximum(tau_q, -fin), fin), 0.0)
-        rudder = np.where(go, np.minimum(np.maximum(tau_r, -fin), fin), 0.0)
-        self.fins = np.where(go[:, None], np.column_stack([stern, rudder]), self.fins)
-        thrust = np.where(go, np.minimum(np.maximum(tau_u, 0.0), p["max_thrust"]), 0.0)
-        saturated = {"ul": thrust != tau_u, "q": np.abs(tau_q) > fin, "r": np.abs(tau_r) > fin}
-        # -- adaptation (eqs. 37-39), as the per-vehicle law
-        for key, e, gam, Gam, kW in (("ul", u_le, p["gamma_u"], p["Gamma_ul"], p["k_Wu"]),
-                                     ("q", e_q, p["gamma_q"], p["Gamma_q"], p["k_Wq"]),
-                                     ("r", e_r, p["gamma_r"], p["Gamma_r"], p["k_Wr"])):
-            learns = (u >= p["min_fin_speed"]) & ~saturated[key]
-            learn = np.where(learns[:, None], (gam * e)[:, None] * phi[key], 0.0)
-            pull = kW[:, None] * (self.W[key] - self.W0[key])
-            new = self.W[key] - (self.dt / Gam)[:, None] * (learn + pull)
-            self.W[key] = np.where(go[:, None], new, self.W[key])
-        hold = np.where(go, np.nan, 1.0)  # "holding" where there is no target; the rest NaN there
-        live = np.where(go, 0.0, np.nan)
-        norms = {k: np.sqrt((self.W[k] * self.W[k]).sum(1)) for k in self.W}
-        self.signals = {k: x + live for k, x in {
-            "distance_error": pe - c_, "theta_le": th_le, "psi_le": ps_le, "u_le": u_le, "e_q": e_q,
-            "e_r": e_r, "u_R": u_R, "alpha_q": alpha_q, "alpha_r": alpha_r,
-            "W_ul_norm": norms["ul"], "W_q_norm": norms["q"], "W_r_norm": norms["r"],
-            "repulsion": np.sqrt((B * B).sum(1)), "obstacle_cells": n_cells,
-            "potential_nearest": f_nearest, "Lambda_ob": lam_ob, "tau_u": tau_u, "thrust": thrust,
-            "stern": stern, "rudder": rudder}.items()}
-        self.signals["holding"] = hold
-        return {"force_x": thrust, "rudder": rudder, "stern": stern}
-
-    def _obstacles(self, obs, pos, go):
-        """B (N, 3), the cells within ``a`` (N,) and the potential of the nearest (N,), per row as
-        the per-vehicle law (its own cells, in their order)."""
-        p, n = self.p, len(self.ids)
-        B, n_cells, f_nearest = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
+        n = len(self.ids)
+        out, signals = np.empty((n, 3)), np.empty((n, len(K.SIGNALS)))
         if obs.obstacles is None:
-            return B, n_cells, f_nearest
-        for i in np.flatnonzero(go & (p["gamma_ob"] > 0)):
-            cells = obs.obstacles[i]
-            cells = cells[~np.isnan(cells[:, 0])] @ ENU_TO_NED.T
-            if not len(cells):
-                continue
-            rel = pos[i] - cells
-            dist = np.linalg.norm(rel, axis=1)
-            near = dist < p["a"][i]
-            n_cells[i] = int(near.sum())
-            if n_cells[i]:
-                a, c_o, h = p["a"][i], p["c_o"][i], p["h"][i]
-                slope = potential_slope(dist[near], a, c_o, h)
-                B[i] = (slope[:, None] * rel[near] / dist[near, None]).sum(axis=0)
-                f_nearest[i] = float(potential(dist[near].min(), a, c_o, h)[0])
-        return B, n_cells, f_nearest
+            cells = np.empty((n, 0, 3))
+        else:
+            cells = np.ascontiguousarray(obs.obstacles, float)
+        counts = np.full(n, cells.shape[1], np.int64)
+        K.school_rows(self.dt, self.gains, self.model, self.W["ul"], self.W["q"], self.W["r"],
+                      self.W0["ul"], self.W0["q"], self.W0["r"], self.prev, self.rate, self.fins,
+                      *(np.ascontiguousarray(x, float) for x in (
+                          obs.position, obs.velocity, obs.rpy, obs.vel_body, obs.omega_body)),
+                      np.ascontiguousarray(targets.valid, np.bool_),
+                      np.ascontiguousarray(targets.position, float),
+                      np.ascontiguousarray(targets.velocity, float), cells, counts, out, signals)
+        self.signals = dict(zip(K.SIGNALS, signals.T))
+        return {"force_x": out[:, 0], "rudder": out[:, 2], "stern": out[:, 1]}
 
 
 @register("remus_virtual_school")

@@ -231,11 +231,15 @@ def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
             q = rng.normal(size=4)
             one.data.qpos[v.qpos_adr + 3:v.qpos_adr + 7] = q / np.linalg.norm(q)
         rows.data.qpos[:] = one.data.qpos
-        command = {"force_x": rng.normal(size=5) * 40, "torque_y": rng.normal(size=5) * 30,
+        general = {"force_x": rng.normal(size=5) * 40, "torque_y": rng.normal(size=5) * 30,
                    "torque_z": rng.normal(size=5) * 30}
-        for i, vid in enumerate(one.vehicles):
-            one.vehicles[vid].command(**{k: float(v[i]) for k, v in command.items()})
-        apply(**command)
-        np.testing.assert_array_equal(rows.data.ctrl, one.data.ctrl)
-        for vid in one.vehicles:
-            assert rows.vehicles[vid].achieved == one.vehicles[vid].achieved
+        # seed 002's form: a thrust and the fin angles themselves (beyond the fins' 15 deg too)
+        thrust_and_fins = {"force_x": rng.normal(size=5) * 40, "stern": rng.normal(size=5) * 0.3,
+                           "rudder": rng.normal(size=5) * 0.3}
+        for command in (general, thrust_and_fins):
+            for i, vid in enumerate(one.vehicles):
+                one.vehicles[vid].command(**{k: float(v[i]) for k, v in command.items()})
+            apply(**command)
+            np.testing.assert_array_equal(rows.data.ctrl, one.data.ctrl)
+            for vid in one.vehicles:
+                assert rows.vehicles[vid].achieved == one.vehicles[vid].achieved

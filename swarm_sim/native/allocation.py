@@ -96,6 +96,24 @@ def rotor_speeds(mixer, thrust, torque, top, out):
 
 
 @njit(cache=True, error_model="numpy")
+def torpedo_thrust_rows(force_x, stern, rudder, kt_pos, kt_neg, lo, hi, ctrl, achieved):
+    """A torpedo AUV's thrust with its fin angles given per row: the propeller speed
+    n = sgn(X) sqrt(|X| / k) of T = k n|n| (k by the thrust's sign), the stern and rudder angles
+    (rad) as given; writes the setpoints ctrl (N, 3: n rad/s, stern rad, rudder rad) and the
+    thrust the clamped propeller gives, achieved (N,: N). The operations of
+    :meth:`swarm_sim.vehicles.marine.TorpedoAUV.command` for ``force_x, stern, rudder`` (bit for bit)."""
+    for i in range(force_x.shape[0]):
+        X = force_x[i]
+        k = kt_pos[i] if X >= 0 else kt_neg[i]
+        sign = 1.0 if X > 0 else (-1.0 if X < 0 else 0.0)
+        n = sign * math.sqrt(abs(X) / k)
+        n_clipped = min(max(n, lo[i, 0]), hi[i, 0])
+        k = kt_pos[i] if n_clipped >= 0 else kt_neg[i]
+        ctrl[i, 0], ctrl[i, 1], ctrl[i, 2] = n, stern[i], rudder[i]
+        achieved[i] = k * n_clipped * abs(n_clipped)
+
+
+@njit(cache=True, error_model="numpy")
 def torpedo_rows(force_x, torque_y, torque_z, surge, kt_pos, kt_neg, lo, hi, fin_moment,
                  min_fin_speed, ctrl, achieved):
     """A torpedo AUV's general command per row (one propeller, stern planes, rudder): the

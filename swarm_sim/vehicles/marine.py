@@ -399,10 +399,11 @@ class TorpedoCommands:
     """:meth:`TorpedoAUV.command` for rows of AUVs in the general forms (``force_x``,
     ``torque_y``, ``torque_z`` all given): the surge speeds through the water from the world's
     kinematic table, then propeller speeds, fin angles and what they achieve as array operations,
-    bit for bit as each vehicle's own command (:func:`swarm_sim.native.allocation.torpedo_rows`).
-    Other keyword sets, and AUVs whose propeller sees the inflow, go one by one."""
+    bit for bit as each vehicle's own command (:func:`swarm_sim.native.allocation.torpedo_rows`);
+    likewise a thrust with the fin angles (``force_x``, ``stern``, ``rudder``). Other keyword sets, and AUVs whose propeller sees the inflow, go one by one."""
 
     GENERAL = frozenset(("force_x", "torque_y", "torque_z"))
+    THRUST_AND_FINS = frozenset(("force_x", "stern", "rudder"))
 
     def __init__(self, vehicles: list):
         self.vehicles = list(vehicles)
@@ -425,11 +426,33 @@ class TorpedoCommands:
                                     for v in fast])  # FLU moment per rad / (u^2)
 
     def __call__(self, **command) -> None:
-        if set(command) != self.GENERAL or not self.rows:
+        keys = set(command)
+        if keys not in (self.GENERAL, self.THRUST_AND_FINS) or not self.rows:
             self.one_by_one(**command)
             return
-        K, n = kinematics, len(self.vehicles)
+        n = len(self.vehicles)
         rows = {k: _rows_of(v, n) for k, v in command.items()}
+        if keys == self.GENERAL:
+            self._general(rows)
+        else:
+            self._thrust_and_fins(rows)
+        if self.slow:
+            self.slow_one_by_one(**{k: v[self.slow] for k, v in rows.items()})
+
+    def _thrust_and_fins(self, rows: dict) -> None:
+        """Thrust (N) to propeller speed, stern and rudder angles (rad) as given."""
+        X, ds, dr = (rows[k] if not self.slow else rows[k][self.rows]
+                     for k in ("force_x", "stern", "rudder"))
+        ctrl, achieved = np.empty((len(self.rows), 3)), np.empty(len(self.rows))
+        allocation.torpedo_thrust_rows(X, ds, dr, self.propellers["kT_pos"], self.propellers["kT_neg"],
+                                       self.lo, self.hi, ctrl, achieved)
+        for i, a in zip(self.rows, achieved.tolist()):
+            self.vehicles[i].achieved = {"force_x": a}
+        self.vehicles[0].data.ctrl[self.ctrl] = ctrl
+
+    def _general(self, rows: dict) -> None:
+        """Force and moments (N, N m, body FLU) to propeller speed and fin angles."""
+        K = kinematics
         X, M, N = (rows[k] if not self.slow else rows[k][self.rows]
                    for k in ("force_x", "torque_y", "torque_z"))
         world = self.vehicles[0].world
@@ -445,8 +468,6 @@ class TorpedoCommands:
         for i, a in zip(self.rows, achieved.tolist()):
             self.vehicles[i].achieved = dict(zip(("force_x", "torque_y", "torque_z"), a))
         self.vehicles[0].data.ctrl[self.ctrl] = ctrl
-        if self.slow:
-            self.slow_one_by_one(**{k: v[self.slow] for k, v in rows.items()})
 
 
 class MarineGroup:
