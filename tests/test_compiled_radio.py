@@ -11,14 +11,17 @@ FormationSlot's to the last bits (atan2 from the C library, not numpy: see
 tests.test_native_control._assert_same).
 """
 
+import math
 import pickle
 
 import numpy as np
 import pytest
 
+from swarm_sim.api import BatchController, Controller, RowView, register, wrap
 from swarm_sim.comms.radio import why_not_compiled
 from swarm_sim.native import radio as NR
 from swarm_sim.runtime import Runner, prepare
+from swarm_sim.runtime.loop import plain_senders
 from swarm_sim.runtime.observers import TimeSeries
 from tests.test_checkpoint import _whole_and_resumed
 from tests.test_native_control import FOLLOWER_TOLERANCE, _assert_same, _usv_fleet, _variant
@@ -263,6 +266,86 @@ def test_native_followers_go_on_exactly_from_a_checkpoint(tmp_path):
         lambda r: r.comms.radio is not None and len(r.native_loop.groups) == 2,
         lambda r: r.comms.radio is not None and r.world.control is r.native_loop)
     _assert_same(whole, resumed)
+
+
+def _toward_heard(t, position, heading, neighbours, gain):
+    """Surge force (N) and yaw moment (N m) towards the mean of the heard neighbours' positions,
+    each carried to now from its send time."""
+    if not neighbours:
+        return 0.0, 0.0
+    p = np.mean([m.position + m.velocity * (t - m.t_sent) for m in neighbours.values()], axis=0)
+    d = p - position
+    err = wrap(math.atan2(d[1], d[0]) - heading)
+    return gain * min(float(np.hypot(d[0], d[1])), 10.0), 2.0 * err
+
+
+@register("test_toward_heard")
+class TowardHeard(Controller):
+    """A user's law that reads its inbox (:func:`_toward_heard`)."""
+
+    outputs = ("force_x", "torque_z")
+    defaults = {"gain": 4.0}
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        fx, tz = _toward_heard(t, obs.position, obs.heading, neighbours, self.p["gain"])
+        return {"force_x": fx, "torque_z": tz}
+
+
+class TowardHeardBatch(BatchController):
+    """:class:`TowardHeard` for a group: one call per tick, the inboxes as a list."""
+
+    outputs = ("force_x", "torque_z")
+    defaults = {"gain": 4.0}
+
+    def step(self, t, obs, inbox, targets) -> dict:
+        out = np.array([_toward_heard(t, obs.position[i], float(obs.heading[i]), box, self.p["gain"][i])
+                        for i, box in enumerate(inbox)]).reshape(-1, 2)
+        return {"force_x": out[:, 0], "torque_z": out[:, 1]}
+
+
+@register("test_toward_heard_batch")
+class TowardHeardRows(RowView):
+    batched = TowardHeardBatch
+
+
+@pytest.mark.parametrize("law", ["test_toward_heard", "test_toward_heard_batch"])
+@pytest.mark.parametrize("case", ["two_networks", "acoustic", "event_triggered", "tdma"])
+def test_python_senders_on_compiled_radio_carry_what_the_python_graph_carries(law, case):
+    # a user's Python law (per vehicle, and batched: one group) reading its inbox at every
+    # tick: with nothing to add to their messages, the vessels send on compiled radio from
+    # Python; every count, inbox and run as the Python graph's, bit for bit
+    fleet = _two_networks(_usv_fleet(4))
+    nets = {"acoustic": [{"name": "sea", "topology": "complete", "delay": 0.02, "loss": 0.2,
+                          "interval": 0.04, "medium": "acoustic", "sound_speed": 50.0}],
+            "tdma": [{"name": "slots", "topology": "complete", "delay": 0.01, "loss": 0.1,
+                      "bit_rate": 19200.0, "tdma": True, "interval": 0.2}]}
+    if case in nets:
+        fleet["communication"] = {"networks": nets[case]}
+    if case == "event_triggered":
+        fleet["communication"] = {"topology": "complete", "delay": 0.1, "loss": 0.2, "broadcast": {
+            "policy": "event_triggered", "threshold": 0.3, "min_interval": 0.1, "max_interval": 2.0}}
+    for v in fleet["vehicles"].values():
+        v["controller"] = {"type": law, "rate": 50}
+    T = 5.0
+    native, series = _run(fleet, True, T)
+    python, series_p = _run(fleet, False, T)
+    assert native.native_loop is None and native.comms.radio.python_senders
+    _same_comms(native, python, T)
+    _assert_same(series, series_p)
+    stats = native.comms.statistics(T)
+    assert stats["delivered"] > 0 and stats["dropped"] > 0
+    if case == "event_triggered":
+        assert stats["event_triggered"] == python.comms.statistics(T)["event_triggered"]
+
+
+def test_python_senders_with_a_payload_keep_the_python_graph():
+    # seed 002's hub relays the AUVs' references in its messages: the Python graph carries them
+    runner = Runner(prepare("seed002_remus_school_seamount_ci", duration=0.5))
+    runner.reset()
+    assert runner.native_loop is None and runner.comms.radio is None
+    plain = plain_senders(runner.agents)
+    assert "usv" not in plain and {"auv1", "auv2", "auv3"} <= plain
+    assert why_not_compiled(runner.comms, set(), plain) == "usv sends on comms a payload"
 
 
 def test_a_vehicle_sending_from_python_keeps_the_python_graph():

@@ -127,7 +127,7 @@ def sensing_run(fault, duration=12.0):
 def reported_and_true(scenario, until: float, vid="usv"):
     """(t, what the vehicle broadcast, its true position) at each of its ticks to ``until`` s."""
     def look(runner):
-        msg = runner.comms.newest[runner.comms.index["other"], runner.comms.index[vid]]
+        msg = runner.comms.inbox["other"].get(vid)
         if msg is not None and msg.t_sent == runner.time:
             return msg.t_sent, np.array(msg.position), runner.world.state(vid).position.copy()
         return None
@@ -195,7 +195,7 @@ def test_a_blackout_silences_a_vehicle_for_its_window():
     heard = []
     while not runner.done:
         runner.step()
-        msg = runner.comms.newest[runner.comms.index["other"], runner.comms.index["usv"]]
+        msg = runner.comms.inbox["other"].get("usv")
         heard.append((runner.time, msg.t_sent if msg is not None else None))
     assert max(s for t, s in heard if 2.0 < t < 5.0) < 2.0
     assert heard[-1][1] == pytest.approx(8.0)

@@ -52,6 +52,13 @@ class Inboxes(Mapping):
         ids, row = g.ids, g.newest[r]
         return {ids[s]: row[s] for s in g.heard_order[r]}
 
+    def boxes(self, receivers: list[str]) -> list[dict[str, Message]]:
+        """``[inboxes[r] for r in receivers]``, read at once."""
+        g = self.graph
+        if g.radio is not None:
+            return g.radio.inboxes([g.index[r] for r in receivers])
+        return [self[r] for r in receivers]
+
     def __iter__(self):
         return iter(self.graph.ids)
 
@@ -88,14 +95,16 @@ class CommGraph:
         self._table = (None, None)  # (the positions mapping given, its (N, 3) array)
         self.radio = None  # the compiled plain radio, when every sender is compiled too
 
-    def compile_radio(self, native_ids: set[str], payloads: dict | None = None) -> str | None:
+    def compile_radio(self, native_ids: set[str], payloads: dict | None = None,
+                      python_ids: set[str] = frozenset()) -> str | None:
         """Carry this graph's messages by compiled plain radio (:mod:`swarm_sim.comms.radio`)
         if it qualifies with these vehicles' laws compiled (``payloads``: what their laws add to
-        their messages, :class:`~swarm_sim.comms.radio.CompiledRadio`); else say why not (and
-        stay)."""
-        why = why_not_compiled(self, native_ids)
+        their messages, :class:`~swarm_sim.comms.radio.CompiledRadio`), or with these vehicles
+        sending their navigation fields alone from Python (``python_ids``; they send through
+        ``radio.send``); else say why not (and stay)."""
+        why = why_not_compiled(self, native_ids, python_ids)
         if why is None:
-            self.radio = CompiledRadio(self, payloads)
+            self.radio = CompiledRadio(self, payloads, python_senders=not native_ids)
         return why
 
     @property
@@ -143,9 +152,9 @@ class CommGraph:
         Returns the names of the networks that took it. The receivers a message reaches at one
         instant share one queue entry (a constant-delay network's: all of them); it delivers in
         the same order as one entry per receiver."""
-        if self.radio is not None:  # every sender is compiled: a Python vehicle has no receivers
+        if self.radio is not None:  # senders of compiled radio send through it
             if self.talks_on(msg.sender):
-                raise RuntimeError(f"{msg.sender} broadcasts from Python on compiled radio (a bug)")
+                raise RuntimeError(f"{msg.sender} broadcasts a Message on compiled radio (a bug)")
             return []
         s, took, bits_of = self.index[msg.sender], [], {}
         for k, net in enumerate(self.networks):

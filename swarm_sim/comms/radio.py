@@ -1,5 +1,6 @@
 """The comms compiled: the comms of a run whose every sender is a compiled (native) control
-group and whose every network has no range and no collisions (plain radio, modems with a bit
+group, or whose every sender is a Python vehicle with nothing to add to its navigation fields,
+and whose every network has no range and no collisions (plain radio, modems with a bit
 rate and TDMA slots, acoustic links with their travel times), as arrays and compiled loops
 instead of queue entries and Message objects.
 
@@ -39,16 +40,22 @@ MIN_DELAY = 1e-9  # s: a network with a shorter delay delivers a message at the 
 STREAM_BLOCK = 4096  # uniform draws taken from the comms generator at a time (the same sequence)
 
 
-def why_not_compiled(graph, native_ids: set[str]) -> str | None:
-    """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why."""
+def why_not_compiled(graph, native_ids: set[str], python_ids: set[str] = frozenset()) -> str | None:
+    """None if ``graph``'s comms can run compiled with these vehicles' laws native, else why;
+    or, with no law native, with these vehicles sending from Python (``python_ids``: those
+    whose messages carry the navigation fields alone). Native and Python senders together stay
+    on the graph (the order of their messages within an instant is the graph's)."""
     if graph.silent:
         return "nobody sends"
+    if native_ids and python_ids:
+        return "native and Python senders together"
+    senders = native_ids or python_ids
     for net in graph.networks:
         if not net.compiles:
             return f"network {net.name} has a range, or collisions (acoustic with a bit rate)"
-        talkers = [v for v, rs in net.receivers.items() if rs and v not in native_ids]
+        talkers = [v for v, rs in net.receivers.items() if rs and v not in senders]
         if talkers:
-            return f"{talkers[0]} sends on {net.name} from Python"
+            return f"{talkers[0]} sends on {net.name} {'from Python' if native_ids else 'a payload'}"
     return None
 
 
@@ -62,9 +69,10 @@ class CompiledRadio:
     decode) of what its law adds to its messages, ``decode(values)`` the payload dict of
     ``width`` numbers."""
 
-    def __init__(self, graph, payloads: dict | None = None):
+    def __init__(self, graph, payloads: dict | None = None, python_senders: bool = False):
         nets, n = graph.networks, len(graph.ids)
         K = len(nets)
+        self.python_senders = python_senders  # the senders are Python vehicles (:meth:`send`)
         self.ids, self.rng = graph.ids, graph.rng
         self.decoders = {graph.index[v]: (width, decode) for v, (width, decode) in (payloads or {}).items()}
         self.width = FIELDS + max([0] + [w for w, _ in self.decoders.values()])
@@ -138,6 +146,8 @@ class CompiledRadio:
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
         self.address = int(self._header.ctypes.data)
         self._write_header()
+        self._fields = np.full(self.width, np.nan)  # a Python sender's message (no payload)
+        self._forget_messages()
 
     def _new_transmissions(self, tcap: int, keep: int = 0) -> None:
         """The transmissions' tables with room for ``tcap`` (the first ``keep`` kept)."""
@@ -162,6 +172,13 @@ class CompiledRadio:
         width, decode = self.decoders.get(s, (0, None))
         payload = decode(np.zeros(width)) if decode is not None and not bare else {}
         return message_bytes(Message(self.ids[s], 0.0, np.zeros(3), np.zeros(3), 0.0, payload), encoding)
+
+    def _forget_messages(self) -> None:
+        """The Messages read from the inbox tables (receiver x sender) and the send times they
+        were made for: a cache, made again from the tables."""
+        n = len(self.ids)
+        self.newest = np.full((n, n), None, object)
+        self._seen = np.full((n, n), -np.inf)
 
     # -- the block -------------------------------------------------------------------------------
     def _view_counts(self) -> None:
@@ -207,11 +224,14 @@ class CompiledRadio:
     def __getstate__(self):
         state = dict(self.__dict__)
         del state["_header"], state["address"]  # addresses of this process
+        for cache in ("newest", "_seen"):
+            del state[cache]
         state["qpos"] = np.zeros(3)  # the world's: bound again to the world it meets
         return state
 
     def __setstate__(self, state):
         self.__dict__.update(state)
+        self._forget_messages()
         self._view_counts()  # pickling copies the views: the counts read these arrays again
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
         self.address = int(self._header.ctypes.data)
@@ -265,6 +285,17 @@ class CompiledRadio:
         self._new_transmissions(cap + K * n, keep=len(self.tx_f))
         self._write_header()
 
+    def send(self, s: int, t: float, position, velocity, heading: float) -> None:
+        """A Python sender's message at t (s): its navigation fields alone (position m, velocity
+        m/s, heading rad), by the compiled rules (modem interval, event-triggered rule, losses,
+        travel times), as MuJoCo's callback sends a native tick's; room for it is
+        :meth:`reserve`'s."""
+        f = self._fields
+        f[0:3] = position
+        f[3:6] = velocity
+        f[6] = heading
+        R.send_at(self.address, s, t, f)
+
     def pump(self, control_address: int, t: float) -> None:
         """The native ticks' messages not yet sent, on the air; then what is due by t (s), so
         the ticks the runner runs at t hear what arrived by t (as the callback's do)."""
@@ -303,14 +334,45 @@ class CompiledRadio:
         R.settle_started_at(self.address, now)
 
     def inbox(self, r: int) -> dict[str, Message]:
-        """Receiver r's inbox: sender id -> its newest Message, in the order first heard."""
-        ids, sent_at, fields = self.ids, self.sent_at[r], self.fields[r]
-        out = {}
-        for s in self.heard_order[r, :self.n_heard[r]].tolist():
-            f = fields[s]
-            width, decode = self.decoders.get(s, (0, None))
-            payload = (decode(f[FIELDS:FIELDS + width].copy())
-                       if decode is not None and not np.isnan(f[FIELDS]) else {})
-            out[ids[s]] = Message(ids[s], float(sent_at[s]), f[:3].copy(), f[3:6].copy(), float(f[6]),
-                                  payload)
+        """Receiver r's inbox: sender id -> its newest Message, in the order first heard (a
+        fresh dict, of Messages kept since the tables last changed)."""
+        self._refresh()
+        ids, row = self.ids, self.newest[r]
+        return {ids[s]: row[s] for s in self.heard_order[r, :self.n_heard[r]].tolist()}
+
+    def inboxes(self, receivers: list[int]) -> list[dict[str, Message]]:
+        """:meth:`inbox` of each of these receivers."""
+        self._refresh()
+        ids, newest, order, n_heard = self.ids, self.newest, self.heard_order, self.n_heard.tolist()
+        out = []
+        for r in receivers:
+            row = newest[r]
+            out.append({ids[s]: row[s] for s in order[r, :n_heard[r]].tolist()})
         return out
+
+    def _refresh(self) -> None:
+        """The newest Message of every (receiver, sender) whose send time in the tables has
+        changed since they were last read: each message made once for all its receivers (one
+        object, as the comms graph shares it)."""
+        changed = self.sent_at != self._seen
+        if not changed.any():
+            return
+        r, s = np.nonzero(changed)
+        t = self.sent_at[r, s]
+        self._seen[r, s] = t
+        order = np.lexsort((t, s))
+        r, s, t = r[order], s[order], t[order]
+        first = np.ones(len(s), bool)
+        first[1:] = (s[1:] != s[:-1]) | (t[1:] != t[:-1])
+        starts = np.flatnonzero(first)
+        made = np.empty(len(starts), object)
+        made[:] = [self._message(self.fields[i, j], j, when) for i, j, when in
+                   zip(r[starts].tolist(), s[starts].tolist(), t[starts].tolist())]
+        self.newest[r, s] = made[np.cumsum(first) - 1]
+
+    def _message(self, f: np.ndarray, s: int, t: float) -> Message:
+        """Sender s's message sent at t (s) from its fields f (R_F,) in an inbox table."""
+        width, decode = self.decoders.get(s, (0, None))
+        payload = (decode(f[FIELDS:FIELDS + width].copy())
+                   if decode is not None and not np.isnan(f[FIELDS]) else {})
+        return Message(self.ids[s], t, f[:3].copy(), f[3:6].copy(), float(f[6]), payload)

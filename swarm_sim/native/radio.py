@@ -553,6 +553,12 @@ def pump_at(radio_address, control_address):
 
 
 @njit(cache=True)
+def send_at(radio_address, s, t, fields):
+    """:func:`send` from Python: sender s's message at t (s) with its fields (R_F,)."""
+    send(header(radio_address), s, t, fields)
+
+
+@njit(cache=True)
 def settle_started_at(radio_address, now):
     """:func:`settle_started` from Python."""
     settle_started(header(radio_address), now)

@@ -96,7 +96,8 @@ class ControlGroup:
         (keyword -> (N,) or (N, k) rows in member order). inbox: vehicle id -> its newest
         messages."""
         agents = self.agents
-        boxes = [inbox[a.id] for a in agents]
+        read = getattr(inbox, "boxes", None)
+        boxes = read(self.ids) if read is not None else [inbox[a.id] for a in agents]
         if self.slot_rows is None:
             targets = TargetBatch.stack([a.prepare(t, box) for a, box in zip(agents, boxes)])
         elif not self.others:  # all formation slots from the leader's state: one pass

@@ -112,6 +112,8 @@ class Runner:
         self.native_loop = NativeLoop.build(self) if self.native else None
         if self.native_loop is not None:
             self.comms.compile_radio(self.native_loop.ids, self.native_loop.payloads())
+        elif self.native and self.mission is None:  # Python senders on compiled radio
+            self.comms.compile_radio(set(), python_ids=plain_senders(self.agents))
         self._attach_native()
         self.observers = self.observers  # of them, those that take commands (appended ones too)
         for o in self.observers:
@@ -137,6 +139,9 @@ class Runner:
         loop = self.native_loop
         if loop is not None:
             loop.attach(self.world, self.comms.radio)
+        elif self.comms.radio is not None:  # Python senders: the true positions for acoustic links
+            self.comms.radio.bind(self.world)
+        self._one_each = np.ones(len(self.comms.ids), np.int64)
         self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
                                 self.plan.sample_every)
         self._ring.start(self._step)
@@ -353,6 +358,8 @@ class Runner:
         true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
         obs, batches = {}, {}
+        if comms.radio is not None and comms.radio.python_senders:
+            comms.radio.reserve(self._one_each)  # room for a message from every vehicle
         for agent in due:
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
@@ -387,8 +394,11 @@ class Runner:
     def _broadcast(self, agent, t: float, position, velocity, heading: float, true_pos) -> None:
         """The agent's message at t (s) to the comms, every tick or when its event-triggered
         policy says so (:mod:`swarm_sim.comms.policy`)."""
-        if self.comms.radio is not None:
-            return  # compiled radio: only native groups send, a Python vehicle has no receivers
+        radio = self.comms.radio
+        if radio is not None:  # compiled: Python senders through it, native ones inside the step
+            if radio.python_senders:
+                radio.send(self.comms.index[agent.id], t, position, velocity, heading)
+            return
         policy = self.comms.policies.get(agent.id)
         if policy is None:
             self.comms.broadcast(agent.message(t, position, velocity, heading), true_pos)
@@ -548,3 +558,24 @@ class Runner:
     @property
     def steps_done(self) -> int:
         return self._step
+
+
+def plain_senders(agents: dict) -> set[str]:
+    """The vehicles whose messages are their navigation fields alone: no law that adds to them,
+    nothing relayed, no contacts (what compiled radio carries from Python senders)."""
+    from swarm_sim.api import BatchController, Controller, RowView
+
+    out = set()
+    for vid, agent in agents.items():
+        law = agent.controller
+        if isinstance(law, RowView):
+            law = law.law
+        base = BatchController.broadcast if isinstance(law, BatchController) else Controller.broadcast
+        if law is not None and type(law).broadcast is not base:
+            continue
+        if agent.group is not None and type(agent.group.law).broadcast is not BatchController.broadcast:
+            continue
+        if agent.relays or agent.book is not None:
+            continue
+        out.add(vid)
+    return out
