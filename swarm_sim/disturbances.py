@@ -3,12 +3,15 @@
 constant: F; sinusoidal: F sin(2 pi t / period + phase); random: piecewise constant over
 ``interval`` s, each interval's sample drawn from a generator seeded by (scenario seed, index of
 the disturbance, index of the interval), so any evaluation order (RK4 sub-steps included) gives
-the same forces. Uniform in [-F, F] per component, or normal with standard deviation F.
+the same forces. Uniform in [-F, F] per component (numpy's ``default_rng([seed, k, interval])``
+stream, compiled: :mod:`swarm_sim.compiled_random`), or normal with standard deviation F.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from swarm_sim.compiled_random import uniform_into, words
 
 
 class Disturbances:
@@ -27,9 +30,12 @@ class Disturbances:
     def _random(self, k, c, idx):
         key = (k, idx)
         if key not in self._cache:
-            rng = np.random.default_rng([self.seed, k, idx])
             shape = (self.n, 6)
-            draw = rng.uniform(-1, 1, shape) if c.distribution == "uniform" else rng.normal(0, 1, shape)
+            if c.distribution == "uniform":  # numpy's default_rng([seed, k, idx]).uniform, compiled
+                draw = np.empty(shape)
+                uniform_into(words((self.seed, k, idx)), -1.0, 1.0, draw)
+            else:
+                draw = np.random.default_rng([self.seed, k, idx]).normal(0, 1, shape)
             if len(self._cache) > 4096:
                 self._cache.clear()
             self._cache[key] = draw
