@@ -83,7 +83,19 @@ class OccupancyGrid:
         self.clamp = (float(clamp[0]), float(clamp[1]))
         self.threshold = float(threshold)
         self._occupied_index = np.zeros(0, np.int64)  # sorted linear indices of occupied cells
+        self._is_occupied = np.zeros(cells, bool)  # the same, as a mask
         self._occupied: np.ndarray | None = np.zeros((0, 3))
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        del state["_stamp"], state["_is_occupied"]  # zeros between pings; the index as a mask
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._stamp = np.zeros(self.log_odds.size, np.uint8)
+        self._is_occupied = np.zeros(self.log_odds.size, bool)
+        self._is_occupied[self._occupied_index] = True
 
     @classmethod
     def from_config(cls, o) -> OccupancyGrid:
@@ -114,10 +126,17 @@ class OccupancyGrid:
         touched = _integrate(ping.origin, ping.directions, reach, ping.hits, step, n, self.lo,
                              self.res, self._shape, flat, self._stamp, f32(self.miss),
                              f32(self.hit), f32(self.clamp[0]), f32(self.clamp[1]))
-        # only the touched cells can change state: update the occupied index incrementally
-        now = touched[flat[touched] > self.threshold]
-        kept = np.setdiff1d(self._occupied_index, touched, assume_unique=True)
-        self._occupied_index = np.union1d(kept, now)
+        # only the touched cells can change state: the occupied index changes by those that did
+        was, now = self._is_occupied[touched], flat[touched] > self.threshold
+        flips = was != now
+        if not flips.any():
+            return
+        self._is_occupied[touched] = now
+        gone, new = touched[flips & was], touched[flips & now]
+        kept = self._occupied_index
+        if len(gone):
+            kept = np.setdiff1d(kept, gone, assume_unique=True)
+        self._occupied_index = np.union1d(kept, new) if len(new) else kept
         self._occupied = None
 
     # -- queries --------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 """The forward-looking sonar against known geometry, and the log-odds occupancy grid."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -239,5 +241,10 @@ def test_compiled_grid_update_equals_the_numpy_formulation():
         a.update(ping)
         _update_reference(b, ping)
         assert np.array_equal(a.log_odds, b.log_odds)
-    full = np.nonzero(a.log_odds.reshape(-1) > a.threshold)[0]
-    assert np.array_equal(a._occupied_index, full) and full.size > 0
+        # the occupied cells (kept incrementally, from the cells whose state flipped) are
+        # those above the threshold, after every ping and in a grid pickled midway
+        full = np.nonzero(a.log_odds.reshape(-1) > a.threshold)[0]
+        assert np.array_equal(a._occupied_index, full)
+        if _ == 12:
+            a = pickle.loads(pickle.dumps(a))
+    assert full.size > 0
