@@ -259,6 +259,9 @@ class Encounters(Observer):
             runner.emit_event(t, text, p, level)
 
 
+PENDING_TICKS = 64  # a Python group's ticks whose commands are added to the statistics at once
+
+
 class CommandStatistics(Observer):
     """Effort and chattering of each controlled vehicle's commands (whole run and steady window)."""
 
@@ -272,17 +275,33 @@ class CommandStatistics(Observer):
             stats = GroupCommandStats(after)
             self.rows.update({vid: (stats, i) for i, vid in enumerate(g.ids)})
             self.stats[g.ids] = stats
+        self._pending: dict = {}  # group ids -> (times, commands) not yet added
 
     def command(self, runner, vehicle_id, t, command) -> None:
         self.stats[vehicle_id].add(t, command)
 
     def group_command(self, runner, ids, t, command) -> None:
-        self.stats[ids].add(t, command)
+        """A Python group's command at tick t, kept (a copy) and added with the next ones at
+        once (the same sums in the same order)."""
+        times, commands = self._pending.setdefault(ids, ([], []))
+        times.append(t)
+        commands.append({k: np.array(v, float) for k, v in command.items()})
+        if len(times) >= PENDING_TICKS:
+            self._add_pending(ids)
 
     def group_commands(self, runner, ids, times, command) -> None:
+        self._add_pending(ids)
         self.stats[ids].add_many(times, command)
 
+    def _add_pending(self, ids) -> None:
+        times, commands = self._pending.pop(ids, ((), ()))
+        if times:
+            self.stats[ids].add_many(np.array(times), {k: np.stack([c[k] for c in commands])
+                                                       for k in commands[0]})
+
     def summary(self) -> dict:
+        for ids in list(self._pending):
+            self._add_pending(ids)
         out = {vid: s.summary() for vid, s in self.stats.items() if isinstance(vid, str)}
         out.update({vid: stats.summary(i) for vid, (stats, i) in self.rows.items()})
         return {vid: out[vid] for vid in self._order if vid in out}
