@@ -400,7 +400,8 @@ class TorpedoCommands:
     ``torque_y``, ``torque_z`` all given): the surge speeds through the water from the world's
     kinematic table, then propeller speeds, fin angles and what they achieve as array operations,
     bit for bit as each vehicle's own command (:func:`swarm_sim.native.allocation.torpedo_rows`);
-    likewise a thrust with the fin angles (``force_x``, ``stern``, ``rudder``). Other keyword sets, and AUVs whose propeller sees the inflow, go one by one."""
+    likewise a thrust with the fin angles (``force_x``, ``stern``, ``rudder``). Other keyword
+    sets, and AUVs whose propeller sees the inflow, go one by one."""
 
     GENERAL = frozenset(("force_x", "torque_y", "torque_z"))
     THRUST_AND_FINS = frozenset(("force_x", "stern", "rudder"))
