@@ -338,6 +338,21 @@ def test_python_senders_on_compiled_radio_carry_what_the_python_graph_carries(la
         assert stats["event_triggered"] == python.comms.statistics(T)["event_triggered"]
 
 
+def test_python_senders_on_compiled_radio_go_on_exactly_from_a_checkpoint(tmp_path):
+    # saved mid-run with copies pending on a delayed acoustic network; resumed in a new runner
+    # (the inbox Messages are a cache made again from the tables): the same run, bit for bit
+    fleet = _usv_fleet(4)
+    fleet["communication"] = {"networks": [{"name": "sea", "topology": "complete", "delay": 0.02,
+                                            "loss": 0.2, "medium": "acoustic", "sound_speed": 50.0}]}
+    for v in fleet["vehicles"].values():
+        v["controller"] = {"type": "test_toward_heard", "rate": 50}
+    whole, resumed = _whole_and_resumed(
+        prepare(fleet, duration=4.0), 1.73, tmp_path,
+        lambda r: r.comms.radio is not None and r.comms.radio.python_senders,
+        lambda r: r.comms.radio is not None and r.comms.radio.python_senders)
+    _assert_same(whole, resumed)
+
+
 def test_python_senders_with_a_payload_keep_the_python_graph():
     # seed 002's hub relays the AUVs' references in its messages: the Python graph carries them
     runner = Runner(prepare("seed002_remus_school_seamount_ci", duration=0.5))
