@@ -96,6 +96,18 @@ def rotor_speeds(mixer, thrust, torque, top, out):
 
 
 @njit(cache=True, error_model="numpy")
+def propeller_speed(X, kt_pos, kt_neg, lo, hi):
+    """(n rad/s, thrust N): the propeller speed n = sgn(X) sqrt(|X| / k) of T = k n|n| (k by
+    the thrust's sign) for the thrust X (N), and the thrust of n clamped to [lo, hi]."""
+    k = kt_pos if X >= 0 else kt_neg
+    sign = 1.0 if X > 0 else (-1.0 if X < 0 else 0.0)
+    n = sign * math.sqrt(abs(X) / k)
+    n_clipped = min(max(n, lo), hi)
+    k = kt_pos if n_clipped >= 0 else kt_neg
+    return n, k * n_clipped * abs(n_clipped)
+
+
+@njit(cache=True, error_model="numpy")
 def torpedo_thrust_rows(force_x, stern, rudder, kt_pos, kt_neg, lo, hi, ctrl, achieved):
     """A torpedo AUV's thrust with its fin angles given per row: the propeller speed
     n = sgn(X) sqrt(|X| / k) of T = k n|n| (k by the thrust's sign), the stern and rudder angles
@@ -103,14 +115,8 @@ def torpedo_thrust_rows(force_x, stern, rudder, kt_pos, kt_neg, lo, hi, ctrl, ac
     thrust the clamped propeller gives, achieved (N,: N). The operations of
     :meth:`swarm_sim.vehicles.marine.TorpedoAUV.command` for ``force_x, stern, rudder`` (bit for bit)."""
     for i in range(force_x.shape[0]):
-        X = force_x[i]
-        k = kt_pos[i] if X >= 0 else kt_neg[i]
-        sign = 1.0 if X > 0 else (-1.0 if X < 0 else 0.0)
-        n = sign * math.sqrt(abs(X) / k)
-        n_clipped = min(max(n, lo[i, 0]), hi[i, 0])
-        k = kt_pos[i] if n_clipped >= 0 else kt_neg[i]
+        n, achieved[i] = propeller_speed(force_x[i], kt_pos[i], kt_neg[i], lo[i, 0], hi[i, 0])
         ctrl[i, 0], ctrl[i, 1], ctrl[i, 2] = n, stern[i], rudder[i]
-        achieved[i] = k * n_clipped * abs(n_clipped)
 
 
 @njit(cache=True, error_model="numpy")
@@ -124,17 +130,12 @@ def torpedo_rows(force_x, torque_y, torque_z, surge, kt_pos, kt_neg, lo, hi, fin
     ranges lo, hi (N, 3) as achieved (N, 3: N, N m, N m). The operations of
     :meth:`swarm_sim.vehicles.marine.TorpedoAUV.command`, in its order (bit for bit)."""
     for i in range(force_x.shape[0]):
-        X = force_x[i]
-        k = kt_pos[i] if X >= 0 else kt_neg[i]
-        sign = 1.0 if X > 0 else (-1.0 if X < 0 else 0.0)
-        n = sign * math.sqrt(abs(X) / k)
-        n_clipped = min(max(n, lo[i, 0]), hi[i, 0])
-        k = kt_pos[i] if n_clipped >= 0 else kt_neg[i]
+        n, thrust = propeller_speed(force_x[i], kt_pos[i], kt_neg[i], lo[i, 0], hi[i, 0])
         u = max(abs(surge[i]), min_fin_speed)
         gain_y = fin_moment[i, 0] * u * u
         gain_z = fin_moment[i, 1] * u * u
         stern, rudder = torque_y[i] / gain_y, torque_z[i] / gain_z
         ctrl[i, 0], ctrl[i, 1], ctrl[i, 2] = n, stern, rudder
-        achieved[i, 0] = k * n_clipped * abs(n_clipped)
+        achieved[i, 0] = thrust
         achieved[i, 1] = gain_y * min(max(stern, lo[i, 1]), hi[i, 1])
         achieved[i, 2] = gain_z * min(max(rudder, lo[i, 2]), hi[i, 2])
