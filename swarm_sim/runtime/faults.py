@@ -79,15 +79,15 @@ FIELD = {"position": "position", "velocity": "velocity", "attitude": "rpy", "rat
 
 # faults a native run goes on through: they change only the model the physics reads, or the
 # links compiled radio carries
-TIMED_ONLY = ("thruster", "fin_stuck", "comms_blackout")
+NATIVE_THROUGH = ("thruster", "fin_stuck", "comms_blackout")
 
 
-def timed_only(faults) -> bool:
+def native_through(faults) -> bool:
     """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck) or
-    cuts links (a comms blackout), and starts and clears by its time alone (no condition): a
-    run's native ticks go on through them, the runner waking at their instants
-    (:meth:`Faults.next_change`) to start and clear them."""
-    return all(c.type in TIMED_ONLY and c.when is None for c in faults)
+    cuts links (a comms blackout): a run's native ticks go on through them, the runner waking
+    at the instants it starts and clears them (:meth:`Faults.next_change`), and at every
+    instant from its time until its condition holds for one with a condition (``when``)."""
+    return all(c.type in NATIVE_THROUGH for c in faults)
 
 
 class Faults:
@@ -113,8 +113,9 @@ class Faults:
     # -- onsets and clears ----------------------------------------------------------------------
     def next_change(self, plan, step: int) -> int | None:
         """The first of the plan's instants after ``step`` at which :meth:`update` would start or
-        clear a fault by its time (None: none is left), for a runner that sleeps between its
-        instants (native ticks): it wakes there, as the Python path is there."""
+        clear a fault by its time, or look at a fault's condition (every instant from its time
+        until it holds; None: none is left), for a runner that sleeps between its instants
+        (native ticks): it wakes there, as the Python path is there."""
         dt, total, best = plan.scenario.physics.timestep, plan.total_steps, None
         for f in self.items:
             if f.onset is None:
@@ -124,7 +125,10 @@ class Faults:
             else:
                 continue
             first = max(int(math.ceil((when - 1e-9) / dt)), 0)  # the first step at that time
-            at = plan.schedule.next_step(first - 1, total) if first > 0 else 0
+            if f.onset is None and f.cfg.when is not None:  # armed: each instant from then on
+                at = plan.schedule.next_step(max(first - 1, step), total)
+            else:
+                at = plan.schedule.next_step(first - 1, total) if first > 0 else 0
             if at > step and (best is None or at < best):
                 best = at
         return best

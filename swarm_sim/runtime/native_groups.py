@@ -75,7 +75,7 @@ from swarm_sim.native import (
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
-from swarm_sim.runtime.faults import timed_only
+from swarm_sim.runtime.faults import native_through
 from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
@@ -113,8 +113,8 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "the world does not step with the native passive step once per step"
     if runner.mission is not None:
         return "missions run in Python"
-    if sc.faults and not timed_only(sc.faults):
-        return "faults other than thrusters, stuck fins and blackouts at their times run in Python"
+    if sc.faults and not native_through(sc.faults):
+        return "faults other than thrusters, stuck fins and blackouts run in Python"
     comms = runner.comms
     if not all(net.compiles for net in comms.networks):
         return "networks with a range or with collisions (acoustic with a bit rate) run in Python"
