@@ -179,13 +179,13 @@ def _filtered(prev, rate, i, k, x, dt, T, update):
 
 
 @njit(cache=True, error_model="numpy")
-def obstacle_gradient(cells, count, px, py, pz, a, c_o, h, B, tau, terms):
+def obstacle_gradient(cells, px, py, pz, a, c_o, h, B, tau, terms):
     """B (3,) = sum over the cells within ``a`` of df_p/dzeta (p - p_k) / |p - p_k| (eq. 21), for
-    the row's first ``count`` cells (ENU, NaN rows skipped) and its position p (NED); returns
-    (cells within a, f_p of the nearest)."""
+    the row's cells (k, 3: ENU, NaN rows skipped) and its position p (NED); returns (cells
+    within a, f_p of the nearest)."""
     B[0] = B[1] = B[2] = 0.0
     near, nearest = 0, math.inf
-    for k in range(count):
+    for k in range(cells.shape[0]):
         if math.isnan(cells[k, 0]):
             continue
         rx, ry, rz = px - cells[k, 1], py - cells[k, 0], pz + cells[k, 2]  # cells ENU -> NED
@@ -204,13 +204,13 @@ def obstacle_gradient(cells, count, px, py, pz, a, c_o, h, B, tau, terms):
 
 @njit(cache=True, error_model="numpy")
 def school_rows(dt, gains, model, W_ul, W_q, W_r, W0_ul, W0_q, W0_r, prev, rate, fins, pos, vel,
-                rpy, vel_body, omega, go, tpos, tvel, cells, counts, out, signals):
+                rpy, vel_body, omega, go, tpos, tvel, cells, out, signals):
     """One tick of the virtual-school law for every row: propeller thrust (N), stern and rudder
     (rad) into out (N, 3: force_x, stern, rudder) and SIGNALS into signals (N, 21; NaN where
     not reported). The state W_* (adaptive weights), prev / rate (DIFFERENTIATED) and fins (the
     last stern and rudder) is updated in place; rows without a target (``go`` false) hold:
     propeller stopped, fins centred, state kept. pos, vel, tpos, tvel (N, 3) ENU; rpy, vel_body,
-    omega (N, 3) ENU / FLU; cells (N, M, 3) ENU with counts (N,) rows each."""
+    omega (N, 3) ENU / FLU; cells (N, M, 3) ENU, NaN rows past a row's own."""
     phi_ul, phi_q, phi_r = np.empty(N_UL), np.empty(N_Q), np.empty(N_R)
     work = np.empty(N_UL)
     B = np.empty(3)
@@ -260,8 +260,8 @@ def school_rows(dt, gains, model, W_ul, W_q, W_r, W0_ul, W0_q, W0_r, prev, rate,
         n_cells, f_nearest = 0, 0.0
         B[0] = B[1] = B[2] = 0.0
         if g[G_GOB] > 0:
-            n_cells, f_nearest = obstacle_gradient(cells[i], counts[i], px, py, pz, g[G_A], g[G_CO],
-                                                   g[G_H], B, tau, terms)
+            n_cells, f_nearest = obstacle_gradient(cells[i], px, py, pz, g[G_A], g[G_CO], g[G_H],
+                                                   B, tau, terms)
         g_ob = g[G_GOB]
         # -- step 1 (eqs. 17, 23, 24)
         c_ = g[G_C]

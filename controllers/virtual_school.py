@@ -154,14 +154,13 @@ class VirtualSchoolBatch(BatchController):
             cells = np.empty((n, 0, 3))
         else:
             cells = np.ascontiguousarray(obs.obstacles, float)
-        counts = np.full(n, cells.shape[1], np.int64)
         K.school_rows(self.dt, self.gains, self.model, self.W["ul"], self.W["q"], self.W["r"],
                       self.W0["ul"], self.W0["q"], self.W0["r"], self.prev, self.rate, self.fins,
                       *(np.ascontiguousarray(x, float) for x in (
                           obs.position, obs.velocity, obs.rpy, obs.vel_body, obs.omega_body)),
                       np.ascontiguousarray(targets.valid, np.bool_),
                       np.ascontiguousarray(targets.position, float),
-                      np.ascontiguousarray(targets.velocity, float), cells, counts, out, signals)
+                      np.ascontiguousarray(targets.velocity, float), cells, out, signals)
         self.signals = dict(zip(K.SIGNALS, signals.T))
         return {"force_x": out[:, 0], "rudder": out[:, 2], "stern": out[:, 1]}
 

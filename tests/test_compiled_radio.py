@@ -61,6 +61,18 @@ def _same_comms(native, python, duration: float, followers=()) -> None:
                 assert x == y
 
 
+def _carried_alike(scenario, T: float, followers=(), loose_senders=()):
+    """The scenario run for T s natively and on the Python path: the same counts and inboxes
+    (:func:`_same_comms`; what ``loose_senders`` sent to the followers' tolerance) and the same
+    runs (``_assert_same``, the ``followers`` to their tolerance); returns (native runner, its
+    series, Python runner)."""
+    native, series = _run(scenario, True, T)
+    python, series_p = _run(scenario, False, T)
+    _same_comms(native, python, T, loose_senders)
+    _assert_same(series, series_p, followers)
+    return native, series, python
+
+
 def _two_networks(fleet: dict) -> dict:
     """The fleet on two networks: a lossy complete one whose modems take a message at most every
     0.05 s, and a chain with a long delay (0.5 s: hundreds of arrivals pending at once)."""
@@ -78,10 +90,7 @@ def test_compiled_radio_carries_what_the_python_graph_carries(case):
     # networks with different delays, a modem interval and losses (arrivals merged by time)
     scenario = "default" if case == "default" else _two_networks(_usv_fleet(4))
     T = 6.0
-    native, series = _run(scenario, True, T)
-    python, series_p = _run(scenario, False, T)
-    _same_comms(native, python, T)
-    _assert_same(series, series_p, BOATS if case == "default" else ())
+    native, series, python = _carried_alike(scenario, T, BOATS if case == "default" else ())
     stats = native.comms.statistics(T)
     assert stats["delivered"] > 0 and stats["dropped"] > 0  # losses were drawn and applied
     if case != "default":
@@ -104,11 +113,8 @@ def test_busy_modems_and_tdma_slots_carry_what_the_python_graph_carries():
          "tdma": True, "interval": 0.2},
         {"name": "busy", "topology": "chain", "delay": 0.02, "loss": 0.1, "bit_rate": 4800.0}]}
     T = 6.0
-    native, series = _run(fleet, True, T)
-    python, series_p = _run(fleet, False, T)
+    native, series, python = _carried_alike(fleet, T)
     assert native.native_loop is not None
-    _same_comms(native, python, T)
-    _assert_same(series, series_p)
     stats = native.comms.statistics(T)["networks"]
     for name in ("slots", "busy"):
         assert stats[name]["superseded"] > 0 and stats[name]["delivered"] > 0
@@ -127,11 +133,8 @@ def test_event_triggered_senders_broadcast_when_the_python_graph_has_them_broadc
                                            "velocity_threshold": 0.2, "min_interval": 0.1,
                                            "max_interval": 2.0}
     T = 8.0
-    native, series = _run(fleet, True, T)
-    python, series_p = _run(fleet, False, T)
+    native, series, python = _carried_alike(fleet, T)
     assert native.native_loop is not None and native.comms.policies
-    _same_comms(native, python, T)
-    _assert_same(series, series_p)
     events = native.comms.statistics(T)["event_triggered"]
     assert events == python.comms.statistics(T)["event_triggered"]
     ticks = int(T * 50) + 1
@@ -151,11 +154,8 @@ def test_acoustic_links_arrive_after_their_travel_times_as_the_python_graph_has_
         {"name": "sea", "topology": "complete", "delay": 0.02, "loss": 0.2, "interval": 0.04,
          "medium": "acoustic", "sound_speed": 50.0}]}
     T = 6.0
-    native, series = _run(fleet, True, T)
-    python, series_p = _run(fleet, False, T)
+    native, series, python = _carried_alike(fleet, T)
     assert native.native_loop is not None and native.comms.acoustic
-    _same_comms(native, python, T)
-    _assert_same(series, series_p)
     stats = native.comms.statistics(T)["networks"]["sea"]
     assert stats["delivered"] > 0 and stats["dropped"] > 0
     # the last arrival's age at a receiver: at least the delay plus its range over c
@@ -172,13 +172,10 @@ def test_native_followers_take_their_slots_from_what_they_hear():
     # message in the boat's compiled inbox (50 ms delay, 2 % loss); the runner no longer wakes
     # for their 10 Hz ticks
     T = 20.0
-    native, series = _run("default", True, T)
-    python, series_p = _run("default", False, T)
+    native, series, python = _carried_alike("default", T, BOATS)
     groups = {type(g).__name__: g for g in native.native_loop.groups}
     assert groups["NativeUSVGroup"].group.ids == BOATS and groups["NativeUSVGroup"].followers
     assert not [task for task in native._wake.tasks if task.kind == "control"]
-    _same_comms(native, python, T)
-    _assert_same(series, series_p, BOATS)
     # and they fly the wedge: within 3 m of their slots from 15 s (reference: the slots)
     late = series["t"] > 15.0
     assert max(np.nanmax(series[f"{b}/formation_error"][late]) for b in BOATS) < 3.0
@@ -191,11 +188,8 @@ def test_a_follower_the_runner_ticks_hears_what_arrived_by_then():
     # before any law acts); without it the wingman's rotor speeds at those ticks were 70 rad/s
     # off, flown from the message before
     T = 6.0
-    native, series = _run("quadrotor_circle_wind", True, T)
-    python, series_p = _run("quadrotor_circle_wind", False, T)
+    native, series, python = _carried_alike("quadrotor_circle_wind", T, ("wing",), ("wing",))
     assert [g.followers for g in native.native_loop.groups] == [True]
-    _same_comms(native, python, T, ("wing",))
-    _assert_same(series, series_p, ("wing",))
 
 
 @pytest.mark.parametrize("frame", ["leader_heading", "world"])
@@ -249,12 +243,9 @@ def test_followers_hear_a_message_the_instant_it_is_sent_as_the_python_path_does
     T = 8.0
     scenario = _variant("default", communication={"topology": "star", "hub": "uav",
                                                   "directed": True, "loss": 0.02})
-    native, series = _run(scenario, True, T)
-    python, series_p = _run(scenario, False, T)
+    native, series, python = _carried_alike(scenario, T, BOATS)
     assert [g.group.ids for g in native.native_loop.groups] == [("uav",), BOATS]
     assert native.comms.radio is not None
-    _same_comms(native, python, T)
-    _assert_same(series, series_p, BOATS)
     # the inboxes hold the drone's messages of the very instant the boats last ticked (10 Hz)
     assert {m.t_sent for r in BOATS for m in native.comms.inbox[r].values()} == {native.world.time}
 
@@ -327,11 +318,8 @@ def test_python_senders_on_compiled_radio_carry_what_the_python_graph_carries(la
     for v in fleet["vehicles"].values():
         v["controller"] = {"type": law, "rate": 50}
     T = 5.0
-    native, series = _run(fleet, True, T)
-    python, series_p = _run(fleet, False, T)
+    native, series, python = _carried_alike(fleet, T)
     assert native.native_loop is None and native.comms.radio.python_senders
-    _same_comms(native, python, T)
-    _assert_same(series, series_p)
     stats = native.comms.statistics(T)
     assert stats["delivered"] > 0 and stats["dropped"] > 0
     if case == "event_triggered":

@@ -204,7 +204,7 @@ def test_a_groups_formation_slots_are_each_followers_own_bit_for_bit(frame, offs
                     else abs(heading[0, i] - want.heading) < 1e-12)
 
 
-def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
+def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit(monkeypatch):
     # reference: TorpedoAUV.command per vehicle (the per-vehicle path) in a depth-varying
     # current, at random poses and velocities, with commands inside and beyond the fins' and the
     # propeller's ranges and thrusts of both signs
@@ -222,6 +222,18 @@ def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
     vehicles = list(rows.vehicles.values())
     apply = type(vehicles[0]).batch_commands(vehicles)
     assert apply.slow == [3] and len(apply.rows) == 4
+    from swarm_sim.native import allocation
+
+    called = {"torpedo_rows": 0, "torpedo_thrust_rows": 0}  # the rows' paths, not one by one
+
+    def counting(name, kernel):
+        def counted(*args):
+            called[name] += 1
+            return kernel(*args)
+        return counted
+
+    for name in called:
+        monkeypatch.setattr(allocation, name, counting(name, getattr(allocation, name)))
     for _ in range(30):
         for w in (one, rows):
             w.data.qvel[:] = 0
@@ -243,3 +255,4 @@ def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit():
             np.testing.assert_array_equal(rows.data.ctrl, one.data.ctrl)
             for vid in one.vehicles:
                 assert rows.vehicles[vid].achieved == one.vehicles[vid].achieved
+    assert called == {"torpedo_rows": 30, "torpedo_thrust_rows": 30}

@@ -336,9 +336,7 @@ class CompiledRadio:
     def inbox(self, r: int) -> dict[str, Message]:
         """Receiver r's inbox: sender id -> its newest Message, in the order first heard (a
         fresh dict, of Messages kept since the tables last changed)."""
-        self._refresh()
-        ids, row = self.ids, self.newest[r]
-        return {ids[s]: row[s] for s in self.heard_order[r, :self.n_heard[r]].tolist()}
+        return self.inboxes([r])[0]
 
     def inboxes(self, receivers: list[int]) -> list[dict[str, Message]]:
         """:meth:`inbox` of each of these receivers."""

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_sim.api import Message
+from swarm_sim.api import BatchController, Controller, Message, RowView
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
 from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
@@ -563,8 +563,6 @@ class Runner:
 def plain_senders(agents: dict) -> set[str]:
     """The vehicles whose messages are their navigation fields alone: no law that adds to them,
     nothing relayed, no contacts (what compiled radio carries from Python senders)."""
-    from swarm_sim.api import BatchController, Controller, RowView
-
     out = set()
     for vid, agent in agents.items():
         law = agent.controller

@@ -15,8 +15,9 @@ sonar, map or mission sensor (a proximity sensor only for a law whose tick sense
 spheres and cylinders), it sends only over networks without a range or collisions (their
 rules are Python's today; an event-triggered sender only with compiled radio), the scenario's
 faults (if any)
-only change the world's model or cut links at their times (a thruster's thrust, a stuck fin,
-a blackout over compiled radio: the runner wakes at their instants), and the world steps with
+only change the world's model or cut links (a thruster's thrust, a stuck fin, a blackout over
+compiled radio: the runner wakes at their instants, and at every instant from a fault's time
+until its condition holds), and the world steps with
 the native passive step under an integrator that calls the control callback once per step (not
 RK4).
 
@@ -891,10 +892,10 @@ class NativeLoop:
                 chosen.append(native_kind(group.law)(group, every, comms))
         # followers read their inboxes inside the step, and a payload lives only in the compiled
         # inbox tables: such groups only with compiled radio; so too every group's messages
-        # over an acoustic network (their travel times from the true positions at sending), and
+        # over an acoustic network (their travel times from the true positions at sending),
         # where a blackout cuts links (compiled radio cuts them at the instants they are sent)
-        ids = {v for g in chosen for v in g.group.ids}
         # and where vehicles broadcast on events (their rule runs in compiled radio's send)
+        ids = {v for g in chosen for v in g.group.ids}
         cuts = any(c.type == "comms_blackout" for c in runner.plan.scenario.faults)
         if why_not_compiled(comms, ids) is not None:
             chosen = [g for g in chosen
