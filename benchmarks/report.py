@@ -11,7 +11,7 @@ warm numba cache (bench_startup), sweep throughput on local processes and Ray (b
 learning-environment steps per second (bench_envs) and a long run's memory (bench_soak). Every
 ratio is measured in one run; absolute times depend on the machine and its load.
 
-    python benchmarks/report.py [--pvs DIR] [--others-duration 30]
+    python benchmarks/report.py [--pvs DIR] [--others-duration 200]
 """
 
 from __future__ import annotations
@@ -68,6 +68,7 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
     for name, goal in RECORDED_GOALS:
         if name in scen:
             rows.append((f"`{name}` with recording, x real time", scen[name]["recorded"], goal, True))
+    rows += _loop_targets(scen)
     rows.append(("`seed000_uav_usv_line` wall / (steps x floor step)",
                  scen["seed000_uav_usv_line"]["over_floor"], 4.0, False))
     rows.append(("seed 002: sonar and grid share of the run's wall time", sonar_share, 0.2, False))
@@ -88,6 +89,34 @@ def _targets(phys: dict, remus: dict, scen: dict, sonar_share: float, soak: dict
     rows.append(("`swarm100`'s world built, warm, s", big["world_s"], 2.0, False))
     rows.append((f"`default`, {SOAK_S:.0f} s recorded: memory slope after the first minute, % of its RSS "
                  "per simulated hour", 100 * soak["slope_share_per_sim_hour"], 1.0, False))
+    return rows
+
+
+HEAVY_LAWS = ("seed001_", "seed004_")  # families whose laws are heavy: a looser bound
+
+
+def _loop_targets(scen: dict) -> list[tuple]:
+    """The control loop's bounds per scenario: the run without recording against its physics
+    alone (the heavy laws' families, the rest), and the recorded run against the one without;
+    each row names the scenario furthest from its bound (the worst ratio)."""
+    def worst(names, ratio):
+        name = max(names, key=ratio)
+        return name, ratio(name)
+
+    def loop(n):
+        return scen[n]["physics_only"] / scen[n]["no_record"]
+
+    heavy = [n for n in scen if n.startswith(HEAVY_LAWS)]
+    light = [n for n in scen if not n.startswith(HEAVY_LAWS)]
+    rows = []
+    for names, goal, what in ((light, 1.5, "every shipped scenario but seed 001's and 004's"),
+                              (heavy, 2.5, "seed 001's and seed 004's families")):
+        name, value = worst(names, loop)
+        rows.append((f"no recording: wall / physics alone, the worst of {what} (`{name}`)",
+                     value, goal, False))
+    name, value = worst(list(scen), lambda n: scen[n]["no_record"] / scen[n]["recorded"])
+    rows.append((f"recorded wall / wall without recording, the worst scenario (`{name}`)", value,
+                 2.0, False))
     return rows
 
 
@@ -133,8 +162,9 @@ def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--pvs", default=os.environ.get("PYTHON_VEHICLE_SIMULATOR"),
                    help="the src folder of a PythonVehicleSimulator clone (for the REMUS comparison)")
-    p.add_argument("--others-duration", type=float, default=30.0,
-                   help="simulated s for the shipped scenarios beyond the four headline ones")
+    p.add_argument("--others-duration", type=float, default=200.0,
+                   help="at most this many simulated s of the shipped scenarios beyond the four "
+                        "headline ones (each over its whole duration up to this)")
     args = p.parse_args(argv)
     prev = previous_figures(DOC)
     L = ["# Benchmarks", "",
@@ -170,7 +200,7 @@ def main(argv=None) -> None:
           "Simulated time / wall time with recording (as `swarm-sim run`, outputs written), "
           "without, and of the physics alone (commands held); *wall / floor*: the recorded run's "
           "wall time over physics steps x the floor's step time (`benchmarks/bench_scenarios.py`). "
-          "The four headline scenarios over their whole duration, the others over "
+          "The four headline scenarios over their whole duration, the others over theirs up to "
           f"{args.others_duration:g} s; each warmed up first (start-up is below). *Previous*: the "
           "recorded figure of the report this one replaced, with its floor step (the machine's "
           "speed then).", "",
@@ -270,7 +300,7 @@ def main(argv=None) -> None:
     rows = _targets(phys, remus, {**headline, **others}, share["share"], soak, overhead, effects,
                     envs, st, big)
     L += ["", "## Against the targets", "",
-          "Scenarios beyond the four headline ones count over the shorter duration above. Where a "
+          "Scenarios beyond the four headline ones count over the durations above. Where a "
           "target is not met, *by* is how far: the factor the value must still gain (or lose).",
           "", "| target | measured | goal | met | by | previous report |",
           "|---|---:|---:|:---:|---:|---:|"]

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from dm_control import mjcf
 
+from swarm_sim.native import cached_njit
+
 if TYPE_CHECKING:
     import trimesh
 
@@ -86,8 +88,10 @@ class Box(Obstacle):
     def distance(self, p):
         c = self.cfg
         yaw = np.deg2rad(c.yaw_deg)
-        R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
-        q = np.abs((p - np.asarray(c.pos)) @ R) - np.asarray(c.size) / 2
+        cos, sin = np.cos(yaw), np.sin(yaw)
+        r = np.asarray(p, float).reshape(-1, 3) - np.asarray(c.pos)  # into the box's frame
+        q = np.abs(np.column_stack([r[:, 0] * cos + r[:, 1] * sin, r[:, 1] * cos - r[:, 0] * sin,
+                                    r[:, 2]])) - np.asarray(c.size) / 2
         return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
 
     def mesh(self):
@@ -232,7 +236,7 @@ class Seamount(_MeshBased):
         z0 = -c.base_depth
         flat = np.hypot(np.maximum(c.radius - r, 0.0), z - z0)  # nearest point of the seabed
         rs, zs = self._meridian()
-        k = ((r[:, None] - rs[None, :]) ** 2 + (z[:, None] - zs[None, :]) ** 2).argmin(1)
+        k = _nearest_vertex(np.ascontiguousarray(r), np.ascontiguousarray(z), rs, zs)
         bump = np.full(len(p), np.inf)
         for a in (np.maximum(k - 1, 0), k):  # the two profile segments at the nearest sample
             b = np.minimum(a + 1, len(rs) - 1)
@@ -250,6 +254,25 @@ class Seamount(_MeshBased):
             rs = np.linspace(0.0, c.radius, 4001)
             self._profile = (rs, -c.base_depth + 0.5 * c.height * (1 + np.cos(np.pi * rs / c.radius)))
         return self._profile
+
+
+@cached_njit
+def _nearest_vertex(r, z, rs, zs):  # pragma: no cover - compiled
+    """For each point (r, z) (m) the index of the profile's vertex (rs, zs) nearest to it: the
+    first smallest (r - r')^2 + (z - z')^2, or the first NaN, as numpy's ``argmin`` gives it."""
+    out = np.empty(len(r), np.int64)
+    for i in range(len(r)):
+        best, k = np.inf, 0
+        for j in range(len(rs)):
+            dr, dz = r[i] - rs[j], z[i] - zs[j]
+            e = dr * dr + dz * dz
+            if e != e:
+                k = j
+                break
+            if e < best or j == 0:
+                best, k = e, j
+        out[i] = k
+    return out
 
 
 def make_obstacle(cfg, base_dir: Path) -> Obstacle:

@@ -79,6 +79,22 @@ class WaypointPath:
         p = self.pts[k] + u * (s - self.cum[k])
         return Target(p, u * self.speed, float(np.arctan2(u[1], u[0])))
 
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of the legs: :meth:`__call__`'s operations element by element,
+        each time on the leg it finds for it (held at the last point past the end)."""
+        s = self.speed * np.asarray(times, float)
+        if self.loop:
+            s = s % self.cum[-1]
+        k = np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.len) - 1)
+        u = (self.pts[k + 1] - self.pts[k]) / np.maximum(self.len[k], 1e-12)[:, None]
+        p = self.pts[k] + u * (s - self.cum[k])[:, None]
+        v, heading = u * self.speed, np.arctan2(u[:, 1], u[:, 0])
+        end = s >= self.cum[-1]
+        if end.any():
+            d = self.pts[-1] - self.pts[-2]
+            p[end], v[end], heading[end] = self.pts[-1], 0.0, np.arctan2(d[1], d[0])
+        return p, v, np.zeros((len(s), 3)), heading
+
 
 class PointPath:
     """A fixed target (station keeping)."""
@@ -343,6 +359,19 @@ PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "poi
          "survey": SurveyPath}
 
 
+def path_rows(path, times: np.ndarray) -> tuple[np.ndarray, ...]:
+    """A path's position, velocity, acceleration (T, 3) and heading (T,, rad, NaN for none)
+    at T times (s): its ``rows`` where it has them, else one call per time."""
+    rows_of = getattr(path, "rows", None)
+    if rows_of is not None:
+        return rows_of(times)
+    targets = [path(t) for t in np.asarray(times, float).tolist()]
+    return (np.array([g.position for g in targets], float).reshape(-1, 3),
+            np.array([g.velocity for g in targets], float).reshape(-1, 3),
+            np.array([g.acceleration for g in targets], float).reshape(-1, 3),
+            np.array([np.nan if g.heading is None else g.heading for g in targets], float))
+
+
 def make_path(cfg, leader_path=None):
     """The path of a reference; a 'parallel' one is the leader's (a survey path) shifted."""
     if cfg.type == "parallel":
@@ -367,17 +396,28 @@ class Formation:
         return np.array([f(t) for f in self.offsets[vid]])
 
     def slot_on_path(self, vid: str, t: float, path) -> Target:
-        d = self.offset(vid, t)
-        speed = float(np.linalg.norm(path(t).velocity)) or 1e-9
-        ts = t + d[0] / speed
-        if ts >= 0:
-            p = path(ts)
-        else:  # behind the path's start: extend it straight back along its first direction
-            p0 = path(0.0)
-            p = Target(p0.position + p0.velocity * ts, p0.velocity, p0.heading)
-        heading = p.heading if p.heading is not None else 0.0
+        """:meth:`slots_on_path` at one time."""
+        position, velocity = self.slots_on_path(vid, np.array([float(t)]), path)
+        return Target(position[0], velocity[0], None)
+
+    def slots_on_path(self, vid: str, times: np.ndarray, path) -> tuple[np.ndarray, np.ndarray]:
+        """The slots along the leader's path at T times (s): the path's point d_x m of arc
+        away, reached at t + d_x / |v(t)| at the path's speed |v(t)| (m/s), shifted d_y to the
+        left of its heading and d_z up; behind the path's start the path goes on straight back
+        along its first direction. Position and velocity (T, 3) each (m, m/s)."""
+        t = np.asarray(times, float)
+        exprs = self.offsets[vid]
+        d = np.column_stack([f.at_times(t) for f in exprs]).reshape(len(t), 3)
+        v = path_rows(path, t)[1]
+        speed = np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2])
+        speed[speed == 0.0] = 1e-9
+        ts = t + d[:, 0] / speed
+        behind = ts < 0
+        p, pv, _, heading = path_rows(path, np.where(behind, 0.0, ts))
+        p[behind] += pv[behind] * ts[behind, None]
+        heading = np.where(np.isnan(heading), 0.0, heading)
         c, s = np.cos(heading), np.sin(heading)
-        return Target(p.position + np.array([-s * d[1], c * d[1], d[2]]), p.velocity, None)
+        return p + np.column_stack([-s * d[:, 1], c * d[:, 1], d[:, 2]]), pv
 
     def offset_and_rate(self, vid: str, t: float) -> tuple[np.ndarray, np.ndarray]:
         """d_i(t) (m) and its rate (m/s, a forward difference over 1 ms)."""

@@ -169,7 +169,6 @@ class World:
             passive.register(self.model, self)
         else:
             self.native.attach()
-        self.floating_heights: dict = {}  # (hull table, volume scale, mass) -> height (m)
         self._place_vehicles(vehicle_roots)
         self._warnings = np.zeros(len(_DIVERGENCE_WARNINGS), int)
         self._saved_state = np.empty(mujoco.mj_stateSize(self.model, _STATE))  # block start

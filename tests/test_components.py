@@ -201,6 +201,35 @@ def test_path_frame_slots_lie_on_the_path():
     np.testing.assert_allclose(f.slot_on_path("f", 0.0, wp).position, [-12, 3, 0], atol=1e-12)
 
 
+def test_path_frame_slots_at_many_times_are_the_slots_on_the_path():
+    # reference: the slot of the arc-length rule computed here one time at a time, the path
+    # called at t + d_x / |v(t)| (or extended straight back from its start)
+    from swarm_sim.api import Target
+
+    def slot(f, t, path):
+        d = np.array([e(t) for e in f.offsets["f"]])
+        speed = float(np.linalg.norm(path(t).velocity)) or 1e-9
+        ts = t + d[0] / speed
+        p = path(ts) if ts >= 0 else Target(path(0.0).position + path(0.0).velocity * ts,
+                                            path(0.0).velocity, path(0.0).heading)
+        c, s = np.cos(p.heading or 0.0), np.sin(p.heading or 0.0)
+        return p.position + [-s * d[1], c * d[1], d[2]], p.velocity
+
+    times = np.linspace(0.0, 160.0, 1601)
+    for loop in (False, True):
+        wp = make_path(S.WaypointsReference(type="waypoints", loop=loop, speed=1.5,
+                                            points=[(0, 0, 0), (60, 0, 0), (90, 30, 0), (90, 30, 4)]))
+        f = Formation(S.FormationConfig(leader="l", frame="path", source="reference",
+                                        offsets={"f": ("-12 + sin(t / 7)", 3.0, "0.1 * t")}))
+        position, velocity = f.slots_on_path("f", times, wp)
+        for j, t in enumerate(times.tolist()):
+            want_p, want_v = slot(f, t, wp)
+            np.testing.assert_allclose(position[j], want_p, rtol=0, atol=1e-12)
+            np.testing.assert_array_equal(velocity[j], want_v)
+    point = make_path(S.PointReference(type="point", position=(5.0, 1.0, 0.0)))  # no speed, no heading
+    np.testing.assert_allclose(f.slots_on_path("f", np.array([0.0]), point)[0][0], [5.0, 4.0, 0.0])
+
+
 def test_sensor_noise_and_bias():
     from swarm_sim.sensors.navigation import NavigationSensor
 

@@ -203,7 +203,14 @@ def test_batched_command_statistics_are_the_per_tick_ones():
 
 def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     # reference: the path called at each tick time (what the Python path does)
-    from swarm_sim.references import CirclePath, LinearSystemPath, LinePath, PointPath, SegmentsPath
+    from swarm_sim.references import (
+        CirclePath,
+        LinearSystemPath,
+        LinePath,
+        PointPath,
+        SegmentsPath,
+        WaypointPath,
+    )
     from swarm_sim.scenario import schema as S
 
     times = 0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)
@@ -220,7 +227,11 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
                                S.Segment(speed=2.5, yaw_rate=-0.05)])),
                  LinearSystemPath(S.LinearSystemReference(  # seed 001's virtual leader
                      type="linear_system", A=[[0, 1, 0], [-1, 0, 0], [1, 0, 0]],
-                     initial=[0.1, 1.0, 0.1]))):
+                     initial=[0.1, 1.0, 0.1])),
+                 *(WaypointPath(S.WaypointsReference(  # held at its end, or looped (5.4 laps)
+                     type="waypoints", points=[[0.0, 0.0, 0.0], [3.0, 0.0, 1.0], [3.0, 2.5, 1.0],
+                                               [3.0, 2.5, 1.0], [-1.0, 4.0, 0.0]],
+                     speed=1.3 if loop else 0.4, loop=loop)) for loop in (False, True))):
         pos, vel, acc, heading = path.rows(times)
         for j, t in enumerate(times):
             target = path(float(t))
@@ -269,6 +280,17 @@ def test_native_vessels_on_their_lines_are_the_python_paths_run_bit_for_bit():
         assert r.agents[vid].vehicle.achieved == rp.agents[vid].vehicle.achieved
     # the vessels follow their lines (reference: the line itself): within 3 m after 6 s
     assert np.nanmax(series["usv1/tracking_error"][series["t"] > 6.0]) < 3.0
+
+
+def test_a_column_on_its_waypoints_flies_natively_as_the_python_path_does():
+    # usv_column_obstacles: the followers' slots 12 and 24 m of arc behind the virtual leader
+    # on the waypoints (frame 'path'), tabulated for the ticks at once; the Python path calls
+    # the slot at each tick. Through the turn at 50 m (about 42 s).
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "usv_column_obstacles", 60.0)
+    assert status == "ok" and type(r.native_loop.groups[0]).__name__ == "NativeUSVGroup"
+    _assert_same(series, series_p)
+    assert stats == stats_p
 
 
 def test_seed004s_swarm_flies_natively_as_the_python_path_does():

@@ -182,3 +182,56 @@ def test_held_signals_are_taken_row_for_row():
     rest = held.take(3)
     assert [n for n, _ in rest] == [1, 2] and rest[0][1]["a"] == {"x": np.array([3.0]), "y": 7.0}
     assert held.rows == 0 and held.take(1) is None
+
+
+def test_encounters_of_a_block_are_those_found_sample_by_sample():
+    # reference: the zones and near pairs followed one sample at a time, written out here
+    # (a zone's event when a vehicle enters a deeper zone than it was in at the sample before;
+    # a pair's when it comes within NEAR_VEHICLE_GAP), against blocks of 1 to 40 samples
+    from types import SimpleNamespace
+
+    from swarm_sim.runtime.observers import NEAR_VEHICLE_GAP
+
+    rng = np.random.default_rng(3)
+    n, T = 4, 400
+    obstacles = [SimpleNamespace(name="buoy", safety_radius=1.0, detection_radius=3.0),
+                 SimpleNamespace(name="pier", safety_radius=2.0, detection_radius=6.0)]
+    clearance = {o.name: np.cumsum(rng.normal(0, 0.8, (T, n)), axis=0) % 9.0 for o in obstacles}
+    clearance["buoy"][50:60, 2] = np.nan  # a vehicle without a clearance for a while
+    gaps = np.abs(np.cumsum(rng.normal(0, 0.4, (T, n, n)), axis=0)) % 3.0
+    gaps = np.minimum(gaps, gaps.transpose(0, 2, 1))
+    gaps[:, np.arange(n), np.arange(n)] = np.inf
+    pos, t = rng.normal(size=(T, n, 3)), 0.1 * np.arange(T)
+    ids = [f"v{i}" for i in range(n)]
+
+    want, zones, near_before = [], {}, np.zeros((n, n), bool)
+    for j in range(T):
+        for o in obstacles:
+            for i in range(n):
+                d = clearance[o.name][j, i]
+                zone = 2 if d < o.safety_radius else 1 if d < o.detection_radius else 0
+                if zone > zones.get((i, o.name), 0):
+                    want.append((t[j], f"{ids[i]} inside the {'safety' if zone == 2 else 'detection'}"
+                                       f" radius of {o.name} (clearance {d:.2f} m) at t = {t[j]:.2f} s",
+                                 "WARN" if zone == 2 else "INFO"))
+                zones[i, o.name] = zone
+        near = (gaps[j] < NEAR_VEHICLE_GAP) & np.triu(np.ones((n, n), bool), 1)
+        for a, b in zip(*np.nonzero(near & ~near_before)):
+            want.append((t[j], f"{ids[a]} and {ids[b]} within {gaps[j, a, b]:.2f} m at t = {t[j]:.2f} s",
+                         "WARN"))
+        near_before = near
+
+    events = []
+    runner = SimpleNamespace(plan=SimpleNamespace(ids=ids, obstacles=obstacles),
+                             emit_event=lambda tt, text, p, level: events.append((tt, text, level)))
+    enc = Encounters()
+    enc.start(runner)
+    j = 0
+    while j < T:
+        k = min(T, j + int(rng.integers(1, 41)))
+        enc.sample_many(runner, SimpleNamespace(
+            t=t[j:k], positions=pos[j:k], gaps=gaps[j:k],
+            clearance={name: c[j:k] for name, c in clearance.items()}))
+        j = k
+    assert len(want) > 100 and any("within" in e[1] for e in want)
+    assert events == want

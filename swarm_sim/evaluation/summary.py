@@ -10,6 +10,7 @@ produced the run, so it can be reproduced (``resolved.yaml`` beside it, with the
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import platform
 import subprocess
@@ -141,7 +142,10 @@ def file_digest(source: str) -> str | None:
     return hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None
 
 
+@functools.lru_cache(maxsize=1)
 def _git_commit() -> str | None:
+    """The commit of the checkout swarm-sim runs from ("-dirty" with changes to tracked files),
+    looked up once per process: the code running is what was imported, whatever changes later."""
     here = Path(__file__).resolve().parent
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True,

@@ -244,6 +244,20 @@ _CORNERS = np.array([(a, b, c) for a in (0, 1) for b in (0, 1) for c in (0, 1)])
 class StackedTables:
     """Several hulls' tables stacked so that one vectorised lookup serves every marine vehicle."""
 
+    _made: dict = {}  # the tables' identities -> (the tables, their stack): a world's are shared
+    KEEP = 8  # stacks kept (each a few MB)
+
+    @classmethod
+    def of(cls, tables: list[HydrostaticTable]) -> StackedTables:
+        """The stack of these tables, made once per process (read only: worlds share it)."""
+        key = tuple(id(t) for t in tables)
+        made = cls._made.get(key)
+        if made is None or any(a is not b for a, b in zip(made[0], tables)):
+            while len(cls._made) >= cls.KEEP:
+                cls._made.pop(next(iter(cls._made)))
+            made = cls._made[key] = (tuple(tables), cls(tables))
+        return made[1]
+
     def __init__(self, tables: list[HydrostaticTable]):
         nz = {t.heave.size for t in tables}
         if len(nz) != 1:

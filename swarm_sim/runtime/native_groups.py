@@ -81,7 +81,7 @@ from swarm_sim.runtime.schedule import Schedule, Task
 from swarm_sim.runtime.targets import FormationSlot, OwnPath
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
 
-CAPACITY = 256  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
+CAPACITY = 1024  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
 PREPARE_AHEAD = CAPACITY // 4  # ticks prepared at once (with at most CAPACITY // 2 undrained)
 COMMAND_BATCH = CAPACITY // 8  # ticks whose commands go to the observers together (or the run's end)
 
@@ -336,10 +336,10 @@ class NativeGroup:
                 self.valid[rows, i] = 0
                 self.th[rows, i] = np.nan
                 continue
-            rows_of = getattr(getattr(agent.target, "path", None), "rows", None)
-            if rows_of is not None:  # a path that gives many times at once (the same numbers)
+            many = getattr(agent.target, "rows", lambda _: None)(times)
+            if many is not None:  # a target that gives many times at once (the same numbers)
                 self.valid[rows, i] = 1
-                self.tp[rows, i], self.tv[rows, i], self.ta[rows, i], self.th[rows, i] = rows_of(times)
+                self.tp[rows, i], self.tv[rows, i], self.ta[rows, i], self.th[rows, i] = many
                 continue
             for k, tt in zip(rows.tolist(), times.tolist()):
                 target = agent.target(tt, {}) if agent.target is not None else None

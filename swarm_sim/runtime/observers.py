@@ -222,41 +222,41 @@ class TimeSeries(Observer):
 
 
 class Encounters(Observer):
-    """Zone crossings become events (``runner.emit_event``), once per entry into a zone."""
+    """Zone crossings become events (``runner.emit_event``), once per entry into a zone: a
+    vehicle entering an obstacle's detection radius (INFO) or its safety radius (WARN), and two
+    vehicles coming within ``NEAR_VEHICLE_GAP`` of each other (WARN)."""
 
     def start(self, runner) -> None:
-        self.zones: dict = {}
         n = len(runner.plan.ids)
+        self.zones = np.zeros((len(runner.plan.obstacles), n), np.int8)  # 0 out, 1, 2 inside
         self.near = np.zeros((n, n), bool)  # vehicle pairs within NEAR_VEHICLE_GAP
         self.upper = np.triu(np.ones((n, n), bool), 1)  # the pairs i < j
 
     def sample_many(self, runner, samples) -> None:
-        for j in range(len(samples)):
-            self._sample(runner, float(samples.t[j]), samples.positions[j], samples.gaps[j],
-                         {k: c[j] for k, c in samples.clearance.items()})
-
-    def _sample(self, runner, t: float, pos, gaps, clearance) -> None:
-        ids = runner.plan.ids
-        found = []
-        for o in runner.plan.obstacles:
-            d = clearance[o.name]
-            for i, vid in enumerate(ids):
-                zone = 2 if d[i] < o.safety_radius else 1 if d[i] < o.detection_radius else 0
-                key = (vid, o.name)
-                if zone > self.zones.get(key, 0):
-                    what = "safety" if zone == 2 else "detection"
-                    found.append((f"{vid} inside the {what} radius of {o.name} "
-                                  f"(clearance {d[i]:.2f} m) at t = {t:.2f} s", pos[i],
-                                  "WARN" if zone == 2 else "INFO"))
-                self.zones[key] = zone
-        near = (gaps < NEAR_VEHICLE_GAP) & self.upper  # pairs i < j, as a matrix
+        """A block's events, all the samples at once, in the order of their samples (in one
+        sample: by obstacle, then vehicle, then the pairs that came near)."""
+        ids, t, pos = runner.plan.ids, samples.t.tolist(), samples.positions
+        found = []  # (sample, kind, a, b), text, position, level
+        for k, o in enumerate(runner.plan.obstacles):
+            d = samples.clearance[o.name]  # (T, N) m
+            zone = np.where(d < o.safety_radius, 2, np.where(d < o.detection_radius, 1, 0))
+            before = np.concatenate([self.zones[k][None], zone[:-1]])
+            for j, i in zip(*np.nonzero(zone > before)):
+                what = "safety" if zone[j, i] == 2 else "detection"
+                found.append(((j, 0, k, i), f"{ids[i]} inside the {what} radius of {o.name} "
+                              f"(clearance {d[j, i]:.2f} m) at t = {t[j]:.2f} s",
+                              pos[j, i], "WARN" if zone[j, i] == 2 else "INFO"))
+            self.zones[k] = zone[-1]
+        near = (samples.gaps < NEAR_VEHICLE_GAP) & self.upper  # (T, N, N): pairs i < j
         if near.any() or self.near.any():
-            for i, j in zip(*np.nonzero(near & ~self.near)):  # pairs that just came near
-                found.append((f"{ids[i]} and {ids[j]} within {gaps[i, j]:.2f} m at t = {t:.2f} s",
-                              0.5 * (pos[i] + pos[j]), "WARN"))
-        self.near = near
-        for text, p, level in found:
-            runner.emit_event(t, text, p, level)
+            came = near & ~np.concatenate([self.near[None], near[:-1]])
+            for j, a, b in zip(*np.nonzero(came)):
+                found.append(((j, 1, a, b), f"{ids[a]} and {ids[b]} within "
+                              f"{samples.gaps[j, a, b]:.2f} m at t = {t[j]:.2f} s",
+                              0.5 * (pos[j, a] + pos[j, b]), "WARN"))
+        self.near = near[-1]
+        for (j, *_), text, p, level in sorted(found, key=lambda e: e[0]):
+            runner.emit_event(t[j], text, p, level)
 
 
 PENDING_TICKS = 64  # a Python group's ticks whose commands are added to the statistics at once

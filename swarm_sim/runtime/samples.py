@@ -26,7 +26,6 @@ from swarm_sim.native import kinematics as K
 from swarm_sim.native import sampler as S
 from swarm_sim.native.layout import contact_layout
 from swarm_sim.native.radio import leader_slot
-from swarm_sim.obstacles import Box
 from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.world import to_body
 
@@ -404,11 +403,8 @@ def _column(x, n: int) -> np.ndarray:
 
 
 def _distances(obstacle, pos) -> np.ndarray:
-    """(T, N) m: the distance of each position (T, N, 3) to an obstacle, row by row where
-    its distance is not point by point in numpy (a box's matrix product)."""
+    """(T, N) m: the distance of each position (T, N, 3) to an obstacle."""
     n_t, n = pos.shape[:2]
-    if isinstance(obstacle, Box):
-        return np.array([obstacle.distance(pos[j]) for j in range(n_t)]).reshape(n_t, n)
     return np.asarray(obstacle.distance(pos.reshape(-1, 3))).reshape(n_t, n)
 
 

@@ -35,6 +35,12 @@ class OwnPath:
     def __call__(self, t: float, inbox: dict[str, Message]) -> Target:
         return self.path(t)
 
+    def rows(self, times: np.ndarray):
+        """The targets at T times (s) at once where the path gives them so (position,
+        velocity, acceleration (T, 3), heading (T,)), as calls at each time would; else None."""
+        rows_of = getattr(self.path, "rows", None)
+        return rows_of(times) if rows_of is not None else None
+
 
 class RelayedPath:
     def __init__(self, vehicle_id: str, hub: str):
@@ -71,16 +77,25 @@ class FormationSlot:
         return self.f.slot(self.vehicle_id, t, pos, msg.velocity,
                            formation_heading(msg.velocity, msg.heading))
 
-    def true_slots(self, times: np.ndarray):
-        """The slots (T, 3, m) and headings (T,, rad, NaN for none) at several times at once,
-        as :meth:`true_slot` gives them one by one, where the slot is on the scenario's
-        reference in the world frame and the reference gives many times at once; else None."""
+    def rows(self, times: np.ndarray):
+        """:meth:`OwnPath.rows` of a slot on the scenario's reference (along its path, or in
+        the world frame where the reference gives many times at once); else None."""
+        if self.mode == "path":
+            position, velocity = self.f.slots_on_path(self.vehicle_id, times, self.leader_path)
+            n = len(times)
+            return position, velocity, np.zeros((n, 3)), np.full(n, np.nan)
         rows_of = getattr(self.leader_path, "rows", None)
         if self.mode != "reference" or self.f.cfg.frame != "world" or rows_of is None:
             return None
-        position, _, _, heading = rows_of(times)
-        d, _ = self.f.offsets_and_rates(self.vehicle_id, times.tolist())
-        return position + d, heading
+        position, velocity, _, heading = rows_of(times)
+        d, dd = self.f.offsets_and_rates(self.vehicle_id, times.tolist())
+        return position + d, velocity + dd, np.zeros((len(times), 3)), heading
+
+    def true_slots(self, times: np.ndarray):
+        """The slots (T, 3, m) and headings (T,, rad, NaN for none) at several times at once,
+        as :meth:`true_slot` gives them one by one, where :meth:`rows` gives them; else None."""
+        rows = self.rows(times)
+        return None if rows is None else (rows[0], rows[3])
 
     def true_slot(self, t: float, leader_state) -> Target:
         """The slot (m, m/s; heading rad or None) from the leader's true state at t (None for a
@@ -147,8 +162,9 @@ class FormationSlotRows:
         if self._constant is not None:
             d, dd = self._constant
             return np.repeat(d[None], len(times), axis=0), np.repeat(dd[None], len(times), axis=0)
-        pairs = [self._offsets(float(t)) for t in times]
-        return np.array([d for d, _ in pairs]), np.array([dd for _, dd in pairs])
+        pairs = [self.f.offsets_and_rates(s.vehicle_id, times) for s in self.slots]
+        return (np.ascontiguousarray(np.stack([d for d, _ in pairs], axis=1)),
+                np.ascontiguousarray(np.stack([dd for _, dd in pairs], axis=1)))
 
     def _rows(self, t, valid, pos, vel, yaw) -> TargetBatch:
         n = len(valid)

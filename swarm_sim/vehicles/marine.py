@@ -235,14 +235,16 @@ class SurfaceCraft(MarineCraft):
 
     def initial_height(self, world) -> float:
         """Height of the origin (m) at which buoyancy carries the weight, upright (bisection);
-        vessels of one hull table, scale and mass share it (one search per kind per world)."""
+        vessels of one hull table, scale and mass in water of one density share it (one search
+        per kind per process)."""
         g = world.marine
         k = g.vehicles.index(self)
-        key = (int(g.table_index[k]), float(g.volume_scale[k]), self.mass)
-        found = world.floating_heights.get(key)
-        if found is None:
-            found = world.floating_heights[key] = self._bisect_height(world)
-        return found
+        key = (id(self.table), float(g.volume_scale[k]), self.mass,
+               world.environment.water_density)
+        found = _FLOATING_HEIGHTS.get(key)
+        if found is None or found[0] is not self.table:
+            found = _FLOATING_HEIGHTS[key] = (self.table, self._bisect_height(world))
+        return found[1]
 
     def _bisect_height(self, world) -> float:
         rho = world.environment.water_density
@@ -258,6 +260,9 @@ class SurfaceCraft(MarineCraft):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
         return 0.5 * (lo + hi)
+
+
+_FLOATING_HEIGHTS: dict = {}  # (hull table, volume scale, mass, water density) -> (table, height)
 
 
 class AllocatedCommands:
@@ -488,7 +493,7 @@ class MarineGroup:
             else:
                 tables.append(v.table)
                 self.table_index[i] = len(tables) - 1
-        self.tables = StackedTables(tables)
+        self.tables = StackedTables.of(tables)
         self._lookup_constants = self.tables.prepare(self.table_index)
         self.MA = np.stack([v.MA for v in vehicles])
         self.C = np.stack([v.C for v in vehicles])
