@@ -52,6 +52,31 @@ def test_chattering_index_is_total_variation_per_second():
     assert s["torque_2"]["chattering_per_s"] == 0.0 and s["torque_2"]["effort_mean_square"] == 4.0
 
 
+def test_a_vehicles_commands_added_in_batches_are_its_commands_added_one_by_one():
+    # reference: CommandStats.add at every tick (Python floats); CommandStatistics keeps a
+    # per-vehicle law's commands and adds them 64 at a time as a group of one: the same sums
+    # bit for bit, also where the channels change (a keyword appears, then goes)
+    from types import SimpleNamespace
+
+    from swarm_sim.runtime.observers import CommandStatistics
+
+    rng = np.random.default_rng(5)
+    one = M.CommandStats(after=3.0)
+    stats = CommandStatistics()
+    agent = SimpleNamespace(controller=object())
+    stats.start(SimpleNamespace(plan=SimpleNamespace(scenario=SimpleNamespace(
+        formation=SimpleNamespace(evaluate_after=3.0))), agents={"v": agent}, groups=[]))
+    for k in range(300):
+        t = 0.02 * k
+        command = {"force_x": float(rng.normal()), "torque": tuple(rng.normal(size=3))}
+        if 100 <= k < 170:
+            command["speed"] = float(rng.normal()) if k != 120 else np.nan
+        one.add(t, command)
+        stats.command(None, "v", t, command)
+    np.testing.assert_equal(stats.summary()["v"], one.summary())  # (NaN equal to NaN)
+    assert np.isnan(one.summary()["speed"]["effort_mean_square"])
+
+
 def test_pairwise_gaps_subtract_both_radii():
     p = np.array([[[0, 0, 0], [3, 4, 0], [0, 0, 10]]], float)
     g = M.pairwise_gaps(p, np.array([1.0, 0.5, 0.5]))[0]

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -52,11 +52,12 @@ class Inboxes(Mapping):
         ids, row = g.ids, g.newest[r]
         return {ids[s]: row[s] for s in g.heard_order[r]}
 
-    def boxes(self, receivers: list[str]) -> list[dict[str, Message]]:
-        """``[inboxes[r] for r in receivers]``, read at once."""
+    def boxes(self, receivers: list[str]) -> Sequence[dict[str, Message]]:
+        """``[inboxes[r] for r in receivers]``, read at once (from compiled radio, when first
+        indexed: :class:`swarm_sim.comms.radio.InboxRows`)."""
         g = self.graph
         if g.radio is not None:
-            return g.radio.inboxes([g.index[r] for r in receivers])
+            return g.radio.inbox_rows([g.index[r] for r in receivers])
         return [self[r] for r in receivers]
 
     def __iter__(self):

@@ -29,6 +29,9 @@ place.
 
 from __future__ import annotations
 
+import weakref
+from collections.abc import Sequence
+
 import numpy as np
 
 from swarm_sim.api import Message
@@ -61,6 +64,33 @@ def why_not_compiled(graph, native_ids: set[str], python_ids: set[str] = frozens
 
 def _or_nan(x) -> float:
     return np.nan if x is None else float(x)
+
+
+class InboxRows(Sequence):
+    """Some receivers' inboxes (``CompiledRadio.inboxes``) read from the tables when first
+    indexed: a list of dicts sender id -> newest Message to the law that reads them."""
+
+    __slots__ = ("_radio", "_receivers", "_boxes", "__weakref__")
+
+    def __init__(self, radio, receivers):
+        self._radio, self._receivers, self._boxes = radio, list(receivers), None
+
+    def read(self) -> list[dict[str, Message]]:
+        if self._boxes is None:
+            self._boxes = self._radio.inboxes(self._receivers)
+        return self._boxes
+
+    def __getitem__(self, i):
+        return self.read()[i]
+
+    def __len__(self) -> int:
+        return len(self._receivers)
+
+    def __iter__(self):
+        return iter(self.read())
+
+    def __repr__(self) -> str:
+        return repr(self.read())
 
 
 class CompiledRadio:
@@ -146,7 +176,7 @@ class CompiledRadio:
         self._header = np.zeros(R.R_COUNTS + len(R.ARRAYS), np.int64)
         self.address = int(self._header.ctypes.data)
         self._write_header()
-        self._fields = np.full(self.width, np.nan)  # a Python sender's message (no payload)
+        self._open_rows = None  # a weak reference to the last InboxRows handed out
         self._forget_messages()
 
     def _new_transmissions(self, tcap: int, keep: int = 0) -> None:
@@ -224,6 +254,7 @@ class CompiledRadio:
     def __getstate__(self):
         state = dict(self.__dict__)
         del state["_header"], state["address"]  # addresses of this process
+        state["_open_rows"] = None
         for cache in ("newest", "_seen"):
             del state[cache]
         state["qpos"] = np.zeros(3)  # the world's: bound again to the world it meets
@@ -290,21 +321,31 @@ class CompiledRadio:
         m/s, heading rad), by the compiled rules (modem interval, event-triggered rule, losses,
         travel times), as MuJoCo's callback sends a native tick's; room for it is
         :meth:`reserve`'s."""
-        f = self._fields
-        f[0:3] = position
-        f[3:6] = velocity
-        f[6] = heading
-        R.send_at(self.address, s, t, f)
+        self.send_many(t, [(s, position, velocity, heading)])
+
+    def send_many(self, t: float, messages: list) -> None:
+        """:meth:`send` of several messages at t (s) in their order, in one compiled call:
+        (sender, position, velocity, heading) each."""
+        if not messages:
+            return
+        f = np.full((len(messages), self.width), np.nan)
+        for k, (_, position, velocity, heading) in enumerate(messages):
+            f[k, 0:3] = position
+            f[k, 3:6] = velocity
+            f[k, 6] = heading
+        R.send_many_at(self.address, np.array([m[0] for m in messages], np.int64), t, f)
 
     def pump(self, control_address: int, t: float) -> None:
         """The native ticks' messages not yet sent, on the air; then what is due by t (s), so
         the ticks the runner runs at t hear what arrived by t (as the callback's do)."""
+        self._close_rows()
         R.pump_at(self.address, control_address)
         R.deliver_at(self.address, t)
         self.check()
 
     def deliver(self, t: float) -> None:
         """Every arrival due by t (s) into its receiver's inbox tables."""
+        self._close_rows()
         R.deliver_at(self.address, t)
 
     def check(self) -> None:
@@ -337,6 +378,20 @@ class CompiledRadio:
         """Receiver r's inbox: sender id -> its newest Message, in the order first heard (a
         fresh dict, of Messages kept since the tables last changed)."""
         return self.inboxes([r])[0]
+
+    def inbox_rows(self, receivers: list[int]) -> InboxRows:
+        """:meth:`inboxes` read when first indexed (a law that reads no inbox costs nothing),
+        as the tables are now: read before the tables next change if still unread."""
+        rows = InboxRows(self, receivers)
+        self._open_rows = weakref.ref(rows)
+        return rows
+
+    def _close_rows(self) -> None:
+        """The inbox rows still open and unread, read now: the tables are about to change."""
+        rows = self._open_rows() if self._open_rows is not None else None
+        if rows is not None:
+            rows.read()
+        self._open_rows = None
 
     def inboxes(self, receivers: list[int]) -> list[dict[str, Message]]:
         """:meth:`inbox` of each of these receivers."""

@@ -559,6 +559,14 @@ def send_at(radio_address, s, t, fields):
 
 
 @njit(cache=True)
+def send_many_at(radio_address, senders, t, fields):
+    """:func:`send` of several messages at t (s) in order: senders (m,), fields (m, R_F)."""
+    h = header(radio_address)
+    for k in range(len(senders)):
+        send(h, senders[k], t, fields[k])
+
+
+@njit(cache=True)
 def settle_started_at(radio_address, now):
     """:func:`settle_started` from Python."""
     settle_started(header(radio_address), now)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_sim.api import Controller, Message, Observation
+from swarm_sim.runtime.targets import FormationSlot, OwnPath
 
 
 class Agent:
@@ -147,6 +148,16 @@ class Agent:
         if self.book is not None and self.book.known:
             payload["contacts"] = self.book.payload()
         return Message(self.id, t, position, velocity, heading, payload)
+
+    @property
+    def prepare_reads_inbox(self) -> bool:
+        """Whether :meth:`prepare` reads the inbox (a book, or a target heard over the comms)."""
+        if self.book is not None:
+            return True
+        if self.target is None or not self.controlled:
+            return False
+        return not (isinstance(self.target, OwnPath)
+                    or isinstance(self.target, FormationSlot) and self.target.mode != "state")
 
     def prepare(self, t: float, inbox: dict[str, Message]):
         """Before the law runs at tick t (s): a mission vehicle's book takes in the contacts

@@ -99,7 +99,8 @@ class ControlGroup:
         read = getattr(inbox, "boxes", None)
         boxes = read(self.ids) if read is not None else [inbox[a.id] for a in agents]
         if self.slot_rows is None:
-            targets = TargetBatch.stack([a.prepare(t, box) for a, box in zip(agents, boxes)])
+            targets = TargetBatch.stack([a.prepare(t, boxes[i] if a.prepare_reads_inbox else {})
+                                         for i, a in enumerate(agents)])
         elif not self.others:  # all formation slots from the leader's state: one pass
             targets = self.slot_rows(t, boxes)
         else:
@@ -108,7 +109,7 @@ class ControlGroup:
             slots = self.slot_rows(t, [boxes[i] for i in self.slotted])
             for name in ("valid", "position", "velocity", "heading", "acceleration"):
                 getattr(targets, name)[self.slotted] = getattr(slots, name)
-        out = self.law.step(t, obs, boxes, targets)  # each box a fresh dict
+        out = self.law.step(t, obs, boxes, targets)  # each box a fresh dict, read if indexed
         if len(self.appliers) == 1:
             self.appliers[0][1](**out)
         else:

@@ -358,7 +358,8 @@ class Runner:
         true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
         obs, batches = {}, {}
-        if comms.radio is not None and comms.radio.python_senders:
+        sends = self._sends = [] if comms.radio is not None and comms.radio.python_senders else None
+        if sends is not None:
             comms.radio.reserve(self._one_each)  # room for a message from every vehicle
         for agent in due:
             group = agent.group
@@ -381,6 +382,8 @@ class Runner:
             i = agent.row
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
+        if sends is not None:  # the Python senders' messages on the air, in their order
+            comms.radio.send_many(t, sends)
         if self.native_loop is not None:  # the messages of the ticks run here
             if comms.radio is not None:  # every sender is native: on the air in their order
                 self._send_native_messages(t)
@@ -396,8 +399,8 @@ class Runner:
         policy says so (:mod:`swarm_sim.comms.policy`)."""
         radio = self.comms.radio
         if radio is not None:  # compiled: Python senders through it, native ones inside the step
-            if radio.python_senders:
-                radio.send(self.comms.index[agent.id], t, position, velocity, heading)
+            if radio.python_senders:  # sent together at the end of the instant's observe
+                self._sends.append((self.comms.index[agent.id], position, velocity, heading))
             return
         policy = self.comms.policies.get(agent.id)
         if policy is None:
@@ -414,6 +417,8 @@ class Runner:
         """The due agents act in vehicle order; a control group acts whole where its first
         member comes (its members are due together: one period, the same first tick)."""
         inbox = self.comms.inbox
+        alone = [a.id for a in due if a.group is None and a.native is None]
+        boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once
         acted: set = set()
         for agent in due:
             group = agent.group
@@ -421,7 +426,7 @@ class Runner:
                 agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
                 continue
             if group is None:
-                command = agent.act(t, obs[agent.id], inbox[agent.id])
+                command = agent.act(t, obs[agent.id], boxes[agent.id])
                 if command is not None:
                     for o in self._command_observers:
                         o.command(self, agent.id, t, command)

@@ -13,7 +13,7 @@ import io
 
 import numpy as np
 
-from swarm_sim.evaluation.metrics import CommandStats, GroupCommandStats
+from swarm_sim.evaluation.metrics import GroupCommandStats, flatten_command
 from swarm_sim.native import kinematics as K
 from swarm_sim.runtime.build import course_extent
 from swarm_sim.runtime.series_store import CHUNK_ROWS, SeriesStore
@@ -268,17 +268,28 @@ class CommandStatistics(Observer):
     def start(self, runner) -> None:
         sc = runner.plan.scenario
         after = sc.formation.evaluate_after if sc.formation else 0.0
-        self.stats = {vid: CommandStats(after) for vid, a in runner.agents.items() if a.controller}
         self._order = list(runner.agents)
+        self.stats = {}  # group ids -> their statistics (a per-vehicle law's: a group of one)
         self.rows = {}  # vehicle id -> (its group's statistics, its row)
-        for g in runner.groups:
-            stats = GroupCommandStats(after)
-            self.rows.update({vid: (stats, i) for i, vid in enumerate(g.ids)})
-            self.stats[g.ids] = stats
+        ones = [(vid,) for vid, a in runner.agents.items() if a.controller]
+        for ids in ones + [g.ids for g in runner.groups]:
+            stats = self.stats[ids] = GroupCommandStats(after)
+            self.rows.update({vid: (stats, i) for i, vid in enumerate(ids)})
         self._pending: dict = {}  # group ids -> (times, commands) not yet added
 
     def command(self, runner, vehicle_id, t, command) -> None:
-        self.stats[vehicle_id].add(t, command)
+        """A per-vehicle law's command at tick t, kept (its channels flattened) and added with
+        the next ones of the same channels at once, as one row (the same sums in the same
+        order as one tick at a time)."""
+        ids, flat = (vehicle_id,), flatten_command(command)
+        pending = self._pending.get(ids)
+        if pending is not None and pending[1][0].keys() != flat.keys():
+            self._add_pending(ids)
+        times, commands = self._pending.setdefault(ids, ([], []))
+        times.append(t)
+        commands.append({k: np.array([v]) for k, v in flat.items()})
+        if len(times) >= PENDING_TICKS:
+            self._add_pending(ids)
 
     def group_command(self, runner, ids, t, command) -> None:
         """A Python group's command at tick t, kept (a copy) and added with the next ones at
@@ -302,8 +313,7 @@ class CommandStatistics(Observer):
     def summary(self) -> dict:
         for ids in list(self._pending):
             self._add_pending(ids)
-        out = {vid: s.summary() for vid, s in self.stats.items() if isinstance(vid, str)}
-        out.update({vid: stats.summary(i) for vid, (stats, i) in self.rows.items()})
+        out = {vid: stats.summary(i) for vid, (stats, i) in self.rows.items()}
         return {vid: out[vid] for vid in self._order if vid in out}
 
 
