@@ -256,3 +256,55 @@ def test_auv_command_rows_are_each_vehicles_own_command_bit_for_bit(monkeypatch)
             for vid in one.vehicles:
                 assert rows.vehicles[vid].achieved == one.vehicles[vid].achieved
     assert called == {"torpedo_rows": 30, "torpedo_thrust_rows": 30}
+
+
+SOLO_LAW = '''
+from swarm_sim.api import Controller, register
+
+
+@register("steer_on_what_it_sees")
+class SteerOnWhatItSees(Controller):
+    """Surge on the measured speed, yaw on the measured heading and rate; reports them."""
+
+    outputs = ("force_x", "torque_z")
+
+    def step(self, t, obs, neighbours, target):
+        self.signals = {"x": obs.position[0], "vy": obs.velocity[1], "psi": obs.heading,
+                        "u": obs.vel_body[0], "r": obs.omega_body[2], "roll": obs.rpy[0]}
+        return {"force_x": 40.0 - 10.0 * obs.vel_body[0], "torque_z": -2.0 * obs.heading - obs.omega_body[2]}
+'''
+
+
+def test_per_vehicle_laws_observe_and_command_together_as_each_vehicle_alone(tmp_path, monkeypatch):
+    # reference: Agent.observe of each vehicle's true state in turn and each vehicle's own
+    # command (the runner's path before the per-vehicle laws' vehicles were measured together
+    # from the kinematic table and their commands allocated together), with noise, biases and
+    # wrapped headings; the same generators, so the same runs bit for bit
+    import swarm_sim.runtime.loop as loop
+
+    (tmp_path / "solo.py").write_text(SOLO_LAW)
+    nav = {"position_noise": 0.3, "velocity_noise": 0.05, "attitude_noise_deg": 2.0,
+           "rate_noise": 0.01, "position_bias": [0.5, -0.2, 0.0], "heading_bias_deg": 179.0}
+    sc = {"name": "solo", "duration": 4.0, "controller_modules": ["solo.py"],
+          "vehicles": {f"u{k}": {"model": "usv", "initial": {"pos": [0, 8 * k, None],
+                                                             "rpy_deg": [0, 0, 2.0 * k]},
+                                 "controller": {"type": "steer_on_what_it_sees", "rate": [10, 20, 25][k]},
+                                 "sensors": nav} for k in range(3)},
+          "recording": {"rate": 20}}
+    path = tmp_path / "solo.yaml"
+    path.write_text(json.dumps(sc))
+    together = execute(prepare(path), record=False)
+    monkeypatch.setattr(loop, "_solo_navigation",
+                        lambda world, agents: ({}, None, np.zeros(0, np.int64)))
+
+    class EachOwn:
+        def apply(self, decided):
+            for vehicle, command in decided:
+                vehicle.command(**command)
+
+    monkeypatch.setattr(loop, "CommandAppliers", EachOwn)
+    alone = execute(prepare(path), record=False)
+    a, b = together.timeseries, alone.timeseries
+    assert "u1/signal/psi" in a and np.nanmax(np.abs(a["u1/signal/psi"])) > 2.5  # wrapped near pi
+    for key in b:
+        assert np.array_equal(a[key], b[key], equal_nan=True), key

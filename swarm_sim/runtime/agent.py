@@ -11,6 +11,9 @@ has no controller of its own: its ``group`` and ``row`` say where its law lives.
 
 from __future__ import annotations
 
+import functools
+import inspect
+
 import numpy as np
 
 from swarm_sim.api import Controller, Message, Observation
@@ -181,11 +184,55 @@ class Agent:
 
     def act(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
         """The own controller's command (applied by the adapter), or None without one."""
+        command = self.decide(t, obs, inbox)
+        if command is not None:
+            self.vehicle.command(**command)
+        return command
+
+    def decide(self, t: float, obs: Observation, inbox: dict[str, Message]) -> dict | None:
+        """:meth:`act` but for applying the command: the own controller's command at tick t
+        (s) with its signals taken, or None without one (the sensors' signals taken)."""
         target = self.prepare(t, inbox)
         if self.controller is None:
             signals = self.signals
             signals.update(self.sensor_signals)
             return None
         command = self.controller.step(t, obs, dict(inbox), target)
-        self.apply(command, self.controller.signals)
+        self.take_signals(self.controller.signals)
         return command
+
+
+@functools.cache
+def _keywords(adapter: type) -> frozenset:
+    """The keywords an adapter's ``command`` takes."""
+    return frozenset(list(inspect.signature(adapter.command).parameters)[1:])
+
+
+class CommandAppliers:
+    """The commands of several vehicles' own laws at one tick, applied together: the vehicles
+    of one adapter giving the same keywords (numbers each) through the adapter's batched
+    applier (``batch_commands``: bit for bit each vehicle's ``command``), the others one by one.
+    The appliers are kept per set of vehicles and keywords."""
+
+    def __init__(self):
+        self._made: dict = {}
+
+    def apply(self, decided: list) -> None:
+        """decided: (vehicle, command keyword -> value) pairs."""
+        sets: dict = {}
+        for vehicle, command in decided:
+            if len(decided) == 1 or not all(isinstance(v, (float, int)) for v in command.values()):
+                vehicle.command(**command)  # one alone, or vectors: its own command
+                continue
+            sets.setdefault((type(vehicle), tuple(command)), []).append((vehicle, command))
+        for (cls, keys), rows in sets.items():
+            if len(rows) == 1 or not set(keys) <= _keywords(cls):  # (its command says what's wrong)
+                for vehicle, command in rows:
+                    vehicle.command(**command)
+                continue
+            ids = (keys, *(v.id for v, _ in rows))
+            applier = self._made.get(ids)
+            if applier is None:
+                applier = self._made[ids] = cls.batch_commands([v for v, _ in rows])
+            applier(**{k: np.array([c[k] for _, c in rows], float) for k in keys})
+

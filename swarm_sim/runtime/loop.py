@@ -26,12 +26,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarm_sim.api import BatchController, Controller, Message, RowView
+from swarm_sim.api import BatchController, Controller, Message, Observation, RowView
+from swarm_sim.native import kinematics as K
+from swarm_sim.runtime.agent import CommandAppliers
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
 from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
 from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks, takes_samples
 from swarm_sim.runtime.samples import HeldSignals, SampleMaker, SampleRing, Snapshot  # noqa: F401
+from swarm_sim.sensors.navigation import NavigationGroup
 from swarm_sim.world import SimulationDiverged
 
 DEFERRED = 64  # samples waiting (within Runner.run) go to the observers together
@@ -142,6 +145,8 @@ class Runner:
         elif self.comms.radio is not None:  # Python senders: the true positions for acoustic links
             self.comms.radio.bind(self.world)
         self._one_each = np.ones(len(self.comms.ids), np.int64)
+        self._solo = _solo_navigation(self.world, self.agents)
+        self._solo_appliers = CommandAppliers()
         self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
                                 self.plan.sample_every)
         self._ring.start(self._step)
@@ -354,10 +359,11 @@ class Runner:
         observes all its members where its first comes), then the due messages are delivered.
         Returns the per-vehicle observations; the groups' are kept for :meth:`_act`."""
         world, comms = self.world, self.comms
-        table = world.state_table() if self.groups or comms.acoustic else None
+        solo = [a for a in due if a.id in self._solo[0]]
+        table = world.state_table() if self.groups or comms.acoustic or solo else None
         true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
-        obs, batches = {}, {}
+        obs, batches = ({}, {}) if not solo else (self._observe_solo(t, solo, table), {})
         sends = self._sends = [] if comms.radio is not None and comms.radio.python_senders else None
         if sends is not None:
             comms.radio.reserve(self._one_each)  # room for a message from every vehicle
@@ -369,7 +375,9 @@ class Runner:
                     self._broadcast(agent, t, *agent.native.newest_message(agent.row), true_pos)
                 continue
             if group is None:
-                obs[agent.id] = o = agent.observe(world.state(agent.id))
+                o = obs.get(agent.id)
+                if o is None:
+                    obs[agent.id] = o = agent.observe(world.state(agent.id))
                 if self.faults is not None:
                     fault_observation(self, agent.id, t, o)
                 self._broadcast(agent, t, o.position, o.velocity, o.heading, true_pos)
@@ -393,6 +401,22 @@ class Runner:
         comms.deliver(t)
         self._batches = batches
         return obs
+
+    def _observe_solo(self, t: float, agents: list, table: np.ndarray) -> dict:
+        """The observations of per-vehicle laws' vehicles without a sensor delay, measured
+        together from the world's kinematic table, as :meth:`Agent.observe` gives each (bit
+        for bit; their sensors' own generators draw as they would)."""
+        members, navigation, rows = self._solo
+        at = [members[a.id] for a in agents]
+        pos, vel, rpy, vel_body, w = navigation.measure_some(at, table[rows[at]])
+        true = table[rows[at], K.POS:K.POS + 3]
+        out = {}
+        for k, agent in enumerate(agents):
+            o = Observation(t, pos[k], vel[k], rpy[k], vel_body[k], w[k])
+            agent.nav_error = pos[k] - true[k]
+            o.obstacles, o.vehicles_near, o.achieved = agent.surroundings(true[k], pos[k])
+            out[agent.id] = o
+        return out
 
     def _broadcast(self, agent, t: float, position, velocity, heading: float, true_pos) -> None:
         """The agent's message at t (s) to the comms, every tick or when its event-triggered
@@ -420,14 +444,16 @@ class Runner:
         alone = [a.id for a in due if a.group is None and a.native is None]
         boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once
         acted: set = set()
+        decided = []  # the per-vehicle laws' (vehicle, command), applied together below
         for agent in due:
             group = agent.group
             if agent.native is not None:
                 agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
                 continue
             if group is None:
-                command = agent.act(t, obs[agent.id], boxes[agent.id])
+                command = agent.decide(t, obs[agent.id], boxes[agent.id])
                 if command is not None:
+                    decided.append((agent.vehicle, command))
                     for o in self._command_observers:
                         o.command(self, agent.id, t, command)
             elif id(group) not in acted:
@@ -438,6 +464,8 @@ class Runner:
             if self.mission is not None and agent.id == self.mission.hub:
                 for text, pos, level in self.mission.learn(t, agent.book):
                     self.emit_event(t, text, pos, level)
+        if decided:
+            self._solo_appliers.apply(decided)
         if self.faults is not None and self.faults.rate_limits:
             self.faults.after_act(self.world, t, {a.id for a in due})
 
@@ -563,6 +591,17 @@ class Runner:
     @property
     def steps_done(self) -> int:
         return self._step
+
+
+def _solo_navigation(world, agents: dict) -> tuple:
+    """The navigation sensors of the vehicles whose laws run per vehicle in Python (no group,
+    no compiled tick) and whose sensors have no delay, as one NavigationGroup: (vehicle id ->
+    member index, the group, each member's row in the world's table)."""
+    solo = [a for a in agents.values() if a.group is None and a.native is None
+            and a.sensor is not None and a.sensor.delay <= 0]
+    members = {a.id: k for k, a in enumerate(solo)}
+    navigation = NavigationGroup([a.sensor for a in solo]) if solo else None
+    return members, navigation, np.array([world.vehicle(a.id).index for a in solo], np.int64)
 
 
 def plain_senders(agents: dict) -> set[str]:

@@ -276,20 +276,30 @@ class CommandStatistics(Observer):
             stats = self.stats[ids] = GroupCommandStats(after)
             self.rows.update({vid: (stats, i) for i, vid in enumerate(ids)})
         self._pending: dict = {}  # group ids -> (times, commands) not yet added
+        self._solo_pending: dict = {}  # vehicle id -> (times, channels, their values) not yet added
 
     def command(self, runner, vehicle_id, t, command) -> None:
         """A per-vehicle law's command at tick t, kept (its channels flattened) and added with
         the next ones of the same channels at once, as one row (the same sums in the same
         order as one tick at a time)."""
-        ids, flat = (vehicle_id,), flatten_command(command)
-        pending = self._pending.get(ids)
-        if pending is not None and pending[1][0].keys() != flat.keys():
-            self._add_pending(ids)
-        times, commands = self._pending.setdefault(ids, ([], []))
-        times.append(t)
-        commands.append({k: np.array([v]) for k, v in flat.items()})
-        if len(times) >= PENDING_TICKS:
-            self._add_pending(ids)
+        flat = flatten_command(command)
+        keys = tuple(flat)
+        pending = self._solo_pending.get(vehicle_id)
+        if pending is not None and pending[1] != keys:
+            self._add_solo(vehicle_id)
+            pending = None
+        if pending is None:
+            pending = self._solo_pending[vehicle_id] = ([], keys, [])
+        pending[0].append(t)
+        pending[2].append(list(flat.values()))
+        if len(pending[0]) >= PENDING_TICKS:
+            self._add_solo(vehicle_id)
+
+    def _add_solo(self, vehicle_id: str) -> None:
+        times, keys, values = self._solo_pending.pop(vehicle_id)
+        columns = np.array(values, float).T  # (k, T)
+        self.stats[(vehicle_id,)].add_many(np.array(times), {
+            k: np.ascontiguousarray(c[:, None]) for k, c in zip(keys, columns)})
 
     def group_command(self, runner, ids, t, command) -> None:
         """A Python group's command at tick t, kept (a copy) and added with the next ones at
@@ -313,6 +323,8 @@ class CommandStatistics(Observer):
     def summary(self) -> dict:
         for ids in list(self._pending):
             self._add_pending(ids)
+        for vid in list(self._solo_pending):
+            self._add_solo(vid)
         out = {vid: stats.summary(i) for vid, (stats, i) in self.rows.items()}
         return {vid: out[vid] for vid in self._order if vid in out}
 

@@ -81,6 +81,7 @@ class NavigationGroup:
                                 np.array([3 * k + c for _, k in used for c in range(3)]))
                                if used else None)
         self._noise = np.zeros((len(sensors), 12))
+        self._rngs = [s.rng for s in sensors]
         self._noisy = [(i, s.rng, sc) for i, (s, sc) in enumerate(zip(sensors, self.scales))
                        if sc is not None]
         self.delay = np.array([s.delay for s in sensors], float)
@@ -96,6 +97,21 @@ class NavigationGroup:
             noise[i, at] = sd * rng.standard_normal(len(sd))  # == rng.normal(0, sd_k, 3) in turn
         out = tuple(np.empty((n, 3)) for _ in range(5))
         sensing.measure_rows(rows, self.bias, self.heading_bias, noise.reshape(n, 4, 3), *out)
+        return out
+
+    def measure_some(self, members: list[int], rows: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`measure` of some members only (their indices, in order) from their table rows
+        (m, 31): each member's sensor draws as in :meth:`measure`."""
+        n = len(members)
+        noise = np.zeros((n, 12))
+        for k, i in enumerate(members):
+            rng, scale = self._rngs[i], self.scales[i]
+            if scale is not None:
+                sd, at = scale
+                noise[k, at] = sd * rng.standard_normal(len(sd))
+        out = tuple(np.empty((n, 3)) for _ in range(5))
+        sensing.measure_rows(np.ascontiguousarray(rows), self.bias[members],
+                             self.heading_bias[members], noise.reshape(n, 4, 3), *out)
         return out
 
     def observe(self, t: float, rows: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.ndarray | None]:
