@@ -210,3 +210,24 @@ def test_mutated_scenarios_are_refused_cleanly_or_run():
     counts, failures = run(40, seed=11, duration=1.0)
     assert not failures, failures
     assert counts["rejected"] >= 10 and sum(counts.values()) == 40  # the mutations do bite
+
+
+def test_an_unobserved_python_run_skips_the_sample_instants_and_runs_the_same_run():
+    # reference: the same episode with a time series taken (the runner then stops at every
+    # sample instant, 20 Hz here, between the 10 Hz ticks of the per-vehicle law): the world
+    # ends in the same state bit for bit, in half the runner's instants
+    from swarm_sim.runtime.observers import TimeSeries
+
+    plan = prepare("usv_station_keeping", duration=6.0)
+    runs = {}
+    for observed in (True, False):
+        runner = Runner(plan, [TimeSeries()] if observed else [], batch=False, native=False)
+        runner.reset()
+        instants = 0
+        while not runner.done:
+            runner.step()
+            instants += 1
+        runs[observed] = (instants, runner.world.data.qpos.copy(), runner.world.data.qvel.copy())
+    (n_obs, qpos_obs, qvel_obs), (n, qpos, qvel) = runs[True], runs[False]
+    assert n_obs == 6.0 * 20 + 1 and n == 6.0 * 10 + 1
+    assert np.array_equal(qpos, qpos_obs) and np.array_equal(qvel, qvel_obs)

@@ -162,8 +162,10 @@ class Runner:
         instants) and every observer takes its samples in blocks (one with a per-sample hook
         may look at the runner, which is then at another time)."""
         loop, comms = self.native_loop, self.comms
-        if loop is None:
-            self._wake = self.plan.schedule
+        if loop is None:  # the plan's instants; those of samples alone only if observed
+            unobserved = not (self._sample_observers or self.faults is not None or self.frame_rate
+                              or self._also_every)
+            self._wake = self.plan.schedule.without("sample") if unobserved else self.plan.schedule
             return
         self._samples_inside = bool(
             (comms.radio is not None or comms.silent)
@@ -274,7 +276,7 @@ class Runner:
             self._act(t, self._due, self.pending_observations)
         if self.native_loop is not None:
             self._take_native_commands(every_tick=step >= p.total_steps)
-        if step % p.sample_every == 0:
+        if step % p.sample_every == 0 and (self._sample_observers or self.native_loop is not None):
             self._sample(t, step)
         if step >= p.total_steps:
             self._finished = True

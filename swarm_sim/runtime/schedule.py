@@ -66,3 +66,11 @@ class Schedule:
     def next_step(self, step: int, total: int) -> int:
         """The next step after ``step`` at which a task is due, at most ``total``."""
         return min(total, step + self._pattern(step)[1])
+
+    def without(self, kind: str) -> Schedule:
+        """The schedule of the other kinds' tasks (made once per kind)."""
+        made = self.__dict__.setdefault("_without", {})
+        if kind not in made:
+            made[kind] = Schedule([t for t in self.tasks if t.kind != kind])
+        return made[kind]
+
