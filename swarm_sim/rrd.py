@@ -106,6 +106,7 @@ class _Merger:
     def __init__(self, rec, rows: int, nbytes: int):
         self.rec, self.rows, self.nbytes = rec, rows, nbytes
         self.pending: dict[tuple, list] = {}  # (entity, columns) -> [record batches]
+        self.sizes: dict[tuple, list] = {}  # (entity, columns) -> [rows, bytes] pending
         self.chunks_in = self.chunks_out = 0
 
     def add(self, chunk) -> None:
@@ -117,11 +118,13 @@ class _Merger:
         key = (chunk.entity_path, batch.schema.remove_metadata().to_string(
             show_field_metadata=False, show_schema_metadata=False))
         group = self.pending.setdefault(key, [])
-        if group and (sum(b.num_rows for b in group) + batch.num_rows > self.rows
-                      or sum(b.nbytes for b in group) + batch.nbytes > self.nbytes):
+        size = self.sizes.setdefault(key, [0, 0])
+        if group and (size[0] + batch.num_rows > self.rows or size[1] + batch.nbytes > self.nbytes):
             self._emit(key)
-            group = self.pending.setdefault(key, [])
+            group, size = self.pending.setdefault(key, []), self.sizes.setdefault(key, [0, 0])
         group.append(batch)
+        size[0] += batch.num_rows
+        size[1] += batch.nbytes
 
     def close(self) -> None:
         for key in list(self.pending):
@@ -132,6 +135,7 @@ class _Merger:
         from rerun.chunk import Chunk
 
         batches = self.pending.pop(key)
+        self.sizes.pop(key, None)
         if len(batches) == 1:
             merged = batches[0]
         else:

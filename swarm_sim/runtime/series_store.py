@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 CHUNK_ROWS = 2048  # samples per chunk (102 s at 20 Hz)
+OPEN_PARTS = 64  # part files a store keeps open while its series are read
 PARTS = "timeseries.parts"
 
 
@@ -63,6 +64,7 @@ class SeriesStore:
 
     def __getstate__(self):
         state = dict(self.__dict__)  # the keys of blocks are views: made again when loaded
+        state.pop("_handles", None)  # open files of this process
         shared = {k for _, views in self._blocks.values() for k in views}
         state["_buffers"] = {k: b for k, b in self._buffers.items() if k not in shared}
         return state
@@ -137,12 +139,27 @@ class SeriesStore:
         pieces = []
         if self.folder is not None:
             for i in range(self.parts):
-                with np.load(self.folder / f"part-{i:05d}.npz") as z:
-                    pieces.append(_rows(z, key, shape))
+                pieces.append(_rows(self._part(i), key, shape))
         else:
             pieces += [_rows(c, key, shape) for c in self.memory]
         pieces.append(self._buffers[key][:self.n])
         return np.concatenate(pieces).reshape((-1,) + shape)
+
+    def _part(self, i: int):
+        """Part file i, open (kept open while the run reads its series: a part is written once;
+        at most OPEN_PARTS at a time)."""
+        handles = self.__dict__.setdefault("_handles", {})
+        z = handles.get(i)
+        if z is None:
+            if len(handles) >= OPEN_PARTS:
+                self.close_parts()
+            z = handles[i] = np.load(self.folder / f"part-{i:05d}.npz")
+        return z
+
+    def close_parts(self) -> None:
+        """The part files kept open by :meth:`column`, closed."""
+        for z in self.__dict__.pop("_handles", {}).values():
+            z.close()
 
     def series(self, extra: dict | None = None) -> Mapping:
         """A read-only mapping key -> whole series, loaded when asked for (plus ``extra``
@@ -163,6 +180,7 @@ class SeriesStore:
                 np.lib.format.write_array(buf, np.ascontiguousarray(value), allow_pickle=False)
                 zf.writestr(f"{key}.npy", buf.getvalue())
         os.replace(tmp, path)
+        self.close_parts()
         if self.folder is not None and not keep_parts:
             shutil.rmtree(self.folder, ignore_errors=True)
             self.written = path
