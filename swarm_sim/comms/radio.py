@@ -325,15 +325,21 @@ class CompiledRadio:
 
     def send_many(self, t: float, messages: list) -> None:
         """:meth:`send` of several messages at t (s) in their order, in one compiled call:
-        (sender, position, velocity, heading) each."""
+        (sender, position, velocity, heading) each, or (senders (m,), positions (m, 3),
+        velocities (m, 3), headings (m,)) for m messages in a row."""
         if not messages:
             return
-        f = np.full((len(messages), self.width), np.nan)
-        for k, (_, position, velocity, heading) in enumerate(messages):
-            f[k, 0:3] = position
-            f[k, 3:6] = velocity
-            f[k, 6] = heading
-        R.send_many_at(self.address, np.array([m[0] for m in messages], np.int64), t, f)
+        sizes = [len(m[0]) if isinstance(m[0], np.ndarray) else 1 for m in messages]
+        f = np.full((sum(sizes), self.width), np.nan)
+        senders = np.empty(len(f), np.int64)
+        k = 0
+        for m, (who, position, velocity, heading) in zip(sizes, messages):
+            senders[k:k + m] = who
+            f[k:k + m, 0:3] = position
+            f[k:k + m, 3:6] = velocity
+            f[k:k + m, 6] = heading
+            k += m
+        R.send_many_at(self.address, senders, t, f)
 
     def pump(self, control_address: int, t: float) -> None:
         """The native ticks' messages not yet sent, on the air; then what is due by t (s), so

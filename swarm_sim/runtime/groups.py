@@ -49,6 +49,7 @@ class ControlGroup:
         # (member rows, what applies their command rows): one per adapter among the members
         self.appliers = [(np.array(rows, int), cls.batch_commands([self.agents[i].vehicle for i in rows]))
                          for cls, rows in by_adapter.items()]
+        self.senders = None  # the members' indices in the comms (set by the runner's comms)
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
         self._senses_nothing_else = all(a.grid is None and a.proximity is None for a in self.agents)

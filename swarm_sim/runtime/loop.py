@@ -145,6 +145,8 @@ class Runner:
         elif self.comms.radio is not None:  # Python senders: the true positions for acoustic links
             self.comms.radio.bind(self.world)
         self._one_each = np.ones(len(self.comms.ids), np.int64)
+        for g in self.groups:  # the members' indices in the comms, in member order
+            g.senders = np.array([self.comms.index[v] for v in g.ids], np.int64)
         self._solo = _solo_navigation(self.world, self.agents)
         self._solo_appliers = CommandAppliers()
         self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
@@ -369,7 +371,10 @@ class Runner:
         sends = self._sends = [] if comms.radio is not None and comms.radio.python_senders else None
         if sends is not None:
             comms.radio.reserve(self._one_each)  # room for a message from every vehicle
-        for agent in due:
+        j = 0
+        while j < len(due):
+            agent = due[j]
+            j += 1
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
                 agent.native.observe_now(t)
@@ -389,6 +394,11 @@ class Runner:
                 batch = batches[id(group)] = group.observe(t, table)
                 if self.faults is not None:
                     fault_rows(self, t, batch)
+                n = len(group.agents)
+                if sends is not None and due[j - 1:j - 1 + n] == group.agents:
+                    sends.append((group.senders, batch.position, batch.velocity, batch.rpy[:, 2]))
+                    j += n - 1  # its members in a row: their messages at once, in their order
+                    continue
             i = agent.row
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
