@@ -43,6 +43,9 @@ INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER,
                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                "rk4": mujoco.mjtIntegrator.mjINT_RK4}
+# what mj_kinematics writes: the poses a sensor reads between steps (sonar rays from a site)
+_KINEMATICS = ("xpos", "xquat", "xmat", "xipos", "ximat", "xanchor", "xaxis", "geom_xpos",
+               "geom_xmat", "site_xpos", "site_xmat")
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 # a checkpoint leaves out userdata: it holds this process's address of the native parameter block
 _CHECKPOINT_STATE = int(mujoco.mjtState.mjSTATE_INTEGRATION) & ~int(mujoco.mjtState.mjSTATE_USERDATA)
@@ -347,15 +350,18 @@ class World:
         """What a checkpoint needs of the world: MuJoCo's integration state (time, qpos, qvel,
         act, ctrl, warm start, applied forces; not ``userdata``, which holds this process's
         address of the native parameter block), the disturbances set by hand, the drones'
-        ditching state and each vehicle's last achieved wrench. The world itself (model, sea,
-        native block) is rebuilt from its plan and seed."""
+        ditching state, each vehicle's last achieved wrench, and the poses of bodies, geoms and
+        sites as the last step left them (computed at its start, one step behind ``qpos``: a
+        sonar pinging right after a resume reads what it would have read). The world itself
+        (model, sea, native block) is rebuilt from its plan and seed."""
         state = np.empty(mujoco.mj_stateSize(self.model, _CHECKPOINT_STATE))
         mujoco.mj_getState(self.model, self.data, state, _CHECKPOINT_STATE)
         return {"mujoco": state, "disturbance_body": self.disturbance_body.copy(),
                 "disturbance_world": self.disturbance_world.copy(),
                 "quadrotors": self.quadrotors.episode_state() if self.quadrotors is not None else None,
                 "achieved": {v.id: v.achieved for v in self._vlist},
-                "sea": self.marine.sea_state() if self.marine is not None else None}
+                "sea": self.marine.sea_state() if self.marine is not None else None,
+                "kinematics": {k: getattr(self.data, k).copy() for k in _KINEMATICS}}
 
     def set_episode_state(self, s: dict) -> None:
         """Put back what :meth:`episode_state` returned (into a world built from the same plan
@@ -372,6 +378,8 @@ class World:
             self.marine.set_sea_state(s["sea"])
         self._warnings[:] = self._warning_counts()
         self.forward()
+        for k, v in s.get("kinematics", {}).items():  # as the steps left them, not forward's
+            getattr(self.data, k)[:] = v
 
     # -- physics --------------------------------------------------------------------------------
     def passive(self, d: mujoco.MjData) -> None:

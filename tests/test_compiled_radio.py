@@ -342,8 +342,9 @@ def test_python_senders_on_compiled_radio_go_on_exactly_from_a_checkpoint(tmp_pa
 
 
 def test_python_senders_with_a_payload_keep_the_python_graph():
-    # seed 002's hub relays the AUVs' references in its messages: the Python graph carries them
-    runner = Runner(prepare("seed002_remus_school_seamount_ci", duration=0.5))
+    # seed 002's hub relays the AUVs' references in its messages: with every law in Python
+    # (its native ticks carry them on compiled radio), the Python graph carries them
+    runner = Runner(prepare("seed002_remus_school_seamount_ci", duration=0.5), native=False)
     runner.reset()
     assert runner.native_loop is None and runner.comms.radio is None
     plain = plain_senders(runner.agents)

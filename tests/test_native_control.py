@@ -293,6 +293,38 @@ def test_a_column_on_its_waypoints_flies_natively_as_the_python_path_does():
     assert stats == stats_p
 
 
+def test_seed002s_school_flies_natively_as_the_python_path_does(monkeypatch):
+    # the virtual school inside mj_step: each AUV's virtual leader from the hub's newest
+    # message (the hub's references its payload, tabulated for its ticks; acoustic links with
+    # loss), the occupied cells of its sonar-built map near it (pings and maps in Python at
+    # their instants, the tables written after each), the thrust and fins onto its actuators.
+    # Tables of 16 cells to start with: auv1's map outgrows them at 41 s and they grow.
+    from swarm_sim.runtime.native_groups import NativeSchoolGroup
+
+    monkeypatch.setattr(NativeSchoolGroup, "CELLS", 16)
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "seed002_remus_school_seamount_ci", 60.0)
+    assert status == "ok"
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativeSchoolGroup", "NativeUSVGroup"]
+    school = r.native_loop.groups[0]
+    assert school.cells.shape[1] > 16 and school.cell_count.max() > 16
+    _assert_same(series, series_p)
+    assert stats == stats_p and r.events == rp.events
+    assert r.comms.statistics(60.0) == rp.comms.statistics(60.0)
+    assert np.nanmax(series["auv1/signal/occupied_cells_near"]) > 16
+    # the hub's messages carry the references the AUVs follow: their distance errors shrink
+    assert np.nanmax(np.abs(series["auv2/signal/distance_error"][series["t"] > 50.0])) < 20.0
+
+
+def test_a_native_school_goes_on_exactly_from_a_checkpoint(tmp_path):
+    # saved at 45 s (auv1's map filling), loaded into a new runner, run to 60 s
+    whole, resumed = _whole_and_resumed(
+        prepare("seed002_remus_school_seamount_ci", duration=60.0), 45.0, tmp_path,
+        lambda r: r.native_loop is not None and r.comms.radio is not None,
+        lambda r: type(r.native_loop.groups[0]).__name__ == "NativeSchoolGroup")
+    _assert_same(whole, resumed)
+
+
 def test_seed004s_swarm_flies_natively_as_the_python_path_does():
     # pigeon_swarm (ACSL + FTFCP + PHOAP) for all six drones inside mj_step: their proximity
     # sensors, their inboxes (the neighbours' payloads: acceleration, offset, the leader's

@@ -154,7 +154,7 @@ def test_samples_sent_in_blocks_are_those_sent_one_by_one(name):
     out = []
     for by_run in (True, False):
         series, enc = TimeSeries(), Encounters()
-        runner = Runner(plan, [series, enc])
+        runner = Runner(plan, [series, enc], native=False)  # (the Python path's own samples)
         runner.reset()
         if by_run:
             assert runner.run()[0] == "ok"

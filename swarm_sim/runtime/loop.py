@@ -136,6 +136,16 @@ class Runner:
         if getattr(self, "_ring", None) is not None:  # (a world is built)
             self._plan_wakes()
 
+    def _attach_again(self) -> None:
+        """The native groups' blocks made again over arrays that grew (a map's cells)."""
+        loop = self.native_loop
+        loop.detach(self.world)
+        for g in loop.groups:
+            g.regrown = False
+            g._block = None
+        loop.attach(self.world, self.comms.radio)
+        loop.take_samples(self._ring if self._samples_inside else None)
+
     def _attach_native(self) -> None:
         """The samples' ring, the native groups' ticks into the world's control block, and the
         runner's wake-ups."""
@@ -247,8 +257,13 @@ class Runner:
                 continue  # a failed sonar pings no more: its grid keeps what it had
             agent = self.agents[task.vehicle]
             ping = agent.ping(t)
+            if agent.native is not None:  # its tick reads the map's cells from a table
+                agent.native.map_changed(agent)
             for o in self.observers:
                 o.ping(self, agent, t, ping)
+        if self.native_loop is not None and any(getattr(g, "regrown", False)
+                                                for g in self.native_loop.groups):
+            self._attach_again()
         for kind in DETECTOR_KINDS:
             for task in p.schedule.due(step, kind):
                 agent = self.agents[task.vehicle]

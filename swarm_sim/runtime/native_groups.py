@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.api import BatchController
+from swarm_sim.api import BatchController, Target
 from swarm_sim.comms.radio import MIN_DELAY, why_not_compiled
 from swarm_sim.controllers import (
     adaptive_fixed_time,
@@ -61,7 +61,9 @@ from swarm_sim.controllers import (
     pigeon_kernels,
     pigeon_swarm,
     quadrotor_cascade,
+    virtual_school,
 )
+from swarm_sim.controllers import school_kernels as SK
 from swarm_sim.native import (
     ado_tick,
     aft_tick,
@@ -71,14 +73,23 @@ from swarm_sim.native import (
     pigeon_tick,
     potential_tick,
     quadrotor_tick,
+    school_tick,
     usv_tick,
 )
 from swarm_sim.native import control as native_control
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
+from swarm_sim.references import (
+    CirclePath,
+    LinearSystemPath,
+    LinePath,
+    PointPath,
+    SegmentsPath,
+    WaypointPath,
+)
 from swarm_sim.runtime.faults import native_through
 from swarm_sim.runtime.schedule import Schedule, Task
-from swarm_sim.runtime.targets import FormationSlot, OwnPath
+from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
 
 CAPACITY = 1024  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
@@ -121,14 +132,36 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "networks with a range or with collisions (acoustic with a bit rate) run in Python"
     for agent in group.agents:
         if agent.target is not None and not time_only(agent.target) and not (
-                followers and heard_slot(agent, comms)):
+                followers and heard_slot(agent, comms)) and not (
+                kind.hears_relays and isinstance(agent.target, RelayedPath)):
             return f"{agent.id}'s target depends on what it hears"
         if agent.sensor.delay > 0:
             return f"{agent.id}'s navigation sensor is delayed"
-        if (agent.sonar or agent.grid or (agent.proximity and not kind.senses_proximity)
-                or agent.detectors or agent.book or agent.relays):
-            return f"{agent.id} senses or relays more than its navigation state"
+        if ((agent.sonar or agent.grid) and not kind.maps) or (
+                agent.proximity and not kind.senses_proximity) or agent.detectors or agent.book:
+            return f"{agent.id} senses more than its navigation state"
+        if agent.relays:
+            why = why_not_relayed(agent, kind, comms)
+            if why is not None:
+                return why
     return kind.why_not(group)
+
+
+RELAYED_PATHS = (LinePath, CirclePath, WaypointPath, SegmentsPath, LinearSystemPath)
+
+
+def why_not_relayed(agent, kind, comms) -> str | None:
+    """None if a native group can carry the references ``agent`` relays as its messages'
+    payload (paths tabulated ahead, each with a heading), else why not."""
+    if kind.payload_width:
+        return f"{agent.id} relays references and its law adds to its messages"
+    if comms.policies:
+        return f"{agent.id} relays references and the event-triggered rule reads them"
+    for vid, path in agent.relays.items():
+        if not (isinstance(path, RELAYED_PATHS) or isinstance(path, PointPath)
+                and path.heading is not None):
+            return f"{agent.id} relays {vid}'s reference, a path tabulated in Python"
+    return None
 
 
 def native_kind(law):
@@ -140,6 +173,7 @@ def native_kind(law):
             cascade_backstepping.CascadeBacksteppingBatch: NativeBacksteppingGroup,
             pigeon_swarm.PigeonSwarmBatch: NativePigeonGroup,
             pigeon_swarm.PotentialFieldPIDBatch: NativePotentialGroup,
+            virtual_school.VirtualSchoolBatch: NativeSchoolGroup,
             ado_fismc.AdoFismcBatch: NativeAdoFismcGroup,
             ado_fismc.ConventionalSmcBatch: NativeAdoFismcGroup}.get(type(law))
 
@@ -155,6 +189,8 @@ class NativeGroup:
     payload_width = 0  # the numbers the law adds to each message (decode_payload: their dict)
     reads_inbox = False  # whether the law reads its inbox itself (then only from compiled radio)
     senses_proximity = False  # whether the tick senses its members' proximity sensors
+    hears_relays = False  # whether the tick reads its members' targets relayed by a hub
+    maps = False  # whether the tick reads its members' obstacle maps (sonars and grids)
 
     def __init__(self, group, every: int, comms):
         self.group, self.every = group, int(every)
@@ -181,6 +217,10 @@ class NativeGroup:
         self.out_heading = np.zeros((cap, n))
         self.out_signals = np.zeros((cap, n, len(self.signal_names)))
         self.out_payload = np.zeros((cap, n, max(self.payload_width, 1)))
+        self.relays = [list(a.relays.items()) for a in group.agents]  # hubs: (vehicle, path)
+        if any(self.relays):  # their references are the messages' payload, tabulated ahead
+            self.payload_width = school_tick.RELAYED * max(len(r) for r in self.relays)
+            self.out_payload = np.full((cap, n, self.payload_width), np.nan)
         self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
         self.sent = 0  # ticks whose messages went to the comms
         self.taken = 0  # ticks whose commands went to the observers
@@ -201,6 +241,17 @@ class NativeGroup:
         """The payload dict of a message's ``payload_width`` numbers (as the law's
         ``broadcast`` gives it)."""
         raise NotImplementedError
+
+    def member_payloads(self) -> dict:
+        """Member id -> (width, decode) of what its messages carry: a hub's relayed references
+        (as :meth:`Agent.message` puts them), else the law's payload."""
+        out = {}
+        for agent, relays in zip(self.group.agents, self.relays):
+            if relays:
+                out[agent.id] = (self.payload_width, ReferencesDecoder([v for v, _ in relays]))
+            elif self.payload_width and not any(self.relays):
+                out[agent.id] = (self.payload_width, self.decode_payload)
+        return out
 
     def own_arrays(self, world) -> tuple[dict, dict]:  # pragma: no cover - each law's
         """The law's arrays (name -> array) and its counts (slot -> value)."""
@@ -328,6 +379,14 @@ class NativeGroup:
         flat = self.noise.reshape(cap, self.n, 12)
         for i, rng, (sd, at) in self.group.navigation._noisy:
             flat[rows[:, None], i, at[None, :]] = sd * rng.standard_normal((len(rows), len(sd)))
+        for i, relays in enumerate(self.relays):  # a hub's references at its ticks' times
+            for j, (_, path) in enumerate(relays):
+                p, v, a, heading = path.rows(times)
+                at = school_tick.RELAYED * j
+                out = self.out_payload[rows, i]
+                out[:, at:at + 3], out[:, at + 3:at + 6] = p, v
+                out[:, at + 6], out[:, at + 7:at + 10] = heading, a
+                self.out_payload[rows, i] = out
         for i, agent in enumerate(self.group.agents):
             if self.slot_modes[i]:  # a follower: its offsets here, its slot from its inbox
                 self._offsets(agent, i, rows, times)
@@ -873,6 +932,114 @@ class NativePotentialGroup(SensingGroup, NativeQuadrotorGroup):
         return arrays, counts
 
 
+class ReferencesDecoder:
+    """The payload dict of a hub's message from its numbers: the references it relays (vehicle
+    id -> Target: position, velocity, heading, acceleration), in its relays' order."""
+
+    def __init__(self, ids: list[str]):
+        self.ids = list(ids)
+
+    def __call__(self, values) -> dict:
+        w, refs = school_tick.RELAYED, {}
+        for j, vid in enumerate(self.ids):
+            f = values[w * j:w * (j + 1)]
+            refs[vid] = Target(f[0:3].copy(), f[3:6].copy(), float(f[6]), f[7:10].copy())
+        return {"references": refs}
+
+
+class NativeSchoolGroup(AchievingGroup):
+    """``remus_virtual_school``, seed 002's law (:mod:`swarm_sim.native.school_tick`): each AUV's
+    virtual leader from its hub's newest message in compiled radio's inbox, the occupied cells
+    of its map near it (a table the runner writes after each ping: :meth:`map_changed`), the
+    law's row loop, the thrust with the fin angles onto its actuators."""
+
+    tick_module = school_tick
+    signal_names = SK.SIGNALS + ("occupied_cells_near",)
+    state_names = ()
+    command_names = ("force_x", "stern", "rudder")
+    achieved_names = ("force_x",)
+    reads_inbox = True
+    hears_relays = True
+    maps = True
+    CELLS = 2048  # cells a member's table holds to start with (it grows with its map)
+
+    @classmethod
+    def why_not(cls, group) -> str | None:
+        applier = group.appliers[0][1] if len(group.appliers) == 1 else None
+        if not isinstance(applier, TorpedoCommands):
+            return "its vehicles are not torpedo AUVs of one adapter"
+        if applier.slow:
+            return "a propeller sees the inflow (its thrust is Python's)"
+        for agent in group.agents:
+            if agent.grid is None:
+                return f"{agent.id} has no obstacle map"
+            if agent.target is not None and not isinstance(agent.target, RelayedPath):
+                return f"{agent.id}'s target is not relayed by a hub"
+        return None
+
+    def __init__(self, group, every: int, comms):
+        super().__init__(group, every, comms)
+        n, cap = self.n, self.cap
+        self.command = np.zeros((cap, n, 3))
+        self.out_achieved = np.zeros((cap, n, 1))
+        self.hub = np.array([comms.index[a.target.hub] if isinstance(a.target, RelayedPath)
+                             and a.target.hub in comms.index else -1 for a in group.agents], np.int64)
+        self.relay_at = np.full(n, -1, np.int64)  # where the hub's payload has each member's
+        self.cells = np.full((n, self.CELLS, 3), np.nan)
+        self.cell_count = np.zeros(n, np.int64)
+        self.query_r2 = np.array([a.query_radius * a.query_radius for a in group.agents], float)
+        self.regrown = False  # the cells' tables grew: the block is to be made again
+
+    def relayed_by(self, hubs: dict) -> None:
+        """Each member's place among its hub's relayed references (hub id -> their ids)."""
+        for i, agent in enumerate(self.group.agents):
+            ids = hubs.get(agent.target.hub, []) if isinstance(agent.target, RelayedPath) else []
+            self.relay_at[i] = ids.index(agent.id) if agent.id in ids else -1
+
+    def map_changed(self, agent) -> None:
+        """Member ``agent``'s occupied cells, as its map now has them, into its table."""
+        i = self.group.agents.index(agent)
+        centres = agent.grid.occupied()
+        k = len(centres)
+        if k > self.cells.shape[1]:
+            cells = np.full((self.n, max(k, 2 * self.cells.shape[1]), 3), np.nan)
+            cells[:, :self.cells.shape[1]] = self.cells
+            self.cells, self.regrown = cells, True
+        self.cells[i, :k] = centres
+        self.cell_count[i] = k
+
+    def uses_target(self, i: int) -> bool:
+        return False  # the tick reads each target from the hub's message
+
+    def state(self) -> list[np.ndarray]:
+        law = self.group.law
+        return [law.W["ul"], law.W["q"], law.W["r"], law.prev, law.rate, law.fins]
+
+    def command_columns(self):
+        return self.command, list(self.command_names)
+
+    def own_arrays(self, world):
+        law, f, n = self.group.law, np.ascontiguousarray, self.n
+        applier = self.group.appliers[0][1]
+        arrays = {
+            "kt_pos": f(applier.propellers["kT_pos"], float),
+            "kt_neg": f(applier.propellers["kT_neg"], float),
+            "lo": f(applier.lo, float), "hi": f(applier.hi, float),
+            "ctrl_index": f(applier.ctrl, np.int64), "command": self.command,
+            "setpoints": np.zeros((n, 3)), "out_achieved": self.out_achieved,
+            "gains": law.gains, "model": f(law.model, float),
+            "W_ul": law.W["ul"], "W_q": law.W["q"], "W_r": law.W["r"],
+            "W0_ul": f(law.W0["ul"], float), "W0_q": f(law.W0["q"], float),
+            "W0_r": f(law.W0["r"], float), "prev": law.prev, "rate": law.rate, "fins": law.fins,
+            "hub": self.hub, "relay_at": self.relay_at, "go": np.zeros(n, np.uint8),
+            "target_p": np.zeros((n, 3)), "target_v": np.zeros((n, 3)), "cells": self.cells,
+            "cell_count": self.cell_count, "query_r2": self.query_r2,
+            "near": np.full(self.cells.shape, np.nan), "law_out": np.zeros((n, 3)),
+            "law_signals": np.zeros((n, len(self.signal_names))),
+        }
+        return arrays, {school_tick.C_CELLS: self.cells.shape[1]}
+
+
 class NativeLoop:
     """A runner's native groups: the control block MuJoCo's callback finds, the schedule of
     the runner's wake-ups, and the drains and preparations at each wake-up."""
@@ -895,6 +1062,10 @@ class NativeLoop:
         # over an acoustic network (their travel times from the true positions at sending),
         # where a blackout cuts links (compiled radio cuts them at the instants they are sent)
         # and where vehicles broadcast on events (their rule runs in compiled radio's send)
+        hubs = {a.id: list(a.relays) for a in runner.agents.values() if a.relays}
+        for g in chosen:
+            if isinstance(g, NativeSchoolGroup):
+                g.relayed_by(hubs)
         ids = {v for g in chosen for v in g.group.ids}
         cuts = any(c.type == "comms_blackout" for c in runner.plan.scenario.faults)
         if why_not_compiled(comms, ids) is not None:
@@ -903,9 +1074,8 @@ class NativeLoop:
         return cls(chosen) if chosen else None
 
     def payloads(self) -> dict:
-        """Sender id -> (width, decode) of what each native law adds to its messages."""
-        return {vid: (g.payload_width, g.decode_payload) for g in self.groups if g.payload_width
-                for vid in g.group.ids}
+        """Sender id -> (width, decode) of what each native member adds to its messages."""
+        return {vid: p for g in self.groups for vid, p in g.member_payloads().items()}
 
     @property
     def ids(self) -> set[str]:

@@ -252,10 +252,13 @@ class SampleMaker:
         later ticks overwrite)."""
         out = {vid: dict(agent.signals) for vid, agent in self.runner.agents.items()
                if agent.native is None}
+        agents = self.runner.agents
         for g, group in enumerate(ring.groups):
             per = group.signal_rows(ring.out_done[rows, g])
             for i, vid in enumerate(group.group.ids):
-                out[vid] = {name: a[:, i] for name, a in per.items()}
+                out[vid] = own = {name: a[:, i] for name, a in per.items()}
+                for name, value in agents[vid].sensor_signals.items():  # its sonar's, held
+                    own.setdefault(name, value)
         return out
 
     def make(self, ring: SampleRing, rows: np.ndarray, held: list | None = None) -> Samples:
