@@ -316,6 +316,20 @@ def test_seed002s_school_flies_natively_as_the_python_path_does(monkeypatch):
     assert np.nanmax(np.abs(series["auv2/signal/distance_error"][series["t"] > 50.0])) < 20.0
 
 
+def test_a_lost_sonar_keeps_the_school_native():
+    # seed 002 with auv1's sonar lost once it is within 150 m of the seamount (at 34.05 s): the
+    # runner looks at the condition at each of the Python path's instants, the ticks go on
+    # inside the step, auv1's map keeps what it had; bit for bit with the Python path
+    (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(
+        "seed002_remus_school_seamount_sonar_lost", 45.0)
+    assert type(r.native_loop.groups[0]).__name__ == "NativeSchoolGroup"
+    assert any("fault: auv1: sonar dropout" in text for _, text in r.events)
+    _assert_same(series, series_p)
+    assert stats == stats_p and r.events == rp.events
+    cells = series["auv1/signal/occupied_cells"]
+    assert np.all(cells[series["t"] > 35.0] == cells[-1])  # no more pings into its map
+
+
 def test_a_native_school_goes_on_exactly_from_a_checkpoint(tmp_path):
     # saved at 45 s (auv1's map filling), loaded into a new runner, run to 60 s
     whole, resumed = _whole_and_resumed(

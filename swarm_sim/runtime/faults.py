@@ -83,11 +83,13 @@ NATIVE_THROUGH = ("thruster", "fin_stuck", "comms_blackout")
 
 
 def native_through(faults) -> bool:
-    """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck) or
-    cuts links (a comms blackout): a run's native ticks go on through them, the runner waking
-    at the instants it starts and clears them (:meth:`Faults.next_change`), and at every
-    instant from its time until its condition holds for one with a condition (``when``)."""
-    return all(c.type in NATIVE_THROUGH for c in faults)
+    """Whether every fault only changes the world's model (a thruster's thrust, a fin stuck),
+    cuts links (a comms blackout) or silences a sonar (its pings, and so its map, run in
+    Python): a run's native ticks go on through them, the runner waking at the instants it
+    starts and clears them (:meth:`Faults.next_change`), and at every instant from its time
+    until its condition holds for one with a condition (``when``)."""
+    return all(c.type in NATIVE_THROUGH or (c.type == "sensor" and c.channel == "sonar")
+               for c in faults)
 
 
 class Faults:

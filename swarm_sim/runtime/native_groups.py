@@ -126,7 +126,7 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
     if runner.mission is not None:
         return "missions run in Python"
     if sc.faults and not native_through(sc.faults):
-        return "faults other than thrusters, stuck fins and blackouts run in Python"
+        return "faults other than thrusters, stuck fins, blackouts and lost sonars run in Python"
     comms = runner.comms
     if not all(net.compiles for net in comms.networks):
         return "networks with a range or with collisions (acoustic with a bit rate) run in Python"
