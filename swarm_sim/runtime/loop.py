@@ -158,6 +158,7 @@ class Runner:
         for g in self.groups:  # the members' indices in the comms, in member order
             g.senders = np.array([self.comms.index[v] for v in g.ids], np.int64)
         self._solo = _solo_navigation(self.world, self.agents)
+        self._any_alone = any(a.group is None and a.native is None for a in self.agents.values())
         self._solo_appliers = CommandAppliers()
         self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
                                 self.plan.sample_every)
@@ -378,7 +379,7 @@ class Runner:
         observes all its members where its first comes), then the due messages are delivered.
         Returns the per-vehicle observations; the groups' are kept for :meth:`_act`."""
         world, comms = self.world, self.comms
-        solo = [a for a in due if a.id in self._solo[0]]
+        solo = [a for a in due if a.id in self._solo[0]] if self._solo[0] else []
         table = world.state_table() if self.groups or comms.acoustic or solo else None
         true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
@@ -386,10 +387,8 @@ class Runner:
         sends = self._sends = [] if comms.radio is not None and comms.radio.python_senders else None
         if sends is not None:
             comms.radio.reserve(self._one_each)  # room for a message from every vehicle
-        j = 0
-        while j < len(due):
-            agent = due[j]
-            j += 1
+        in_blocks = set()  # the groups whose messages went as a block of rows
+        for j, agent in enumerate(due):
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
                 agent.native.observe_now(t)
@@ -409,11 +408,11 @@ class Runner:
                 batch = batches[id(group)] = group.observe(t, table)
                 if self.faults is not None:
                     fault_rows(self, t, batch)
-                n = len(group.agents)
-                if sends is not None and due[j - 1:j - 1 + n] == group.agents:
+                if sends is not None and due[j:j + len(group.agents)] == group.agents:
                     sends.append((group.senders, batch.position, batch.velocity, batch.rpy[:, 2]))
-                    j += n - 1  # its members in a row: their messages at once, in their order
-                    continue
+                    in_blocks.add(id(group))  # its members in a row: their messages at once
+            if id(group) in in_blocks:
+                continue
             i = agent.row
             self._broadcast(agent, t, batch.position[i], batch.velocity[i], float(batch.rpy[i, 2]),
                             true_pos)
@@ -468,7 +467,8 @@ class Runner:
         """The due agents act in vehicle order; a control group acts whole where its first
         member comes (its members are due together: one period, the same first tick)."""
         inbox = self.comms.inbox
-        alone = [a.id for a in due if a.group is None and a.native is None]
+        alone = ([a.id for a in due if a.group is None and a.native is None]
+                 if self._any_alone else [])
         boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once
         acted: set = set()
         decided = []  # the per-vehicle laws' (vehicle, command), applied together below

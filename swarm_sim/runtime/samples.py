@@ -257,8 +257,9 @@ class SampleMaker:
             per = group.signal_rows(ring.out_done[rows, g])
             for i, vid in enumerate(group.group.ids):
                 out[vid] = own = {name: a[:, i] for name, a in per.items()}
-                for name, value in agents[vid].sensor_signals.items():  # its sonar's, held
-                    own.setdefault(name, value)
+                if group.maps:  # its sonar's signals, held since its last ping
+                    for name, value in agents[vid].sensor_signals.items():
+                        own.setdefault(name, value)
         return out
 
     def make(self, ring: SampleRing, rows: np.ndarray, held: list | None = None) -> Samples:
