@@ -1,5 +1,6 @@
 """Start-up: importing swarm-sim, loading (or compiling) the native step, the first world and
-its first steps, with a cold and a warm numba cache.
+its first ten instants (to the plan's tenth, whether the runner wakes at each or, with its laws
+inside the step, sleeps through them), with a cold and a warm numba cache.
 
 Each measurement is a fresh Python process. Cold: ``NUMBA_CACHE_DIR`` points at an empty
 folder, so every compiled function is built (as on a fresh install); warm: the same folder
@@ -31,7 +32,12 @@ ta = time.perf_counter()
 runner = Runner(plan)
 runner.reset()
 tb = time.perf_counter()
+tenth = 0  # the plan's tenth instant: the same simulated span however far the runner sleeps
 for _ in range(10):
+    tenth = plan.schedule.next_step(tenth, plan.total_steps)
+until = tenth * plan.scenario.physics.timestep
+runner.wake_every(until)
+while runner.time < until - 1e-9:
     runner.step()
 t3 = time.perf_counter()
 print(json.dumps({{"import_s": t1 - t0, "native_s": t2 - t1, "first_world_s": t3 - t2,

@@ -258,7 +258,9 @@ def main(argv=None) -> None:
     st = bench_startup.measure()
     L += ["", "## Start-up", "",
           "A fresh process each: importing swarm-sim, loading or compiling the native step, "
-          "building the default scenario's world and stepping ten instants (`benchmarks/bench_startup.py`). "
+          "building the default scenario's world and stepping to its plan's tenth instant (the same "
+          "simulated span whether the runner wakes at each instant or sleeps through them; "
+          "`benchmarks/bench_startup.py`). "
           "Cold: an empty numba cache, as after installing; warm: every later run.", "",
           "| cache | import | native step | first world | total |", "|---|---:|---:|---:|---:|"]
     for label, v in st.items():

@@ -118,6 +118,7 @@ with cached_here():  # the modules' functions are decorated as they are imported
         quadrotor_tick,
         radio,
         sampler,
+        school_tick,
         sea,
         sensing,
         step,

@@ -965,11 +965,9 @@ class NativeSchoolGroup(AchievingGroup):
 
     @classmethod
     def why_not(cls, group) -> str | None:
-        applier = group.appliers[0][1] if len(group.appliers) == 1 else None
-        if not isinstance(applier, TorpedoCommands):
-            return "its vehicles are not torpedo AUVs of one adapter"
-        if applier.slow:
-            return "a propeller sees the inflow (its thrust is Python's)"
+        why = NativeAUVGroup.why_not(group)
+        if why is not None:
+            return why
         for agent in group.agents:
             if agent.grid is None:
                 return f"{agent.id} has no obstacle map"
