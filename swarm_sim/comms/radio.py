@@ -177,6 +177,7 @@ class CompiledRadio:
         self.address = int(self._header.ctypes.data)
         self._write_header()
         self._open_rows = None  # a weak reference to the last InboxRows handed out
+        self._fields = np.full(self.width, np.nan)  # one Python sender's message (no payload)
         self._forget_messages()
 
     def _new_transmissions(self, tcap: int, keep: int = 0) -> None:
@@ -328,6 +329,12 @@ class CompiledRadio:
         (sender, position, velocity, heading) each, or (senders (m,), positions (m, 3),
         velocities (m, 3), headings (m,)) for m messages in a row."""
         if not messages:
+            return
+        if len(messages) == 1 and not isinstance(messages[0][0], np.ndarray):  # one: no arrays made
+            s, position, velocity, heading = messages[0]
+            f = self._fields
+            f[0:3], f[3:6], f[6] = position, velocity, heading
+            R.send_at(self.address, s, t, f)
             return
         sizes = [len(m[0]) if isinstance(m[0], np.ndarray) else 1 for m in messages]
         f = np.full((sum(sizes), self.width), np.nan)

@@ -380,6 +380,8 @@ class Runner:
         Returns the per-vehicle observations; the groups' are kept for :meth:`_act`."""
         world, comms = self.world, self.comms
         solo = [a for a in due if a.id in self._solo[0]] if self._solo[0] else []
+        if len(solo) < 2:  # one alone observes itself (the same numbers, fewer calls)
+            solo = []
         table = world.state_table() if self.groups or comms.acoustic or solo else None
         true_pos = ({vid: row[:3] for vid, row in zip(world.vehicles, table)}  # m, world order
                     if comms.acoustic else None)
