@@ -378,7 +378,7 @@ class World:
             self.marine.set_sea_state(s["sea"])
         self._warnings[:] = self._warning_counts()
         self.forward()
-        for k, v in s.get("kinematics", {}).items():  # as the steps left them, not forward's
+        for k, v in s["kinematics"].items():  # as the steps left them, not forward's
             getattr(self.data, k)[:] = v
 
     # -- physics --------------------------------------------------------------------------------

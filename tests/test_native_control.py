@@ -312,8 +312,10 @@ def test_seed002s_school_flies_natively_as_the_python_path_does(monkeypatch):
     assert stats == stats_p and r.events == rp.events
     assert r.comms.statistics(60.0) == rp.comms.statistics(60.0)
     assert np.nanmax(series["auv1/signal/occupied_cells_near"]) > 16
-    # the hub's messages carry the references the AUVs follow: their distance errors shrink
-    assert np.nanmax(np.abs(series["auv2/signal/distance_error"][series["t"] > 50.0])) < 20.0
+    # the hub's messages carry the references the AUVs follow: within the scenario's 3 m of
+    # their virtual leaders after 50 s (the paper's |p_e - c| bound, the CI variant's check)
+    for vid in ("auv1", "auv2", "auv3"):
+        assert np.nanmax(np.abs(series[f"{vid}/signal/distance_error"][series["t"] > 50.0])) < 3.0
 
 
 def test_a_lost_sonar_keeps_the_school_native():

@@ -317,16 +317,11 @@ class CompiledRadio:
         self._new_transmissions(cap + K * n, keep=len(self.tx_f))
         self._write_header()
 
-    def send(self, s: int, t: float, position, velocity, heading: float) -> None:
-        """A Python sender's message at t (s): its navigation fields alone (position m, velocity
-        m/s, heading rad), by the compiled rules (modem interval, event-triggered rule, losses,
-        travel times), as MuJoCo's callback sends a native tick's; room for it is
-        :meth:`reserve`'s."""
-        self.send_many(t, [(s, position, velocity, heading)])
-
     def send_many(self, t: float, messages: list) -> None:
-        """:meth:`send` of several messages at t (s) in their order, in one compiled call:
-        (sender, position, velocity, heading) each, or (senders (m,), positions (m, 3),
+        """Python senders' messages at t (s) in their order: their navigation fields alone, by
+        the compiled rules (modem interval, event-triggered rule, losses, travel times), as
+        MuJoCo's callback sends a native tick's; room for them is :meth:`reserve`'s. Each
+        (sender, position m, velocity m/s, heading rad), or (senders (m,), positions (m, 3),
         velocities (m, 3), headings (m,)) for m messages in a row."""
         if not messages:
             return

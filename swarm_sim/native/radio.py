@@ -65,6 +65,7 @@ ARRAYS = ("delay", "loss", "interval", "bits", "last_taken", "receivers", "n_rec
 L_SENT, L_BITS_SENT, L_LOST, L_DELIVERED, L_BITS_DELIVERED = range(5)  # links' tables
 QF_DUE, QF_SENT, QF_FIELDS = 0, 1, 2  # q_float columns: due, send time, the R_F fields
 NAV = 7  # the navigation fields of a message: position (3), velocity (3), heading
+RELAYED = 10  # a relayed reference in a hub's payload: position (3), velocity (3), heading, acceleration (3)
 QI_ORDER, QI_SENDER, QI_RECEIVER, QI_NETWORK, QI_BITS, QI_TX, QI_SIZE = range(7)  # q_int columns
 # a timed network's transmissions (tx_f: start, end; tx_i: sender, network, bits, late, state,
 # receivers, entries pending), their states, and a modem's columns (modem: bit rate (0: none),

@@ -33,7 +33,6 @@ from swarm_sim.native import tick_common as T
 from swarm_sim.native.step import _f64, _i64, _u8
 
 C_CELLS = T.C_LAW  # the cells each member's table holds at most
-RELAYED = 10  # a relayed reference in a hub's payload: position, velocity, heading, acceleration
 N_GAINS, N_MODEL, N_SIG = len(SK.GAINS), len(SK.MODEL), len(SK.SIGNALS)
 N_DIFF = len(SK.DIFFERENTIATED)
 OWN = ("kt_pos", "kt_neg", "lo", "hi", "ctrl_index", "command", "setpoints", "out_achieved",
@@ -62,7 +61,7 @@ def _relayed_targets(h, t):
         r, s = me[i], hub[i]
         if s < 0 or seen[r, s] == 0 or at[i] < 0:
             continue
-        ref = table[r, s, R.NAV + RELAYED * at[i]:R.NAV + RELAYED * (at[i] + 1)]
+        ref = table[r, s, R.NAV + R.RELAYED * at[i]:R.NAV + R.RELAYED * (at[i] + 1)]
         if ref[0] != ref[0]:  # the hub's message carried no references
             continue
         go[i] = 1

@@ -17,7 +17,7 @@ import inspect
 import numpy as np
 
 from swarm_sim.api import Controller, Message, Observation
-from swarm_sim.runtime.targets import FormationSlot, OwnPath
+from swarm_sim.runtime.targets import time_only
 
 
 class Agent:
@@ -157,10 +157,7 @@ class Agent:
         """Whether :meth:`prepare` reads the inbox (a book, or a target heard over the comms)."""
         if self.book is not None:
             return True
-        if self.target is None or not self.controlled:
-            return False
-        return not (isinstance(self.target, OwnPath)
-                    or isinstance(self.target, FormationSlot) and self.target.mode != "state")
+        return self.target is not None and self.controlled and not time_only(self.target)
 
     def prepare(self, t: float, inbox: dict[str, Message]):
         """Before the law runs at tick t (s): a mission vehicle's book takes in the contacts
@@ -219,10 +216,14 @@ class CommandAppliers:
 
     def apply(self, decided: list) -> None:
         """decided: (vehicle, command keyword -> value) pairs."""
+        if len(decided) == 1:
+            vehicle, command = decided[0]
+            vehicle.command(**command)
+            return
         sets: dict = {}
         for vehicle, command in decided:
-            if len(decided) == 1 or not all(isinstance(v, (float, int)) for v in command.values()):
-                vehicle.command(**command)  # one alone, or vectors: its own command
+            if not all(isinstance(v, (float, int)) for v in command.values()):
+                vehicle.command(**command)  # vectors: its own command
                 continue
             sets.setdefault((type(vehicle), tuple(command)), []).append((vehicle, command))
         for (cls, keys), rows in sets.items():

@@ -142,8 +142,7 @@ class Runner:
         loop.detach(self.world)
         for g in loop.groups:
             g.regrown = False
-            g._block = None
-        loop.attach(self.world, self.comms.radio)
+        loop.attach(self.world, self.comms.radio)  # (each group's block made again)
         loop.take_samples(self._ring if self._samples_inside else None)
 
     def _attach_native(self) -> None:
@@ -262,8 +261,7 @@ class Runner:
                 agent.native.map_changed(agent)
             for o in self.observers:
                 o.ping(self, agent, t, ping)
-        if self.native_loop is not None and any(getattr(g, "regrown", False)
-                                                for g in self.native_loop.groups):
+        if self.native_loop is not None and any(g.regrown for g in self.native_loop.groups):
             self._attach_again()
         for kind in DETECTOR_KINDS:
             for task in p.schedule.due(step, kind):
@@ -436,7 +434,7 @@ class Runner:
         for bit; their sensors' own generators draw as they would)."""
         members, navigation, rows = self._solo
         at = [members[a.id] for a in agents]
-        pos, vel, rpy, vel_body, w = navigation.measure_some(at, table[rows[at]])
+        pos, vel, rpy, vel_body, w = navigation.measure(t, table[rows[at]], at)
         true = table[rows[at], K.POS:K.POS + 3]
         out = {}
         for k, agent in enumerate(agents):

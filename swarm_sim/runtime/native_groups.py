@@ -77,6 +77,7 @@ from swarm_sim.native import (
     usv_tick,
 )
 from swarm_sim.native import control as native_control
+from swarm_sim.native import radio as R
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
 from swarm_sim.references import (
@@ -89,7 +90,7 @@ from swarm_sim.references import (
 )
 from swarm_sim.runtime.faults import native_through
 from swarm_sim.runtime.schedule import Schedule, Task
-from swarm_sim.runtime.targets import FormationSlot, OwnPath, RelayedPath
+from swarm_sim.runtime.targets import FormationSlot, RelayedPath, time_only
 from swarm_sim.vehicles.marine import TorpedoAUV, TorpedoCommands
 
 CAPACITY = 1024  # ticks each ring buffer holds; the runner drains every CAPACITY // 2 ticks or sooner
@@ -103,12 +104,6 @@ def heard_slot(agent, comms) -> bool:
     target = agent.target
     return (isinstance(target, FormationSlot) and target.mode == "state"
             and target.f.leader in comms.index)
-
-
-def time_only(target) -> bool:
-    """Whether a target is a function of time alone (its own path, or a formation slot on the
-    scenario's reference): what a native group prepares ahead."""
-    return type(target) is OwnPath or (isinstance(target, FormationSlot) and target.mode != "state")
 
 
 def why_not_native(group, runner, followers: bool = False) -> str | None:
@@ -191,6 +186,7 @@ class NativeGroup:
     senses_proximity = False  # whether the tick senses its members' proximity sensors
     hears_relays = False  # whether the tick reads its members' targets relayed by a hub
     maps = False  # whether the tick reads its members' obstacle maps (sonars and grids)
+    regrown = False  # whether the arrays its block points at grew (the block is to be made again)
 
     def __init__(self, group, every: int, comms):
         self.group, self.every = group, int(every)
@@ -219,7 +215,7 @@ class NativeGroup:
         self.out_payload = np.zeros((cap, n, max(self.payload_width, 1)))
         self.relays = [list(a.relays.items()) for a in group.agents]  # hubs: (vehicle, path)
         if any(self.relays):  # their references are the messages' payload, tabulated ahead
-            self.payload_width = school_tick.RELAYED * max(len(r) for r in self.relays)
+            self.payload_width = R.RELAYED * max(len(r) for r in self.relays)
             self.out_payload = np.full((cap, n, self.payload_width), np.nan)
         self.next_prepare = 0  # the step of the next tick whose inputs are to be prepared
         self.sent = 0  # ticks whose messages went to the comms
@@ -382,11 +378,10 @@ class NativeGroup:
         for i, relays in enumerate(self.relays):  # a hub's references at its ticks' times
             for j, (_, path) in enumerate(relays):
                 p, v, a, heading = path.rows(times)
-                at = school_tick.RELAYED * j
-                out = self.out_payload[rows, i]
-                out[:, at:at + 3], out[:, at + 3:at + 6] = p, v
-                out[:, at + 6], out[:, at + 7:at + 10] = heading, a
-                self.out_payload[rows, i] = out
+                at = R.RELAYED * j
+                self.out_payload[rows, i, at:at + 3], self.out_payload[rows, i, at + 3:at + 6] = p, v
+                self.out_payload[rows, i, at + 6] = heading
+                self.out_payload[rows, i, at + 7:at + 10] = a
         for i, agent in enumerate(self.group.agents):
             if self.slot_modes[i]:  # a follower: its offsets here, its slot from its inbox
                 self._offsets(agent, i, rows, times)
@@ -940,7 +935,7 @@ class ReferencesDecoder:
         self.ids = list(ids)
 
     def __call__(self, values) -> dict:
-        w, refs = school_tick.RELAYED, {}
+        w, refs = R.RELAYED, {}
         for j, vid in enumerate(self.ids):
             f = values[w * j:w * (j + 1)]
             refs[vid] = Target(f[0:3].copy(), f[3:6].copy(), float(f[6]), f[7:10].copy())
@@ -986,7 +981,6 @@ class NativeSchoolGroup(AchievingGroup):
         self.cells = np.full((n, self.CELLS, 3), np.nan)
         self.cell_count = np.zeros(n, np.int64)
         self.query_r2 = np.array([a.query_radius * a.query_radius for a in group.agents], float)
-        self.regrown = False  # the cells' tables grew: the block is to be made again
 
     def relayed_by(self, hubs: dict) -> None:
         """Each member's place among its hub's relayed references (hub id -> their ids)."""

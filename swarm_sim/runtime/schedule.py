@@ -46,6 +46,7 @@ class Schedule:
         # multiple: kept per residue (unless that cycle is too long to be worth it)
         self._cycle = math.lcm(*self.periods) if self.periods else 1
         self._memo: dict[int, tuple[dict[str, list[Task]], int]] = {}
+        self._without: dict[str, Schedule] = {}  # kind -> the schedule of the other kinds
 
     def _pattern(self, step: int) -> tuple[dict[str, list[Task]], int]:
         r = step % self._cycle
@@ -69,8 +70,7 @@ class Schedule:
 
     def without(self, kind: str) -> Schedule:
         """The schedule of the other kinds' tasks (made once per kind)."""
-        made = self.__dict__.setdefault("_without", {})
-        if kind not in made:
-            made[kind] = Schedule([t for t in self.tasks if t.kind != kind])
-        return made[kind]
+        if kind not in self._without:
+            self._without[kind] = Schedule([t for t in self.tasks if t.kind != kind])
+        return self._without[kind]
 

@@ -44,6 +44,7 @@ class SeriesStore:
         self.written: Path | None = None  # the timeseries.npz the parts went into
         self._buffers = {k: self._new(s) for k, s in self.shapes.items()}
         self._blocks: dict[str, tuple[np.ndarray, dict]] = {}  # name -> (buffer, key -> index)
+        self._handles: dict[int, object] = {}  # part index -> its file, open while read
 
     def share(self, name: str, shape: tuple, views: dict[str, tuple]) -> np.ndarray:
         """One buffer of rows x ``shape`` whose parts are the buffers of several keys (``views``:
@@ -64,7 +65,7 @@ class SeriesStore:
 
     def __getstate__(self):
         state = dict(self.__dict__)  # the keys of blocks are views: made again when loaded
-        state.pop("_handles", None)  # open files of this process
+        del state["_handles"]  # open files of this process
         shared = {k for _, views in self._blocks.values() for k in views}
         state["_buffers"] = {k: b for k, b in self._buffers.items() if k not in shared}
         return state
@@ -74,6 +75,7 @@ class SeriesStore:
         are removed, so the series goes on from the checkpoint's rows."""
         state.setdefault("_blocks", {})
         self.__dict__.update(state)
+        self._handles = {}
         for name in self._blocks:
             self._view(name)
         if self.folder is not None:
@@ -148,18 +150,18 @@ class SeriesStore:
     def _part(self, i: int):
         """Part file i, open (kept open while the run reads its series: a part is written once;
         at most OPEN_PARTS at a time)."""
-        handles = self.__dict__.setdefault("_handles", {})
-        z = handles.get(i)
+        z = self._handles.get(i)
         if z is None:
-            if len(handles) >= OPEN_PARTS:
+            if len(self._handles) >= OPEN_PARTS:
                 self.close_parts()
-            z = handles[i] = np.load(self.folder / f"part-{i:05d}.npz")
+            z = self._handles[i] = np.load(self.folder / f"part-{i:05d}.npz")
         return z
 
     def close_parts(self) -> None:
         """The part files kept open by :meth:`column`, closed."""
-        for z in self.__dict__.pop("_handles", {}).values():
+        for z in self._handles.values():
             z.close()
+        self._handles = {}
 
     def series(self, extra: dict | None = None) -> Mapping:
         """A read-only mapping key -> whole series, loaded when asked for (plus ``extra``

@@ -28,6 +28,12 @@ def formation_heading(velocity, yaw: float) -> float:
     return float(yaw)
 
 
+def time_only(target) -> bool:
+    """Whether a target is a function of time alone (its own path, or a formation slot on the
+    scenario's reference): what a native group prepares ahead, and one that reads no inbox."""
+    return type(target) is OwnPath or (isinstance(target, FormationSlot) and target.mode != "state")
+
+
 class OwnPath:
     def __init__(self, path):
         self.path = path

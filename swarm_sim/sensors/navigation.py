@@ -87,31 +87,23 @@ class NavigationGroup:
         self.delay = np.array([s.delay for s in sensors], float)
         self._history: deque = deque()  # (t, measured fields) of the delayed sensors
 
-    def measure(self, t: float, rows: np.ndarray) -> tuple[np.ndarray, ...]:
+    def measure(self, t: float, rows: np.ndarray, members=None) -> tuple[np.ndarray, ...]:
         """(position, velocity, rpy, vel_body, omega_body), each (N, 3), measured now from the
-        table rows (N, 31) of the group's vehicles."""
+        table rows (N, 31) of the group's vehicles; ``members``: of these only (their indices,
+        in order, and their rows), each member's sensor drawing as it would."""
+        if members is None:
+            noise, bias, heading_bias, noisy = self._noise, self.bias, self.heading_bias, self._noisy
+        else:
+            noise, bias, heading_bias = np.zeros((len(members), 12)), self.bias[members], \
+                self.heading_bias[members]
+            noisy = [(k, self._rngs[i], self.scales[i]) for k, i in enumerate(members)
+                     if self.scales[i] is not None]
         n = len(rows)
-        noise = self._noise  # rows without noise stay zero
-        for i, rng, scale in self._noisy:
-            sd, at = scale
+        for i, rng, (sd, at) in noisy:  # rows without noise stay zero
             noise[i, at] = sd * rng.standard_normal(len(sd))  # == rng.normal(0, sd_k, 3) in turn
         out = tuple(np.empty((n, 3)) for _ in range(5))
-        sensing.measure_rows(rows, self.bias, self.heading_bias, noise.reshape(n, 4, 3), *out)
-        return out
-
-    def measure_some(self, members: list[int], rows: np.ndarray) -> tuple[np.ndarray, ...]:
-        """:meth:`measure` of some members only (their indices, in order) from their table rows
-        (m, 31): each member's sensor draws as in :meth:`measure`."""
-        n = len(members)
-        noise = np.zeros((n, 12))
-        for k, i in enumerate(members):
-            rng, scale = self._rngs[i], self.scales[i]
-            if scale is not None:
-                sd, at = scale
-                noise[k, at] = sd * rng.standard_normal(len(sd))
-        out = tuple(np.empty((n, 3)) for _ in range(5))
-        sensing.measure_rows(np.ascontiguousarray(rows), self.bias[members],
-                             self.heading_bias[members], noise.reshape(n, 4, 3), *out)
+        sensing.measure_rows(np.ascontiguousarray(rows), bias, heading_bias, noise.reshape(n, 4, 3),
+                             *out)
         return out
 
     def observe(self, t: float, rows: np.ndarray) -> tuple[tuple[np.ndarray, ...], np.ndarray | None]:
