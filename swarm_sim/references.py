@@ -353,6 +353,35 @@ class SurveyPath:
         return Target(np.array([xy[0], xy[1], self.z]), np.array([vel[0], vel[1], 0.0]), psi,
                       np.array([acc[0], acc[1], 0.0]))
 
+    def rows(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`LinePath.rows` of the pattern: :meth:`__call__`'s operations (and
+        :meth:`RoundedPolyline.at`'s) element by element, each time on the piece it finds."""
+        v, line = self.cfg.speed, self.line
+        s_raw = v * (np.asarray(times, float) - self.cfg.hold)
+        s = np.minimum(np.maximum(s_raw, 0.0), line.length)
+        k = np.minimum(np.searchsorted(line.starts, s, side="right") - 1, len(line.pieces) - 1)
+        p0 = np.array([piece[0] for piece in line.pieces])[k]
+        psi0 = np.array([piece[1] for piece in line.pieces], float)[k]
+        kappa = np.array([piece[2] for piece in line.pieces], float)[k]
+        sigma = s - line.starts[k]
+        psi = psi0 + kappa * sigma
+        sin, cos = np.sin(psi), np.cos(psi)
+        p = np.empty((len(s), 2))
+        bent = kappa != 0
+        p[bent] = p0[bent] + np.stack([sin[bent] - np.sin(psi0[bent]),
+                                       np.cos(psi0[bent]) - cos[bent]], axis=1) / kappa[bent, None]
+        flat = ~bent
+        p[flat] = p0[flat] + sigma[flat, None] * np.stack([np.cos(psi0[flat]), np.sin(psi0[flat])], axis=1)
+        normal = np.stack([-sin, cos], axis=1)
+        moving = ((0.0 < s_raw) & (s_raw < line.length))[:, None]
+        stretch = 1.0 - kappa * self.lateral
+        vel = np.where(moving, (v * stretch)[:, None] * np.stack([cos, sin], axis=1), 0.0)
+        acc = np.where(moving, (v * v * kappa * stretch)[:, None] * normal, 0.0)
+        xy = p + self.lateral * normal
+        n, zero = len(s), np.zeros((len(s), 1))
+        return (np.hstack([xy, np.full((n, 1), self.z)]), np.hstack([vel, zero]),
+                np.hstack([acc, zero]), np.arctan2(sin, cos))
+
 
 PATHS = {"line": LinePath, "circle": CirclePath, "waypoints": WaypointPath, "point": PointPath,
          "expression": ExpressionPath, "segments": SegmentsPath, "linear_system": LinearSystemPath,

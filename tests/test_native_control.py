@@ -209,6 +209,7 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
         LinePath,
         PointPath,
         SegmentsPath,
+        SurveyPath,
         WaypointPath,
     )
     from swarm_sim.scenario import schema as S
@@ -216,6 +217,15 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
     times = 0.004 * np.arange(1, 3000) + 1e-13 * np.arange(2999)
     circle = S.CircleReference(type="circle", center=[2.0, 1.0, 15.0], radius=12.0, speed=2.5,
                                clockwise=True, phase_deg=40.0)
+    # the mission's patterns, small (held 1 s, then legs and turns, then stopped at the end
+    # within the 12 s) and shifted beside the drone's (a parallel AUV's)
+    lawnmower = SurveyPath(S.SurveyReference(
+        type="survey", pattern="lawnmower", area=[[-6.0, -4.0], [6.0, 4.0]], spacing=2.0, speed=6.0,
+        z=60.0, launch=[-9.0, -7.0], hold=1.0))
+    square = SurveyPath(S.SurveyReference(type="survey", pattern="expanding_square",
+                                          area=[[-8.0, -8.0], [8.0, 8.0]], spacing=3.0, speed=12.0))
+    survey_paths = (lawnmower, lawnmower.shifted(1.5, -45.0), square)
+    assert lawnmower.duration < 12.0 and square.duration < 12.0
     for path in (LinePath(S.LineReference(type="line", start=[1.0, -2.0, 20.0], heading_deg=33.0,
                                     speed=1.7, climb_rate=0.2)),
                  PointPath(S.PointReference(type="point", position=[3.0, 4.0, 5.0], heading_deg=10.0)),
@@ -231,7 +241,8 @@ def test_paths_tabulated_for_the_ticks_are_the_paths_called_at_each_time():
                  *(WaypointPath(S.WaypointsReference(  # held at its end, or looped (5.4 laps)
                      type="waypoints", points=[[0.0, 0.0, 0.0], [3.0, 0.0, 1.0], [3.0, 2.5, 1.0],
                                                [3.0, 2.5, 1.0], [-1.0, 4.0, 0.0]],
-                     speed=1.3 if loop else 0.4, loop=loop)) for loop in (False, True))):
+                     speed=1.3 if loop else 0.4, loop=loop)) for loop in (False, True)),
+                 *survey_paths):
         pos, vel, acc, heading = path.rows(times)
         for j, t in enumerate(times):
             target = path(float(t))
@@ -316,6 +327,55 @@ def test_seed002s_school_flies_natively_as_the_python_path_does(monkeypatch):
     # their virtual leaders after 50 s (the paper's |p_e - c| bound, the CI variant's check)
     for vid in ("auv1", "auv2", "auv3"):
         assert np.nanmax(np.abs(series[f"{vid}/signal/distance_error"][series["t"] > 50.0])) < 3.0
+
+
+def _search_near_the_launch(modems: bool) -> dict:
+    """mission_search_ci with a raft and a crate placed on the drone's and the school's way
+    from the launch point (found within 40 s instead of 150 s and more); ``modems``: the links
+    of mission_search_event_triggered (a 64 kbit/s radio, a 1200 bit/s acoustic modem with
+    collisions and half duplex), broadcasting at every tick as before."""
+    scenario = _variant("mission_search_ci")
+    scenario["mission"].update(
+        random_targets=None, area=[[-600.0, -600.0], [-150.0, -150.0]],
+        targets=[{"name": "raft", "kind": "surface", "pos": [-540.0, -495.0]},
+                 {"name": "crate", "kind": "seabed", "pos": [-515.0, -500.0]}])
+    if modems:
+        radio, acoustic = scenario["communication"]["networks"]
+        radio["bit_rate"] = 64000.0
+        acoustic.update(bit_rate=1200.0, encoding="compact")
+    return scenario
+
+
+@pytest.mark.parametrize("modems", [False, True])
+def test_the_missions_drone_flies_natively_as_the_python_path_does(modems, tmp_path):
+    # the cross-domain search's drone at 250 Hz inside mj_step, the boats and AUVs in Python
+    # (followers over the Python graph, acoustic links): its camera looks at 1 Hz where the runner
+    # wakes, with the error of the drone's newest observation; its messages carry its contact
+    # book; it learns auv2's crate from the hub's message at its first tick after the arrival
+    # (the runner wakes there). Then a checkpoint at 36.42 s, with that message on its way,
+    # resumed. Reference: the Python path, and the whole native run.
+    plan = prepare(_search_near_the_launch(modems), duration=40.0)
+    native = _run(plan, True)
+    python = _run(prepare(_search_near_the_launch(modems), duration=40.0), False)
+    (r, status, series, stats), (rp, status_p, series_p, stats_p) = native, python
+    assert status == status_p == "ok" and rp.native_loop is None
+    assert [type(g).__name__ for g in r.native_loop.groups] == ["NativeQuadrotorGroup"]
+    _assert_same(series, series_p)
+    assert stats == stats_p and r.events == rp.events
+    assert r.comms.statistics(40.0) == rp.comms.statistics(40.0)
+    assert r.mission.summary() == rp.mission.summary()
+    book, book_p = r.agents["uav"].book.known, rp.agents["uav"].book.known
+    assert book == book_p and list(book) == list(book_p)  # when each was learnt, in that order
+    if modems:  # the AUVs' periodic messages meet at the hub: all lost by 40 s (why the shipped
+        # variant with these modems broadcasts on events)
+        causes = r.comms.statistics(40.0)["networks"]["acoustic"]["dropped_by_cause"]
+        assert causes["collision"] + causes["half_duplex"] > 0
+    else:
+        assert ("auv2", 1) in book and r.mission.summary()["targets_found"] == 2
+    whole, resumed = _whole_and_resumed(
+        plan, 36.42, tmp_path, lambda r: r.native_loop is not None,
+        lambda r: r.native_loop is not None and r.world.control is r.native_loop)
+    _assert_same(whole, resumed)
 
 
 def test_a_lost_sonar_keeps_the_school_native():

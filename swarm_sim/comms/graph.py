@@ -196,9 +196,8 @@ class CommGraph:
         """:meth:`broadcast` of each message in turn (in time order), in bulk: the same queue,
         counts, losses (the generator's draws in the same order: one ``random`` call for all)
         and modem intervals. Only for senders on plain networks (:meth:`plain`) with no links
-        cut, messages without a payload; anything else goes through :meth:`broadcast`."""
-        if (self.blocked or any(m.payload for m in msgs)
-                or not all(self.plain(v) for v in {m.sender for m in msgs})):
+        cut; anything else goes through :meth:`broadcast`."""
+        if self.blocked or not all(self.plain(v) for v in {m.sender for m in msgs}):
             for m in msgs:
                 self.broadcast(m)
             return
@@ -215,9 +214,10 @@ class CommGraph:
         at, bits_of = 0, {}
         for (msg, k, s, receivers), size in zip(taken, sizes):
             net = self.networks[k]
-            bits = bits_of.get(net.encoding.name)
+            key = (net.encoding.name, id(msg.payload) if msg.payload else None)
+            bits = bits_of.get(key)  # (messages sharing a payload are as long)
             if bits is None:
-                bits = bits_of[net.encoding.name] = 8 * message_bytes(msg, net.encoding)
+                bits = bits_of[key] = 8 * message_bytes(msg, net.encoding)
             c = net.counts
             c.transmitted(s, receivers, bits, 0.0)
             if size:
@@ -337,6 +337,21 @@ class CommGraph:
         for k in touched:
             self.networks[k].forget(t)
         return due
+
+    def next_news(self, receivers: dict, news) -> tuple[float, object] | None:
+        """The earliest queued arrival at one of ``receivers`` (comms index -> what it is news
+        to) of a message that is news to it (``news(message, what)``): (due time s, what), or
+        None. The arrival may still be dropped (a collision): then it brings nothing."""
+        best = None
+        for when, _, rs, msg, _, tx in self._queue:
+            if tx.cancelled or (best is not None and when >= best[0]):
+                continue
+            for r in rs.tolist():
+                what = receivers.get(r)
+                if what is not None and news(msg, what):
+                    best = (when, what)
+                    break
+        return best
 
     def _unblocked(self, network: str, sender: str, receivers: np.ndarray) -> np.ndarray:
         """The receivers a message from sender can still reach on this network."""

@@ -92,5 +92,10 @@ class ContactBook:
                     new.append(c)
         return new
 
+    def news_in(self, msg) -> bool:
+        """Whether the message carries a contact this book does not know."""
+        known = self.known
+        return any(c.key not in known for c in msg.payload.get("contacts", ()))
+
     def payload(self) -> tuple[Contact, ...]:
         return tuple(c for c, _ in self.known.values())

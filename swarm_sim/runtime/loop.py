@@ -31,7 +31,7 @@ from swarm_sim.native import kinematics as K
 from swarm_sim.runtime.agent import CommandAppliers
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
-from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop
+from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop, tick_times
 from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks, takes_samples
 from swarm_sim.runtime.samples import HeldSignals, SampleMaker, SampleRing, Snapshot  # noqa: F401
 from swarm_sim.sensors.navigation import NavigationGroup
@@ -113,7 +113,7 @@ class Runner:
         self.events, self.crashes = [], {}
         self._step, self._finished = 0, False  # a stop requested meanwhile still holds
         self.native_loop = NativeLoop.build(self) if self.native else None
-        if self.native_loop is not None:
+        if self.native_loop is not None and self.mission is None:  # (books ride the graph)
             self.comms.compile_radio(self.native_loop.ids, self.native_loop.payloads())
         elif self.native and self.mission is None:  # Python senders on compiled radio
             self.comms.compile_radio(set(), python_ids=plain_senders(self.agents))
@@ -158,6 +158,8 @@ class Runner:
             g.senders = np.array([self.comms.index[v] for v in g.ids], np.int64)
         self._solo = _solo_navigation(self.world, self.agents)
         self._any_alone = any(a.group is None and a.native is None for a in self.agents.values())
+        self._books = {self.comms.index[a.id]: a for a in self.agents.values()
+                       if a.native is not None and a.book is not None}  # (merged at wake-ups)
         self._solo_appliers = CommandAppliers()
         self._ring = SampleRing(self.world, self.comms, loop.groups if loop is not None else [],
                                 self.plan.sample_every)
@@ -266,6 +268,8 @@ class Runner:
         for kind in DETECTOR_KINDS:
             for task in p.schedule.due(step, kind):
                 agent = self.agents[task.vehicle]
+                if agent.native is not None:  # its last tick's observation less the truth then
+                    agent.nav_error = agent.native.nav_error(agent.row)
                 look = agent.look(kind, t, self.world.state(agent.id))
                 for text, pos, level in self.mission.look(look):
                     self.emit_event(t, text, pos, level)
@@ -303,6 +307,8 @@ class Runner:
         if self.faults is not None and schedule is not p.schedule:  # a fault's instant
             change = self.faults.next_change(p, step)
             nxt = nxt if change is None else min(nxt, change)
+        if self._books and schedule is not p.schedule:  # a book learns at a tick of its own
+            nxt = self._book_wake(step, t, nxt)
         if self.native_loop is not None:  # the inputs of the ticks MuJoCo runs until then
             self.native_loop.prepare(step, t, world.timestep, nxt)
         try:
@@ -312,6 +318,37 @@ class Runner:
         if self.native_loop is not None:
             self.native_loop.check()
         self._step = nxt
+
+    def _book_wake(self, step: int, t: float, nxt: int) -> int:
+        """Where the runner is to wake (a step before ``nxt``, or ``nxt``) for a native
+        vehicle's contact book to learn contacts it does not know at the tick the Python path's
+        would (its first tick at or after their message's arrival; its messages carry the book
+        as it stands between wake-ups): that vehicle's next tick where such a message has been
+        delivered, else the first tick at or after the earliest such arrival of the vehicles'
+        common rate (the first step there where their rates differ: the arrival then wakes the
+        runner, and the vehicle's next tick after it)."""
+        inbox, wakes = self.comms.inbox, [nxt]
+        for agent in self._books.values():  # delivered, not learnt yet
+            if any(agent.book.news_in(m) for m in inbox[agent.id].values()):
+                wakes.append(self._tick_at(step, t, agent.native.every, t, nxt))
+        news = self.comms.next_news(self._books, lambda msg, agent: agent.book.news_in(msg))
+        if news is not None:  # on its way
+            rates = {agent.native.every for agent in self._books.values()}
+            wakes.append(self._tick_at(step, t, rates.pop() if len(rates) == 1 else 1, news[0], nxt))
+        return min(wakes)
+
+    def _tick_at(self, step: int, t: float, every: int, when: float, nxt: int) -> int:
+        """The first step after ``step`` (now, t s) of a tick every ``every`` steps whose time
+        is at or after ``when`` (s, with the deliveries' tolerance), or ``nxt`` if that is
+        sooner."""
+        first = (step // every + 1) * every
+        if first >= nxt:
+            return nxt
+        dt = self.world.timestep
+        count = min(int((when - t) / (dt * every)) + 3, (nxt - first) // every + 1)
+        times = tick_times(step, t, dt, first, count, every)
+        late_enough = np.flatnonzero(times + 1e-12 >= when)  # (an earlier wake changes nothing)
+        return min(nxt, first + every * (int(late_enough[0]) if len(late_enough) else count - 1))
 
     def _send_native_messages(self, t: float) -> None:
         """The messages of the native ticks done since the last instant (now t, s), to the comms
@@ -327,8 +364,12 @@ class Runner:
             group.mark_sent()
         if not len(times):
             return
-        ids = comms.ids  # navigation only: a native law adds no payload (why_not_native)
-        comms.broadcast_many([Message(ids[v], t, f[:3], f[3:6], h) for v, t, f, h in
+        ids = comms.ids  # navigation and a book: a native law adds no payload (why_not_native)
+        books = {}  # a book as it stood at each of these messages (it changes only at wake-ups)
+        for s, agent in self._books.items():
+            if agent.book.known:
+                books[s] = {"contacts": agent.book.payload()}
+        comms.broadcast_many([Message(ids[v], t, f[:3], f[3:6], h, books.get(v, {})) for v, t, f, h in
                               zip(senders.tolist(), times.tolist(), fields, fields[:, 6].tolist())])
         comms.deliver(t)  # the same inboxes and counts as a delivery after each of their instants
 
@@ -475,7 +516,10 @@ class Runner:
         for agent in due:
             group = agent.group
             if agent.native is not None:
+                if agent.book is not None:  # what it heard, before its law acts (Agent.prepare)
+                    agent.book.merge(inbox[agent.id], t)
                 agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
+                self._learn(t, agent)
                 continue
             if group is None:
                 command = agent.decide(t, obs[agent.id], boxes[agent.id])
@@ -488,13 +532,17 @@ class Runner:
                 command = group.act(t, self._batches[id(group)], inbox)
                 for o in self._command_observers:
                     o.group_command(self, group.ids, t, command)
-            if self.mission is not None and agent.id == self.mission.hub:
-                for text, pos, level in self.mission.learn(t, agent.book):
-                    self.emit_event(t, text, pos, level)
+            self._learn(t, agent)
         if decided:
             self._solo_appliers.apply(decided)
         if self.faults is not None and self.faults.rate_limits:
             self.faults.after_act(self.world, t, {a.id for a in due})
+
+    def _learn(self, t: float, agent) -> None:
+        """After the mission's hub has acted at t (s): what its book holds anew, as events."""
+        if self.mission is not None and agent.id == self.mission.hub:
+            for text, pos, level in self.mission.learn(t, agent.book):
+                self.emit_event(t, text, pos, level)
 
     # -- samples and events ---------------------------------------------------------------------
     def snapshot(self, t: float | None = None) -> Snapshot:

@@ -9,17 +9,24 @@ the ``*_tick`` modules of :mod:`swarm_sim.native`) and nothing of its tick needs
 member's target is a function of time alone (its own reference, a formation slot on the
 scenario's reference, or none) or a formation slot from its leader's state as heard (a
 *follower*: then only where the run's comms are compiled radio and every sender native; so
-too a law that reads its inbox itself or adds a payload to its messages, and every group
-whose messages go over an acoustic network), its navigation sensor has no delay, it has no
-sonar, map or mission sensor (a proximity sensor only for a law whose tick senses it, among
-spheres and cylinders), it sends only over networks without a range or collisions (their
-rules are Python's today; an event-triggered sender only with compiled radio), the scenario's
+too a law that reads its inbox itself or adds a payload to its messages), its navigation
+sensor has no delay, it has no sonar or map unless its law's tick reads the map (a proximity
+sensor only for a law whose tick senses it, among spheres and cylinders), where the comms
+stay on the Python graph it sends neither over a network whose links need the true positions
+at sending (acoustic travel, range, collisions) nor on events, the scenario's
 faults (if any)
 only change the world's model or cut links (a thruster's thrust, a stuck fin, a blackout over
 compiled radio: the runner wakes at their instants, and at every instant from a fault's time
 until its condition holds), and the world steps with
 the native passive step under an integrator that calls the control callback once per step (not
 RK4).
+
+In a mission the comms stay on the Python graph (the contact books ride its messages): a native
+member's camera looks where the runner wakes (the plan's instants of the sensor), from the error
+of its newest tick's observation; its messages, put on the graph at the next wake-up with their
+send times, carry its book as it stood between the wake-ups; and the runner wakes at the
+member's first tick after a message that brings its book contacts it does not know has arrived,
+where its book learns them as the Python path's does at every tick (:meth:`Runner._book_wake`).
 
 A tick runs as the Python path's instant does, in two phases (:mod:`swarm_sim.native.tick_common`):
 every due group observes (its messages written), the messages go on the air and what is due is
@@ -77,6 +84,7 @@ from swarm_sim.native import (
     usv_tick,
 )
 from swarm_sim.native import control as native_control
+from swarm_sim.native import kinematics as K
 from swarm_sim.native import radio as R
 from swarm_sim.native import tick_common as TC
 from swarm_sim.native.proximity import obstacle_table
@@ -118,13 +126,9 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         return "the law adds to its messages"
     if world.native is None or world.physics_options.integrator == "rk4":
         return "the world does not step with the native passive step once per step"
-    if runner.mission is not None:
-        return "missions run in Python"
     if sc.faults and not native_through(sc.faults):
         return "faults other than thrusters, stuck fins, blackouts and lost sonars run in Python"
     comms = runner.comms
-    if not all(net.compiles for net in comms.networks):
-        return "networks with a range or with collisions (acoustic with a bit rate) run in Python"
     for agent in group.agents:
         if agent.target is not None and not time_only(agent.target) and not (
                 followers and heard_slot(agent, comms)) and not (
@@ -133,13 +137,30 @@ def why_not_native(group, runner, followers: bool = False) -> str | None:
         if agent.sensor.delay > 0:
             return f"{agent.id}'s navigation sensor is delayed"
         if ((agent.sonar or agent.grid) and not kind.maps) or (
-                agent.proximity and not kind.senses_proximity) or agent.detectors or agent.book:
+                agent.proximity and not kind.senses_proximity):
             return f"{agent.id} senses more than its navigation state"
+        if (agent.detectors or agent.book) and (kind.payload_width or agent.relays or kind.maps):
+            return f"{agent.id} looks for a mission's targets and its messages carry more"
         if agent.relays:
             why = why_not_relayed(agent, kind, comms)
             if why is not None:
                 return why
     return kind.why_not(group)
+
+
+def radio_compiles(runner, native_ids: set[str]) -> bool:
+    """Whether the run's comms go by compiled radio with these vehicles' laws native: not in a
+    mission (its contact books ride the Python graph's messages)."""
+    return runner.mission is None and why_not_compiled(runner.comms, native_ids) is None
+
+
+def sends_where_python_must(ids, comms) -> bool:
+    """Whether one of these vehicles sends where the Python graph must see its message at its
+    sending instant: on a network whose links need the true positions then (acoustic travel,
+    range, collisions), or on events (its rule decides as it goes)."""
+    return any(v in comms.policies for v in ids) or any(
+        (net.sound_speed or net.ranged or net.interferes) and any(net.receivers[v] for v in ids)
+        for net in comms.networks)
 
 
 RELAYED_PATHS = (LinePath, CirclePath, WaypointPath, SegmentsPath, LinearSystemPath)
@@ -209,6 +230,7 @@ class NativeGroup:
         self.tp, self.tv, self.ta = (np.zeros((cap, n, 3)) for _ in range(3))
         self.th = np.full((cap, n), np.nan)
         self.out_t = np.full(cap, np.nan)
+        self.table = np.zeros((n, K.WIDTH))  # the members' true states at the newest tick measured
         self.out_pos, self.out_vel = np.zeros((cap, n, 3)), np.zeros((cap, n, 3))
         self.out_heading = np.zeros((cap, n))
         self.out_signals = np.zeros((cap, n, len(self.signal_names)))
@@ -302,7 +324,7 @@ class NativeGroup:
             "cursor": self.cursor, "scalars": f([law.dt, m.opt.timestep], float),
             "qpos": d.qpos, "qvel": d.qvel, "ctrl": d.ctrl,
             "qpos_adr": f(world._qpos_adr[g.rows], np.int64), "dof_adr": f(world._dof_adr[g.rows], np.int64),
-            "table": np.zeros((n, 31)), "bias": f(nav.bias, float),
+            "table": self.table, "bias": f(nav.bias, float),
             "heading_bias": f(nav.heading_bias, float),
             "tick_time": self.tick_time, "noise": self.noise, "valid": self.valid, "tp": self.tp,
             "tv": self.tv, "ta": self.ta, "th": self.th,
@@ -369,7 +391,7 @@ class NativeGroup:
         cur, cap = self.cursor, self.cap
         if cur[TC.CUR_PREPARED] + len(steps) - min(self.sent, self.taken) > cap:
             raise RuntimeError("native control: more ticks prepared than the buffers hold (a bug)")
-        times = _tick_times(step, t, timestep, first, len(steps), self.every)
+        times = tick_times(step, t, timestep, first, len(steps), self.every)
         rows = (cur[TC.CUR_PREPARED] + np.arange(len(steps))) % cap
         self.tick_time[rows] = times
         flat = self.noise.reshape(cap, self.n, 12)
@@ -451,6 +473,12 @@ class NativeGroup:
         """Member i's message of the newest tick observed: (position, velocity, heading)."""
         row = (int(self.cursor[TC.CUR_OBSERVED]) - 1) % self.cap
         return self.out_pos[row, i].copy(), self.out_vel[row, i].copy(), float(self.out_heading[row, i])
+
+    def nav_error(self, i: int) -> np.ndarray:
+        """Member i's newest observed position less its true one then (m), as the Python path's
+        group leaves it on the agent (a mission sensor's error)."""
+        row = (int(self.cursor[TC.CUR_OBSERVED]) - 1) % self.cap
+        return self.out_pos[row, i] - self.table[i, K.POS:K.POS + 3]
 
     def mark_sent(self) -> None:
         self.sent = int(self.cursor[TC.CUR_OBSERVED])
@@ -1060,9 +1088,9 @@ class NativeLoop:
                 g.relayed_by(hubs)
         ids = {v for g in chosen for v in g.group.ids}
         cuts = any(c.type == "comms_blackout" for c in runner.plan.scenario.faults)
-        if why_not_compiled(comms, ids) is not None:
+        if not radio_compiles(runner, ids):  # the Python graph takes their messages at wake-ups
             chosen = [g for g in chosen
-                      if not (g.needs_radio or comms.acoustic or cuts or comms.policies)]
+                      if not (g.needs_radio or cuts or sends_where_python_must(g.group.ids, comms))]
         return cls(chosen) if chosen else None
 
     def payloads(self) -> dict:
@@ -1197,7 +1225,7 @@ def _gather_messages(first, done, out_t, out_pos, out_vel, out_heading, senders,
 
 
 @cached_njit
-def _tick_times(step, t, timestep, first, count, every):  # pragma: no cover - compiled
+def tick_times(step, t, timestep, first, count, every):  # pragma: no cover - compiled
     """The times (s) MuJoCo's d->time will show at steps first, first + every, ... (count of
     them) from ``t`` at ``step``: the timestep added once per step, as mj_step adds it."""
     times = np.empty(count)

@@ -257,8 +257,9 @@ class SampleMaker:
             per = group.signal_rows(ring.out_done[rows, g])
             for i, vid in enumerate(group.group.ids):
                 out[vid] = own = {name: a[:, i] for name, a in per.items()}
-                if group.maps:  # its sonar's signals, held since its last ping
-                    for name, value in agents[vid].sensor_signals.items():
+                sensed = agents[vid].sensor_signals
+                if sensed:  # its sonar's or mission sensor's, held since its last ping or look
+                    for name, value in sensed.items():
                         own.setdefault(name, value)
         return out
 
