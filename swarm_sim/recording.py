@@ -14,17 +14,19 @@ formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 ``telemetry/<id>/actuators/<name>/setpoint`` and ``state``, ``telemetry/<id>/signals/<name>``
 (the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``.
 Samples are buffered and
-sent with ``send_columns`` every ``chunk_seconds`` of sim time, and the file is flushed each
-time, so an interrupted run keeps what it had; trails are bounded (:class:`Trail`) and the file
-gets no footer while the run goes, so memory stays flat in a long run; when the recording closes
+sent with ``send_columns`` at the end of a ``chunk_seconds`` period of sim time once a second of
+wall time has passed since they last were (the trails are logged at the end of every period), and
+the file is flushed each time, so a killed run keeps what it had; trails are bounded (:class:`Trail`) and the file
+of a long run gets no footer while the run goes, so memory stays flat; when the recording closes
 it is rewritten with its chunks merged and rerun's footer (:mod:`swarm_sim.rrd`,
-docs/long-runs.md). :meth:`Recorder.layout`
+docs/long-runs.md); a short one (:data:`SHORT_FLUSHES`) gets its footer from rerun as it closes. :meth:`Recorder.layout`
 sends the blueprint.
 """
 
 from __future__ import annotations
 
 import os
+import time
 import warnings
 from collections import defaultdict
 from pathlib import Path
@@ -102,8 +104,15 @@ class Trail:
         return pts.copy() if newest_kept else np.vstack([pts, self.last[None]])
 
 
+SHORT_FLUSHES = 20  # a recording of at most this many chunk periods is written with its footer at once
+SEND_EVERY = 1.0  # s of wall time: the buffered columns are sent at a chunk's end no more often
+
+
 class Recorder:
-    def __init__(self, path: Path, recording_id: str, chunk_seconds: float = 10.0):
+    def __init__(self, path: Path, recording_id: str, chunk_seconds: float = 10.0,
+                 flushes: float = float("inf")):
+        """flushes: how many times the recording is expected to flush (its duration over
+        ``chunk_seconds``); a short one gets rerun's footer as it closes (no rewrite)."""
         import rerun as rr
         import rerun.blueprint as rrb
 
@@ -111,10 +120,13 @@ class Recorder:
         self.path = Path(path)
         self.chunk_seconds = chunk_seconds
         self.rec = rr.RecordingStream("swarm-sim", recording_id=recording_id)
-        # No footer while the run goes: rerun's file sink keeps an index entry per chunk in
-        # memory until the file is closed (the footer's manifest), which grows without bound in a
-        # long run. close() rewrites the file with its chunks merged and the footer (swarm_sim.rrd).
-        self.rec.save(str(self.path), write_footer=False)
+        # No footer while a long run goes: rerun's file sink keeps an index entry per chunk in
+        # memory until the file is closed (the footer's manifest), which grows without bound.
+        # close() rewrites such a file with its chunks merged and the footer (swarm_sim.rrd). A
+        # short one's index is small (at most SHORT_FLUSHES chunks an entity, ~1.7 kB each) and
+        # its chunks few: rerun writes its footer as it closes, which costs no rewrite.
+        self.short = flushes <= SHORT_FLUSHES
+        self.rec.save(str(self.path), write_footer=self.short)
         self.blueprint = None
         self.rrb = rrb
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -125,7 +137,9 @@ class Recorder:
         self._scalars: dict[str, list] = defaultdict(list)
         self._scalar_t: dict[str, list] = defaultdict(list)
         self._trail: dict[str, Trail] = defaultdict(Trail)
-        self._last_flush = 0.0
+        self._last_chunk = 0.0  # s: the sim time the trails were last logged at
+        self._last_t = None  # s: the newest sample's time
+        self._sent_at = time.perf_counter()  # wall s: when the buffered columns were last sent
 
     # -- static -------------------------------------------------------------------------------
     def vehicle(self, vid: str, mesh, color: list[int]) -> None:
@@ -273,7 +287,21 @@ class Recorder:
                 elif some[r]:
                     values[key].append(block[r][finite[r]])
                     at[key].append(times[finite[r]])
-        if times[-1] - self._last_flush >= self.chunk_seconds:
+        self._last_t = float(times[-1])
+        if self._last_t - self._last_chunk >= self.chunk_seconds:
+            self._chunk_ends(self._last_t)
+
+    def _chunk_ends(self, t: float) -> None:
+        """``chunk_seconds`` of sim time have passed: the trails as they stand logged at t (s),
+        and what is buffered sent if SEND_EVERY s of wall time have passed since it last was (a
+        fast run sends its columns in fewer, longer chunks: the recording holds the same)."""
+        rr, rec = self.rr, self.rec
+        rec.set_time("sim_time", duration=t)
+        for vid, pts in self._trail.items():
+            rec.log(f"world/trails/{vid}", rr.LineStrips3D(
+                [pts.points()], radii=rr.Radius.ui_points(1.5), colors=[self.colors.get(vid, [200] * 3)]))
+        self._last_chunk = t
+        if time.perf_counter() - self._sent_at >= SEND_EVERY:
             self.flush()
 
     def event(self, t: float, text: str, position, level: str = "INFO") -> None:
@@ -352,7 +380,9 @@ class Recorder:
                 uv, radii=rr.Radius.ui_points(5.0), labels=[tg.name for tg in mine],
                 colors=[[40, 220, 90] if tg.name in found else [255, 80, 80] for tg in mine]))
 
-    def flush(self) -> None:
+    def flush(self, wait: bool = False) -> None:
+        """What is buffered, sent; the file's writer started on it (``wait``: until it is
+        written, else in the background: a run does not wait on its disk)."""
         rr, rec = self.rr, self.rec
         if self._t:
             t_all = np.concatenate(self._t)
@@ -371,25 +401,23 @@ class Recorder:
                 ts = rr.TimeColumn("sim_time", duration=np.concatenate(self._scalar_t[key]))
                 rec.send_columns(key, indexes=[ts],
                                  columns=rr.Scalars.columns(scalars=np.concatenate(vals)))
-            rec.set_time("sim_time", duration=float(t_all[-1]))
-            for vid, pts in self._trail.items():
-                trail = pts.points()
-                color = self.colors.get(vid, [200, 200, 200])
-                rec.log(f"world/trails/{vid}", rr.LineStrips3D([trail], radii=rr.Radius.ui_points(1.5),
-                                                               colors=[color]))
-            self._last_flush = float(t_all[-1])
         self._t.clear()
         for buf in (self._pose, self._slots, self._scalars, self._scalar_t):
             buf.clear()
-        rec.flush(timeout_sec=10.0)
+        rec.flush(timeout_sec=10.0 if wait else 0.0)
+        self._sent_at = time.perf_counter()
 
     def close(self) -> dict:
         """Send what is buffered, close the file, then give it rerun's footer with its chunks
         merged (:func:`swarm_sim.rrd.finish`); returns the chunk counts before and after."""
         from swarm_sim.rrd import finish
 
-        self.flush()
+        if self._last_t is not None and self._last_t > self._last_chunk:  # the trails at the end
+            self._chunk_ends(self._last_t)
+        self.flush(wait=True)
         self.rec.disconnect()
+        if self.short:  # its footer written as it closed
+            return {"chunks_in": 0, "chunks_out": 0}
         try:
             return finish(self.path, self.blueprint)
         except Exception as exc:  # the recording is complete without its footer: keep the run's outputs

@@ -352,7 +352,9 @@ class Recording(Observer):
     def start(self, runner) -> None:
         from swarm_sim.recording import Recorder, vehicle_color
 
-        self.recorder = rec = Recorder(self.path, self.recording_id, self.chunk_seconds)
+        left = runner.plan.duration - runner.time  # s to record (a resumed run's rest)
+        self.recorder = rec = Recorder(self.path, self.recording_id, self.chunk_seconds,
+                                       left / self.chunk_seconds)
         self._laid_out = False
         self._bits_at = (None, {})  # (s, network -> bits transmitted) at the last sample
         for i, vid in enumerate(runner.world.vehicles):
