@@ -33,6 +33,8 @@ def _rows(path):
                 static.add(chunk.entity_path)
                 continue
             batch = chunk.to_record_batch()
+            if "Scalars:scalars" not in batch.schema.names:
+                continue
             col = batch.column("Scalars:scalars").to_pylist()
             values.setdefault(chunk.entity_path, []).extend(v[0] for v in col)
     return values, static
@@ -109,3 +111,45 @@ def test_a_recording_cut_while_a_message_was_written_is_finished_with_its_whole_
     values, _ = _rows(path)
     assert values["/telemetry/e"] == [float(k) for k in range(9) for _ in range(20)]
     assert has_footer(path)
+
+
+def _times(path, entity):
+    """The sim times (s) of an entity's rows, in file order."""
+    from rerun.chunk import RrdReader
+
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in RrdReader(str(path)).stream():
+            if chunk.entity_path == entity and not chunk.is_static:
+                col = chunk.to_record_batch().column("sim_time").to_pylist()
+                out.extend(v.total_seconds() if hasattr(v, "total_seconds") else v / 1e9 for v in col)
+    return out
+
+
+@pytest.mark.parametrize("flushes, send_every", [(10.0, 1.0), (float("inf"), 0.0)])
+def test_a_recorder_holds_the_same_whether_short_or_long_and_sent_seldom_or_often(
+        flushes, send_every, tmp_path, monkeypatch):
+    # 100 s of samples at 10 Hz in blocks of 2 s, periods of 10 s: a short recording (rerun's
+    # footer as it closes, the columns sent once a second of wall time: once here) and a long
+    # one (footer-less, then finished; sent at every period's end). Reference: the values the
+    # test wrote, and trails logged at every period's end (10, 20, ... 100 s) in both
+    from swarm_sim import recording
+
+    monkeypatch.setattr(recording, "SEND_EVERY", send_every)
+    path = tmp_path / "r.rrd"
+    rec = recording.Recorder(path, "test", chunk_seconds=10.0, flushes=flushes)
+    assert rec.short == (flushes <= recording.SHORT_FLUSHES)
+    rng = np.random.default_rng(1)
+    written = []
+    for k in range(50):
+        t = 0.1 * np.arange(20 * k + 1, 20 * k + 21)
+        x = rng.normal(size=20)
+        written.extend(x.tolist())
+        pos = np.column_stack([t, np.zeros(20), np.zeros(20)])
+        rec.samples(t, {"v": (pos, np.tile([1.0, 0, 0, 0], (20, 1)))}, {}, {"telemetry/v/speed": x})
+    rec.close()
+    assert has_footer(path) and _verify(path)[0] == 0
+    values, _ = _rows(path)
+    assert values["/telemetry/v/speed"] == written
+    assert _times(path, "/world/trails/v") == pytest.approx([10.0 * k for k in range(1, 11)])
