@@ -435,7 +435,11 @@ class World:
         saved_sea = self.marine.sea_state() if self.marine is not None else None
         saved_control = self.control.save() if self.control is not None else None
         native_step.install()
-        mujoco.mj_step(m, d, n)
+        self._stepping(True)
+        try:
+            mujoco.mj_step(m, d, n)
+        finally:
+            self._stepping(False)
         if native.status[0]:
             raise RuntimeError("native step: a random disturbance fell outside its prepared window")
         # a bad block: MuJoCo's checks of positions, velocities and accelerations warn and reset
@@ -445,6 +449,11 @@ class World:
             if saved_control is not None:  # the native control ticks are replayed too
                 self.control.restore(saved_control)
             self._replay(saved_group, saved_sea, n)
+
+    def _stepping(self, on: bool) -> None:
+        """The native control ticks run inside the steps that follow (on) or no more."""
+        if self.control is not None:
+            self.control.stepping(on)
 
     # -- divergence ---------------------------------------------------------------------------
     def _replay(self, saved_group, saved_sea, n: int) -> None:
@@ -458,10 +467,14 @@ class World:
         if saved_sea is not None:
             self.marine.set_sea_state(saved_sea)
         self.native.attach()
-        for _ in range(n):
-            t = d.time
-            mujoco.mj_step(m, d)
-            self._check(t)
+        self._stepping(True)
+        try:
+            for _ in range(n):
+                t = d.time
+                mujoco.mj_step(m, d)
+                self._check(t)
+        finally:
+            self._stepping(False)
         raise SimulationDiverged(None, float(d.time), "non-finite state after a block of steps "
                                  "that did not diverge when stepped again")
 

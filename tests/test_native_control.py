@@ -166,6 +166,24 @@ def test_a_tick_without_prepared_inputs_is_a_bug_the_runner_names():
         runner.step()
 
 
+def test_another_callers_mj_forward_runs_no_tick():
+    # mujoco.viewer.launch_passive calls mj_forward on the world's data before the first step,
+    # and the viewer does while paused: MuJoCo's callback ran the tick due then (the runner's
+    # own next one) and `swarm-sim view` failed with "no inputs were prepared". The ticks run
+    # only inside World.step. Reference: the same run without those calls, bit for bit.
+    def run(forward: bool) -> dict:
+        runner = Runner(prepare("default", duration=3.0), [TimeSeries()])
+        runner.reset()
+        assert runner.native_loop is not None
+        while not runner.done:
+            if forward:
+                mujoco.mj_forward(runner.world.model, runner.world.data)
+            runner.step()
+        return runner.observers[0].arrays()
+
+    _assert_same(run(True), run(False))
+
+
 def test_models_that_are_not_native_worlds_are_left_alone_by_the_control_callback():
     # the callback is installed process-wide once a native runner exists: a plain MuJoCo model
     # (no userdata) still falls freely (reference: z(t) = z0 - g t^2 / 2, to the Euler step's

@@ -80,7 +80,7 @@ def callback():
             if block == 0:
                 return
             h = carray(S._i64(block), T.CB_SIZE)
-            if h[T.CB_DATA] != di:
+            if h[T.CB_DATA] != di or h[T.CB_ON] == 0:
                 return
             t = S._load_f64(di + time)
             radio = h[T.CB_RADIO]
@@ -148,6 +148,11 @@ class ControlBlock:
             at = T.CB_FIRST + 2 * g
             self.header[at], self.header[at + 1] = fn, block.address
         self.address = int(self.header.ctypes.data)
+
+    def stepping(self, on: bool) -> None:
+        """Whether the world is stepping now: the callback runs the ticks only then (a viewer's
+        own mj_forward, or World.forward, leaves them to the runner)."""
+        self.header[T.CB_ON] = int(on)
 
     def take_samples(self, address: int) -> None:
         """The samples' block (:class:`swarm_sim.runtime.samples.SampleRing`) the callback

@@ -52,9 +52,10 @@ CUR_NEXT, CUR_DONE, CUR_PREPARED, CUR_STATUS, CUR_BY_RUNNER, CUR_RADIO, CUR_OBSE
 OBSERVE, ACT, WHOLE = 0, 1, 2  # a tick's phases, or both at once
 # a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
 # address (0: none), sampler block address (0: none), whether the ticks run in two phases
-# (a network delivers at the instant of sending), then per group its tick's address and its
-# block's address]
-CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_SPLIT, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 5, 64
+# (a network delivers at the instant of sending), whether the world is stepping (1: inside
+# World.step; another caller's mj_forward or mj_step, a viewer's, runs no tick), then per group
+# its tick's address and its block's address]
+CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_SPLIT, CB_ON, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 5, 6, 64
 CB_SIZE = CB_FIRST + 2 * MAX_GROUPS
 
 

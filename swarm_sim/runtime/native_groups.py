@@ -1133,6 +1133,11 @@ class NativeLoop:
         self.control.attach()
         world.control = self
 
+    def stepping(self, on: bool) -> None:
+        """The world steps now (True) or has stopped (False): MuJoCo's callback runs the
+        ticks only in between."""
+        self.control.stepping(on)
+
     def pump(self, t: float) -> None:
         """Compiled radio: the messages of ticks the runner ran, on the air; then what is due by
         t (s) delivered."""
