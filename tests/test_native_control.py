@@ -577,16 +577,18 @@ def test_faults_of_the_model_at_their_times_keep_the_ticks_native(name, duration
 
 def test_a_blackout_with_a_condition_keeps_the_ticks_native(tmp_path):
     # seed 004 with f3's rotor lost at 25 s and its links cut once it is in the water (a
-    # blackout with a condition, ``below_depth: 0``): the runner wakes at every instant of the
-    # Python path from the blackout's time until its condition holds (there it looks, as the
-    # Python path does), the ticks inside the step; bit for bit with the Python path, through
-    # the fall and the cut, and across a checkpoint taken while the condition is being watched
+    # blackout with a condition, ``below_depth: 0``): MuJoCo's callback looks at the condition
+    # at each of the Python path's instants (as the Python path does) and cuts the links where
+    # it holds, the runner starting the fault at its next wake-up; bit for bit with the Python
+    # path, through the fall, the impact and the cut (their events in the same order), and
+    # across a checkpoint taken while the condition is being watched
     name = "seed004_quadrotor_swarm_rotor_lost_silent"
     (r, status, series, stats), (rp, _, series_p, stats_p) = _native_and_python(name, 30.0)
     assert status == "ok" and r.comms.radio is not None
     cut = r.faults.items[1]
+    assert cut.watched and r._watch is not None and not rp.faults.items[1].watched
     assert cut.onset is not None and cut.onset == rp.faults.items[1].onset > 25.0
-    assert [e for e in r.events if "fault" in e[1]] == [e for e in rp.events if "fault" in e[1]]
+    assert r.events == rp.events and any("hit the water" in e[1] for e in r.events)
     _assert_same(series, series_p)
     assert stats == stats_p
     assert r.comms.statistics(30.0) == rp.comms.statistics(30.0)

@@ -237,13 +237,19 @@ class CompiledRadio:
     def block(self, blocked: set) -> None:
         """The links cut (the comms graph's ``blocked``: (network or None, sender or None,
         receiver or None) triples, None for any)."""
-        self.cut[:] = 0
+        self.cut[:] = self.cuts(blocked)
+        self.pool[R.P_CUT] = int(self.cut.sum())
+
+    def cuts(self, blocked: set) -> np.ndarray:
+        """The (network, sender, receiver) flags of the links ``blocked`` cuts (as :meth:`block`
+        takes it)."""
+        cut = np.zeros_like(self.cut)
         for net, sender, receiver in blocked:
             ks = [k for k, name in enumerate(self.net_names) if net is None or name == net]
             ss = [self.ids.index(sender)] if sender is not None else range(len(self.ids))
             rs = [self.ids.index(receiver)] if receiver is not None else range(len(self.ids))
-            self.cut[np.ix_(ks, list(ss), list(rs))] = 1
-        self.pool[R.P_CUT] = int(self.cut.sum())
+            cut[np.ix_(ks, list(ss), list(rs))] = 1
+        return cut
 
     def bind(self, world) -> None:
         """Read the true positions (acoustic travel times) from ``world``'s MuJoCo data."""

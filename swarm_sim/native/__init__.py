@@ -124,4 +124,5 @@ with cached_here():  # the modules' functions are decorated as they are imported
         step,
         tick_common,
         usv_tick,
+        watch,
     )

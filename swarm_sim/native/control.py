@@ -4,8 +4,12 @@
 How a world's laws are found: the world's ``d->userdata`` holds, beside the passive step's marker
 and block (:mod:`swarm_sim.native.step`), the address of a *control block* in slot 2: an int64
 array ``[data address, number of groups, radio block address (0: none), sampler block address
-(0: none), (tick address, group block address) per group]``. The callback (one numba ``cfunc``
-for the process, installed as ``mjcb_control``) reads it, delivers what compiled radio
+(0: none), two phases or one, stepping, faults' conditions block (0: none), (tick address, group
+block address) per group]`` (:mod:`swarm_sim.native.tick_common`'s ``CB_*``). The callback (one
+numba ``cfunc`` for the process, installed as ``mjcb_control``) runs only while
+:meth:`World.step` steps (another caller's ``mj_forward``, a viewer's, runs no tick); it reads
+the block, cuts the links of a blackout whose condition holds now (:mod:`swarm_sim.native.watch`),
+delivers what compiled radio
 (:mod:`swarm_sim.native.radio`) has due, calls each group's tick function, itself a ``cfunc``
 ``void tick(int64 block, double t, int64 phase)`` compiled for one law (e.g.
 :mod:`swarm_sim.native.quadrotor_tick`), through its address: every group's observe phase,
@@ -20,7 +24,7 @@ MuJoCo calls ``mjcb_control`` once per ``mj_step`` under Euler and implicitfast 
 ``mj_forward``, after the passive forces and before the actuation), so a tick sees the state at
 ``d->time`` and its controls act from that step on: the zero-order hold of a control tick taken
 before the step. Each group's tick decides itself whether it is due (its block holds the next
-step at which it is, so a second call at the same time, e.g. from ``mj_forward``, does nothing).
+step at which it is, so a second call at the same time does nothing).
 
 Group blocks (:class:`GroupBlock`) are int64 arrays of counts followed by the addresses of the
 arrays a tick reads and writes, in an order the tick's module names; the block keeps a
@@ -41,6 +45,7 @@ from swarm_sim.native import radio as R
 from swarm_sim.native import sampler as SM
 from swarm_sim.native import step as S
 from swarm_sim.native import tick_common as T
+from swarm_sim.native import watch as W
 from swarm_sim.native.layout import layout
 
 CONTROL_SLOT = 2  # d->userdata[2]: the address of the world's control block (0: none)
@@ -84,6 +89,9 @@ def callback():
                 return
             t = S._load_f64(di + time)
             radio = h[T.CB_RADIO]
+            watch = h[T.CB_WATCH]
+            if watch != 0 and radio != 0:  # faults whose condition holds now cut their links
+                W.look(W.header(watch), t, R.header(radio))
             if radio != 0:  # what is due by now into the inboxes the followers read
                 R.deliver(R.header(radio), t)
             ng, split = h[T.CB_GROUPS], h[T.CB_SPLIT] != 0
@@ -153,6 +161,11 @@ class ControlBlock:
         """Whether the world is stepping now: the callback runs the ticks only then (a viewer's
         own mj_forward, or World.forward, leaves them to the runner)."""
         self.header[T.CB_ON] = int(on)
+
+    def watch(self, address: int) -> None:
+        """The faults' conditions' block (:mod:`swarm_sim.native.watch`) the callback looks at
+        before each step's ticks, or 0: none."""
+        self.header[T.CB_WATCH] = address
 
     def take_samples(self, address: int) -> None:
         """The samples' block (:class:`swarm_sim.runtime.samples.SampleRing`) the callback

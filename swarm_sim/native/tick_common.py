@@ -53,9 +53,11 @@ OBSERVE, ACT, WHOLE = 0, 1, 2  # a tick's phases, or both at once
 # a world's control block (swarm_sim.native.control): [mjData address, groups, radio block
 # address (0: none), sampler block address (0: none), whether the ticks run in two phases
 # (a network delivers at the instant of sending), whether the world is stepping (1: inside
-# World.step; another caller's mj_forward or mj_step, a viewer's, runs no tick), then per group
-# its tick's address and its block's address]
-CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_SPLIT, CB_ON, CB_FIRST, MAX_GROUPS = 0, 1, 2, 3, 4, 5, 6, 64
+# World.step; another caller's mj_forward or mj_step, a viewer's, runs no tick), the faults'
+# conditions' block (swarm_sim.native.watch; 0: none), then per group its tick's address and
+# its block's address]
+CB_DATA, CB_GROUPS, CB_RADIO, CB_SAMPLER, CB_SPLIT, CB_ON, CB_WATCH, CB_FIRST, MAX_GROUPS = (
+    0, 1, 2, 3, 4, 5, 6, 7, 64)
 CB_SIZE = CB_FIRST + 2 * MAX_GROUPS
 
 

@@ -38,6 +38,7 @@ class FaultState:
     cfg: object
     onset: float | None = None
     cleared: float | None = None
+    watched: bool = False  # its condition looked at inside MuJoCo's step (swarm_sim.native.watch)
 
     @property
     def active(self) -> bool:
@@ -127,6 +128,8 @@ class Faults:
             else:
                 continue
             first = max(int(math.ceil((when - 1e-9) / dt)), 0)  # the first step at that time
+            if f.onset is None and f.cfg.when is not None and f.watched:  # MuJoCo's callback looks
+                continue
             if f.onset is None and f.cfg.when is not None:  # armed: each instant from then on
                 at = plan.schedule.next_step(max(first - 1, step), total)
             else:
@@ -237,17 +240,16 @@ class Faults:
         """The comms graph's blocked links from the active blackouts and lost vehicles."""
         blocked = set()
         for f in self.items:
-            c = f.cfg
-            if not f.active or c.type not in ("comms_blackout", "lost"):
-                continue
-            net = getattr(c, "network", None)
-            if c.vehicle is None:
-                blocked.add((net, None, None))
-            elif getattr(c, "link", None):
-                blocked |= {(net, c.vehicle, c.link), (net, c.link, c.vehicle)}
-            else:
-                blocked |= {(net, c.vehicle, None), (net, None, c.vehicle)}
+            if f.active and f.cfg.type in ("comms_blackout", "lost"):
+                blocked |= links_of(f.cfg)
         runner.comms.blocked = blocked
+
+    def start_at(self, runner, f: FaultState, t: float, position) -> None:
+        """Start ``f`` as :meth:`update` would have at t (s), where MuJoCo's callback found its
+        condition holding with its vehicle at ``position`` (m) (:mod:`swarm_sim.native.watch`)."""
+        f.onset = t
+        self._start(runner, f)
+        runner.emit_event(t, f"fault: {f.text()}", np.asarray(position, float), "WARN")
 
     # -- model changes across resets and resumes ----------------------------------------------
     def restore(self, world) -> None:
@@ -371,3 +373,14 @@ def fault_rows(runner, t: float, batch) -> None:
             for points in (batch.obstacles, batch.vehicles_near):
                 if points is not None:
                     points[i] = np.nan
+
+
+def links_of(c) -> set:
+    """The links a blackout (or a lost vehicle) cuts: (network or None, sender or None,
+    receiver or None) triples, None for any."""
+    net = getattr(c, "network", None)
+    if c.vehicle is None:
+        return {(net, None, None)}
+    if getattr(c, "link", None):
+        return {(net, c.vehicle, c.link), (net, c.link, c.vehicle)}
+    return {(net, c.vehicle, None), (net, None, c.vehicle)}

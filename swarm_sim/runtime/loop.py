@@ -30,6 +30,7 @@ from swarm_sim.api import BatchController, Controller, Message, Observation, Row
 from swarm_sim.native import kinematics as K
 from swarm_sim.runtime.agent import CommandAppliers
 from swarm_sim.runtime.build import DETECTOR_KINDS, Plan, instantiate
+from swarm_sim.runtime.fault_watch import ConditionWatch
 from swarm_sim.runtime.faults import Faults, fault_observation, fault_rows
 from swarm_sim.runtime.native_groups import COMMAND_BATCH, NativeLoop, tick_times
 from swarm_sim.runtime.observers import hears_commands, takes_sample_blocks, takes_samples
@@ -149,8 +150,14 @@ class Runner:
         """The samples' ring, the native groups' ticks into the world's control block, and the
         runner's wake-ups."""
         loop = self.native_loop
+        self._watch = None  # the faults' conditions MuJoCo's callback looks at, if any
         if loop is not None:
             loop.attach(self.world, self.comms.radio)
+            if self.comms.radio is not None and self.faults is not None:
+                watch = ConditionWatch(self.faults, self.plan, self.world, self.comms.radio)
+                if watch:
+                    loop.control.watch(watch.address)
+                    self._watch = watch
         elif self.comms.radio is not None:  # Python senders: the true positions for acoustic links
             self.comms.radio.bind(self.world)
         self._one_each = np.ones(len(self.comms.ids), np.int64)
@@ -311,6 +318,8 @@ class Runner:
             nxt = self._book_wake(step, t, nxt)
         if self.native_loop is not None:  # the inputs of the ticks MuJoCo runs until then
             self.native_loop.prepare(step, t, world.timestep, nxt)
+        if self._watch is not None:  # the faults not started yet, looked at after this instant
+            self._watch.arm(step)
         try:
             world.step(nxt - step)
         finally:  # samples and impacts up to a divergence are reported too
@@ -394,8 +403,16 @@ class Runner:
         if self._samples_inside and self._defer:  # their signals now, before the rings turn over
             rows = self._ring.waiting_rows(skip=self._held.rows)
             self._held.add(len(rows), self._maker.signals_of(self._ring, rows))
-        for vid, t_hit, v in self._impacts():  # (each after the samples before it)
-            self._report_impact(vid, t_hit, v)
+        started = self._watch.started() if self._watch is not None else []
+        hits = [(t_hit, 1, vid, v) for vid, t_hit, v in self._impacts()]
+        # in time order; a fault started at an instant before an impact in the step from it (the
+        # Python path starts it, then steps)
+        for t_at, kind, what, where in sorted([(t, 0, f, p) for t, f, p in started] + hits,
+                                              key=lambda e: e[:2]):
+            if kind == 1:  # (each after the samples before it)
+                self._report_impact(what, t_at, where)
+            else:
+                self.faults.start_at(self, what, t_at, where)
         if self._samples_inside and (not self._defer or self._held.rows >= DEFERRED):
             self._dispatch_samples()
 
