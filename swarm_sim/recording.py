@@ -14,9 +14,9 @@ formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 ``telemetry/<id>/actuators/<name>/setpoint`` and ``state``, ``telemetry/<id>/signals/<name>``
 (the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``.
 Samples are buffered and
-sent with ``send_columns`` at the end of a ``chunk_seconds`` period of sim time once a second of
-wall time has passed since they last were (the trails are logged at the end of every period),
-and the file is flushed each time, so a killed run keeps what it had; trails are bounded
+sent with ``send_columns`` at the end of every ``chunk_seconds`` period of sim time (in a short
+recording, once a second of wall time has passed since they last were; the trails are logged at
+the end of every period), and the file is flushed each time, so a killed run keeps what it had; trails are bounded
 (:class:`Trail`) and the file of a long run gets no footer while the run goes, so memory stays
 flat; when the recording closes it is rewritten with its chunks merged and rerun's footer
 (:mod:`swarm_sim.rrd`, docs/long-runs.md); a short one (:data:`SHORT_FLUSHES`) gets its footer
@@ -105,7 +105,7 @@ class Trail:
 
 
 SHORT_FLUSHES = 20  # a recording of at most this many chunk periods is written with its footer at once
-SEND_EVERY = 1.0  # s of wall time: the buffered columns are sent at a chunk's end no more often
+SEND_EVERY = 1.0  # s of wall time: a short recording's columns are sent at a period's end no more often
 
 
 class Recorder:
@@ -293,15 +293,18 @@ class Recorder:
 
     def _chunk_ends(self, t: float) -> None:
         """``chunk_seconds`` of sim time have passed: the trails as they stand logged at t (s),
-        and what is buffered sent if SEND_EVERY s of wall time have passed since it last was (a
-        fast run sends its columns in fewer, longer chunks: the recording holds the same)."""
+        and what is buffered sent; in a short recording only if SEND_EVERY s of wall time have
+        passed since it last was (a fast run sends its columns in fewer, longer chunks: the
+        recording holds the same). A long one sends at every period: chunks of one size keep
+        its memory flat (chunks sized by the wall clock grew it by 24 MB per simulated hour of
+        the default scenario, measured)."""
         rr, rec = self.rr, self.rec
         rec.set_time("sim_time", duration=t)
         for vid, pts in self._trail.items():
             rec.log(f"world/trails/{vid}", rr.LineStrips3D(
                 [pts.points()], radii=rr.Radius.ui_points(1.5), colors=[self.colors.get(vid, [200] * 3)]))
         self._last_chunk = t
-        if time.perf_counter() - self._sent_at >= SEND_EVERY:
+        if not self.short or time.perf_counter() - self._sent_at >= SEND_EVERY:
             self.flush()
 
     def event(self, t: float, text: str, position, level: str = "INFO") -> None:
