@@ -15,12 +15,13 @@ formation`` and ``tracking`` (m), ``telemetry/heading_errors/<id>`` (rad),
 (the controller's and sensors' signals), ``telemetry/<id>/speed``, ``telemetry/mission/<name>``.
 Samples are buffered and
 sent with ``send_columns`` at the end of every ``chunk_seconds`` period of sim time (in a short
-recording, once a second of wall time has passed since they last were; the trails are logged at
-the end of every period), and the file is flushed each time, so a killed run keeps what it had; trails are bounded
-(:class:`Trail`) and the file of a long run gets no footer while the run goes, so memory stays
-flat; when the recording closes it is rewritten with its chunks merged and rerun's footer
-(:mod:`swarm_sim.rrd`, docs/long-runs.md); a short one (:data:`SHORT_FLUSHES`) gets its footer
-from rerun as it closes. :meth:`Recorder.layout` sends the blueprint.
+recording, once a second of wall time has passed since they last were; the trails are logged
+at the end of every period), and the file is flushed each time, so a killed run keeps what it
+had; trails are bounded (:class:`Trail`) and the file of a long run gets no footer while the
+run goes, so memory stays flat; when the recording closes it is rewritten with its chunks
+merged and rerun's footer (:mod:`swarm_sim.rrd`, docs/long-runs.md); a short one
+(:data:`SHORT_FLUSHES`) gets its footer from rerun as it closes. :meth:`Recorder.layout` sends
+the blueprint.
 """
 
 from __future__ import annotations
