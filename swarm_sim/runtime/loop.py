@@ -403,18 +403,26 @@ class Runner:
         if self._samples_inside and self._defer:  # their signals now, before the rings turn over
             rows = self._ring.waiting_rows(skip=self._held.rows)
             self._held.add(len(rows), self._maker.signals_of(self._ring, rows))
-        started = self._watch.started() if self._watch is not None else []
+        started = self._watch.started() if self._watch is not None else None
+        if started:
+            self._start_and_report(started)
+        else:
+            for vid, t_hit, v in self._impacts():  # (each after the samples before it)
+                self._report_impact(vid, t_hit, v)
+        if self._samples_inside and (not self._defer or self._held.rows >= DEFERRED):
+            self._dispatch_samples()
+
+    def _start_and_report(self, started: list) -> None:
+        """The faults MuJoCo's callback started in the last steps ((time s, fault, position)
+        each) and the impacts there, in time order; a fault started at an instant before an
+        impact in the step from it (the Python path starts it, then steps)."""
         hits = [(t_hit, 1, vid, v) for vid, t_hit, v in self._impacts()]
-        # in time order; a fault started at an instant before an impact in the step from it (the
-        # Python path starts it, then steps)
         for t_at, kind, what, where in sorted([(t, 0, f, p) for t, f, p in started] + hits,
                                               key=lambda e: e[:2]):
-            if kind == 1:  # (each after the samples before it)
+            if kind == 1:
                 self._report_impact(what, t_at, where)
             else:
                 self.faults.start_at(self, what, t_at, where)
-        if self._samples_inside and (not self._defer or self._held.rows >= DEFERRED):
-            self._dispatch_samples()
 
     def _impacts(self) -> list:
         """(vehicle id, time s, velocity m/s) of the aerial vehicles that reached the water in
@@ -536,7 +544,8 @@ class Runner:
                 if agent.book is not None:  # what it heard, before its law acts (Agent.prepare)
                     agent.book.merge(inbox[agent.id], t)
                 agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
-                self._learn(t, agent)
+                if self.mission is not None:
+                    self._learn(t, agent)
                 continue
             if group is None:
                 command = agent.decide(t, obs[agent.id], boxes[agent.id])
@@ -549,7 +558,8 @@ class Runner:
                 command = group.act(t, self._batches[id(group)], inbox)
                 for o in self._command_observers:
                     o.group_command(self, group.ids, t, command)
-            self._learn(t, agent)
+            if self.mission is not None:
+                self._learn(t, agent)
         if decided:
             self._solo_appliers.apply(decided)
         if self.faults is not None and self.faults.rate_limits:
@@ -557,7 +567,7 @@ class Runner:
 
     def _learn(self, t: float, agent) -> None:
         """After the mission's hub has acted at t (s): what its book holds anew, as events."""
-        if self.mission is not None and agent.id == self.mission.hub:
+        if agent.id == self.mission.hub:
             for text, pos, level in self.mission.learn(t, agent.book):
                 self.emit_event(t, text, pos, level)
 
