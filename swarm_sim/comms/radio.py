@@ -36,6 +36,7 @@ import numpy as np
 
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
+from swarm_sim.native import cached_njit
 from swarm_sim.native import radio as R
 
 FIELDS = R.NAV  # position (3), velocity (3), heading
@@ -421,25 +422,48 @@ class CompiledRadio:
         """The newest Message of every (receiver, sender) whose send time in the tables has
         changed since they were last read: each message made once for all its receivers (one
         object, as the comms graph shares it)."""
-        changed = self.sent_at != self._seen
-        if not changed.any():
+        r, s, t, first = _changed_pairs(self.sent_at, self._seen)
+        if not len(r):
             return
-        r, s = np.nonzero(changed)
-        t = self.sent_at[r, s]
-        self._seen[r, s] = t
-        order = np.lexsort((t, s))
-        r, s, t = r[order], s[order], t[order]
-        first = np.ones(len(s), bool)
-        first[1:] = (s[1:] != s[:-1]) | (t[1:] != t[:-1])
         starts = np.flatnonzero(first)
         made = np.empty(len(starts), object)
-        made[:] = [self._message(self.fields[i, j], j, when) for i, j, when in
-                   zip(r[starts].tolist(), s[starts].tolist(), t[starts].tolist())]
+        rows = self.fields[r[starts], s[starts]]  # (M, R_F), a copy: the messages' own numbers
+        made[:] = [self._message(f, j, when, heading) for f, j, when, heading in
+                   zip(rows, s[starts].tolist(), t[starts].tolist(), rows[:, 6].tolist())]
         self.newest[r, s] = made[np.cumsum(first) - 1]
 
-    def _message(self, f: np.ndarray, s: int, t: float) -> Message:
-        """Sender s's message sent at t (s) from its fields f (R_F,) in an inbox table."""
+    def _message(self, f: np.ndarray, s: int, t: float, heading: float) -> Message:
+        """Sender s's message sent at t (s) with this heading (rad) from its fields f (R_F,), a
+        row of its own (the message's position and velocity are views of it)."""
         width, decode = self.decoders.get(s, (0, None))
         payload = (decode(f[FIELDS:FIELDS + width].copy())
                    if decode is not None and not np.isnan(f[FIELDS]) else {})
-        return Message(self.ids[s], t, f[:3].copy(), f[3:6].copy(), float(f[6]), payload)
+        return Message(self.ids[s], t, f[:3], f[3:6], heading, payload)
+
+
+@cached_njit
+def _changed_pairs(sent_at, seen):  # pragma: no cover - compiled
+    """The (receiver, sender) pairs whose newest send time (s) differs from ``seen`` (updated
+    to it): receivers, senders, times, ordered by sender then time (numpy's
+    ``lexsort((t, s))`` of the pairs in row order), and whether each starts a new message."""
+    n_r, n_s = sent_at.shape
+    m = 0
+    for i in range(n_r):
+        for j in range(n_s):
+            if sent_at[i, j] != seen[i, j]:
+                m += 1
+    r, s, t = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m)
+    k = 0
+    for i in range(n_r):
+        for j in range(n_s):
+            if sent_at[i, j] != seen[i, j]:
+                r[k], s[k], t[k] = i, j, sent_at[i, j]
+                seen[i, j] = sent_at[i, j]
+                k += 1
+    by_t = np.argsort(t, kind="mergesort")  # stable sorts: by time, then by sender
+    order = by_t[np.argsort(s[by_t], kind="mergesort")]
+    r, s, t = r[order], s[order], t[order]
+    first = np.ones(m, np.bool_)
+    for k in range(1, m):
+        first[k] = s[k] != s[k - 1] or t[k] != t[k - 1]
+    return r, s, t, first
