@@ -729,6 +729,17 @@ def _interrupted(argv) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    code = _command(argv)
+    if argv is None:  # the process ends now: its outputs are complete, and a Ctrl-C in the
+        # interpreter's teardown (its exit handlers) killed it by SIGINT (exit -2) instead of
+        # ending with this code
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    return code
+
+
+def _command(argv: list[str] | None) -> int:
+    """The command of ``argv`` (the process's own arguments if None), run; its exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
     d = getattr(args, "duration", None)

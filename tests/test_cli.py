@@ -175,6 +175,30 @@ def test_validate_says_it_is_compiling_the_native_step(tmp_path):
     started.stop()
 
 
+def test_a_signal_once_the_command_is_done_leaves_its_exit_code(tmp_path):
+    # Ctrl-C after a run had written everything, while the interpreter tore down (its exit
+    # handlers, its threads, the native libraries unloading), killed the process by SIGINT: exit
+    # -2 instead of the run's code (seen at random moments on seed 004's silent wreck). The
+    # command, run as the process itself, ignores SIGINT and SIGTERM from the moment its code is
+    # known; called with arguments (from Python) it leaves the handlers as they were.
+    # Reference: a signal sent to the process itself then, and the exit code of validate (0).
+    probe = ("import os, signal, sys\n"
+             "from swarm_sim.cli import main\n"
+             "sys.argv = ['swarm-sim', 'validate', 'usv_station_keeping']\n"
+             "code = main()\n"
+             "os.kill(os.getpid(), signal.SIGINT)\n"
+             "os.kill(os.getpid(), signal.SIGTERM)\n"
+             "sys.exit(code)\n")
+    res = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=300, env={**os.environ, "MUJOCO_GL": "disable"},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert res.returncode == 0, res.stderr
+    assert "KeyboardInterrupt" not in res.stderr
+    previous = signal.getsignal(signal.SIGINT)
+    assert main(["validate", "usv_station_keeping"]) == 0
+    assert signal.getsignal(signal.SIGINT) is previous
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_while_the_native_step_compiles_exits_130_in_one_line(sig, tmp_path):
     # before: Ctrl-C ended the process by the signal with a raw traceback
