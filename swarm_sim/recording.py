@@ -112,8 +112,9 @@ SEND_EVERY = 1.0  # s of wall time: a short recording's columns are sent at a pe
 class Recorder:
     def __init__(self, path: Path, recording_id: str, chunk_seconds: float = 10.0,
                  flushes: float = float("inf")):
-        """flushes: how many times the recording is expected to flush (its duration over
-        ``chunk_seconds``); a short one gets rerun's footer as it closes (no rewrite)."""
+        """flushes: how many ``chunk_seconds`` periods the recording is expected to span (its
+        duration over ``chunk_seconds``); at most SHORT_FLUSHES, it gets rerun's footer as it
+        closes (no rewrite)."""
         import rerun as rr
         import rerun.blueprint as rrb
 
@@ -412,8 +413,10 @@ class Recorder:
         self._sent_at = time.perf_counter()
 
     def close(self) -> dict:
-        """Send what is buffered, close the file, then give it rerun's footer with its chunks
-        merged (:func:`swarm_sim.rrd.finish`); returns the chunk counts before and after."""
+        """Send what is buffered (the trails at the last sample too) and close the file; a long
+        recording is then given rerun's footer with its chunks merged (:func:`swarm_sim.rrd.finish`),
+        a short one has it from rerun already. Returns the chunk counts before and after the
+        merge (0 and 0 where there was none)."""
         from swarm_sim.rrd import finish
 
         if self._last_t is not None and self._last_t > self._last_chunk:  # the trails at the end

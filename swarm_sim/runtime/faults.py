@@ -121,6 +121,8 @@ class Faults:
         (native ticks): it wakes there, as the Python path is there."""
         dt, total, best = plan.scenario.physics.timestep, plan.total_steps, None
         for f in self.items:
+            if f.onset is None and f.cfg.when is not None and f.watched:  # MuJoCo's callback looks
+                continue
             if f.onset is None:
                 when = f.cfg.at
             elif f.cleared is None and math.isfinite(self._end(f)):
@@ -128,8 +130,6 @@ class Faults:
             else:
                 continue
             first = max(int(math.ceil((when - 1e-9) / dt)), 0)  # the first step at that time
-            if f.onset is None and f.cfg.when is not None and f.watched:  # MuJoCo's callback looks
-                continue
             if f.onset is None and f.cfg.when is not None:  # armed: each instant from then on
                 at = plan.schedule.next_step(max(first - 1, step), total)
             else:
