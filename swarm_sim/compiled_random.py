@@ -138,3 +138,21 @@ def uniform_into(words_, low, high, out):
     span = high - low
     for k in range(flat.shape[0]):
         flat[k] = low + span * ((next64(s, inc) >> uint64(11)) * (1.0 / 9007199254740992.0))
+
+
+@njit(cache=True)
+def uniform_keys_into(prefix, first, low, high, out):
+    """out[j] = ``numpy.random.default_rng([*prefix, first + j]).uniform(low, high, out[j].size)``
+    for every j: the draws of consecutive keys at once (prefix: the leading keys' 32-bit words
+    as :func:`words` gives them; first >= 0)."""
+    n = prefix.shape[0]
+    entropy = np.zeros(n + 2, np.uint64)
+    entropy[:n] = prefix
+    for j in range(out.shape[0]):
+        key = uint64(first + j)
+        entropy[n] = key & M32
+        size = n + 1
+        if key >> uint64(32):
+            entropy[n + 1] = key >> uint64(32)
+            size = n + 2
+        uniform_into(entropy[:size], low, high, out[j])

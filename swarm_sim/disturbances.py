@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_sim.compiled_random import uniform_into, words
+from swarm_sim.compiled_random import uniform_into, uniform_keys_into, words
 
 
 class Disturbances:
@@ -40,6 +40,17 @@ class Disturbances:
                 self._cache.clear()
             self._cache[key] = draw
         return self._cache[key]
+
+    def draws_into(self, k: int, first: int, out: np.ndarray) -> None:
+        """The unit draws (before the amplitude) of disturbance ``k``'s intervals ``first``,
+        ``first + 1``, ... into out (count, N, 6), the same numbers as :meth:`_random` gives
+        one interval at a time."""
+        c = self.items[k][1]
+        if c.distribution == "uniform":
+            uniform_keys_into(words((self.seed, k)), first, -1.0, 1.0, out)
+        else:
+            for j in range(len(out)):
+                out[j] = self._random(k, c, first + j)
 
     def rows(self, times) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`__call__` at several times (s) at once, the same operations element by

@@ -5,7 +5,7 @@ for bit, so that a random disturbance's samples are those the numpy generators d
 import numpy as np
 import pytest
 
-from swarm_sim.compiled_random import uniform_into, words
+from swarm_sim.compiled_random import uniform_into, uniform_keys_into, words
 
 
 @pytest.mark.parametrize("key", [[0], [2, 0, 0], [2, 0, 1], [7, 3, 123456], [2**40, 1, 7],
@@ -31,3 +31,13 @@ def test_many_keys_and_other_bounds_are_numpys():
 def test_negative_words_are_refused():
     with pytest.raises(ValueError, match="non-negative"):
         words([1, -2])
+
+
+@pytest.mark.parametrize("prefix, first", [((0, 0), 0), ((2, 1), 4090), ((2**40, 3), 2**32 - 2)])
+def test_consecutive_keys_at_once_are_numpys_one_by_one(prefix, first):
+    # a window of intervals' draws (a random disturbance's), across a key that needs two words
+    got = np.empty((5, 3, 6))
+    uniform_keys_into(words(prefix), first, -1.0, 1.0, got)
+    for j in range(5):
+        want = np.random.default_rng([*prefix, first + j]).uniform(-1.0, 1.0, (3, 6))
+        assert np.array_equal(got[j], want)

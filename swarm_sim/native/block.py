@@ -213,8 +213,7 @@ class NativeBlock:
                 base, draws = self.arrays["d_draw_base"], self.arrays["d_draws"]
                 return self.prepare(t0, t1)
             base[k] = lo
-            for j in range(window):
-                draws[k, j] = dist._random(k, c, lo + j)
+            dist.draws_into(k, lo, draws[k])
 
     def rewind(self, world) -> None:
         """A new episode of the same world: its disturbances (a new seed), nothing drawn yet."""
