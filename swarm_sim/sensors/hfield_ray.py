@@ -82,6 +82,17 @@ def _cell_hit(p, v, data, nrow, ncol, sx, sy, sz, dx, dy, r, c):
 
 
 @njit(cache=True)
+def _above_cell(p, v, data, ncol, sz, r, c, t_in, t_out):
+    """Whether the ray stays above all four corners of cell (r, c) from t_in to t_out, where it
+    crosses the cell's footprint: then neither triangle can hold a hit (each lies between its
+    corners' heights), and the two triangle tests are skipped. The margin (1 um) is far above
+    the rounding of the walk's accumulated crossing distances."""
+    top = max(max(data[r * ncol + c], data[r * ncol + c + 1]),
+              max(data[(r + 1) * ncol + c], data[(r + 1) * ncol + c + 1])) * sz
+    return min(p[2] + t_in * v[2], p[2] + t_out * v[2]) > top + 1e-6
+
+
+@njit(cache=True)
 def ray_hfield_local(p, v, data, nrow, ncol, size, cutoff):
     """Distance (m) along the ray p + t v (geom frame, |v| = 1) to the height field, or -1."""
     sx, sy, sz, base = size[0], size[1], size[2], size[3]
@@ -131,12 +142,17 @@ def ray_hfield_local(p, v, data, nrow, ncol, size, cutoff):
         tmax_y, tdelta_y = (ny - p[1]) / v[1], dy / abs(v[1])
     else:
         tmax_y, tdelta_y = np.inf, np.inf
+    t_in, first = t0, True
     while True:
-        t = _cell_hit(p, v, data, nrow, ncol, sx, sy, sz, dx, dy, r, c)
-        if t >= 0.0 and t <= cutoff and (best < 0.0 or t < best):
-            return t
-        if min(tmax_x, tmax_y) > t1:
+        t_out = min(tmax_x, tmax_y)
+        if first or not _above_cell(p, v, data, ncol, sz, r, c, t_in, t_out):
+            t = _cell_hit(p, v, data, nrow, ncol, sx, sy, sz, dx, dy, r, c)
+            if t >= 0.0 and t <= cutoff and (best < 0.0 or t < best):
+                return t
+        first = False
+        if t_out > t1:
             return best
+        t_in = t_out
         if tmax_x < tmax_y:
             c += step_c
             tmax_x += tdelta_x
