@@ -326,6 +326,75 @@ def test_python_senders_on_compiled_radio_carry_what_the_python_graph_carries(la
         assert stats["event_triggered"] == python.comms.statistics(T)["event_triggered"]
 
 
+@register("test_toward_heard_late")
+class TowardLastHeard(Controller):
+    """A user's law that keeps its inbox and steers by it at its next tick (reading it only
+    then: compiled radio's inbox is filled when first read, as the tables were at its tick)."""
+
+    outputs = ("force_x", "torque_z")
+    defaults = {"gain": 4.0}
+
+    def reset(self) -> None:
+        self.kept = {}
+
+    def step(self, t, obs, neighbours, target) -> dict:
+        fx, tz = _toward_heard(t, obs.position, obs.heading, self.kept, self.p["gain"])
+        self.kept = neighbours
+        return {"force_x": fx, "torque_z": tz}
+
+
+def test_an_inbox_read_a_tick_late_is_the_one_of_its_tick():
+    # the law reads at tick k + 1 the inbox it was given at tick k, after the tables have
+    # changed: the same runs as on the Python graph (whose inboxes are copies made at the tick)
+    fleet = _two_networks(_usv_fleet(4))
+    for v in fleet["vehicles"].values():
+        v["controller"] = {"type": "test_toward_heard_late", "rate": 50}
+    native, _, _ = _carried_alike(fleet, 3.0)
+    assert native.comms.radio is not None and native.comms.radio.python_senders
+
+
+def test_an_inbox_filled_when_read_is_the_dict_it_reads():
+    # LazyInbox against the plain dict its rows give: every way a law might look at it
+    import copy
+    import pickle
+
+    from swarm_sim.comms.radio import LazyInbox
+
+    class Rows:
+        reads = 0
+
+        def __getitem__(self, k):
+            Rows.reads += 1
+            return {"a": 1.0, "b": 2.0} if k == 0 else {}
+
+    rows = Rows()
+    box, empty = LazyInbox(rows, 0), LazyInbox(rows, 1)
+    assert Rows.reads == 0  # made, not read
+    assert isinstance(box, dict) and box == {"a": 1.0, "b": 2.0} and Rows.reads == 1
+    assert len(box) == 2 and list(box) == ["a", "b"] and "a" in box and box.get("c") is None
+    assert dict(box) == {**box} == box.copy() == {"a": 1.0, "b": 2.0}
+    assert list(box.items()) == [("a", 1.0), ("b", 2.0)] and Rows.reads == 1  # read once
+    assert not empty and len(empty) == 0 and empty == {}
+    fresh = LazyInbox(rows, 0)
+    assert {} != fresh and fresh == {"a": 1.0, "b": 2.0}  # the reflected comparison fills it
+    for made in (LazyInbox(rows, 0), LazyInbox(rows, 0)):
+        assert type(pickle.loads(pickle.dumps(made))) is dict
+        assert copy.deepcopy(made) == {"a": 1.0, "b": 2.0}
+    mutated = LazyInbox(rows, 0)
+    mutated["c"] = 3.0  # the law's own: filled first, then changed
+    del mutated["a"]
+    assert mutated == {"b": 2.0, "c": 3.0} and mutated.pop("b") == 2.0
+    assert repr(LazyInbox(rows, 0)) == repr({"a": 1.0, "b": 2.0})
+
+    def keywords(**kw):
+        return kw
+
+    assert keywords(**LazyInbox(rows, 0)) == {"a": 1.0, "b": 2.0}
+    merged = {"z": 0.0}
+    merged.update(LazyInbox(rows, 0))
+    assert merged == {"z": 0.0, "a": 1.0, "b": 2.0}
+
+
 def test_python_senders_on_compiled_radio_go_on_exactly_from_a_checkpoint(tmp_path):
     # saved mid-run with copies pending on a delayed acoustic network; resumed in a new runner
     # (the inbox Messages are a cache made again from the tables): the same run, bit for bit
@@ -373,3 +442,35 @@ def test_a_pickled_radio_keeps_its_counts_on_the_networks():
     copy.radio.links[0, 0, 1, 0] += 1  # the sent table of network 0, link uav -> usv1
     assert copy.networks[0].counts.sent[1, 0] == runner.comms.networks[0].counts.sent[1, 0] + 1
     assert copy.series() == runner.comms.series()
+
+
+def test_an_observer_with_a_per_vehicle_command_hook_hears_every_tick_of_every_law():
+    # an Observer overriding only ``command``: the per-vehicle laws' commands of a tick come to
+    # it one by one in vehicle order (Observer.commands), a group's row by row; reference: the
+    # ticks of a 50 Hz law over 1 s (51) for each vehicle, each the law's own command
+    from swarm_sim.runtime.observers import Observer
+
+    class Heard(Observer):
+        def __init__(self):
+            self.calls = []
+
+        def command(self, runner, vehicle_id, t, command):
+            self.calls.append((vehicle_id, t, dict(command)))
+
+    fleet = _two_networks(_usv_fleet(4))
+    ids = list(fleet["vehicles"])
+    for k, v in enumerate(fleet["vehicles"].values()):
+        v["controller"] = {"type": "test_toward_heard" if k < 3 else "test_toward_heard_batch",
+                           "rate": 50}
+    heard = Heard()
+    runner = Runner(prepare(fleet, duration=1.0), [heard])
+    runner.reset()
+    assert runner.run()[0] == "ok"
+    for vid in ids:
+        mine = [(t, c) for v, t, c in heard.calls if v == vid]
+        assert [round(t, 6) for t, _ in mine] == [round(0.02 * k, 6) for k in range(51)]
+        assert all(set(c) == {"force_x", "torque_z"} for _, c in mine)
+    first = [v for v, t, _ in heard.calls if t == 0.0]
+    assert first == ids  # in vehicle order at a tick
+    last = runner.agents[ids[0]].vehicle.achieved
+    assert last is not None

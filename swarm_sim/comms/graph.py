@@ -31,7 +31,7 @@ import numpy as np
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
 from swarm_sim.comms.medium import EPS, Network, Transmission, distance
-from swarm_sim.comms.radio import CompiledRadio, why_not_compiled
+from swarm_sim.comms.radio import CompiledRadio, LazyInbox, why_not_compiled
 
 ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
 SMALL_DELIVERY = 24  # (receiver, message) pairs: fewer are delivered one by one, more in one update
@@ -53,11 +53,13 @@ class Inboxes(Mapping):
         return {ids[s]: row[s] for s in g.heard_order[r]}
 
     def boxes(self, receivers: list[str]) -> Sequence[dict[str, Message]]:
-        """``[inboxes[r] for r in receivers]``, read at once (from compiled radio, when first
-        indexed: :class:`swarm_sim.comms.radio.InboxRows`)."""
+        """``[inboxes[r] for r in receivers]``; from compiled radio each a fresh dict filled
+        when first looked at, all of them read at once then
+        (:class:`swarm_sim.comms.radio.LazyInbox` of one :class:`~swarm_sim.comms.radio.InboxRows`)."""
         g = self.graph
         if g.radio is not None:
-            return g.radio.inbox_rows([g.index[r] for r in receivers])
+            rows = g.radio.inbox_rows([g.index[r] for r in receivers])
+            return [LazyInbox(rows, k) for k in range(len(receivers))]
         return [self[r] for r in receivers]
 
     def __iter__(self):

@@ -94,6 +94,52 @@ class InboxRows(Sequence):
         return repr(self.read())
 
 
+class LazyInbox(dict):
+    """One receiver's inbox of :class:`InboxRows` (sender id -> newest Message), a dict filled
+    when it is first looked at: a per-vehicle law that never reads its neighbours costs no
+    inbox. Every dict method fills it first; a copy or a pickle of it is a plain dict. It is a
+    fresh object at each tick, the law's own to keep or change, and what it holds is the
+    tables as they were at its tick (the rows are read before the tables next change). Only
+    C code that reads a dict's storage without its methods (``json``'s encoder, ``dict.items(box)``
+    called on the base class) sees it empty before it is read."""
+
+    __slots__ = ("_rows", "_k")
+
+    def __init__(self, rows: InboxRows, k: int):
+        super().__init__()
+        self._rows, self._k = rows, k
+
+    def _fill(self) -> None:
+        rows, self._rows = self._rows, None
+        dict.update(self, rows[self._k])
+
+    def __reduce_ex__(self, protocol):
+        return dict, (dict(self.items()),)
+
+    def __reduce__(self):
+        return self.__reduce_ex__(2)
+
+
+def _filling(name: str):
+    base = getattr(dict, name)
+
+    def method(self, *args, **kwargs):
+        if self._rows is not None:
+            self._fill()
+        return base(self, *args, **kwargs)
+
+    method.__name__ = method.__qualname__ = name
+    method.__doc__ = base.__doc__
+    return method
+
+
+for _name in ("__getitem__", "__contains__", "__iter__", "__len__", "__repr__", "__eq__", "__ne__",
+              "__or__", "__ror__", "__ior__", "__reversed__", "__setitem__", "__delitem__",
+              "__sizeof__", "get", "keys", "values", "items", "copy", "pop", "popitem",
+              "setdefault", "update", "clear"):
+    setattr(LazyInbox, _name, _filling(_name))
+
+
 class CompiledRadio:
     """The pending arrivals, inbox tables and counts of a graph's networks, and the
     block of their addresses the compiled loops work on. ``payloads``: sender id -> (width,

@@ -17,6 +17,7 @@ import inspect
 import numpy as np
 
 from swarm_sim.api import Controller, Message, Observation
+from swarm_sim.comms.radio import LazyInbox
 from swarm_sim.runtime.targets import time_only
 
 
@@ -194,9 +195,19 @@ class Agent:
             signals = self.signals
             signals.update(self.sensor_signals)
             return None
-        command = self.controller.step(t, obs, dict(inbox), target)
+        # the law's own dict: a fresh one from compiled radio (filled when read), else a copy
+        command = self.controller.step(t, obs, inbox if type(inbox) is LazyInbox else dict(inbox),
+                                       target)
         self.take_signals(self.controller.signals)
         return command
+
+
+_FLOAT = frozenset((float,))
+
+
+def numbers(values) -> bool:
+    """Whether all these values are single numbers (floats or ints), not vectors."""
+    return set(map(type, values)) <= _FLOAT or all(isinstance(v, (float, int)) for v in values)
 
 
 @functools.cache
@@ -222,7 +233,7 @@ class CommandAppliers:
             return
         sets: dict = {}
         for vehicle, command in decided:
-            if not all(isinstance(v, (float, int)) for v in command.values()):
+            if not numbers(command.values()):
                 vehicle.command(**command)  # vectors: its own command
                 continue
             sets.setdefault((type(vehicle), tuple(command)), []).append((vehicle, command))

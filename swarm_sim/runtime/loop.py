@@ -454,6 +454,9 @@ class Runner:
         if sends is not None:
             comms.radio.reserve(self._one_each)  # room for a message from every vehicle
         in_blocks = set()  # the groups whose messages went as a block of rows
+        if sends is not None and solo and len(solo) == len(due) and self.faults is None:
+            sends.append(self._solo_sends)  # every due vehicle's law per vehicle: one block
+            due = ()
         for j, agent in enumerate(due):
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
@@ -502,12 +505,17 @@ class Runner:
         at = [members[a.id] for a in agents]
         pos, vel, rpy, vel_body, w = navigation.measure(t, table[rows[at]], at)
         true = table[rows[at], K.POS:K.POS + 3]
+        error = pos - true
         out = {}
         for k, agent in enumerate(agents):
             o = Observation(t, pos[k], vel[k], rpy[k], vel_body[k], w[k])
-            agent.nav_error = pos[k] - true[k]
+            agent.nav_error = error[k]
             o.obstacles, o.vehicles_near, o.achieved = agent.surroundings(true[k], pos[k])
             out[agent.id] = o
+        if self.comms.radio is not None:  # their messages as one block, should they all send
+            index = self.comms.index
+            self._solo_sends = (np.array([index[a.id] for a in agents], np.int64), pos, vel,
+                                rpy[:, 2])
         return out
 
     def _broadcast(self, agent, t: float, position, velocity, heading: float, true_pos) -> None:
@@ -535,9 +543,10 @@ class Runner:
         inbox = self.comms.inbox
         alone = ([a.id for a in due if a.group is None and a.native is None]
                  if self._any_alone else [])
-        boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once
+        boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once, when read
         acted: set = set()
-        decided = []  # the per-vehicle laws' (vehicle, command), applied together below
+        decided = []  # the per-vehicle laws' (agent, command), applied together below
+        told = 0  # how many of them the command observers have heard
         for agent in due:
             group = agent.group
             if agent.native is not None:
@@ -550,20 +559,29 @@ class Runner:
             if group is None:
                 command = agent.decide(t, obs[agent.id], boxes[agent.id])
                 if command is not None:
-                    decided.append((agent.vehicle, command))
-                    for o in self._command_observers:
-                        o.command(self, agent.id, t, command)
+                    decided.append((agent, command))
             elif id(group) not in acted:
                 acted.add(id(group))
                 command = group.act(t, self._batches[id(group)], inbox)
+                told = self._tell_commands(t, decided, told)  # the observers hear vehicle order
                 for o in self._command_observers:
                     o.group_command(self, group.ids, t, command)
             if self.mission is not None:
                 self._learn(t, agent)
         if decided:
-            self._solo_appliers.apply(decided)
+            self._solo_appliers.apply([(a.vehicle, c) for a, c in decided])
+            self._tell_commands(t, decided, told)
         if self.faults is not None and self.faults.rate_limits:
             self.faults.after_act(self.world, t, {a.id for a in due})
+
+    def _tell_commands(self, t: float, decided: list, told: int) -> int:
+        """The per-vehicle laws' commands decided since the first ``told`` to the command
+        observers in one call; returns how many they have heard."""
+        if len(decided) > told and self._command_observers:
+            pairs = [(a.id, c) for a, c in decided[told:]]
+            for o in self._command_observers:
+                o.commands(self, t, pairs)
+        return len(decided)
 
     def _learn(self, t: float, agent) -> None:
         """After the mission's hub has acted at t (s): what its book holds anew, as events."""

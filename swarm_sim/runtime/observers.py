@@ -33,6 +33,12 @@ class Observer:
 
     def command(self, runner, vehicle_id: str, t: float, command: dict) -> None: ...
 
+    def commands(self, runner, t: float, decided: list) -> None:
+        """The per-vehicle laws' commands at tick t, (vehicle id, command) pairs in vehicle
+        order (after the instant's groups). By default :meth:`command` for each in turn."""
+        for vid, command in decided:
+            self.command(runner, vid, t, command)
+
     def group_command(self, runner, ids: tuple, t: float, command: dict) -> None:
         """A control group's command at tick t: keyword -> (N,) or (N, k) array, row i for
         vehicle ids[i]. By default :meth:`command` for each vehicle in turn."""
@@ -80,7 +86,7 @@ def hears_commands(observer) -> bool:
     """Whether an observer overrides a command hook (the runner calls only those per tick)."""
     cls = type(observer)
     return any(getattr(cls, name) is not getattr(Observer, name)
-               for name in ("command", "group_command", "group_commands"))
+               for name in ("command", "commands", "group_command", "group_commands"))
 
 
 class TimeSeries(Observer):
@@ -259,6 +265,7 @@ class Encounters(Observer):
             runner.emit_event(t[j], text, p, level)
 
 
+_FLOAT = frozenset((float,))
 PENDING_TICKS = 64  # a Python group's ticks whose commands are added to the statistics at once
 
 
@@ -279,21 +286,30 @@ class CommandStatistics(Observer):
         self._solo_pending: dict = {}  # vehicle id -> (times, channels, their values) not yet added
 
     def command(self, runner, vehicle_id, t, command) -> None:
-        """A per-vehicle law's command at tick t, kept (its channels flattened) and added with
-        the next ones of the same channels at once, as one row (the same sums in the same
-        order as one tick at a time)."""
-        flat = flatten_command(command)
-        keys = tuple(flat)
-        pending = self._solo_pending.get(vehicle_id)
-        if pending is not None and pending[1] != keys:
-            self._add_solo(vehicle_id)
-            pending = None
-        if pending is None:
-            pending = self._solo_pending[vehicle_id] = ([], keys, [])
-        pending[0].append(t)
-        pending[2].append(list(flat.values()))
-        if len(pending[0]) >= PENDING_TICKS:
-            self._add_solo(vehicle_id)
+        self.commands(runner, t, ((vehicle_id, command),))
+
+    def commands(self, runner, t, decided) -> None:
+        """Per-vehicle laws' commands at tick t, each kept (its channels flattened) and added
+        with the vehicle's next ones of the same channels at once, as one row (the same sums in
+        the same order as one tick at a time)."""
+        solo = self._solo_pending
+        for vehicle_id, command in decided:
+            values = list(command.values())
+            if set(map(type, values)) <= _FLOAT:  # already flat
+                keys = tuple(command)
+            else:
+                flat = flatten_command(command)
+                keys, values = tuple(flat), list(flat.values())
+            pending = solo.get(vehicle_id)
+            if pending is not None and pending[1] != keys:
+                self._add_solo(vehicle_id)
+                pending = None
+            if pending is None:
+                pending = solo[vehicle_id] = ([], keys, [])
+            pending[0].append(t)
+            pending[2].append(values)
+            if len(pending[0]) >= PENDING_TICKS:
+                self._add_solo(vehicle_id)
 
     def _add_solo(self, vehicle_id: str) -> None:
         times, keys, values = self._solo_pending.pop(vehicle_id)
