@@ -53,9 +53,17 @@ class Inboxes(Mapping):
         return {ids[s]: row[s] for s in g.heard_order[r]}
 
     def boxes(self, receivers: list[str]) -> Sequence[dict[str, Message]]:
-        """``[inboxes[r] for r in receivers]``; from compiled radio each a fresh dict filled
-        when first looked at, all of them read at once then
-        (:class:`swarm_sim.comms.radio.LazyInbox` of one :class:`~swarm_sim.comms.radio.InboxRows`)."""
+        """``[inboxes[r] for r in receivers]``, read at once (from compiled radio, when first
+        indexed: :class:`swarm_sim.comms.radio.InboxRows`)."""
+        g = self.graph
+        if g.radio is not None:
+            return g.radio.inbox_rows([g.index[r] for r in receivers])
+        return [self[r] for r in receivers]
+
+    def each_box(self, receivers: list[str]) -> list[dict[str, Message]]:
+        """:meth:`boxes` as one dict per receiver, each the receiver's own; from compiled radio
+        a fresh dict filled when first looked at (:class:`swarm_sim.comms.radio.LazyInbox`),
+        all of them read at once then."""
         g = self.graph
         if g.radio is not None:
             rows = g.radio.inbox_rows([g.index[r] for r in receivers])

@@ -22,6 +22,7 @@ from swarm_sim.native import kinematics
 from swarm_sim.runtime.targets import FormationSlotRows
 from swarm_sim.sensors.navigation import NavigationGroup
 from swarm_sim.sensors.proximity import sense_rows
+from swarm_sim.vehicles.base import achieved_block
 
 
 def group_key(vehicle_plan) -> tuple | None:
@@ -52,6 +53,9 @@ class ControlGroup:
         self.senders = None  # the members' indices in the comms (set by the runner's comms)
         self._broadcast_at: float | None = None
         self._payloads: list[dict] = []
+        self._vehicles = [a.vehicle for a in self.agents]
+        self._untargeted = all(a.target is None and a.book is None for a in self.agents)
+        self._nones = [None] * len(self.agents)
         self._senses_nothing_else = all(a.grid is None and a.proximity is None for a in self.agents)
         # members whose targets are formation slots from the leader's state: computed as rows
         first = next((a.target for a in self.agents
@@ -70,7 +74,9 @@ class ControlGroup:
         if self._senses_nothing_else:  # no grid, no proximity sensor: only the achieved commands
             for agent, error in zip(self.agents, pos - true):
                 agent.nav_error = error
-            achieved = achieved_rows([a.vehicle.achieved for a in self.agents])
+            achieved = achieved_block(self._vehicles)
+            if achieved is None:
+                achieved = achieved_rows([a.vehicle.achieved for a in self.agents])
             return ObservationBatch(t, self.ids, pos, vel, rpy, vel_body, w, None, None, achieved,
                                     measured)
         obstacles, near, achieved = [], [], []
@@ -99,7 +105,9 @@ class ControlGroup:
         agents = self.agents
         read = getattr(inbox, "boxes", None)
         boxes = read(self.ids) if read is not None else [inbox[a.id] for a in agents]
-        if self.slot_rows is None:
+        if self._untargeted:  # no member has a target or a book: nothing to prepare
+            targets = TargetBatch.stack(self._nones)
+        elif self.slot_rows is None:
             targets = TargetBatch.stack([a.prepare(t, boxes[i] if a.prepare_reads_inbox else {})
                                          for i, a in enumerate(agents)])
         elif not self.others:  # all formation slots from the leader's state: one pass

@@ -457,7 +457,10 @@ class Runner:
         if sends is not None and solo and len(solo) == len(due) and self.faults is None:
             sends.append(self._solo_sends)  # every due vehicle's law per vehicle: one block
             due = ()
-        for j, agent in enumerate(due):
+        j, n_due = 0, len(due)
+        while j < n_due:
+            agent = due[j]
+            j += 1
             group = agent.group
             if agent.native is not None:  # its tick runs compiled, here at its place in order
                 agent.native.observe_now(t)
@@ -477,9 +480,11 @@ class Runner:
                 batch = batches[id(group)] = group.observe(t, table)
                 if self.faults is not None:
                     fault_rows(self, t, batch)
-                if sends is not None and due[j:j + len(group.agents)] == group.agents:
+                if sends is not None and due[j - 1:j - 1 + len(group.agents)] == group.agents:
                     sends.append((group.senders, batch.position, batch.velocity, batch.rpy[:, 2]))
                     in_blocks.add(id(group))  # its members in a row: their messages at once
+                    j += len(group.agents) - 1
+                    continue
             if id(group) in in_blocks:
                 continue
             i = agent.row
@@ -543,11 +548,14 @@ class Runner:
         inbox = self.comms.inbox
         alone = ([a.id for a in due if a.group is None and a.native is None]
                  if self._any_alone else [])
-        boxes = dict(zip(alone, inbox.boxes(alone))) if alone else {}  # read at once, when read
+        boxes = dict(zip(alone, inbox.each_box(alone))) if alone else {}  # read at once, when read
         acted: set = set()
         decided = []  # the per-vehicle laws' (agent, command), applied together below
         told = 0  # how many of them the command observers have heard
-        for agent in due:
+        j, n_due, learns = 0, len(due), self.mission is not None
+        while j < n_due:
+            agent = due[j]
+            j += 1
             group = agent.group
             if agent.native is not None:
                 if agent.book is not None:  # what it heard, before its law acts (Agent.prepare)
@@ -566,7 +574,10 @@ class Runner:
                 told = self._tell_commands(t, decided, told)  # the observers hear vehicle order
                 for o in self._command_observers:
                     o.group_command(self, group.ids, t, command)
-            if self.mission is not None:
+                if not learns and due[j - 1:j - 1 + len(group.agents)] == group.agents:
+                    j += len(group.agents) - 1  # its members in a row: all acted
+                    continue
+            if learns:
                 self._learn(t, agent)
         if decided:
             self._solo_appliers.apply([(a.vehicle, c) for a, c in decided])

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import functools
 import io
 
 import numpy as np
@@ -502,13 +503,19 @@ class Recording(Observer):
 
 
 def _vehicle_mesh(world, vid):
-    """The vehicle's visual mesh (its hull, or the quadrotor's body) in its body frame."""
-    import trimesh
-
+    """The vehicle's visual mesh (its hull, or the quadrotor's body) in its body frame, to be
+    read only (one per mesh file and process: a sweep's runs load each once)."""
     root = world.vehicle_roots[vid]
     for geom_name in ("hull", "body"):
         g = root.find("geom", geom_name)
         if g is not None and g.mesh is not None:
             f = g.mesh.file
-            return trimesh.load(io.BytesIO(f.contents), file_type=f.extension.lstrip("."))
+            return _mesh_of(f.contents, f.extension.lstrip("."))
     return None
+
+
+@functools.lru_cache(maxsize=32)
+def _mesh_of(contents: bytes, file_type: str):
+    import trimesh
+
+    return trimesh.load(io.BytesIO(contents), file_type=file_type)

@@ -102,8 +102,27 @@ class Vehicle:
     adapter_name: str = ""
     floats = False  # surface craft: z = None starts them at their equilibrium height
     # what the allocation realised of the last wrench command (keyword -> N or N m), if the
-    # adapter reports it
-    achieved: dict | None = None
+    # adapter reports it: a dict, or (keywords, rows (n, k), i) for row i of a batched
+    # applier's, made a dict when read (:attr:`achieved`)
+    _achieved: dict | tuple | None = None
+
+    @property
+    def achieved(self) -> dict | None:
+        """What the allocation realised of the last wrench command (keyword -> N or N m), if
+        the adapter reports it, else None."""
+        a = self._achieved
+        if type(a) is tuple:
+            keys, rows, i = a
+            a = self._achieved = dict(zip(keys, rows[i].tolist()))
+        return a
+
+    @achieved.setter
+    def achieved(self, value: dict | None) -> None:
+        self._achieved = value
+
+    def achieve_row(self, keys: tuple, rows: np.ndarray, i: int) -> None:
+        """:attr:`achieved` is row i of ``rows`` (n, len(keys)), in the keywords' order."""
+        self._achieved = (keys, rows, i)
 
     def __init__(self, spec: VehicleSpec, params: dict[str, np.ndarray], texts: dict[str, str],
                  model: mujoco.MjModel, index: int):
@@ -236,3 +255,20 @@ def register_adapter(cls: type[Vehicle]) -> type[Vehicle]:
     """Class decorator: make an adapter available to models by its ``adapter_name``."""
     ADAPTERS[cls.adapter_name] = cls
     return cls
+
+
+def achieved_block(vehicles: list) -> dict | None:
+    """The vehicles' :attr:`Vehicle.achieved` as keyword -> (N,) in sorted keyword order (as
+    :func:`swarm_sim.api.achieved_rows` makes them from the dicts), when they are the rows of
+    one batched applier's last command in this order; else None."""
+    first = vehicles[0]._achieved
+    if type(first) is not tuple:
+        return None
+    keys, rows, _ = first
+    if len(rows) != len(vehicles):
+        return None
+    for i, v in enumerate(vehicles):
+        a = v._achieved
+        if type(a) is not tuple or a[1] is not rows or a[2] != i:
+            return None
+    return {k: rows[:, j].copy() for j, k in sorted(enumerate(keys), key=lambda jk: jk[1])}

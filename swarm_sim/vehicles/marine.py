@@ -289,16 +289,17 @@ class AllocatedCommands:
         if "force_x" not in command:
             self.one_by_one(**command)
             return
-        n = len(self.vehicles)
-        wrench = np.column_stack([np.broadcast_to(np.asarray(command.get(k, 0.0), float), (n,))
-                                  for k in self.keys])
+        wrench = np.empty((len(self.vehicles), len(self.keys)))
+        for j, k in enumerate(self.keys):
+            wrench[:, j] = command.get(k, 0.0)  # a number for all, or one per vessel
         ctrl = self.vehicles[0].data.ctrl
         for rows, (B, pinv, k_pos, k_neg, lo, hi, t_lo, t_hi), ctrl_ids in self.sets:
             k, m = B.shape
             T, speeds, achieved = np.empty((len(rows), m)), np.empty((len(rows), m)), np.empty((len(rows), k))
             allocation.speeds(B, pinv, t_lo, t_hi, k_pos, k_neg, lo, hi, wrench[rows], T, speeds, achieved)
-            for i, a in zip(rows.tolist(), achieved.tolist()):
-                self.vehicles[i].achieved = dict(zip(self.keys, a))
+            vehicles, keys = self.vehicles, self.keys
+            for j, i in enumerate(rows.tolist()):
+                vehicles[i].achieve_row(keys, achieved, j)
             ctrl[ctrl_ids] = speeds
         for i in self.by_inflow.tolist():
             self.vehicles[i].command(**{k: float(wrench[i, j]) for j, k in enumerate(self.keys)})
