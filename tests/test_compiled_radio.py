@@ -474,3 +474,27 @@ def test_an_observer_with_a_per_vehicle_command_hook_hears_every_tick_of_every_l
     assert first == ids  # in vehicle order at a tick
     last = runner.agents[ids[0]].vehicle.achieved
     assert last is not None
+
+
+def test_a_groups_achieved_rows_are_its_vehicles_dicts():
+    # the batched applier keeps the achieved wrench as its rows; the group's observation takes
+    # them as they are. Reference: api.achieved_rows of each vehicle's achieved dict (the
+    # per-vehicle path's), bit for bit; vehicles out of the applier's order fall back to it
+    from swarm_sim.api import achieved_rows
+    from swarm_sim.vehicles.base import achieved_block
+
+    fleet = _two_networks(_usv_fleet(4))
+    for v in fleet["vehicles"].values():
+        v["controller"] = {"type": "test_toward_heard_batch", "rate": 50}
+    runner = Runner(prepare(fleet, duration=1.0))
+    runner.reset()
+    for _ in range(30):
+        runner.step()
+    vehicles = [a.vehicle for a in runner.groups[0].agents]
+    block = achieved_block(vehicles)
+    dicts = achieved_rows([v.achieved for v in vehicles])  # read: each a dict now
+    assert block is not None and list(block) == list(dicts) == ["force_x", "torque_z"]
+    assert all(np.array_equal(block[k], dicts[k]) for k in dicts)
+    assert not np.allclose(block["force_x"], block["force_x"][0])  # rows of their own
+    runner.step()
+    assert achieved_block(vehicles[::-1]) is None and achieved_block(vehicles[:2]) is None
