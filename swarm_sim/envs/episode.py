@@ -143,18 +143,18 @@ class Episode:
 
     def _info(self, diverged: str | None) -> StepInfo:
         r = self.runner
-        snap = r.snapshot(r.time)
+        errors, all_gaps, clearance = r.metrics_now()  # as the run's samples have them
         ids = self.plan.ids
         crashed = r.world.crashed()
         err, gap, clear, crash = {}, {}, {}, {}
         for a in self.agents:
             i = ids.index(a)
-            err[a] = snap.formation_error.get(a, snap.tracking_error.get(a, float("nan")))
-            gaps = np.delete(snap.gaps[i], i)
+            err[a] = errors.get(a, float("nan"))
+            gaps = np.delete(all_gaps[i], i)
             gap[a] = float(gaps.min()) if gaps.size else float("inf")
-            clear[a] = min((float(c[i]) for c in snap.clearance.values()), default=float("inf"))
+            clear[a] = min((float(c[i]) for c in clearance.values()), default=float("inf"))
             crash[a] = bool(crashed[i])
-        return StepInfo(snap.t, err, gap, clear, crash, diverged=diverged)
+        return StepInfo(r.world.time, err, gap, clear, crash, diverged=diverged)
 
     def _finish_recording(self, status: str, message: str) -> None:
         rec = getattr(self, "recording", None)

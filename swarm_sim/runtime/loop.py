@@ -610,6 +610,21 @@ class Runner:
         self._scratch.drain()
         return self._maker.make(self._scratch, np.array([row])).snapshot(0)
 
+    def metrics_now(self) -> tuple[dict, np.ndarray, dict]:
+        """What :meth:`snapshot` gives of the metrics now, and only that: (vehicle id -> its
+        formation error, else its tracking error (m), for the vehicles that have one; the
+        surface gaps (N, N) m; obstacle name -> clearances (N,) m)."""
+        if self._scratch is None:
+            self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 2)
+        ring, mk = self._scratch, self._maker
+        row = ring.take_now(self.world.time, self._step)
+        ring.drain()
+        at = slice(row, row + 1)
+        _, _, ferr, _, terr, gaps, clearance = mk.metrics(ring.out_t[at], ring.out_table[at])
+        errors = {mk.ids[i]: float(terr[0, i]) for i, _ in mk.tracks}
+        errors.update({mk.ids[i]: float(ferr[0, i]) for i in mk.slot_rows})
+        return errors, gaps[0], {k: c[0] for k, c in clearance.items()}
+
     def _warm_samples(self) -> None:
         """The samples' compiled code loaded now, for one sample and for a block (not in the
         run's first ones)."""

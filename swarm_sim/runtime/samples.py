@@ -267,6 +267,22 @@ class SampleMaker:
         """The block of ring ``rows``; ``held``: their signals as kept when they were taken
         (segments (rows, :meth:`signals_of`) in order; default: as they are now)."""
         t, table = ring.out_t[rows], ring.out_table[rows]
+        slots, heading, ferr, herr, terr, gaps, clearance = self.metrics(t, table)
+        runner = self.runner
+        return Samples(
+            t, table, ring.out_ctrl[rows], ring.out_act[rows], ring.out_crashed[rows],
+            ring.out_contacts[rows], slots, heading, ferr, herr, terr, gaps, clearance,
+            self._disturbances(t, table),
+            {net: ring.out_comms[rows, j] for j, net in enumerate(self.networks)},
+            self._signals(ring, rows, held),
+            runner.mission.series() if runner.mission is not None else {},
+            self)
+
+    def metrics(self, t: np.ndarray, table: np.ndarray) -> tuple:
+        """What the run's metrics take of the kinematic rows (T, N, 31) at times t (T,) s: the
+        slots (T, N, 3) and their headings (T, N), the formation, heading and tracking errors
+        (T, N), the surface gaps (T, N, N) and the clearances (obstacle name -> (T, N)), m and
+        rad, NaN where they do not apply (:class:`Samples`)."""
         n_t, n = table.shape[:2]
         slots, heading = np.full((n_t, n, 3), np.nan), np.full((n_t, n), np.nan)
         leader, d, dd, mode = self._slot_inputs(t, table, slots, heading)
@@ -274,16 +290,8 @@ class SampleMaker:
                                          heading, self.floats, self.radii, self._targets(t),
                                          self._track_index)
         pos = table[:, :, K.POS:K.POS + 3]
-        runner = self.runner
-        return Samples(
-            t, table, ring.out_ctrl[rows], ring.out_act[rows], ring.out_crashed[rows],
-            ring.out_contacts[rows], slots, heading, ferr, herr, terr, gaps,
-            {o.name: _distances(o, pos) - self.radii for o in self.obstacles},
-            self._disturbances(t, table),
-            {net: ring.out_comms[rows, j] for j, net in enumerate(self.networks)},
-            self._signals(ring, rows, held),
-            runner.mission.series() if runner.mission is not None else {},
-            self)
+        clearance = {o.name: _distances(o, pos) - self.radii for o in self.obstacles}
+        return slots, heading, ferr, herr, terr, gaps, clearance
 
     def _slot_inputs(self, t, table, slots, heading):
         """What the compiled slots need: the leader's kinematic rows (T, 31), the offsets and
