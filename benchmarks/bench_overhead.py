@@ -6,7 +6,8 @@ written twice: as a batched law (``BatchController``: one call per tick for the 
 plain per-vehicle ``Controller`` (one call per vehicle); beside them a shipped law whose tick
 is compiled (``usv_los_pid``, each vessel on a line of its own: the group ticks inside
 MuJoCo's step, :mod:`swarm_sim.runtime.native_groups`). The run is timed three ways in one
-process, on the same compiled world:
+process, on the same compiled world, in turns (three rounds unless told: each wall is the best
+of its rounds, since a loaded host only ever slows a round):
 
 - *physics*: the world stepped alone between the same instants, commands held (``World.step``);
 - *runner*: ``Runner.step`` to the end with no observers (observe, broadcast, deliver, control,
@@ -112,23 +113,29 @@ def _runner_alone(runner: Runner) -> float:
 
 
 def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0,
-            law: str = "batched") -> dict:
+            law: str = "batched", rounds: int = 3) -> dict:
     """Walls (s) of the physics alone, the bare runner and the unrecorded run, and the overhead
-    per vehicle-instant (us) of the latter two, for the ``law`` (batched or per-vehicle)."""
+    per vehicle-instant (us) of the latter two, for the ``law`` (batched or per-vehicle): the
+    three timed in turns, ``rounds`` times, each wall the best of its rounds (a loaded host
+    slows a round, never speeds it up)."""
     plan = prepare(scenario(vehicles, duration, rate, law))
     runner = Runner(plan)
     runner.reset()
     _runner_alone(runner)  # warm-up: first calls, caches
-    physics = _physics_alone(runner)
-    bare = _runner_alone(runner)
-    t0 = time.perf_counter()
-    runner.reset()  # what execute does first: the world built again
-    build = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    result = execute(plan, out_dir=None, record=False)
-    run = time.perf_counter() - t0 - build
-    if result.status != "ok":
-        raise RuntimeError(f"the benchmark's run ended {result.status}")
+    physics = bare = run = build = float("inf")
+    for _ in range(rounds):
+        physics = min(physics, _physics_alone(runner))
+        bare = min(bare, _runner_alone(runner))
+        t0 = time.perf_counter()
+        runner.reset()  # what execute does first: the world built again
+        built = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        result = execute(plan, out_dir=None, record=False)
+        if result.status != "ok":
+            raise RuntimeError(f"the benchmark's run ended {result.status}")
+        took = time.perf_counter() - t0 - built
+        if took < run:
+            run, build = took, built
     instants = int(round(duration * rate)) + 1
     per = vehicles * instants
     return {"law": law, "vehicles": vehicles, "duration": duration, "rate": rate, "instants": instants,
@@ -154,8 +161,9 @@ def main(argv=None) -> None:
     p.add_argument("--vehicles", type=int, default=20)
     p.add_argument("--duration", type=float, default=60.0, help="simulated s")
     p.add_argument("--rate", type=float, default=50.0, help="control rate, Hz")
+    p.add_argument("--rounds", type=int, default=3, help="turns of the three timings")
     a = p.parse_args(argv)
-    ms = [measure(a.vehicles, a.duration, a.rate, law) for law in LAWS]
+    ms = [measure(a.vehicles, a.duration, a.rate, law, a.rounds) for law in LAWS]
     m = ms[0]
     print(f"{m['vehicles']} USVs, constant command at {m['rate']:g} Hz, {m['duration']:g} s "
           f"simulated ({m['instants']} control instants), no noise, no recording")
