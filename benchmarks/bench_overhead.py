@@ -14,8 +14,8 @@ of its rounds, since a loaded host only ever slows a round):
   apply, and the instant's sampling of the snapshot every sample interval);
 - *run*: ``execute`` without recording, as ``swarm-sim run --no-record`` (the time series,
   encounters and command statistics observers, the summary; no files written), less the time
-  it takes to build the episode's world, measured alone just before (start-up has its own
-  benchmark, ``bench_startup.py``).
+  it takes to build the episode's runner and world as ``execute`` does (a new ``Runner`` reset),
+  measured alone just before (start-up has its own benchmark, ``bench_startup.py``).
 
 The overhead per vehicle-instant is (wall - physics wall) / (N x control instants), in
 microseconds; the issue's target is 5 us. The ratio runner / physics says how much of the run is
@@ -127,7 +127,7 @@ def measure(vehicles: int = 20, duration: float = 60.0, rate: float = 50.0,
         physics = min(physics, _physics_alone(runner))
         bare = min(bare, _runner_alone(runner))
         t0 = time.perf_counter()
-        runner.reset()  # what execute does first: the world built again
+        Runner(plan).reset()  # what execute does first: a runner and its world built anew
         built = time.perf_counter() - t0
         t0 = time.perf_counter()
         result = execute(plan, out_dir=None, record=False)

@@ -60,21 +60,36 @@ def test_a_vehicles_commands_added_in_batches_are_its_commands_added_one_by_one(
 
     from swarm_sim.runtime.observers import CommandStatistics
 
+    # a second vehicle's law returns one dict it changes in place at every tick, numbers only
+    # but for a stretch of vectors whose length changes, and the two come together in one call
     rng = np.random.default_rng(5)
-    one = M.CommandStats(after=3.0)
+    one, other = M.CommandStats(after=3.0), M.CommandStats(after=3.0)
     stats = CommandStatistics()
     agent = SimpleNamespace(controller=object())
     stats.start(SimpleNamespace(plan=SimpleNamespace(scenario=SimpleNamespace(
-        formation=SimpleNamespace(evaluate_after=3.0))), agents={"v": agent}, groups=[]))
+        formation=SimpleNamespace(evaluate_after=3.0))), agents={"v": agent, "w": agent}, groups=[]))
+    reused = {}
     for k in range(300):
         t = 0.02 * k
         command = {"force_x": float(rng.normal()), "torque": tuple(rng.normal(size=3))}
         if 100 <= k < 170:
             command["speed"] = float(rng.normal()) if k != 120 else np.nan
+        reused["force_x"] = float(rng.normal())
+        reused.pop("rotors", None)
+        if 40 <= k < 90:
+            reused["rotors"] = rng.normal(size=4 if k < 60 else 2)
         one.add(t, command)
-        stats.command(None, "v", t, command)
-    np.testing.assert_equal(stats.summary()["v"], one.summary())  # (NaN equal to NaN)
+        other.add(t, dict(reused))
+        if k % 2:
+            stats.command(None, "v", t, command)
+            stats.command(None, "w", t, reused)
+        else:
+            stats.commands(None, t, [("v", command), ("w", reused)])
+    summary = stats.summary()
+    np.testing.assert_equal(summary["v"], one.summary())  # (NaN equal to NaN)
+    np.testing.assert_equal(summary["w"], other.summary())
     assert np.isnan(one.summary()["speed"]["effort_mean_square"])
+    assert "rotors_3" in summary["w"] and "rotors_1" in summary["w"]
 
 
 def test_pairwise_gaps_subtract_both_radii():

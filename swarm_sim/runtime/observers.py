@@ -266,7 +266,6 @@ class Encounters(Observer):
             runner.emit_event(t[j], text, p, level)
 
 
-_FLOAT = frozenset((float,))
 PENDING_TICKS = 64  # a Python group's ticks whose commands are added to the statistics at once
 
 
@@ -284,39 +283,57 @@ class CommandStatistics(Observer):
             stats = self.stats[ids] = GroupCommandStats(after)
             self.rows.update({vid: (stats, i) for i, vid in enumerate(ids)})
         self._pending: dict = {}  # group ids -> (times, commands) not yet added
-        self._solo_pending: dict = {}  # vehicle id -> (times, channels, their values) not yet added
+        self._solo_block: list = []  # (t, [(vehicle id, keywords, values)]) not yet added
 
     def command(self, runner, vehicle_id, t, command) -> None:
         self.commands(runner, t, ((vehicle_id, command),))
 
     def commands(self, runner, t, decided) -> None:
-        """Per-vehicle laws' commands at tick t, each kept (its channels flattened) and added
-        with the vehicle's next ones of the same channels at once, as one row (the same sums in
-        the same order as one tick at a time)."""
-        solo = self._solo_pending
-        for vehicle_id, command in decided:
-            values = list(command.values())
-            if set(map(type, values)) <= _FLOAT:  # already flat
-                keys = tuple(command)
-            else:
-                flat = flatten_command(command)
-                keys, values = tuple(flat), list(flat.values())
-            pending = solo.get(vehicle_id)
-            if pending is not None and pending[1] != keys:
-                self._add_solo(vehicle_id)
-                pending = None
-            if pending is None:
-                pending = solo[vehicle_id] = ([], keys, [])
-            pending[0].append(t)
-            pending[2].append(values)
-            if len(pending[0]) >= PENDING_TICKS:
-                self._add_solo(vehicle_id)
+        """Per-vehicle laws' commands at tick t: their keywords and values kept as they are now
+        (a law may reuse its dict), added PENDING_TICKS instants at once, each vehicle's as rows
+        of its channels (:meth:`_add_solo_block`: the same sums in the same order as one tick at
+        a time)."""
+        self._solo_block.append((t, [(vid, tuple(c), list(c.values())) for vid, c in decided]))
+        if len(self._solo_block) >= PENDING_TICKS:
+            self._add_solo_block()
 
-    def _add_solo(self, vehicle_id: str) -> None:
-        times, keys, values = self._solo_pending.pop(vehicle_id)
-        columns = np.array(values, float).T  # (k, T)
+    def _add_solo_block(self) -> None:
+        """The kept per-vehicle commands to their statistics: per vehicle, each run of ticks
+        with the same keywords as one block."""
+        block, self._solo_block = self._solo_block, []
+        runs: dict = {}  # vehicle id -> [(keywords, times, values)] in time order
+        for t, rows in block:
+            for vid, keys, values in rows:
+                mine = runs.setdefault(vid, [])
+                if not mine or mine[-1][0] != keys:
+                    mine.append((keys, [], []))
+                mine[-1][1].append(t)
+                mine[-1][2].append(values)
+        for vid, mine in runs.items():
+            for keys, times, values in mine:
+                self._add_solo(vid, keys, times, values)
+
+    def _add_solo(self, vehicle_id: str, keys: tuple, times: list, values: list) -> None:
+        """Ticks of one vehicle with the same keywords: numbers at once, vectors flattened into
+        their channels (``thrust``, ``torque_0``, ...), each run of equal channels at once."""
+        try:
+            columns = np.array(values, float)
+        except (TypeError, ValueError):  # vectors of different lengths, or not numbers
+            columns = None
+        if columns is not None and columns.ndim == 2:  # (T, k): numbers only
+            self._add_columns(vehicle_id, keys, times, columns)
+            return
+        flat = [flatten_command(dict(zip(keys, v))) for v in values]
+        start = 0
+        for j in range(1, len(flat) + 1):
+            if j == len(flat) or flat[j].keys() != flat[start].keys():
+                self._add_columns(vehicle_id, tuple(flat[start]), times[start:j],
+                                  np.array([list(f.values()) for f in flat[start:j]], float))
+                start = j
+
+    def _add_columns(self, vehicle_id: str, keys: tuple, times: list, columns: np.ndarray) -> None:
         self.stats[(vehicle_id,)].add_many(np.array(times), {
-            k: np.ascontiguousarray(c[:, None]) for k, c in zip(keys, columns)})
+            k: np.ascontiguousarray(c[:, None]) for k, c in zip(keys, columns.T)})
 
     def group_command(self, runner, ids, t, command) -> None:
         """A Python group's command at tick t, kept (a copy) and added with the next ones at
@@ -340,8 +357,7 @@ class CommandStatistics(Observer):
     def summary(self) -> dict:
         for ids in list(self._pending):
             self._add_pending(ids)
-        for vid in list(self._solo_pending):
-            self._add_solo(vid)
+        self._add_solo_block()
         out = {vid: stats.summary(i) for vid, (stats, i) in self.rows.items()}
         return {vid: out[vid] for vid in self._order if vid in out}
 
