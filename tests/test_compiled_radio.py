@@ -353,21 +353,6 @@ def test_an_inbox_read_a_tick_late_is_the_one_of_its_tick():
     assert native.comms.radio is not None and native.comms.radio.python_senders
 
 
-def test_an_inbox_kept_for_a_tick_goes_on_exactly_from_a_checkpoint(tmp_path):
-    # the kept inbox is pickled with the law (as the plain dict it reads) mid-run, with copies
-    # pending on a delayed acoustic network; resumed in a new runner: the same run, bit for bit
-    fleet = _usv_fleet(4)
-    fleet["communication"] = {"networks": [{"name": "sea", "topology": "complete", "delay": 0.02,
-                                            "loss": 0.2, "medium": "acoustic", "sound_speed": 50.0}]}
-    for v in fleet["vehicles"].values():
-        v["controller"] = {"type": "test_toward_heard_late", "rate": 50}
-    whole, resumed = _whole_and_resumed(
-        prepare(fleet, duration=3.0), 1.37, tmp_path,
-        lambda r: r.comms.radio is not None and r.comms.radio.python_senders,
-        lambda r: r.comms.radio is not None and r.comms.radio.python_senders)
-    _assert_same(whole, resumed)
-
-
 def test_an_inbox_filled_when_read_is_the_dict_it_reads():
     # LazyInbox against the plain dict its rows give: every way a law might look at it
     import copy
@@ -410,16 +395,20 @@ def test_an_inbox_filled_when_read_is_the_dict_it_reads():
     assert merged == {"z": 0.0, "a": 1.0, "b": 2.0}
 
 
-def test_python_senders_on_compiled_radio_go_on_exactly_from_a_checkpoint(tmp_path):
+@pytest.mark.parametrize("law, duration, at", [("test_toward_heard", 4.0, 1.73),
+                                               ("test_toward_heard_late", 3.0, 1.37)])
+def test_python_senders_on_compiled_radio_go_on_exactly_from_a_checkpoint(law, duration, at,
+                                                                           tmp_path):
     # saved mid-run with copies pending on a delayed acoustic network; resumed in a new runner
-    # (the inbox Messages are a cache made again from the tables): the same run, bit for bit
+    # (the inbox Messages are a cache made again from the tables): the same run, bit for bit;
+    # the late reader's kept inbox is pickled with its law (as the plain dict it reads)
     fleet = _usv_fleet(4)
     fleet["communication"] = {"networks": [{"name": "sea", "topology": "complete", "delay": 0.02,
                                             "loss": 0.2, "medium": "acoustic", "sound_speed": 50.0}]}
     for v in fleet["vehicles"].values():
-        v["controller"] = {"type": "test_toward_heard", "rate": 50}
+        v["controller"] = {"type": law, "rate": 50}
     whole, resumed = _whole_and_resumed(
-        prepare(fleet, duration=4.0), 1.73, tmp_path,
+        prepare(fleet, duration=duration), at, tmp_path,
         lambda r: r.comms.radio is not None and r.comms.radio.python_senders,
         lambda r: r.comms.radio is not None and r.comms.radio.python_senders)
     _assert_same(whole, resumed)
