@@ -145,6 +145,31 @@ def test_a_snapshot_is_the_sample_of_now(name):
         assert e == a[f"{vid}/formation_error"][-1]
 
 
+def test_the_metrics_of_now_are_those_of_the_runs_last_sample():
+    # Runner.metrics_now (the learning environments' info) against the series the run wrote at
+    # its last sample (the same instant): the formation error where a vehicle has a slot, else
+    # its tracking error; the gaps as sampled and, independently, the distances between the
+    # vehicles' positions less their radii (1.1 m each); the clearances as sampled
+    runner = Runner(prepare("usv_column_obstacles", duration=2.0), [series := TimeSeries()])
+    runner.reset()
+    runner.run()
+    errors, gaps, clearance = runner.metrics_now()
+    a = series.arrays()
+    for vid in runner.world.vehicles:
+        formation = a[f"{vid}/formation_error"][-1]
+        want = formation if formation == formation else a[f"{vid}/tracking_error"][-1]
+        assert errors[vid] == want, vid
+    assert np.isnan(a["lead/formation_error"][-1]) and np.isfinite(a["usv2/formation_error"][-1])
+    assert np.array_equal(gaps, a["separation"][-1])
+    p = np.array([runner.world.state(v).position for v in runner.world.vehicles])
+    apart = np.linalg.norm(p[:, None] - p[None], axis=2) - 2 * 1.1
+    off = ~np.eye(len(p), dtype=bool)
+    assert np.allclose(gaps[off], apart[off], rtol=0, atol=1e-12) and np.isinf(np.diag(gaps)).all()
+    assert sorted(clearance) == ["buoy_north", "buoy_south", "pier"]
+    for name, c in clearance.items():
+        assert np.array_equal(c, a[f"clearance/{name}"][-1])
+
+
 @pytest.mark.parametrize("name", ["seed002_remus_school_seamount_ci", "mission_search_ci"])
 def test_samples_sent_in_blocks_are_those_sent_one_by_one(name):
     # Runner.run keeps the runner's own samples (a Python-path run) to send 64 at a time, with

@@ -31,7 +31,7 @@ import numpy as np
 from swarm_sim.api import Message
 from swarm_sim.comms.encoding import message_bytes
 from swarm_sim.comms.medium import EPS, Network, Transmission, distance
-from swarm_sim.comms.radio import CompiledRadio, LazyInbox, why_not_compiled
+from swarm_sim.comms.radio import CompiledRadio, InboxRows, LazyInbox, why_not_compiled
 
 ON_AIR_TIDY = 64  # acoustic transmissions kept before the old ones are looked through
 SMALL_DELIVERY = 24  # (receiver, message) pairs: fewer are delivered one by one, more in one update
@@ -64,11 +64,10 @@ class Inboxes(Mapping):
         """:meth:`boxes` as one dict per receiver, each the receiver's own; from compiled radio
         a fresh dict filled when first looked at (:class:`swarm_sim.comms.radio.LazyInbox`),
         all of them read at once then."""
-        g = self.graph
-        if g.radio is not None:
-            rows = g.radio.inbox_rows([g.index[r] for r in receivers])
-            return [LazyInbox(rows, k) for k in range(len(receivers))]
-        return [self[r] for r in receivers]
+        boxes = self.boxes(receivers)
+        if isinstance(boxes, InboxRows):
+            return [LazyInbox(boxes, k) for k in range(len(receivers))]
+        return boxes
 
     def __iter__(self):
         return iter(self.graph.ids)

@@ -202,14 +202,6 @@ class Agent:
         return command
 
 
-_FLOAT = frozenset((float,))
-
-
-def numbers(values) -> bool:
-    """Whether all these values are single numbers (floats or ints), not vectors."""
-    return set(map(type, values)) <= _FLOAT or all(isinstance(v, (float, int)) for v in values)
-
-
 @functools.cache
 def _keywords(adapter: type) -> frozenset:
     """The keywords an adapter's ``command`` takes."""
@@ -233,7 +225,7 @@ class CommandAppliers:
             return
         sets: dict = {}
         for vehicle, command in decided:
-            if not numbers(command.values()):
+            if not all(isinstance(v, (float, int)) for v in command.values()):
                 vehicle.command(**command)  # vectors: its own command
                 continue
             sets.setdefault((type(vehicle), tuple(command)), []).append((vehicle, command))

@@ -604,22 +604,23 @@ class Runner:
     def snapshot(self, t: float | None = None) -> Snapshot:
         """The sample the runner would take now (t: the world's time, s), as a Snapshot; taken
         apart from the run's own samples (nothing is recorded)."""
+        row = self._scratch_now()
+        return self._maker.make(self._scratch, np.array([row])).snapshot(0)
+
+    def _scratch_now(self) -> int:
+        """The row of the scratch ring (apart from the run's samples) holding the state now."""
         if self._scratch is None:
             self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 2)
         row = self._scratch.take_now(self.world.time, self._step)
         self._scratch.drain()
-        return self._maker.make(self._scratch, np.array([row])).snapshot(0)
+        return row
 
     def metrics_now(self) -> tuple[dict, np.ndarray, dict]:
         """What :meth:`snapshot` gives of the metrics now, and only that: (vehicle id -> its
         formation error, else its tracking error (m), for the vehicles that have one; the
         surface gaps (N, N) m; obstacle name -> clearances (N,) m)."""
-        if self._scratch is None:
-            self._scratch = SampleRing(self.world, self.comms, [], self.plan.sample_every, 2)
-        ring, mk = self._scratch, self._maker
-        row = ring.take_now(self.world.time, self._step)
-        ring.drain()
-        at = slice(row, row + 1)
+        row = self._scratch_now()
+        ring, mk, at = self._scratch, self._maker, slice(row, row + 1)
         _, _, ferr, _, terr, gaps, clearance = mk.metrics(ring.out_t[at], ring.out_table[at])
         errors = {mk.ids[i]: float(terr[0, i]) for i, _ in mk.tracks}
         errors.update({mk.ids[i]: float(ferr[0, i]) for i in mk.slot_rows})

@@ -326,7 +326,7 @@ class CommandStatistics(Observer):
         flat = [flatten_command(dict(zip(keys, v))) for v in values]
         start = 0
         for j in range(1, len(flat) + 1):
-            if j == len(flat) or flat[j].keys() != flat[start].keys():
+            if j == len(flat) or tuple(flat[j]) != tuple(flat[start]):  # (in their order)
                 self._add_columns(vehicle_id, tuple(flat[start]), times[start:j],
                                   np.array([list(f.values()) for f in flat[start:j]], float))
                 start = j
