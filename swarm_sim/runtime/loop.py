@@ -561,7 +561,7 @@ class Runner:
                 if agent.book is not None:  # what it heard, before its law acts (Agent.prepare)
                     agent.book.merge(inbox[agent.id], t)
                 agent.native.act_now(t)  # its compiled tick's act phase, at its place in order
-                if self.mission is not None:
+                if learns:
                     self._learn(t, agent)
                 continue
             if group is None:
